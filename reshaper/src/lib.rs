@@ -1,0 +1,1 @@
+//! Scenes, trajectories and the reshaping model.
