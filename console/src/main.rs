@@ -1,1 +1,20 @@
-fn main() {}
+//! `sayshape`: the operator console and every command-line tool of the project.
+//!
+//! This binary only parses arguments and wires the library crates together.
+
+mod cli;
+mod commands;
+mod tui;
+
+use clap::Parser;
+
+fn main() -> std::process::ExitCode {
+    let cli = cli::Cli::parse();
+    match commands::dispatch(cli) {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(error) => {
+            eprintln!("error: {error:#}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}

@@ -1,1 +1,14 @@
-//! Scenes, trajectories and the reshaping model.
+//! Scenes, trajectories, synthetic data, text encoders and the reshaping model.
+//!
+//! This crate knows nothing of terminals or ROS: it takes geometry and text and returns geometry.
+
+pub mod data;
+pub mod frame;
+pub mod model;
+pub mod scene;
+pub mod text;
+pub mod trajectory;
+
+pub use frame::{PlanarFrame, Point2};
+pub use scene::{Axis, Object, Route, Scene, SceneError, Table, View};
+pub use trajectory::{Point3, Trajectory};

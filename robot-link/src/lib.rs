@@ -1,1 +1,24 @@
-//! Robot link.
+//! Robot link: Franka Panda kinematics, time parameterisation, the safety envelope, the ROS 2
+//! link (`FollowJointTrajectory`, `/joint_states`, path previews) and a simulated Panda serving
+//! the same interfaces. Nothing here knows about language.
+
+pub mod config;
+pub mod isolation;
+pub mod kinematics;
+mod link;
+pub mod messages;
+mod ros;
+pub mod safety;
+mod sim_panda;
+pub mod timing;
+
+pub use config::{ConfigError, NetworkScope, RosConfig};
+pub use kinematics::{IkError, IkSettings, JointVector, PandaKinematics};
+pub use link::{
+    Canceller, Execution, ExecutionEvent, JointStateSample, LinkError, LinkTimeouts, Outcome,
+    Progress, RobotLink, RosLink,
+};
+pub use messages::TrajectoryErrorCode;
+pub use safety::{Obstacle, PlanError, ProposalToCheck, SafetyEnvelope, Violation, Workspace, plan_cartesian_path};
+pub use sim_panda::{SimPanda, SimPandaConfig};
+pub use timing::{JointTrajectory, TimeParameterisation, TimingError, TrajectoryPoint};

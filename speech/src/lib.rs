@@ -1,1 +1,29 @@
-//! Speech input.
+//! Speech input for sayshape: WAV files and push-to-talk microphone audio become command text
+//! through an offline whisper model (tiny.en by default), biased towards the command vocabulary
+//! and the scene's objects.
+//!
+//! - [`load_wav`], [`trim_silence`], [`Microphone`]: audio in, as 16 kHz mono f32.
+//! - [`convert_ct2_to_ggml`], [`inspect_ggml`]: the model file whisper.cpp needs.
+//! - [`Transcriber`]: greedy English transcription returning a [`Transcript`] with the scene
+//!   object it refers to and the corrections made.
+//! - [`evaluation`] and [`benchmark`]: accuracy and latency on the recordings set.
+
+mod audio;
+pub mod benchmark;
+mod ct2;
+mod error;
+pub mod evaluation;
+mod ggml;
+mod mel;
+mod microphone;
+pub mod scene;
+mod transcriber;
+
+pub use audio::{WHISPER_SAMPLE_RATE, load_wav, to_whisper_format, trim_silence};
+pub use error::SpeechError;
+pub use ggml::{GGML_MAGIC, GgmlHeader, convert_ct2_to_ggml, inspect_ggml};
+pub use mel::slaney_mel_filters;
+pub use microphone::{Microphone, Recording, input_device_names};
+pub use transcriber::{
+    Correction, EncoderWindow, MAX_SPEECH_SECONDS, Transcriber, TranscriberOptions, Transcript,
+};

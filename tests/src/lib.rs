@@ -1,1 +1,58 @@
-//! End-to-end tests live in tests/.
+//! Helpers for the end-to-end tests in `tests/tests/`: they drive the built `sayshape` binary.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// The workspace root.
+pub fn workspace_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("tests/ is in the workspace").to_owned()
+}
+
+/// The `sayshape` binary built next to this test executable (same profile).
+///
+/// Panics with the command to run when it has not been built.
+pub fn sayshape_binary() -> PathBuf {
+    let exe = std::env::current_exe().expect("the test executable has a path");
+    let profile_dir = exe
+        .parent()
+        .and_then(Path::parent)
+        .expect("test executables live in target/<profile>/deps");
+    let binary = profile_dir.join("sayshape");
+    assert!(
+        binary.is_file(),
+        "{} is missing: build it with `cargo build -p sayshape` (cargo xtask test does)",
+        binary.display()
+    );
+    binary
+}
+
+/// A `sayshape` command run from the workspace root.
+pub fn sayshape() -> Command {
+    let mut command = Command::new(sayshape_binary());
+    command.current_dir(workspace_root());
+    command
+}
+
+/// Runs `command` and returns its output, panicking with both streams if it fails.
+pub fn run_ok(command: &mut Command) -> Output {
+    let output = command.output().expect("sayshape starts");
+    assert!(
+        output.status.success(),
+        "{command:?} failed ({})\nstdout:\n{}\nstderr:\n{}",
+        output.status,
+        String::from_utf8_lossy(&output.stdout),
+        String::from_utf8_lossy(&output.stderr)
+    );
+    output
+}
+
+/// Runs `command`, expects it to fail, and returns its standard error.
+pub fn run_err(command: &mut Command) -> String {
+    let output = command.output().expect("sayshape starts");
+    assert!(
+        !output.status.success(),
+        "{command:?} should have failed\nstdout:\n{}",
+        String::from_utf8_lossy(&output.stdout)
+    );
+    String::from_utf8_lossy(&output.stderr).into_owned()
+}

@@ -1,1 +1,151 @@
-fn main() {}
+//! `cargo xtask`: the project's two set-up commands (the cargo-xtask pattern).
+//!
+//! - `cargo xtask demo`: installs what is missing, then runs the sayshape console on the demo scene.
+//! - `cargo xtask test`: installs what is missing, fetches the pinned models, then runs the whole
+//!   test suite inside a private network namespace, so no test packet can leave the machine.
+//!
+//! Both are idempotent: on a machine that already has everything they only check and go on.
+
+use std::ffi::OsString;
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode};
+
+/// Debian packages the workspace needs to build (whisper.cpp, ALSA for the microphone, fonts).
+const APT_PACKAGES: &[&str] = &[
+    "cmake",
+    "clang",
+    "libclang-dev",
+    "pkg-config",
+    "libasound2-dev",
+    "libfontconfig1-dev",
+    "libfreetype-dev",
+    "iproute2",
+];
+
+/// Python packages the tests drive: an independent DDS peer and the stock Rerun CLI.
+const PIP_TEST_PACKAGES: &[(&str, &str)] =
+    &[("cyclonedds==11.0.1", "import cyclonedds"), ("rerun-sdk==0.36.3", "import rerun")];
+
+fn main() -> ExitCode {
+    let mut args = std::env::args_os().skip(1);
+    let task = args.next().and_then(|a| a.into_string().ok());
+    let rest: Vec<OsString> = args.collect();
+    let result = match task.as_deref() {
+        Some("demo") => demo(&rest),
+        Some("test") => test(&rest),
+        Some("setup") => setup(false),
+        _ => {
+            eprintln!(
+                "usage: cargo xtask <task>\n\n\
+                 tasks:\n  \
+                 demo [ARGS]  install what is missing, then run `sayshape [ARGS]` (the console on the demo scene)\n  \
+                 test [ARGS]  install what is missing and fetch the models, then run the whole test suite\n  \
+                 setup        only install what is missing (apt packages)"
+            );
+            return ExitCode::from(2);
+        }
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("xtask: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// The workspace root (the parent of this crate's directory).
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("xtask lives in the workspace").to_owned()
+}
+
+fn cargo() -> Command {
+    let mut command = Command::new(std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into()));
+    command.current_dir(root());
+    command
+}
+
+fn run(command: &mut Command) -> Result<(), String> {
+    let shown = format!("{command:?}");
+    let status = command.status().map_err(|e| format!("cannot start {shown}: {e}"))?;
+    if status.success() { Ok(()) } else { Err(format!("{shown} failed ({status})")) }
+}
+
+fn succeeds(command: &mut Command) -> bool {
+    command.output().map(|out| out.status.success()).unwrap_or(false)
+}
+
+fn is_root() -> bool {
+    Command::new("id").arg("-u").output().is_ok_and(|out| out.stdout.trim_ascii() == b"0")
+}
+
+/// Installs the Debian packages that are missing (as root), or says which to install.
+fn setup(with_test_packages: bool) -> Result<(), String> {
+    let missing: Vec<&str> = APT_PACKAGES
+        .iter()
+        .copied()
+        .filter(|package| {
+            let output = Command::new("dpkg-query").args(["-W", "-f=${Status}", package]).output();
+            !output.is_ok_and(|out| String::from_utf8_lossy(&out.stdout).contains("install ok installed"))
+        })
+        .collect();
+    if !missing.is_empty() {
+        if !is_root() {
+            return Err(format!(
+                "missing Debian packages: {}; install them with `sudo apt-get install -y {}`",
+                missing.join(" "),
+                missing.join(" ")
+            ));
+        }
+        eprintln!("xtask: installing Debian packages: {}", missing.join(" "));
+        run(Command::new("apt-get").arg("update").arg("-qq"))?;
+        run(Command::new("apt-get")
+            .args(["install", "-y", "-qq", "--no-install-recommends"])
+            .args(&missing)
+            .env("DEBIAN_FRONTEND", "noninteractive"))?;
+    }
+    if with_test_packages {
+        for (requirement, probe) in PIP_TEST_PACKAGES {
+            let (name, version) = requirement.split_once("==").expect("pinned");
+            let installed = succeeds(Command::new("python3").args(["-c", probe]))
+                && Command::new("python3")
+                    .args(["-m", "pip", "show", name])
+                    .output()
+                    .is_ok_and(|out| String::from_utf8_lossy(&out.stdout).contains(&format!("Version: {version}")));
+            if !installed {
+                eprintln!("xtask: installing {requirement} for the tests");
+                run(Command::new("python3").args(["-m", "pip", "install", "--quiet", requirement]))?;
+            }
+        }
+    }
+    Ok(())
+}
+
+fn demo(args: &[OsString]) -> Result<(), String> {
+    setup(false)?;
+    run(cargo().args(["run", "--quiet", "--package", "sayshape", "--bin", "sayshape", "--"]).args(args))
+}
+
+fn test(args: &[OsString]) -> Result<(), String> {
+    setup(true)?;
+    run(cargo().args(["build", "--workspace", "--tests", "--bins"]))?;
+    run(cargo().args(["run", "--quiet", "--package", "sayshape", "--bin", "sayshape", "--", "models", "fetch"]))?;
+    let mut test = cargo();
+    test.args(["test", "--workspace", "--offline"]).args(args);
+    if is_root() && succeeds(Command::new("unshare").args(["-n", "true"])) {
+        // Loopback only, with multicast, so DDS discovery works and stays on this machine.
+        let mut isolated = Command::new("unshare");
+        isolated
+            .args(["-n", "sh", "-c"])
+            .arg("ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo && exec \"$@\"")
+            .arg("isolated")
+            .arg(test.get_program())
+            .args(test.get_args())
+            .current_dir(root());
+        eprintln!("xtask: running the tests in a private network namespace (loopback only)");
+        run(&mut isolated)
+    } else {
+        eprintln!("xtask: not root: tests that start DDS participants isolate themselves");
+        run(&mut test)
+    }
+}

@@ -1,0 +1,21 @@
+//! Command-line interface: one `sayshape` binary with subcommands.
+
+use clap::{Parser, Subcommand};
+
+/// Reshape a robot's path with natural-language corrections, confirm it, and send it to a Panda.
+#[derive(Debug, Parser)]
+#[command(name = "sayshape", version, about, long_about = None)]
+pub struct Cli {
+    /// What to do; without a subcommand, the demo runs.
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// The subcommands of `sayshape`.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// The operator console (TUI) on a scene; `sayshape` alone runs it on the demo scene.
+    Console(crate::commands::console::ConsoleArgs),
+    /// The pinned pre-trained model store: fetch, list, verify.
+    Models(crate::commands::models::ModelsArgs),
+}

@@ -1,0 +1,15 @@
+//! One module per subcommand; `dispatch` routes a parsed command line to it.
+
+pub mod console;
+pub mod models;
+
+use crate::cli::{Cli, Command};
+
+/// Runs the subcommand the user asked for.
+pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
+    match cli.command {
+        None => console::run(console::ConsoleArgs::default()),
+        Some(Command::Console(args)) => console::run(args),
+        Some(Command::Models(args)) => models::run(args),
+    }
+}

@@ -1,0 +1,121 @@
+//! Everything that can happen in the console ([`Action`]), everything the console asks of the
+//! outside world ([`Effect`]), and the one internal queue that carries actions to the app.
+
+use std::time::Instant;
+
+use tokio::sync::mpsc;
+
+use super::boundary::{
+    ExecuteRequest, ExecutionId, LinkState, Outcome, Proposal, RequestId, ReshapeRequest, RobotFeedback, Transcript,
+};
+
+/// How a study trial ended, as marked by the coordinator.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TrialResult {
+    /// The participant reached the task's goal.
+    Success,
+    /// The participant gave up or the trial was stopped.
+    Failure,
+}
+
+/// One thing that happened: a key the operator pressed, or an answer from the work behind the UI.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Action {
+    /// The operator submitted a command.
+    Submit(String),
+    /// The operator confirmed the pending proposal: send it to the robot.
+    Confirm,
+    /// The operator rejected the pending proposal.
+    Reject,
+    /// The operator wants to edit the pending proposal's command and submit it again.
+    EditCommand,
+    /// Go back to the previous accepted path.
+    Undo,
+    /// Go forward again to the path that was undone.
+    Redo,
+    /// The push-to-talk key: start listening, or stop and transcribe.
+    Talk,
+    /// Stop the running execution.
+    CancelExecution,
+    /// The coordinator marked the current trial.
+    MarkTrial(TrialResult),
+    /// Leave the console.
+    Quit,
+    /// The clock moved on (drives the study timer).
+    Tick(Instant),
+    /// The reshaper answered request `RequestId`.
+    ProposalReady(RequestId, Proposal),
+    /// The reshaper could not answer request `RequestId`; the reason is for the operator.
+    ReshapeFailed(RequestId, String),
+    /// Speech recognition produced a command.
+    TranscriptReady(Transcript),
+    /// Listening or transcribing failed; the reason is for the operator.
+    SpeechFailed(String),
+    /// The robot link changed state.
+    LinkChanged(LinkState),
+    /// A running execution made progress.
+    RobotFeedback(RobotFeedback),
+    /// An execution ended.
+    Outcome(ExecutionId, Outcome),
+}
+
+/// A request from the app to the services; the event loop hands it to the matching service.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Effect {
+    /// Reshape the current original with a command.
+    Reshape(ReshapeRequest),
+    /// Execute a confirmed path. The app emits this only after an explicit confirmation.
+    Execute(ExecuteRequest),
+    /// Stop an execution.
+    CancelExecution(ExecutionId),
+    /// Start push-to-talk capture.
+    StartListening,
+    /// Stop capture and transcribe.
+    StopListening,
+}
+
+/// The sending end of the action queue; cheap to clone, usable from any thread or task.
+#[derive(Debug, Clone)]
+pub struct ActionSender(mpsc::UnboundedSender<Action>);
+
+impl ActionSender {
+    /// Queues an action for the app. Returns false when the console has already closed.
+    pub fn send(&self, action: Action) -> bool {
+        self.0.send(action).is_ok()
+    }
+}
+
+/// The console's one internal event queue.
+pub struct ActionQueue {
+    sender: ActionSender,
+    receiver: mpsc::UnboundedReceiver<Action>,
+}
+
+impl ActionQueue {
+    /// An empty queue.
+    pub fn new() -> ActionQueue {
+        let (sender, receiver) = mpsc::unbounded_channel();
+        ActionQueue { sender: ActionSender(sender), receiver }
+    }
+
+    /// A sender for services, tasks and tests.
+    pub fn sender(&self) -> ActionSender {
+        self.sender.clone()
+    }
+
+    /// Waits for the next action.
+    pub async fn next(&mut self) -> Option<Action> {
+        self.receiver.recv().await
+    }
+
+    /// The next action if one is waiting, without waiting.
+    pub fn try_next(&mut self) -> Option<Action> {
+        self.receiver.try_recv().ok()
+    }
+}
+
+impl Default for ActionQueue {
+    fn default() -> Self {
+        ActionQueue::new()
+    }
+}

@@ -1,0 +1,371 @@
+//! The app: owns the session and the components, turns keys into actions, applies actions to the
+//! session, and says which effects the services must carry out.
+//!
+//! The rule the console exists for lives here: a path reaches the robot only as the
+//! [`Effect::Execute`] of an explicit [`Action::Confirm`] of a proposal whose safety check passed.
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use crossterm::event::{KeyEvent, KeyEventKind};
+use ratatui::Frame;
+use ratatui::layout::{Constraint, Layout, Rect};
+use reshaper::{Scene, Trajectory};
+
+use super::action::{Action, Effect, TrialResult};
+use super::boundary::{ExecuteRequest, ExecutionId, RequestId, ReshapeRequest};
+use super::components::Component;
+use super::components::command_line::CommandLine;
+use super::components::help_bar::HelpBar;
+use super::components::history::HistoryPanel;
+use super::components::plot::ScenePlot;
+use super::components::proposal::ProposalPanel;
+use super::components::robot::RobotPanel;
+use super::components::study::StudyPanel;
+use super::keys::{KeyCommand, KeyConfig};
+use super::popups::confirm::{ConfirmPopup, Question};
+use super::session::{PathHistory, ReshapeState, RunningExecution, Session, SpeechState, StudyLabels, TrialRecord};
+use super::strings;
+
+/// The operator console's state and behaviour, independent of any terminal.
+pub struct App {
+    session: Session,
+    keys: Arc<KeyConfig>,
+    plot: ScenePlot,
+    command_line: CommandLine,
+    proposal: ProposalPanel,
+    history: HistoryPanel,
+    robot: RobotPanel,
+    study: StudyPanel,
+    help: HelpBar,
+    confirm: ConfirmPopup,
+    next_request: u64,
+    next_execution: u64,
+    should_quit: bool,
+}
+
+/// Where each part of the screen goes.
+struct Areas {
+    plot: Rect,
+    proposal: Rect,
+    robot: Rect,
+    study: Rect,
+    history: Rect,
+    command: Rect,
+    help: Rect,
+}
+
+impl App {
+    /// A console on `scene`, starting from `original`, at the start of the first trial (`now`).
+    pub fn new(scene: Arc<Scene>, original: Trajectory, labels: StudyLabels, keys: KeyConfig, now: Instant) -> App {
+        let keys = Arc::new(keys);
+        App {
+            session: Session::new(scene, original, labels, now),
+            plot: ScenePlot,
+            command_line: CommandLine::new(keys.clone()),
+            proposal: ProposalPanel,
+            history: HistoryPanel::new(keys.clone()),
+            robot: RobotPanel::new(keys.clone()),
+            study: StudyPanel::new(keys.clone()),
+            help: HelpBar::new(keys.clone()),
+            confirm: ConfirmPopup::new(keys.clone()),
+            keys,
+            next_request: 0,
+            next_execution: 0,
+            should_quit: false,
+        }
+    }
+
+    /// What the console shows.
+    pub fn session(&self) -> &Session {
+        &self.session
+    }
+
+    /// The text in the command line.
+    pub fn command_text(&self) -> String {
+        self.command_line.text()
+    }
+
+    /// Whether the confirmation popup is open.
+    pub fn is_confirming(&self) -> bool {
+        self.confirm.is_open()
+    }
+
+    /// Whether the operator asked to leave.
+    pub fn should_quit(&self) -> bool {
+        self.should_quit
+    }
+
+    /// The action a key press stands for, if any. The popup takes every key while it is open.
+    pub fn handle_key(&mut self, key: KeyEvent) -> Option<Action> {
+        if key.kind == KeyEventKind::Release {
+            return None;
+        }
+        if self.keys.matches(KeyCommand::Quit, &key) {
+            return Some(Action::Quit);
+        }
+        if self.confirm.is_open() {
+            return self.confirm.handle_key(&key);
+        }
+        self.robot
+            .handle_key(&key)
+            .or_else(|| self.history.handle_key(&key))
+            .or_else(|| self.study.handle_key(&key))
+            .or_else(|| self.command_line.handle_key(&key))
+    }
+
+    /// Applies an action; returns the work the services must start, if any.
+    pub fn update(&mut self, action: Action) -> Option<Effect> {
+        match action {
+            Action::Submit(command) => self.submit(command),
+            Action::Confirm => self.confirm_pending(),
+            Action::Reject => {
+                if self.take_pending().is_some() {
+                    self.set_status(strings::STATUS_REJECTED);
+                }
+                None
+            }
+            Action::EditCommand => {
+                if let Some(command) = self.take_pending() {
+                    self.command_line.set_text(&command);
+                    self.set_status(strings::STATUS_EDIT);
+                }
+                None
+            }
+            Action::Undo => {
+                self.step_history(PathHistory::undo, strings::STATUS_UNDONE, strings::STATUS_NOTHING_TO_UNDO)
+            }
+            Action::Redo => {
+                self.step_history(PathHistory::redo, strings::STATUS_REDONE, strings::STATUS_NOTHING_TO_REDO)
+            }
+            Action::Talk => self.talk(),
+            Action::CancelExecution => match &self.session.robot.running {
+                Some(running) => {
+                    let id = running.id;
+                    self.set_status(strings::STATUS_CANCELLING);
+                    Some(Effect::CancelExecution(id))
+                }
+                None => {
+                    self.set_status(strings::STATUS_NOTHING_RUNNING);
+                    None
+                }
+            },
+            Action::MarkTrial(result) => {
+                self.mark_trial(result);
+                None
+            }
+            Action::Quit => {
+                self.should_quit = true;
+                self.session.robot.running.as_ref().map(|running| Effect::CancelExecution(running.id))
+            }
+            Action::Tick(now) => {
+                self.session.study.now = now;
+                None
+            }
+            Action::ProposalReady(id, proposal) => {
+                if let ReshapeState::Running { id: awaited, command } = &self.session.reshape
+                    && *awaited == id
+                {
+                    let command = command.clone();
+                    self.confirm.ask(Question {
+                        command: command.clone(),
+                        target: proposal.target.label.clone(),
+                        similarity: proposal.target.score,
+                        violations: proposal.safety.violations.len(),
+                    });
+                    self.session.reshape = ReshapeState::Proposed { command, proposal: Box::new(proposal) };
+                }
+                None
+            }
+            Action::ReshapeFailed(id, reason) => {
+                if let ReshapeState::Running { id: awaited, command } = &self.session.reshape
+                    && *awaited == id
+                {
+                    self.session.reshape = ReshapeState::Failed { command: command.clone(), reason };
+                }
+                None
+            }
+            Action::TranscriptReady(transcript) => {
+                self.command_line.set_text(&transcript.text);
+                self.session.speech = SpeechState::Heard(transcript);
+                None
+            }
+            Action::SpeechFailed(reason) => {
+                self.session.speech = SpeechState::Failed(reason);
+                None
+            }
+            Action::LinkChanged(link) => {
+                self.session.robot.link = link;
+                None
+            }
+            Action::RobotFeedback(feedback) => {
+                let robot = &mut self.session.robot;
+                if let Some(running) = robot.running.as_mut().filter(|running| running.id == feedback.execution) {
+                    running.progress = feedback.progress.clamp(0.0, 1.0);
+                    robot.executed.extend(feedback.tool_position);
+                }
+                None
+            }
+            Action::Outcome(id, outcome) => {
+                let robot = &mut self.session.robot;
+                if robot.running.as_ref().is_some_and(|running| running.id == id) {
+                    robot.running = None;
+                    robot.last_outcome = Some(outcome);
+                }
+                None
+            }
+        }
+    }
+
+    /// Draws the whole screen.
+    pub fn draw(&self, frame: &mut Frame) {
+        let areas = self.layout(frame.area());
+        let session = &self.session;
+        self.plot.draw(frame, areas.plot, session);
+        self.proposal.draw(frame, areas.proposal, session);
+        self.robot.draw(frame, areas.robot, session);
+        self.study.draw(frame, areas.study, session);
+        self.history.draw(frame, areas.history, session);
+        self.command_line.draw(frame, areas.command, session);
+        self.help.draw(frame, areas.help, session);
+        if self.confirm.is_open() {
+            self.confirm.draw(frame, ConfirmPopup::area(areas.plot));
+        }
+    }
+
+    fn layout(&self, area: Rect) -> Areas {
+        let help_rows = self.help.rows_needed(&self.session, area.width).min(2);
+        let [main, command, help] =
+            Layout::vertical([Constraint::Fill(1), Constraint::Length(3), Constraint::Length(help_rows)]).areas(area);
+        let plot_share = if area.width >= 120 { 60 } else { 50 };
+        let [plot, side] = Layout::horizontal([Constraint::Percentage(plot_share), Constraint::Fill(1)]).areas(main);
+        let (panel, history) = if main.height >= 30 { (5, 8) } else { (4, 4) };
+        let [proposal, robot, study, history] = Layout::vertical([
+            Constraint::Fill(1),
+            Constraint::Length(panel),
+            Constraint::Length(panel),
+            Constraint::Length(history),
+        ])
+        .areas(side);
+        Areas { plot, proposal, robot, study, history, command, help }
+    }
+
+    fn set_status(&mut self, status: &str) {
+        self.session.status = Some(status.to_string());
+    }
+
+    fn submit(&mut self, command: String) -> Option<Effect> {
+        let command = command.trim().to_string();
+        if command.is_empty() {
+            self.set_status(strings::STATUS_EMPTY_COMMAND);
+            return None;
+        }
+        if self.session.pending().is_some() {
+            self.set_status(strings::STATUS_ANSWER_FIRST);
+            return None;
+        }
+        self.session.status = None;
+        self.session.study.iterations += 1;
+        self.next_request += 1;
+        let id = RequestId(self.next_request);
+        self.session.reshape = ReshapeState::Running { id, command: command.clone() };
+        Some(Effect::Reshape(ReshapeRequest {
+            id,
+            scene: self.session.scene.clone(),
+            original: self.session.history.current().trajectory.clone(),
+            command,
+        }))
+    }
+
+    /// Closes the popup and returns the pending proposal's command, if one was pending.
+    fn take_pending(&mut self) -> Option<String> {
+        let ReshapeState::Proposed { command, .. } = std::mem::replace(&mut self.session.reshape, ReshapeState::Idle)
+        else {
+            return None;
+        };
+        self.confirm.close();
+        Some(command)
+    }
+
+    fn confirm_pending(&mut self) -> Option<Effect> {
+        let proposal = self.session.pending()?;
+        if !proposal.safety.is_ok() {
+            let count = proposal.safety.violations.len();
+            self.set_status(&format!("{count} {}", strings::STATUS_BLOCKED));
+            return None;
+        }
+        if self.session.robot.running.is_some() {
+            self.set_status(strings::STATUS_ROBOT_BUSY);
+            return None;
+        }
+        let trajectory = proposal.reshaped.clone();
+        let command = self.take_pending()?;
+        self.session.history.accept(command, trajectory.clone());
+        self.next_execution += 1;
+        let id = ExecutionId(self.next_execution);
+        let robot = &mut self.session.robot;
+        robot.running = Some(RunningExecution { id, progress: 0.0 });
+        robot.executed.clear();
+        robot.last_outcome = None;
+        self.set_status(strings::STATUS_SENT);
+        Some(Effect::Execute(ExecuteRequest { id, trajectory }))
+    }
+
+    fn step_history(&mut self, step: fn(&mut PathHistory) -> bool, done: &str, nothing: &str) -> Option<Effect> {
+        if self.session.robot.running.is_some() {
+            self.set_status(strings::STATUS_ROBOT_BUSY);
+        } else if step(&mut self.session.history) {
+            // An answer in flight was computed for the old original: drop it.
+            self.session.reshape = ReshapeState::Idle;
+            self.set_status(done);
+        } else {
+            self.set_status(nothing);
+        }
+        None
+    }
+
+    fn talk(&mut self) -> Option<Effect> {
+        match self.session.speech {
+            SpeechState::Listening => {
+                self.session.speech = SpeechState::Transcribing;
+                Some(Effect::StopListening)
+            }
+            SpeechState::Transcribing => {
+                self.set_status(strings::STATUS_STILL_TRANSCRIBING);
+                None
+            }
+            _ => {
+                self.session.speech = SpeechState::Listening;
+                Some(Effect::StartListening)
+            }
+        }
+    }
+
+    fn mark_trial(&mut self, result: TrialResult) {
+        if self.session.robot.running.is_some() {
+            self.set_status(strings::STATUS_ROBOT_BUSY);
+            return;
+        }
+        self.take_pending();
+        let session = &mut self.session;
+        let study = &mut session.study;
+        study.finished.push(TrialRecord {
+            trial: study.trial,
+            result,
+            iterations: study.iterations,
+            elapsed: study.elapsed(),
+        });
+        let marked = study.trial;
+        study.trial += 1;
+        study.iterations = 0;
+        study.trial_started = study.now;
+        session.history = PathHistory::new(session.scene_path.clone());
+        session.reshape = ReshapeState::Idle;
+        session.robot.executed.clear();
+        let result = match result {
+            TrialResult::Success => strings::TRIAL_SUCCESS,
+            TrialResult::Failure => strings::TRIAL_FAILURE,
+        };
+        self.set_status(&format!("{} {marked}: {result}", strings::STATUS_TRIAL_MARKED));
+    }
+}

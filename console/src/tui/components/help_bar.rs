@@ -1,0 +1,55 @@
+//! The help bar, generated from the key table for the current context.
+
+use std::sync::Arc;
+
+use ratatui::Frame;
+use ratatui::layout::Rect;
+use ratatui::style::{Color, Modifier, Style};
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Paragraph, Wrap};
+
+use super::Component;
+use crate::tui::keys::{KeyConfig, KeyContext};
+use crate::tui::session::Session;
+
+/// The help bar.
+#[derive(Debug)]
+pub struct HelpBar {
+    keys: Arc<KeyConfig>,
+}
+
+impl HelpBar {
+    /// A help bar showing `keys`.
+    pub fn new(keys: Arc<KeyConfig>) -> HelpBar {
+        HelpBar { keys }
+    }
+
+    fn context(session: &Session) -> KeyContext {
+        if session.pending().is_some() { KeyContext::Confirm } else { KeyContext::Main }
+    }
+
+    fn spans(&self, session: &Session) -> Vec<Span<'static>> {
+        let key_style = Style::new().fg(Color::Black).bg(Color::Gray).add_modifier(Modifier::BOLD);
+        self.keys
+            .help(Self::context(session))
+            .into_iter()
+            .flat_map(|(keys, description)| {
+                [Span::styled(format!(" {keys} "), key_style), Span::raw(format!(" {description}  "))]
+            })
+            .collect()
+    }
+
+    /// How many rows the help needs at `width` columns (at least one).
+    pub fn rows_needed(&self, session: &Session, width: u16) -> u16 {
+        let total: usize = self.spans(session).iter().map(Span::width).sum();
+        let width = usize::from(width.max(1));
+        u16::try_from(total.div_ceil(width).max(1)).unwrap_or(u16::MAX)
+    }
+}
+
+impl Component for HelpBar {
+    fn draw(&self, frame: &mut Frame, area: Rect, session: &Session) {
+        let paragraph = Paragraph::new(Line::from(self.spans(session))).wrap(Wrap { trim: true });
+        frame.render_widget(paragraph, area);
+    }
+}

@@ -1,0 +1,28 @@
+//! The panels of the main screen. Each draws itself from the session and handles its own keys;
+//! none calls another.
+
+pub mod command_line;
+pub mod help_bar;
+pub mod history;
+pub mod plot;
+pub mod proposal;
+pub mod robot;
+pub mod study;
+
+use crossterm::event::KeyEvent;
+use ratatui::Frame;
+use ratatui::layout::Rect;
+
+use super::action::Action;
+use super::session::Session;
+
+/// A part of the screen.
+pub trait Component {
+    /// Draws the component into `area` from the session's state.
+    fn draw(&self, frame: &mut Frame, area: Rect, session: &Session);
+
+    /// Turns a key into an action when the key is one of this component's; `None` lets others try.
+    fn handle_key(&mut self, _key: &KeyEvent) -> Option<Action> {
+        None
+    }
+}

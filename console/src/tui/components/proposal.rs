@@ -1,0 +1,88 @@
+//! The proposal panel: the command, its target object and similarity, the latency, and the
+//! safety result with each violation named.
+
+use std::time::Duration;
+
+use ratatui::Frame;
+use ratatui::layout::Rect;
+use ratatui::style::{Color, Modifier, Style};
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Block, Paragraph, Wrap};
+
+use super::Component;
+use crate::tui::boundary::Proposal;
+use crate::tui::session::{ReshapeState, Session};
+use crate::tui::strings;
+
+/// The proposal panel.
+#[derive(Debug, Default)]
+pub struct ProposalPanel;
+
+fn milliseconds(duration: Duration) -> String {
+    format!("{:.0}", duration.as_secs_f64() * 1000.0)
+}
+
+fn label(text: &'static str) -> Span<'static> {
+    Span::styled(format!("{text:<8} "), Style::new().fg(Color::DarkGray))
+}
+
+fn proposal_lines(command: &str, proposal: &Proposal) -> Vec<Line<'static>> {
+    let timing = &proposal.timing;
+    let mut lines = vec![
+        Line::styled(format!("\"{command}\""), Style::new().add_modifier(Modifier::BOLD)),
+        Line::from(vec![
+            label(strings::PROPOSAL_TARGET),
+            Span::styled(proposal.target.label.clone(), Style::new().fg(Color::Yellow)),
+            Span::raw(format!("  {:.2}", proposal.target.score)),
+        ]),
+    ];
+    let violations = &proposal.safety.violations;
+    let verdict = if violations.is_empty() {
+        Span::styled(strings::SAFETY_OK, Style::new().fg(Color::Green))
+    } else {
+        Span::styled(format!("{} violation(s)", violations.len()), Style::new().fg(Color::Red))
+    };
+    lines.push(Line::from(vec![label(strings::PROPOSAL_SAFETY), verdict]));
+    lines.extend(
+        violations.iter().map(|violation| Line::styled(format!("  ✗ {violation}"), Style::new().fg(Color::Red))),
+    );
+    lines.push(Line::from(vec![
+        label(strings::PROPOSAL_LATENCY),
+        Span::raw(format!(
+            "{} ms (encode {}, decode {})",
+            milliseconds(timing.total),
+            milliseconds(timing.encode),
+            milliseconds(timing.decode)
+        )),
+    ]));
+    let others: Vec<String> = proposal
+        .similarities
+        .iter()
+        .map(|similarity| format!("{} {:.2}", similarity.label, similarity.score))
+        .collect();
+    if !others.is_empty() {
+        lines.push(Line::from(vec![label(strings::PROPOSAL_SIMILARITIES), Span::raw(others.join(" · "))]));
+    }
+    lines
+}
+
+impl Component for ProposalPanel {
+    fn draw(&self, frame: &mut Frame, area: Rect, session: &Session) {
+        let lines = match &session.reshape {
+            ReshapeState::Idle => vec![Line::styled(strings::PROPOSAL_IDLE, Style::new().fg(Color::DarkGray))],
+            ReshapeState::Running { command, .. } => {
+                vec![Line::styled(
+                    format!("{} \"{command}\"…", strings::PROPOSAL_RUNNING),
+                    Style::new().fg(Color::Yellow),
+                )]
+            }
+            ReshapeState::Failed { command, reason } => vec![
+                Line::styled(format!("\"{command}\""), Style::new().add_modifier(Modifier::BOLD)),
+                Line::styled(format!("{}: {reason}", strings::PROPOSAL_FAILED), Style::new().fg(Color::Red)),
+            ],
+            ReshapeState::Proposed { command, proposal } => proposal_lines(command, proposal),
+        };
+        let block = Block::bordered().title(format!(" {} ", strings::PROPOSAL_TITLE));
+        frame.render_widget(Paragraph::new(lines).wrap(Wrap { trim: false }).block(block), area);
+    }
+}

@@ -1,0 +1,82 @@
+//! The study panel: participant, interface, trial, iterations and elapsed time; marks trials.
+
+use std::sync::Arc;
+
+use crossterm::event::KeyEvent;
+use ratatui::Frame;
+use ratatui::layout::Rect;
+use ratatui::style::{Color, Style};
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Block, Paragraph};
+
+use super::Component;
+use crate::tui::action::{Action, TrialResult};
+use crate::tui::keys::{KeyCommand, KeyConfig};
+use crate::tui::session::Session;
+use crate::tui::strings;
+
+/// The study panel.
+#[derive(Debug)]
+pub struct StudyPanel {
+    keys: Arc<KeyConfig>,
+}
+
+impl StudyPanel {
+    /// A study panel using the key table's marking keys.
+    pub fn new(keys: Arc<KeyConfig>) -> StudyPanel {
+        StudyPanel { keys }
+    }
+}
+
+/// `m:ss` for a duration.
+pub fn minutes_seconds(duration: std::time::Duration) -> String {
+    let seconds = duration.as_secs();
+    format!("{}:{:02}", seconds / 60, seconds % 60)
+}
+
+fn result_span(result: TrialResult) -> Span<'static> {
+    match result {
+        TrialResult::Success => Span::styled(strings::TRIAL_SUCCESS, Style::new().fg(Color::Green)),
+        TrialResult::Failure => Span::styled(strings::TRIAL_FAILURE, Style::new().fg(Color::Red)),
+    }
+}
+
+impl Component for StudyPanel {
+    fn draw(&self, frame: &mut Frame, area: Rect, session: &Session) {
+        let study = &session.study;
+        let mut lines = vec![
+            Line::from(format!(
+                "{} · {} · {} {}",
+                study.participant,
+                study.interface,
+                strings::STUDY_TRIAL,
+                study.trial
+            )),
+            Line::from(format!(
+                "{} {} · {}",
+                strings::STUDY_ITERATIONS,
+                study.iterations,
+                minutes_seconds(study.elapsed())
+            )),
+        ];
+        if let Some(last) = study.finished.last() {
+            lines.push(Line::from(vec![
+                Span::raw(format!("{} ({} {}): ", strings::STUDY_LAST_TRIAL, strings::STUDY_TRIAL, last.trial)),
+                result_span(last.result),
+                Span::raw(format!(", {} · {}", last.iterations, minutes_seconds(last.elapsed))),
+            ]));
+        }
+        let block = Block::bordered().title(format!(" {} ", strings::STUDY_TITLE));
+        frame.render_widget(Paragraph::new(lines).block(block), area);
+    }
+
+    fn handle_key(&mut self, key: &KeyEvent) -> Option<Action> {
+        if self.keys.matches(KeyCommand::MarkSuccess, key) {
+            Some(Action::MarkTrial(TrialResult::Success))
+        } else if self.keys.matches(KeyCommand::MarkFailure, key) {
+            Some(Action::MarkTrial(TrialResult::Failure))
+        } else {
+            None
+        }
+    }
+}

@@ -1,0 +1,115 @@
+//! The confirmation popup: send, reject, or edit the command. It owns only the question and turns
+//! the operator's key into the answer; the app decides what the answer does.
+
+use std::sync::Arc;
+
+use crossterm::event::KeyEvent;
+use ratatui::Frame;
+use ratatui::layout::Rect;
+use ratatui::style::{Color, Modifier, Style};
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Block, Clear, Paragraph, Wrap};
+
+use crate::tui::action::Action;
+use crate::tui::keys::{KeyCommand, KeyConfig};
+use crate::tui::strings;
+
+/// What the popup asks about.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Question {
+    /// The command the proposal answers.
+    pub command: String,
+    /// The target object's label.
+    pub target: String,
+    /// The target's similarity.
+    pub similarity: f64,
+    /// How many safety violations block sending (0 when it may be sent).
+    pub violations: usize,
+}
+
+/// The confirmation popup.
+#[derive(Debug)]
+pub struct ConfirmPopup {
+    keys: Arc<KeyConfig>,
+    question: Option<Question>,
+}
+
+impl ConfirmPopup {
+    /// A closed popup using the key table's send, reject and edit keys.
+    pub fn new(keys: Arc<KeyConfig>) -> ConfirmPopup {
+        ConfirmPopup { keys, question: None }
+    }
+
+    /// Opens the popup with a question.
+    pub fn ask(&mut self, question: Question) {
+        self.question = Some(question);
+    }
+
+    /// Closes the popup.
+    pub fn close(&mut self) {
+        self.question = None;
+    }
+
+    /// Whether the popup is open.
+    pub fn is_open(&self) -> bool {
+        self.question.is_some()
+    }
+
+    /// The popup's area: at the bottom of `over`, as wide as the text needs, within `over`.
+    pub fn area(over: Rect) -> Rect {
+        let width = over.width.saturating_sub(4).min(64);
+        let height = over.height.min(6);
+        Rect { x: over.x + (over.width - width) / 2, y: over.y + over.height.saturating_sub(height + 1), width, height }
+    }
+
+    /// Draws the popup into `area` when it is open.
+    pub fn draw(&self, frame: &mut Frame, area: Rect) {
+        let Some(question) = &self.question else { return };
+        let key = |command| {
+            Span::styled(format!(" {} ", self.keys.keys_of(command)), Style::new().fg(Color::Black).bg(Color::Gray))
+        };
+        let mut answers = Vec::new();
+        if question.violations == 0 {
+            answers.extend([key(KeyCommand::Send), Span::raw(format!(" {}  ", strings::KEY_SEND))]);
+        }
+        answers.extend([
+            key(KeyCommand::Reject),
+            Span::raw(format!(" {}  ", strings::KEY_REJECT)),
+            key(KeyCommand::Edit),
+            Span::raw(format!(" {}", strings::KEY_EDIT)),
+        ]);
+        let verdict = if question.violations == 0 {
+            Line::from(vec![
+                Span::raw(format!("{} ", strings::PROPOSAL_TARGET)),
+                Span::styled(question.target.clone(), Style::new().fg(Color::Yellow)),
+                Span::raw(format!(" ({:.2}) · {} ", question.similarity, strings::PROPOSAL_SAFETY)),
+                Span::styled(strings::SAFETY_OK, Style::new().fg(Color::Green)),
+            ])
+        } else {
+            Line::styled(format!("{} {}", question.violations, strings::CONFIRM_BLOCKED), Style::new().fg(Color::Red))
+        };
+        let lines = vec![
+            Line::styled(format!("\"{}\"", question.command), Style::new().add_modifier(Modifier::BOLD)),
+            verdict,
+            Line::from(answers),
+        ];
+        let border = if question.violations == 0 { Color::Magenta } else { Color::Red };
+        let block =
+            Block::bordered().title(format!(" {} ", strings::CONFIRM_TITLE)).border_style(Style::new().fg(border));
+        frame.render_widget(Clear, area);
+        frame.render_widget(Paragraph::new(lines).wrap(Wrap { trim: true }).block(block), area);
+    }
+
+    /// The operator's answer to a key; every key is taken while the popup is open.
+    pub fn handle_key(&mut self, key: &KeyEvent) -> Option<Action> {
+        if self.keys.matches(KeyCommand::Send, key) {
+            Some(Action::Confirm)
+        } else if self.keys.matches(KeyCommand::Reject, key) {
+            Some(Action::Reject)
+        } else if self.keys.matches(KeyCommand::Edit, key) {
+            Some(Action::EditCommand)
+        } else {
+            None
+        }
+    }
+}

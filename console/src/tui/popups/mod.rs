@@ -1,0 +1,3 @@
+//! Popups: small windows over the main screen that take the keys while open.
+
+pub mod confirm;

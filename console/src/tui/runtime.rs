@@ -1,0 +1,125 @@
+//! The event loop: terminal events and queued actions in, effects out to the services, a redraw
+//! after each batch. Nothing here waits on work: services answer through the queue.
+
+use std::io;
+use std::time::{Duration, Instant};
+
+use crossterm::event::Event;
+use futures::{Stream, StreamExt};
+use ratatui::Terminal;
+use ratatui::backend::Backend;
+
+use super::action::{Action, ActionQueue, ActionSender, Effect};
+use super::app::App;
+use super::boundary::{Outcome, Services};
+use super::strings;
+
+/// How often the clock ticks (the study timer shows seconds).
+pub const TICK: Duration = Duration::from_secs(1);
+
+/// Why the event loop stopped early.
+#[derive(Debug, thiserror::Error)]
+pub enum LoopError {
+    /// Reading terminal events failed.
+    #[error("cannot read terminal input: {0}")]
+    Input(io::Error),
+    /// Drawing failed.
+    #[error("cannot draw on the terminal: {0}")]
+    Draw(String),
+}
+
+/// Hands an effect to its service, or answers at once that the service is not plugged in.
+pub fn dispatch(effect: Effect, services: &mut Services, reply: &ActionSender) {
+    match effect {
+        Effect::Reshape(request) => match services.reshaper.as_mut() {
+            Some(reshaper) => reshaper.reshape(request, reply.clone()),
+            None => {
+                reply.send(Action::ReshapeFailed(request.id, strings::NO_RESHAPER.to_string()));
+            }
+        },
+        Effect::Execute(request) => match services.robot.as_mut() {
+            Some(robot) => robot.execute(request, reply.clone()),
+            None => {
+                reply.send(Action::Outcome(request.id, Outcome::Failed { reason: strings::NO_ROBOT.to_string() }));
+            }
+        },
+        Effect::CancelExecution(id) => {
+            if let Some(robot) = services.robot.as_mut() {
+                robot.cancel(id, reply.clone());
+            }
+        }
+        Effect::StartListening => match services.speech.as_mut() {
+            Some(speech) => speech.start_listening(reply.clone()),
+            None => {
+                reply.send(Action::SpeechFailed(strings::NO_SPEECH.to_string()));
+            }
+        },
+        Effect::StopListening => match services.speech.as_mut() {
+            Some(speech) => speech.stop_listening(reply.clone()),
+            None => {
+                reply.send(Action::SpeechFailed(strings::NO_SPEECH.to_string()));
+            }
+        },
+    }
+}
+
+/// Applies every queued action, dispatching their effects (which may queue more answers).
+pub fn drain(app: &mut App, queue: &mut ActionQueue, services: &mut Services) {
+    let reply = queue.sender();
+    while let Some(action) = queue.try_next() {
+        if let Some(effect) = app.update(action) {
+            dispatch(effect, services, &reply);
+        }
+    }
+}
+
+fn draw<B: Backend>(terminal: &mut Terminal<B>, app: &App) -> Result<(), LoopError> {
+    terminal.draw(|frame| app.draw(frame)).map(drop).map_err(|error| LoopError::Draw(error.to_string()))
+}
+
+/// Runs the console until the operator quits or the input ends.
+///
+/// `events` is the terminal's event stream (crossterm's `EventStream` in the binary, a scripted
+/// stream in tests). The terminal is redrawn after each event, batch of actions and clock tick.
+pub async fn run<B, E>(
+    terminal: &mut Terminal<B>,
+    app: &mut App,
+    mut events: E,
+    queue: &mut ActionQueue,
+    services: &mut Services,
+) -> Result<(), LoopError>
+where
+    B: Backend,
+    E: Stream<Item = io::Result<Event>> + Unpin,
+{
+    let mut ticks = tokio::time::interval(TICK);
+    ticks.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
+    let sender = queue.sender();
+    draw(terminal, app)?;
+    while !app.should_quit() {
+        tokio::select! {
+            event = events.next() => match event {
+                Some(Ok(Event::Key(key))) => {
+                    if let Some(action) = app.handle_key(key) {
+                        sender.send(action);
+                    }
+                }
+                Some(Ok(Event::Resize(..))) => {}
+                Some(Ok(_)) => continue,
+                Some(Err(error)) => return Err(LoopError::Input(error)),
+                None => break,
+            },
+            Some(action) = queue.next() => {
+                if let Some(effect) = app.update(action) {
+                    dispatch(effect, services, &sender);
+                }
+            }
+            _ = ticks.tick() => {
+                sender.send(Action::Tick(Instant::now()));
+            }
+        }
+        drain(app, queue, services);
+        draw(terminal, app)?;
+    }
+    Ok(())
+}

@@ -1,0 +1,288 @@
+//! The console's state: the scene, the accepted paths, the pending proposal, the robot and the
+//! study. The app changes it in response to actions; components only read it to draw.
+
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use reshaper::{Point3, Scene, Trajectory};
+
+use super::action::TrialResult;
+use super::boundary::{ExecutionId, LinkState, Outcome, Proposal, RequestId, Transcript};
+
+/// One accepted path: the scene's original, or a confirmed proposal.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AcceptedPath {
+    /// The command that produced it; `None` for the scene's own path.
+    pub command: Option<String>,
+    /// The path.
+    pub trajectory: Trajectory,
+}
+
+/// Accepted paths with undo and redo. The current entry is the original the next command reshapes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PathHistory {
+    entries: Vec<AcceptedPath>,
+    current: usize,
+}
+
+impl PathHistory {
+    /// A history that holds only the scene's path.
+    pub fn new(original: Trajectory) -> PathHistory {
+        PathHistory { entries: vec![AcceptedPath { command: None, trajectory: original }], current: 0 }
+    }
+
+    /// The current original.
+    pub fn current(&self) -> &AcceptedPath {
+        &self.entries[self.current]
+    }
+
+    /// The index of the current entry (0 is the scene's path).
+    pub fn current_index(&self) -> usize {
+        self.current
+    }
+
+    /// All entries, oldest first, including those that can be redone.
+    pub fn entries(&self) -> &[AcceptedPath] {
+        &self.entries
+    }
+
+    /// Makes `trajectory` the new original; entries that could have been redone are dropped.
+    pub fn accept(&mut self, command: String, trajectory: Trajectory) {
+        self.entries.truncate(self.current + 1);
+        self.entries.push(AcceptedPath { command: Some(command), trajectory });
+        self.current += 1;
+    }
+
+    /// Steps back to the previous original; false when already at the scene's path.
+    pub fn undo(&mut self) -> bool {
+        if self.current == 0 {
+            return false;
+        }
+        self.current -= 1;
+        true
+    }
+
+    /// Steps forward to the entry that was undone; false when there is none.
+    pub fn redo(&mut self) -> bool {
+        if self.current + 1 >= self.entries.len() {
+            return false;
+        }
+        self.current += 1;
+        true
+    }
+}
+
+/// Where the current command is in the reshape step.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ReshapeState {
+    /// Nothing asked yet, or the last proposal was answered.
+    Idle,
+    /// The reshaper is working on `command`.
+    Running {
+        /// The request the answer must carry.
+        id: RequestId,
+        /// The command being reshaped.
+        command: String,
+    },
+    /// The reshaper answered; the operator must confirm, reject or edit.
+    Proposed {
+        /// The command the proposal answers.
+        command: String,
+        /// The proposal.
+        proposal: Box<Proposal>,
+    },
+    /// The reshaper could not answer.
+    Failed {
+        /// The command that failed.
+        command: String,
+        /// Why, for the operator.
+        reason: String,
+    },
+}
+
+/// Where push-to-talk is.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SpeechState {
+    /// Not in use.
+    Idle,
+    /// Capturing audio until the talk key is pressed again.
+    Listening,
+    /// Turning the capture into text.
+    Transcribing,
+    /// The last transcript (its text went into the command line).
+    Heard(Transcript),
+    /// Listening or transcribing failed.
+    Failed(String),
+}
+
+/// A running execution.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunningExecution {
+    /// Its id.
+    pub id: ExecutionId,
+    /// Fraction done, 0 to 1.
+    pub progress: f64,
+}
+
+/// The robot as the console knows it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RobotState {
+    /// The link.
+    pub link: LinkState,
+    /// The execution in progress, if any.
+    pub running: Option<RunningExecution>,
+    /// The tool positions reported during the last execution.
+    pub executed: Vec<Point3>,
+    /// How the last execution ended.
+    pub last_outcome: Option<Outcome>,
+}
+
+/// A finished study trial.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrialRecord {
+    /// The trial number.
+    pub trial: u32,
+    /// Success or failure.
+    pub result: TrialResult,
+    /// Commands submitted during the trial.
+    pub iterations: u32,
+    /// Time from the trial's start to the mark.
+    pub elapsed: Duration,
+}
+
+/// The study the session belongs to.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Study {
+    /// The participant's id.
+    pub participant: String,
+    /// The interface under test ("language").
+    pub interface: String,
+    /// The current trial number.
+    pub trial: u32,
+    /// Commands submitted in the current trial.
+    pub iterations: u32,
+    /// When the current trial started.
+    pub trial_started: Instant,
+    /// The latest clock reading the app has seen.
+    pub now: Instant,
+    /// The finished trials, oldest first.
+    pub finished: Vec<TrialRecord>,
+}
+
+impl Study {
+    /// Time since the current trial started.
+    pub fn elapsed(&self) -> Duration {
+        self.now.saturating_duration_since(self.trial_started)
+    }
+}
+
+/// Who and what a session is for, as given on the command line.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StudyLabels {
+    /// The participant's id.
+    pub participant: String,
+    /// The interface under test.
+    pub interface: String,
+    /// The first trial's number.
+    pub first_trial: u32,
+}
+
+/// Everything the console shows.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Session {
+    /// The scene.
+    pub scene: Arc<Scene>,
+    /// The scene's own path, where every trial starts.
+    pub scene_path: Trajectory,
+    /// The accepted paths.
+    pub history: PathHistory,
+    /// The reshape step.
+    pub reshape: ReshapeState,
+    /// Push-to-talk.
+    pub speech: SpeechState,
+    /// The robot.
+    pub robot: RobotState,
+    /// The study.
+    pub study: Study,
+    /// A one-line message about the last thing that happened.
+    pub status: Option<String>,
+}
+
+impl Session {
+    /// A session at the start of its first trial.
+    pub fn new(scene: Arc<Scene>, scene_path: Trajectory, labels: StudyLabels, now: Instant) -> Session {
+        Session {
+            history: PathHistory::new(scene_path.clone()),
+            scene,
+            scene_path,
+            reshape: ReshapeState::Idle,
+            speech: SpeechState::Idle,
+            robot: RobotState {
+                link: LinkState::Disconnected,
+                running: None,
+                executed: Vec::new(),
+                last_outcome: None,
+            },
+            study: Study {
+                participant: labels.participant,
+                interface: labels.interface,
+                trial: labels.first_trial,
+                iterations: 0,
+                trial_started: now,
+                now,
+                finished: Vec::new(),
+            },
+            status: None,
+        }
+    }
+
+    /// The pending proposal, when one waits for the operator.
+    pub fn pending(&self) -> Option<&Proposal> {
+        match &self.reshape {
+            ReshapeState::Proposed { proposal, .. } => Some(proposal),
+            _ => None,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn path(x: f64) -> Trajectory {
+        Trajectory::new(vec![[x, 0.0, 0.2], [x, 0.1, 0.2]])
+    }
+
+    #[test]
+    fn undo_at_the_scene_path_does_nothing() {
+        let mut history = PathHistory::new(path(0.0));
+        assert!(!history.undo());
+        assert_eq!(history.current().trajectory, path(0.0));
+    }
+
+    #[test]
+    fn undo_and_redo_walk_the_accepted_paths() {
+        let mut history = PathHistory::new(path(0.0));
+        history.accept("a".into(), path(1.0));
+        history.accept("b".into(), path(2.0));
+        assert!(history.undo());
+        assert_eq!(history.current().trajectory, path(1.0));
+        assert!(history.undo());
+        assert_eq!(history.current().trajectory, path(0.0));
+        assert!(history.redo());
+        assert!(history.redo());
+        assert_eq!(history.current().trajectory, path(2.0));
+        assert!(!history.redo());
+    }
+
+    #[test]
+    fn accepting_after_undo_drops_the_redo_entries() {
+        let mut history = PathHistory::new(path(0.0));
+        history.accept("a".into(), path(1.0));
+        history.undo();
+        history.accept("c".into(), path(3.0));
+        assert_eq!(history.entries().len(), 2);
+        assert_eq!(history.current().command.as_deref(), Some("c"));
+        assert!(!history.redo());
+    }
+}

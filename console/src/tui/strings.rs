@@ -1,0 +1,155 @@
+//! Every user-facing string of the console, in one place.
+
+/// Help text of the submit key.
+pub const KEY_SUBMIT: &str = "reshape";
+/// Help text of the older-command key.
+pub const KEY_HISTORY_OLDER: &str = "older";
+/// Help text of the newer-command key.
+pub const KEY_HISTORY_NEWER: &str = "newer";
+/// Help text of the push-to-talk key.
+pub const KEY_TALK: &str = "talk";
+/// Help text of the undo key.
+pub const KEY_UNDO: &str = "undo";
+/// Help text of the redo key.
+pub const KEY_REDO: &str = "redo";
+/// Help text of the cancel key.
+pub const KEY_CANCEL_EXECUTION: &str = "stop robot";
+/// Help text of the trial-success key.
+pub const KEY_MARK_SUCCESS: &str = "trial ok";
+/// Help text of the trial-failure key.
+pub const KEY_MARK_FAILURE: &str = "trial failed";
+/// Help text of the quit key.
+pub const KEY_QUIT: &str = "quit";
+/// Help text of the send key.
+pub const KEY_SEND: &str = "send to robot";
+/// Help text of the reject key.
+pub const KEY_REJECT: &str = "reject";
+/// Help text of the edit key.
+pub const KEY_EDIT: &str = "edit command";
+
+/// Title of the scene plot, before the scene's name.
+pub const PLOT_TITLE: &str = "Scene";
+/// Legend entry of the original path.
+pub const LEGEND_ORIGINAL: &str = "original";
+/// Legend entry of the proposal.
+pub const LEGEND_PROPOSAL: &str = "proposal";
+/// Legend entry of the executed path.
+pub const LEGEND_EXECUTED: &str = "executed";
+/// Label of the robot base on the plot.
+pub const PLOT_ROBOT_BASE: &str = "robot";
+
+/// Title of the command line.
+pub const COMMAND_TITLE: &str = "Command";
+/// The prompt before the typed text.
+pub const COMMAND_PROMPT: &str = "> ";
+/// Shown in an empty command line.
+pub const COMMAND_HINT: &str = "type a correction, e.g. \"stay further away from the glasses\"";
+/// Speech: capturing.
+pub const SPEECH_LISTENING: &str = "listening… press the talk key again to stop";
+/// Speech: transcribing.
+pub const SPEECH_TRANSCRIBING: &str = "transcribing…";
+/// Speech: what was heard, before the raw text.
+pub const SPEECH_HEARD: &str = "heard";
+/// Speech: failure, before the reason.
+pub const SPEECH_FAILED: &str = "speech failed";
+
+/// Title of the proposal panel.
+pub const PROPOSAL_TITLE: &str = "Proposal";
+/// The proposal panel before any command.
+pub const PROPOSAL_IDLE: &str = "No proposal. Type a command and press Enter.";
+/// The proposal panel while reshaping, before the command.
+pub const PROPOSAL_RUNNING: &str = "reshaping";
+/// The proposal panel after a failure, before the reason.
+pub const PROPOSAL_FAILED: &str = "could not reshape";
+/// Label of the target object.
+pub const PROPOSAL_TARGET: &str = "target";
+/// Label of the latency line.
+pub const PROPOSAL_LATENCY: &str = "latency";
+/// Label of the safety line.
+pub const PROPOSAL_SAFETY: &str = "safety";
+/// Safety verdict: no violation.
+pub const SAFETY_OK: &str = "ok";
+/// Label of the per-object similarities.
+pub const PROPOSAL_SIMILARITIES: &str = "objects";
+
+/// Title of the history panel.
+pub const HISTORY_TITLE: &str = "Accepted paths";
+/// The scene's own path in the history.
+pub const HISTORY_SCENE_PATH: &str = "scene path";
+
+/// Title of the robot panel.
+pub const ROBOT_TITLE: &str = "Robot";
+/// Label of the link state.
+pub const ROBOT_LINK: &str = "link";
+/// Link state: disconnected.
+pub const LINK_DISCONNECTED: &str = "not connected";
+/// Link state: connecting.
+pub const LINK_CONNECTING: &str = "connecting…";
+/// The robot is idle.
+pub const ROBOT_IDLE: &str = "idle";
+/// Label of the last outcome.
+pub const ROBOT_LAST: &str = "last";
+/// Outcome: success.
+pub const OUTCOME_SUCCEEDED: &str = "succeeded";
+/// Outcome: cancelled.
+pub const OUTCOME_CANCELLED: &str = "cancelled";
+/// Outcome: failure.
+pub const OUTCOME_FAILED: &str = "failed";
+/// Outcome: refused by the last safety check.
+pub const OUTCOME_REFUSED: &str = "refused";
+
+/// Title of the study panel.
+pub const STUDY_TITLE: &str = "Study";
+/// Label of the trial number.
+pub const STUDY_TRIAL: &str = "trial";
+/// Label of the iteration count.
+pub const STUDY_ITERATIONS: &str = "iterations";
+/// Label of the previous trial's result.
+pub const STUDY_LAST_TRIAL: &str = "last";
+/// A trial marked a success.
+pub const TRIAL_SUCCESS: &str = "success";
+/// A trial marked a failure.
+pub const TRIAL_FAILURE: &str = "failure";
+
+/// Title of the confirmation popup.
+pub const CONFIRM_TITLE: &str = "Send this path to the robot?";
+/// Shown when safety violations block sending, after their count.
+pub const CONFIRM_BLOCKED: &str = "safety violation(s): sending is blocked (see Proposal)";
+
+/// Status: a command was empty.
+pub const STATUS_EMPTY_COMMAND: &str = "nothing to reshape: the command is empty";
+/// Status: the proposal was sent.
+pub const STATUS_SENT: &str = "sent to the robot; the proposal is the new original";
+/// Status: the proposal was rejected.
+pub const STATUS_REJECTED: &str = "rejected: the original is unchanged";
+/// Status: edit the command.
+pub const STATUS_EDIT: &str = "edit the command and press Enter";
+/// Status: answer the proposal before another command.
+pub const STATUS_ANSWER_FIRST: &str = "answer the proposal first: send, reject or edit";
+/// Status: sending refused because of violations, after their count.
+pub const STATUS_BLOCKED: &str = "safety violation(s): this path cannot be sent";
+/// Status: the robot is moving.
+pub const STATUS_ROBOT_BUSY: &str = "the robot is still moving: wait, or press the stop key";
+/// Status: undone.
+pub const STATUS_UNDONE: &str = "undone: the previous path is the original again";
+/// Status: redone.
+pub const STATUS_REDONE: &str = "redone: the accepted path is the original again";
+/// Status: nothing to undo.
+pub const STATUS_NOTHING_TO_UNDO: &str = "nothing to undo";
+/// Status: nothing to redo.
+pub const STATUS_NOTHING_TO_REDO: &str = "nothing to redo";
+/// Status: nothing to cancel.
+pub const STATUS_NOTHING_RUNNING: &str = "the robot is not moving";
+/// Status: cancelling.
+pub const STATUS_CANCELLING: &str = "stopping the robot…";
+/// Status: still transcribing.
+pub const STATUS_STILL_TRANSCRIBING: &str = "still transcribing the last command";
+/// Status: trial marked, before the trial number.
+pub const STATUS_TRIAL_MARKED: &str = "marked trial";
+
+/// A service is missing: reshaping.
+pub const NO_RESHAPER: &str = "no reshaping model is loaded";
+/// A service is missing: speech.
+pub const NO_SPEECH: &str = "no speech model is loaded";
+/// A service is missing: robot.
+pub const NO_ROBOT: &str = "no robot link is connected";

@@ -1,0 +1,639 @@
+//! Screen snapshots and key-driven tests of the operator loop, on an in-memory terminal.
+
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use crossterm::event::{Event, KeyCode, KeyEvent, KeyModifiers};
+use ratatui::Terminal;
+use ratatui::backend::TestBackend;
+use ratatui::style::Color;
+use reshaper::{Scene, Trajectory};
+
+use super::action::{Action, ActionQueue, ActionSender, Effect, TrialResult};
+use super::app::App;
+use super::bench;
+use super::boundary::{
+    Correction, ExecuteRequest, ExecutionId, LinkState, Outcome, Proposal, ReshapeRequest, ReshapeService,
+    ReshapeTiming, RobotFeedback, RobotService, SafetyResult, Services, Similarity, Transcript,
+};
+use super::components::plot::{EXECUTED_COLOUR, ORIGINAL_COLOUR, PROPOSAL_COLOUR};
+use super::keys::KeyConfig;
+use super::runtime;
+use super::session::{ReshapeState, SpeechState, StudyLabels};
+use super::strings;
+
+const VIOLATIONS: [&str; 2] =
+    ["waypoint 4 is 0.004 m from 'crystal glasses' (needs 0.02 m)", "waypoint 6 is 0.64 m high, above the 0.60 m band"];
+
+fn demo_path() -> Trajectory {
+    Scene::demo().trajectory().expect("the demo gives waypoints").clone()
+}
+
+/// A hand-made proposal: the demo path with its middle bent 7 cm towards the robot.
+fn proposal_from(original: &Trajectory, violations: &[&str]) -> Proposal {
+    let last = original.len() - 1;
+    let reshaped = original
+        .waypoints()
+        .iter()
+        .enumerate()
+        .map(|(index, p)| if index == 0 || index == last { *p } else { [p[0] - 0.07, p[1], p[2]] })
+        .collect();
+    let similarity = |label: &str, score| Similarity { label: label.to_string(), score };
+    Proposal {
+        original: original.clone(),
+        reshaped: Trajectory::new(reshaped),
+        target: similarity("crystal glasses", 0.93),
+        similarities: vec![
+            similarity("wine bottle", 0.41),
+            similarity("crystal glasses", 0.93),
+            similarity("cellphone", 0.12),
+        ],
+        safety: SafetyResult { violations: violations.iter().map(ToString::to_string).collect() },
+        timing: ReshapeTiming {
+            encode: Duration::from_millis(4),
+            decode: Duration::from_millis(19),
+            total: Duration::from_millis(24),
+        },
+    }
+}
+
+fn labels() -> StudyLabels {
+    StudyLabels { participant: "P07".into(), interface: "language".into(), first_trial: 1 }
+}
+
+fn demo_app(keys: KeyConfig) -> App {
+    let scene = Scene::demo();
+    let original = demo_path();
+    App::new(Arc::new(scene), original, labels(), keys, Instant::now())
+}
+
+/// Drives an app with keys and actions, keeping every effect it asked for.
+struct Harness {
+    app: App,
+    effects: Vec<Effect>,
+}
+
+impl Harness {
+    fn new() -> Harness {
+        Harness { app: demo_app(KeyConfig::default()), effects: Vec::new() }
+    }
+
+    fn key(&mut self, code: KeyCode, modifiers: KeyModifiers) {
+        if let Some(action) = self.app.handle_key(KeyEvent::new(code, modifiers)) {
+            self.apply(action);
+        }
+    }
+
+    fn press(&mut self, code: KeyCode) {
+        self.key(code, KeyModifiers::NONE);
+    }
+
+    fn ctrl(&mut self, letter: char) {
+        self.key(KeyCode::Char(letter), KeyModifiers::CONTROL);
+    }
+
+    fn type_text(&mut self, text: &str) {
+        for c in text.chars() {
+            self.press(KeyCode::Char(c));
+        }
+    }
+
+    fn apply(&mut self, action: Action) {
+        if let Some(effect) = self.app.update(action) {
+            self.effects.push(effect);
+        }
+    }
+
+    /// Types `command`, presses Enter, and returns the reshape request it produced.
+    fn submit(&mut self, command: &str) -> ReshapeRequest {
+        self.type_text(command);
+        self.press(KeyCode::Enter);
+        match self.effects.last() {
+            Some(Effect::Reshape(request)) => request.clone(),
+            other => panic!("Enter should ask for a reshape, got {other:?}"),
+        }
+    }
+
+    /// Submits `command` and answers it with a proposal made from the request's original.
+    fn propose(&mut self, command: &str, violations: &[&str]) -> Proposal {
+        let request = self.submit(command);
+        let proposal = proposal_from(&request.original, violations);
+        self.apply(Action::ProposalReady(request.id, proposal.clone()));
+        proposal
+    }
+
+    fn executions(&self) -> Vec<&ExecuteRequest> {
+        self.effects
+            .iter()
+            .filter_map(|effect| match effect {
+                Effect::Execute(request) => Some(request),
+                _ => None,
+            })
+            .collect()
+    }
+
+    fn last_execution(&self) -> ExecuteRequest {
+        (*self.executions().last().expect("something was sent")).clone()
+    }
+
+    fn original(&self) -> Trajectory {
+        self.app.session().history.current().trajectory.clone()
+    }
+
+    fn terminal(&self, width: u16, height: u16) -> Terminal<TestBackend> {
+        let Ok(mut terminal) = Terminal::new(TestBackend::new(width, height));
+        let Ok(_) = terminal.draw(|frame| self.app.draw(frame));
+        terminal
+    }
+
+    fn screen(&self, width: u16, height: u16) -> String {
+        self.terminal(width, height).backend().to_string()
+    }
+}
+
+fn count_cells(terminal: &Terminal<TestBackend>, colour: Color) -> usize {
+    terminal.backend().buffer().content().iter().filter(|cell| cell.fg == colour).count()
+}
+
+// --- snapshots of the main screens ----------------------------------------------------------
+
+#[test]
+fn snapshot_demo_scene_without_a_proposal() {
+    let harness = Harness::new();
+    insta::assert_snapshot!("idle_80x24", harness.screen(80, 24));
+    insta::assert_snapshot!("idle_160x48", harness.screen(160, 48));
+}
+
+#[test]
+fn snapshot_proposal_with_the_confirm_popup() {
+    let mut harness = Harness::new();
+    harness.propose("stay further away from the glasses", &[]);
+    insta::assert_snapshot!("proposal_80x24", harness.screen(80, 24));
+    insta::assert_snapshot!("proposal_160x48", harness.screen(160, 48));
+}
+
+#[test]
+fn snapshot_proposal_with_safety_violations() {
+    let mut harness = Harness::new();
+    harness.propose("get much closer to the glasses", &VIOLATIONS);
+    insta::assert_snapshot!("violations_80x24", harness.screen(80, 24));
+    insta::assert_snapshot!("violations_160x48", harness.screen(160, 48));
+}
+
+#[test]
+fn snapshot_execution_in_progress() {
+    let mut harness = Harness::new();
+    harness.apply(Action::LinkChanged(LinkState::Connected { peer: "SimPanda".into() }));
+    harness.propose("stay further away from the glasses", &[]);
+    harness.press(KeyCode::Enter);
+    let sent = harness.last_execution();
+    for (index, point) in sent.trajectory.waypoints().iter().take(5).enumerate() {
+        let progress = index as f64 / (sent.trajectory.len() - 1) as f64;
+        harness.apply(Action::RobotFeedback(RobotFeedback {
+            execution: sent.id,
+            progress,
+            tool_position: Some(*point),
+        }));
+    }
+    insta::assert_snapshot!("executing_80x24", harness.screen(80, 24));
+    insta::assert_snapshot!("executing_160x48", harness.screen(160, 48));
+}
+
+#[test]
+fn snapshot_after_a_failed_reshape_and_a_finished_trial() {
+    let mut harness = Harness::new();
+    harness.ctrl('s');
+    let request = harness.submit("avoid the cellphone");
+    harness.apply(Action::ReshapeFailed(request.id, strings::NO_RESHAPER.into()));
+    insta::assert_snapshot!("failed_80x24", harness.screen(80, 24));
+}
+
+// --- the confirm / reject / undo loop ---------------------------------------------------------
+
+#[test]
+fn a_proposal_reaches_the_robot_only_after_an_explicit_confirm() {
+    let mut harness = Harness::new();
+    let proposal = harness.propose("stay further away from the glasses", &[]);
+    assert!(harness.app.is_confirming());
+    for (code, modifiers) in [
+        (KeyCode::Char('x'), KeyModifiers::NONE),
+        (KeyCode::Up, KeyModifiers::NONE),
+        (KeyCode::Char('z'), KeyModifiers::CONTROL),
+        (KeyCode::Char('s'), KeyModifiers::CONTROL),
+        (KeyCode::Tab, KeyModifiers::NONE),
+    ] {
+        harness.key(code, modifiers);
+    }
+    assert!(harness.executions().is_empty(), "no key but send may send: {:?}", harness.effects);
+    assert!(harness.app.is_confirming(), "the popup waits for an answer");
+    harness.press(KeyCode::Enter);
+    let executions = harness.executions();
+    assert_eq!(executions.len(), 1);
+    assert_eq!(executions[0].trajectory, proposal.reshaped);
+    assert!(!harness.app.is_confirming());
+}
+
+#[test]
+fn y_also_confirms_and_sends_exactly_once() {
+    let mut harness = Harness::new();
+    harness.propose("stay further away from the glasses", &[]);
+    harness.press(KeyCode::Char('y'));
+    harness.press(KeyCode::Char('y'));
+    assert_eq!(harness.executions().len(), 1);
+    assert_eq!(harness.app.command_text(), "y", "after the popup closes, keys type again");
+}
+
+#[test]
+fn rejecting_leaves_the_original_unchanged() {
+    let mut harness = Harness::new();
+    harness.propose("stay further away from the glasses", &[]);
+    harness.press(KeyCode::Char('n'));
+    assert!(harness.executions().is_empty());
+    assert_eq!(harness.original(), demo_path());
+    assert_eq!(harness.app.session().reshape, ReshapeState::Idle);
+    assert_eq!(harness.app.session().status.as_deref(), Some(strings::STATUS_REJECTED));
+    let next = harness.submit("go closer to the bottle");
+    assert_eq!(next.original, demo_path(), "the next command reshapes the same original");
+}
+
+#[test]
+fn esc_in_the_popup_rejects_rather_than_cancels() {
+    let mut harness = Harness::new();
+    harness.propose("stay further away from the glasses", &[]);
+    harness.press(KeyCode::Esc);
+    assert!(!harness.app.is_confirming());
+    assert!(harness.effects.iter().all(|effect| matches!(effect, Effect::Reshape(_))), "{:?}", harness.effects);
+}
+
+#[test]
+fn edit_puts_the_command_back_in_the_command_line() {
+    let mut harness = Harness::new();
+    harness.propose("stay further away from the glasses", &[]);
+    harness.press(KeyCode::Char('e'));
+    assert!(!harness.app.is_confirming());
+    assert!(harness.executions().is_empty());
+    assert_eq!(harness.app.command_text(), "stay further away from the glasses");
+    harness.type_text(" please");
+    let request = harness.submit("");
+    assert_eq!(request.command, "stay further away from the glasses please");
+}
+
+#[test]
+fn a_proposal_with_safety_violations_cannot_be_sent() {
+    let mut harness = Harness::new();
+    harness.propose("get much closer to the glasses", &VIOLATIONS);
+    harness.press(KeyCode::Enter);
+    harness.apply(Action::Confirm);
+    assert!(harness.executions().is_empty());
+    assert!(harness.app.is_confirming(), "the operator must still reject or edit");
+    assert_eq!(harness.original(), demo_path());
+    let status = harness.app.session().status.clone().unwrap_or_default();
+    assert!(status.starts_with("2 "), "the status counts the violations: {status}");
+}
+
+#[test]
+fn the_accepted_proposal_is_the_original_of_the_next_command() {
+    let mut harness = Harness::new();
+    let first = harness.propose("stay further away from the glasses", &[]);
+    harness.press(KeyCode::Enter);
+    assert_eq!(harness.original(), first.reshaped);
+    let sent = harness.last_execution();
+    harness.apply(Action::Outcome(sent.id, Outcome::Succeeded { duration: Duration::from_secs(3) }));
+    let next = harness.submit("a bit more");
+    assert_eq!(next.original, first.reshaped);
+}
+
+#[test]
+fn undo_and_redo_restore_the_original_the_next_command_reshapes() {
+    let mut harness = Harness::new();
+    let first = harness.propose("stay further away from the glasses", &[]);
+    harness.press(KeyCode::Enter);
+    let sent = harness.last_execution();
+    harness.apply(Action::Outcome(sent.id, Outcome::Succeeded { duration: Duration::from_secs(3) }));
+
+    harness.ctrl('z');
+    assert_eq!(harness.original(), demo_path());
+    harness.ctrl('z');
+    assert_eq!(harness.app.session().status.as_deref(), Some(strings::STATUS_NOTHING_TO_UNDO));
+    assert_eq!(harness.submit("closer to the bottle").original, demo_path());
+    harness.press(KeyCode::Char('n'));
+
+    harness.ctrl('y');
+    assert_eq!(harness.original(), first.reshaped);
+    assert_eq!(harness.submit("closer to the bottle").original, first.reshaped);
+    assert_eq!(harness.executions().len(), 1, "undo and redo never send anything");
+}
+
+#[test]
+fn undo_is_refused_while_the_robot_moves() {
+    let mut harness = Harness::new();
+    let first = harness.propose("stay further away from the glasses", &[]);
+    harness.press(KeyCode::Enter);
+    harness.ctrl('z');
+    assert_eq!(harness.original(), first.reshaped);
+    assert_eq!(harness.app.session().status.as_deref(), Some(strings::STATUS_ROBOT_BUSY));
+}
+
+#[test]
+fn an_answer_to_a_superseded_command_is_dropped() {
+    let mut harness = Harness::new();
+    let old = harness.submit("closer to the bottle");
+    let new = harness.submit("away from the phone");
+    harness.apply(Action::ProposalReady(old.id, proposal_from(&old.original, &[])));
+    assert!(!harness.app.is_confirming(), "the late answer is not offered");
+    harness.apply(Action::ProposalReady(new.id, proposal_from(&new.original, &[])));
+    assert!(harness.app.is_confirming());
+}
+
+#[test]
+fn undo_drops_an_answer_computed_for_the_old_original() {
+    let mut harness = Harness::new();
+    harness.propose("stay further away from the glasses", &[]);
+    harness.press(KeyCode::Enter);
+    let sent = harness.last_execution();
+    harness.apply(Action::Outcome(sent.id, Outcome::Succeeded { duration: Duration::from_secs(3) }));
+    let in_flight = harness.submit("a bit more");
+    harness.ctrl('z');
+    harness.apply(Action::ProposalReady(in_flight.id, proposal_from(&in_flight.original, &[])));
+    assert!(!harness.app.is_confirming());
+}
+
+#[test]
+fn esc_cancels_the_running_execution_and_the_outcome_is_shown() {
+    let mut harness = Harness::new();
+    harness.propose("stay further away from the glasses", &[]);
+    harness.press(KeyCode::Enter);
+    let sent = harness.last_execution();
+    harness.press(KeyCode::Esc);
+    assert_eq!(harness.effects.last(), Some(&Effect::CancelExecution(sent.id)));
+    harness.apply(Action::Outcome(ExecutionId(sent.id.0 + 7), Outcome::Succeeded { duration: Duration::ZERO }));
+    assert!(harness.app.session().robot.running.is_some(), "another execution's outcome is ignored");
+    harness.apply(Action::Outcome(sent.id, Outcome::Cancelled));
+    assert_eq!(harness.app.session().robot.running, None);
+    assert_eq!(harness.app.session().robot.last_outcome, Some(Outcome::Cancelled));
+    harness.press(KeyCode::Esc);
+    assert_eq!(harness.effects.iter().filter(|e| matches!(e, Effect::CancelExecution(_))).count(), 1);
+}
+
+#[test]
+fn feedback_builds_the_executed_path_and_progress() {
+    let mut harness = Harness::new();
+    harness.propose("stay further away from the glasses", &[]);
+    harness.press(KeyCode::Enter);
+    let sent = harness.last_execution();
+    let start = sent.trajectory.waypoints()[0];
+    harness.apply(Action::RobotFeedback(RobotFeedback {
+        execution: sent.id,
+        progress: 0.5,
+        tool_position: Some(start),
+    }));
+    harness.apply(Action::RobotFeedback(RobotFeedback {
+        execution: ExecutionId(99),
+        progress: 0.9,
+        tool_position: Some([0.0; 3]),
+    }));
+    let robot = &harness.app.session().robot;
+    assert_eq!(robot.executed, vec![start]);
+    assert_eq!(robot.running.as_ref().map(|r| r.progress), Some(0.5));
+}
+
+#[test]
+fn confirming_while_the_robot_moves_is_refused() {
+    let mut harness = Harness::new();
+    harness.propose("stay further away from the glasses", &[]);
+    harness.press(KeyCode::Enter);
+    harness.propose("a bit more", &[]);
+    harness.press(KeyCode::Enter);
+    assert_eq!(harness.executions().len(), 1);
+    assert!(harness.app.is_confirming());
+    assert_eq!(harness.app.session().status.as_deref(), Some(strings::STATUS_ROBOT_BUSY));
+}
+
+#[test]
+fn quitting_during_an_execution_cancels_it() {
+    let mut harness = Harness::new();
+    harness.propose("stay further away from the glasses", &[]);
+    harness.press(KeyCode::Enter);
+    let sent = harness.last_execution();
+    harness.ctrl('q');
+    assert!(harness.app.should_quit());
+    assert_eq!(harness.effects.last(), Some(&Effect::CancelExecution(sent.id)));
+}
+
+#[test]
+fn marking_a_trial_records_it_and_starts_the_next_from_the_scene_path() {
+    let mut harness = Harness::new();
+    harness.propose("stay further away from the glasses", &[]);
+    harness.press(KeyCode::Enter);
+    let sent = harness.last_execution();
+    harness.apply(Action::Outcome(sent.id, Outcome::Succeeded { duration: Duration::from_secs(3) }));
+    harness.submit("a bit more");
+    let started = harness.app.session().study.trial_started;
+    harness.apply(Action::Tick(started + Duration::from_secs(65)));
+    assert!(harness.screen(160, 48).contains("iterations 2 · 1:05"));
+    harness.ctrl('f');
+    let study = &harness.app.session().study;
+    assert_eq!(study.finished.len(), 1);
+    assert_eq!(study.finished[0].result, TrialResult::Failure);
+    assert_eq!(study.finished[0].iterations, 2);
+    assert_eq!(study.finished[0].elapsed, Duration::from_secs(65));
+    assert_eq!((study.trial, study.iterations, study.elapsed()), (2, 0, Duration::ZERO));
+    assert_eq!(harness.original(), demo_path());
+    assert_eq!(harness.app.session().reshape, ReshapeState::Idle, "the old trial's command is dropped");
+}
+
+#[test]
+fn push_to_talk_listens_then_transcribes_into_the_command_line() {
+    let mut harness = Harness::new();
+    harness.ctrl('t');
+    assert_eq!(harness.effects.last(), Some(&Effect::StartListening));
+    assert_eq!(harness.app.session().speech, SpeechState::Listening);
+    harness.ctrl('t');
+    assert_eq!(harness.effects.last(), Some(&Effect::StopListening));
+    harness.ctrl('t');
+    assert_eq!(harness.effects.len(), 2, "a third press while transcribing does nothing");
+    harness.apply(Action::TranscriptReady(Transcript {
+        text: "stay away from the wine bottle".into(),
+        heard: "stay away from the wind model".into(),
+        corrections: vec![Correction { heard: "wind model".into(), corrected: "wine bottle".into() }],
+    }));
+    assert_eq!(harness.app.command_text(), "stay away from the wine bottle");
+    let screen = harness.screen(160, 48);
+    assert!(screen.contains("\"wind model\" → \"wine bottle\""), "{screen}");
+    assert!(harness.effects.iter().all(|e| !matches!(e, Effect::Reshape(_))), "a transcript is not submitted unseen");
+}
+
+// --- drawing ------------------------------------------------------------------------------------
+
+#[test]
+fn each_path_is_drawn_in_its_own_colour() {
+    let mut harness = Harness::new();
+    let idle = harness.terminal(80, 24);
+    assert!(count_cells(&idle, ORIGINAL_COLOUR) > 0);
+    assert_eq!(count_cells(&idle, PROPOSAL_COLOUR), 0, "only the legend… which is not in this colour");
+    harness.propose("stay further away from the glasses", &[]);
+    let proposed = harness.terminal(80, 24);
+    assert!(count_cells(&proposed, PROPOSAL_COLOUR) > 0);
+    harness.press(KeyCode::Enter);
+    let sent = harness.last_execution();
+    for point in sent.trajectory.waypoints().iter().take(4) {
+        harness.apply(Action::RobotFeedback(RobotFeedback {
+            execution: sent.id,
+            progress: 0.3,
+            tool_position: Some(*point),
+        }));
+    }
+    let executing = harness.terminal(80, 24);
+    assert!(count_cells(&executing, EXECUTED_COLOUR) > 0);
+}
+
+#[test]
+fn the_console_redraws_at_the_new_size_after_a_resize() {
+    let harness = Harness::new();
+    let mut terminal = harness.terminal(80, 24);
+    terminal.backend_mut().resize(160, 48);
+    let Ok(frame) = terminal.draw(|frame| harness.app.draw(frame));
+    assert_eq!((frame.area.width, frame.area.height), (160, 48));
+    assert_eq!(terminal.backend().to_string(), harness.screen(160, 48));
+}
+
+#[test]
+fn tiny_terminals_render_without_panicking() {
+    let mut harness = Harness::new();
+    harness.propose("get much closer to the glasses", &VIOLATIONS);
+    for (width, height) in [(1, 1), (2, 3), (10, 4), (20, 8), (39, 12), (80, 5)] {
+        harness.screen(width, height);
+    }
+}
+
+#[test]
+fn the_help_bar_follows_the_key_table() {
+    use super::keys::{KeyBinding, KeyCommand};
+    let keys = KeyConfig::default().with_keys(KeyCommand::Undo, vec![KeyBinding::plain(KeyCode::F(9))]);
+    let mut harness = Harness { app: demo_app(keys), effects: Vec::new() };
+    let screen = harness.screen(160, 48);
+    assert!(screen.contains(&format!(" F9  {}", strings::KEY_UNDO)), "{screen}");
+    harness.propose("stay further away from the glasses", &[]);
+    let confirming = harness.screen(160, 48);
+    assert!(confirming.contains(&format!(" Enter/y  {}", strings::KEY_SEND)), "{confirming}");
+    assert!(!confirming.contains(&format!(" F9  {}", strings::KEY_UNDO)), "main-screen keys are hidden in the popup");
+}
+
+// --- the event loop and the services --------------------------------------------------------
+
+/// Answers every reshape at once with a hand-made proposal, keeping what it was asked.
+struct InstantReshaper(Arc<Mutex<Vec<ReshapeRequest>>>);
+
+impl ReshapeService for InstantReshaper {
+    fn reshape(&mut self, request: ReshapeRequest, reply: ActionSender) {
+        let proposal = proposal_from(&request.original, &[]);
+        reply.send(Action::ProposalReady(request.id, proposal));
+        self.0.lock().unwrap().push(request);
+    }
+}
+
+/// Keeps what it is asked to execute and reports success.
+struct RecordingRobot(Arc<Mutex<Vec<ExecuteRequest>>>);
+
+impl RobotService for RecordingRobot {
+    fn execute(&mut self, request: ExecuteRequest, reply: ActionSender) {
+        reply.send(Action::Outcome(request.id, Outcome::Succeeded { duration: Duration::from_millis(10) }));
+        self.0.lock().unwrap().push(request);
+    }
+
+    fn cancel(&mut self, _id: ExecutionId, _reply: ActionSender) {}
+}
+
+fn key_events(keys: &[(KeyCode, KeyModifiers)]) -> Vec<std::io::Result<Event>> {
+    keys.iter().map(|&(code, modifiers)| Ok(Event::Key(KeyEvent::new(code, modifiers)))).collect()
+}
+
+#[tokio::test]
+async fn the_event_loop_carries_a_confirmed_command_to_the_robot() {
+    let reshapes = Arc::new(Mutex::new(Vec::new()));
+    let executions = Arc::new(Mutex::new(Vec::new()));
+    let mut services = Services {
+        reshaper: Some(Box::new(InstantReshaper(reshapes.clone()))),
+        speech: None,
+        robot: Some(Box::new(RecordingRobot(executions.clone()))),
+    };
+    let mut keys: Vec<(KeyCode, KeyModifiers)> =
+        "closer".chars().map(|c| (KeyCode::Char(c), KeyModifiers::NONE)).collect();
+    keys.extend([(KeyCode::Enter, KeyModifiers::NONE), (KeyCode::Enter, KeyModifiers::NONE)]);
+    let events = futures::stream::iter(key_events(&keys));
+    let mut app = demo_app(KeyConfig::default());
+    let mut queue = ActionQueue::new();
+    let Ok(mut terminal) = Terminal::new(TestBackend::new(80, 24));
+    runtime::run(&mut terminal, &mut app, events, &mut queue, &mut services).await.unwrap();
+
+    let reshapes = reshapes.lock().unwrap();
+    assert_eq!(reshapes.len(), 1);
+    assert_eq!(reshapes[0].command, "closer");
+    let executions = executions.lock().unwrap();
+    assert_eq!(executions.len(), 1, "the second Enter confirmed the proposal");
+    assert_eq!(executions[0].trajectory, proposal_from(&demo_path(), &[]).reshaped);
+    assert!(matches!(app.session().robot.last_outcome, Some(Outcome::Succeeded { .. })));
+    assert!(terminal.backend().to_string().contains(strings::OUTCOME_SUCCEEDED));
+}
+
+#[tokio::test]
+async fn the_event_loop_stops_on_the_quit_key() {
+    use futures::StreamExt;
+    let events = futures::stream::iter(key_events(&[(KeyCode::Char('q'), KeyModifiers::CONTROL)]))
+        .chain(futures::stream::pending());
+    let mut app = demo_app(KeyConfig::default());
+    let mut queue = ActionQueue::new();
+    let Ok(mut terminal) = Terminal::new(TestBackend::new(80, 24));
+    let run = runtime::run(&mut terminal, &mut app, Box::pin(events), &mut queue, &mut Services::default());
+    tokio::time::timeout(Duration::from_secs(10), run).await.expect("the loop ends").unwrap();
+    assert!(app.should_quit());
+}
+
+#[test]
+fn without_services_the_console_says_what_is_missing() {
+    let mut app = demo_app(KeyConfig::default());
+    let mut queue = ActionQueue::new();
+    let mut services = Services::default();
+    let sender = queue.sender();
+    sender.send(Action::Submit("closer to the bottle".into()));
+    sender.send(Action::Talk);
+    runtime::drain(&mut app, &mut queue, &mut services);
+    let session = app.session();
+    assert!(matches!(&session.reshape, ReshapeState::Failed { reason, .. } if reason == strings::NO_RESHAPER));
+    assert_eq!(session.speech, SpeechState::Failed(strings::NO_SPEECH.into()));
+}
+
+#[test]
+fn without_a_robot_a_confirmed_path_fails_with_the_reason() {
+    let mut app = demo_app(KeyConfig::default());
+    let mut queue = ActionQueue::new();
+    let mut reshaper_requests = Vec::new();
+    let sender = queue.sender();
+    if let Some(Effect::Reshape(request)) = app.update(Action::Submit("closer to the bottle".into())) {
+        reshaper_requests.push(request);
+    }
+    let request = reshaper_requests.pop().expect("the submit asked for a reshape");
+    sender.send(Action::ProposalReady(request.id, proposal_from(&request.original, &[])));
+    sender.send(Action::Confirm);
+    runtime::drain(&mut app, &mut queue, &mut Services::default());
+    let robot = &app.session().robot;
+    assert_eq!(robot.running, None);
+    assert_eq!(robot.last_outcome, Some(Outcome::Failed { reason: strings::NO_ROBOT.into() }));
+}
+
+// --- benchmark ------------------------------------------------------------------------------------
+
+#[test]
+fn the_frame_benchmark_returns_one_time_per_frame() {
+    let harness = Harness::new();
+    let times = bench::frame_times(&harness.app, 160, 48, 5).unwrap();
+    assert_eq!(times.len(), 5);
+    assert!(times.iter().all(|time| *time > Duration::ZERO));
+}
+
+#[test]
+fn the_frame_benchmark_refuses_an_empty_terminal() {
+    let harness = Harness::new();
+    let error = bench::frame_times(&harness.app, 0, 48, 5).unwrap_err();
+    assert_eq!(error.to_string(), "cannot render on a 0×48 terminal: both sides must be at least 1");
+}

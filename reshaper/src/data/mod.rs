@@ -1,0 +1,127 @@
+//! Synthetic training data: random scenes, A* originals, CHOMP reshapes, language labels.
+//!
+//! Everything is in the model's planar frame, the paper's 100 × 100 map centred to
+//! [-0.5, 0.5]²: model +x is the operator's right, +y the operator's front, so the directions are
+//! left (-1, 0), right (1, 0), front (0, 1) and back (0, -1). Objects are discs.
+//!
+//! # On-disk format (`sayshape-synthetic/1`)
+//! A dataset directory holds
+//! * `manifest.json` — [`Manifest`]: format, generator version, every parameter (seed, waypoints
+//!   `N`, scene, planner and CHOMP settings, split fractions), per-split and per-class counts,
+//!   rejection counts, vocabulary sizes and the template ids;
+//! * for each split `train`, `validation`, `test`, `novel`:
+//!   * `<split>.safetensors` with `original` f32 (n, N, 2), `reshaped` f32 (n, N, 2),
+//!     `objects` f32 (n, max_objects, 3) = (x, y, radius) zero-padded, `object_count` u32 (n),
+//!     `target` i64 (n) (object index, -1 for direction commands), `class` u32 (n)
+//!     (index into [`CommandClass::ALL`]: closer, further, left, right, front, back) and
+//!     `intensity` f32 (n) (0.7, 1.0, 1.5);
+//!   * `<split>.jsonl`, one [`SampleRecord`] per line in the same order: scene index, text,
+//!     class, intensity, target index and label, all labels, template id, novel phrasing flag.
+//!
+//! Splits are by scene (map): every sample of a scene is in one split. The novel split uses
+//! object names that never occur in the other splits and, about half the time, phrasings that
+//! never do. The same configuration gives byte-identical files, whatever the thread count.
+
+mod astar;
+mod chomp;
+mod dataset;
+mod generate;
+mod geometry;
+mod language;
+mod plot;
+
+use std::path::Path;
+
+pub use astar::{DEFAULT_ROUTE_WAYPOINTS, GridPlanner, PlanError, plan_route, planar_scene};
+pub use chomp::{Chomp, ChompError, ChompOutcome, ChompParams, SemanticGoal};
+pub use dataset::{
+    Dataset, FORMAT, GENERATOR_VERSION, Manifest, SampleRecord, Split, SplitData, SplitFractions, SplitSummary,
+    SplitTensors,
+};
+pub use generate::{
+    Generator, GeneratorConfig, Sample, SceneParams, SceneSamples, StageTimes, draw_scene, satisfies,
+};
+pub use geometry::{
+    Bounds, MAP_HALF_SIZE, PlanarObject, PlanarScene, centroid, distance2, mean_displacement, min_clearance_to,
+    resample_polyline, resample_spline,
+};
+pub use language::{
+    CommandClass, IMAGENET_CLASS_NAMES, Intensity, LabelGenerator, Phrase, Vocabulary, VocabularyError,
+};
+pub use plot::{draw_contact_sheet, draw_sample};
+
+/// What went wrong making, writing, reading or drawing a dataset.
+#[derive(Debug, thiserror::Error)]
+pub enum DataError {
+    /// A generator parameter is out of range.
+    #[error("generator parameter {name} = {value} is out of range ({expected})")]
+    BadParameter {
+        /// The parameter.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// What is allowed.
+        expected: &'static str,
+    },
+    /// The planner rejected its parameters.
+    #[error(transparent)]
+    Plan(#[from] PlanError),
+    /// CHOMP rejected its parameters.
+    #[error(transparent)]
+    Chomp(#[from] ChompError),
+    /// No acceptable scene was found.
+    #[error("scene {scene}: no usable scene in {attempts} attempts; loosen the scene parameters")]
+    Exhausted {
+        /// The scene index.
+        scene: usize,
+        /// Attempts made.
+        attempts: usize,
+    },
+    /// A file could not be read or written.
+    #[error("{path}: {reason}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The operating system's reason.
+        reason: String,
+    },
+    /// A file is not in the dataset format.
+    #[error("{path} is not a valid dataset file: {reason}")]
+    Format {
+        /// The file.
+        path: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A split name that does not exist.
+    #[error("unknown split {0:?}; expected train, validation, test or novel")]
+    UnknownSplit(String),
+    /// A sample index beyond the split.
+    #[error("sample {index} does not exist: the {split} split has {len} samples")]
+    NoSuchSample {
+        /// The split.
+        split: Split,
+        /// The index asked for.
+        index: usize,
+        /// The split's size.
+        len: usize,
+    },
+    /// Drawing failed.
+    #[error("cannot draw {path}: {reason}")]
+    Plot {
+        /// The image file.
+        path: String,
+        /// What failed.
+        reason: String,
+    },
+}
+
+impl DataError {
+    fn io(path: &Path, error: impl std::fmt::Display) -> DataError {
+        DataError::Io { path: path.display().to_string(), reason: error.to_string() }
+    }
+
+    fn format(path: &Path, error: impl std::fmt::Display) -> DataError {
+        DataError::Format { path: path.display().to_string(), reason: error.to_string() }
+    }
+}

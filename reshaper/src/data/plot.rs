@@ -1,0 +1,120 @@
+//! Drawing samples with plotters: objects with labels, the original, the reshape, the command.
+
+use std::path::Path;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use super::DataError;
+use super::dataset::{Split, SplitData};
+
+/// Pixels of one panel's side.
+const PANEL: u32 = 360;
+/// Pixels above each panel's map for the command text.
+const CAPTION: u32 = 44;
+/// Characters per caption line before wrapping.
+const CAPTION_WIDTH: usize = 44;
+
+const ORIGINAL: RGBColor = RGBColor(40, 90, 200);
+const RESHAPED: RGBColor = RGBColor(215, 60, 40);
+const OBJECT: RGBColor = RGBColor(150, 150, 150);
+const TARGET: RGBColor = RGBColor(240, 170, 40);
+
+/// Draws sample `index` of `data` (the `split` split) into the PNG file `path`.
+pub fn draw_sample(data: &SplitData, split: Split, index: usize, path: impl AsRef<Path>) -> Result<(), DataError> {
+    draw_contact_sheet(data, split, &[index], 1, path)
+}
+
+/// Draws the samples `indices` of `data` as a grid of `columns` columns into the PNG `path`.
+pub fn draw_contact_sheet(
+    data: &SplitData,
+    split: Split,
+    indices: &[usize],
+    columns: usize,
+    path: impl AsRef<Path>,
+) -> Result<(), DataError> {
+    let path = path.as_ref();
+    if let Some(&index) = indices.iter().find(|&&i| i >= data.len()) {
+        return Err(DataError::NoSuchSample { split, index, len: data.len() });
+    }
+    let columns = columns.clamp(1, indices.len().max(1));
+    let rows = indices.len().div_ceil(columns).max(1);
+    let plot_error = |e: &dyn std::fmt::Display| DataError::Plot { path: path.display().to_string(), reason: e.to_string() };
+    let size = (PANEL * columns as u32, (PANEL + CAPTION) * rows as u32);
+    let root = BitMapBackend::new(path, size).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| plot_error(&e))?;
+    let panels = root.split_evenly((rows, columns));
+    for (panel, &index) in panels.iter().zip(indices) {
+        draw_panel(panel, data, index).map_err(|e| plot_error(&e))?;
+    }
+    root.present().map_err(|e| plot_error(&e))?;
+    Ok(())
+}
+
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    data: &SplitData,
+    index: usize,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let record = &data.records[index];
+    let (top, map) = area.split_vertically(CAPTION);
+    let caption = wrap(&format!("\"{}\"", record.text), CAPTION_WIDTH);
+    for (line, text) in caption.iter().take(2).enumerate() {
+        top.draw_text(text, &("sans-serif", 15).into_font().color(&BLACK), (8, 4 + 17 * line as i32))?;
+    }
+    let mut chart = ChartBuilder::on(&map).margin(8).build_cartesian_2d(-0.5f64..0.5, -0.5f64..0.5)?;
+    chart.draw_series(std::iter::once(Rectangle::new([(-0.5, -0.5), (0.5, 0.5)], BLACK.stroke_width(1))))?;
+    for (slot, [x, y, radius]) in data.sample_objects(index).into_iter().enumerate() {
+        let colour = if record.target == Some(slot) { TARGET } else { OBJECT };
+        let outline: Vec<(f64, f64)> = (0..48)
+            .map(|k| {
+                let angle = std::f64::consts::TAU * k as f64 / 48.0;
+                (x + radius * angle.cos(), y + radius * angle.sin())
+            })
+            .collect();
+        chart.draw_series(std::iter::once(Polygon::new(outline, colour.mix(0.55).filled())))?;
+        let label = record.labels.get(slot).map_or("?", String::as_str);
+        let style = ("sans-serif", 12).into_font().color(&BLACK).pos(Pos::new(HPos::Center, VPos::Center));
+        chart.draw_series(std::iter::once(Text::new(label.to_string(), (x, y), style)))?;
+    }
+    for (path, colour) in [(data.original_path(index), ORIGINAL), (data.reshaped_path(index), RESHAPED)] {
+        let points: Vec<(f64, f64)> = path.iter().map(|p| (p[0], p[1])).collect();
+        chart.draw_series(LineSeries::new(points.clone(), colour.stroke_width(2)))?;
+        chart.draw_series(points.into_iter().map(|p| Circle::new(p, 2, colour.filled())))?;
+    }
+    let ends = data.original_path(index);
+    if let (Some(start), Some(goal)) = (ends.first(), ends.last()) {
+        chart.draw_series(std::iter::once(Circle::new((start[0], start[1]), 5, BLACK.filled())))?;
+        chart.draw_series(std::iter::once(TriangleMarker::new((goal[0], goal[1]), 7, BLACK.filled())))?;
+    }
+    let legend = format!("{} / {} · scene {}", record.class, record.intensity.name(), record.scene);
+    map.draw_text(&legend, &("sans-serif", 12).into_font().color(&RGBColor(90, 90, 90)), (12, map.dim_in_pixel().1 as i32 - 24))?;
+    Ok(())
+}
+
+/// Splits `text` into lines of at most `width` characters at spaces.
+fn wrap(text: &str, width: usize) -> Vec<String> {
+    let mut lines: Vec<String> = Vec::new();
+    for word in text.split_whitespace() {
+        match lines.last_mut() {
+            Some(line) if line.chars().count() + 1 + word.chars().count() <= width => {
+                line.push(' ');
+                line.push_str(word);
+            }
+            _ => lines.push(word.to_string()),
+        }
+    }
+    lines
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn long_captions_wrap_at_word_boundaries() {
+        let lines = wrap("keep a much bigger distance from the great white shark", 20);
+        assert_eq!(lines, vec!["keep a much bigger", "distance from the", "great white shark"]);
+    }
+}

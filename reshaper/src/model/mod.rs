@@ -1,0 +1,28 @@
+//! The reshaping model (after Bucker et al. 2022): a transformer that maps an original planar
+//! path, the scene's objects and a command's text features to the reshaped path; its fully
+//! connected baseline; training, evaluation and the inference call the console uses.
+
+mod augment;
+mod checkpoint;
+mod config;
+mod error;
+mod init;
+mod layers;
+mod network;
+mod optim;
+mod plot;
+mod samples;
+mod train;
+
+pub use augment::Augmentation;
+pub use checkpoint::{CONFIG_FILE, Checkpoint, CheckpointInfo, WEIGHTS_FILE, read_info, save_weights, write_info};
+pub use config::{Architecture, FcnConfig, ModelConfig, TransformerConfig};
+pub use error::ModelError;
+pub use init::seeded_var_builder;
+pub use network::{FcnBaseline, ModelInput, ReshapeModel, ReshapeTransformer};
+pub use plot::draw_loss_curve;
+pub use samples::{ModelSamples, cached_text_features, precompute_text_features};
+pub use train::{
+    DataSource, HistoryPoint, LOSS_PLOT_FILE, Stage, StepReport, TrainConfig, TrainObserver, TrainSummary, Trainer,
+    generate_all, parameter_count,
+};

@@ -1,0 +1,229 @@
+//! Model-ready samples: a dataset split resampled to the model's waypoint count, with the
+//! precomputed text feature of every sample, as flat f32 arrays that batches are cut from.
+
+use std::collections::BTreeSet;
+use std::path::Path;
+use std::sync::Arc;
+
+use candle_core::{Device, Tensor};
+
+use super::{ModelConfig, ModelError, ModelInput};
+use crate::data::{CommandClass, SplitData};
+use crate::frame::Point2;
+use crate::text::{EmbeddingCache, TextEncoder, TextFeatureConfig, TextFeaturizer};
+use crate::trajectory::Trajectory;
+
+/// Texts embedded per encoder call when precomputing features.
+const EMBED_CHUNK: usize = 64;
+
+/// One split in the model's layout (row-major, f32, model frame).
+#[derive(Debug, Clone)]
+pub struct ModelSamples {
+    /// Waypoints per path.
+    pub waypoints: usize,
+    /// Object slots per sample.
+    pub max_objects: usize,
+    /// Width of each text feature.
+    pub text_dim: usize,
+    /// Original paths, (n, waypoints, 2).
+    pub original: Vec<f32>,
+    /// Reshaped paths, (n, waypoints, 2).
+    pub reshaped: Vec<f32>,
+    /// Objects (x, y, radius), (n, max_objects, 3).
+    pub objects: Vec<f32>,
+    /// 1 for a real object, (n, max_objects).
+    pub object_mask: Vec<f32>,
+    /// Sentence embedding ⊕ similarity, (n, text_dim).
+    pub text: Vec<f32>,
+    /// The command class of each sample.
+    pub class: Vec<CommandClass>,
+    /// The target object of each distance command.
+    pub target: Vec<Option<usize>>,
+}
+
+/// The text features of every sample of a split, computed once with a cached encoder.
+///
+/// Commands and labels are embedded in batches (each distinct text once); the features are then
+/// built by [`TextFeaturizer`] exactly as inference builds them. Returns (n, text_dim) row-major.
+pub fn precompute_text_features(
+    encoder: Arc<dyn TextEncoder>,
+    split: &SplitData,
+    max_objects: usize,
+) -> Result<Vec<f32>, ModelError> {
+    let distinct: BTreeSet<&str> = split
+        .records
+        .iter()
+        .flat_map(|r| std::iter::once(r.text.as_str()).chain(r.labels.iter().map(String::as_str)))
+        .collect();
+    let cache = EmbeddingCache::new(distinct.len() + 1);
+    let distinct: Vec<&str> = distinct.into_iter().collect();
+    for chunk in distinct.chunks(EMBED_CHUNK) {
+        cache.embed(encoder.as_ref(), chunk)?;
+    }
+    let config = TextFeatureConfig { max_objects, ..TextFeatureConfig::default() };
+    let featurizer = TextFeaturizer::new(encoder, config).with_cache(cache);
+    let mut features = Vec::with_capacity(split.len() * featurizer.input_dim());
+    for record in &split.records {
+        let labels: Vec<&str> = record.labels.iter().map(String::as_str).collect();
+        features.extend(featurizer.features(&record.text, &labels)?.model_input());
+    }
+    Ok(features)
+}
+
+/// Loads the text features of a split from `path` if it was written for the same encoder and
+/// split size, otherwise computes them and writes them there.
+pub fn cached_text_features(
+    path: &Path,
+    encoder: Arc<dyn TextEncoder>,
+    split: &SplitData,
+    max_objects: usize,
+) -> Result<Vec<f32>, ModelError> {
+    let text_dim = encoder.dim() + max_objects;
+    let key_path = path.with_extension("json");
+    let key = serde_json::json!({
+        "encoder": encoder.identity(),
+        "samples": split.len(),
+        "text_dim": text_dim,
+        "first_text": split.records.first().map(|r| r.text.clone()),
+        "last_text": split.records.last().map(|r| r.text.clone()),
+    });
+    let stored_key = std::fs::read_to_string(&key_path).ok().and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok());
+    if stored_key.as_ref() == Some(&key) {
+        if let Ok(tensors) = candle_core::safetensors::load(path, &Device::Cpu) {
+            if let Some(features) = tensors.get("text") {
+                if let Ok(values) = features.flatten_all().and_then(|t| t.to_vec1::<f32>()) {
+                    if values.len() == split.len() * text_dim {
+                        return Ok(values);
+                    }
+                }
+            }
+        }
+    }
+    let features = precompute_text_features(encoder, split, max_objects)?;
+    let tensor = Tensor::from_slice(&features, (split.len(), text_dim), &Device::Cpu)
+        .map_err(ModelError::tensor("building the text feature tensor"))?;
+    candle_core::safetensors::save(&std::collections::HashMap::from([("text".to_string(), tensor)]), path)
+        .map_err(ModelError::checkpoint(path))?;
+    std::fs::write(&key_path, key.to_string()).map_err(ModelError::checkpoint(&key_path))?;
+    Ok(features)
+}
+
+/// Resamples a planar path to `n` points by arc length (ends kept exactly).
+pub(crate) fn resample_points(points: &[Point2], n: usize) -> Vec<Point2> {
+    if points.len() == n {
+        return points.to_vec();
+    }
+    let trajectory = Trajectory::new(points.iter().map(|p| [p[0], p[1], 0.0]).collect());
+    trajectory.resample(n).waypoints().iter().map(|p| [p[0], p[1]]).collect()
+}
+
+impl ModelSamples {
+    /// A dataset split with its text features (from [`precompute_text_features`]), paths
+    /// resampled to `config.waypoints`.
+    pub fn from_split(split: &SplitData, text: Vec<f32>, config: &ModelConfig) -> Result<ModelSamples, ModelError> {
+        let n = split.len();
+        if split.max_objects != config.max_objects {
+            return Err(ModelError::Shape {
+                what: "dataset object slots",
+                got: split.max_objects,
+                expected: config.max_objects,
+                unit: "slots",
+            });
+        }
+        if text.len() != n * config.text_dim() {
+            return Err(ModelError::Shape {
+                what: "text features",
+                got: text.len() / n.max(1),
+                expected: config.text_dim(),
+                unit: "columns",
+            });
+        }
+        let flatten = |paths: Vec<Vec<Point2>>| -> Vec<f32> {
+            paths.into_iter().flatten().flat_map(|p| [p[0] as f32, p[1] as f32]).collect()
+        };
+        let resampled = |get: &dyn Fn(usize) -> Vec<Point2>| -> Vec<Vec<Point2>> {
+            (0..n).map(|i| resample_points(&get(i), config.waypoints)).collect()
+        };
+        Ok(ModelSamples {
+            waypoints: config.waypoints,
+            max_objects: config.max_objects,
+            text_dim: config.text_dim(),
+            original: flatten(resampled(&|i| split.original_path(i))),
+            reshaped: flatten(resampled(&|i| split.reshaped_path(i))),
+            objects: split.objects.clone(),
+            object_mask: split.object_mask(),
+            text,
+            class: split.records.iter().map(|r| r.class).collect(),
+            target: split.records.iter().map(|r| r.target).collect(),
+        })
+    }
+
+    /// The number of samples.
+    pub fn len(&self) -> usize {
+        self.class.len()
+    }
+
+    /// Whether there are no samples.
+    pub fn is_empty(&self) -> bool {
+        self.class.is_empty()
+    }
+
+    /// The first `n` samples (all when fewer).
+    pub fn head(&self, n: usize) -> ModelSamples {
+        self.select(&(0..n.min(self.len())).collect::<Vec<_>>())
+    }
+
+    /// The samples at `indices`, in that order.
+    pub fn select(&self, indices: &[usize]) -> ModelSamples {
+        let rows = |data: &[f32], width: usize| -> Vec<f32> {
+            indices.iter().flat_map(|&i| data[i * width..(i + 1) * width].iter().copied()).collect()
+        };
+        let path = 2 * self.waypoints;
+        ModelSamples {
+            waypoints: self.waypoints,
+            max_objects: self.max_objects,
+            text_dim: self.text_dim,
+            original: rows(&self.original, path),
+            reshaped: rows(&self.reshaped, path),
+            objects: rows(&self.objects, 3 * self.max_objects),
+            object_mask: rows(&self.object_mask, self.max_objects),
+            text: rows(&self.text, self.text_dim),
+            class: indices.iter().map(|&i| self.class[i]).collect(),
+            target: indices.iter().map(|&i| self.target[i]).collect(),
+        }
+    }
+
+    /// Sample `index`'s path in `data` (original or reshaped) as points.
+    pub fn path(&self, data: &[f32], index: usize) -> Vec<Point2> {
+        let row = 2 * self.waypoints;
+        data[index * row..(index + 1) * row].chunks_exact(2).map(|p| [p[0] as f64, p[1] as f64]).collect()
+    }
+
+    /// Sample `index`'s real objects as (x, y, radius).
+    pub fn sample_objects(&self, index: usize) -> Vec<[f64; 3]> {
+        let width = 3 * self.max_objects;
+        self.objects[index * width..(index + 1) * width]
+            .chunks_exact(3)
+            .zip(&self.object_mask[index * self.max_objects..(index + 1) * self.max_objects])
+            .filter(|(_, keep)| **keep > 0.5)
+            .map(|(o, _)| [o[0] as f64, o[1] as f64, o[2] as f64])
+            .collect()
+    }
+
+    /// All samples as one model input and the target paths.
+    pub fn to_tensors(&self, device: &Device) -> Result<(ModelInput, Tensor), ModelError> {
+        let n = self.len();
+        let build = || -> candle_core::Result<(ModelInput, Tensor)> {
+            Ok((
+                ModelInput {
+                    original: Tensor::from_slice(&self.original, (n, self.waypoints, 2), device)?,
+                    objects: Tensor::from_slice(&self.objects, (n, self.max_objects, 3), device)?,
+                    object_mask: Tensor::from_slice(&self.object_mask, (n, self.max_objects), device)?,
+                    text: Tensor::from_slice(&self.text, (n, self.text_dim), device)?,
+                },
+                Tensor::from_slice(&self.reshaped, (n, self.waypoints, 2), device)?,
+            ))
+        };
+        build().map_err(ModelError::tensor("building a batch"))
+    }
+}

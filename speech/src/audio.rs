@@ -1,0 +1,173 @@
+//! Audio in: WAV files of any rate, depth and channel count become 16 kHz mono f32, and the
+//! silence around the speech is cut off.
+
+use std::path::Path;
+
+use rubato::{FftFixedIn, Resampler};
+
+use crate::SpeechError;
+
+/// The sample rate whisper works at.
+pub const WHISPER_SAMPLE_RATE: u32 = 16_000;
+
+/// Reads a WAV file and returns its audio as 16 kHz mono samples in [-1, 1].
+pub fn load_wav(path: &Path) -> Result<Vec<f32>, SpeechError> {
+    let metadata = match std::fs::metadata(path) {
+        Ok(metadata) => metadata,
+        Err(error) if error.kind() == std::io::ErrorKind::NotFound => {
+            return Err(SpeechError::AudioNotFound { path: path.to_path_buf() });
+        }
+        Err(source) => return Err(SpeechError::io(path, source)),
+    };
+    if metadata.is_dir() {
+        return Err(SpeechError::NotWav { path: path.to_path_buf(), reason: "it is a directory".into() });
+    }
+    if metadata.len() == 0 {
+        return Err(SpeechError::EmptyFile { path: path.to_path_buf() });
+    }
+    let reader = hound::WavReader::open(path).map_err(|error| wav_error(path, error))?;
+    let spec = reader.spec();
+    let expected = reader.len() as usize;
+    let samples: Vec<f32> = match spec.sample_format {
+        hound::SampleFormat::Float => {
+            if spec.bits_per_sample != 32 {
+                return Err(SpeechError::UnsupportedWav {
+                    path: path.to_path_buf(),
+                    detail: format!("{}-bit float samples (only 32-bit float is read)", spec.bits_per_sample),
+                });
+            }
+            reader.into_samples::<f32>().collect::<Result<_, _>>()
+        }
+        hound::SampleFormat::Int => {
+            let scale = 1.0 / (1u64 << (spec.bits_per_sample - 1)) as f32;
+            reader
+                .into_samples::<i32>()
+                .map(|sample| sample.map(|value| value as f32 * scale))
+                .collect::<Result<_, _>>()
+        }
+    }
+    .map_err(|error| match error {
+        hound::Error::IoError(io) if io.kind() == std::io::ErrorKind::UnexpectedEof => SpeechError::TruncatedWav {
+            path: path.to_path_buf(),
+            reason: format!("the header announces {expected} samples but the data ends early"),
+        },
+        other => wav_error(path, other),
+    })?;
+    if samples.len() < expected {
+        return Err(SpeechError::TruncatedWav {
+            path: path.to_path_buf(),
+            reason: format!("the header announces {expected} samples, the file holds {}", samples.len()),
+        });
+    }
+    if samples.is_empty() {
+        return Err(SpeechError::NoSamples { path: path.to_path_buf() });
+    }
+    to_whisper_format(&samples, spec.sample_rate, spec.channels)
+}
+
+fn wav_error(path: &Path, error: hound::Error) -> SpeechError {
+    let path = path.to_path_buf();
+    match error {
+        hound::Error::IoError(io) if io.kind() == std::io::ErrorKind::UnexpectedEof => {
+            SpeechError::TruncatedWav { path, reason: "the file ends inside the WAV header".into() }
+        }
+        hound::Error::IoError(source) => SpeechError::Io { path, source },
+        hound::Error::FormatError(reason) => SpeechError::NotWav { path, reason: reason.into() },
+        hound::Error::TooWide => SpeechError::UnsupportedWav { path, detail: "samples wider than 32 bits".into() },
+        hound::Error::UnfinishedSample => {
+            SpeechError::TruncatedWav { path, reason: "the data ends in the middle of a sample".into() }
+        }
+        hound::Error::Unsupported => {
+            SpeechError::UnsupportedWav { path, detail: "an encoding other than PCM or IEEE float".into() }
+        }
+        hound::Error::InvalidSampleFormat => {
+            SpeechError::UnsupportedWav { path, detail: "an invalid bit depth for its sample format".into() }
+        }
+    }
+}
+
+/// Mixes interleaved `channels`-channel audio at `sample_rate` Hz down to mono and resamples it to
+/// 16 kHz.
+pub fn to_whisper_format(interleaved: &[f32], sample_rate: u32, channels: u16) -> Result<Vec<f32>, SpeechError> {
+    let bad = |detail: &str| SpeechError::BadAudioFormat { sample_rate, channels, detail: detail.into() };
+    if channels == 0 {
+        return Err(bad("a stream needs at least one channel"));
+    }
+    if sample_rate == 0 {
+        return Err(bad("the sample rate must be positive"));
+    }
+    let mono: Vec<f32> = if channels == 1 {
+        interleaved.to_vec()
+    } else {
+        let scale = 1.0 / f32::from(channels);
+        interleaved.chunks_exact(usize::from(channels)).map(|frame| frame.iter().sum::<f32>() * scale).collect()
+    };
+    resample(&mono, sample_rate, WHISPER_SAMPLE_RATE).map_err(|detail| bad(&detail))
+}
+
+/// Resamples mono audio from `from_hz` to `to_hz` with an FFT resampler, compensating its delay so
+/// the output lines up with the input and has `len · to / from` samples.
+fn resample(mono: &[f32], from_hz: u32, to_hz: u32) -> Result<Vec<f32>, String> {
+    if from_hz == to_hz || mono.is_empty() {
+        return Ok(mono.to_vec());
+    }
+    const CHUNK: usize = 1024;
+    let mut resampler =
+        FftFixedIn::<f32>::new(from_hz as usize, to_hz as usize, CHUNK, 2, 1).map_err(|error| error.to_string())?;
+    let expected = (mono.len() as u64 * u64::from(to_hz)).div_ceil(u64::from(from_hz)) as usize;
+    let delay = resampler.output_delay();
+    let mut output = Vec::with_capacity(expected + delay + CHUNK);
+    let mut chunks = mono.chunks_exact(CHUNK);
+    for chunk in &mut chunks {
+        let frames = resampler.process(&[chunk], None).map_err(|error| error.to_string())?;
+        output.extend_from_slice(&frames[0]);
+    }
+    let rest = chunks.remainder();
+    let frames = resampler.process_partial(Some(&[rest]), None).map_err(|error| error.to_string())?;
+    output.extend_from_slice(&frames[0]);
+    while output.len() < expected + delay {
+        let frames = resampler.process_partial::<&[f32]>(None, None).map_err(|error| error.to_string())?;
+        if frames[0].is_empty() {
+            break;
+        }
+        output.extend_from_slice(&frames[0]);
+    }
+    let end = (delay + expected).min(output.len());
+    Ok(output[delay.min(end)..end].to_vec())
+}
+
+/// Length of one analysis frame for silence detection: 20 ms at 16 kHz.
+const FRAME: usize = 320;
+/// Kept before and after the speech so whisper hears its onset and decay: 150 ms.
+const MARGIN: usize = 2_400;
+/// Frames quieter than this RMS (about -60 dBFS) are silence whatever the recording.
+const ABSOLUTE_FLOOR: f32 = 1e-3;
+
+/// The part of 16 kHz mono `samples` that holds sound: leading and trailing silence removed, with a
+/// 150 ms margin kept on each side. Empty when everything is silent.
+///
+/// A frame counts as sound when its RMS exceeds the larger of -60 dBFS, twice the quietest
+/// frames' level (the noise floor) and the loudest frame's level less 40 dB.
+pub fn trim_silence(samples: &[f32]) -> &[f32] {
+    let levels: Vec<f32> = samples
+        .chunks(FRAME)
+        .map(|frame| (frame.iter().map(|sample| sample * sample).sum::<f32>() / frame.len() as f32).sqrt())
+        .collect();
+    let Some(loudest) = levels.iter().copied().reduce(f32::max) else {
+        return &samples[..0];
+    };
+    let mut sorted = levels.clone();
+    sorted.sort_by(f32::total_cmp);
+    let noise_floor = sorted[sorted.len() / 10];
+    let threshold = ABSOLUTE_FLOOR.max(noise_floor * 2.0).max(loudest * 0.01);
+    let first = levels.iter().position(|&level| level > threshold);
+    let last = levels.iter().rposition(|&level| level > threshold);
+    match (first, last) {
+        (Some(first), Some(last)) => {
+            let start = (first * FRAME).saturating_sub(MARGIN);
+            let end = ((last + 1) * FRAME + MARGIN).min(samples.len());
+            &samples[start..end]
+        }
+        _ => &samples[..0],
+    }
+}

@@ -1,0 +1,126 @@
+//! Latency of [`Transcriber`] against bare whisper-rs (full 30 s window, no prompt, untrimmed
+//! audio) on the same clips in the same run. `sayshape bench` calls [`compare_with_bare_whisper`].
+
+use std::time::Instant;
+
+use serde::Serialize;
+
+use crate::evaluation::RecordingSet;
+use crate::transcriber::{Transcriber, bare_params};
+use crate::{SpeechError, WHISPER_SAMPLE_RATE};
+
+/// Timings of one clip, best of the repeats.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ClipTiming {
+    /// The clip's file.
+    pub file: std::path::PathBuf,
+    /// Length of the recording in seconds.
+    pub audio_seconds: f64,
+    /// [`Transcriber::transcribe`] latency in milliseconds.
+    pub transcriber_ms: f64,
+    /// Bare whisper-rs latency in milliseconds.
+    pub bare_ms: f64,
+}
+
+/// Latency statistics over the clips.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LatencySummary {
+    /// Mean latency, milliseconds.
+    pub mean_ms: f64,
+    /// Median latency, milliseconds.
+    pub p50_ms: f64,
+    /// 90th percentile latency, milliseconds.
+    pub p90_ms: f64,
+    /// Slowest clip, milliseconds.
+    pub max_ms: f64,
+    /// Total latency over total audio length (below 1 is faster than real time).
+    pub real_time_factor: f64,
+}
+
+/// The comparison of both ways of transcribing.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BenchmarkReport {
+    /// Whisper threads used by both.
+    pub threads: usize,
+    /// Runs per clip and method (the fastest counts).
+    pub repeats: usize,
+    /// Per-clip timings.
+    pub clips: Vec<ClipTiming>,
+    /// Summary for the transcriber with its current options.
+    pub transcriber: LatencySummary,
+    /// Summary for bare whisper-rs.
+    pub bare_whisper: LatencySummary,
+}
+
+fn summarise(latencies_ms: &[f64], audio_seconds: f64) -> LatencySummary {
+    let mut sorted = latencies_ms.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let quantile = |fraction: f64| {
+        if sorted.is_empty() {
+            0.0
+        } else {
+            sorted[((sorted.len() - 1) as f64 * fraction).round() as usize]
+        }
+    };
+    let total: f64 = sorted.iter().sum();
+    LatencySummary {
+        mean_ms: total / sorted.len().max(1) as f64,
+        p50_ms: quantile(0.5),
+        p90_ms: quantile(0.9),
+        max_ms: quantile(1.0),
+        real_time_factor: total / 1000.0 / audio_seconds.max(f64::EPSILON),
+    }
+}
+
+/// Times `transcriber` (with its current options, each clip against its scene's labels) and bare
+/// whisper-rs on every clip of `set`, alternating, `repeats` times each (at least once); the fastest
+/// run of each counts.
+pub fn compare_with_bare_whisper(
+    transcriber: &mut Transcriber,
+    set: &RecordingSet,
+    repeats: usize,
+) -> Result<BenchmarkReport, SpeechError> {
+    let repeats = repeats.max(1);
+    let threads = transcriber.options().threads;
+    let mut bare_state = transcriber
+        .context()
+        .create_state()
+        .map_err(|error| SpeechError::Whisper { detail: format!("cannot create a decoding state: {error}") })?;
+    let mut clips = Vec::with_capacity(set.clips.len());
+    for clip in &set.clips {
+        let samples = crate::audio::load_wav(&set.path(clip))?;
+        let labels = set.labels(&clip.scene);
+        let mut transcriber_ms = f64::INFINITY;
+        let mut bare_ms = f64::INFINITY;
+        for _ in 0..repeats {
+            let started = Instant::now();
+            match transcriber.transcribe(&samples, labels) {
+                Ok(_) | Err(SpeechError::NoSpeech) => {}
+                Err(other) => return Err(other),
+            }
+            transcriber_ms = transcriber_ms.min(started.elapsed().as_secs_f64() * 1000.0);
+
+            let started = Instant::now();
+            bare_state
+                .full(bare_params(threads), &samples)
+                .map_err(|error| SpeechError::Whisper { detail: error.to_string() })?;
+            bare_ms = bare_ms.min(started.elapsed().as_secs_f64() * 1000.0);
+        }
+        clips.push(ClipTiming {
+            file: clip.file.clone(),
+            audio_seconds: samples.len() as f64 / f64::from(WHISPER_SAMPLE_RATE),
+            transcriber_ms,
+            bare_ms,
+        });
+    }
+    let audio: f64 = clips.iter().map(|clip| clip.audio_seconds).sum();
+    let ours: Vec<f64> = clips.iter().map(|clip| clip.transcriber_ms).collect();
+    let bare: Vec<f64> = clips.iter().map(|clip| clip.bare_ms).collect();
+    Ok(BenchmarkReport {
+        threads,
+        repeats,
+        transcriber: summarise(&ours, audio),
+        bare_whisper: summarise(&bare, audio),
+        clips,
+    })
+}

@@ -1,0 +1,531 @@
+//! GGML whisper files: converting a CTranslate2 whisper model into one, and checking that a file
+//! is one before whisper.cpp sees it.
+//!
+//! The layout is the one whisper.cpp's loader reads: magic, eleven int32 hyper-parameters, the
+//! mel filter bank, the byte-level vocabulary, then every tensor with its name, type and shape.
+
+use std::io::{BufWriter, Read, Write};
+use std::path::Path;
+
+use half::f16;
+
+use crate::SpeechError;
+use crate::ct2::{Ct2Dtype, Ct2Model, Ct2Variable};
+use crate::mel::slaney_mel_filters;
+
+/// The first four bytes of every GGML file, read as a little-endian u32.
+pub const GGML_MAGIC: u32 = 0x6767_6d6c;
+
+/// Sample rate whisper works at.
+const SAMPLE_RATE: u32 = 16_000;
+/// FFT size of whisper's short-time Fourier transform.
+const N_FFT: usize = 400;
+/// ggml type code for 32-bit floats.
+const GGML_TYPE_F32: i32 = 0;
+/// ggml type code for 16-bit floats.
+const GGML_TYPE_F16: i32 = 1;
+/// `ftype` of a file whose matrices are 16-bit floats.
+const FTYPE_MOSTLY_F16: i32 = 1;
+
+/// The hyper-parameters at the start of a GGML whisper file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub struct GgmlHeader {
+    /// Vocabulary size including special tokens (51864 English-only, 51865+ multilingual).
+    pub n_vocab: i32,
+    /// Encoder positions (1500 for a 30 s window).
+    pub n_audio_ctx: i32,
+    /// Encoder width.
+    pub n_audio_state: i32,
+    /// Encoder attention heads.
+    pub n_audio_head: i32,
+    /// Encoder layers.
+    pub n_audio_layer: i32,
+    /// Decoder positions.
+    pub n_text_ctx: i32,
+    /// Decoder width.
+    pub n_text_state: i32,
+    /// Decoder attention heads.
+    pub n_text_head: i32,
+    /// Decoder layers.
+    pub n_text_layer: i32,
+    /// Mel bands of the input spectrogram.
+    pub n_mels: i32,
+    /// Storage type of the matrices (1 = f16; quantised files use larger codes).
+    pub ftype: i32,
+}
+
+impl GgmlHeader {
+    fn fields(&self) -> [i32; 11] {
+        [
+            self.n_vocab,
+            self.n_audio_ctx,
+            self.n_audio_state,
+            self.n_audio_head,
+            self.n_audio_layer,
+            self.n_text_ctx,
+            self.n_text_state,
+            self.n_text_head,
+            self.n_text_layer,
+            self.n_mels,
+            self.ftype,
+        ]
+    }
+
+    /// The first hyper-parameter that makes no sense for a whisper model, described.
+    fn implausibility(&self) -> Option<String> {
+        let positive = [
+            ("n_vocab", self.n_vocab),
+            ("n_audio_ctx", self.n_audio_ctx),
+            ("n_audio_state", self.n_audio_state),
+            ("n_audio_head", self.n_audio_head),
+            ("n_audio_layer", self.n_audio_layer),
+            ("n_text_ctx", self.n_text_ctx),
+            ("n_text_state", self.n_text_state),
+            ("n_text_head", self.n_text_head),
+            ("n_text_layer", self.n_text_layer),
+        ];
+        if let Some((name, value)) = positive.iter().find(|(_, value)| *value <= 0 || *value > 1 << 20) {
+            return Some(format!("{name} is {value}"));
+        }
+        if self.n_vocab < 51864 {
+            return Some(format!("n_vocab is {}, whisper models have at least 51864 tokens", self.n_vocab));
+        }
+        if self.n_mels != 80 && self.n_mels != 128 {
+            return Some(format!("n_mels is {}, whisper uses 80 or 128", self.n_mels));
+        }
+        if self.n_audio_state != self.n_text_state {
+            return Some(format!(
+                "n_audio_state {} differs from n_text_state {}",
+                self.n_audio_state, self.n_text_state
+            ));
+        }
+        if self.n_audio_state % self.n_audio_head != 0 {
+            return Some(format!(
+                "n_audio_state {} is not a multiple of n_audio_head {}",
+                self.n_audio_state, self.n_audio_head
+            ));
+        }
+        let ftype = self.ftype % 1000;
+        if !(0..=40).contains(&ftype) {
+            return Some(format!("ftype is {}", self.ftype));
+        }
+        None
+    }
+}
+
+/// Checks that `path` is a GGML whisper file: magic, plausible hyper-parameters, a mel filter bank
+/// matching them and a complete vocabulary. Tensors are left to whisper.cpp.
+pub fn inspect_ggml(path: &Path) -> Result<GgmlHeader, SpeechError> {
+    let file = match std::fs::File::open(path) {
+        Ok(file) => file,
+        Err(error) if error.kind() == std::io::ErrorKind::NotFound => {
+            return Err(SpeechError::ModelNotFound { path: path.to_path_buf() });
+        }
+        Err(source) => return Err(SpeechError::io(path, source)),
+    };
+    if file.metadata().map(|meta| meta.is_dir()).unwrap_or(false) {
+        return Err(SpeechError::InvalidGgml {
+            path: path.to_path_buf(),
+            detail: "it is a directory, not a file".into(),
+        });
+    }
+    let mut reader = std::io::BufReader::new(file);
+    let mut magic = Vec::with_capacity(4);
+    (&mut reader).take(4).read_to_end(&mut magic).map_err(|source| SpeechError::io(path, source))?;
+    if magic.len() < 4 || u32::from_le_bytes([magic[0], magic[1], magic[2], magic[3]]) != GGML_MAGIC {
+        return Err(SpeechError::NotGgml { path: path.to_path_buf(), found: magic });
+    }
+    let invalid = |detail: String| SpeechError::InvalidGgml { path: path.to_path_buf(), detail };
+    let read_i32 = |reader: &mut std::io::BufReader<std::fs::File>, what: &str| -> Result<i32, SpeechError> {
+        let mut buffer = [0u8; 4];
+        reader
+            .read_exact(&mut buffer)
+            .map_err(|_| invalid(format!("the file ends inside the {what}")))?;
+        Ok(i32::from_le_bytes(buffer))
+    };
+    let mut fields = [0i32; 11];
+    for field in &mut fields {
+        *field = read_i32(&mut reader, "header")?;
+    }
+    let header = GgmlHeader {
+        n_vocab: fields[0],
+        n_audio_ctx: fields[1],
+        n_audio_state: fields[2],
+        n_audio_head: fields[3],
+        n_audio_layer: fields[4],
+        n_text_ctx: fields[5],
+        n_text_state: fields[6],
+        n_text_head: fields[7],
+        n_text_layer: fields[8],
+        n_mels: fields[9],
+        ftype: fields[10],
+    };
+    if let Some(problem) = header.implausibility() {
+        return Err(invalid(format!("implausible header: {problem}")));
+    }
+    let filter_mels = read_i32(&mut reader, "mel filter shape")?;
+    let filter_bins = read_i32(&mut reader, "mel filter shape")?;
+    if filter_mels != header.n_mels || filter_bins != (N_FFT / 2 + 1) as i32 {
+        return Err(invalid(format!(
+            "mel filters are {filter_mels}×{filter_bins}, expected {}×{}",
+            header.n_mels,
+            N_FFT / 2 + 1
+        )));
+    }
+    skip(&mut reader, filter_mels as u64 * filter_bins as u64 * 4)
+        .map_err(|_| invalid("the file ends inside the mel filters".into()))?;
+    let vocabulary = read_i32(&mut reader, "vocabulary size")?;
+    if vocabulary < 0 || vocabulary > header.n_vocab {
+        return Err(invalid(format!("vocabulary holds {vocabulary} tokens, n_vocab is {}", header.n_vocab)));
+    }
+    for index in 0..vocabulary {
+        let length = read_i32(&mut reader, "vocabulary")? as u32;
+        skip(&mut reader, u64::from(length))
+            .map_err(|_| invalid(format!("the file ends inside vocabulary token {index}")))?;
+    }
+    Ok(header)
+}
+
+fn skip(reader: &mut impl Read, count: u64) -> std::io::Result<()> {
+    let copied = std::io::copy(&mut reader.take(count), &mut std::io::sink())?;
+    if copied == count {
+        Ok(())
+    } else {
+        Err(std::io::ErrorKind::UnexpectedEof.into())
+    }
+}
+
+/// GPT-2's byte-to-character table, reversed: maps each printable stand-in character of a
+/// byte-level BPE token back to the byte it stands for.
+fn unicode_to_byte() -> std::collections::HashMap<char, u8> {
+    let printable = |byte: u32| {
+        (u32::from('!')..=u32::from('~')).contains(&byte)
+            || (u32::from('¡')..=u32::from('¬')).contains(&byte)
+            || (u32::from('®')..=u32::from('ÿ')).contains(&byte)
+    };
+    let mut table = std::collections::HashMap::with_capacity(256);
+    let mut shifted = 0u32;
+    for byte in 0u32..256 {
+        let stand_in = if printable(byte) {
+            byte
+        } else {
+            shifted += 1;
+            256 + shifted - 1
+        };
+        table.insert(char::from_u32(stand_in).expect("valid code point"), byte as u8);
+    }
+    table
+}
+
+/// The byte strings of the ordinary BPE tokens in `vocabulary.txt`: every line before the first
+/// special token (`<|endoftext|>`); whisper.cpp adds the special tokens itself.
+fn read_vocabulary(path: &Path) -> Result<Vec<Vec<u8>>, SpeechError> {
+    let text = std::fs::read_to_string(path).map_err(|source| SpeechError::io(path, source))?;
+    let table = unicode_to_byte();
+    let mut tokens = Vec::new();
+    for (line_number, token) in text.lines().enumerate() {
+        if token.starts_with("<|") && token.ends_with("|>") {
+            return Ok(tokens);
+        }
+        let bytes = token
+            .chars()
+            .map(|character| table.get(&character).copied())
+            .collect::<Option<Vec<u8>>>()
+            .ok_or_else(|| SpeechError::InvalidCt2 {
+                path: path.to_path_buf(),
+                detail: format!("line {} ({token:?}) is not a byte-level BPE token", line_number + 1),
+            })?;
+        tokens.push(bytes);
+    }
+    Err(SpeechError::InvalidCt2 {
+        path: path.to_path_buf(),
+        detail: "no <|endoftext|> token found".into(),
+    })
+}
+
+/// How a GGML tensor is stored.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Storage {
+    /// Matrix of a linear or convolution layer, or the token embedding: f16.
+    Matrix,
+    /// Bias, layer norm or positional embedding: f32, shape unchanged.
+    Vector,
+    /// Convolution bias: f32, shaped `(n, 1)`.
+    ConvBias,
+}
+
+/// One tensor to write: its whisper.cpp name and where its values come from.
+struct TensorPlan {
+    name: String,
+    source: String,
+    /// Rows of a fused CTranslate2 projection (q, k, v stacked) that belong to this tensor.
+    rows: Option<std::ops::Range<usize>>,
+    storage: Storage,
+}
+
+impl TensorPlan {
+    fn new(name: impl Into<String>, source: impl Into<String>, storage: Storage) -> Self {
+        Self { name: name.into(), source: source.into(), rows: None, storage }
+    }
+
+    fn rows(mut self, rows: std::ops::Range<usize>) -> Self {
+        self.rows = Some(rows);
+        self
+    }
+}
+
+/// Plans a linear layer `ggml` from CTranslate2 `ct2` (rows `rows`, or all), with or without bias.
+fn linear(
+    plan: &mut Vec<TensorPlan>,
+    ggml: &str,
+    ct2: &str,
+    rows: Option<std::ops::Range<usize>>,
+    with_bias: bool,
+) {
+    let mut weight = TensorPlan::new(format!("{ggml}.weight"), format!("{ct2}/weight"), Storage::Matrix);
+    let mut bias = TensorPlan::new(format!("{ggml}.bias"), format!("{ct2}/bias"), Storage::Vector);
+    if let Some(rows) = rows {
+        weight = weight.rows(rows.clone());
+        bias = bias.rows(rows);
+    }
+    plan.push(weight);
+    if with_bias {
+        plan.push(bias);
+    }
+}
+
+fn layer_norm(plan: &mut Vec<TensorPlan>, ggml: &str, ct2: &str) {
+    plan.push(TensorPlan::new(format!("{ggml}.weight"), format!("{ct2}/gamma"), Storage::Vector));
+    plan.push(TensorPlan::new(format!("{ggml}.bias"), format!("{ct2}/beta"), Storage::Vector));
+}
+
+/// Plans query/key/value/out of an attention block; `fused` lists where q, k and v come from.
+fn attention(plan: &mut Vec<TensorPlan>, ggml: &str, state: usize, sources: [(&str, usize); 3], out: &str) {
+    for ((role, with_bias), (source, block)) in
+        [("query", true), ("key", false), ("value", true)].into_iter().zip(sources)
+    {
+        let rows = block * state..(block + 1) * state;
+        linear(plan, &format!("{ggml}.{role}"), source, Some(rows), with_bias);
+    }
+    linear(plan, &format!("{ggml}.out"), out, None, true);
+}
+
+/// Number of `prefix/layer_N/` blocks in the model.
+fn count_layers(model: &Ct2Model, prefix: &str) -> usize {
+    (0..).take_while(|index| model.has(&format!("{prefix}/layer_{index}/ffn/linear_0/weight"))).count()
+}
+
+fn tensor_plan(encoder_layers: usize, decoder_layers: usize, state: usize) -> Vec<TensorPlan> {
+    let mut plan = Vec::new();
+    for conv in ["conv1", "conv2"] {
+        plan.push(TensorPlan::new(format!("encoder.{conv}.weight"), format!("encoder/{conv}/weight"), Storage::Matrix));
+        plan.push(TensorPlan::new(format!("encoder.{conv}.bias"), format!("encoder/{conv}/bias"), Storage::ConvBias));
+    }
+    plan.push(TensorPlan::new(
+        "encoder.positional_embedding",
+        "encoder/position_encodings/encodings",
+        Storage::Vector,
+    ));
+    for layer in 0..encoder_layers {
+        let ggml = format!("encoder.blocks.{layer}");
+        let ct2 = format!("encoder/layer_{layer}");
+        let fused = format!("{ct2}/self_attention/linear_0");
+        layer_norm(&mut plan, &format!("{ggml}.attn_ln"), &format!("{ct2}/self_attention/layer_norm"));
+        attention(
+            &mut plan,
+            &format!("{ggml}.attn"),
+            state,
+            [(&fused, 0), (&fused, 1), (&fused, 2)],
+            &format!("{ct2}/self_attention/linear_1"),
+        );
+        feed_forward(&mut plan, &ggml, &ct2);
+    }
+    layer_norm(&mut plan, "encoder.ln_post", "encoder/layer_norm");
+
+    plan.push(TensorPlan::new("decoder.token_embedding.weight", "decoder/embeddings/weight", Storage::Matrix));
+    plan.push(TensorPlan::new(
+        "decoder.positional_embedding",
+        "decoder/position_encodings/encodings",
+        Storage::Vector,
+    ));
+    for layer in 0..decoder_layers {
+        let ggml = format!("decoder.blocks.{layer}");
+        let ct2 = format!("decoder/layer_{layer}");
+        let fused = format!("{ct2}/self_attention/linear_0");
+        layer_norm(&mut plan, &format!("{ggml}.attn_ln"), &format!("{ct2}/self_attention/layer_norm"));
+        attention(
+            &mut plan,
+            &format!("{ggml}.attn"),
+            state,
+            [(&fused, 0), (&fused, 1), (&fused, 2)],
+            &format!("{ct2}/self_attention/linear_1"),
+        );
+        let query = format!("{ct2}/attention/linear_0");
+        let key_value = format!("{ct2}/attention/linear_1");
+        layer_norm(&mut plan, &format!("{ggml}.cross_attn_ln"), &format!("{ct2}/attention/layer_norm"));
+        attention(
+            &mut plan,
+            &format!("{ggml}.cross_attn"),
+            state,
+            [(&query, 0), (&key_value, 0), (&key_value, 1)],
+            &format!("{ct2}/attention/linear_2"),
+        );
+        feed_forward(&mut plan, &ggml, &ct2);
+    }
+    layer_norm(&mut plan, "decoder.ln", "decoder/layer_norm");
+    plan
+}
+
+fn feed_forward(plan: &mut Vec<TensorPlan>, ggml: &str, ct2: &str) {
+    layer_norm(plan, &format!("{ggml}.mlp_ln"), &format!("{ct2}/ffn/layer_norm"));
+    linear(plan, &format!("{ggml}.mlp.0"), &format!("{ct2}/ffn/linear_0"), None, true);
+    linear(plan, &format!("{ggml}.mlp.2"), &format!("{ct2}/ffn/linear_1"), None, true);
+}
+
+/// The values of `variable` (rows `rows` of its first dimension, or all) in the requested type.
+fn tensor_bytes(
+    model: &Ct2Model,
+    name: &str,
+    variable: &Ct2Variable,
+    rows: Option<&std::ops::Range<usize>>,
+    as_f16: bool,
+) -> Result<Vec<u8>, SpeechError> {
+    let element_size = match variable.dtype {
+        Ct2Dtype::F16 => 2,
+        Ct2Dtype::F32 => 4,
+        other => {
+            return Err(SpeechError::InvalidCt2 {
+                path: model.path().to_path_buf(),
+                detail: format!("{name} is stored as {other:?}; only f16 and f32 models convert"),
+            });
+        }
+    };
+    let bytes = model.bytes(variable);
+    let bytes = match rows {
+        None => bytes,
+        Some(rows) => {
+            let row_bytes = variable.dims[1..].iter().product::<usize>() * element_size;
+            let range = rows.start * row_bytes..rows.end * row_bytes;
+            bytes.get(range).ok_or_else(|| SpeechError::InvalidCt2 {
+                path: model.path().to_path_buf(),
+                detail: format!("{name} has no rows {rows:?} (shape {:?})", variable.dims),
+            })?
+        }
+    };
+    let out = match (element_size, as_f16) {
+        (2, true) | (4, false) => bytes.to_vec(),
+        (2, false) => bytes
+            .chunks_exact(2)
+            .flat_map(|pair| f16::from_le_bytes([pair[0], pair[1]]).to_f32().to_le_bytes())
+            .collect(),
+        _ => bytes
+            .chunks_exact(4)
+            .flat_map(|quad| f16::from_f32(f32::from_le_bytes([quad[0], quad[1], quad[2], quad[3]])).to_le_bytes())
+            .collect(),
+    };
+    Ok(out)
+}
+
+/// Where the weights of a CTranslate2 model directory are: `model.bin`, or the two halves
+/// `model.bin.part1` + `model.bin.part2` some packages split it into.
+fn read_ct2_weights(model_dir: &Path) -> Result<Ct2Model, SpeechError> {
+    let whole = model_dir.join("model.bin");
+    if whole.exists() {
+        return Ct2Model::read(&whole);
+    }
+    let first = model_dir.join("model.bin.part1");
+    let second = model_dir.join("model.bin.part2");
+    if first.exists() && second.exists() {
+        let mut bytes = std::fs::read(&first).map_err(|source| SpeechError::io(&first, source))?;
+        let rest = std::fs::read(&second).map_err(|source| SpeechError::io(&second, source))?;
+        bytes.extend_from_slice(&rest);
+        return Ct2Model::from_bytes(&whole, bytes);
+    }
+    Err(SpeechError::InvalidCt2 {
+        path: model_dir.to_path_buf(),
+        detail: "neither model.bin nor model.bin.part1 + model.bin.part2 is there".into(),
+    })
+}
+
+/// Converts the CTranslate2 whisper model in `model_dir` (`model.bin`, `vocabulary.txt`) into an
+/// f16 GGML file at `output` that whisper.cpp loads; returns the header written.
+pub fn convert_ct2_to_ggml(model_dir: &Path, output: &Path) -> Result<GgmlHeader, SpeechError> {
+    let model = read_ct2_weights(model_dir)?;
+    let vocabulary = read_vocabulary(&model_dir.join("vocabulary.txt"))?;
+    let invalid = |detail: String| SpeechError::InvalidCt2 { path: model_dir.to_path_buf(), detail };
+    let as_i32 = |value: usize, what: &str| {
+        i32::try_from(value).map_err(|_| invalid(format!("{what} {value} does not fit in int32")))
+    };
+
+    let embedding = model.variable("decoder/embeddings/weight")?;
+    let audio_positions = model.variable("encoder/position_encodings/encodings")?;
+    let text_positions = model.variable("decoder/position_encodings/encodings")?;
+    let conv1 = model.variable("encoder/conv1/weight")?;
+    if embedding.dims.len() != 2 || audio_positions.dims.len() != 2 || text_positions.dims.len() != 2 || conv1.dims.len() != 3 {
+        return Err(invalid("embedding, positional or conv1 tensors have unexpected ranks".into()));
+    }
+    let state = audio_positions.dims[1];
+    let encoder_layers = count_layers(&model, "encoder");
+    let decoder_layers = count_layers(&model, "decoder");
+    let header = GgmlHeader {
+        n_vocab: as_i32(embedding.dims[0], "n_vocab")?,
+        n_audio_ctx: as_i32(audio_positions.dims[0], "n_audio_ctx")?,
+        n_audio_state: as_i32(state, "n_audio_state")?,
+        n_audio_head: model.scalar("encoder/num_heads")? as i32,
+        n_audio_layer: as_i32(encoder_layers, "n_audio_layer")?,
+        n_text_ctx: as_i32(text_positions.dims[0], "n_text_ctx")?,
+        n_text_state: as_i32(text_positions.dims[1], "n_text_state")?,
+        n_text_head: model.scalar("decoder/num_heads")? as i32,
+        n_text_layer: as_i32(decoder_layers, "n_text_layer")?,
+        n_mels: as_i32(conv1.dims[1], "n_mels")?,
+        ftype: FTYPE_MOSTLY_F16,
+    };
+    if let Some(problem) = header.implausibility() {
+        return Err(invalid(format!("implausible hyper-parameters: {problem}")));
+    }
+
+    let file = std::fs::File::create(output).map_err(|source| SpeechError::io(output, source))?;
+    let mut out = BufWriter::new(file);
+    let io = |source| SpeechError::io(output, source);
+    out.write_all(&GGML_MAGIC.to_le_bytes()).map_err(io)?;
+    for field in header.fields() {
+        out.write_all(&field.to_le_bytes()).map_err(io)?;
+    }
+
+    let n_mels = header.n_mels as usize;
+    out.write_all(&(n_mels as i32).to_le_bytes()).map_err(io)?;
+    out.write_all(&((N_FFT / 2 + 1) as i32).to_le_bytes()).map_err(io)?;
+    for weight in slaney_mel_filters(SAMPLE_RATE, N_FFT, n_mels) {
+        out.write_all(&weight.to_le_bytes()).map_err(io)?;
+    }
+
+    out.write_all(&as_i32(vocabulary.len(), "vocabulary size")?.to_le_bytes()).map_err(io)?;
+    for token in &vocabulary {
+        out.write_all(&(token.len() as u32).to_le_bytes()).map_err(io)?;
+        out.write_all(token).map_err(io)?;
+    }
+
+    for tensor in tensor_plan(encoder_layers, decoder_layers, state) {
+        let variable = model.variable(&tensor.source)?;
+        let mut dims = variable.dims.clone();
+        if let Some(rows) = &tensor.rows {
+            dims[0] = rows.len();
+        }
+        if tensor.storage == Storage::ConvBias {
+            dims.push(1);
+        }
+        let as_f16 = tensor.storage == Storage::Matrix;
+        let data = tensor_bytes(&model, &tensor.source, variable, tensor.rows.as_ref(), as_f16)?;
+        out.write_all(&(dims.len() as i32).to_le_bytes()).map_err(io)?;
+        out.write_all(&(tensor.name.len() as i32).to_le_bytes()).map_err(io)?;
+        let ggml_type = if as_f16 { GGML_TYPE_F16 } else { GGML_TYPE_F32 };
+        out.write_all(&ggml_type.to_le_bytes()).map_err(io)?;
+        for &dim in dims.iter().rev() {
+            out.write_all(&as_i32(dim, "tensor dimension")?.to_le_bytes()).map_err(io)?;
+        }
+        out.write_all(tensor.name.as_bytes()).map_err(io)?;
+        out.write_all(&data).map_err(io)?;
+    }
+    out.flush().map_err(io)?;
+    Ok(header)
+}

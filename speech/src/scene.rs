@@ -1,0 +1,229 @@
+//! Domain and scene awareness: the command vocabulary, the initial prompt that biases whisper
+//! towards it, and snapping a misheard object phrase to the nearest object label of the scene.
+
+/// Words of robot-motion commands: verbs, directions, intensities and speeds. They go into the
+/// initial prompt, and they are never taken for (part of) an object name.
+pub const COMMAND_WORDS: &[&str] = &[
+    "move", "go", "stay", "keep", "pass", "fly", "slow", "speed", "get", "come", "stop", "turn",
+    "closer", "close", "further", "farther", "away", "near", "nearer", "around", "over", "under",
+    "above", "below", "left", "right", "up", "down", "higher", "lower", "high", "low", "toward",
+    "towards", "back", "forward", "behind", "faster", "slower", "fast", "slow", "quickly", "slowly",
+    "bit", "little", "lot", "much", "more", "less", "slightly", "far", "safe", "distance", "very",
+];
+
+/// Function words that never start, end or belong to an object phrase.
+const FUNCTION_WORDS: &[&str] = &[
+    "the", "a", "an", "to", "of", "from", "at", "on", "in", "into", "onto", "with", "and", "or",
+    "it", "its", "this", "that", "please", "when", "while", "then", "is", "be", "you", "your",
+    "me", "my", "by", "for", "as", "so", "too", "now", "there", "here", "out", "off", "side",
+];
+
+/// The initial prompt for whisper: an example of the command style with its vocabulary and, when
+/// the scene is known, the names of its objects.
+pub fn initial_prompt(with_commands: bool, labels: &[String]) -> String {
+    let mut prompt = String::new();
+    if with_commands {
+        prompt.push_str(
+            "Move closer. Stay a bit further away. Go to the left, go to the right. Go higher, go lower. \
+             Move a little faster, slow down.",
+        );
+    }
+    if !labels.is_empty() {
+        if !prompt.is_empty() {
+            prompt.push(' ');
+        }
+        prompt.push_str("Objects: ");
+        prompt.push_str(&labels.join(", "));
+        prompt.push('.');
+    }
+    prompt
+}
+
+/// Lower-case words of `text`: letters, digits and apostrophes; everything else separates.
+pub fn words(text: &str) -> Vec<String> {
+    word_positions(text).into_iter().map(|(word, _)| word).collect()
+}
+
+/// The words of `text` (as [`words`]) with their byte ranges in `text`.
+fn word_positions(text: &str) -> Vec<(String, std::ops::Range<usize>)> {
+    let mut positions = Vec::new();
+    let mut start = None;
+    for (index, character) in text.char_indices().chain([(text.len(), ' ')]) {
+        let in_word = character.is_alphanumeric() || character == '\'';
+        match (start, in_word) {
+            (None, true) => start = Some(index),
+            (Some(begin), false) => {
+                positions.push((text[begin..index].to_lowercase(), begin..index));
+                start = None;
+            }
+            _ => {}
+        }
+    }
+    positions
+}
+
+/// A span of the transcript that names an object of the scene.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ObjectMatch {
+    /// The scene label the span names.
+    pub label: String,
+    /// The transcript's words, as heard.
+    pub heard: String,
+    /// The label's words the span stands for (the whole label, or its last words: "bottle").
+    pub corrected: String,
+    /// Byte range of the span in the transcript.
+    pub span: std::ops::Range<usize>,
+    /// Similarity in [0, 1]; 1 for an exact match.
+    pub score: f32,
+}
+
+/// Least similarity for snapping a misheard phrase to a label.
+pub const SNAP_THRESHOLD: f32 = 0.5;
+
+/// Finds the object of the scene the transcript `text` refers to. With `fuzzy` off only exact
+/// mentions count (the whole label, its last words, or the end of a compound: "phone" for
+/// "cellphone"); with it on, the closest phrase by spelling and sound is taken when its similarity
+/// reaches [`SNAP_THRESHOLD`].
+pub fn find_object(text: &str, labels: &[String], fuzzy: bool) -> Option<ObjectMatch> {
+    let positions = word_positions(text);
+    let words: Vec<&String> = positions.iter().map(|(word, _)| word).collect();
+    let content = |word: &String| {
+        !COMMAND_WORDS.contains(&word.as_str()) && !FUNCTION_WORDS.contains(&word.as_str())
+    };
+    let mut best: Option<ObjectMatch> = None;
+    for start in 0..words.len() {
+        for end in start + 1..=(start + 3).min(words.len()) {
+            if !words[start..end].iter().all(|word| content(word)) {
+                break;
+            }
+            let span = positions[start].1.start..positions[end - 1].1.end;
+            let heard = words[start..end].iter().map(|word| word.as_str()).collect::<Vec<_>>().join(" ");
+            for label in labels {
+                for alias in aliases(label) {
+                    let score = similarity(&heard, &alias);
+                    let exact = score >= 1.0 || is_compound_end(&heard, label);
+                    let score = if exact { 1.0 } else { score };
+                    if !exact && (!fuzzy || score < SNAP_THRESHOLD) {
+                        continue;
+                    }
+                    let better = match &best {
+                        None => true,
+                        Some(current) => {
+                            score > current.score
+                                || (score == current.score && span.len() > current.span.len())
+                        }
+                    };
+                    if better {
+                        let corrected = if exact { heard.clone() } else { alias.clone() };
+                        best = Some(ObjectMatch {
+                            label: label.clone(),
+                            heard: heard.clone(),
+                            corrected,
+                            span: span.clone(),
+                            score,
+                        });
+                    }
+                }
+            }
+        }
+    }
+    best
+}
+
+/// The ways a transcript may name `label`: the whole label and each of its word suffixes
+/// ("crystal glasses", "glasses").
+fn aliases(label: &str) -> Vec<String> {
+    let label_words = words(label);
+    (0..label_words.len()).map(|start| label_words[start..].join(" ")).collect()
+}
+
+/// Whether `heard` (at least four letters) is the end of the label written as one word:
+/// "phone" for "cellphone", "box" is too short to count for "toolbox".
+fn is_compound_end(heard: &str, label: &str) -> bool {
+    let heard = letters(heard);
+    let label = letters(label);
+    heard.len() >= 4 && label.ends_with(&heard)
+}
+
+fn letters(text: &str) -> String {
+    text.chars().filter(|character| character.is_alphanumeric()).flat_map(char::to_lowercase).collect()
+}
+
+/// Similarity of two phrases in [0, 1]: the mean of their spelling similarity and their sound
+/// similarity (of [`phonetic_key`]s), both from edit distance, spaces ignored.
+pub fn similarity(heard: &str, label: &str) -> f32 {
+    let (heard, label) = (letters(heard), letters(label));
+    if heard == label {
+        return 1.0;
+    }
+    let spelling = normalized_similarity(&heard, &label);
+    let sound = normalized_similarity(&phonetic_key(&heard), &phonetic_key(&label));
+    (spelling + sound) / 2.0
+}
+
+/// 1 − edit distance / longer length; 0 when both are empty.
+fn normalized_similarity(left: &str, right: &str) -> f32 {
+    let (left, right): (Vec<char>, Vec<char>) = (left.chars().collect(), right.chars().collect());
+    let longest = left.len().max(right.len());
+    if longest == 0 {
+        return 0.0;
+    }
+    1.0 - edit_distance(&left, &right) as f32 / longest as f32
+}
+
+/// Levenshtein distance.
+fn edit_distance<T: PartialEq>(left: &[T], right: &[T]) -> usize {
+    let mut previous: Vec<usize> = (0..=right.len()).collect();
+    let mut current = vec![0; right.len() + 1];
+    for (i, left_item) in left.iter().enumerate() {
+        current[0] = i + 1;
+        for (j, right_item) in right.iter().enumerate() {
+            let substitution = previous[j] + usize::from(left_item != right_item);
+            current[j + 1] = substitution.min(previous[j + 1] + 1).min(current[j] + 1);
+        }
+        std::mem::swap(&mut previous, &mut current);
+    }
+    previous[right.len()]
+}
+
+/// A consonant skeleton of an English word that sounds alike for words that sound alike:
+/// similar consonants share a class (b/p, f/v/ph, c/k/g/q/j, s/z/x and soft c, d/t/th, m/n),
+/// vowels and h/w/y are dropped and repeats collapse ("bottle" → "PTL", "model" → "NTL").
+pub fn phonetic_key(word: &str) -> String {
+    let letters: Vec<char> = letters(word).chars().collect();
+    let mut key = String::new();
+    let mut index = 0;
+    while index < letters.len() {
+        let letter = letters[index];
+        let next = letters.get(index + 1).copied();
+        let (class, width) = match (letter, next) {
+            ('p', Some('h')) => (Some('F'), 2),
+            ('t', Some('h')) => (Some('T'), 2),
+            ('s', Some('h')) | ('c', Some('h')) => (Some('S'), 2),
+            ('c', Some('k')) => (Some('K'), 2),
+            ('c', Some('e' | 'i' | 'y')) => (Some('S'), 1),
+            ('b' | 'p', _) => (Some('P'), 1),
+            ('f' | 'v', _) => (Some('F'), 1),
+            ('c' | 'k' | 'g' | 'q' | 'j', _) => (Some('K'), 1),
+            ('s' | 'z' | 'x', _) => (Some('S'), 1),
+            ('d' | 't', _) => (Some('T'), 1),
+            ('m' | 'n', _) => (Some('N'), 1),
+            ('l', _) => (Some('L'), 1),
+            ('r', _) => (Some('R'), 1),
+            (digit, _) if digit.is_ascii_digit() => (Some(digit), 1),
+            _ => (None, 1),
+        };
+        if let Some(class) = class
+            && !key.ends_with(class)
+        {
+            key.push(class);
+        }
+        index += width;
+    }
+    key
+}
+
+/// `text` with the object phrase of `found` replaced by the label words it stands for.
+pub fn apply_correction(text: &str, found: &ObjectMatch) -> String {
+    format!("{}{}{}", &text[..found.span.start], found.corrected, &text[found.span.end..])
+}

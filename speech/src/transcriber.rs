@@ -1,0 +1,254 @@
+//! Whisper transcription of short spoken commands, aware of the command vocabulary and the scene.
+
+use std::path::Path;
+use std::time::Instant;
+
+use whisper_rs::{FullParams, SamplingStrategy, WhisperContext, WhisperContextParameters, WhisperState};
+
+use crate::audio::{WHISPER_SAMPLE_RATE, trim_silence};
+use crate::ggml::{GgmlHeader, inspect_ggml};
+use crate::scene::{apply_correction, find_object, initial_prompt};
+use crate::SpeechError;
+
+/// Longest speech accepted, in seconds: one whisper window. Longer speech is refused, not split:
+/// a spoken command is a sentence, and a long recording is almost always a mistake.
+pub const MAX_SPEECH_SECONDS: u32 = 30;
+
+/// Encoder positions per second of audio (1500 for 30 s).
+const POSITIONS_PER_SECOND: f32 = 50.0;
+
+/// whisper.cpp returns nothing for input under one second; shorter speech is padded with silence
+/// to this many samples (1.1 s).
+const MIN_SAMPLES: usize = 17_600;
+
+/// How much of whisper's 30 s encoder window is computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub enum EncoderWindow {
+    /// The full 1500-position window, whatever the clip's length (whisper's default).
+    Full,
+    /// Positions for the clip plus `padding` positions (50 per second), rounded up to a multiple
+    /// of 64 (`audio_ctx`).
+    FitToClip { padding: u32 },
+}
+
+impl EncoderWindow {
+    /// The `audio_ctx` for `samples` 16 kHz samples; 0 means the full window.
+    fn audio_ctx(self, samples: usize, full: i32) -> i32 {
+        match self {
+            EncoderWindow::Full => 0,
+            EncoderWindow::FitToClip { padding } => {
+                let seconds = samples as f32 / WHISPER_SAMPLE_RATE as f32;
+                let needed = (seconds * POSITIONS_PER_SECOND).ceil() as i32 + padding as i32;
+                let rounded = (needed + 63) / 64 * 64;
+                rounded.min(full)
+            }
+        }
+    }
+}
+
+/// Which tricks the transcriber uses; [`Default`] is the combination the recordings set supports.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct TranscriberOptions {
+    /// Encoder window sizing.
+    pub window: EncoderWindow,
+    /// Put example commands (directions, intensities, verbs) into the initial prompt.
+    pub command_prompt: bool,
+    /// Put the scene's object labels into the initial prompt.
+    pub scene_prompt: bool,
+    /// Replace a misheard object phrase by the nearest scene label.
+    pub snap_to_scene: bool,
+    /// CPU threads for whisper.
+    pub threads: usize,
+}
+
+impl Default for TranscriberOptions {
+    fn default() -> Self {
+        Self {
+            window: EncoderWindow::FitToClip { padding: 64 },
+            command_prompt: true,
+            scene_prompt: true,
+            snap_to_scene: true,
+            threads: std::thread::available_parallelism().map(usize::from).unwrap_or(1),
+        }
+    }
+}
+
+impl TranscriberOptions {
+    /// Plain whisper: full window, no prompt, no snapping.
+    pub fn plain() -> Self {
+        Self {
+            window: EncoderWindow::Full,
+            command_prompt: false,
+            scene_prompt: false,
+            snap_to_scene: false,
+            ..Self::default()
+        }
+    }
+}
+
+/// A replaced phrase of the transcript.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Correction {
+    /// The words whisper produced.
+    pub heard: String,
+    /// The words that replaced them.
+    pub corrected: String,
+    /// The scene label the correction points at.
+    pub label: String,
+}
+
+/// The result of transcribing one command.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Transcript {
+    /// The command text after corrections.
+    pub text: String,
+    /// What whisper heard, before corrections.
+    pub heard: String,
+    /// Phrases replaced by scene labels.
+    pub corrections: Vec<Correction>,
+    /// The scene object the command refers to, if any.
+    pub target: Option<String>,
+    /// Length of the speech after silence trimming, in seconds.
+    pub speech_seconds: f32,
+    /// Time spent trimming, transcribing and correcting, in milliseconds.
+    pub timing_ms: f64,
+}
+
+/// A loaded whisper model ready to transcribe commands.
+pub struct Transcriber {
+    context: WhisperContext,
+    state: WhisperState,
+    header: GgmlHeader,
+    options: TranscriberOptions,
+}
+
+impl std::fmt::Debug for Transcriber {
+    fn fmt(&self, formatter: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        formatter.debug_struct("Transcriber").field("header", &self.header).field("options", &self.options).finish()
+    }
+}
+
+impl Transcriber {
+    /// Loads the GGML whisper model at `model`, after checking that it is one.
+    pub fn load(model: &Path, options: TranscriberOptions) -> Result<Self, SpeechError> {
+        let header = inspect_ggml(model)?;
+        whisper_rs::install_logging_hooks();
+        let path_text = model.to_str().ok_or_else(|| SpeechError::WhisperLoad { path: model.to_path_buf() })?;
+        let context = WhisperContext::new_with_params(path_text, WhisperContextParameters::default())
+            .map_err(|_| SpeechError::WhisperLoad { path: model.to_path_buf() })?;
+        let state = context
+            .create_state()
+            .map_err(|error| SpeechError::Whisper { detail: format!("cannot create a decoding state: {error}") })?;
+        Ok(Self { context, state, header, options })
+    }
+
+    /// The model's hyper-parameters.
+    pub fn header(&self) -> &GgmlHeader {
+        &self.header
+    }
+
+    /// The options in use.
+    pub fn options(&self) -> &TranscriberOptions {
+        &self.options
+    }
+
+    /// Replaces the options.
+    pub fn set_options(&mut self, options: TranscriberOptions) {
+        self.options = options;
+    }
+
+    /// Transcribes a WAV file (see [`crate::load_wav`]) against the scene's object `labels`.
+    pub fn transcribe_file(&mut self, wav: &Path, labels: &[String]) -> Result<Transcript, SpeechError> {
+        let samples = crate::audio::load_wav(wav)?;
+        self.transcribe(&samples, labels)
+    }
+
+    /// Transcribes 16 kHz mono `samples` holding one spoken command; `labels` are the object labels
+    /// of the scene (empty when unknown).
+    pub fn transcribe(&mut self, samples: &[f32], labels: &[String]) -> Result<Transcript, SpeechError> {
+        let started = Instant::now();
+        let speech = trim_silence(samples);
+        if speech.is_empty() {
+            return Err(SpeechError::NoSpeech);
+        }
+        let speech_seconds = speech.len() as f32 / WHISPER_SAMPLE_RATE as f32;
+        if speech_seconds > MAX_SPEECH_SECONDS as f32 {
+            return Err(SpeechError::TooLong { seconds: speech_seconds, max_seconds: MAX_SPEECH_SECONDS });
+        }
+        let mut padded;
+        let speech = if speech.len() < MIN_SAMPLES {
+            padded = speech.to_vec();
+            padded.resize(MIN_SAMPLES, 0.0);
+            &padded[..]
+        } else {
+            speech
+        };
+        let prompt_labels = if self.options.scene_prompt { labels } else { &[] };
+        let prompt = initial_prompt(self.options.command_prompt, prompt_labels);
+        let audio_ctx = self.options.window.audio_ctx(speech.len(), self.header.n_audio_ctx);
+        let heard = self.run_whisper(speech, &prompt, audio_ctx)?;
+        if heard.chars().all(|character| !character.is_alphanumeric()) {
+            return Err(SpeechError::NoSpeech);
+        }
+        let found = find_object(&heard, labels, self.options.snap_to_scene);
+        let mut text = heard.clone();
+        let mut corrections = Vec::new();
+        if let Some(found) = &found
+            && found.heard != found.corrected
+        {
+            text = apply_correction(&heard, found);
+            corrections.push(Correction {
+                heard: found.heard.clone(),
+                corrected: found.corrected.clone(),
+                label: found.label.clone(),
+            });
+        }
+        Ok(Transcript {
+            text,
+            heard,
+            corrections,
+            target: found.map(|found| found.label),
+            speech_seconds,
+            timing_ms: started.elapsed().as_secs_f64() * 1000.0,
+        })
+    }
+
+    /// One greedy English whisper pass over `speech`; returns the trimmed text.
+    fn run_whisper(&mut self, speech: &[f32], prompt: &str, audio_ctx: i32) -> Result<String, SpeechError> {
+        let mut params = bare_params(self.options.threads);
+        params.set_audio_ctx(audio_ctx);
+        params.set_single_segment(true);
+        params.set_suppress_nst(true);
+        if !prompt.is_empty() {
+            params.set_initial_prompt(prompt);
+        }
+        self.state
+            .full(params, speech)
+            .map_err(|error| SpeechError::Whisper { detail: error.to_string() })?;
+        let mut text = String::new();
+        for segment in self.state.as_iter() {
+            let piece = segment.to_str_lossy().map_err(|error| SpeechError::Whisper { detail: error.to_string() })?;
+            text.push_str(&piece);
+        }
+        Ok(text.trim().to_string())
+    }
+
+    /// The underlying whisper context, for comparisons against bare whisper-rs.
+    pub(crate) fn context(&self) -> &WhisperContext {
+        &self.context
+    }
+}
+
+/// Greedy English decoding without timestamps or console output: whisper-rs as it comes.
+pub(crate) fn bare_params<'a, 'b>(threads: usize) -> FullParams<'a, 'b> {
+    let mut params = FullParams::new(SamplingStrategy::Greedy { best_of: 1 });
+    params.set_n_threads(threads.clamp(1, i32::MAX as usize) as i32);
+    params.set_language(Some("en"));
+    params.set_no_timestamps(true);
+    params.set_no_context(true);
+    params.set_print_progress(false);
+    params.set_print_realtime(false);
+    params.set_print_special(false);
+    params.set_print_timestamps(false);
+    params
+}
