@@ -18,4 +18,10 @@ pub enum Command {
     Console(crate::commands::console::ConsoleArgs),
     /// The pinned pre-trained model store: fetch, list, verify.
     Models(crate::commands::models::ModelsArgs),
+    /// Train the reshaping transformer or the FCN baseline on a generated dataset.
+    Train(crate::commands::train::TrainArgs),
+    /// The paper's table and per-class measures of trained checkpoints on the test and novel splits.
+    Eval(crate::commands::eval::EvalArgs),
+    /// Speech to text: transcribe one spoken command from a WAV file, aware of a scene's objects.
+    Transcribe(crate::commands::transcribe::TranscribeArgs),
 }

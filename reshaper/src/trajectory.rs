@@ -198,8 +198,10 @@ mod tests {
         assert_eq!(resampled.goal(), Some([1.0, 1.0, 0.3]));
         let lengths = resampled.cumulative_lengths();
         let steps: Vec<f64> = lengths.windows(2).map(|w| w[1] - w[0]).collect();
-        // The corner is cut by chords, so steps are equal only within the straight parts.
-        assert!((steps[0] - steps[1]).abs() < 1e-12);
+        // Points are equally spaced along the path; chords shorten only across the corner.
+        let spacing = l_shape().arc_length() / 4.0;
+        assert!((steps[0] - spacing).abs() < 1e-12);
+        assert!((steps[2] - steps[3]).abs() < 1e-12 && steps[1] < spacing);
         assert!((resampled.waypoints()[2][0] - 1.0).abs() < 1e-9);
     }
 

@@ -72,8 +72,8 @@ pub enum SpeechError {
     #[error("recordings manifest {path}: {detail}")]
     Manifest { path: PathBuf, detail: String },
     /// The model store could not provide the model.
-    #[error("model store: {0}")]
-    Store(String),
+    #[error(transparent)]
+    Store(#[from] model_store::StoreError),
 }
 
 impl SpeechError {

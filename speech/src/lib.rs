@@ -3,7 +3,8 @@
 //! and the scene's objects.
 //!
 //! - [`load_wav`], [`trim_silence`], [`Microphone`]: audio in, as 16 kHz mono f32.
-//! - [`convert_ct2_to_ggml`], [`inspect_ggml`]: the model file whisper.cpp needs.
+//! - [`ensure_tiny_en_ggml`], [`convert_ct2_to_ggml`], [`inspect_ggml`]: the model file
+//!   whisper.cpp needs.
 //! - [`Transcriber`]: greedy English transcription returning a [`Transcript`] with the scene
 //!   object it refers to and the corrections made.
 //! - [`evaluation`] and [`benchmark`]: accuracy and latency on the recordings set.
@@ -17,12 +18,14 @@ mod ggml;
 mod mel;
 mod microphone;
 pub mod scene;
+mod store;
 mod transcriber;
 
 pub use audio::{WHISPER_SAMPLE_RATE, load_wav, to_whisper_format, trim_silence};
 pub use error::SpeechError;
 pub use ggml::{GGML_MAGIC, GgmlHeader, convert_ct2_to_ggml, inspect_ggml};
 pub use mel::slaney_mel_filters;
+pub use store::{TINY_EN_GGML, ensure_tiny_en_ggml};
 pub use microphone::{Microphone, Recording, input_device_names};
 pub use transcriber::{
     Correction, EncoderWindow, MAX_SPEECH_SECONDS, Transcriber, TranscriberOptions, Transcript,

@@ -2,6 +2,9 @@
 
 pub mod console;
 pub mod models;
+pub mod train;
+pub mod eval;
+pub mod transcribe;
 
 use crate::cli::{Cli, Command};
 
@@ -11,5 +14,8 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
         None => console::run(console::ConsoleArgs::default()),
         Some(Command::Console(args)) => console::run(args),
         Some(Command::Models(args)) => models::run(args),
+        Some(Command::Train(args)) => train::run(args),
+        Some(Command::Eval(args)) => eval::run(args),
+        Some(Command::Transcribe(args)) => transcribe::run(args),
     }
 }

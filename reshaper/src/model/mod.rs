@@ -6,6 +6,8 @@ mod augment;
 mod checkpoint;
 mod config;
 mod error;
+mod eval;
+mod inference;
 mod init;
 mod layers;
 mod network;
@@ -18,10 +20,12 @@ pub use augment::Augmentation;
 pub use checkpoint::{CONFIG_FILE, Checkpoint, CheckpointInfo, WEIGHTS_FILE, read_info, save_weights, write_info};
 pub use config::{Architecture, FcnConfig, ModelConfig, TransformerConfig};
 pub use error::ModelError;
+pub use eval::{DEFAULT_MARGIN, EvalModel, ModelRow, PathMetrics, SplitReport, collides, evaluate_split, obeys};
+pub use inference::{ObjectSimilarity, ReshapeError, ReshapeOutput, Reshaper, StageTimings, TargetObject};
 pub use init::seeded_var_builder;
 pub use network::{FcnBaseline, ModelInput, ReshapeModel, ReshapeTransformer};
 pub use plot::draw_loss_curve;
-pub use samples::{ModelSamples, cached_text_features, precompute_text_features};
+pub use samples::{ModelSamples, cached_text_features, load_split, precompute_text_features};
 pub use train::{
     DataSource, HistoryPoint, LOSS_PLOT_FILE, Stage, StepReport, TrainConfig, TrainObserver, TrainSummary, Trainer,
     generate_all, parameter_count,

@@ -8,7 +8,7 @@ use std::sync::Arc;
 use candle_core::{Device, Tensor};
 
 use super::{ModelConfig, ModelError, ModelInput};
-use crate::data::{CommandClass, SplitData};
+use crate::data::{CommandClass, Dataset, Split, SplitData};
 use crate::frame::Point2;
 use crate::text::{EmbeddingCache, TextEncoder, TextFeatureConfig, TextFeaturizer};
 use crate::trajectory::Trajectory;
@@ -226,4 +226,20 @@ impl ModelSamples {
         };
         build().map_err(ModelError::tensor("building a batch"))
     }
+}
+
+/// Split `split` of the dataset in `dataset_dir` in the model's layout, its text features read
+/// from (or computed once into) `dataset_dir/text-features/<split>.safetensors`.
+pub fn load_split(
+    dataset: &Dataset,
+    dataset_dir: &Path,
+    split: Split,
+    encoder: Arc<dyn TextEncoder>,
+    config: &ModelConfig,
+) -> Result<ModelSamples, ModelError> {
+    let data = dataset.split(split);
+    let dir = dataset_dir.join("text-features");
+    std::fs::create_dir_all(&dir).map_err(ModelError::checkpoint(&dir))?;
+    let text = cached_text_features(&dir.join(format!("{split}.safetensors")), encoder, data, config.max_objects)?;
+    ModelSamples::from_split(data, text, config)
 }

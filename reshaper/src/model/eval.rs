@@ -1,0 +1,196 @@
+//! Evaluation: the paper's table (naive / FCN / transformer MSE, teacher forced and generated,
+//! in the centred model frame) plus what the paper lacked, per command class: semantic success,
+//! start and goal error, collisions, smoothness and deviation.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use super::samples::ModelSamples;
+use super::train::{generate_all, mean_squared, teacher_forced_losses};
+use super::{ModelError, ReshapeModel};
+use crate::data::{CommandClass, PlanarObject, centroid, min_clearance_to};
+use crate::frame::Point2;
+
+/// Default semantic margin, model units (1 cm on a 1 m table): the generator's own margin.
+pub const DEFAULT_MARGIN: f64 = 0.01;
+
+/// Path measures averaged over a set of samples.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct PathMetrics {
+    /// Samples measured.
+    pub samples: usize,
+    /// MSE to the reference (CHOMP) path, model units².
+    pub mse: f64,
+    /// Fraction whose change obeys the command by the margin: the clearance to the target
+    /// falls (closer) or rises (further) by at least the margin, or the centroid moves at least
+    /// the margin along the direction.
+    pub semantic_success: f64,
+    /// Mean distance of the first waypoint from the original start.
+    pub start_error: f64,
+    /// Mean distance of the last waypoint from the original goal.
+    pub goal_error: f64,
+    /// Largest distance of the last waypoint from the original goal.
+    pub goal_error_max: f64,
+    /// Fraction of paths with a point (waypoints and 4 points per segment) inside an object.
+    pub collision_rate: f64,
+    /// Mean squared second difference of the waypoints (lower is smoother).
+    pub roughness: f64,
+    /// Mean over paths of the largest waypoint displacement from the original.
+    pub max_deviation: f64,
+}
+
+/// One row of the table: a model (or the naive copy, or the reference) on one split.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ModelRow {
+    /// "naive", "fcn", "transformer" or "reference (CHOMP)".
+    pub name: String,
+    /// Trainable parameters (none for naive and reference).
+    pub parameters: Option<usize>,
+    /// MSE with the true previous waypoints fed in (equal to generation for non-autoregressive
+    /// models), model units².
+    pub teacher_forced_mse: f64,
+    /// MSE of free-running generation, model units².
+    pub generation_mse: f64,
+    /// `generation_mse` over the naive copy's.
+    pub ratio_to_naive: f64,
+    /// Measures over all samples of the split.
+    pub overall: PathMetrics,
+    /// Measures per command class.
+    pub per_class: BTreeMap<String, PathMetrics>,
+}
+
+/// The table of one split.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SplitReport {
+    /// The split's name.
+    pub split: String,
+    /// Samples evaluated.
+    pub samples: usize,
+    /// The semantic margin used, model units.
+    pub margin: f64,
+    /// Rows: reference, naive, then each model.
+    pub rows: Vec<ModelRow>,
+}
+
+/// A model to put in the table.
+pub struct EvalModel<'a> {
+    /// Its row name.
+    pub name: &'a str,
+    /// The network.
+    pub model: &'a ReshapeModel,
+    /// Its parameter count.
+    pub parameters: usize,
+}
+
+/// Evaluates `models` on `samples` (one split) next to the naive copy and the reference paths.
+pub fn evaluate_split(split: &str, samples: &ModelSamples, models: &[EvalModel<'_>], margin: f64) -> Result<SplitReport, ModelError> {
+    if samples.is_empty() {
+        return Err(ModelError::EmptySplit { split: split.into() });
+    }
+    let naive_mse = mean_squared(&samples.original, &samples.reshaped);
+    let mut rows = vec![
+        row("reference (CHOMP)", None, 0.0, &samples.reshaped, samples, naive_mse, margin),
+        row("naive", None, naive_mse, &samples.original, samples, naive_mse, margin),
+    ];
+    for entry in models {
+        let (_, teacher_forced_mse) = teacher_forced_losses(entry.model, samples, 1.0)?;
+        let generated = generate_all(entry.model, samples)?;
+        rows.push(row(entry.name, Some(entry.parameters), teacher_forced_mse, &generated, samples, naive_mse, margin));
+    }
+    Ok(SplitReport { split: split.into(), samples: samples.len(), margin, rows })
+}
+
+fn row(
+    name: &str,
+    parameters: Option<usize>,
+    teacher_forced_mse: f64,
+    paths: &[f32],
+    samples: &ModelSamples,
+    naive_mse: f64,
+    margin: f64,
+) -> ModelRow {
+    let generation_mse = mean_squared(paths, &samples.reshaped);
+    let all: Vec<usize> = (0..samples.len()).collect();
+    let mut per_class = BTreeMap::new();
+    for class in CommandClass::ALL {
+        let indices: Vec<usize> = all.iter().copied().filter(|&i| samples.class[i] == class).collect();
+        if !indices.is_empty() {
+            per_class.insert(class.name().to_string(), metrics(paths, samples, &indices, margin));
+        }
+    }
+    ModelRow {
+        name: name.into(),
+        parameters,
+        teacher_forced_mse: if name == "naive" { naive_mse } else if parameters.is_some() { teacher_forced_mse } else { generation_mse },
+        generation_mse,
+        ratio_to_naive: generation_mse / naive_mse.max(f64::MIN_POSITIVE),
+        overall: metrics(paths, samples, &all, margin),
+        per_class,
+    }
+}
+
+/// Whether the change from `original` to `path` obeys a command of `class` by `margin`.
+pub fn obeys(class: CommandClass, target: Option<&PlanarObject>, original: &[Point2], path: &[Point2], margin: f64) -> bool {
+    match (class.direction(), target) {
+        (Some(direction), _) => {
+            let (before, after) = (centroid(original), centroid(path));
+            (after[0] - before[0]) * direction[0] + (after[1] - before[1]) * direction[1] >= margin
+        }
+        (None, Some(target)) => {
+            let change = min_clearance_to(path, target) - min_clearance_to(original, target);
+            if class == CommandClass::Closer { change <= -margin } else { change >= margin }
+        }
+        (None, None) => false,
+    }
+}
+
+/// Whether a point of `path` (its waypoints and 4 points along each segment) is inside an object.
+pub fn collides(path: &[Point2], objects: &[PlanarObject]) -> bool {
+    path.windows(2).any(|w| {
+        (0..5).any(|k| {
+            let t = k as f64 / 5.0;
+            let p = [w[0][0] + t * (w[1][0] - w[0][0]), w[0][1] + t * (w[1][1] - w[0][1])];
+            objects.iter().any(|o| o.signed_distance(&p) < 0.0)
+        })
+    }) || path.last().is_some_and(|p| objects.iter().any(|o| o.signed_distance(p) < 0.0))
+}
+
+fn metrics(paths: &[f32], samples: &ModelSamples, indices: &[usize], margin: f64) -> PathMetrics {
+    let mut m = PathMetrics { samples: indices.len(), ..PathMetrics::default() };
+    let row = 2 * samples.waypoints;
+    for &i in indices {
+        let path = samples.path(paths, i);
+        let original = samples.path(&samples.original, i);
+        let objects: Vec<PlanarObject> = samples
+            .sample_objects(i)
+            .iter()
+            .map(|o| PlanarObject { label: String::new(), centre: [o[0], o[1]], radius: o[2] })
+            .collect();
+        m.mse += mean_squared(&paths[i * row..(i + 1) * row], &samples.reshaped[i * row..(i + 1) * row]);
+        let target = samples.target[i].and_then(|t| objects.get(t));
+        if obeys(samples.class[i], target, &original, &path, margin) {
+            m.semantic_success += 1.0;
+        }
+        let distance = |a: &Point2, b: &Point2| (a[0] - b[0]).hypot(a[1] - b[1]);
+        let (first, last) = (path.len() - 1, original.len() - 1);
+        m.start_error += distance(&path[0], &original[0]);
+        let goal = distance(&path[first], &original[last]);
+        m.goal_error += goal;
+        m.goal_error_max = m.goal_error_max.max(goal);
+        if collides(&path, &objects) {
+            m.collision_rate += 1.0;
+        }
+        m.roughness += path
+            .windows(3)
+            .map(|w| (w[2][0] - 2.0 * w[1][0] + w[0][0]).powi(2) + (w[2][1] - 2.0 * w[1][1] + w[0][1]).powi(2))
+            .sum::<f64>()
+            / (path.len().saturating_sub(2)).max(1) as f64;
+        m.max_deviation += path.iter().zip(&original).map(|(p, o)| distance(p, o)).fold(0.0, f64::max);
+    }
+    let n = indices.len().max(1) as f64;
+    for value in [&mut m.mse, &mut m.semantic_success, &mut m.start_error, &mut m.goal_error, &mut m.collision_rate, &mut m.roughness, &mut m.max_deviation] {
+        *value /= n;
+    }
+    m
+}

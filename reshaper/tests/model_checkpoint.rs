@@ -1,0 +1,82 @@
+//! The committed release checkpoint (`models/reshaper`) on the demo scene: distance commands
+//! move the path the way they say, without touching the object.
+
+use std::path::PathBuf;
+use std::sync::OnceLock;
+
+use reshaper::model::Reshaper;
+use reshaper::{Scene, Trajectory};
+
+fn release_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../models/reshaper")
+}
+
+fn reshaper() -> &'static Reshaper {
+    static RESHAPER: OnceLock<Reshaper> = OnceLock::new();
+    RESHAPER.get_or_init(|| Reshaper::with_default_encoder(&release_dir()).expect("the release checkpoint loads"))
+}
+
+/// The smallest planar clearance from the object labelled `label` along `trajectory`
+/// (densely resampled, so that segments count, not only waypoints).
+fn clearance(scene: &Scene, trajectory: &Trajectory, label: &str) -> f64 {
+    let object = scene.object(label).expect("the demo scene has the object");
+    trajectory.resample(400).waypoints().iter().map(|p| object.clearance(p)).fold(f64::INFINITY, f64::min)
+}
+
+#[test]
+fn further_command_increases_clearance_to_the_glasses_on_the_demo_scene() {
+    let scene = Scene::demo();
+    let original = scene.trajectory().expect("the demo scene has waypoints").clone();
+    let output = reshaper().reshape(&scene, &original, "stay further away from the glasses").unwrap();
+    assert_eq!(output.target.label, "crystal glasses");
+    let (before, after) = (clearance(&scene, &original, "crystal glasses"), clearance(&scene, &output.reshaped, "crystal glasses"));
+    assert!(after > before + 0.01, "clearance to the glasses went from {before:.3} m to {after:.3} m");
+}
+
+#[test]
+fn closer_command_decreases_clearance_to_the_glasses_without_touching_them() {
+    let scene = Scene::demo();
+    // The demo path passes 2 cm from the glasses; start from one that passes further away, so
+    // that "closer" has room.
+    let further = reshaper().reshape(&scene, scene.trajectory().unwrap(), "stay much further away from the glasses").unwrap();
+    let original = further.reshaped;
+    let output = reshaper().reshape(&scene, &original, "get closer to the glasses").unwrap();
+    assert_eq!(output.target.label, "crystal glasses");
+    let (before, after) = (clearance(&scene, &original, "crystal glasses"), clearance(&scene, &output.reshaped, "crystal glasses"));
+    assert!(after < before - 0.005, "clearance to the glasses went from {before:.3} m to {after:.3} m");
+    assert!(after > 0.0, "the path touches the glasses (clearance {after:.3} m)");
+}
+
+#[test]
+fn reshaping_keeps_start_goal_and_heights_and_reports_every_object() {
+    let scene = Scene::demo();
+    let original = scene.trajectory().unwrap().clone();
+    let output = reshaper().reshape(&scene, &original, "go a bit more to the left").unwrap();
+    let (start, goal) = (output.reshaped.start().unwrap(), output.reshaped.goal().unwrap());
+    let (original_start, original_goal) = (original.start().unwrap(), original.goal().unwrap());
+    for (a, b) in start.iter().zip(&original_start).chain(goal.iter().zip(&original_goal)) {
+        assert!((a - b).abs() < 1e-9, "an end point moved: {a} vs {b}");
+    }
+    let heights = |t: &Trajectory| t.waypoints().iter().map(|p| p[2]).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), z| (lo.min(z), hi.max(z)));
+    let (low, high) = heights(&original);
+    for z in output.reshaped.waypoints().iter().map(|p| p[2]) {
+        assert!(z >= low - 1e-9 && z <= high + 1e-9, "height {z} is outside the original's [{low}, {high}]");
+    }
+    assert_eq!(output.similarities.len(), scene.objects.len());
+    assert!(output.timing_ms.total >= output.timing_ms.decode);
+}
+
+#[test]
+fn an_empty_command_is_an_error_not_a_panic() {
+    let scene = Scene::demo();
+    let error = reshaper().reshape(&scene, scene.trajectory().unwrap(), "   ").unwrap_err();
+    assert!(error.to_string().to_lowercase().contains("empty"), "{error}");
+}
+
+#[test]
+fn a_single_waypoint_trajectory_is_rejected() {
+    let scene = Scene::demo();
+    let single = Trajectory::new(vec![[0.4, 0.0, 0.2]]);
+    let error = reshaper().reshape(&scene, &single, "stay further away from the glasses").unwrap_err();
+    assert!(error.to_string().contains("1 waypoints"), "{error}");
+}

@@ -1,0 +1,221 @@
+//! The reshaping networks: gradients reach every parameter, KV-cached decoding equals full
+//! re-decoding, and a tiny model trained on generated data gets better.
+
+use std::sync::Arc;
+
+use candle_core::{DType, Device, Tensor};
+use candle_nn::VarMap;
+use reshaper::data::{Dataset, GeneratorConfig, Split};
+use reshaper::model::{
+    Architecture, Augmentation, DataSource, FcnConfig, HistoryPoint, ModelConfig, ModelInput, ModelSamples,
+    ReshapeModel, StepReport, TrainConfig, TrainObserver, Trainer, TransformerConfig, precompute_text_features,
+    seeded_var_builder,
+};
+use reshaper::text::{BertEncoder, TextEncoder};
+
+const WAYPOINTS: usize = 8;
+const OBJECTS: usize = 4;
+const EMBEDDING: usize = 16;
+
+fn tiny_transformer(layer_norm: bool) -> ModelConfig {
+    ModelConfig {
+        waypoints: WAYPOINTS,
+        max_objects: OBJECTS,
+        embedding_dim: EMBEDDING,
+        architecture: Architecture::Transformer(TransformerConfig {
+            d_model: 32,
+            ff_dim: 64,
+            heads: 4,
+            encoder_layers: 2,
+            decoder_layers: 2,
+            layer_norm,
+            text_tokens: 2,
+            similarity_temperature: 0.05,
+        }),
+    }
+}
+
+fn tiny_fcn() -> ModelConfig {
+    ModelConfig { architecture: Architecture::Fcn(FcnConfig { hidden: vec![64, 32] }), ..tiny_transformer(false) }
+}
+
+/// A random batch of the documented shapes, with one padded object slot per sample.
+fn random_input(batch: usize, device: &Device) -> (ModelInput, Tensor) {
+    let original = (Tensor::rand(-0.5f32, 0.5, (batch, WAYPOINTS, 2), device).unwrap()).clone();
+    let target = (&original + Tensor::randn(0f32, 0.05, (batch, WAYPOINTS, 2), device).unwrap()).unwrap();
+    let mask: Vec<f32> = (0..batch).flat_map(|_| (0..OBJECTS).map(|i| if i + 1 < OBJECTS { 1.0 } else { 0.0 })).collect();
+    let input = ModelInput {
+        original,
+        objects: Tensor::rand(-0.4f32, 0.4, (batch, OBJECTS, 3), device).unwrap(),
+        object_mask: Tensor::from_vec(mask, (batch, OBJECTS), device).unwrap(),
+        text: Tensor::randn(0f32, 0.3, (batch, EMBEDDING + OBJECTS), device).unwrap(),
+    };
+    (input, target)
+}
+
+fn assert_every_parameter_gets_a_gradient(config: &ModelConfig) {
+    let device = Device::Cpu;
+    let varmap = VarMap::new();
+    let model = ReshapeModel::new(config, seeded_var_builder(&varmap, 7, &device)).unwrap();
+    let (input, target) = random_input(4, &device);
+    let predicted = model.teacher_forced(&input, &target).unwrap();
+    let loss = candle_nn::loss::huber(&predicted, &target, 0.05).unwrap();
+    let grads = loss.backward().unwrap();
+    let data = varmap.data().lock().unwrap();
+    let mut missing: Vec<&str> = data
+        .iter()
+        .filter(|(_, var)| {
+            grads.get(var).is_none_or(|g| g.abs().unwrap().sum_all().unwrap().to_scalar::<f32>().unwrap() == 0.0)
+        })
+        .map(|(name, _)| name.as_str())
+        .collect();
+    missing.sort_unstable();
+    assert!(missing.is_empty(), "parameters without gradient: {missing:?}");
+    assert!(data.len() > 10);
+}
+
+#[test]
+fn every_transformer_parameter_gets_a_gradient_without_layer_norm() {
+    assert_every_parameter_gets_a_gradient(&tiny_transformer(false));
+}
+
+#[test]
+fn every_transformer_parameter_gets_a_gradient_with_layer_norm() {
+    assert_every_parameter_gets_a_gradient(&tiny_transformer(true));
+}
+
+#[test]
+fn every_fcn_parameter_gets_a_gradient() {
+    assert_every_parameter_gets_a_gradient(&tiny_fcn());
+}
+
+#[test]
+fn kv_cached_decoding_equals_full_redecoding() {
+    for layer_norm in [false, true] {
+        let device = Device::Cpu;
+        let varmap = VarMap::new();
+        let config = tiny_transformer(layer_norm);
+        let ReshapeModel::Transformer(model) = ReshapeModel::new(&config, seeded_var_builder(&varmap, 3, &device)).unwrap()
+        else {
+            unreachable!("a transformer config builds a transformer")
+        };
+        // Make the head's output large enough that decoding errors would show.
+        for var in varmap.all_vars() {
+            var.set(&(var.as_tensor() * 3.0).unwrap()).unwrap();
+        }
+        let (input, _) = random_input(5, &device);
+        let cached = model.generate(&input).unwrap();
+        let full = model.generate_uncached(&input).unwrap();
+        let moved = (&cached - &input.original).unwrap().abs().unwrap().max_all().unwrap().to_scalar::<f32>().unwrap();
+        assert!(moved > 1e-3, "the decoder must move the path for the comparison to mean anything");
+        let difference = (cached - full).unwrap().abs().unwrap().max_all().unwrap().to_scalar::<f32>().unwrap();
+        assert!(difference <= 1e-5, "layer norm {layer_norm}: cached and full decoding differ by {difference}");
+    }
+}
+
+#[test]
+fn generation_starts_at_the_original_start_and_teacher_forcing_matches_shapes() {
+    let device = Device::Cpu;
+    let model = ReshapeModel::new(&tiny_transformer(true), seeded_var_builder(&VarMap::new(), 1, &device)).unwrap();
+    let (input, target) = random_input(3, &device);
+    let generated = model.generate(&input).unwrap();
+    assert_eq!(generated.dims(), &[3, WAYPOINTS, 2]);
+    assert_eq!(model.teacher_forced(&input, &target).unwrap().dims(), &[3, WAYPOINTS, 2]);
+    let start_error = (generated.narrow(1, 0, 1).unwrap() - input.original.narrow(1, 0, 1).unwrap())
+        .unwrap()
+        .abs()
+        .unwrap()
+        .max_all()
+        .unwrap()
+        .to_scalar::<f32>()
+        .unwrap();
+    assert_eq!(start_error, 0.0);
+}
+
+#[test]
+fn the_same_seed_gives_the_same_initial_weights() {
+    let device = Device::Cpu;
+    let weights = |seed| {
+        let varmap = VarMap::new();
+        ReshapeModel::new(&tiny_transformer(false), seeded_var_builder(&varmap, seed, &device)).unwrap();
+        let data = varmap.data().lock().unwrap();
+        let var = &data["decoder.0.cross_attention.query.weight"];
+        var.as_tensor().flatten_all().unwrap().to_vec1::<f32>().unwrap()
+    };
+    assert_eq!(weights(5), weights(5));
+    assert_ne!(weights(5), weights(6));
+}
+
+#[test]
+fn mismatched_inputs_are_rejected_with_the_bad_size() {
+    let device = Device::Cpu;
+    let (mut input, _) = random_input(2, &device);
+    input.text = Tensor::zeros((2, EMBEDDING), DType::F32, &device).unwrap();
+    let error = input.check(&tiny_transformer(false)).unwrap_err().to_string();
+    assert!(error.contains("text features") && error.contains(&EMBEDDING.to_string()), "{error}");
+}
+
+struct LossLog(Vec<f64>);
+
+impl TrainObserver for LossLog {
+    fn on_step(&mut self, report: &StepReport) {
+        self.0.push(report.loss);
+    }
+    fn on_validation(&mut self, _point: &HistoryPoint, _improved: bool) {}
+}
+
+#[test]
+fn a_tiny_model_trains_on_generated_data_and_its_loss_falls() {
+    let generator = GeneratorConfig { samples: 120, seed: 11, waypoints: 12, ..GeneratorConfig::default() };
+    let (dataset, _) = Dataset::generate(generator, &|_| {}).unwrap();
+    let max_objects = dataset.manifest.config.scene.max_objects;
+    let encoder: Arc<dyn TextEncoder> = Arc::new(minilm());
+    let config = ModelConfig { max_objects, embedding_dim: encoder.dim(), ..tiny_transformer(false) };
+    let samples = |split| {
+        let data = dataset.split(split);
+        let text = precompute_text_features(encoder.clone(), data, max_objects).unwrap();
+        ModelSamples::from_split(data, text, &config).unwrap()
+    };
+    let (train, validation) = (samples(Split::Train), samples(Split::Validation));
+    assert!(!train.is_empty() && !validation.is_empty());
+    let train_config = TrainConfig {
+        seed: 1,
+        batch_size: 16,
+        learning_rate: 3e-3,
+        warmup_steps: 5,
+        steps: 40,
+        finetune_steps: 10,
+        finetune_learning_rate: 1e-3,
+        weight_decay: 0.0,
+        huber_delta: 0.05,
+        gradient_clip: 1.0,
+        eval_every: 25,
+        patience: 0,
+        validation_generation_samples: 8,
+        augmentation: Augmentation::standard(),
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let source = DataSource { path: "generated".into(), seed: 11, generator_version: "test".into(), text_encoder: encoder.identity().into() };
+    let trainer = Trainer::new(config, train_config, source, dir.path()).unwrap();
+    let mut log = LossLog(Vec::new());
+    let summary = trainer.run(&train, &validation, false, &mut log).unwrap();
+    assert_eq!(summary.steps, 50);
+    let mean = |values: &[f64]| values.iter().sum::<f64>() / values.len() as f64;
+    let (first, last) = (mean(&log.0[..5]), mean(&log.0[log.0.len() - 5..]));
+    assert!(last < 0.7 * first, "loss fell from {first} to {last} only");
+    assert!(dir.path().join("model.safetensors").exists() && dir.path().join("loss.png").exists());
+    let history = &summary.history;
+    assert!(history.last().unwrap().validation_loss < history.first().unwrap().validation_loss * 1.5);
+}
+
+/// all-MiniLM-L6-v2: `SAYSHAPE_MINILM_DIR` when set, else the model store's copy.
+fn minilm() -> BertEncoder {
+    let dir = match std::env::var_os("SAYSHAPE_MINILM_DIR") {
+        Some(dir) => std::path::PathBuf::from(dir),
+        None => model_store::ModelStore::open_default()
+            .expect("the model store opens")
+            .ensure(&model_store::MINILM_L6_V2)
+            .expect("the model store provides all-MiniLM-L6-v2"),
+    };
+    BertEncoder::from_dir(&dir).expect("MiniLM loads")
+}

@@ -1,0 +1,84 @@
+//! Object-phrase matching, the prompt and word error rate, without a model.
+
+use speech::evaluation::word_errors;
+use speech::scene::{apply_correction, find_object, initial_prompt, phonetic_key, similarity};
+
+fn labels(names: &[&str]) -> Vec<String> {
+    names.iter().map(|name| name.to_string()).collect()
+}
+
+fn bartender() -> Vec<String> {
+    labels(&["wine bottle", "crystal glasses", "cellphone"])
+}
+
+#[test]
+fn exact_mentions_find_the_label_without_correction() {
+    for (text, label) in [
+        ("Stay a bit further away from the glasses.", "crystal glasses"),
+        ("move closer to the wine bottle", "wine bottle"),
+        ("Pass closer to the cellphone!", "cellphone"),
+        ("go lower near the phone", "cellphone"),
+        ("move closer to the cell phone", "cellphone"),
+    ] {
+        let found = find_object(text, &bartender(), false).unwrap_or_else(|| panic!("nothing in {text:?}"));
+        assert_eq!(found.label, label, "{text:?}");
+        assert_eq!(found.heard, found.corrected, "{text:?}");
+    }
+}
+
+#[test]
+fn misheard_object_snaps_to_the_nearest_label_only_when_fuzzy() {
+    let scene = bartender();
+    assert_eq!(find_object("move closer to the model", &scene, false), None);
+    let found = find_object("Move closer to the model.", &scene, true).unwrap();
+    assert_eq!((found.label.as_str(), found.heard.as_str(), found.corrected.as_str()), ("wine bottle", "model", "bottle"));
+    assert_eq!(apply_correction("Move closer to the model.", &found), "Move closer to the bottle.");
+
+    let found = find_object("stay away from the crystal glasss", &scene, true).unwrap();
+    assert_eq!(found.label, "crystal glasses");
+}
+
+#[test]
+fn commands_without_an_object_find_none_even_when_fuzzy() {
+    for text in ["Go to the left.", "go a bit to the right", "Move a bit faster.", "Go up a little.", "go down a bit"] {
+        assert_eq!(find_object(text, &bartender(), true), None, "{text:?}");
+    }
+}
+
+#[test]
+fn without_labels_nothing_is_found() {
+    assert_eq!(find_object("move closer to the bottle", &[], true), None);
+}
+
+#[test]
+fn sound_alike_words_share_a_phonetic_key() {
+    assert_eq!(phonetic_key("cellphone"), phonetic_key("sell phone"));
+    assert_eq!(phonetic_key("kettle"), phonetic_key("cattle"));
+    assert_eq!(phonetic_key("bottle"), "PTL");
+    assert_eq!(phonetic_key("model"), "NTL");
+}
+
+#[test]
+fn similarity_ranks_the_right_label_first() {
+    assert!(similarity("wind glasses", "crystal glasses") > similarity("wind glasses", "wine bottle"));
+    assert!(similarity("model", "bottle") > similarity("model", "cellphone"));
+    assert_eq!(similarity("Laptop", "lap top"), 1.0);
+}
+
+#[test]
+fn prompt_lists_commands_and_scene_objects_when_asked() {
+    let prompt = initial_prompt(true, &bartender());
+    assert!(prompt.contains("further away") && prompt.contains("wine bottle, crystal glasses, cellphone"));
+    assert!(!initial_prompt(false, &bartender()).contains("further"));
+    assert!(initial_prompt(false, &[]).is_empty());
+}
+
+#[test]
+fn word_errors_count_substitutions_insertions_and_deletions_ignoring_case_and_punctuation() {
+    assert_eq!(word_errors("move closer to the bottle", "Move closer to the bottle."), (0, 5));
+    assert_eq!(word_errors("move closer to the bottle", "move closer to the model"), (1, 5));
+    assert_eq!(word_errors("go to the left", "go to left"), (1, 4));
+    assert_eq!(word_errors("go left", "go to the left"), (2, 2));
+    assert_eq!(word_errors("go left", ""), (2, 2));
+    assert_eq!(word_errors("move a bit faster", "move a-bit faster"), (0, 4));
+}
