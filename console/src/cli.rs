@@ -24,4 +24,8 @@ pub enum Command {
     Eval(crate::commands::eval::EvalArgs),
     /// Speech to text: transcribe one spoken command from a WAV file, aware of a scene's objects.
     Transcribe(crate::commands::transcribe::TranscribeArgs),
+    /// Study statistics: the paper's user-study table from a directory of session logs.
+    Study(crate::commands::study::StudyArgs),
+    /// The simulated Panda as a stand-alone ROS 2 node (FollowJointTrajectory + /joint_states).
+    SimPanda(crate::commands::sim_panda::SimPandaArgs),
 }

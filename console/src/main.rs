@@ -4,6 +4,9 @@
 
 mod cli;
 mod commands;
+mod recording;
+mod session;
+mod study;
 mod tui;
 
 use clap::Parser;

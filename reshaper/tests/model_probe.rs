@@ -71,3 +71,75 @@ fn probe_speed() {
         );
     }
 }
+
+struct Print;
+impl TrainObserver for Print {
+    fn on_step(&mut self, r: &StepReport) {
+        if r.step % 20 == 0 {
+            eprintln!("step {} loss {:.3e} mse {:.3e} lr {:.1e}", r.step, r.loss, r.mse, r.learning_rate);
+        }
+    }
+    fn on_validation(&mut self, p: &HistoryPoint, improved: bool) {
+        eprintln!("VAL {p:?} {improved}");
+    }
+}
+
+fn env(name: &str, default: f64) -> f64 {
+    std::env::var(name).ok().and_then(|s| s.parse().ok()).unwrap_or(default)
+}
+
+#[test]
+#[ignore]
+fn probe_train() {
+    use reshaper::data::Split;
+    use std::sync::Arc;
+    let data = std::path::PathBuf::from("/tmp/sayshape-data");
+    let dataset = Dataset::load(&data).unwrap();
+    let store = model_store::ModelStore::open_default().unwrap();
+    let encoder: Arc<dyn reshaper::text::TextEncoder> = Arc::new(reshaper::text::BertEncoder::all_minilm_l6_v2(&store).unwrap());
+    let fcn = env("FCN", 0.0) > 0.0;
+    let d = env("D", 128.0) as usize;
+    let architecture = if fcn {
+        Architecture::Fcn(FcnConfig::paper())
+    } else {
+        Architecture::Transformer(TransformerConfig {
+            d_model: d,
+            ff_dim: 2 * d,
+            heads: env("HEADS", 4.0) as usize,
+            encoder_layers: 2,
+            decoder_layers: env("DEC", 4.0) as usize,
+            layer_norm: env("LN", 0.0) > 0.0,
+            text_tokens: 1,
+            similarity_temperature: 0.05,
+        })
+    };
+    let config = ModelConfig { waypoints: env("N", 10.0) as usize, max_objects: 6, embedding_dim: 384, architecture };
+    let t = Instant::now();
+    let train = load_split(&dataset, &data, Split::Train, encoder.clone(), &config).unwrap();
+    let validation = load_split(&dataset, &data, Split::Validation, encoder.clone(), &config).unwrap();
+    eprintln!("features in {:.1} s; naive val mse {:.3e}", t.elapsed().as_secs_f64(), {
+        let a = &validation.original; let b = &validation.reshaped;
+        a.iter().zip(b).map(|(x, y)| ((x - y) as f64).powi(2)).sum::<f64>() / a.len() as f64
+    });
+    let train_config = TrainConfig {
+        seed: 0,
+        batch_size: 64,
+        learning_rate: env("LR", 5e-4),
+        warmup_steps: 100,
+        steps: env("STEPS", 400.0) as usize,
+        finetune_steps: env("FT", 100.0) as usize,
+        finetune_learning_rate: env("LR", 5e-4) / 3.0,
+        weight_decay: 0.01,
+        huber_delta: 0.02,
+        gradient_clip: 1.0,
+        eval_every: env("EVAL", 100.0) as usize,
+        patience: 0,
+        validation_generation_samples: 256,
+        augmentation: Augmentation::standard(),
+    };
+    let source = DataSource { path: data.display().to_string(), seed: 1, generator_version: dataset.manifest.generator_version.clone(), text_encoder: encoder.identity().into() };
+    let out = std::env::var("PROBE_OUT").unwrap_or("/tmp/run-probe".into());
+    let trainer = Trainer::new(config, train_config, source, &out).unwrap();
+    let summary = trainer.run(&train, &validation, false, &mut Print).unwrap();
+    eprintln!("done: best {:.3e} at {} params {} in {:.0} s", summary.best_generation_mse, summary.best_step, summary.parameters, t.elapsed().as_secs_f64());
+}

@@ -225,5 +225,5 @@ fn invalid_utf8_is_rejected_naming_the_offset_and_byte() {
 #[test]
 fn embeddings_reject_rows_of_the_wrong_length() {
     let error = Embeddings::new(3, vec![1.0; 5], vec![false; 2], vec![0; 2]).unwrap_err();
-    assert!(matches!(error, TextError::DimensionMismatch { expected: 6, found: 5 }), "{error}");
+    assert!(matches!(error, TextError::LengthMismatch { expected: 6, found: 5, .. }), "{error}");
 }

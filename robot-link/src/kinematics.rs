@@ -251,7 +251,7 @@ impl PandaKinematics {
         let mut pose = Isometry3::identity();
         let mut frames = [Isometry3::identity(); JOINT_COUNT];
         for (index, ((a, d, alpha), theta)) in DH.iter().zip(joints.iter()).enumerate() {
-            pose = pose * dh_transform(*a, *d, *alpha, *theta);
+            pose *= dh_transform(*a, *d, *alpha, *theta);
             frames[index] = pose;
         }
         let flange = pose * Translation3::new(0.0, 0.0, FLANGE_OFFSET);

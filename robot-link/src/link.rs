@@ -360,17 +360,17 @@ impl LinkThread {
         let action = node
             .create_action_client(
                 ServiceMapping::Enhanced,
-                &ros::name(&config.action_name())?,
+                &ros::name(&config.namespace, &config.action_name())?,
                 &ros::follow_joint_trajectory_type(),
                 ros::action_client_qos(),
             )
             .map_err(dds)?;
         let joint_topic = node
-            .create_topic(&ros::name(JOINT_STATES_TOPIC)?, ros::joint_state_type(), &ros::topic_qos())
+            .create_topic(&ros::name(&config.namespace, JOINT_STATES_TOPIC)?, ros::joint_state_type(), &ros::topic_qos())
             .map_err(dds)?;
         let subscription = node.create_subscription(&joint_topic, None).map_err(dds)?;
         let mut preview = |topic: &str| -> Result<Publisher<messages::Path>, LinkError> {
-            let topic = node.create_topic(&ros::name(topic)?, ros::path_type(), &ros::preview_qos()).map_err(dds)?;
+            let topic = node.create_topic(&ros::name(&config.namespace, topic)?, ros::path_type(), &ros::preview_qos()).map_err(dds)?;
             node.create_publisher(&topic, None).map_err(dds)
         };
         let original_path = preview(ORIGINAL_PATH_TOPIC)?;
@@ -485,11 +485,11 @@ async fn execute(
             }
             Some(message) = feedback.next() => {
                 last_heard = Instant::now();
-                if let Ok(message) = message {
-                    if let Some(actual) = ros::reorder(&config.joint_names(), &message.joint_names, &message.actual.positions) {
-                        let time_from_start = message.desired.time_from_start.as_secs_f64();
-                        let _ = events.send(ExecutionEvent::Progress(Progress { time_from_start, duration, actual }));
-                    }
+                if let Ok(message) = message
+                    && let Some(actual) = ros::reorder(&config.joint_names(), &message.joint_names, &message.actual.positions)
+                {
+                    let time_from_start = message.desired.time_from_start.as_secs_f64();
+                    let _ = events.send(ExecutionEvent::Progress(Progress { time_from_start, duration, actual }));
                 }
             }
             Ok(()) = joint_state.changed() => {

@@ -29,12 +29,12 @@ pub(crate) fn path_type() -> MessageTypeName {
     MessageTypeName::new("nav_msgs", "Path")
 }
 
-/// A ROS 2 name relative to the node namespace, checked.
-pub(crate) fn name(relative: &str) -> Result<Name, LinkError> {
-    Name::parse(relative).map_err(|error| LinkError::InvalidName {
-        name: relative.to_owned(),
-        reason: format!("{error:?}"),
-    })
+/// The absolute ROS 2 name of `relative` in `namespace`, checked. (ros2-client would turn a
+/// relative name in namespace `/` into `rt//name`, which no other ROS 2 peer matches.)
+pub(crate) fn name(namespace: &str, relative: &str) -> Result<Name, LinkError> {
+    let full = format!("{}/{relative}", namespace.trim_end_matches('/'));
+    let full = if full.starts_with('/') { full } else { format!("/{full}") };
+    Name::parse(&full).map_err(|error| LinkError::InvalidName { name: full.clone(), reason: format!("{error:?}") })
 }
 
 /// A node on its own DDS participant, restricted to the configured network scope.

@@ -340,10 +340,10 @@ impl SafetyEnvelope {
 /// worst point.
 fn check_trajectory_limits(trajectory: &JointTrajectory, violations: &mut Vec<Violation>) {
     let kinematics = PandaKinematics::default();
-    if let Some(first) = trajectory.points.first() {
-        if let Some(joint) = (0..JOINT_COUNT).find(|&j| first.velocities[j].abs() > 1e-9) {
-            violations.push(Violation::StartNotAtRest { joint: joint + 1, velocity: first.velocities[joint] });
-        }
+    if let Some(first) = trajectory.points.first()
+        && let Some(joint) = (0..JOINT_COUNT).find(|&j| first.velocities[j].abs() > 1e-9)
+    {
+        violations.push(Violation::StartNotAtRest { joint: joint + 1, velocity: first.velocities[joint] });
     }
     // Small tolerance so rounding at a limit used to 100 % does not count as a breach.
     let slack = 1.0 + 1e-9;
@@ -366,20 +366,20 @@ fn check_trajectory_limits(trajectory: &JointTrajectory, violations: &mut Vec<Vi
                 time: point.time_from_start,
             });
         }
-        if let Some((velocity, time)) = worst(&|p| p.velocities[j]) {
-            if velocity.abs() > JOINT_VELOCITY_MAX[j] * slack {
-                violations.push(Violation::VelocityLimit { joint: j + 1, velocity, limit: JOINT_VELOCITY_MAX[j], time });
-            }
+        if let Some((velocity, time)) = worst(&|p| p.velocities[j])
+            && velocity.abs() > JOINT_VELOCITY_MAX[j] * slack
+        {
+            violations.push(Violation::VelocityLimit { joint: j + 1, velocity, limit: JOINT_VELOCITY_MAX[j], time });
         }
-        if let Some((acceleration, time)) = worst(&|p| p.accelerations[j]) {
-            if acceleration.abs() > JOINT_ACCELERATION_MAX[j] * slack {
-                violations.push(Violation::AccelerationLimit {
-                    joint: j + 1,
-                    acceleration,
-                    limit: JOINT_ACCELERATION_MAX[j],
-                    time,
-                });
-            }
+        if let Some((acceleration, time)) = worst(&|p| p.accelerations[j])
+            && acceleration.abs() > JOINT_ACCELERATION_MAX[j] * slack
+        {
+            violations.push(Violation::AccelerationLimit {
+                joint: j + 1,
+                acceleration,
+                limit: JOINT_ACCELERATION_MAX[j],
+                time,
+            });
         }
     }
     let fastest = trajectory
@@ -390,10 +390,10 @@ fn check_trajectory_limits(trajectory: &JointTrajectory, violations: &mut Vec<Vi
             ((kinematics.jacobian(&p.positions).fixed_rows::<3>(0) * rate).norm(), p.time_from_start)
         })
         .max_by(|a, b| a.0.total_cmp(&b.0));
-    if let Some((speed, time)) = fastest {
-        if speed > CARTESIAN_SPEED_MAX * slack {
-            violations.push(Violation::CartesianSpeedLimit { speed, limit: CARTESIAN_SPEED_MAX, time });
-        }
+    if let Some((speed, time)) = fastest
+        && speed > CARTESIAN_SPEED_MAX * slack
+    {
+        violations.push(Violation::CartesianSpeedLimit { speed, limit: CARTESIAN_SPEED_MAX, time });
     }
 }
 

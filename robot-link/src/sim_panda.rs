@@ -140,13 +140,13 @@ impl Simulation {
         let server = node
             .create_action_server(
                 ServiceMapping::Enhanced,
-                &ros::name(&config.ros.action_name())?,
+                &ros::name(&config.ros.namespace, &config.ros.action_name())?,
                 &ros::follow_joint_trajectory_type(),
                 ros::action_server_qos(),
             )
             .map_err(dds)?;
         let topic = node
-            .create_topic(&ros::name(JOINT_STATES_TOPIC)?, ros::joint_state_type(), &ros::topic_qos())
+            .create_topic(&ros::name(&config.ros.namespace, JOINT_STATES_TOPIC)?, ros::joint_state_type(), &ros::topic_qos())
             .map_err(dds)?;
         let joint_states = node.create_publisher(&topic, None).map_err(dds)?;
         let spinner = node.spinner().map_err(dds)?;

@@ -353,10 +353,10 @@ mod tests {
         let (first, last) = (&trajectory.points[0], trajectory.points.last().unwrap());
         assert_eq!(first.time_from_start, 0.0);
         assert_eq!(first.positions, READY_POSE);
-        for j in 0..JOINT_COUNT {
+        for (j, goal) in waypoints[19].iter().enumerate() {
             assert_eq!(first.velocities[j], 0.0);
             assert!(first.accelerations[j].abs() < 1e-9);
-            assert!((last.positions[j] - waypoints[19][j]).abs() < 1e-9);
+            assert!((last.positions[j] - goal).abs() < 1e-9);
             assert!(last.velocities[j].abs() < 1e-9);
             assert!(last.accelerations[j].abs() < 1e-9);
         }

@@ -28,7 +28,7 @@ fn cyclone_dds_peer_decodes_joint_states_and_path_previews() {
     let link = RosLink::start(RosConfig::default(), LinkTimeouts::default()).expect("link starts");
     let peer_script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/cyclone_peer.py");
     let mut peer = Command::new("python3")
-        .args([peer_script, "15"])
+        .args([peer_script, "10"])
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()

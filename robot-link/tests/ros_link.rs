@@ -199,3 +199,17 @@ fn operator_cancel_stops_the_robot_and_reports_cancelled() {
         assert_link_still_works(&link).await;
     });
 }
+
+#[test]
+fn localhost_scope_finds_sim_panda_without_loopback_multicast() {
+    let Some(_network) = isolation::private_network() else { return };
+    // Like this machine's host namespace: loopback without multicast.
+    let status = std::process::Command::new("ip").args(["link", "set", "lo", "multicast", "off"]).status();
+    assert!(status.is_ok_and(|s| s.success()), "cannot switch loopback multicast off");
+    let _sim = sim_panda(4.0);
+    let link = link(LinkTimeouts::default());
+    runtime().block_on(async {
+        wait_until_connected(&link).await;
+        assert_link_still_works(&link).await;
+    });
+}

@@ -56,3 +56,8 @@ pub fn run_err(command: &mut Command) -> String {
     );
     String::from_utf8_lossy(&output.stderr).into_owned()
 }
+
+/// A file or directory under `tests/fixtures/`.
+pub fn fixture(relative: &str) -> PathBuf {
+    workspace_root().join("tests").join("fixtures").join(relative)
+}

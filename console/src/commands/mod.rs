@@ -5,6 +5,8 @@ pub mod models;
 pub mod train;
 pub mod eval;
 pub mod transcribe;
+pub mod study;
+pub mod sim_panda;
 
 use crate::cli::{Cli, Command};
 
@@ -17,5 +19,7 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Train(args)) => train::run(args),
         Some(Command::Eval(args)) => eval::run(args),
         Some(Command::Transcribe(args)) => transcribe::run(args),
+        Some(Command::Study(args)) => study::run(args),
+        Some(Command::SimPanda(args)) => sim_panda::run(args),
     }
 }

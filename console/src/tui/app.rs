@@ -46,6 +46,7 @@ pub struct App {
 
 /// Where each part of the screen goes.
 struct Areas {
+    main: Rect,
     plot: Rect,
     proposal: Rect,
     robot: Rect,
@@ -77,16 +78,19 @@ impl App {
     }
 
     /// What the console shows.
+    #[cfg_attr(not(test), expect(dead_code, reason = "read by the session log, which is not wired yet"))]
     pub fn session(&self) -> &Session {
         &self.session
     }
 
     /// The text in the command line.
+    #[cfg(test)]
     pub fn command_text(&self) -> String {
         self.command_line.text()
     }
 
     /// Whether the confirmation popup is open.
+    #[cfg(test)]
     pub fn is_confirming(&self) -> bool {
         self.confirm.is_open()
     }
@@ -229,7 +233,7 @@ impl App {
         self.command_line.draw(frame, areas.command, session);
         self.help.draw(frame, areas.help, session);
         if self.confirm.is_open() {
-            self.confirm.draw(frame, ConfirmPopup::area(areas.plot));
+            self.confirm.draw(frame, areas.main);
         }
     }
 
@@ -247,7 +251,7 @@ impl App {
             Constraint::Length(history),
         ])
         .areas(side);
-        Areas { plot, proposal, robot, study, history, command, help }
+        Areas { main, plot, proposal, robot, study, history, command, help }
     }
 
     fn set_status(&mut self, status: &str) {

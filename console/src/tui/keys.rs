@@ -169,7 +169,8 @@ impl Default for KeyConfig {
 }
 
 impl KeyConfig {
-    /// A table with `command`'s keys replaced by `keys` (for custom layouts and tests).
+    /// A table with `command`'s keys replaced by `keys`.
+    #[cfg(test)]
     pub fn with_keys(mut self, command: KeyCommand, keys: Vec<KeyBinding>) -> KeyConfig {
         for entry in self.entries.iter_mut().filter(|entry| entry.command == command) {
             entry.keys = keys.clone();
@@ -195,15 +196,15 @@ impl KeyConfig {
             .join("/")
     }
 
-    /// The (keys, description) pairs that apply in `context`, global ones last.
-    pub fn help(&self, context: KeyContext) -> Vec<(String, &'static str)> {
+    /// The commands that apply in `context` with their keys, global ones last.
+    pub fn help(&self, context: KeyContext) -> Vec<(KeyCommand, String)> {
         let in_context = self.entries.iter().filter(|entry| entry.context == context);
         let global = self.entries.iter().filter(|entry| entry.context == KeyContext::Global);
         in_context
             .chain(global)
             .map(|entry| {
                 let keys = entry.keys.iter().map(ToString::to_string).collect::<Vec<_>>().join("/");
-                (keys, entry.command.description())
+                (entry.command, keys)
             })
             .collect()
     }
@@ -234,7 +235,8 @@ mod tests {
     #[test]
     fn help_lists_the_context_keys_then_the_global_ones() {
         let help = KeyConfig::default().help(KeyContext::Confirm);
-        let shown: Vec<String> = help.iter().map(|(keys, what)| format!("{keys} {what}")).collect();
+        let shown: Vec<String> =
+            help.iter().map(|(command, keys)| format!("{keys} {}", command.description())).collect();
         assert_eq!(
             shown,
             vec![
@@ -252,6 +254,6 @@ mod tests {
         assert!(keys.matches(KeyCommand::Undo, &key(KeyCode::Char('u'), KeyModifiers::CONTROL)));
         assert!(!keys.matches(KeyCommand::Undo, &key(KeyCode::Char('z'), KeyModifiers::CONTROL)));
         assert_eq!(keys.keys_of(KeyCommand::Undo), "Ctrl-U");
-        assert!(keys.help(KeyContext::Main).contains(&("Ctrl-U".to_string(), strings::KEY_UNDO)));
+        assert!(keys.help(KeyContext::Main).contains(&(KeyCommand::Undo, "Ctrl-U".to_string())));
     }
 }

@@ -69,6 +69,8 @@ pub const PROPOSAL_LATENCY: &str = "latency";
 pub const PROPOSAL_SAFETY: &str = "safety";
 /// Safety verdict: no violation.
 pub const SAFETY_OK: &str = "ok";
+/// Safety verdict: violations, after their count.
+pub const SAFETY_VIOLATIONS: &str = "violation(s)";
 /// Label of the per-object similarities.
 pub const PROPOSAL_SIMILARITIES: &str = "objects";
 

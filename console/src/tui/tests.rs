@@ -151,8 +151,10 @@ impl Harness {
     }
 }
 
-fn count_cells(terminal: &Terminal<TestBackend>, colour: Color) -> usize {
-    terminal.backend().buffer().content().iter().filter(|cell| cell.fg == colour).count()
+/// How many braille cells (the plot's drawing, not its legend) have `colour`.
+fn count_plot_cells(terminal: &Terminal<TestBackend>, colour: Color) -> usize {
+    let is_braille = |symbol: &str| symbol.chars().next().is_some_and(|c| ('\u{2801}'..='\u{28FF}').contains(&c));
+    terminal.backend().buffer().content().iter().filter(|cell| cell.fg == colour && is_braille(cell.symbol())).count()
 }
 
 // --- snapshots of the main screens ----------------------------------------------------------
@@ -398,6 +400,21 @@ fn feedback_builds_the_executed_path_and_progress() {
 }
 
 #[test]
+fn the_robot_panel_shows_the_link_state_and_names_a_refusal() {
+    let mut harness = Harness::new();
+    assert!(harness.screen(80, 24).contains(strings::LINK_DISCONNECTED));
+    harness.apply(Action::LinkChanged(LinkState::Connecting));
+    assert!(harness.screen(80, 24).contains(strings::LINK_CONNECTING));
+    harness.propose("stay further away from the glasses", &[]);
+    harness.press(KeyCode::Enter);
+    let sent = harness.last_execution();
+    let refusal = "the robot is no longer where the preview assumed".to_string();
+    harness.apply(Action::Outcome(sent.id, Outcome::Refused { violations: vec![refusal.clone()] }));
+    let screen = harness.screen(160, 48);
+    assert!(screen.contains(&format!("{}: the robot is no longer", strings::OUTCOME_REFUSED)), "{screen}");
+}
+
+#[test]
 fn confirming_while_the_robot_moves_is_refused() {
     let mut harness = Harness::new();
     harness.propose("stay further away from the glasses", &[]);
@@ -469,11 +486,12 @@ fn push_to_talk_listens_then_transcribes_into_the_command_line() {
 fn each_path_is_drawn_in_its_own_colour() {
     let mut harness = Harness::new();
     let idle = harness.terminal(80, 24);
-    assert!(count_cells(&idle, ORIGINAL_COLOUR) > 0);
-    assert_eq!(count_cells(&idle, PROPOSAL_COLOUR), 0, "only the legend… which is not in this colour");
+    assert!(count_plot_cells(&idle, ORIGINAL_COLOUR) > 0);
+    assert_eq!(count_plot_cells(&idle, PROPOSAL_COLOUR), 0);
+    assert_eq!(count_plot_cells(&idle, EXECUTED_COLOUR), 0);
     harness.propose("stay further away from the glasses", &[]);
     let proposed = harness.terminal(80, 24);
-    assert!(count_cells(&proposed, PROPOSAL_COLOUR) > 0);
+    assert!(count_plot_cells(&proposed, PROPOSAL_COLOUR) > 0);
     harness.press(KeyCode::Enter);
     let sent = harness.last_execution();
     for point in sent.trajectory.waypoints().iter().take(4) {
@@ -484,7 +502,7 @@ fn each_path_is_drawn_in_its_own_colour() {
         }));
     }
     let executing = harness.terminal(80, 24);
-    assert!(count_cells(&executing, EXECUTED_COLOUR) > 0);
+    assert!(count_plot_cells(&executing, EXECUTED_COLOUR) > 0);
 }
 
 #[test]
@@ -512,11 +530,18 @@ fn the_help_bar_follows_the_key_table() {
     let keys = KeyConfig::default().with_keys(KeyCommand::Undo, vec![KeyBinding::plain(KeyCode::F(9))]);
     let mut harness = Harness { app: demo_app(keys), effects: Vec::new() };
     let screen = harness.screen(160, 48);
-    assert!(screen.contains(&format!(" F9  {}", strings::KEY_UNDO)), "{screen}");
+    assert!(screen.contains(&format!("F9\u{a0}{}", strings::KEY_UNDO)), "{screen}");
     harness.propose("stay further away from the glasses", &[]);
     let confirming = harness.screen(160, 48);
-    assert!(confirming.contains(&format!(" Enter/y  {}", strings::KEY_SEND)), "{confirming}");
-    assert!(!confirming.contains(&format!(" F9  {}", strings::KEY_UNDO)), "main-screen keys are hidden in the popup");
+    let send = format!("Enter/y\u{a0}{}", strings::KEY_SEND.replace(' ', "\u{a0}"));
+    assert!(confirming.contains(&send), "{confirming}");
+    assert!(
+        !confirming.contains(&format!("F9\u{a0}{}", strings::KEY_UNDO)),
+        "main-screen keys are hidden in the popup"
+    );
+    harness.press(KeyCode::Char('n'));
+    harness.propose("get much closer to the glasses", &VIOLATIONS);
+    assert!(!harness.screen(160, 48).contains(&send), "a blocked proposal offers no send key");
 }
 
 // --- the event loop and the services --------------------------------------------------------
@@ -584,7 +609,8 @@ async fn the_event_loop_stops_on_the_quit_key() {
     let mut app = demo_app(KeyConfig::default());
     let mut queue = ActionQueue::new();
     let Ok(mut terminal) = Terminal::new(TestBackend::new(80, 24));
-    let run = runtime::run(&mut terminal, &mut app, Box::pin(events), &mut queue, &mut Services::default());
+    let mut services = Services::default();
+    let run = runtime::run(&mut terminal, &mut app, Box::pin(events), &mut queue, &mut services);
     tokio::time::timeout(Duration::from_secs(10), run).await.expect("the loop ends").unwrap();
     assert!(app.should_quit());
 }

@@ -13,8 +13,9 @@
 //!   `distance_radius` R of the target's edge, `s = ∓½ (1 − d/R)²`; a direction `u` has `s = −x·u`.
 //!
 //! Each iteration steps `ξ ← ξ − α H⁻¹ ∇F` with `H = (λs/dt) A`, the whole step scaled down so no
-//! waypoint moves more than `max_step`. It converges when the largest waypoint move of an
-//! iteration is below `tolerance`; the arithmetic is sequential, so results are deterministic.
+//! waypoint moves more than `max_step`. It has converged when the full covariant step `H⁻¹∇F`
+//! moves no waypoint more than `tolerance` (a stationary point in the metric of `A`, whatever
+//! `α`); the arithmetic is sequential, so results are deterministic.
 
 use serde::{Deserialize, Serialize};
 
@@ -43,7 +44,7 @@ pub struct ChompParams {
     pub step_size: f64,
     /// Largest move of any waypoint in one iteration.
     pub max_step: f64,
-    /// Converged once no waypoint moves more than this in an iteration.
+    /// Converged once the full covariant step `H⁻¹∇F` moves no waypoint more than this.
     pub tolerance: f64,
     /// Iteration cap.
     pub max_iterations: usize,
@@ -54,15 +55,15 @@ impl Default for ChompParams {
         ChompParams {
             points: 40,
             smoothness_weight: 1.0,
-            obstacle_weight: 40.0,
+            obstacle_weight: 10.0,
             clearance: 0.03,
-            distance_weight: 0.06,
+            distance_weight: 0.6,
             distance_radius: 0.25,
-            direction_weight: 0.5,
-            step_size: 0.5,
+            direction_weight: 0.7,
+            step_size: 0.1,
             max_step: 0.01,
             tolerance: 1e-5,
-            max_iterations: 400,
+            max_iterations: 1000,
         }
     }
 }
@@ -225,7 +226,7 @@ impl Chomp {
                 point[0] -= shrink * s[0];
                 point[1] -= shrink * s[1];
             }
-            if largest * shrink < p.tolerance {
+            if largest / p.step_size < p.tolerance {
                 converged = true;
                 break;
             }

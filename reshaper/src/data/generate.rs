@@ -18,7 +18,9 @@ use super::DataError;
 use super::astar::GridPlanner;
 use super::chomp::{Chomp, ChompParams, SemanticGoal};
 use super::dataset::{Split, SplitFractions};
-use super::geometry::{Bounds, PlanarObject, PlanarScene, centroid, distance2, min_clearance_to, resample_polyline};
+use super::geometry::{
+    Bounds, PlanarObject, PlanarScene, centroid, distance2, mean_displacement, min_clearance_to, resample_polyline,
+};
 use super::language::{CommandClass, Intensity, LabelGenerator, Phrase, Vocabulary};
 use crate::frame::Point2;
 
@@ -28,6 +30,9 @@ const SCENE_ATTEMPTS: usize = 500;
 const COMMAND_ATTEMPTS: usize = 30;
 /// Attempts at placing one object before the scene is redrawn.
 const PLACEMENT_ATTEMPTS: usize = 100;
+/// Direction commands nearly along the start-to-goal line (|cos| above this) only slide
+/// waypoints along the path, so they are not drawn.
+const MAX_DIRECTION_ALIGNMENT: f64 = 0.8;
 
 /// How random scenes are drawn (model units).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -358,15 +363,37 @@ impl Generator {
         } else {
             None
         };
+        if let Some(u) = class.direction() {
+            let (s, g) = (scene.start, scene.goal);
+            let length = distance2(&s, &g).max(1e-12);
+            let along = ((g[0] - s[0]) * u[0] + (g[1] - s[1]) * u[1]) / length;
+            if along.abs() > MAX_DIRECTION_ALIGNMENT {
+                times.labels += clock.elapsed();
+                return None;
+            }
+        }
         let object_name = target.map_or("", |i| scene.objects[i].label.as_str());
         let phrase = self.labels.phrase(rng, class, intensity, object_name, split == Split::Novel);
         times.labels += clock.elapsed();
 
         let clock = Instant::now();
-        let goal = SemanticGoal { class, target, intensity: intensity.weight() };
-        let outcome = self.chomp.optimise(scene, dense, &goal).ok()?;
+        let mut displacements = Vec::with_capacity(3);
+        let mut chosen = None;
+        for level in neighbours(intensity) {
+            let goal = SemanticGoal { class, target, intensity: level.weight() };
+            let outcome = self.chomp.optimise(scene, dense, &goal).ok()?;
+            if !outcome.converged {
+                times.chomp += clock.elapsed();
+                return None;
+            }
+            displacements.push(mean_displacement(&outcome.path, &outcome.original));
+            if level == intensity {
+                chosen = Some(outcome);
+            }
+        }
+        let outcome = chosen?;
         let reshaped = resample_polyline(&outcome.path, config.waypoints);
-        let accepted = outcome.converged
+        let accepted = displacements.windows(2).all(|w| w[0] < w[1])
             && satisfies(scene, original, &reshaped, class, target, config.effect_margin)
             && scene.path_clearance(&outcome.path) > 0.0
             && scene.path_clearance(&reshaped) > 0.0
@@ -382,6 +409,15 @@ impl Generator {
             target,
             phrase,
         })
+    }
+}
+
+/// The intensities whose reshapes must bracket `intensity`'s: itself and its neighbours.
+fn neighbours(intensity: Intensity) -> &'static [Intensity] {
+    match intensity {
+        Intensity::ABit => &[Intensity::ABit, Intensity::Normal],
+        Intensity::Normal => &Intensity::ALL,
+        Intensity::Much => &[Intensity::Normal, Intensity::Much],
     }
 }
 

@@ -25,13 +25,15 @@ impl Embeddings {
     ) -> Result<Self, TextError> {
         let rows = truncated.len();
         if unknown_tokens.len() != rows {
-            return Err(TextError::DimensionMismatch {
+            return Err(TextError::LengthMismatch {
+                what: "unknown-token counts per row",
                 expected: rows,
                 found: unknown_tokens.len(),
             });
         }
         if values.len() != rows * dim {
-            return Err(TextError::DimensionMismatch {
+            return Err(TextError::LengthMismatch {
+                what: "embedding values (rows * dim)",
                 expected: rows * dim,
                 found: values.len(),
             });

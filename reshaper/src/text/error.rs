@@ -103,12 +103,14 @@ pub enum TextError {
         /// The configured maximum.
         max: usize,
     },
-    /// Two encoders that must agree on the embedding width do not.
-    #[error("embedding width mismatch: {expected} expected, {found} found")]
-    DimensionMismatch {
-        /// The width required.
+    /// Embedding values or per-row reports do not match the batch's shape.
+    #[error("{what}: {expected} expected, {found} found")]
+    LengthMismatch {
+        /// Which list has the wrong length.
+        what: &'static str,
+        /// The length the shape requires.
         expected: usize,
-        /// The width given.
+        /// The length given.
         found: usize,
     },
     /// An evaluation case names a target index outside its label list.

@@ -9,8 +9,11 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Wrap};
 
 use super::Component;
-use crate::tui::keys::{KeyConfig, KeyContext};
+use crate::tui::keys::{KeyCommand, KeyConfig, KeyContext};
 use crate::tui::session::Session;
+
+/// Keeps a key and its description together when the help bar wraps.
+const NBSP: &str = "\u{a0}";
 
 /// The help bar.
 #[derive(Debug)]
@@ -28,13 +31,20 @@ impl HelpBar {
         if session.pending().is_some() { KeyContext::Confirm } else { KeyContext::Main }
     }
 
+    /// Key and description of each command that can be used now, each kept on one line by
+    /// non-breaking spaces.
     fn spans(&self, session: &Session) -> Vec<Span<'static>> {
         let key_style = Style::new().fg(Color::Black).bg(Color::Gray).add_modifier(Modifier::BOLD);
+        let sending_blocked = session.pending().is_some_and(|proposal| !proposal.safety.is_ok());
         self.keys
             .help(Self::context(session))
             .into_iter()
-            .flat_map(|(keys, description)| {
-                [Span::styled(format!(" {keys} "), key_style), Span::raw(format!(" {description}  "))]
+            .filter(|(command, _)| !(sending_blocked && *command == KeyCommand::Send))
+            .enumerate()
+            .flat_map(|(index, (command, keys))| {
+                let gap = if index == 0 { "" } else { "  " };
+                let description = command.description().replace(' ', NBSP);
+                [Span::raw(gap), Span::styled(keys, key_style), Span::raw(format!("{NBSP}{description}"))]
             })
             .collect()
     }

@@ -48,15 +48,7 @@ impl Component for HistoryPanel {
                 Line::styled(format!("{marker} {index} {name}"), style)
             })
             .collect();
-        let title = format!(
-            " {} ({} {} · {} {}) ",
-            strings::HISTORY_TITLE,
-            self.keys.keys_of(KeyCommand::Undo),
-            strings::KEY_UNDO,
-            self.keys.keys_of(KeyCommand::Redo),
-            strings::KEY_REDO
-        );
-        let block = Block::bordered().title(title);
+        let block = Block::bordered().title(format!(" {} ", strings::HISTORY_TITLE));
         let rows = usize::from(block.inner(area).height);
         let first_shown = (current + 1).saturating_sub(rows).min(lines.len().saturating_sub(rows));
         let shown: Vec<Line> = lines.into_iter().skip(first_shown).collect();

@@ -40,7 +40,7 @@ fn proposal_lines(command: &str, proposal: &Proposal) -> Vec<Line<'static>> {
     let verdict = if violations.is_empty() {
         Span::styled(strings::SAFETY_OK, Style::new().fg(Color::Green))
     } else {
-        Span::styled(format!("{} violation(s)", violations.len()), Style::new().fg(Color::Red))
+        Span::styled(format!("{} {}", violations.len(), strings::SAFETY_VIOLATIONS), Style::new().fg(Color::Red))
     };
     lines.push(Line::from(vec![label(strings::PROPOSAL_SAFETY), verdict]));
     lines.extend(

@@ -55,19 +55,8 @@ impl ConfirmPopup {
         self.question.is_some()
     }
 
-    /// The popup's area: at the bottom of `over`, as wide as the text needs, within `over`.
-    pub fn area(over: Rect) -> Rect {
-        let width = over.width.saturating_sub(4).min(64);
-        let height = over.height.min(6);
-        Rect { x: over.x + (over.width - width) / 2, y: over.y + over.height.saturating_sub(height + 1), width, height }
-    }
-
-    /// Draws the popup into `area` when it is open.
-    pub fn draw(&self, frame: &mut Frame, area: Rect) {
-        let Some(question) = &self.question else { return };
-        let key = |command| {
-            Span::styled(format!(" {} ", self.keys.keys_of(command)), Style::new().fg(Color::Black).bg(Color::Gray))
-        };
+    fn lines(&self, question: &Question) -> Vec<Line<'static>> {
+        let key = |command| Span::styled(self.keys.keys_of(command), Style::new().fg(Color::Black).bg(Color::Gray));
         let mut answers = Vec::new();
         if question.violations == 0 {
             answers.extend([key(KeyCommand::Send), Span::raw(format!(" {}  ", strings::KEY_SEND))]);
@@ -88,11 +77,32 @@ impl ConfirmPopup {
         } else {
             Line::styled(format!("{} {}", question.violations, strings::CONFIRM_BLOCKED), Style::new().fg(Color::Red))
         };
-        let lines = vec![
+        vec![
             Line::styled(format!("\"{}\"", question.command), Style::new().add_modifier(Modifier::BOLD)),
             verdict,
             Line::from(answers),
-        ];
+        ]
+    }
+
+    /// Where the popup goes: centred at the bottom of `over`, as tall as its wrapped text.
+    fn area(lines: &[Line], over: Rect) -> Rect {
+        let width = over.width.saturating_sub(4).min(72);
+        let inner_width = usize::from(width.saturating_sub(2).max(1));
+        let rows: usize = lines.iter().map(|line| line.width().div_ceil(inner_width).max(1)).sum();
+        let height = u16::try_from(rows + 2).unwrap_or(u16::MAX).min(over.height);
+        Rect {
+            x: over.x + (over.width - width) / 2,
+            y: over.y + over.height.saturating_sub(height + 1).min(over.height - height),
+            width,
+            height,
+        }
+    }
+
+    /// Draws the popup over the bottom of `over` when it is open.
+    pub fn draw(&self, frame: &mut Frame, over: Rect) {
+        let Some(question) = &self.question else { return };
+        let lines = self.lines(question);
+        let area = Self::area(&lines, over);
         let border = if question.violations == 0 { Color::Magenta } else { Color::Red };
         let block =
             Block::bordered().title(format!(" {} ", strings::CONFIRM_TITLE)).border_style(Style::new().fg(border));

@@ -1,0 +1,449 @@
+//! Study statistics: the paper's user-study table from a directory of session logs.
+//!
+//! Definitions (the Markdown export repeats them in its footnote):
+//! - A **trial** is the set of records of one session log that carry the same `trial` number; trials
+//!   of different logs are different trials even when their numbers match. It starts at its first
+//!   record (the `trial_start`, or the `session_start` for the first trial).
+//! - A trial is **marked** when it has a `trial_marked` record. Its *last* mark decides its result
+//!   (so a coordinator can correct a wrong key press) and ends it; records after it are ignored.
+//!   Unmarked trials (a session closed or crashed before the mark) are counted apart and enter no
+//!   statistic.
+//! - **Iterations** of a trial: the number of `proposal` records up to and including the last
+//!   proposal that was confirmed (the accepted one); when none was confirmed, all its proposals.
+//! - **Time** of a trial: from its start to its last mark, in seconds (monotonic clock).
+//! - Per group (an interface; or one participant on one interface), over its marked trials:
+//!   *trials*, *successes*, *average iterations* (mean iterations), *success rate %*
+//!   (100 × successes / trials) and *average time (s)* (mean time).
+//!
+//! Input handling: [`load_sessions`] reads every `*.jsonl` file directly in the directory (not in
+//! subdirectories). An unreadable or garbled log fails the export and is named, unless
+//! [`InvalidLogs::Skip`] is chosen, which leaves it out and reports it; a truncated last line (a
+//! crash mid-write) is never an error and is reported in [`SessionFile::truncated_tail`].
+
+mod format;
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+
+use crate::session::{Event, Interface, SessionFile, SessionLogError, TrialMark, read_session};
+
+/// What went wrong loading a study.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum StudyError {
+    /// The sessions directory could not be listed.
+    #[error("cannot list session logs in {dir}: {reason}")]
+    ReadDir {
+        /// The directory.
+        dir: String,
+        /// The operating system's reason.
+        reason: String,
+    },
+    /// The directory holds no `*.jsonl` file.
+    #[error("no session logs (*.jsonl) in {dir}")]
+    NoSessionLogs {
+        /// The directory.
+        dir: String,
+    },
+    /// A session log could not be read or is garbled.
+    #[error(transparent)]
+    Session(#[from] SessionLogError),
+}
+
+/// What to do with a session log that cannot be read or parsed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum InvalidLogs {
+    /// Stop with an error naming the file.
+    Fail,
+    /// Leave the file out and report it in [`LoadedSessions::skipped`].
+    Skip,
+}
+
+/// The session logs of a directory.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadedSessions {
+    /// The logs that were read, in file-name order.
+    pub sessions: Vec<SessionFile>,
+    /// The logs left out under [`InvalidLogs::Skip`], with the reason.
+    pub skipped: Vec<SessionLogError>,
+}
+
+/// Reads every `*.jsonl` file directly in `dir`.
+pub fn load_sessions(dir: &Path, invalid: InvalidLogs) -> Result<LoadedSessions, StudyError> {
+    let list_error = |error: std::io::Error| StudyError::ReadDir { dir: dir.display().to_string(), reason: error.to_string() };
+    let mut paths = Vec::new();
+    for entry in std::fs::read_dir(dir).map_err(list_error)? {
+        let path = entry.map_err(list_error)?.path();
+        if path.extension().is_some_and(|extension| extension == "jsonl") && path.is_file() {
+            paths.push(path);
+        }
+    }
+    if paths.is_empty() {
+        return Err(StudyError::NoSessionLogs { dir: dir.display().to_string() });
+    }
+    paths.sort();
+    let mut loaded = LoadedSessions { sessions: Vec::new(), skipped: Vec::new() };
+    for path in paths {
+        match read_session(&path) {
+            Ok(session) => loaded.sessions.push(session),
+            Err(error) if invalid == InvalidLogs::Skip => loaded.skipped.push(error),
+            Err(error) => return Err(error.into()),
+        }
+    }
+    Ok(loaded)
+}
+
+/// One marked trial, as the statistics see it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrialSummary {
+    /// The log it came from.
+    pub session: PathBuf,
+    /// The participant.
+    pub participant: String,
+    /// The interface.
+    pub interface: Interface,
+    /// The trial number.
+    pub trial: u32,
+    /// The trial's (last) mark.
+    pub mark: TrialMark,
+    /// Proposals up to and including the accepted one (see the module docs).
+    pub iterations: u32,
+    /// From the trial's start to its mark, seconds.
+    pub time_s: f64,
+}
+
+/// The trials of one session: the marked ones, summarised, and how many were left unmarked.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SessionTrials {
+    /// The marked trials, by trial number.
+    pub marked: Vec<TrialSummary>,
+    /// Trials without a mark.
+    pub unmarked: usize,
+}
+
+#[derive(Default)]
+struct TrialState {
+    start_ms: u64,
+    proposals: u32,
+    accepted: u32,
+    mark: Option<(TrialMark, u64, u32)>,
+}
+
+/// Summarises the trials of one session log (definitions in the module docs).
+pub fn session_trials(session: &SessionFile) -> SessionTrials {
+    let mut trials: BTreeMap<u32, TrialState> = BTreeMap::new();
+    for record in &session.records {
+        let state = trials.entry(record.trial).or_insert_with(|| TrialState { start_ms: record.t_ms, ..TrialState::default() });
+        match &record.event {
+            Event::Proposal { .. } => state.proposals += 1,
+            Event::Confirm { .. } => state.accepted = state.proposals,
+            Event::TrialMarked { result } => {
+                let iterations = if state.accepted > 0 { state.accepted } else { state.proposals };
+                state.mark = Some((*result, record.t_ms, iterations));
+            }
+            _ => {}
+        }
+    }
+    let mut summary = SessionTrials { marked: Vec::new(), unmarked: 0 };
+    for (trial, state) in trials {
+        match state.mark {
+            Some((mark, marked_ms, iterations)) => summary.marked.push(TrialSummary {
+                session: session.path.clone(),
+                participant: session.participant.clone(),
+                interface: session.interface,
+                trial,
+                mark,
+                iterations,
+                time_s: marked_ms.saturating_sub(state.start_ms) as f64 / 1000.0,
+            }),
+            None => summary.unmarked += 1,
+        }
+    }
+    summary
+}
+
+/// The statistics of one group of marked trials.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Stats {
+    /// Marked trials.
+    pub trials: usize,
+    /// Trials marked a success.
+    pub successes: usize,
+    /// Mean iterations per trial.
+    pub average_iterations: f64,
+    /// 100 × successes / trials.
+    pub success_rate_percent: f64,
+    /// Mean time per trial, seconds.
+    pub average_time_s: f64,
+}
+
+impl Stats {
+    /// The statistics of `trials`; `None` when there are none.
+    pub fn of<'a>(trials: impl IntoIterator<Item = &'a TrialSummary>) -> Option<Stats> {
+        let (mut count, mut successes, mut iterations, mut time_s) = (0usize, 0usize, 0u64, 0.0);
+        for trial in trials {
+            count += 1;
+            successes += usize::from(trial.mark == TrialMark::Success);
+            iterations += u64::from(trial.iterations);
+            time_s += trial.time_s;
+        }
+        (count > 0).then(|| Stats {
+            trials: count,
+            successes,
+            average_iterations: iterations as f64 / count as f64,
+            success_rate_percent: 100.0 * successes as f64 / count as f64,
+            average_time_s: time_s / count as f64,
+        })
+    }
+}
+
+/// One row of the per-interface table.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct InterfaceRow {
+    /// The interface.
+    pub interface: Interface,
+    /// Its statistics.
+    #[serde(flatten)]
+    pub stats: Stats,
+}
+
+/// One row of the per-participant table: one participant on one interface.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ParticipantRow {
+    /// The participant.
+    pub participant: String,
+    /// The interface.
+    pub interface: Interface,
+    /// The statistics of this participant's trials on this interface.
+    #[serde(flatten)]
+    pub stats: Stats,
+}
+
+/// The study table: per interface (in the paper's order) and per participant.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StudyTable {
+    /// Session logs aggregated.
+    pub sessions: usize,
+    /// Trials without a mark, left out of every statistic.
+    pub unmarked_trials: usize,
+    /// One row per interface with marked trials: NL, Kinesthetic, Draw, Prog.
+    pub interfaces: Vec<InterfaceRow>,
+    /// One row per participant and interface, by participant id.
+    pub participants: Vec<ParticipantRow>,
+}
+
+impl StudyTable {
+    /// Aggregates `sessions` (definitions in the module docs).
+    pub fn from_sessions(sessions: &[SessionFile]) -> StudyTable {
+        let mut unmarked_trials = 0;
+        let mut trials = Vec::new();
+        for session in sessions {
+            let summary = session_trials(session);
+            unmarked_trials += summary.unmarked;
+            trials.extend(summary.marked);
+        }
+        let mut by_interface: BTreeMap<Interface, Vec<&TrialSummary>> = BTreeMap::new();
+        let mut by_participant: BTreeMap<(&str, Interface), Vec<&TrialSummary>> = BTreeMap::new();
+        for trial in &trials {
+            by_interface.entry(trial.interface).or_default().push(trial);
+            by_participant.entry((trial.participant.as_str(), trial.interface)).or_default().push(trial);
+        }
+        StudyTable {
+            sessions: sessions.len(),
+            unmarked_trials,
+            interfaces: by_interface
+                .into_iter()
+                .filter_map(|(interface, group)| Some(InterfaceRow { interface, stats: Stats::of(group)? }))
+                .collect(),
+            participants: by_participant
+                .into_iter()
+                .filter_map(|((participant, interface), group)| {
+                    Some(ParticipantRow { participant: participant.to_owned(), interface, stats: Stats::of(group)? })
+                })
+                .collect(),
+        }
+    }
+
+    /// Whether no trial was marked: there is nothing to report.
+    pub fn is_empty(&self) -> bool {
+        self.interfaces.is_empty()
+    }
+
+    /// Marked trials over all interfaces.
+    pub fn marked_trials(&self) -> usize {
+        self.interfaces.iter().map(|row| row.stats.trials).sum()
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+    use crate::session::{Record, TimingMs};
+
+    /// A session log built by hand: `(t_ms, trial, event)` per record after the `session_start`.
+    pub(crate) fn session(name: &str, participant: &str, interface: Interface, events: Vec<(u64, u32, Event)>) -> SessionFile {
+        let start = (0, 1, Event::SessionStart { scene: "bartender".into(), tool_version: "0.1.0".into() });
+        let records = std::iter::once(start)
+            .chain(events)
+            .map(|(t_ms, trial, event)| Record {
+                t_ms,
+                wall: "2026-05-04T09:30:00.000Z".into(),
+                participant: participant.into(),
+                interface,
+                trial,
+                event,
+            })
+            .collect();
+        SessionFile {
+            path: PathBuf::from(name),
+            participant: participant.into(),
+            interface,
+            scene: "bartender".into(),
+            records,
+            truncated_tail: None,
+        }
+    }
+
+    fn proposal(iteration: u32) -> Event {
+        Event::Proposal {
+            iteration,
+            command: "further from the glasses".into(),
+            original: vec![[0.3, -0.2, 0.2], [0.5, 0.2, 0.2]],
+            reshaped: vec![[0.3, -0.2, 0.2], [0.4, 0.1, 0.2], [0.5, 0.2, 0.2]],
+            target: "crystal glasses".into(),
+            similarity: 0.9,
+            timing: TimingMs::default(),
+        }
+    }
+
+    fn mark(result: TrialMark) -> Event {
+        Event::TrialMarked { result }
+    }
+
+    /// Three sessions on two interfaces:
+    /// - P01/nl trial 1: reject, then accept the 2nd proposal, success at 60 s → 2 iterations;
+    ///   trial 2 (61 s..91 s): accept the 1st, one more unconfirmed proposal, success → 1, 30 s.
+    /// - P02/nl trial 1: three proposals, none accepted, failure at 120 s → 3 iterations;
+    ///   trial 2: unmarked.
+    /// - P01/draw trial 1: accept the 1st, marked failure at 45 s then corrected to success at 50 s.
+    pub(crate) fn three_sessions() -> Vec<SessionFile> {
+        vec![
+            session("a.jsonl", "P01", Interface::Nl, vec![
+                (0, 1, Event::TrialStart),
+                (10_000, 1, proposal(1)),
+                (12_000, 1, Event::Reject { iteration: 1 }),
+                (20_000, 1, proposal(2)),
+                (22_000, 1, Event::Confirm { iteration: 2 }),
+                (23_000, 1, Event::Send { iteration: 2, waypoints: 3 }),
+                (60_000, 1, mark(TrialMark::Success)),
+                (61_000, 2, Event::TrialStart),
+                (70_000, 2, proposal(1)),
+                (71_000, 2, Event::Confirm { iteration: 1 }),
+                (80_000, 2, proposal(2)),
+                (91_000, 2, mark(TrialMark::Success)),
+                (92_000, 2, Event::SessionEnd),
+            ]),
+            session("b.jsonl", "P02", Interface::Nl, vec![
+                (0, 1, Event::TrialStart),
+                (5_000, 1, proposal(1)),
+                (6_000, 1, proposal(2)),
+                (7_000, 1, proposal(3)),
+                (120_000, 1, mark(TrialMark::Failure)),
+                (121_000, 2, Event::TrialStart),
+                (125_000, 2, proposal(1)),
+            ]),
+            session("c.jsonl", "P01", Interface::Draw, vec![
+                (0, 1, Event::TrialStart),
+                (8_000, 1, proposal(1)),
+                (9_000, 1, Event::Confirm { iteration: 1 }),
+                (45_000, 1, mark(TrialMark::Failure)),
+                (50_000, 1, mark(TrialMark::Success)),
+            ]),
+        ]
+    }
+
+    fn stats(trials: usize, successes: usize, iterations: f64, rate: f64, time_s: f64) -> Stats {
+        Stats { trials, successes, average_iterations: iterations, success_rate_percent: rate, average_time_s: time_s }
+    }
+
+    #[test]
+    fn iterations_count_proposals_up_to_the_accepted_one() {
+        let trials = session_trials(&three_sessions()[0]);
+        let iterations: Vec<u32> = trials.marked.iter().map(|trial| trial.iterations).collect();
+        assert_eq!(iterations, [2, 1]);
+        assert_eq!(trials.marked[1].time_s, 30.0);
+    }
+
+    #[test]
+    fn the_per_interface_table_matches_the_hand_computed_answers() {
+        let table = StudyTable::from_sessions(&three_sessions());
+        assert_eq!(table.sessions, 3);
+        assert_eq!(table.unmarked_trials, 1);
+        assert_eq!(table.interfaces.len(), 2);
+        assert_eq!(table.interfaces[0].interface, Interface::Nl);
+        let nl = &table.interfaces[0].stats;
+        assert_eq!((nl.trials, nl.successes), (3, 2));
+        assert!((nl.average_iterations - 2.0).abs() < 1e-12);
+        assert!((nl.success_rate_percent - 200.0 / 3.0).abs() < 1e-9);
+        assert!((nl.average_time_s - 70.0).abs() < 1e-12);
+        assert_eq!(table.interfaces[1], InterfaceRow { interface: Interface::Draw, stats: stats(1, 1, 1.0, 100.0, 50.0) });
+        assert_eq!(table.marked_trials(), 4);
+    }
+
+    #[test]
+    fn per_participant_rows_split_each_participant_by_interface() {
+        let table = StudyTable::from_sessions(&three_sessions());
+        let rows: Vec<(&str, Interface, &Stats)> =
+            table.participants.iter().map(|row| (row.participant.as_str(), row.interface, &row.stats)).collect();
+        assert_eq!(rows, [
+            ("P01", Interface::Nl, &stats(2, 2, 1.5, 100.0, 45.0)),
+            ("P01", Interface::Draw, &stats(1, 1, 1.0, 100.0, 50.0)),
+            ("P02", Interface::Nl, &stats(1, 0, 3.0, 0.0, 120.0)),
+        ]);
+    }
+
+    #[test]
+    fn the_last_mark_of_a_trial_decides_it() {
+        let trials = session_trials(&three_sessions()[2]);
+        assert_eq!(trials.marked[0].mark, TrialMark::Success);
+        assert_eq!(trials.marked[0].time_s, 50.0);
+    }
+
+    #[test]
+    fn sessions_without_marks_give_an_empty_table() {
+        let unmarked = session("d.jsonl", "P03", Interface::Prog, vec![(0, 1, Event::TrialStart), (10, 1, proposal(1))]);
+        let table = StudyTable::from_sessions(&[unmarked]);
+        assert!(table.is_empty());
+        assert_eq!(table.unmarked_trials, 1);
+    }
+
+    #[test]
+    fn a_directory_without_logs_is_an_error_naming_it() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("notes.txt"), "not a log").unwrap();
+        let error = load_sessions(dir.path(), InvalidLogs::Fail).unwrap_err();
+        assert_eq!(error, StudyError::NoSessionLogs { dir: dir.path().display().to_string() });
+    }
+
+    #[test]
+    fn a_garbled_log_fails_the_load_or_is_skipped_and_reported() {
+        let dir = tempfile::tempdir().unwrap();
+        let good = crate::session::SessionLog::create(
+            dir.path(),
+            crate::session::SessionInfo { participant: "P01".into(), interface: Interface::Nl, first_trial: 1, scene: "bartender".into() },
+        )
+        .unwrap();
+        let garbled = dir.path().join("garbled.jsonl");
+        std::fs::write(&garbled, "{\"t_ms\": oops\n{}\n").unwrap();
+
+        let error = load_sessions(dir.path(), InvalidLogs::Fail).unwrap_err();
+        assert!(error.to_string().contains("garbled.jsonl, line 1"), "{error}");
+
+        let loaded = load_sessions(dir.path(), InvalidLogs::Skip).unwrap();
+        assert_eq!(loaded.sessions.len(), 1);
+        assert_eq!(loaded.sessions[0].path, good.path());
+        assert_eq!(loaded.skipped.len(), 1);
+        assert!(loaded.skipped[0].to_string().contains("garbled.jsonl"));
+    }
+}
