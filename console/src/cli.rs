@@ -28,4 +28,6 @@ pub enum Command {
     Study(crate::commands::study::StudyArgs),
     /// The simulated Panda as a stand-alone ROS 2 node (FollowJointTrajectory + /joint_states).
     SimPanda(crate::commands::sim_panda::SimPandaArgs),
+    /// The synthetic dataset: generate it from a seed, or draw samples of it.
+    Data(crate::commands::data::DataArgs),
 }

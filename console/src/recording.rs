@@ -28,13 +28,13 @@
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-use reshaper::{Scene, Trajectory};
 use rerun::external::re_uri::ProxyUri;
 use rerun::sink::{FileSink, GrpcSink, LogSink};
 use rerun::{
     Color, LineStrips3D, Points3D, RecordingStream, RecordingStreamBuilder, Scalars, TextLog, TextLogLevel,
     ViewCoordinates,
 };
+use reshaper::{Scene, Trajectory};
 
 use crate::session::{CommandInput, Event, ExecutionResult, Record, TrialMark, Waypoint};
 
@@ -172,12 +172,14 @@ impl Recorder {
         self.stream.set_duration_secs("session_time", record.t_ms as f64 / 1000.0);
         self.stream.set_time_sequence("trial", i64::from(record.trial));
         match &record.event {
-            Event::SessionStart { scene, tool_version } => {
-                self.text(STUDY_ENTITY, TextLogLevel::INFO, format!(
+            Event::SessionStart { scene, tool_version } => self.text(
+                STUDY_ENTITY,
+                TextLogLevel::INFO,
+                format!(
                     "session of {} on {} (scene '{scene}', sayshape {tool_version})",
                     record.participant, record.interface
-                ))
-            }
+                ),
+            ),
             Event::TrialStart => self.text(STUDY_ENTITY, TextLogLevel::INFO, format!("trial {} started", record.trial)),
             Event::Command { input: CommandInput::Typed { text } } => {
                 self.text(COMMANDS_ENTITY, TextLogLevel::INFO, format!("typed: {text}"))
@@ -208,8 +210,12 @@ impl Recorder {
             Event::Safety { ok: false, violations } => {
                 self.text(SAFETY_ENTITY, TextLogLevel::WARN, format!("unsafe: {}", violations.join("; ")))
             }
-            Event::Confirm { iteration } => self.text(OPERATOR_ENTITY, TextLogLevel::INFO, format!("confirmed #{iteration}")),
-            Event::Reject { iteration } => self.text(OPERATOR_ENTITY, TextLogLevel::INFO, format!("rejected #{iteration}")),
+            Event::Confirm { iteration } => {
+                self.text(OPERATOR_ENTITY, TextLogLevel::INFO, format!("confirmed #{iteration}"))
+            }
+            Event::Reject { iteration } => {
+                self.text(OPERATOR_ENTITY, TextLogLevel::INFO, format!("rejected #{iteration}"))
+            }
             Event::Undo => self.text(OPERATOR_ENTITY, TextLogLevel::INFO, "undo".to_owned()),
             Event::Redo => self.text(OPERATOR_ENTITY, TextLogLevel::INFO, "redo".to_owned()),
             Event::Send { iteration, waypoints } => self.text(
@@ -224,9 +230,15 @@ impl Recorder {
                 match result {
                     ExecutionResult::Succeeded { duration_ms } => {
                         self.log(EXECUTION_DURATION_ENTITY, &Scalars::single(*duration_ms as f64 / 1000.0))?;
-                        self.text(ROBOT_ENTITY, TextLogLevel::INFO, format!("succeeded in {:.1} s", *duration_ms as f64 / 1000.0))
+                        self.text(
+                            ROBOT_ENTITY,
+                            TextLogLevel::INFO,
+                            format!("succeeded in {:.1} s", *duration_ms as f64 / 1000.0),
+                        )
                     }
-                    ExecutionResult::Failed { reason } => self.text(ROBOT_ENTITY, TextLogLevel::ERROR, format!("failed: {reason}")),
+                    ExecutionResult::Failed { reason } => {
+                        self.text(ROBOT_ENTITY, TextLogLevel::ERROR, format!("failed: {reason}"))
+                    }
                     ExecutionResult::Cancelled => self.text(ROBOT_ENTITY, TextLogLevel::WARN, "cancelled".to_owned()),
                     ExecutionResult::Refused { violations } => {
                         self.text(ROBOT_ENTITY, TextLogLevel::WARN, format!("refused: {}", violations.join("; ")))
@@ -262,9 +274,10 @@ impl Recorder {
             [table.min[0], table.min[1], 0.0],
         ];
         self.log_static(TABLE_ENTITY, &path_strip(&corners, &scene.name, SCENE_COLOR))?;
-        let centres = scene.objects.iter().map(|object| {
-            [object.position[0] as f32, object.position[1] as f32, (object.height / 2.0) as f32]
-        });
+        let centres = scene
+            .objects
+            .iter()
+            .map(|object| [object.position[0] as f32, object.position[1] as f32, (object.height / 2.0) as f32]);
         let labels = scene.objects.iter().map(|object| object.label.clone());
         let points = Points3D::new(centres)
             .with_radii(scene.objects.iter().map(|object| object.radius as f32))
@@ -386,24 +399,36 @@ mod tests {
             record(0, Event::SessionStart { scene: "bartender".into(), tool_version: "0.1.0".into() }),
             record(0, Event::TrialStart),
             record(1_000, Event::Command { input: CommandInput::Audio { file: "recordings/away.wav".into() } }),
-            record(2_000, Event::Transcript {
-                heard: "stay away from the crystal glass".into(),
-                corrected: "stay away from the crystal glasses".into(),
-                corrections: vec![NameCorrection { heard: "crystal glass".into(), corrected: "crystal glasses".into() }],
-            }),
-            record(2_500, Event::Proposal {
-                iteration: 1,
-                command: "stay away from the crystal glasses".into(),
-                original,
-                reshaped: reshaped.clone(),
-                target: "crystal glasses".into(),
-                similarity: 0.93,
-                timing: TimingMs { encode_ms: 11.0, decode_ms: 25.0, total_ms: 38.5 },
-            }),
+            record(
+                2_000,
+                Event::Transcript {
+                    heard: "stay away from the crystal glass".into(),
+                    corrected: "stay away from the crystal glasses".into(),
+                    corrections: vec![NameCorrection {
+                        heard: "crystal glass".into(),
+                        corrected: "crystal glasses".into(),
+                    }],
+                },
+            ),
+            record(
+                2_500,
+                Event::Proposal {
+                    iteration: 1,
+                    command: "stay away from the crystal glasses".into(),
+                    original,
+                    reshaped: reshaped.clone(),
+                    target: "crystal glasses".into(),
+                    similarity: 0.93,
+                    timing: TimingMs { encode_ms: 11.0, decode_ms: 25.0, total_ms: 38.5 },
+                },
+            ),
             record(2_600, Event::Safety { ok: true, violations: vec![] }),
             record(4_000, Event::Confirm { iteration: 1 }),
             record(4_100, Event::Send { iteration: 1, waypoints: reshaped.len() }),
-            record(9_000, Event::Outcome { result: ExecutionResult::Succeeded { duration_ms: 4_800 }, executed: reshaped }),
+            record(
+                9_000,
+                Event::Outcome { result: ExecutionResult::Succeeded { duration_ms: 4_800 }, executed: reshaped },
+            ),
             record(10_000, Event::TrialMarked { result: TrialMark::Success }),
             record(10_500, Event::SessionEnd),
         ]
@@ -444,8 +469,20 @@ mod tests {
         ] {
             assert!(printed.contains(&format!("/{entity}")), "{entity} is missing from `rerun rrd print`:\n{printed}");
         }
+        let proposal_chunks = run_rerun(&[
+            "rrd".as_ref(),
+            "print".as_ref(),
+            "-vv".as_ref(),
+            "--entity".as_ref(),
+            format!("/{PROPOSAL_ENTITY}").as_ref(),
+            path.as_os_str(),
+        ]);
+        let proposal_chunks = String::from_utf8_lossy(&proposal_chunks.stdout);
         for timeline in ["session_time", "iteration", "trial"] {
-            assert!(printed.contains(timeline), "timeline {timeline} is missing:\n{printed}");
+            assert!(
+                proposal_chunks.contains(&format!("index_name: {timeline}")),
+                "the proposal is not on the {timeline} timeline:\n{proposal_chunks}"
+            );
         }
     }
 
@@ -456,7 +493,10 @@ mod tests {
         let scene_path = scene.trajectory().unwrap().clone();
         let live = LiveViewer::Connect("ftp://127.0.0.1:9876".into());
         let error = Recorder::create(&dir.path().join("x.rrd"), &scene, &scene_path, &live).err().unwrap();
-        assert!(matches!(&error, RecordingError::Address { address, .. } if address == "ftp://127.0.0.1:9876"), "{error}");
+        assert!(
+            matches!(&error, RecordingError::Address { address, .. } if address == "ftp://127.0.0.1:9876"),
+            "{error}"
+        );
     }
 
     #[test]

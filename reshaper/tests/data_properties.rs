@@ -2,16 +2,23 @@
 
 use proptest::prelude::*;
 use reshaper::data::{
-    Bounds, Chomp, CommandClass, Generator, GeneratorConfig, Intensity, PlanarScene, Sample, SemanticGoal, centroid,
-    mean_displacement, min_clearance_to, resample_polyline,
+    Bounds, Chomp, CommandClass, Generator, GeneratorConfig, Intensity, PlanarScene, Sample,
+    SemanticGoal, centroid, mean_displacement, min_clearance_to, resample_polyline,
 };
 
 fn generator(seed: u64) -> Generator {
-    Generator::new(GeneratorConfig { samples: 15, seed, ..GeneratorConfig::default() }).unwrap()
+    Generator::new(GeneratorConfig {
+        samples: 15,
+        seed,
+        ..GeneratorConfig::default()
+    })
+    .unwrap()
 }
 
 fn samples(generator: &Generator) -> Vec<Sample> {
-    (0..generator.config().scene_count()).flat_map(|scene| generator.scene(scene).unwrap().0.samples).collect()
+    (0..generator.config().scene_count())
+        .flat_map(|scene| generator.scene(scene).unwrap().0.samples)
+        .collect()
 }
 
 fn planar_scene(sample: &Sample) -> PlanarScene {
@@ -31,6 +38,8 @@ proptest! {
         let generator = generator(seed);
         for sample in samples(&generator) {
             let scene = planar_scene(&sample);
+            let on_a_side = |p: &[f64; 2]| (p[0].abs() - 0.42).abs() < 1e-12 || (p[1].abs() - 0.42).abs() < 1e-12;
+            prop_assert!(on_a_side(&sample.original[0]) && on_a_side(sample.original.last().unwrap()));
             prop_assert_eq!(sample.reshaped[0], sample.original[0]);
             prop_assert_eq!(sample.reshaped.last(), sample.original.last());
             prop_assert_eq!(sample.reshaped.len(), generator.config().waypoints);
@@ -61,8 +70,7 @@ proptest! {
                     let (before, after) = (centroid(&sample.original), centroid(&sample.reshaped));
                     (after[0] - before[0]) * u[0] + (after[1] - before[1]) * u[1]
                 }
-                (class, None) => panic!("a {class} sample without a target"),
-                (class, Some(_)) => panic!("a {class} sample with a target"),
+                (class, target) => panic!("a {class} sample with target {target:?}"),
             };
             prop_assert!(change >= margin, "{} ({}): change {change} < {margin}", sample.phrase.text, sample.class);
         }
@@ -76,7 +84,8 @@ proptest! {
         for sample in samples(&generator) {
             let scene = planar_scene(&sample);
             let dense = config.planner.plan(&scene, config.chomp.points).unwrap();
-            prop_assert_eq!(&resample_polyline(&dense, config.waypoints), &sample.original);
+            let replanned = resample_polyline(&dense, config.waypoints);
+            prop_assert_eq!(&replanned, &sample.original, "{:?}", sample.objects);
             let displacement = |intensity: Intensity| {
                 let goal = SemanticGoal { class: sample.class, target: sample.target, intensity: intensity.weight() };
                 let outcome = chomp.optimise(&scene, &dense, &goal).unwrap();
@@ -107,9 +116,16 @@ fn closer_commands_never_enter_their_target_even_at_full_strength() {
         let scene = planar_scene(&sample);
         let dense = config.planner.plan(&scene, config.chomp.points).unwrap();
         for target in 0..scene.objects.len() {
-            let goal = SemanticGoal { class: CommandClass::Closer, target: Some(target), intensity: 1.5 };
+            let goal = SemanticGoal {
+                class: CommandClass::Closer,
+                target: Some(target),
+                intensity: 1.5,
+            };
             let outcome = chomp.optimise(&scene, &dense, &goal).unwrap();
-            assert!(scene.path_clearance(&outcome.path) > 0.0, "closer to {target} entered an object");
+            assert!(
+                scene.path_clearance(&outcome.path) > 0.0,
+                "closer to {target} entered an object"
+            );
             tried += 1;
         }
     }

@@ -22,7 +22,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     let plain = TranscriberOptions::plain();
     let mut configurations = vec![("plain whisper, full window".to_string(), plain.clone())];
-    for padding in [0, 32, 64, 128, 256] {
+    for padding in [64, 256] {
         configurations.push((
             format!("fit window +{padding}"),
             TranscriberOptions { window: EncoderWindow::FitToClip { padding }, ..plain.clone() },
@@ -33,7 +33,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     configurations.push(("default window + command prompt".into(), TranscriberOptions { command_prompt: true, ..windowed.clone() }));
     configurations.push(("default window + scene prompt".into(), TranscriberOptions { scene_prompt: true, ..windowed.clone() }));
     configurations.push(("default window + snapping".into(), TranscriberOptions { snap_to_scene: true, ..windowed.clone() }));
-    configurations.push(("full window, all scene tricks".into(), TranscriberOptions { window: EncoderWindow::Full, ..TranscriberOptions::default() }));
     configurations.push(("defaults".into(), TranscriberOptions::default()));
 
     println!("{:<36} {:>7} {:>8} {:>9}", "configuration", "WER %", "target %", "mean ms");

@@ -21,6 +21,13 @@ const POSITIONS_PER_SECOND: f32 = 50.0;
 /// to this many samples (1.1 s).
 const MIN_SAMPLES: usize = 17_600;
 
+/// Decoded tokens allowed per second of speech, on top of [`BASE_TOKENS`]: about twice what a
+/// quick speaker needs, so a decoder stuck repeating itself stops early instead of running on to
+/// 220 tokens at every fallback temperature.
+const TOKENS_PER_SECOND: f32 = 8.0;
+/// Decoded tokens allowed for any clip.
+const BASE_TOKENS: f32 = 10.0;
+
 /// How much of whisper's 30 s encoder window is computed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 pub enum EncoderWindow {
@@ -217,6 +224,10 @@ impl Transcriber {
     fn run_whisper(&mut self, speech: &[f32], prompt: &str, audio_ctx: i32) -> Result<String, SpeechError> {
         let mut params = bare_params(self.options.threads);
         params.set_audio_ctx(audio_ctx);
+        let seconds = speech.len() as f32 / WHISPER_SAMPLE_RATE as f32;
+        params.set_max_tokens((BASE_TOKENS + TOKENS_PER_SECOND * seconds).ceil() as i32);
+        // Timestamp tokens stay on: with a shortened window they are what lets whisper see the
+        // end of the speech; without them it repeats the command until the token limit.
         params.set_single_segment(true);
         params.set_suppress_nst(true);
         if !prompt.is_empty() {
@@ -244,7 +255,6 @@ pub(crate) fn bare_params<'a, 'b>(threads: usize) -> FullParams<'a, 'b> {
     let mut params = FullParams::new(SamplingStrategy::Greedy { best_of: 1 });
     params.set_n_threads(threads.clamp(1, i32::MAX as usize) as i32);
     params.set_language(Some("en"));
-    params.set_no_timestamps(true);
     params.set_no_context(true);
     params.set_print_progress(false);
     params.set_print_realtime(false);

@@ -11,7 +11,9 @@
 use sayshape_e2e::{fixture, run_err, run_ok, sayshape};
 
 fn export(format: &str) -> (String, String) {
-    let output = run_ok(sayshape().args(["study", "export", "--format", format, "--sessions"]).arg(fixture("sessions/bartender")));
+    let output = run_ok(
+        sayshape().args(["study", "export", "--format", format, "--sessions"]).arg(fixture("sessions/bartender")),
+    );
     (String::from_utf8(output.stdout).unwrap(), String::from_utf8(output.stderr).unwrap())
 }
 
@@ -63,7 +65,11 @@ fn out_writes_the_export_to_a_file_instead_of_stdout() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("study.csv");
     let output = run_ok(
-        sayshape().args(["study", "export", "--format", "csv", "--sessions"]).arg(fixture("sessions/bartender")).arg("--out").arg(&out),
+        sayshape()
+            .args(["study", "export", "--format", "csv", "--sessions"])
+            .arg(fixture("sessions/bartender"))
+            .arg("--out")
+            .arg(&out),
     );
     assert!(output.stdout.is_empty());
     assert!(std::fs::read_to_string(&out).unwrap().starts_with("scope,participant,interface,"));
@@ -71,7 +77,8 @@ fn out_writes_the_export_to_a_file_instead_of_stdout() {
 
 #[test]
 fn a_garbled_log_fails_the_export_naming_file_and_line() {
-    let stderr = run_err(sayshape().args(["study", "export", "--format", "md", "--sessions"]).arg(fixture("sessions/garbled")));
+    let stderr =
+        run_err(sayshape().args(["study", "export", "--format", "md", "--sessions"]).arg(fixture("sessions/garbled")));
     assert!(stderr.contains("P03_prog_20260504T120000Z.jsonl, line 4: not a session record"), "{stderr}");
     assert_eq!(stderr.lines().count(), 1, "{stderr}");
 }
@@ -79,7 +86,9 @@ fn a_garbled_log_fails_the_export_naming_file_and_line() {
 #[test]
 fn skip_invalid_leaves_a_garbled_log_out_and_names_it() {
     let output = run_ok(
-        sayshape().args(["study", "export", "--format", "csv", "--skip-invalid", "--sessions"]).arg(fixture("sessions/garbled")),
+        sayshape()
+            .args(["study", "export", "--format", "csv", "--skip-invalid", "--sessions"])
+            .arg(fixture("sessions/garbled")),
     );
     let stderr = String::from_utf8(output.stderr).unwrap();
     assert!(stderr.contains("warning: skipped:") && stderr.contains("P03_prog_20260504T120000Z.jsonl"), "{stderr}");
@@ -91,12 +100,16 @@ fn skip_invalid_leaves_a_garbled_log_out_and_names_it() {
 fn a_directory_without_session_logs_is_an_error_naming_it() {
     let dir = tempfile::tempdir().unwrap();
     let stderr = run_err(sayshape().args(["study", "export", "--format", "csv", "--sessions"]).arg(dir.path()));
-    assert!(stderr.contains("no session logs (*.jsonl) in") && stderr.contains(&dir.path().display().to_string()), "{stderr}");
+    assert!(
+        stderr.contains("no session logs (*.jsonl) in") && stderr.contains(&dir.path().display().to_string()),
+        "{stderr}"
+    );
 }
 
 #[test]
 fn a_missing_directory_is_an_error_naming_it() {
-    let stderr = run_err(sayshape().args(["study", "export", "--format", "csv", "--sessions", "/nonexistent/sessions"]));
+    let stderr =
+        run_err(sayshape().args(["study", "export", "--format", "csv", "--sessions", "/nonexistent/sessions"]));
     assert!(stderr.contains("cannot list session logs in /nonexistent/sessions"), "{stderr}");
 }
 

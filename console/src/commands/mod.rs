@@ -1,6 +1,7 @@
 //! One module per subcommand; `dispatch` routes a parsed command line to it.
 
 pub mod console;
+pub mod data;
 pub mod models;
 pub mod train;
 pub mod eval;
@@ -21,5 +22,6 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Transcribe(args)) => transcribe::run(args),
         Some(Command::Study(args)) => study::run(args),
         Some(Command::SimPanda(args)) => sim_panda::run(args),
+        Some(Command::Data(args)) => data::run(args),
     }
 }

@@ -188,7 +188,7 @@ impl TrainObserver for Progress {
     }
 
     fn on_validation(&mut self, point: &HistoryPoint, improved: bool) {
-        self.bar.println(format!(
+        let line = format!(
             "step {:>6}  train {:.3e}/{:.3e}  validation {:.3e}/{:.3e}  generation mse {:.3e}{}  ({:.0} s)",
             point.step,
             point.train_loss,
@@ -198,7 +198,13 @@ impl TrainObserver for Progress {
             point.validation_generation_mse,
             if improved { "  best" } else { "" },
             point.elapsed_s,
-        ));
+        );
+        // A hidden bar (output not a terminal, e.g. a log file) drops `println`.
+        if self.bar.is_hidden() {
+            eprintln!("{line}");
+        } else {
+            self.bar.println(line);
+        }
     }
 }
 

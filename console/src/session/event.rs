@@ -319,10 +319,16 @@ mod tests {
             Event::Undo,
             Event::Redo,
             Event::Send { iteration: 2, waypoints: 40 },
-            Event::Outcome { result: ExecutionResult::Succeeded { duration_ms: 4200 }, executed: vec![[0.3, -0.2, 0.2]] },
+            Event::Outcome {
+                result: ExecutionResult::Succeeded { duration_ms: 4200 },
+                executed: vec![[0.3, -0.2, 0.2]],
+            },
             Event::Outcome { result: ExecutionResult::Failed { reason: "goal rejected".into() }, executed: vec![] },
             Event::Outcome { result: ExecutionResult::Cancelled, executed: vec![] },
-            Event::Outcome { result: ExecutionResult::Refused { violations: vec!["too fast".into()] }, executed: vec![] },
+            Event::Outcome {
+                result: ExecutionResult::Refused { violations: vec!["too fast".into()] },
+                executed: vec![],
+            },
             Event::TrialMarked { result: TrialMark::Failure },
             Event::SessionEnd,
         ];

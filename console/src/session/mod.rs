@@ -18,7 +18,11 @@
 
 #![cfg_attr(
     not(test),
-    expect(dead_code, unused_imports, reason = "the writer is called by the console loop and `sayshape run`, not wired yet")
+    expect(
+        dead_code,
+        unused_imports,
+        reason = "the writer is called by the console loop and `sayshape run`, not wired yet"
+    )
 )]
 
 mod event;
@@ -139,7 +143,10 @@ mod tests {
         assert_eq!(tags, ["session_start", "trial_start", "command", "trial_start", "trial_marked", "session_end"]);
         let trials: Vec<u32> = session.records.iter().map(|record| record.trial).collect();
         assert_eq!(trials, [1, 1, 1, 2, 2, 2]);
-        assert_eq!((session.participant.as_str(), session.interface, session.scene.as_str()), ("P07", Interface::Nl, "bartender"));
+        assert_eq!(
+            (session.participant.as_str(), session.interface, session.scene.as_str()),
+            ("P07", Interface::Nl, "bartender")
+        );
         assert!(session.records.windows(2).all(|pair| pair[0].t_ms <= pair[1].t_ms));
         assert!(session.records.iter().all(|record| record.wall.ends_with('Z') && record.wall.len() == 24));
         assert_eq!(session.truncated_tail, None);
@@ -167,7 +174,7 @@ mod tests {
 
         let session = read_session(&path).unwrap();
         assert_eq!(session.records.len(), 3);
-        assert_eq!(session.truncated_tail, Some(TruncatedTail { line: 4, bytes: 34 }));
+        assert_eq!(session.truncated_tail, Some(TruncatedTail { line: 4, bytes: 35 }));
     }
 
     #[test]

@@ -39,8 +39,8 @@ pub struct TruncatedTail {
 /// must name the same participant and interface.
 pub fn read_session(path: &Path) -> Result<SessionFile, SessionLogError> {
     let shown = path.display().to_string();
-    let bytes =
-        std::fs::read(path).map_err(|error| SessionLogError::Read { path: shown.clone(), reason: error.to_string() })?;
+    let bytes = std::fs::read(path)
+        .map_err(|error| SessionLogError::Read { path: shown.clone(), reason: error.to_string() })?;
     let mut records = Vec::new();
     let mut truncated_tail = None;
     let mut lines = bytes.split(|&byte| byte == b'\n').enumerate().peekable();

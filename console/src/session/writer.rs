@@ -176,7 +176,12 @@ mod tests {
     #[test]
     fn the_recording_sits_next_to_the_log() {
         let dir = tempfile::tempdir().unwrap();
-        let info = SessionInfo { participant: "P07".into(), interface: Interface::Draw, first_trial: 3, scene: "bartender".into() };
+        let info = SessionInfo {
+            participant: "P07".into(),
+            interface: Interface::Draw,
+            first_trial: 3,
+            scene: "bartender".into(),
+        };
         let log = SessionLog::create(dir.path(), info).unwrap();
         assert_eq!(log.recording_path(), log.path().with_extension("rrd"));
         assert!(log.path().file_name().unwrap().to_str().unwrap().starts_with("P07_draw_"));

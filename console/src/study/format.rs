@@ -11,7 +11,8 @@ Iterations: proposals up to and including the last confirmed one (all proposals 
 Time: from the trial's start to its mark, in seconds. Per group: average iterations and average time are \
 means over its marked trials; success rate % is 100 × successes / trials.";
 
-const CSV_HEADER: &str = "scope,participant,interface,trials,successes,average_iterations,success_rate_percent,average_time_s";
+const CSV_HEADER: &str =
+    "scope,participant,interface,trials,successes,average_iterations,success_rate_percent,average_time_s";
 
 impl StudyTable {
     /// One CSV table: a row per interface (`scope` = `interface`, empty `participant`), then a row
@@ -40,12 +41,21 @@ impl StudyTable {
     pub fn to_markdown(&self) -> String {
         let mut md = String::from("# Study results\n\n");
         let trials = self.marked_trials();
-        let _ = write!(md, "{} session log{}, {trials} marked trial{}", self.sessions, plural(self.sessions), plural(trials));
+        let _ = write!(
+            md,
+            "{} session log{}, {trials} marked trial{}",
+            self.sessions,
+            plural(self.sessions),
+            plural(trials)
+        );
         if self.unmarked_trials > 0 {
-            let _ = write!(md, " ({} unmarked trial{} not counted)", self.unmarked_trials, plural(self.unmarked_trials));
+            let _ =
+                write!(md, " ({} unmarked trial{} not counted)", self.unmarked_trials, plural(self.unmarked_trials));
         }
         md.push_str(".[^definitions]\n\n## Per interface\n\n");
-        md.push_str("| Interface | Trials | Avg. iterations | Success rate % | Avg. time (s) |\n|---|---:|---:|---:|---:|\n");
+        md.push_str(
+            "| Interface | Trials | Avg. iterations | Success rate % | Avg. time (s) |\n|---|---:|---:|---:|---:|\n",
+        );
         for row in &self.interfaces {
             let _ = writeln!(md, "| {} | {} |", row.interface.display_name(), markdown_stats(&row.stats));
         }
@@ -139,7 +149,8 @@ mod tests {
 
     #[test]
     fn json_holds_both_tables_with_named_fields() {
-        let json: serde_json::Value = serde_json::from_str(&StudyTable::from_sessions(&three_sessions()).to_json()).unwrap();
+        let json: serde_json::Value =
+            serde_json::from_str(&StudyTable::from_sessions(&three_sessions()).to_json()).unwrap();
         assert_eq!(json["sessions"], 3);
         assert_eq!(json["unmarked_trials"], 1);
         assert_eq!(json["interfaces"][1]["interface"], "draw");

@@ -71,7 +71,8 @@ pub struct LoadedSessions {
 
 /// Reads every `*.jsonl` file directly in `dir`.
 pub fn load_sessions(dir: &Path, invalid: InvalidLogs) -> Result<LoadedSessions, StudyError> {
-    let list_error = |error: std::io::Error| StudyError::ReadDir { dir: dir.display().to_string(), reason: error.to_string() };
+    let list_error =
+        |error: std::io::Error| StudyError::ReadDir { dir: dir.display().to_string(), reason: error.to_string() };
     let mut paths = Vec::new();
     for entry in std::fs::read_dir(dir).map_err(list_error)? {
         let path = entry.map_err(list_error)?.path();
@@ -134,7 +135,8 @@ struct TrialState {
 pub fn session_trials(session: &SessionFile) -> SessionTrials {
     let mut trials: BTreeMap<u32, TrialState> = BTreeMap::new();
     for record in &session.records {
-        let state = trials.entry(record.trial).or_insert_with(|| TrialState { start_ms: record.t_ms, ..TrialState::default() });
+        let state =
+            trials.entry(record.trial).or_insert_with(|| TrialState { start_ms: record.t_ms, ..TrialState::default() });
         match &record.event {
             Event::Proposal { .. } => state.proposals += 1,
             Event::Confirm { .. } => state.accepted = state.proposals,
@@ -282,7 +284,12 @@ pub(crate) mod tests {
     use crate::session::{Record, TimingMs};
 
     /// A session log built by hand: `(t_ms, trial, event)` per record after the `session_start`.
-    pub(crate) fn session(name: &str, participant: &str, interface: Interface, events: Vec<(u64, u32, Event)>) -> SessionFile {
+    pub(crate) fn session(
+        name: &str,
+        participant: &str,
+        interface: Interface,
+        events: Vec<(u64, u32, Event)>,
+    ) -> SessionFile {
         let start = (0, 1, Event::SessionStart { scene: "bartender".into(), tool_version: "0.1.0".into() });
         let records = std::iter::once(start)
             .chain(events)
@@ -329,37 +336,52 @@ pub(crate) mod tests {
     /// - P01/draw trial 1: accept the 1st, marked failure at 45 s then corrected to success at 50 s.
     pub(crate) fn three_sessions() -> Vec<SessionFile> {
         vec![
-            session("a.jsonl", "P01", Interface::Nl, vec![
-                (0, 1, Event::TrialStart),
-                (10_000, 1, proposal(1)),
-                (12_000, 1, Event::Reject { iteration: 1 }),
-                (20_000, 1, proposal(2)),
-                (22_000, 1, Event::Confirm { iteration: 2 }),
-                (23_000, 1, Event::Send { iteration: 2, waypoints: 3 }),
-                (60_000, 1, mark(TrialMark::Success)),
-                (61_000, 2, Event::TrialStart),
-                (70_000, 2, proposal(1)),
-                (71_000, 2, Event::Confirm { iteration: 1 }),
-                (80_000, 2, proposal(2)),
-                (91_000, 2, mark(TrialMark::Success)),
-                (92_000, 2, Event::SessionEnd),
-            ]),
-            session("b.jsonl", "P02", Interface::Nl, vec![
-                (0, 1, Event::TrialStart),
-                (5_000, 1, proposal(1)),
-                (6_000, 1, proposal(2)),
-                (7_000, 1, proposal(3)),
-                (120_000, 1, mark(TrialMark::Failure)),
-                (121_000, 2, Event::TrialStart),
-                (125_000, 2, proposal(1)),
-            ]),
-            session("c.jsonl", "P01", Interface::Draw, vec![
-                (0, 1, Event::TrialStart),
-                (8_000, 1, proposal(1)),
-                (9_000, 1, Event::Confirm { iteration: 1 }),
-                (45_000, 1, mark(TrialMark::Failure)),
-                (50_000, 1, mark(TrialMark::Success)),
-            ]),
+            session(
+                "a.jsonl",
+                "P01",
+                Interface::Nl,
+                vec![
+                    (0, 1, Event::TrialStart),
+                    (10_000, 1, proposal(1)),
+                    (12_000, 1, Event::Reject { iteration: 1 }),
+                    (20_000, 1, proposal(2)),
+                    (22_000, 1, Event::Confirm { iteration: 2 }),
+                    (23_000, 1, Event::Send { iteration: 2, waypoints: 3 }),
+                    (60_000, 1, mark(TrialMark::Success)),
+                    (61_000, 2, Event::TrialStart),
+                    (70_000, 2, proposal(1)),
+                    (71_000, 2, Event::Confirm { iteration: 1 }),
+                    (80_000, 2, proposal(2)),
+                    (91_000, 2, mark(TrialMark::Success)),
+                    (92_000, 2, Event::SessionEnd),
+                ],
+            ),
+            session(
+                "b.jsonl",
+                "P02",
+                Interface::Nl,
+                vec![
+                    (0, 1, Event::TrialStart),
+                    (5_000, 1, proposal(1)),
+                    (6_000, 1, proposal(2)),
+                    (7_000, 1, proposal(3)),
+                    (120_000, 1, mark(TrialMark::Failure)),
+                    (121_000, 2, Event::TrialStart),
+                    (125_000, 2, proposal(1)),
+                ],
+            ),
+            session(
+                "c.jsonl",
+                "P01",
+                Interface::Draw,
+                vec![
+                    (0, 1, Event::TrialStart),
+                    (8_000, 1, proposal(1)),
+                    (9_000, 1, Event::Confirm { iteration: 1 }),
+                    (45_000, 1, mark(TrialMark::Failure)),
+                    (50_000, 1, mark(TrialMark::Success)),
+                ],
+            ),
         ]
     }
 
@@ -387,7 +409,10 @@ pub(crate) mod tests {
         assert!((nl.average_iterations - 2.0).abs() < 1e-12);
         assert!((nl.success_rate_percent - 200.0 / 3.0).abs() < 1e-9);
         assert!((nl.average_time_s - 70.0).abs() < 1e-12);
-        assert_eq!(table.interfaces[1], InterfaceRow { interface: Interface::Draw, stats: stats(1, 1, 1.0, 100.0, 50.0) });
+        assert_eq!(
+            table.interfaces[1],
+            InterfaceRow { interface: Interface::Draw, stats: stats(1, 1, 1.0, 100.0, 50.0) }
+        );
         assert_eq!(table.marked_trials(), 4);
     }
 
@@ -396,11 +421,14 @@ pub(crate) mod tests {
         let table = StudyTable::from_sessions(&three_sessions());
         let rows: Vec<(&str, Interface, &Stats)> =
             table.participants.iter().map(|row| (row.participant.as_str(), row.interface, &row.stats)).collect();
-        assert_eq!(rows, [
-            ("P01", Interface::Nl, &stats(2, 2, 1.5, 100.0, 45.0)),
-            ("P01", Interface::Draw, &stats(1, 1, 1.0, 100.0, 50.0)),
-            ("P02", Interface::Nl, &stats(1, 0, 3.0, 0.0, 120.0)),
-        ]);
+        assert_eq!(
+            rows,
+            [
+                ("P01", Interface::Nl, &stats(2, 2, 1.5, 100.0, 45.0)),
+                ("P01", Interface::Draw, &stats(1, 1, 1.0, 100.0, 50.0)),
+                ("P02", Interface::Nl, &stats(1, 0, 3.0, 0.0, 120.0)),
+            ]
+        );
     }
 
     #[test]
@@ -412,7 +440,8 @@ pub(crate) mod tests {
 
     #[test]
     fn sessions_without_marks_give_an_empty_table() {
-        let unmarked = session("d.jsonl", "P03", Interface::Prog, vec![(0, 1, Event::TrialStart), (10, 1, proposal(1))]);
+        let unmarked =
+            session("d.jsonl", "P03", Interface::Prog, vec![(0, 1, Event::TrialStart), (10, 1, proposal(1))]);
         let table = StudyTable::from_sessions(&[unmarked]);
         assert!(table.is_empty());
         assert_eq!(table.unmarked_trials, 1);
@@ -431,7 +460,12 @@ pub(crate) mod tests {
         let dir = tempfile::tempdir().unwrap();
         let good = crate::session::SessionLog::create(
             dir.path(),
-            crate::session::SessionInfo { participant: "P01".into(), interface: Interface::Nl, first_trial: 1, scene: "bartender".into() },
+            crate::session::SessionInfo {
+                participant: "P01".into(),
+                interface: Interface::Nl,
+                first_trial: 1,
+                scene: "bartender".into(),
+            },
         )
         .unwrap();
         let garbled = dir.path().join("garbled.jsonl");

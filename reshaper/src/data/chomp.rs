@@ -141,7 +141,11 @@ impl Chomp {
         ];
         for (name, value) in positive {
             if !(value > 0.0 && value.is_finite()) {
-                return Err(ChompError::BadParameter { name, value, expected: "positive and finite" });
+                return Err(ChompError::BadParameter {
+                    name,
+                    value,
+                    expected: "positive and finite",
+                });
             }
         }
         for (name, value) in [
@@ -150,11 +154,19 @@ impl Chomp {
             ("direction_weight", params.direction_weight),
         ] {
             if !(value >= 0.0 && value.is_finite()) {
-                return Err(ChompError::BadParameter { name, value, expected: "non-negative and finite" });
+                return Err(ChompError::BadParameter {
+                    name,
+                    value,
+                    expected: "non-negative and finite",
+                });
             }
         }
         if params.step_size > 1.0 {
-            return Err(ChompError::BadParameter { name: "step_size", value: params.step_size, expected: "at most 1" });
+            return Err(ChompError::BadParameter {
+                name: "step_size",
+                value: params.step_size,
+                expected: "at most 1",
+            });
         }
         if !(3..=1000).contains(&params.points) {
             return Err(ChompError::BadParameter {
@@ -164,7 +176,11 @@ impl Chomp {
             });
         }
         if params.max_iterations == 0 {
-            return Err(ChompError::BadParameter { name: "max_iterations", value: 0.0, expected: "at least 1" });
+            return Err(ChompError::BadParameter {
+                name: "max_iterations",
+                value: 0.0,
+                expected: "at least 1",
+            });
         }
         let n = params.points - 2;
         let mut metric_inverse = vec![0.0; n * n];
@@ -174,7 +190,10 @@ impl Chomp {
                 metric_inverse[i * n + j] = a * ((n + 1) as f64 - b) / (n + 1) as f64;
             }
         }
-        Ok(Chomp { params, metric_inverse })
+        Ok(Chomp {
+            params,
+            metric_inverse,
+        })
     }
 
     /// The parameters.
@@ -195,7 +214,13 @@ impl Chomp {
         let target = match (goal.class.has_target(), goal.target) {
             (true, Some(index)) if index < scene.objects.len() => Some(index),
             (false, _) => None,
-            _ => return Err(ChompError::BadTarget { class: goal.class, target: goal.target, objects: scene.objects.len() }),
+            _ => {
+                return Err(ChompError::BadTarget {
+                    class: goal.class,
+                    target: goal.target,
+                    objects: scene.objects.len(),
+                });
+            }
         };
         let p = &self.params;
         let original = resample_polyline(initial, p.points);
@@ -221,7 +246,11 @@ impl Chomp {
                 step[i] = [scale * s[0], scale * s[1]];
                 largest = largest.max(step[i][0].hypot(step[i][1]));
             }
-            let shrink = if largest > p.max_step { p.max_step / largest } else { 1.0 };
+            let shrink = if largest > p.max_step {
+                p.max_step / largest
+            } else {
+                1.0
+            };
             for (point, s) in path[1..=n].iter_mut().zip(&step) {
                 point[0] -= shrink * s[0];
                 point[1] -= shrink * s[1];
@@ -231,7 +260,12 @@ impl Chomp {
                 break;
             }
         }
-        Ok(ChompOutcome { path, original, iterations, converged })
+        Ok(ChompOutcome {
+            path,
+            original,
+            iterations,
+            converged,
+        })
     }
 
     /// The gradient of the whole cost at the interior waypoints of `path`.
@@ -248,8 +282,12 @@ impl Chomp {
     ) {
         let p = &self.params;
         let delta = |t: usize| [path[t][0] - original[t][0], path[t][1] - original[t][1]];
-        let semantic_weight =
-            goal.intensity * if goal.class.has_target() { p.distance_weight } else { p.direction_weight };
+        let semantic_weight = goal.intensity
+            * if goal.class.has_target() {
+                p.distance_weight
+            } else {
+                p.direction_weight
+            };
         let direction = goal.class.direction();
         for (index, g) in out.iter_mut().enumerate() {
             let t = index + 1;
@@ -262,7 +300,10 @@ impl Chomp {
             ];
             // Obstacles: |x'| [(I − x̂'x̂'ᵀ) ∇c − c κ] dt.
             let x = path[t];
-            let velocity = [(path[t + 1][0] - path[t - 1][0]) / (2.0 * dt), (path[t + 1][1] - path[t - 1][1]) / (2.0 * dt)];
+            let velocity = [
+                (path[t + 1][0] - path[t - 1][0]) / (2.0 * dt),
+                (path[t + 1][1] - path[t - 1][1]) / (2.0 * dt),
+            ];
             let speed = velocity[0].hypot(velocity[1]);
             if p.obstacle_weight > 0.0 && speed > 1e-12 {
                 let (cost, grad) = self.obstacle_cost(scene, &x);
@@ -290,10 +331,18 @@ impl Chomp {
                     let length = away[0].hypot(away[1]).max(1e-12);
                     let edge = length - object.radius;
                     if edge < p.distance_radius {
-                        let magnitude = (1.0 - edge.max(0.0) / p.distance_radius) / p.distance_radius;
+                        let magnitude =
+                            (1.0 - edge.max(0.0) / p.distance_radius) / p.distance_radius;
                         // Further: descending pushes away; closer: descending pulls in.
-                        let sign = if goal.class == CommandClass::Further { -1.0 } else { 1.0 };
-                        [sign * magnitude * away[0] / length, sign * magnitude * away[1] / length]
+                        let sign = if goal.class == CommandClass::Further {
+                            -1.0
+                        } else {
+                            1.0
+                        };
+                        [
+                            sign * magnitude * away[0] / length,
+                            sign * magnitude * away[1] / length,
+                        ]
                     } else {
                         [0.0, 0.0]
                     }
@@ -319,7 +368,10 @@ impl Chomp {
             let (c, slope) = if distance < 0.0 {
                 (-distance + epsilon / 2.0, -1.0)
             } else {
-                ((distance - epsilon).powi(2) / (2.0 * epsilon), (distance - epsilon) / epsilon)
+                (
+                    (distance - epsilon).powi(2) / (2.0 * epsilon),
+                    (distance - epsilon) / epsilon,
+                )
             };
             cost += c;
             grad[0] += slope * normal[0];
@@ -327,7 +379,10 @@ impl Chomp {
         };
         for object in &scene.objects {
             let length = distance2(x, &object.centre).max(1e-12);
-            let normal = [(x[0] - object.centre[0]) / length, (x[1] - object.centre[1]) / length];
+            let normal = [
+                (x[0] - object.centre[0]) / length,
+                (x[1] - object.centre[1]) / length,
+            ];
             add(length - object.radius, normal);
         }
         let b = &scene.bounds;
@@ -346,7 +401,11 @@ mod tests {
 
     fn scene() -> PlanarScene {
         PlanarScene {
-            objects: vec![PlanarObject { label: "jug".into(), centre: [0.0, 0.12], radius: 0.07 }],
+            objects: vec![PlanarObject {
+                label: "jug".into(),
+                centre: [0.0, 0.12],
+                radius: 0.07,
+            }],
             bounds: Bounds::MAP,
             start: [-0.4, 0.0],
             goal: [0.4, 0.0],
@@ -354,18 +413,30 @@ mod tests {
     }
 
     fn line() -> Vec<Point2> {
-        (0..40).map(|i| [-0.4 + 0.8 * i as f64 / 39.0, 0.0]).collect()
+        (0..40)
+            .map(|i| [-0.4 + 0.8 * i as f64 / 39.0, 0.0])
+            .collect()
     }
 
     #[test]
     fn the_metric_inverse_inverts_the_finite_difference_metric() {
-        let chomp = Chomp::new(ChompParams { points: 7, ..ChompParams::default() }).unwrap();
+        let chomp = Chomp::new(ChompParams {
+            points: 7,
+            ..ChompParams::default()
+        })
+        .unwrap();
         let n: usize = 5;
         for i in 0..n {
             for j in 0..n {
                 let product: f64 = (0..n)
                     .map(|k| {
-                        let a = if i == k { 2.0 } else if i.abs_diff(k) == 1 { -1.0 } else { 0.0 };
+                        let a = if i == k {
+                            2.0
+                        } else if i.abs_diff(k) == 1 {
+                            -1.0
+                        } else {
+                            0.0
+                        };
                         a * chomp.metric_inverse[k * n + j]
                     })
                     .sum();
@@ -377,7 +448,11 @@ mod tests {
     #[test]
     fn without_a_push_the_original_is_kept() {
         let chomp = Chomp::new(ChompParams::default()).unwrap();
-        let goal = SemanticGoal { class: CommandClass::Left, target: None, intensity: 0.0 };
+        let goal = SemanticGoal {
+            class: CommandClass::Left,
+            target: None,
+            intensity: 0.0,
+        };
         let outcome = chomp.optimise(&scene(), &line(), &goal).unwrap();
         assert!(outcome.converged);
         assert_eq!(outcome.path, outcome.original);
@@ -389,11 +464,18 @@ mod tests {
         let jug = &scene().objects[0];
         let before = min_clearance_to(&line(), jug);
         for (class, sign) in [(CommandClass::Further, 1.0), (CommandClass::Closer, -1.0)] {
-            let goal = SemanticGoal { class, target: Some(0), intensity: 1.5 };
+            let goal = SemanticGoal {
+                class,
+                target: Some(0),
+                intensity: 1.5,
+            };
             let outcome = chomp.optimise(&scene(), &line(), &goal).unwrap();
             assert!(outcome.converged, "{class} did not converge");
             let after = min_clearance_to(&outcome.path, jug);
-            assert!(sign * (after - before) > 0.01, "{class}: {before} -> {after}");
+            assert!(
+                sign * (after - before) > 0.01,
+                "{class}: {before} -> {after}"
+            );
             assert!(after > 0.0);
             assert_eq!(outcome.path[0], [-0.4, 0.0]);
             assert_eq!(outcome.path[39], [0.4, 0.0]);
@@ -403,7 +485,11 @@ mod tests {
     #[test]
     fn a_direction_moves_the_centroid_that_way() {
         let chomp = Chomp::new(ChompParams::default()).unwrap();
-        let goal = SemanticGoal { class: CommandClass::Back, target: None, intensity: 1.0 };
+        let goal = SemanticGoal {
+            class: CommandClass::Back,
+            target: None,
+            intensity: 1.0,
+        };
         let outcome = chomp.optimise(&scene(), &line(), &goal).unwrap();
         assert!(centroid(&outcome.path)[1] < -0.02);
     }
@@ -411,14 +497,22 @@ mod tests {
     #[test]
     fn a_closer_goal_without_target_is_an_error() {
         let chomp = Chomp::new(ChompParams::default()).unwrap();
-        let goal = SemanticGoal { class: CommandClass::Closer, target: Some(3), intensity: 1.0 };
+        let goal = SemanticGoal {
+            class: CommandClass::Closer,
+            target: Some(3),
+            intensity: 1.0,
+        };
         let error = chomp.optimise(&scene(), &line(), &goal).unwrap_err();
         assert!(error.to_string().contains("Some(3)"), "{error}");
     }
 
     #[test]
     fn a_zero_clearance_is_rejected_by_name() {
-        let error = Chomp::new(ChompParams { clearance: 0.0, ..ChompParams::default() }).unwrap_err();
+        let error = Chomp::new(ChompParams {
+            clearance: 0.0,
+            ..ChompParams::default()
+        })
+        .unwrap_err();
         assert!(error.to_string().contains("clearance = 0"), "{error}");
     }
 }

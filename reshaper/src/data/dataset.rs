@@ -15,7 +15,8 @@ use super::language::{CommandClass, Intensity, LabelGenerator};
 pub const FORMAT: &str = "sayshape-synthetic/1";
 
 /// The generator's version: the crate version and the generator algorithm's revision.
-pub const GENERATOR_VERSION: &str = concat!("reshaper ", env!("CARGO_PKG_VERSION"), ", data generator 1");
+pub const GENERATOR_VERSION: &str =
+    concat!("reshaper ", env!("CARGO_PKG_VERSION"), ", data generator 1");
 
 /// A map-level split.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
@@ -48,7 +49,7 @@ impl Split {
 
 impl fmt::Display for Split {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
+        f.pad(self.name())
     }
 }
 
@@ -76,18 +77,28 @@ pub struct SplitFractions {
 
 impl Default for SplitFractions {
     fn default() -> Self {
-        SplitFractions { validation: 0.1, test: 0.1, novel: 0.1 }
+        SplitFractions {
+            validation: 0.1,
+            test: 0.1,
+            novel: 0.1,
+        }
     }
 }
 
 impl SplitFractions {
     /// Checks that each share is in [0, 1) and that training keeps a share.
     pub fn validate(&self) -> Result<(), DataError> {
-        for (name, value) in
-            [("splits.validation", self.validation), ("splits.test", self.test), ("splits.novel", self.novel)]
-        {
+        for (name, value) in [
+            ("splits.validation", self.validation),
+            ("splits.test", self.test),
+            ("splits.novel", self.novel),
+        ] {
             if !(0.0..1.0).contains(&value) {
-                return Err(DataError::BadParameter { name, value, expected: "0 <= share < 1" });
+                return Err(DataError::BadParameter {
+                    name,
+                    value,
+                    expected: "0 <= share < 1",
+                });
             }
         }
         let held_out = self.validation + self.test + self.novel;
@@ -207,12 +218,19 @@ impl SplitData {
     }
 
     fn push(&mut self, sample: &Sample) {
-        let flat = |path: &[[f64; 2]]| path.iter().flat_map(|p| [p[0] as f32, p[1] as f32]).collect::<Vec<_>>();
+        let flat = |path: &[[f64; 2]]| {
+            path.iter()
+                .flat_map(|p| [p[0] as f32, p[1] as f32])
+                .collect::<Vec<_>>()
+        };
         self.original.extend(flat(&sample.original));
         self.reshaped.extend(flat(&sample.reshaped));
         for slot in 0..self.max_objects {
             match sample.objects.get(slot) {
-                Some(o) => self.objects.extend([o.centre[0] as f32, o.centre[1] as f32, o.radius as f32]),
+                Some(o) => {
+                    self.objects
+                        .extend([o.centre[0] as f32, o.centre[1] as f32, o.radius as f32])
+                }
                 None => self.objects.extend([0.0; 3]),
             }
         }
@@ -256,7 +274,10 @@ impl SplitData {
 
     fn path(&self, data: &[f32], index: usize) -> Vec<[f64; 2]> {
         let row = 2 * self.waypoints;
-        data[index * row..(index + 1) * row].chunks_exact(2).map(|p| [p[0] as f64, p[1] as f64]).collect()
+        data[index * row..(index + 1) * row]
+            .chunks_exact(2)
+            .map(|p| [p[0] as f64, p[1] as f64])
+            .collect()
     }
 
     /// Sample `index`'s real objects as `(x, y, radius)`.
@@ -273,7 +294,9 @@ impl SplitData {
     pub fn object_mask(&self) -> Vec<f32> {
         self.object_count
             .iter()
-            .flat_map(|&count| (0..self.max_objects).map(move |slot| if slot < count as usize { 1.0 } else { 0.0 }))
+            .flat_map(|&count| {
+                (0..self.max_objects).map(move |slot| if slot < count as usize { 1.0 } else { 0.0 })
+            })
             .collect()
     }
 
@@ -294,7 +317,10 @@ impl SplitData {
 
     /// Samples per command class name.
     pub fn class_counts(&self) -> BTreeMap<String, usize> {
-        let mut counts: BTreeMap<String, usize> = CommandClass::ALL.iter().map(|c| (c.name().to_string(), 0)).collect();
+        let mut counts: BTreeMap<String, usize> = CommandClass::ALL
+            .iter()
+            .map(|c| (c.name().to_string(), 0))
+            .collect();
         for record in &self.records {
             *counts.entry(record.class.name().to_string()).or_default() += 1;
         }
@@ -366,8 +392,15 @@ impl Dataset {
 
     fn assemble(generator: &Generator, scenes: &[SceneSamples]) -> Dataset {
         let config = *generator.config();
-        let mut splits: BTreeMap<Split, SplitData> =
-            Split::ALL.iter().map(|&s| (s, SplitData::empty(config.waypoints, config.scene.max_objects))).collect();
+        let mut splits: BTreeMap<Split, SplitData> = Split::ALL
+            .iter()
+            .map(|&s| {
+                (
+                    s,
+                    SplitData::empty(config.waypoints, config.scene.max_objects),
+                )
+            })
+            .collect();
         let mut scene_counts: BTreeMap<Split, usize> = BTreeMap::new();
         for scene in scenes {
             *scene_counts.entry(scene.split).or_default() += 1;
@@ -382,10 +415,14 @@ impl Dataset {
                 for (class, count) in &class_counts {
                     *per_class.entry(class.clone()).or_default() += count;
                 }
-                let mut per_intensity: BTreeMap<String, usize> =
-                    Intensity::ALL.iter().map(|i| (i.name().to_string(), 0)).collect();
+                let mut per_intensity: BTreeMap<String, usize> = Intensity::ALL
+                    .iter()
+                    .map(|i| (i.name().to_string(), 0))
+                    .collect();
                 for record in &data.records {
-                    *per_intensity.entry(record.intensity.name().to_string()).or_default() += 1;
+                    *per_intensity
+                        .entry(record.intensity.name().to_string())
+                        .or_default() += 1;
                 }
                 let summary = SplitSummary {
                     samples: data.len(),
@@ -408,7 +445,11 @@ impl Dataset {
             rejected_commands: scenes.iter().map(|s| s.rejected_commands).sum(),
             train_classes: vocabulary.train_classes.len(),
             novel_classes: vocabulary.novel_classes.len(),
-            templates: LabelGenerator.templates().into_iter().map(|(id, novel)| (id.to_string(), novel)).collect(),
+            templates: LabelGenerator
+                .templates()
+                .into_iter()
+                .map(|(id, novel)| (id.to_string(), novel))
+                .collect(),
         };
         Dataset { manifest, splits }
     }
@@ -423,12 +464,15 @@ impl Dataset {
     pub fn write(&self, dir: impl AsRef<Path>) -> Result<(), DataError> {
         let dir = dir.as_ref();
         std::fs::create_dir_all(dir).map_err(|e| DataError::io(dir, e))?;
-        let manifest = serde_json::to_string_pretty(&self.manifest).expect("a manifest always serialises");
+        let manifest =
+            serde_json::to_string_pretty(&self.manifest).expect("a manifest always serialises");
         let path = dir.join("manifest.json");
         std::fs::write(&path, manifest + "\n").map_err(|e| DataError::io(&path, e))?;
         for (split, data) in &self.splits {
             let path = dir.join(format!("{split}.safetensors"));
-            let tensors = data.tensors(&Device::Cpu).map_err(|e| DataError::format(&path, e))?;
+            let tensors = data
+                .tensors(&Device::Cpu)
+                .map_err(|e| DataError::format(&path, e))?;
             let named: std::collections::HashMap<&str, Tensor> = [
                 ("original", tensors.original),
                 ("reshaped", tensors.reshaped),
@@ -440,7 +484,8 @@ impl Dataset {
             ]
             .into_iter()
             .collect();
-            candle_core::safetensors::save(&named, &path).map_err(|e| DataError::format(&path, e))?;
+            candle_core::safetensors::save(&named, &path)
+                .map_err(|e| DataError::format(&path, e))?;
             let mut lines = String::new();
             for record in &data.records {
                 lines.push_str(&serde_json::to_string(record).expect("a record always serialises"));
@@ -457,11 +502,16 @@ impl Dataset {
         let dir = dir.as_ref();
         let path = dir.join("manifest.json");
         let text = std::fs::read_to_string(&path).map_err(|e| DataError::io(&path, e))?;
-        let manifest: Manifest = serde_json::from_str(&text).map_err(|e| DataError::format(&path, e))?;
+        let manifest: Manifest =
+            serde_json::from_str(&text).map_err(|e| DataError::format(&path, e))?;
         if manifest.format != FORMAT {
-            return Err(DataError::format(&path, format!("format is {:?}, expected {FORMAT:?}", manifest.format)));
+            return Err(DataError::format(
+                &path,
+                format!("format is {:?}, expected {FORMAT:?}", manifest.format),
+            ));
         }
-        let (waypoints, max_objects) = (manifest.config.waypoints, manifest.config.scene.max_objects);
+        let (waypoints, max_objects) =
+            (manifest.config.waypoints, manifest.config.scene.max_objects);
         let mut splits = BTreeMap::new();
         for split in Split::ALL {
             let path = dir.join(format!("{split}.jsonl"));
@@ -476,9 +526,12 @@ impl Dataset {
                 .collect::<Result<Vec<_>, _>>()?;
             let n = records.len();
             let path = dir.join(format!("{split}.safetensors"));
-            let tensors = candle_core::safetensors::load(&path, &Device::Cpu).map_err(|e| DataError::format(&path, e))?;
+            let tensors = candle_core::safetensors::load(&path, &Device::Cpu)
+                .map_err(|e| DataError::format(&path, e))?;
             let array = |name: &str, dtype: DType, shape: &[usize]| -> Result<Tensor, DataError> {
-                let tensor = tensors.get(name).ok_or_else(|| DataError::format(&path, format!("no array {name:?}")))?;
+                let tensor = tensors
+                    .get(name)
+                    .ok_or_else(|| DataError::format(&path, format!("no array {name:?}")))?;
                 if tensor.dtype() != dtype || tensor.dims() != shape {
                     return Err(DataError::format(
                         &path,
@@ -489,7 +542,9 @@ impl Dataset {
                         ),
                     ));
                 }
-                Ok(tensor.flatten_all().map_err(|e| DataError::format(&path, e))?)
+                tensor
+                    .flatten_all()
+                    .map_err(|e| DataError::format(&path, e))
             };
             let f32s = |t: Tensor| t.to_vec1::<f32>().map_err(|e| DataError::format(&path, e));
             let u32s = |t: Tensor| t.to_vec1::<u32>().map_err(|e| DataError::format(&path, e));
@@ -507,8 +562,15 @@ impl Dataset {
                 intensity: f32s(array("intensity", DType::F32, &[n])?)?,
                 records,
             };
-            if let Some(bad) = data.object_count.iter().position(|&c| c as usize > max_objects) {
-                return Err(DataError::format(&path, format!("sample {bad} has more than {max_objects} objects")));
+            if let Some(bad) = data
+                .object_count
+                .iter()
+                .position(|&c| c as usize > max_objects)
+            {
+                return Err(DataError::format(
+                    &path,
+                    format!("sample {bad} has more than {max_objects} objects"),
+                ));
             }
             splits.insert(split, data);
         }

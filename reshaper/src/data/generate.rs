@@ -19,7 +19,8 @@ use super::astar::GridPlanner;
 use super::chomp::{Chomp, ChompParams, SemanticGoal};
 use super::dataset::{Split, SplitFractions};
 use super::geometry::{
-    Bounds, PlanarObject, PlanarScene, centroid, distance2, mean_displacement, min_clearance_to, resample_polyline,
+    Bounds, PlanarObject, PlanarScene, centroid, distance2, mean_displacement, min_clearance_to,
+    resample_polyline,
 };
 use super::language::{CommandClass, Intensity, LabelGenerator, Phrase, Vocabulary};
 use crate::frame::Point2;
@@ -30,8 +31,7 @@ const SCENE_ATTEMPTS: usize = 500;
 const COMMAND_ATTEMPTS: usize = 30;
 /// Attempts at placing one object before the scene is redrawn.
 const PLACEMENT_ATTEMPTS: usize = 100;
-/// Direction commands nearly along the start-to-goal line (|cos| above this) only slide
-/// waypoints along the path, so they are not drawn.
+/// Direction commands nearly along the start-to-goal line (|cos| above this) are not drawn.
 const MAX_DIRECTION_ALIGNMENT: f64 = 0.8;
 
 /// How random scenes are drawn (model units).
@@ -118,7 +118,11 @@ impl GeneratorConfig {
     /// Checks every parameter, naming the first bad one.
     pub fn validate(&self) -> Result<(), DataError> {
         let bad = |name: &'static str, value: f64, expected: &'static str| {
-            Err(DataError::BadParameter { name, value, expected })
+            Err(DataError::BadParameter {
+                name,
+                value,
+                expected,
+            })
         };
         let s = &self.scene;
         if self.samples == 0 {
@@ -137,25 +141,37 @@ impl GeneratorConfig {
             return bad("effect_margin", self.effect_margin, "0 <= margin < 0.2");
         }
         if s.min_objects == 0 || s.min_objects > s.max_objects {
-            return bad("scene.min_objects", s.min_objects as f64, "1 <= min_objects <= max_objects");
+            return bad(
+                "scene.min_objects",
+                s.min_objects as f64,
+                "1 <= min_objects <= max_objects",
+            );
         }
         if s.max_objects > 16 {
             return bad("scene.max_objects", s.max_objects as f64, "at most 16");
         }
         if !(s.min_radius > 0.0 && s.min_radius <= s.max_radius && s.max_radius <= 0.2) {
-            return bad("scene.min_radius", s.min_radius, "0 < min_radius <= max_radius <= 0.2");
+            return bad(
+                "scene.min_radius",
+                s.min_radius,
+                "0 < min_radius <= max_radius <= 0.2",
+            );
         }
         for (name, value) in [
             ("scene.min_gap", s.min_gap),
             ("scene.endpoint_clearance", s.endpoint_clearance),
             ("scene.near_distance", s.near_distance),
         ] {
-            if !(value >= 0.0 && value < 0.5) {
+            if !(0.0..0.5).contains(&value) {
                 return bad(name, value, "0 <= value < 0.5");
             }
         }
         if !(s.endpoint_offset > 0.0 && s.endpoint_offset < 0.5) {
-            return bad("scene.endpoint_offset", s.endpoint_offset, "0 < offset < 0.5");
+            return bad(
+                "scene.endpoint_offset",
+                s.endpoint_offset,
+                "0 < offset < 0.5",
+            );
         }
         self.splits.validate()?;
         self.planner.validate()?;
@@ -285,7 +301,9 @@ impl Generator {
     /// The samples of scene `index` (the last scene holds the remainder).
     pub fn scene(&self, index: usize) -> Result<(SceneSamples, StageTimes), DataError> {
         let config = &self.config;
-        let wanted = config.samples_per_scene.min(config.samples - index * config.samples_per_scene);
+        let wanted = config
+            .samples_per_scene
+            .min(config.samples - index * config.samples_per_scene);
         let split = config.splits.split_of(index);
         let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
         rng.set_stream(index as u64);
@@ -300,7 +318,9 @@ impl Generator {
                 continue;
             };
             let clock = Instant::now();
-            let labels = self.vocabulary.draw_labels(&mut rng, scene.objects.len(), split == Split::Novel);
+            let labels =
+                self.vocabulary
+                    .draw_labels(&mut rng, scene.objects.len(), split == Split::Novel);
             for (object, label) in scene.objects.iter_mut().zip(labels) {
                 object.label = label;
             }
@@ -310,23 +330,39 @@ impl Generator {
             let mut rejected_commands = 0;
             while samples.len() < wanted && rejected_commands < COMMAND_ATTEMPTS * wanted {
                 match self.command(&mut rng, &scene, &dense, &original, split, &mut times) {
-                    Some(sample) => samples.push(Sample { scene: index, ..sample }),
+                    Some(sample) => samples.push(Sample {
+                        scene: index,
+                        ..sample
+                    }),
                     None => rejected_commands += 1,
                 }
             }
             if samples.len() == wanted {
-                let scene = SceneSamples { scene: index, split, samples, rejected_scenes, rejected_commands };
+                let scene = SceneSamples {
+                    scene: index,
+                    split,
+                    samples,
+                    rejected_scenes,
+                    rejected_commands,
+                };
                 return Ok((scene, times));
             }
             rejected_scenes += 1;
         }
-        Err(DataError::Exhausted { scene: index, attempts: SCENE_ATTEMPTS })
+        Err(DataError::Exhausted {
+            scene: index,
+            attempts: SCENE_ATTEMPTS,
+        })
     }
 
     /// A random scene and its dense A* path, or `None` when it is unusable.
     fn draw_planned_scene(&self, rng: &mut ChaCha8Rng) -> Option<(PlanarScene, Vec<Point2>)> {
         let scene = draw_scene(rng, &self.config.scene)?;
-        let dense = self.config.planner.plan(&scene, self.config.chomp.points).ok()?;
+        let dense = self
+            .config
+            .planner
+            .plan(&scene, self.config.chomp.points)
+            .ok()?;
         (scene.path_clearance(&dense) <= self.config.scene.near_distance).then_some((scene, dense))
     }
 
@@ -343,7 +379,19 @@ impl Generator {
         let config = &self.config;
         let clock = Instant::now();
         let class = if rng.random_bool(config.direction_share) {
-            *CommandClass::ALL[2..].choose(rng)?
+            // Directions nearly along the start-to-goal line only slide waypoints along the path.
+            let (s, g) = (scene.start, scene.goal);
+            let length = distance2(&s, &g).max(1e-12);
+            let across: Vec<CommandClass> = CommandClass::ALL[2..]
+                .iter()
+                .copied()
+                .filter(|c| {
+                    let u = c.direction().unwrap_or([0.0, 0.0]);
+                    (((g[0] - s[0]) * u[0] + (g[1] - s[1]) * u[1]) / length).abs()
+                        <= MAX_DIRECTION_ALIGNMENT
+                })
+                .collect();
+            *across.choose(rng)?
         } else if rng.random_bool(0.5) {
             CommandClass::Closer
         } else {
@@ -363,24 +411,21 @@ impl Generator {
         } else {
             None
         };
-        if let Some(u) = class.direction() {
-            let (s, g) = (scene.start, scene.goal);
-            let length = distance2(&s, &g).max(1e-12);
-            let along = ((g[0] - s[0]) * u[0] + (g[1] - s[1]) * u[1]) / length;
-            if along.abs() > MAX_DIRECTION_ALIGNMENT {
-                times.labels += clock.elapsed();
-                return None;
-            }
-        }
         let object_name = target.map_or("", |i| scene.objects[i].label.as_str());
-        let phrase = self.labels.phrase(rng, class, intensity, object_name, split == Split::Novel);
+        let phrase = self
+            .labels
+            .phrase(rng, class, intensity, object_name, split == Split::Novel);
         times.labels += clock.elapsed();
 
         let clock = Instant::now();
         let mut displacements = Vec::with_capacity(3);
         let mut chosen = None;
-        for level in neighbours(intensity) {
-            let goal = SemanticGoal { class, target, intensity: level.weight() };
+        for &level in neighbours(intensity) {
+            let goal = SemanticGoal {
+                class,
+                target,
+                intensity: level.weight(),
+            };
             let outcome = self.chomp.optimise(scene, dense, &goal).ok()?;
             if !outcome.converged {
                 times.chomp += clock.elapsed();
@@ -394,7 +439,14 @@ impl Generator {
         let outcome = chosen?;
         let reshaped = resample_polyline(&outcome.path, config.waypoints);
         let accepted = displacements.windows(2).all(|w| w[0] < w[1])
-            && satisfies(scene, original, &reshaped, class, target, config.effect_margin)
+            && satisfies(
+                scene,
+                original,
+                &reshaped,
+                class,
+                target,
+                config.effect_margin,
+            )
             && scene.path_clearance(&outcome.path) > 0.0
             && scene.path_clearance(&reshaped) > 0.0
             && reshaped.iter().all(|p| scene.bounds.contains(p));
@@ -466,16 +518,30 @@ pub fn draw_scene(rng: &mut impl Rng, params: &SceneParams) -> Option<PlanarScen
     for _ in 0..count {
         let placed = (0..PLACEMENT_ATTEMPTS).find_map(|_| {
             let radius = rng.random_range(params.min_radius..=params.max_radius);
-            let centre = [rng.random_range(-limit..=limit), rng.random_range(-limit..=limit)];
-            let apart = objects.iter().all(|o| distance2(&o.centre, &centre) >= o.radius + radius + params.min_gap);
+            let centre = [
+                rng.random_range(-limit..=limit),
+                rng.random_range(-limit..=limit),
+            ];
+            let apart = objects
+                .iter()
+                .all(|o| distance2(&o.centre, &centre) >= o.radius + radius + params.min_gap);
             let clear_of_ends = [start, goal]
                 .iter()
                 .all(|end| distance2(end, &centre) >= radius + params.endpoint_clearance);
-            (apart && clear_of_ends).then(|| PlanarObject { label: String::new(), centre, radius })
+            (apart && clear_of_ends).then(|| PlanarObject {
+                label: String::new(),
+                centre,
+                radius,
+            })
         });
         objects.push(placed?);
     }
-    Some(PlanarScene { objects, bounds: Bounds::MAP, start, goal })
+    Some(PlanarScene {
+        objects,
+        bounds: Bounds::MAP,
+        start,
+        goal,
+    })
 }
 
 #[cfg(test)]
@@ -487,12 +553,16 @@ mod tests {
         let params = SceneParams::default();
         let mut rng = ChaCha8Rng::seed_from_u64(1);
         for _ in 0..200 {
-            let Some(scene) = draw_scene(&mut rng, &params) else { continue };
+            let Some(scene) = draw_scene(&mut rng, &params) else {
+                continue;
+            };
             assert!((params.min_objects..=params.max_objects).contains(&scene.objects.len()));
             for (i, a) in scene.objects.iter().enumerate() {
                 assert!((params.min_radius..=params.max_radius).contains(&a.radius));
                 for b in &scene.objects[i + 1..] {
-                    assert!(distance2(&a.centre, &b.centre) >= a.radius + b.radius + params.min_gap);
+                    assert!(
+                        distance2(&a.centre, &b.centre) >= a.radius + b.radius + params.min_gap
+                    );
                 }
             }
             let across = (scene.start[0] * scene.goal[0]).min(scene.start[1] * scene.goal[1]);
@@ -502,13 +572,23 @@ mod tests {
 
     #[test]
     fn a_zero_sample_config_is_rejected_by_name() {
-        let error = GeneratorConfig { samples: 0, ..GeneratorConfig::default() }.validate().unwrap_err();
+        let error = GeneratorConfig {
+            samples: 0,
+            ..GeneratorConfig::default()
+        }
+        .validate()
+        .unwrap_err();
         assert!(error.to_string().contains("samples"), "{error}");
     }
 
     #[test]
     fn a_scene_is_the_same_however_often_it_is_generated() {
-        let generator = Generator::new(GeneratorConfig { samples: 20, seed: 11, ..GeneratorConfig::default() }).unwrap();
+        let generator = Generator::new(GeneratorConfig {
+            samples: 20,
+            seed: 11,
+            ..GeneratorConfig::default()
+        })
+        .unwrap();
         let (first, _) = generator.scene(2).unwrap();
         let (second, _) = generator.scene(2).unwrap();
         assert_eq!(first, second);

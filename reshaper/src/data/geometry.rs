@@ -36,7 +36,10 @@ pub struct Bounds {
 
 impl Bounds {
     /// The whole model map, [-0.5, 0.5]².
-    pub const MAP: Bounds = Bounds { min: [-MAP_HALF_SIZE; 2], max: [MAP_HALF_SIZE; 2] };
+    pub const MAP: Bounds = Bounds {
+        min: [-MAP_HALF_SIZE; 2],
+        max: [MAP_HALF_SIZE; 2],
+    };
 
     /// Signed distance from `point` to the nearest edge (negative outside).
     pub fn signed_distance(&self, point: &Point2) -> f64 {
@@ -68,12 +71,17 @@ pub struct PlanarScene {
 impl PlanarScene {
     /// The smallest signed distance from `point` to any object (infinite without objects).
     pub fn clearance(&self, point: &Point2) -> f64 {
-        self.objects.iter().map(|o| o.signed_distance(point)).fold(f64::INFINITY, f64::min)
+        self.objects
+            .iter()
+            .map(|o| o.signed_distance(point))
+            .fold(f64::INFINITY, f64::min)
     }
 
     /// The smallest clearance of any point of `path` to any object.
     pub fn path_clearance(&self, path: &[Point2]) -> f64 {
-        path.iter().map(|p| self.clearance(p)).fold(f64::INFINITY, f64::min)
+        path.iter()
+            .map(|p| self.clearance(p))
+            .fold(f64::INFINITY, f64::min)
     }
 }
 
@@ -84,7 +92,9 @@ pub fn distance2(a: &Point2, b: &Point2) -> f64 {
 
 /// The smallest signed distance from any point of `path` to `object`'s edge.
 pub fn min_clearance_to(path: &[Point2], object: &PlanarObject) -> f64 {
-    path.iter().map(|p| object.signed_distance(p)).fold(f64::INFINITY, f64::min)
+    path.iter()
+        .map(|p| object.signed_distance(p))
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// The mean of the points of `path` (the origin for an empty path).
@@ -92,7 +102,9 @@ pub fn centroid(path: &[Point2]) -> Point2 {
     if path.is_empty() {
         return [0.0, 0.0];
     }
-    let sum = path.iter().fold([0.0, 0.0], |s, p| [s[0] + p[0], s[1] + p[1]]);
+    let sum = path
+        .iter()
+        .fold([0.0, 0.0], |s, p| [s[0] + p[0], s[1] + p[1]]);
     [sum[0] / path.len() as f64, sum[1] / path.len() as f64]
 }
 
@@ -106,14 +118,33 @@ pub fn mean_displacement(a: &[Point2], b: &[Point2]) -> f64 {
 
 /// `n` points evenly spaced by arc length along the polyline `path` (ends kept exactly).
 pub fn resample_polyline(path: &[Point2], n: usize) -> Vec<Point2> {
-    let trajectory = crate::trajectory::Trajectory::new(path.iter().map(|p| [p[0], p[1], 0.0]).collect());
-    trajectory.resample(n).waypoints().iter().map(|p| [p[0], p[1]]).collect()
+    let trajectory =
+        crate::trajectory::Trajectory::new(path.iter().map(|p| [p[0], p[1], 0.0]).collect());
+    trajectory
+        .resample(n)
+        .waypoints()
+        .iter()
+        .map(|p| [p[0], p[1]])
+        .collect()
 }
 
 /// `n` points evenly spaced along a centripetal Catmull-Rom spline through `path` (ends kept).
 pub fn resample_spline(path: &[Point2], n: usize) -> Vec<Point2> {
-    let trajectory = crate::trajectory::Trajectory::new(path.iter().map(|p| [p[0], p[1], 0.0]).collect());
-    trajectory.resample_smooth(n).waypoints().iter().map(|p| [p[0], p[1]]).collect()
+    let trajectory =
+        crate::trajectory::Trajectory::new(path.iter().map(|p| [p[0], p[1], 0.0]).collect());
+    let mut points: Vec<Point2> = trajectory
+        .resample_smooth(n)
+        .waypoints()
+        .iter()
+        .map(|p| [p[0], p[1]])
+        .collect();
+    // The spline's end points can differ from the input's in the last bit; restore them exactly.
+    if let (Some(first), Some(last), true) = (path.first(), path.last(), points.len() >= 2) {
+        let end = points.len() - 1;
+        points[0] = *first;
+        points[end] = *last;
+    }
+    points
 }
 
 #[cfg(test)]
@@ -122,7 +153,11 @@ mod tests {
 
     #[test]
     fn signed_distance_is_negative_inside_a_disc() {
-        let cup = PlanarObject { label: "cup".into(), centre: [0.1, 0.0], radius: 0.05 };
+        let cup = PlanarObject {
+            label: "cup".into(),
+            centre: [0.1, 0.0],
+            radius: 0.05,
+        };
         assert!((cup.signed_distance(&[0.1, 0.02]) + 0.03).abs() < 1e-12);
         assert!((cup.signed_distance(&[0.3, 0.0]) - 0.15).abs() < 1e-12);
     }
@@ -131,6 +166,14 @@ mod tests {
     fn map_bounds_distance_is_measured_to_the_nearest_edge() {
         assert!((Bounds::MAP.signed_distance(&[0.4, 0.0]) - 0.1).abs() < 1e-12);
         assert!(!Bounds::MAP.contains(&[0.0, -0.6]));
+    }
+
+    #[test]
+    fn spline_resampling_keeps_the_end_points_exactly() {
+        let path = [[-0.42, 0.1], [0.1, 0.2], [0.3, -0.1], [0.42, 0.35]];
+        let resampled = resample_spline(&path, 33);
+        assert_eq!(resampled[0], path[0]);
+        assert_eq!(resampled[32], path[3]);
     }
 
     #[test]

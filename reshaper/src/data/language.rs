@@ -49,7 +49,10 @@ impl CommandClass {
 
     /// The class's index in [`CommandClass::ALL`] (the dataset's `class` array).
     pub fn index(self) -> u32 {
-        CommandClass::ALL.iter().position(|c| *c == self).unwrap_or(0) as u32
+        CommandClass::ALL
+            .iter()
+            .position(|c| *c == self)
+            .unwrap_or(0) as u32
     }
 
     /// The class with this index.
@@ -88,7 +91,7 @@ impl CommandClass {
 
 impl fmt::Display for CommandClass {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
+        f.pad(self.name())
     }
 }
 
@@ -136,6 +139,8 @@ enum Slot {
     More,
     /// After the phrase: "hug the cup{ a bit}"; nothing for normal.
     Trailing,
+    /// After an article, before a comparative: "a {much} bigger"; nothing for normal.
+    Article,
     /// No intensity slot: the template only says normal-intensity commands.
     None,
 }
@@ -150,42 +155,162 @@ struct Template {
 }
 
 const fn t(id: &'static str, pattern: &'static str, slot: Slot, novel: bool) -> Template {
-    Template { id, pattern, slot, novel }
+    Template {
+        id,
+        pattern,
+        slot,
+        novel,
+    }
 }
 
 const CLOSER: &[Template] = &[
-    t("closer/paper-comparative", "{verb} {int} closer to the {obj}", Slot::Comparative, false),
-    t("closer/paper-distance", "keep a {int} smaller distance from the {obj}", Slot::Comparative, false),
-    t("closer/get-closer", "get {int} closer to the {obj}", Slot::Comparative, false),
-    t("closer/nearer", "move {int} nearer to the {obj}", Slot::Comparative, false),
+    t(
+        "closer/paper-comparative",
+        "{verb} {int} closer to the {obj}",
+        Slot::Comparative,
+        false,
+    ),
+    t(
+        "closer/paper-distance",
+        "keep a {int} smaller distance from the {obj}",
+        Slot::Article,
+        false,
+    ),
+    t(
+        "closer/get-closer",
+        "get {int} closer to the {obj}",
+        Slot::Comparative,
+        false,
+    ),
+    t(
+        "closer/nearer",
+        "move {int} nearer to the {obj}",
+        Slot::Comparative,
+        false,
+    ),
     t("closer/hug", "hug the {obj}{int}", Slot::Trailing, false),
-    t("closer/approach", "approach the {obj}{int}", Slot::Trailing, false),
-    t("closer/brush-past", "brush past the {obj}{int}", Slot::Trailing, true),
-    t("closer/less-room", "leave the {obj} {int} less room", Slot::Comparative, true),
-    t("closer/tighter", "swing {int} tighter around the {obj}", Slot::Comparative, true),
+    t(
+        "closer/approach",
+        "approach the {obj}{int}",
+        Slot::Trailing,
+        false,
+    ),
+    t(
+        "closer/brush-past",
+        "brush past the {obj}{int}",
+        Slot::Trailing,
+        true,
+    ),
+    t(
+        "closer/less-room",
+        "leave the {obj} {int} less room",
+        Slot::Comparative,
+        true,
+    ),
+    t(
+        "closer/tighter",
+        "swing {int} tighter around the {obj}",
+        Slot::Comparative,
+        true,
+    ),
 ];
 
 const FURTHER: &[Template] = &[
-    t("further/paper-comparative", "{verb} {int} further away from the {obj}", Slot::Comparative, false),
-    t("further/paper-distance", "keep a {int} bigger distance from the {obj}", Slot::Comparative, false),
-    t("further/steer-clear", "steer clear of the {obj}{int}", Slot::Trailing, false),
-    t("further/farther", "move {int} farther from the {obj}", Slot::Comparative, false),
-    t("further/avoid", "avoid the {obj}{int}", Slot::Trailing, false),
-    t("further/more-space", "keep {int} space from the {obj}", Slot::More, false),
-    t("further/more-room", "give the {obj} {int} room", Slot::More, true),
-    t("further/wider", "swing {int} wider around the {obj}", Slot::Comparative, true),
-    t("further/stay-away", "stay away from the {obj}{int}", Slot::Trailing, true),
+    t(
+        "further/paper-comparative",
+        "{verb} {int} further away from the {obj}",
+        Slot::Comparative,
+        false,
+    ),
+    t(
+        "further/paper-distance",
+        "keep a {int} bigger distance from the {obj}",
+        Slot::Article,
+        false,
+    ),
+    t(
+        "further/steer-clear",
+        "steer clear of the {obj}{int}",
+        Slot::Trailing,
+        false,
+    ),
+    t(
+        "further/farther",
+        "move {int} farther from the {obj}",
+        Slot::Comparative,
+        false,
+    ),
+    t(
+        "further/avoid",
+        "avoid the {obj}{int}",
+        Slot::Trailing,
+        false,
+    ),
+    t(
+        "further/more-space",
+        "keep {int} space from the {obj}",
+        Slot::More,
+        false,
+    ),
+    t(
+        "further/more-room",
+        "give the {obj} {int} room",
+        Slot::More,
+        true,
+    ),
+    t(
+        "further/wider",
+        "swing {int} wider around the {obj}",
+        Slot::Comparative,
+        true,
+    ),
+    t(
+        "further/stay-away",
+        "stay away from the {obj}{int}",
+        Slot::Trailing,
+        true,
+    ),
 ];
 
 const DIRECTION: &[Template] = &[
-    t("direction/paper-stay", "stay on the {dir}", Slot::None, false),
+    t(
+        "direction/paper-stay",
+        "stay on the {dir}",
+        Slot::None,
+        false,
+    ),
     t("direction/paper-go", "go to the {dir}", Slot::None, false),
     t("direction/paper-bare", "{dir}", Slot::None, false),
-    t("direction/more-to", "move {int} to the {dir}", Slot::More, false),
-    t("direction/shift", "shift the path {int} to the {dir}", Slot::More, false),
-    t("direction/keep-to", "keep {int} to the {dir}", Slot::More, false),
-    t("direction/veer", "veer {int} towards the {dir}", Slot::More, true),
-    t("direction/favour", "favour the {dir} side{int}", Slot::Trailing, true),
+    t(
+        "direction/more-to",
+        "move {int} to the {dir}",
+        Slot::More,
+        false,
+    ),
+    t(
+        "direction/shift",
+        "shift the path {int} to the {dir}",
+        Slot::More,
+        false,
+    ),
+    t(
+        "direction/keep-to",
+        "keep {int} to the {dir}",
+        Slot::More,
+        false,
+    ),
+    t(
+        "direction/veer",
+        "veer {int} towards the {dir}",
+        Slot::More,
+        true,
+    ),
+    t(
+        "direction/favour",
+        "favour the {dir} side{int}",
+        Slot::Trailing,
+        true,
+    ),
 ];
 
 const VERBS: &[&str] = &["stay", "pass", "walk", "drive"];
@@ -214,6 +339,16 @@ const MORE: &[(Intensity, &str, bool)] = &[
     (Intensity::Much, "a lot more", false),
     (Intensity::Much, "far more", false),
     (Intensity::Much, "way more", true),
+];
+
+const ARTICLE: &[(Intensity, &str, bool)] = &[
+    (Intensity::ABit, "slightly", false),
+    (Intensity::ABit, "somewhat", true),
+    (Intensity::Normal, "", false),
+    (Intensity::Much, "much", false),
+    (Intensity::Much, "far", false),
+    (Intensity::Much, "very much", false),
+    (Intensity::Much, "way", true),
 ];
 
 const TRAILING: &[(Intensity, &str, bool)] = &[
@@ -265,28 +400,53 @@ impl Vocabulary {
             if line.trim().is_empty() {
                 continue;
             }
-            let malformed = || VocabularyError::Malformed { line: number + 1, text: line.to_string() };
+            let malformed = || VocabularyError::Malformed {
+                line: number + 1,
+                text: line.to_string(),
+            };
             let (id, names) = line.split_once('\t').ok_or_else(malformed)?;
             let id: u32 = id.trim().parse().map_err(|_| malformed())?;
-            let names: Vec<String> =
-                names.split('|').map(str::trim).filter(|n| !n.is_empty()).map(String::from).collect();
+            let names: Vec<String> = names
+                .split('|')
+                .map(str::trim)
+                .filter(|n| !n.is_empty())
+                .map(String::from)
+                .collect();
             if names.is_empty() {
                 return Err(malformed());
             }
-            if id % 10 == 7 { novel.push(names) } else { train_classes.push(names) }
+            if id % 10 == 7 {
+                novel.push(names)
+            } else {
+                train_classes.push(names)
+            }
         }
-        let train_names: std::collections::HashSet<&String> = train_classes.iter().flatten().collect();
+        let train_names: std::collections::HashSet<&String> =
+            train_classes.iter().flatten().collect();
         let novel_classes = novel
             .iter()
-            .map(|names| names.iter().filter(|n| !train_names.contains(n)).cloned().collect::<Vec<_>>())
+            .map(|names| {
+                names
+                    .iter()
+                    .filter(|n| !train_names.contains(n))
+                    .cloned()
+                    .collect::<Vec<_>>()
+            })
             .filter(|names| !names.is_empty())
             .collect();
-        Ok(Vocabulary { train_classes, novel_classes })
+        Ok(Vocabulary {
+            train_classes,
+            novel_classes,
+        })
     }
 
     /// `count` distinct object names from distinct classes of the chosen part.
     pub fn draw_labels(&self, rng: &mut impl Rng, count: usize, novel: bool) -> Vec<String> {
-        let classes = if novel { &self.novel_classes } else { &self.train_classes };
+        let classes = if novel {
+            &self.novel_classes
+        } else {
+            &self.train_classes
+        };
         let mut labels: Vec<String> = Vec::with_capacity(count);
         let chosen = rand::seq::index::sample(rng, classes.len(), count.min(classes.len()));
         for class in chosen.iter() {
@@ -335,20 +495,38 @@ impl LabelGenerator {
             CommandClass::Further => FURTHER,
             _ => DIRECTION,
         };
-        let usable = |template: &&Template| intensity == Intensity::Normal || template.slot != Slot::None;
-        let known: Vec<&Template> = templates.iter().filter(|t| !t.novel).filter(usable).collect();
-        let novel: Vec<&Template> = templates.iter().filter(|t| t.novel).filter(usable).collect();
-        let pool = if allow_novel && !novel.is_empty() && rng.random_bool(0.5) { &novel } else { &known };
+        let usable =
+            |template: &&Template| intensity == Intensity::Normal || template.slot != Slot::None;
+        let known: Vec<&Template> = templates
+            .iter()
+            .filter(|t| !t.novel)
+            .filter(usable)
+            .collect();
+        let novel: Vec<&Template> = templates
+            .iter()
+            .filter(|t| t.novel)
+            .filter(usable)
+            .collect();
+        let pool = if allow_novel && !novel.is_empty() && rng.random_bool(0.5) {
+            &novel
+        } else {
+            &known
+        };
         let template = **pool.choose(rng).expect("every class has a usable template");
         let words = match template.slot {
             Slot::Comparative => COMPARATIVE,
             Slot::More => MORE,
             Slot::Trailing => TRAILING,
+            Slot::Article => ARTICLE,
             Slot::None => &[(Intensity::Normal, "", false)][..],
         };
-        let options: Vec<&(Intensity, &str, bool)> =
-            words.iter().filter(|(i, _, novel)| *i == intensity && (allow_novel || !novel)).collect();
-        let &(_, word, novel_word) = *options.choose(rng).expect("every slot has words for every intensity");
+        let options: Vec<&(Intensity, &str, bool)> = words
+            .iter()
+            .filter(|(i, _, novel)| *i == intensity && (allow_novel || !novel))
+            .collect();
+        let &(_, word, novel_word) = *options
+            .choose(rng)
+            .expect("every slot has words for every intensity");
         let verb = *VERBS.choose(rng).expect("verbs exist");
         let text = template
             .pattern
@@ -357,12 +535,21 @@ impl LabelGenerator {
             .replace("{obj}", object)
             .replace("{dir}", class.name());
         let text = text.split_whitespace().collect::<Vec<_>>().join(" ");
-        Phrase { text, template: template.id.to_string(), novel_phrasing: template.novel || novel_word }
+        Phrase {
+            text,
+            template: template.id.to_string(),
+            novel_phrasing: template.novel || novel_word,
+        }
     }
 
     /// The ids of every template, with whether each is novel.
     pub fn templates(&self) -> Vec<(&'static str, bool)> {
-        CLOSER.iter().chain(FURTHER).chain(DIRECTION).map(|t| (t.id, t.novel)).collect()
+        CLOSER
+            .iter()
+            .chain(FURTHER)
+            .chain(DIRECTION)
+            .map(|t| (t.id, t.novel))
+            .collect()
     }
 }
 
@@ -378,8 +565,15 @@ mod tests {
         let vocabulary = Vocabulary::imagenet();
         assert_eq!(vocabulary.train_classes.len(), 900);
         assert!(vocabulary.novel_classes.len() > 90);
-        let train: std::collections::HashSet<&String> = vocabulary.train_classes.iter().flatten().collect();
-        assert!(vocabulary.novel_classes.iter().flatten().all(|n| !train.contains(n)));
+        let train: std::collections::HashSet<&String> =
+            vocabulary.train_classes.iter().flatten().collect();
+        assert!(
+            vocabulary
+                .novel_classes
+                .iter()
+                .flatten()
+                .all(|n| !train.contains(n))
+        );
     }
 
     #[test]
@@ -418,10 +612,34 @@ mod tests {
     }
 
     #[test]
+    fn no_phrase_doubles_an_article_or_an_intensity_word() {
+        let mut rng = ChaCha8Rng::seed_from_u64(21);
+        for _ in 0..3000 {
+            let class = *CommandClass::ALL.choose(&mut rng).unwrap();
+            let intensity = *Intensity::ALL.choose(&mut rng).unwrap();
+            let text = LabelGenerator
+                .phrase(&mut rng, class, intensity, "cup", true)
+                .text;
+            assert!(
+                !text.contains("a a ")
+                    && !text.contains("more more")
+                    && !text.contains("more less"),
+                "{text}"
+            );
+        }
+    }
+
+    #[test]
     fn intensity_words_match_the_intensity() {
         let mut rng = ChaCha8Rng::seed_from_u64(9);
         for _ in 0..500 {
-            let phrase = LabelGenerator.phrase(&mut rng, CommandClass::Further, Intensity::ABit, "cup", true);
+            let phrase = LabelGenerator.phrase(
+                &mut rng,
+                CommandClass::Further,
+                Intensity::ABit,
+                "cup",
+                true,
+            );
             let soft = ["a bit", "a little", "slightly", "somewhat", "a touch"];
             assert!(soft.iter().any(|w| phrase.text.contains(w)), "{phrase:?}");
         }

@@ -35,18 +35,20 @@ use std::path::Path;
 pub use astar::{DEFAULT_ROUTE_WAYPOINTS, GridPlanner, PlanError, plan_route, planar_scene};
 pub use chomp::{Chomp, ChompError, ChompOutcome, ChompParams, SemanticGoal};
 pub use dataset::{
-    Dataset, FORMAT, GENERATOR_VERSION, Manifest, SampleRecord, Split, SplitData, SplitFractions, SplitSummary,
-    SplitTensors,
+    Dataset, FORMAT, GENERATOR_VERSION, Manifest, SampleRecord, Split, SplitData, SplitFractions,
+    SplitSummary, SplitTensors,
 };
 pub use generate::{
-    Generator, GeneratorConfig, Sample, SceneParams, SceneSamples, StageTimes, draw_scene, satisfies,
+    Generator, GeneratorConfig, Sample, SceneParams, SceneSamples, StageTimes, draw_scene,
+    satisfies,
 };
 pub use geometry::{
-    Bounds, MAP_HALF_SIZE, PlanarObject, PlanarScene, centroid, distance2, mean_displacement, min_clearance_to,
-    resample_polyline, resample_spline,
+    Bounds, MAP_HALF_SIZE, PlanarObject, PlanarScene, centroid, distance2, mean_displacement,
+    min_clearance_to, resample_polyline, resample_spline,
 };
 pub use language::{
-    CommandClass, IMAGENET_CLASS_NAMES, Intensity, LabelGenerator, Phrase, Vocabulary, VocabularyError,
+    CommandClass, IMAGENET_CLASS_NAMES, Intensity, LabelGenerator, Phrase, Vocabulary,
+    VocabularyError,
 };
 pub use plot::{draw_contact_sheet, draw_sample};
 
@@ -118,10 +120,16 @@ pub enum DataError {
 
 impl DataError {
     fn io(path: &Path, error: impl std::fmt::Display) -> DataError {
-        DataError::Io { path: path.display().to_string(), reason: error.to_string() }
+        DataError::Io {
+            path: path.display().to_string(),
+            reason: error.to_string(),
+        }
     }
 
     fn format(path: &Path, error: impl std::fmt::Display) -> DataError {
-        DataError::Format { path: path.display().to_string(), reason: error.to_string() }
+        DataError::Format {
+            path: path.display().to_string(),
+            reason: error.to_string(),
+        }
     }
 }

@@ -3,12 +3,12 @@
 
 use std::path::{Path, PathBuf};
 
-use candle_core::{DType, Device, Tensor};
-use candle_nn::VarBuilder;
+use candle_core::{Device, Tensor};
 use candle_transformers::models::{bert, distilbert};
 use model_store::ModelStore;
 use serde::Deserialize;
 
+use super::weights::load_weights;
 use super::tokenizer::{BatchTokenizer, TokenBatch};
 use super::{Embeddings, TextEncoder, TextError};
 
@@ -97,13 +97,9 @@ impl BertEncoder {
             BatchTokenizer::load(&tokenizer_path, max_tokens, head.pad_token_id.unwrap_or(0))?;
 
         let device = Device::Cpu;
-        let weights = std::fs::read(&weights_path).map_err(|source| TextError::Read {
-            path: weights_path.clone(),
-            source,
-        })?;
+        let weights = load_weights(&weights_path, &device)?;
+        let vb = weights.var_builder;
         let load_context = format!("loading {}", weights_path.display());
-        let vb = VarBuilder::from_slice_safetensors(&weights, DType::F32, &device)
-            .map_err(TextError::model(load_context.clone()))?;
         let (backbone, dim) = match family {
             Family::Bert => {
                 let config: bert::Config = parse_json(&config_path, &config_text)?;
@@ -123,7 +119,7 @@ impl BertEncoder {
             "{}:{}:{}",
             family.name(),
             canonical.display(),
-            weights.len()
+            weights.file_len
         );
         Ok(Self {
             backbone,

@@ -2,14 +2,15 @@
 
 use std::path::Path;
 
-use candle_core::{DType, Device, Tensor};
-use candle_nn::{Linear, Module, VarBuilder};
+use candle_core::{Device, Tensor};
+use candle_nn::{Linear, Module};
 use candle_transformers::models::clip::text_model::{
     Activation, ClipTextConfig, ClipTextTransformer,
 };
 use serde::Deserialize;
 
 use super::bert::{normalise, parse_json, read_to_string, required_file};
+use super::weights::load_weights;
 use super::tokenizer::{BatchTokenizer, TokenBatch};
 use super::{Embeddings, TextEncoder, TextError};
 
@@ -107,13 +108,9 @@ impl ClipTextEncoder {
         )?;
 
         let device = Device::Cpu;
-        let weights = std::fs::read(&weights_path).map_err(|source| TextError::Read {
-            path: weights_path.clone(),
-            source,
-        })?;
+        let weights = load_weights(&weights_path, &device)?;
+        let vb = weights.var_builder;
         let load_context = format!("loading {}", weights_path.display());
-        let vb = VarBuilder::from_slice_safetensors(&weights, DType::F32, &device)
-            .map_err(TextError::model(load_context.clone()))?;
         let transformer = ClipTextTransformer::new(vb.pp("text_model"), &config)
             .map_err(TextError::model(load_context.clone()))?;
         let projection = candle_nn::linear_no_bias(
@@ -128,7 +125,7 @@ impl ClipTextEncoder {
             projection,
             tokenizer,
             dim: projection_dim,
-            identity: format!("clip-text:{}:{}", canonical.display(), weights.len()),
+            identity: format!("clip-text:{}:{}", canonical.display(), weights.file_len),
             device,
         })
     }

@@ -18,6 +18,7 @@ mod encoder;
 mod error;
 mod features;
 mod tokenizer;
+mod weights;
 
 pub use bert::{BertEncoder, Pooling};
 pub use cache::{CacheStats, EmbeddingCache};
