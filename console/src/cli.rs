@@ -16,6 +16,12 @@ pub struct Cli {
 pub enum Command {
     /// The operator console (TUI) on a scene; `sayshape` alone runs it on the demo scene.
     Console(crate::commands::console::ConsoleArgs),
+    /// Benchmarks: `sayshape bench console` (frame render time, idle CPU) as JSON.
+    Bench(crate::commands::bench::BenchArgs),
+    /// Replay a headless script of operator steps through the console, with the real services.
+    Run(crate::commands::run::RunArgs),
+    /// Reshape a scene's path by one command and check it against the safety envelope.
+    Reshape(crate::commands::reshape::ReshapeArgs),
     /// The pinned pre-trained model store: fetch, list, verify.
     Models(crate::commands::models::ModelsArgs),
     /// Train the reshaping transformer or the FCN baseline on a generated dataset.

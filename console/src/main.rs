@@ -4,7 +4,11 @@
 
 mod cli;
 mod commands;
+mod journal;
+mod pipeline;
 mod recording;
+mod script;
+mod services;
 mod session;
 mod study;
 mod tui;

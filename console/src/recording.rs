@@ -23,8 +23,6 @@
 //! - `latency/reshape/encode_ms`, `latency/reshape/decode_ms`, `latency/reshape/total_ms`,
 //!   `latency/execution_s` — scalars.
 
-#![cfg_attr(not(test), expect(dead_code, reason = "called by the console loop and `sayshape run`, not wired yet"))]
-
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
@@ -86,7 +84,6 @@ pub enum LiveViewer {
     #[default]
     Off,
     /// Start a `rerun` viewer from `PATH` (or reuse one on the default port) and stream to it.
-    #[cfg_attr(test, expect(dead_code, reason = "spawning a viewer opens a window, so tests use Off and Connect"))]
     Spawn,
     /// Stream to a running viewer: `HOST:PORT`, or a full `rerun+http://HOST:PORT/proxy` URL.
     Connect(String),

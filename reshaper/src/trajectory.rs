@@ -106,7 +106,11 @@ impl Trajectory {
             }
         }
         dense.push(p[p.len() - 1]);
-        Trajectory::new(dense).resample(n)
+        let mut smooth = Trajectory::new(dense).resample(n);
+        // The spline evaluated at u = 0 can be an ulp off the waypoint: keep the ends exact.
+        smooth.waypoints[0] = p[0];
+        smooth.waypoints[n - 1] = p[p.len() - 1];
+        smooth
     }
 
     /// The largest angle, in radians, between successive segments (0 for a straight line).

@@ -190,6 +190,7 @@ fn a_tiny_model_trains_on_generated_data_and_its_loss_falls() {
         finetune_learning_rate: 1e-3,
         weight_decay: 0.0,
         huber_delta: 0.05,
+        distance_weight: 4.0,
         gradient_clip: 1.0,
         eval_every: 25,
         patience: 0,

@@ -131,6 +131,7 @@ fn probe_train() {
         finetune_learning_rate: env("LR", 5e-4) / 3.0,
         weight_decay: 0.01,
         huber_delta: 0.02,
+        distance_weight: env("DW", 5.0),
         gradient_clip: 1.0,
         eval_every: env("EVAL", 100.0) as usize,
         patience: 0,
@@ -142,4 +143,23 @@ fn probe_train() {
     let trainer = Trainer::new(config, train_config, source, &out).unwrap();
     let summary = trainer.run(&train, &validation, false, &mut Print).unwrap();
     eprintln!("done: best {:.3e} at {} params {} in {:.0} s", summary.best_generation_mse, summary.best_step, summary.parameters, t.elapsed().as_secs_f64());
+}
+
+#[test]
+#[ignore]
+fn probe_demo() {
+    let dir = std::path::PathBuf::from(std::env::var("CKPT").unwrap());
+    let r = Reshaper::with_default_encoder(&dir).unwrap();
+    let scene = reshaper::Scene::demo();
+    let original = scene.trajectory().unwrap().clone();
+    let glasses = scene.object("crystal glasses").unwrap().clone();
+    let clear = |t: &reshaper::Trajectory| t.resample(400).waypoints().iter().map(|p| glasses.clearance(p)).fold(f64::INFINITY, f64::min);
+    eprintln!("original clearance {:.4}", clear(&original));
+    for cmd in ["stay further away from the glasses", "get closer to the glasses", "stay much further away from the glasses", "go to the left", "go to the right", "stay away from the wine bottle", "move closer to the phone"] {
+        let out = r.reshape(&scene, &original, cmd).unwrap();
+        eprintln!("{cmd:45} target {:16} {:.2} clearance {:.4} goal corr {:.4} timing {:?}", out.target.label, out.target.similarity, clear(&out.reshaped), out.goal_correction_m, out.timing_ms);
+    }
+    let far = r.reshape(&scene, &original, "stay much further away from the glasses").unwrap().reshaped;
+    let out = r.reshape(&scene, &far, "get closer to the glasses").unwrap();
+    eprintln!("far {:.4} -> closer {:.4}", clear(&far), clear(&out.reshaped));
 }

@@ -23,15 +23,18 @@ pub struct Workspace {
     pub z: [f64; 2],
 }
 
-/// An object to keep clear of: a sphere with a name.
+/// An object to keep clear of: a vertical cylinder standing on the table, with a name.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Obstacle {
     /// Name shown in violations (e.g. the scene label).
     pub name: String,
-    /// Centre in the base frame (m).
-    pub centre: [f64; 3],
+    /// Centre of the cylinder's axis in the base frame's x-y plane (m).
+    pub centre: [f64; 2],
     /// Radius (m).
     pub radius: f64,
+    /// Height of the cylinder's top above the base frame (m): a tool above the top plus the
+    /// clearance margin passes over it.
+    pub top: f64,
 }
 
 /// Limits and tolerances of the envelope.
@@ -297,7 +300,8 @@ impl SafetyEnvelope {
     fn check_obstacles(&self, path: &[[f64; 3]], obstacles: &[Obstacle], violations: &mut Vec<Violation>) {
         for obstacle in obstacles {
             let required = obstacle.radius + self.clearance_margin;
-            let (distance, closest_index) = closest_approach(path, &obstacle.centre);
+            let (distance, closest_index) =
+                closest_approach(path, &obstacle.centre, obstacle.top + self.clearance_margin);
             if distance < required {
                 violations.push(Violation::TooCloseToObject {
                     object: obstacle.name.clone(),
@@ -402,21 +406,21 @@ fn distance3(a: &[f64; 3], b: &[f64; 3]) -> f64 {
 }
 
 /// Smallest distance from the polyline to `centre`, and the waypoint nearest that approach.
-fn closest_approach(path: &[[f64; 3]], centre: &[f64; 3]) -> (f64, usize) {
-    let mut best = (distance3(&path[0], centre), 0);
+/// The smallest planar distance from the path to the axis at `centre`, counting only the parts
+/// of the path below `ceiling`, and the waypoint nearest to it.
+fn closest_approach(path: &[[f64; 3]], centre: &[f64; 2], ceiling: f64) -> (f64, usize) {
+    let planar = |p: &[f64; 3]| (p[0] - centre[0]).hypot(p[1] - centre[1]);
+    let below = |p: &[f64; 3]| p[2] <= ceiling;
+    let mut best = (if below(&path[0]) { planar(&path[0]) } else { f64::INFINITY }, 0);
     for (i, pair) in path.windows(2).enumerate() {
         let (a, b) = (pair[0], pair[1]);
-        let ab = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
-        let ac = [centre[0] - a[0], centre[1] - a[1], centre[2] - a[2]];
-        let length_sq = ab.iter().map(|v| v * v).sum::<f64>();
-        let t = if length_sq > 0.0 {
-            (ab.iter().zip(ac.iter()).map(|(x, y)| x * y).sum::<f64>() / length_sq).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        let closest = [a[0] + t * ab[0], a[1] + t * ab[1], a[2] + t * ab[2]];
-        let distance = distance3(&closest, centre);
-        if distance < best.0 {
+        let ab = [b[0] - a[0], b[1] - a[1]];
+        let ac = [centre[0] - a[0], centre[1] - a[1]];
+        let length_sq = ab[0] * ab[0] + ab[1] * ab[1];
+        let t = if length_sq > 0.0 { ((ab[0] * ac[0] + ab[1] * ac[1]) / length_sq).clamp(0.0, 1.0) } else { 0.0 };
+        let closest = [a[0] + t * ab[0], a[1] + t * ab[1], a[2] + t * (b[2] - a[2])];
+        let distance = planar(&closest);
+        if below(&closest) && distance < best.0 {
             best = (distance, if t < 0.5 { i } else { i + 1 });
         }
     }
@@ -472,11 +476,30 @@ mod tests {
             path: &path,
             expected_start: path[0],
             expected_goal: path[49],
-            obstacles: &[Obstacle { name: "cup".into(), centre: [0.6, 0.0, 0.1], radius: 0.05 }],
+            obstacles: &[Obstacle { name: "cup".into(), centre: [0.6, 0.0], radius: 0.05, top: 0.1 }],
             plan: &plan,
             robot_joints: Some(&robot),
         });
         assert_eq!(violations, vec![]);
+    }
+
+    #[test]
+    fn a_path_above_a_low_object_passes_over_it_but_not_beside_a_tall_one() {
+        let path = line([0.45, -0.25, 0.25], [0.45, 0.25, 0.25], 50);
+        let plan = plan(&path);
+        let robot = plan.as_ref().unwrap().points[0].positions;
+        let check = |top: f64| {
+            envelope().check(&ProposalToCheck {
+                path: &path,
+                expected_start: path[0],
+                expected_goal: path[49],
+                obstacles: &[Obstacle { name: "phone".into(), centre: [0.46, 0.0], radius: 0.05, top }],
+                plan: &plan,
+                robot_joints: Some(&robot),
+            })
+        };
+        assert_eq!(check(0.01), vec![]);
+        assert!(matches!(check(0.3).as_slice(), [Violation::TooCloseToObject { closest_index: 24 | 25, .. }]));
     }
 
     #[test]
@@ -489,7 +512,7 @@ mod tests {
             path: &path,
             expected_start: [0.45, -0.30, 0.25],
             expected_goal: [0.45, 0.25, 0.25],
-            obstacles: &[Obstacle { name: "bottle".into(), centre: [0.6, 0.1, 0.4], radius: 0.05 }],
+            obstacles: &[Obstacle { name: "bottle".into(), centre: [0.6, 0.1], radius: 0.05, top: 0.4 }],
             plan: &plan,
             robot_joints: Some(&robot),
         });

@@ -47,9 +47,9 @@ pub fn load_wav(path: &Path) -> Result<Vec<f32>, SpeechError> {
         }
     }
     .map_err(|error| match error {
-        hound::Error::IoError(io) if io.kind() == std::io::ErrorKind::UnexpectedEof => SpeechError::TruncatedWav {
+        hound::Error::IoError(io) => SpeechError::TruncatedWav {
             path: path.to_path_buf(),
-            reason: format!("the header announces {expected} samples but the data ends early"),
+            reason: format!("the header announces {expected} samples but the data ends early ({io})"),
         },
         other => wav_error(path, other),
     })?;
@@ -68,7 +68,10 @@ pub fn load_wav(path: &Path) -> Result<Vec<f32>, SpeechError> {
 fn wav_error(path: &Path, error: hound::Error) -> SpeechError {
     let path = path.to_path_buf();
     match error {
-        hound::Error::IoError(io) if io.kind() == std::io::ErrorKind::UnexpectedEof => {
+        // hound reports a short read as `Other` ("Failed to read enough bytes") or `UnexpectedEof`.
+        hound::Error::IoError(io)
+            if matches!(io.kind(), std::io::ErrorKind::UnexpectedEof | std::io::ErrorKind::Other) =>
+        {
             SpeechError::TruncatedWav { path, reason: "the file ends inside the WAV header".into() }
         }
         hound::Error::IoError(source) => SpeechError::Io { path, source },

@@ -299,7 +299,8 @@ fn layer_norm(plan: &mut Vec<TensorPlan>, ggml: &str, ct2: &str) {
     plan.push(TensorPlan::new(format!("{ggml}.bias"), format!("{ct2}/beta"), Storage::Vector));
 }
 
-/// Plans query/key/value/out of an attention block; `fused` lists where q, k and v come from.
+/// Plans query/key/value/out of an attention block; `sources` name the CTranslate2 projection and
+/// row block (0, 1, 2) that q, k and v come from.
 fn attention(plan: &mut Vec<TensorPlan>, ggml: &str, state: usize, sources: [(&str, usize); 3], out: &str) {
     for ((role, with_bias), (source, block)) in
         [("query", true), ("key", false), ("value", true)].into_iter().zip(sources)

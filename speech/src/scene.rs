@@ -78,7 +78,7 @@ pub struct ObjectMatch {
 }
 
 /// Least similarity for snapping a misheard phrase to a label.
-pub const SNAP_THRESHOLD: f32 = 0.5;
+pub const SNAP_THRESHOLD: f32 = 0.45;
 
 /// Finds the object of the scene the transcript `text` refers to. With `fuzzy` off only exact
 /// mentions count (the whole label, its last words, or the end of a compound: "phone" for

@@ -71,7 +71,7 @@ pub struct TranscriberOptions {
 impl Default for TranscriberOptions {
     fn default() -> Self {
         Self {
-            window: EncoderWindow::FitToClip { padding: 64 },
+            window: EncoderWindow::FitToClip { padding: 256 },
             command_prompt: true,
             scene_prompt: true,
             snap_to_scene: true,

@@ -1,12 +1,18 @@
-//! `sayshape console`: the operator console in the terminal.
+//! `sayshape console`: the operator console in the terminal, with the reshaping model, the robot
+//! link and push-to-talk speech plugged in, every step written to the session log and the Rerun
+//! recording.
 
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Instant;
 
 use anyhow::Context;
-use reshaper::Scene;
 
+use crate::journal::Journal;
+use crate::pipeline::{ModelChoice, load_scene, original_trajectory};
+use crate::recording::LiveViewer;
+use crate::services::{LinkRobot, MicrophoneSpeech, ModelReshaper, RobotArgs};
+use crate::session::{Interface, SessionInfo};
 use crate::tui::action::ActionQueue;
 use crate::tui::app::App;
 use crate::tui::boundary::Services;
@@ -16,58 +22,137 @@ use crate::tui::session::StudyLabels;
 use crate::tui::tui::Tui;
 
 /// The participant recorded when none is given.
-const DEFAULT_PARTICIPANT: &str = "-";
-/// The interface recorded when none is given.
-const DEFAULT_INTERFACE: &str = "language";
+pub const DEFAULT_PARTICIPANT: &str = "operator";
+/// Where session logs and recordings go when `--sessions` is not given.
+pub const DEFAULT_SESSIONS: &str = "sessions";
+
+/// The study and recording options shared by `sayshape console` and `sayshape run`.
+#[derive(Debug, Clone, PartialEq, clap::Args)]
+pub struct RecordingArgs {
+    /// Stream the recording live: `--rerun spawn` starts a viewer, `--rerun connect HOST:PORT`
+    /// streams to a running one. The `.rrd` file is written either way.
+    #[arg(long, num_args = 1..=2, value_names = ["MODE", "ADDR"])]
+    pub rerun: Vec<String>,
+    /// Directory of the session logs (`.jsonl`) and recordings (`.rrd`).
+    #[arg(long, value_name = "DIR", default_value = DEFAULT_SESSIONS)]
+    pub sessions: PathBuf,
+}
+
+impl RecordingArgs {
+    /// The live viewer the options ask for.
+    pub fn live_viewer(&self) -> anyhow::Result<LiveViewer> {
+        match self.rerun.iter().map(String::as_str).collect::<Vec<_>>().as_slice() {
+            [] => Ok(LiveViewer::Off),
+            ["spawn"] => Ok(LiveViewer::Spawn),
+            ["connect", address] => Ok(LiveViewer::Connect((*address).to_string())),
+            ["connect"] => anyhow::bail!("--rerun connect needs the viewer's address: --rerun connect HOST:PORT"),
+            ["spawn", extra] => anyhow::bail!("--rerun spawn takes no address, but '{extra}' was given"),
+            [mode, ..] => anyhow::bail!("unknown --rerun mode '{mode}'; expected spawn or connect HOST:PORT"),
+        }
+    }
+}
 
 /// Options of `sayshape console`.
-#[derive(Debug, Clone, PartialEq, clap::Args)]
+#[derive(Debug, Clone, clap::Args)]
 pub struct ConsoleArgs {
     /// Scene file (TOML); the built-in bartender demo when omitted.
     #[arg(long, value_name = "FILE")]
     pub scene: Option<PathBuf>,
-    /// Participant id shown in the study panel.
+    /// Participant id shown in the study panel and written to the session log.
     #[arg(long, value_name = "P", default_value = DEFAULT_PARTICIPANT)]
     pub participant: String,
-    /// Interface under test, shown in the study panel.
-    #[arg(long, value_name = "I", default_value = DEFAULT_INTERFACE)]
-    pub interface: String,
+    /// Interface under test: nl, kinesthetic, draw or prog (the console offers nl).
+    #[arg(long, value_name = "I", default_value = "nl")]
+    pub interface: Interface,
     /// Number of the first trial.
     #[arg(long, value_name = "N", default_value_t = 1)]
     pub trial: u32,
+    /// The robot.
+    #[command(flatten)]
+    pub robot: RobotArgs,
+    /// Session log and Rerun recording.
+    #[command(flatten)]
+    pub recording: RecordingArgs,
+    /// The reshaping model.
+    #[command(flatten)]
+    pub models: ModelChoice,
+    /// A GGML whisper model for push-to-talk instead of the store's tiny.en.
+    #[arg(long, value_name = "PATH")]
+    pub whisper_model: Option<PathBuf>,
 }
 
 impl Default for ConsoleArgs {
-    /// The demo scene, no participant, the language interface, trial 1.
+    /// The demo scene with SimPanda, the nl interface, trial 1, sessions in `./sessions/`.
     fn default() -> Self {
         ConsoleArgs {
             scene: None,
             participant: DEFAULT_PARTICIPANT.to_string(),
-            interface: DEFAULT_INTERFACE.to_string(),
+            interface: Interface::Nl,
             trial: 1,
+            robot: RobotArgs { sim_time_scale: 1.0, ..RobotArgs::default() },
+            recording: RecordingArgs { rerun: Vec::new(), sessions: PathBuf::from(DEFAULT_SESSIONS) },
+            models: ModelChoice::default(),
+            whisper_model: None,
         }
+    }
+}
+
+/// Refuses the interfaces the console does not offer yet, rather than logging a fake session.
+pub fn supported_interface(interface: Interface) -> anyhow::Result<Interface> {
+    match interface {
+        Interface::Nl => Ok(interface),
+        other => anyhow::bail!(
+            "the console offers the nl interface only; '{other}' ({}) is not implemented yet",
+            other.display_name()
+        ),
     }
 }
 
 /// Runs the console until the operator quits.
 pub fn run(args: ConsoleArgs) -> anyhow::Result<()> {
-    let scene = match &args.scene {
-        Some(path) => Scene::load(path).with_context(|| format!("cannot open the scene {}", path.display()))?,
-        None => Scene::demo(),
-    };
-    let original = scene.trajectory().cloned().with_context(|| {
-        format!("scene '{}' gives only a start and a goal; the console needs its original path's waypoints", scene.name)
-    })?;
-    let labels = StudyLabels { participant: args.participant, interface: args.interface, first_trial: args.trial };
-    let mut app = App::new(Arc::new(scene), original, labels, KeyConfig::default(), Instant::now());
-    let mut services = Services::default();
-    let mut queue = ActionQueue::new();
-    let mut tui = Tui::enter()?;
+    let interface = supported_interface(args.interface)?;
+    let live = args.recording.live_viewer()?;
+    let scene = load_scene(args.scene.as_deref())?;
+    let original = original_trajectory(&scene)?;
+    crate::tui::tui::ensure_terminal()?;
+    args.models.prepare()?;
+    let mut journal = Journal::create(
+        &args.recording.sessions,
+        SessionInfo {
+            participant: args.participant.clone(),
+            interface,
+            first_trial: args.trial,
+            scene: scene.name.clone(),
+        },
+        &scene,
+        &original,
+        &live,
+    )?;
     let runtime =
         tokio::runtime::Builder::new_multi_thread().enable_all().build().context("cannot start the async runtime")?;
-    runtime.block_on(async {
-        let events = crossterm::event::EventStream::new();
-        runtime::run(tui.terminal(), &mut app, events, &mut queue, &mut services).await
-    })?;
+    let mut queue = ActionQueue::new();
+    let robot = {
+        let _entered = runtime.enter();
+        LinkRobot::start(&args.robot, &scene, &original, queue.sender())?
+    };
+    let mut services = Services {
+        reshaper: Some(Box::new(ModelReshaper::start(args.models.clone(), Some(robot.joint_states())))),
+        speech: Some(Box::new(MicrophoneSpeech::start(args.whisper_model.clone(), &scene))),
+        robot: Some(Box::new(robot)),
+    };
+    let labels = StudyLabels { participant: args.participant, interface, first_trial: args.trial };
+    let mut app = App::new(Arc::new(scene), original, labels, KeyConfig::default(), Instant::now());
+    let result = {
+        let mut tui = Tui::enter()?;
+        runtime.block_on(async {
+            let events = crossterm::event::EventStream::new();
+            runtime::run(tui.terminal(), &mut app, events, &mut queue, &mut services, &mut journal).await
+        })
+    };
+    let log = journal.log_path();
+    let recording = journal.recording_path();
+    journal.finish()?;
+    result?;
+    eprintln!("session log: {}\nrecording:   {}", log.display(), recording.display());
     Ok(())
 }

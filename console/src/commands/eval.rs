@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use anyhow::Context;
 use clap::Args;
 use reshaper::data::{Dataset, Split};
-use reshaper::model::{Checkpoint, DEFAULT_MARGIN, EvalModel, SplitReport, evaluate_split, load_split};
+use reshaper::model::{Architecture, Checkpoint, DEFAULT_MARGIN, EvalModel, SplitReport, evaluate_split, load_split};
 
 use super::train::text_encoder;
 
@@ -16,7 +16,7 @@ pub struct EvalArgs {
     /// The dataset directory.
     #[arg(long)]
     pub data: PathBuf,
-    /// The transformer checkpoint directory.
+    /// The model checkpoint directory (the transformer, usually).
     #[arg(long, default_value = "models/reshaper")]
     pub checkpoint: PathBuf,
     /// The FCN baseline checkpoint directory, if any.
@@ -49,13 +49,14 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
     let mut reports = Vec::new();
     for name in &args.splits {
         let split: Split = name.parse()?;
-        let mut models = Vec::new();
-        if let Some(fcn) = &fcn {
-            models.push((fcn, "fcn"));
-        }
-        models.push((&transformer, "transformer"));
+        let mut models: Vec<&Checkpoint> = fcn.iter().collect();
+        models.push(&transformer);
         let mut report: Option<SplitReport> = None;
-        for (checkpoint, row_name) in models {
+        for checkpoint in models {
+            let row_name = match checkpoint.info.model.architecture {
+                Architecture::Transformer(_) => "transformer",
+                Architecture::Fcn(_) => "fcn",
+            };
             let samples = load_split(&dataset, &args.data, split, encoder.clone(), &checkpoint.info.model)
                 .with_context(|| format!("preparing the {split} split"))?;
             let entry = EvalModel { name: row_name, model: &checkpoint.model, parameters: checkpoint.info.parameters };

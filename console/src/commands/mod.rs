@@ -1,8 +1,11 @@
 //! One module per subcommand; `dispatch` routes a parsed command line to it.
 
+pub mod bench;
 pub mod console;
 pub mod data;
 pub mod models;
+pub mod reshape;
+pub mod run;
 pub mod train;
 pub mod eval;
 pub mod transcribe;
@@ -17,6 +20,9 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
         None => console::run(console::ConsoleArgs::default()),
         Some(Command::Console(args)) => console::run(args),
         Some(Command::Models(args)) => models::run(args),
+        Some(Command::Reshape(args)) => reshape::run(args),
+        Some(Command::Run(args)) => run::run(args),
+        Some(Command::Bench(args)) => bench::run(args),
         Some(Command::Train(args)) => train::run(args),
         Some(Command::Eval(args)) => eval::run(args),
         Some(Command::Transcribe(args)) => transcribe::run(args),

@@ -89,6 +89,9 @@ pub struct TrainArgs {
     /// Huber loss threshold (model units).
     #[arg(long, default_value_t = 0.02)]
     pub huber_delta: f64,
+    /// Loss weight of closer / further samples relative to direction samples.
+    #[arg(long, default_value_t = 5.0)]
+    pub distance_weight: f64,
     /// Global gradient-norm clip (0: none).
     #[arg(long, default_value_t = 1.0)]
     pub gradient_clip: f64,
@@ -156,6 +159,7 @@ impl TrainArgs {
             finetune_learning_rate: self.finetune_lr,
             weight_decay: self.weight_decay,
             huber_delta: self.huber_delta,
+            distance_weight: self.distance_weight,
             gradient_clip: self.gradient_clip,
             eval_every: self.eval_every,
             patience: self.patience,

@@ -21,7 +21,7 @@
     expect(
         dead_code,
         unused_imports,
-        reason = "the writer is called by the console loop and `sayshape run`, not wired yet"
+        reason = "the reader's and the error enum's full surface is used by `sayshape study` and tests, not every build"
     )
 )]
 

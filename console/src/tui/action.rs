@@ -19,10 +19,6 @@ pub enum TrialResult {
 }
 
 /// One thing that happened: a key the operator pressed, or an answer from the work behind the UI.
-#[cfg_attr(
-    not(test),
-    expect(dead_code, reason = "built by the reshaper, speech and robot services the lead plugs in at the boundary")
-)]
 #[derive(Debug, Clone, PartialEq)]
 pub enum Action {
     /// The operator submitted a command.

@@ -78,13 +78,11 @@ impl App {
     }
 
     /// What the console shows.
-    #[cfg_attr(not(test), expect(dead_code, reason = "read by the session log, which is not wired yet"))]
     pub fn session(&self) -> &Session {
         &self.session
     }
 
     /// The text in the command line.
-    #[cfg(test)]
     pub fn command_text(&self) -> String {
         self.command_line.text()
     }

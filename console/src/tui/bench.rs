@@ -24,7 +24,6 @@ pub enum BenchError {
 /// frame's time (layout, widgets and the diff against the previous frame).
 ///
 /// Every frame is drawn in full: the buffers are cleared first, as after a resize.
-#[cfg_attr(not(test), expect(dead_code, reason = "called by `sayshape bench console`, which is not wired yet"))]
 pub fn frame_times(app: &App, width: u16, height: u16, frames: usize) -> Result<Vec<Duration>, BenchError> {
     if width == 0 || height == 0 {
         return Err(BenchError::EmptyTerminal { width, height });

@@ -115,10 +115,6 @@ pub struct Transcript {
 }
 
 /// The state of the connection to the robot.
-#[cfg_attr(
-    not(test),
-    expect(dead_code, reason = "built by the reshaper, speech and robot services the lead plugs in at the boundary")
-)]
 #[derive(Debug, Clone, PartialEq)]
 pub enum LinkState {
     /// No robot link is plugged in, or it was lost.
@@ -144,10 +140,6 @@ pub struct RobotFeedback {
 }
 
 /// How an execution ended.
-#[cfg_attr(
-    not(test),
-    expect(dead_code, reason = "built by the reshaper, speech and robot services the lead plugs in at the boundary")
-)]
 #[derive(Debug, Clone, PartialEq)]
 pub enum Outcome {
     /// The robot reached the goal.

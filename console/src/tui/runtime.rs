@@ -26,6 +26,42 @@ pub enum LoopError {
     /// Drawing failed.
     #[error("cannot draw on the terminal: {0}")]
     Draw(String),
+    /// The observer (the session log and recording) failed to record an action.
+    #[error("cannot record the session: {0:#}")]
+    Observer(anyhow::Error),
+}
+
+/// Watches every action the app applies: the session log and the Rerun recording hang here.
+pub trait Observer {
+    /// Called just before `app` applies `action`.
+    fn before(&mut self, app: &App, action: &Action);
+    /// Called after `app` applied `action`, with the effect it asked for.
+    fn after(&mut self, app: &App, action: &Action, effect: Option<&Effect>) -> anyhow::Result<()>;
+}
+
+/// Watching nothing: the loop without a session log (benchmarks and tests).
+impl Observer for () {
+    fn before(&mut self, _app: &App, _action: &Action) {}
+    fn after(&mut self, _app: &App, _action: &Action, _effect: Option<&Effect>) -> anyhow::Result<()> {
+        Ok(())
+    }
+}
+
+/// Applies one action to the app, shows it to the observer and dispatches its effect.
+pub fn apply(
+    app: &mut App,
+    action: Action,
+    services: &mut Services,
+    reply: &ActionSender,
+    observer: &mut dyn Observer,
+) -> Result<(), LoopError> {
+    observer.before(app, &action);
+    let effect = app.update(action.clone());
+    let observed = observer.after(app, &action, effect.as_ref());
+    if let Some(effect) = effect {
+        dispatch(effect, services, reply);
+    }
+    observed.map_err(LoopError::Observer)
 }
 
 /// Hands an effect to its service, or answers at once that the service is not plugged in.
@@ -64,13 +100,17 @@ pub fn dispatch(effect: Effect, services: &mut Services, reply: &ActionSender) {
 }
 
 /// Applies every queued action, dispatching their effects (which may queue more answers).
-pub fn drain(app: &mut App, queue: &mut ActionQueue, services: &mut Services) {
+pub fn drain(
+    app: &mut App,
+    queue: &mut ActionQueue,
+    services: &mut Services,
+    observer: &mut dyn Observer,
+) -> Result<(), LoopError> {
     let reply = queue.sender();
     while let Some(action) = queue.try_next() {
-        if let Some(effect) = app.update(action) {
-            dispatch(effect, services, &reply);
-        }
+        apply(app, action, services, &reply, observer)?;
     }
+    Ok(())
 }
 
 fn draw<B: Backend>(terminal: &mut Terminal<B>, app: &App) -> Result<(), LoopError> {
@@ -87,6 +127,7 @@ pub async fn run<B, E>(
     mut events: E,
     queue: &mut ActionQueue,
     services: &mut Services,
+    observer: &mut dyn Observer,
 ) -> Result<(), LoopError>
 where
     B: Backend,
@@ -110,15 +151,13 @@ where
                 None => break,
             },
             Some(action) = queue.next() => {
-                if let Some(effect) = app.update(action) {
-                    dispatch(effect, services, &sender);
-                }
+                apply(app, action, services, &sender, observer)?;
             }
             _ = ticks.tick() => {
                 sender.send(Action::Tick(Instant::now()));
             }
         }
-        drain(app, queue, services);
+        drain(app, queue, services, observer)?;
         draw(terminal, app)?;
     }
     Ok(())

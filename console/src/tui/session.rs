@@ -7,6 +7,7 @@ use std::time::{Duration, Instant};
 use reshaper::{Point3, Scene, Trajectory};
 
 use super::action::TrialResult;
+use crate::session::Interface;
 use super::boundary::{ExecutionId, LinkState, Outcome, Proposal, RequestId, Transcript};
 
 /// One accepted path: the scene's original, or a confirmed proposal.
@@ -155,8 +156,8 @@ pub struct TrialRecord {
 pub struct Study {
     /// The participant's id.
     pub participant: String,
-    /// The interface under test ("language").
-    pub interface: String,
+    /// The interface under test.
+    pub interface: Interface,
     /// The current trial number.
     pub trial: u32,
     /// Commands submitted in the current trial.
@@ -182,7 +183,7 @@ pub struct StudyLabels {
     /// The participant's id.
     pub participant: String,
     /// The interface under test.
-    pub interface: String,
+    pub interface: Interface,
     /// The first trial's number.
     pub first_trial: u32,
 }

@@ -21,6 +21,7 @@ use super::keys::KeyConfig;
 use super::runtime;
 use super::session::{ReshapeState, SpeechState, StudyLabels};
 use super::strings;
+use crate::session::Interface;
 
 const VIOLATIONS: [&str; 2] =
     ["waypoint 4 is 0.004 m from 'crystal glasses' (needs 0.02 m)", "waypoint 6 is 0.64 m high, above the 0.60 m band"];
@@ -58,7 +59,7 @@ fn proposal_from(original: &Trajectory, violations: &[&str]) -> Proposal {
 }
 
 fn labels() -> StudyLabels {
-    StudyLabels { participant: "P07".into(), interface: "language".into(), first_trial: 1 }
+    StudyLabels { participant: "P07".into(), interface: Interface::Nl, first_trial: 1 }
 }
 
 fn demo_app(keys: KeyConfig) -> App {
@@ -589,7 +590,7 @@ async fn the_event_loop_carries_a_confirmed_command_to_the_robot() {
     let mut app = demo_app(KeyConfig::default());
     let mut queue = ActionQueue::new();
     let Ok(mut terminal) = Terminal::new(TestBackend::new(80, 24));
-    runtime::run(&mut terminal, &mut app, events, &mut queue, &mut services).await.unwrap();
+    runtime::run(&mut terminal, &mut app, events, &mut queue, &mut services, &mut ()).await.unwrap();
 
     let reshapes = reshapes.lock().unwrap();
     assert_eq!(reshapes.len(), 1);
@@ -610,7 +611,8 @@ async fn the_event_loop_stops_on_the_quit_key() {
     let mut queue = ActionQueue::new();
     let Ok(mut terminal) = Terminal::new(TestBackend::new(80, 24));
     let mut services = Services::default();
-    let run = runtime::run(&mut terminal, &mut app, Box::pin(events), &mut queue, &mut services);
+    let mut observer = ();
+    let run = runtime::run(&mut terminal, &mut app, Box::pin(events), &mut queue, &mut services, &mut observer);
     tokio::time::timeout(Duration::from_secs(10), run).await.expect("the loop ends").unwrap();
     assert!(app.should_quit());
 }
@@ -623,7 +625,7 @@ fn without_services_the_console_says_what_is_missing() {
     let sender = queue.sender();
     sender.send(Action::Submit("closer to the bottle".into()));
     sender.send(Action::Talk);
-    runtime::drain(&mut app, &mut queue, &mut services);
+    runtime::drain(&mut app, &mut queue, &mut services, &mut ()).unwrap();
     let session = app.session();
     assert!(matches!(&session.reshape, ReshapeState::Failed { reason, .. } if reason == strings::NO_RESHAPER));
     assert_eq!(session.speech, SpeechState::Failed(strings::NO_SPEECH.into()));
@@ -641,7 +643,7 @@ fn without_a_robot_a_confirmed_path_fails_with_the_reason() {
     let request = reshaper_requests.pop().expect("the submit asked for a reshape");
     sender.send(Action::ProposalReady(request.id, proposal_from(&request.original, &[])));
     sender.send(Action::Confirm);
-    runtime::drain(&mut app, &mut queue, &mut Services::default());
+    runtime::drain(&mut app, &mut queue, &mut Services::default(), &mut ()).unwrap();
     let robot = &app.session().robot;
     assert_eq!(robot.running, None);
     assert_eq!(robot.last_outcome, Some(Outcome::Failed { reason: strings::NO_ROBOT.into() }));

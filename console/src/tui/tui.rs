@@ -21,13 +21,16 @@ pub enum TuiError {
     Setup(#[from] io::Error),
 }
 
+/// Fails with [`TuiError::NotATerminal`] when standard output is not an interactive terminal.
+pub fn ensure_terminal() -> Result<(), TuiError> {
+    if io::stdout().is_terminal() { Ok(()) } else { Err(TuiError::NotATerminal) }
+}
+
 impl Tui {
     /// Enters raw mode and the alternate screen, and installs a panic hook that restores both
     /// before the panic message is printed.
     pub fn enter() -> Result<Tui, TuiError> {
-        if !io::stdout().is_terminal() {
-            return Err(TuiError::NotATerminal);
-        }
+        ensure_terminal()?;
         match ratatui::try_init() {
             Ok(terminal) => Ok(Tui { terminal }),
             Err(error) => {

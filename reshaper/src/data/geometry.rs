@@ -132,19 +132,12 @@ pub fn resample_polyline(path: &[Point2], n: usize) -> Vec<Point2> {
 pub fn resample_spline(path: &[Point2], n: usize) -> Vec<Point2> {
     let trajectory =
         crate::trajectory::Trajectory::new(path.iter().map(|p| [p[0], p[1], 0.0]).collect());
-    let mut points: Vec<Point2> = trajectory
+    trajectory
         .resample_smooth(n)
         .waypoints()
         .iter()
         .map(|p| [p[0], p[1]])
-        .collect();
-    // The spline's end points can differ from the input's in the last bit; restore them exactly.
-    if let (Some(first), Some(last), true) = (path.first(), path.last(), points.len() >= 2) {
-        let end = points.len() - 1;
-        points[0] = *first;
-        points[end] = *last;
-    }
-    points
+        .collect()
 }
 
 #[cfg(test)]

@@ -144,7 +144,7 @@ impl ModelConfig {
                 let tokens = m + n;
                 let memory = tokens + t.text_tokens as u64;
                 let steps = n - 1;
-                let embed = 2 * (tokens + steps) * 2 * d + 2 * m * 3 * d + 2 * text_dim * d * t.text_tokens as u64;
+                let embed = 2 * (tokens + 2 * steps) * 2 * d + 2 * m * 3 * d + 2 * text_dim * d * t.text_tokens as u64;
                 let block = |count: u64, context: u64| 2 * count * (4 * d * d + 2 * d * ff) + 2 * 2 * count * context * d;
                 let encoder = t.encoder_layers as u64 * block(tokens, tokens);
                 // Each decoding step: self-attention over the prefix (mean length steps/2 + 1),

@@ -12,8 +12,10 @@ use super::{ModelError, ReshapeModel};
 use crate::data::{CommandClass, PlanarObject, centroid, min_clearance_to};
 use crate::frame::Point2;
 
-/// Default semantic margin, model units (1 cm on a 1 m table): the generator's own margin.
-pub const DEFAULT_MARGIN: f64 = 0.01;
+/// Default semantic margin, model units (5 mm on a 1 m table). The generator guarantees 0.01
+/// at its 20 waypoints; at the model's 10 waypoints the reference paths themselves reach 0.01
+/// only about 94% of the time, so half of it is the stated margin (0.01 is reported as well).
+pub const DEFAULT_MARGIN: f64 = 0.005;
 
 /// Path measures averaged over a set of samples.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]

@@ -106,7 +106,8 @@ enum TokenType {
 /// objects); a token-type embedding tells the kinds apart. The encoder reads [objects ;
 /// waypoints]; the projected text feature joins the encoder output as memory token(s). The
 /// decoder starts from the original's first waypoint and predicts each next waypoint as an
-/// offset from the original waypoint at that index.
+/// offset from the original waypoint at that index; each decoder token carries the previous
+/// point and (through a second linear map) that original waypoint.
 #[derive(Debug, Clone)]
 pub struct ReshapeTransformer {
     waypoints: usize,
@@ -116,6 +117,7 @@ pub struct ReshapeTransformer {
     text_tokens: usize,
     similarity_temperature: f64,
     point_embedding: Linear,
+    next_original_embedding: Linear,
     object_embedding: Linear,
     token_types: Tensor,
     encoder_positions: Tensor,
@@ -171,6 +173,7 @@ impl ReshapeTransformer {
             text_tokens: t.text_tokens,
             similarity_temperature: t.similarity_temperature,
             point_embedding: linear(2, d, 1.0, vb.pp("point_embedding"))?,
+            next_original_embedding: linear(2, d, 1.0, vb.pp("next_original_embedding"))?,
             object_embedding: linear(3, d, 1.0, vb.pp("object_embedding"))?,
             token_types: vb.get_with_hints((4, d), "token_types", embedding)?,
             encoder_positions: vb.get_with_hints((config.waypoints, d), "encoder_positions", embedding)?,
@@ -229,12 +232,14 @@ impl ReshapeTransformer {
         })
     }
 
-    /// Decoder input tokens for previous points at decoder positions `offset..offset + len`.
-    /// (batch, len, 2) -> (batch, len, d_model)
-    fn decoder_tokens(&self, previous: &Tensor, offset: usize) -> Result<Tensor> {
+    /// Decoder input tokens at decoder positions `offset..offset + len`: the previous points
+    /// (shared point embedding) plus the original waypoints they are to predict offsets from
+    /// (their own embedding, so that the two points stay distinguishable).
+    /// (batch, len, 2), original (batch, waypoints, 2) -> (batch, len, d_model)
+    fn decoder_tokens(&self, previous: &Tensor, original: &Tensor, offset: usize) -> Result<Tensor> {
         let len = previous.dim(1)?;
-        self.point_embedding
-            .forward(previous)?
+        let next_original = original.narrow(1, offset + 1, len)?;
+        (self.point_embedding.forward(previous)? + self.next_original_embedding.forward(&next_original)?)?
             .broadcast_add(&self.token_type(TokenType::Decoded)?)?
             .broadcast_add(&self.decoder_positions.narrow(0, offset, len)?.unsqueeze(0)?)
     }
@@ -268,7 +273,7 @@ impl ReshapeTransformer {
         let previous = Tensor::cat(&[&start, &target.narrow(1, 1, steps - 1)?], 1)?;
         let causal = causal_mask(steps, previous.device())?;
         let mut caches = vec![None; self.decoder.len()];
-        let states = self.decode(self.decoder_tokens(&previous, 0)?, &memory, &mut caches, Some(&causal))?;
+        let states = self.decode(self.decoder_tokens(&previous, &input.original, 0)?, &memory, &mut caches, Some(&causal))?;
         let predicted = (input.original.narrow(1, 1, steps)? + self.head(&states)?)?;
         Tensor::cat(&[&start, &predicted], 1)
     }
@@ -281,7 +286,7 @@ impl ReshapeTransformer {
         let mut previous = input.original.narrow(1, 0, 1)?;
         let mut path = vec![previous.clone()];
         for step in 0..self.waypoints - 1 {
-            let states = self.decode(self.decoder_tokens(&previous, step)?, &memory, &mut caches, None)?;
+            let states = self.decode(self.decoder_tokens(&previous, &input.original, step)?, &memory, &mut caches, None)?;
             previous = (input.original.narrow(1, step + 1, 1)? + self.head(&states)?)?;
             path.push(previous.clone());
         }
@@ -297,7 +302,7 @@ impl ReshapeTransformer {
             let prefix = Tensor::cat(&path, 1)?;
             let causal = causal_mask(step + 1, prefix.device())?;
             let mut caches = vec![None; self.decoder.len()];
-            let states = self.decode(self.decoder_tokens(&prefix, 0)?, &memory, &mut caches, Some(&causal))?;
+            let states = self.decode(self.decoder_tokens(&prefix, &input.original, 0)?, &memory, &mut caches, Some(&causal))?;
             let last = states.narrow(1, step, 1)?;
             path.push((input.original.narrow(1, step + 1, 1)? + self.head(&last)?)?);
         }

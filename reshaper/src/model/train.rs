@@ -46,6 +46,10 @@ pub struct TrainConfig {
     pub weight_decay: f64,
     /// Huber loss threshold, model units.
     pub huber_delta: f64,
+    /// Loss weight of closer / further samples relative to direction samples (a distance
+    /// command's reshape moves the path far less than a direction command's, so unweighted
+    /// its signal drowns); weights are normalised to mean 1 per batch.
+    pub distance_weight: f64,
     /// Global gradient-norm clip (0: none).
     pub gradient_clip: f64,
     /// Steps between validations (and resumable snapshots).
@@ -76,6 +80,9 @@ impl TrainConfig {
         }
         if self.eval_every == 0 {
             return bad("eval_every", "0".into(), "at least 1");
+        }
+        if !(self.distance_weight > 0.0 && self.distance_weight.is_finite()) {
+            return bad("distance_weight", self.distance_weight.to_string(), "positive");
         }
         if !(self.huber_delta > 0.0) {
             return bad("huber_delta", self.huber_delta.to_string(), "positive");
@@ -234,6 +241,18 @@ pub(crate) fn teacher_forced_losses(model: &ReshapeModel, samples: &ModelSamples
     }
     let n = samples.len().max(1) as f64;
     Ok((huber / n, mse / n))
+}
+
+/// Huber loss with a weight per sample, normalised by the mean weight.
+/// (batch, waypoints, 2) ×2, weights (batch, 1, 1) -> scalar
+fn weighted_huber(predicted: &Tensor, target: &Tensor, weights: &Tensor, delta: f64) -> candle_core::Result<Tensor> {
+    let diff = (predicted - target)?;
+    let abs = diff.abs()?;
+    let quadratic = (diff.sqr()? * 0.5)?;
+    let linear = ((&abs * delta)? - 0.5 * delta * delta)?;
+    let elementwise = abs.le(delta)?.where_cond(&quadratic, &linear)?;
+    let weighted = elementwise.broadcast_mul(weights)?.mean_all()?;
+    weighted / weights.mean_all()?.to_scalar::<f32>()? as f64
 }
 
 /// Free-running predictions of `model` for every sample, (n, waypoints, 2) row-major.
@@ -398,9 +417,15 @@ impl Trainer {
             self.config.augmentation.apply(&mut batch, &mut rng);
         }
         let (input, target) = batch.to_tensors(&Device::Cpu)?;
+        let weights: Vec<f32> = batch
+            .class
+            .iter()
+            .map(|c| if c.has_target() { self.config.distance_weight as f32 } else { 1.0 })
+            .collect();
         let mut step = || -> candle_core::Result<(f64, f64)> {
             let predicted = model.teacher_forced(&input, &target)?;
-            let loss = candle_nn::loss::huber(&predicted, &target, self.config.huber_delta)?;
+            let weights = Tensor::from_vec(weights.clone(), (batch.len(), 1, 1), &Device::Cpu)?;
+            let loss = weighted_huber(&predicted, &target, &weights, self.config.huber_delta)?;
             let mse = candle_nn::loss::mse(&predicted.detach(), &target)?.to_scalar::<f32>()? as f64;
             let grads = loss.backward()?;
             optimizer.step(&grads, learning_rate, self.config.gradient_clip)?;

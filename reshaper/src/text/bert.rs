@@ -8,8 +8,8 @@ use candle_transformers::models::{bert, distilbert};
 use model_store::ModelStore;
 use serde::Deserialize;
 
-use super::weights::load_weights;
 use super::tokenizer::{BatchTokenizer, TokenBatch};
+use super::weights::load_weights;
 use super::{Embeddings, TextEncoder, TextError};
 
 /// The longest input sentence-transformers feeds a model when its directory does not say.
@@ -84,8 +84,9 @@ impl BertEncoder {
         let family = model_family(&config_path, &head)?;
 
         let max_tokens = match optional_file(dir, "sentence_bert_config.json") {
-            Some(path) => parse_json::<SentenceBertConfig>(&path, &read_to_string(&path)?)?
-                .max_seq_length,
+            Some(path) => {
+                parse_json::<SentenceBertConfig>(&path, &read_to_string(&path)?)?.max_seq_length
+            }
             None => DEFAULT_MAX_TOKENS,
         }
         .min(head.max_position_embeddings);
@@ -103,8 +104,8 @@ impl BertEncoder {
         let (backbone, dim) = match family {
             Family::Bert => {
                 let config: bert::Config = parse_json(&config_path, &config_text)?;
-                let model = bert::BertModel::load(vb, &config)
-                    .map_err(TextError::model(load_context))?;
+                let model =
+                    bert::BertModel::load(vb, &config).map_err(TextError::model(load_context))?;
                 (Backbone::Bert(model), config.hidden_size)
             }
             Family::DistilBert => {
@@ -170,9 +171,7 @@ impl BertEncoder {
             }
             Backbone::DistilBert(model) => {
                 // DistilBERT masks the positions where its mask is non-zero.
-                let padding = mask
-                    .eq(0u32)?
-                    .reshape((batch.rows, 1, 1, batch.width))?;
+                let padding = mask.eq(0u32)?.reshape((batch.rows, 1, 1, batch.width))?;
                 model.forward(&ids, &padding)
             }
         }
@@ -204,7 +203,12 @@ impl TextEncoder for BertEncoder {
 
 /// Pools each row's real tokens of a row-major (rows, width, dim) hidden state and scales every
 /// pooled vector to unit length.
-fn pool_and_normalise(hidden: &[f32], batch: &TokenBatch, dim: usize, pooling: Pooling) -> Vec<f32> {
+fn pool_and_normalise(
+    hidden: &[f32],
+    batch: &TokenBatch,
+    dim: usize,
+    pooling: Pooling,
+) -> Vec<f32> {
     let mut values = vec![0.0f32; batch.rows * dim];
     for (row, pooled) in values.chunks_exact_mut(dim).enumerate() {
         let tokens = &hidden[row * batch.width * dim..(row + 1) * batch.width * dim];
@@ -224,7 +228,10 @@ fn pool_and_normalise(hidden: &[f32], batch: &TokenBatch, dim: usize, pooling: P
             Pooling::Max => {
                 pooled.fill(f32::NEG_INFINITY);
                 for token in real_tokens {
-                    pooled.iter_mut().zip(token).for_each(|(p, t)| *p = p.max(*t));
+                    pooled
+                        .iter_mut()
+                        .zip(token)
+                        .for_each(|(p, t)| *p = p.max(*t));
                 }
             }
         }

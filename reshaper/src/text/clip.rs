@@ -10,8 +10,8 @@ use candle_transformers::models::clip::text_model::{
 use serde::Deserialize;
 
 use super::bert::{normalise, parse_json, read_to_string, required_file};
-use super::weights::load_weights;
 use super::tokenizer::{BatchTokenizer, TokenBatch};
+use super::weights::load_weights;
 use super::{Embeddings, TextEncoder, TextError};
 
 /// The CLIP text tower with its projection: a text's embedding is the final hidden state at its
@@ -88,7 +88,10 @@ impl ClipTextEncoder {
         };
         let projection_dim = file.projection_dim.unwrap_or(text.hidden_size);
         if text.hidden_act != "quick_gelu" {
-            return Err(unsupported(format!("clip with hidden_act {}", text.hidden_act)));
+            return Err(unsupported(format!(
+                "clip with hidden_act {}",
+                text.hidden_act
+            )));
         }
         let config = ClipTextConfig {
             vocab_size: text.vocab_size,
@@ -113,12 +116,9 @@ impl ClipTextEncoder {
         let load_context = format!("loading {}", weights_path.display());
         let transformer = ClipTextTransformer::new(vb.pp("text_model"), &config)
             .map_err(TextError::model(load_context.clone()))?;
-        let projection = candle_nn::linear_no_bias(
-            text.hidden_size,
-            projection_dim,
-            vb.pp("text_projection"),
-        )
-        .map_err(TextError::model(load_context))?;
+        let projection =
+            candle_nn::linear_no_bias(text.hidden_size, projection_dim, vb.pp("text_projection"))
+                .map_err(TextError::model(load_context))?;
         let canonical = dir.canonicalize().unwrap_or_else(|_| dir.to_path_buf());
         Ok(Self {
             transformer,

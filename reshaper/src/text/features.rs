@@ -121,7 +121,9 @@ impl TextFeaturizer {
             });
         }
         let similarity_to_labels = self.similarities(command, labels)?;
-        let command_embedding = self.cache.embed(self.sentence_encoder.as_ref(), &[command])?;
+        let command_embedding = self
+            .cache
+            .embed(self.sentence_encoder.as_ref(), &[command])?;
         let (target_index, target_similarity) = argmax(&similarity_to_labels);
         let mut similarity = similarity_to_labels;
         let mut object_mask = vec![true; similarity.len()];

@@ -47,10 +47,16 @@ impl BatchTokenizer {
         let mut tokenizer =
             Tokenizer::from_file(path).map_err(|error| tokenizer_error(error.to_string()))?;
         let (pad_id, pad_type_id, pad_token) = match tokenizer.get_padding() {
-            Some(padding) => (padding.pad_id, padding.pad_type_id, padding.pad_token.clone()),
+            Some(padding) => (
+                padding.pad_id,
+                padding.pad_type_id,
+                padding.pad_token.clone(),
+            ),
             None => {
                 let token = tokenizer.id_to_token(fallback_pad_id).ok_or_else(|| {
-                    tokenizer_error(format!("pad token id {fallback_pad_id} is not in the vocabulary"))
+                    tokenizer_error(format!(
+                        "pad token id {fallback_pad_id} is not in the vocabulary"
+                    ))
                 })?;
                 (fallback_pad_id, 0, token)
             }
@@ -96,7 +102,10 @@ impl BatchTokenizer {
             .tokenizer
             .encode_batch(texts.to_vec(), true)
             .map_err(|error| TextError::Tokenize {
-                text: texts.first().map(|text| text.to_string()).unwrap_or_default(),
+                text: texts
+                    .first()
+                    .map(|text| text.to_string())
+                    .unwrap_or_default(),
                 message: error.to_string(),
             })?;
         let rows = encodings.len();

@@ -24,7 +24,8 @@ pub struct ReferenceSimilarity {
 
 /// Reads the reference fixture.
 pub fn reference() -> Reference {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/minilm_reference.json");
+    let path =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/minilm_reference.json");
     let text = std::fs::read_to_string(&path).expect("the fixture is committed");
     serde_json::from_str(&text).expect("the fixture is valid JSON")
 }
@@ -49,8 +50,16 @@ pub fn minilm() -> &'static BertEncoder {
 
 /// Cosine of an f32 embedding and an f64 reference.
 pub fn cosine_to_reference(embedding: &[f32], reference: &[f64]) -> f64 {
-    let dot: f64 = embedding.iter().zip(reference).map(|(&a, &b)| a as f64 * b).sum();
-    let norm_a = embedding.iter().map(|&a| (a as f64).powi(2)).sum::<f64>().sqrt();
+    let dot: f64 = embedding
+        .iter()
+        .zip(reference)
+        .map(|(&a, &b)| a as f64 * b)
+        .sum();
+    let norm_a = embedding
+        .iter()
+        .map(|&a| (a as f64).powi(2))
+        .sum::<f64>()
+        .sqrt();
     let norm_b = reference.iter().map(|b| b.powi(2)).sum::<f64>().sqrt();
     dot / (norm_a * norm_b)
 }

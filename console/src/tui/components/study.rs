@@ -48,7 +48,7 @@ impl Component for StudyPanel {
             Line::from(format!(
                 "{} · {} · {} {}",
                 study.participant,
-                study.interface,
+                study.interface.display_name(),
                 strings::STUDY_TRIAL,
                 study.trial
             )),

@@ -1,0 +1,147 @@
+//! `sayshape bench console`: the console's speed targets, as JSON on standard output — the time
+//! to render one frame (goal ≤ 5 ms) and the CPU the idle event loop uses (goal < 2 %).
+
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use anyhow::Context;
+use clap::{Args, Subcommand};
+use ratatui::Terminal;
+use ratatui::backend::TestBackend;
+use serde::Serialize;
+
+use crate::pipeline::original_trajectory;
+use crate::session::Interface;
+use crate::tui::action::ActionQueue;
+use crate::tui::app::App;
+use crate::tui::bench::frame_times;
+use crate::tui::boundary::Services;
+use crate::tui::keys::KeyConfig;
+use crate::tui::runtime;
+use crate::tui::session::StudyLabels;
+
+/// Clock ticks per second of the times in `/proc/self/stat` (USER_HZ, 100 on Linux).
+const USER_HZ: f64 = 100.0;
+
+/// Arguments of `sayshape bench`.
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// What to measure.
+    #[command(subcommand)]
+    pub command: BenchCommand,
+}
+
+/// The benchmarks of `sayshape bench`.
+#[derive(Debug, Subcommand)]
+pub enum BenchCommand {
+    /// Frame render time on the demo scene and idle CPU of the event loop.
+    Console(ConsoleBenchArgs),
+}
+
+/// Arguments of `sayshape bench console`.
+#[derive(Debug, Args)]
+pub struct ConsoleBenchArgs {
+    /// Frames rendered per terminal size.
+    #[arg(long, default_value_t = 200)]
+    pub frames: usize,
+    /// Seconds the idle event loop is watched.
+    #[arg(long, default_value_t = 5.0)]
+    pub idle_seconds: f64,
+}
+
+/// Frame times on one terminal size, milliseconds.
+#[derive(Debug, Serialize)]
+struct FrameStats {
+    width: u16,
+    height: u16,
+    frames: usize,
+    median_ms: f64,
+    p95_ms: f64,
+    max_ms: f64,
+}
+
+/// The JSON report.
+#[derive(Debug, Serialize)]
+struct ConsoleBench {
+    frame_render: Vec<FrameStats>,
+    frame_goal_ms: f64,
+    idle_seconds: f64,
+    idle_cpu_percent: f64,
+    idle_cpu_goal_percent: f64,
+}
+
+/// Runs `sayshape bench`.
+pub fn run(args: BenchArgs) -> anyhow::Result<()> {
+    match args.command {
+        BenchCommand::Console(args) => console(args),
+    }
+}
+
+fn demo_app() -> anyhow::Result<App> {
+    let scene = reshaper::Scene::demo();
+    let original = original_trajectory(&scene)?;
+    let labels = StudyLabels { participant: "bench".into(), interface: Interface::Nl, first_trial: 1 };
+    Ok(App::new(Arc::new(scene), original, labels, KeyConfig::default(), Instant::now()))
+}
+
+fn frame_stats(app: &App, width: u16, height: u16, frames: usize) -> anyhow::Result<FrameStats> {
+    let mut times: Vec<f64> =
+        frame_times(app, width, height, frames)?.iter().map(|time| time.as_secs_f64() * 1000.0).collect();
+    times.sort_by(f64::total_cmp);
+    let at = |fraction: f64| times[((times.len() - 1) as f64 * fraction).round() as usize];
+    Ok(FrameStats { width, height, frames, median_ms: at(0.5), p95_ms: at(0.95), max_ms: at(1.0) })
+}
+
+/// User plus system CPU time of this process so far, from `/proc/self/stat`.
+fn process_cpu_time() -> anyhow::Result<Duration> {
+    let stat = std::fs::read_to_string("/proc/self/stat").context("reading /proc/self/stat")?;
+    // The command name (field 2) may hold spaces; the fields after its ')' are plain.
+    let after_name = stat.rsplit_once(')').map(|(_, rest)| rest).context("parsing /proc/self/stat")?;
+    let fields: Vec<&str> = after_name.split_whitespace().collect();
+    // utime and stime are fields 14 and 15 of the whole line, 12 and 13 after the name.
+    let ticks = |index: usize| -> anyhow::Result<f64> {
+        fields.get(index).and_then(|field| field.parse::<f64>().ok()).context("parsing /proc/self/stat")
+    };
+    Ok(Duration::from_secs_f64((ticks(11)? + ticks(12)?) / USER_HZ))
+}
+
+fn idle_cpu_percent(app: &mut App, seconds: f64) -> anyhow::Result<f64> {
+    let runtime = tokio::runtime::Builder::new_current_thread().enable_all().build().context("starting tokio")?;
+    let Ok(mut terminal) = Terminal::new(TestBackend::new(160, 48));
+    let mut queue = ActionQueue::new();
+    let mut services = Services::default();
+    let events = futures::stream::pending::<std::io::Result<crossterm::event::Event>>();
+    let cpu_before = process_cpu_time()?;
+    let started = Instant::now();
+    runtime.block_on(async {
+        let mut unobserved = ();
+        let idle = runtime::run(&mut terminal, app, events, &mut queue, &mut services, &mut unobserved);
+        // The loop never ends by itself while idle: the timeout is the measurement window.
+        let _ = tokio::time::timeout(Duration::from_secs_f64(seconds), idle).await;
+    });
+    let wall = started.elapsed().as_secs_f64();
+    let cpu = (process_cpu_time()? - cpu_before).as_secs_f64();
+    Ok(100.0 * cpu / wall)
+}
+
+fn console(args: ConsoleBenchArgs) -> anyhow::Result<()> {
+    anyhow::ensure!(args.frames > 0, "--frames must be at least 1");
+    anyhow::ensure!(
+        args.idle_seconds.is_finite() && args.idle_seconds >= 1.0,
+        "--idle-seconds must be at least 1, not {}",
+        args.idle_seconds
+    );
+    let mut app = demo_app()?;
+    let frame_render =
+        vec![frame_stats(&app, 80, 24, args.frames)?, frame_stats(&app, 160, 48, args.frames)?];
+    let idle_cpu_percent = idle_cpu_percent(&mut app, args.idle_seconds)?;
+    let report = ConsoleBench {
+        frame_render,
+        frame_goal_ms: 5.0,
+        idle_seconds: args.idle_seconds,
+        idle_cpu_percent,
+        idle_cpu_goal_percent: 2.0,
+    };
+    println!("{}", serde_json::to_string_pretty(&report)?);
+    Ok(())
+}

@@ -1,0 +1,149 @@
+//! `sayshape reshape`: one reshape of a scene's path by a command, printed or as JSON.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use reshaper::{Scene, Trajectory};
+use serde::Serialize;
+
+use crate::pipeline::{CheckedProposal, ModelChoice, SafetyChecker, load_scene, original_trajectory, propose};
+
+/// Arguments of `sayshape reshape`.
+#[derive(Debug, Args)]
+pub struct ReshapeArgs {
+    /// Scene file (TOML, see the README) [default: the built-in bartender demo].
+    #[arg(long, value_name = "FILE")]
+    pub scene: Option<PathBuf>,
+    /// The correction, e.g. "stay a bit further away from the glasses".
+    #[arg(long, value_name = "TEXT")]
+    pub command: String,
+    /// Print one JSON object (fields `original`, `reshaped`, `target`, `similarities`, `safety`,
+    /// `timing_ms`, ...) instead of a report.
+    #[arg(long)]
+    pub json: bool,
+    /// Which model files to use.
+    #[command(flatten)]
+    pub models: ModelChoice,
+}
+
+/// The JSON document of one reshape; other tools read these field names.
+#[derive(Debug, Serialize)]
+struct ReshapeJson<'a> {
+    scene: &'a str,
+    command: &'a str,
+    command_truncated: bool,
+    original: &'a [[f64; 3]],
+    reshaped: &'a [[f64; 3]],
+    target: TargetJson<'a>,
+    similarities: Vec<TargetJson<'a>>,
+    clearances: Vec<ClearanceJson<'a>>,
+    safety: SafetyJson,
+    timing_ms: reshaper::model::StageTimings,
+}
+
+#[derive(Debug, Serialize)]
+struct TargetJson<'a> {
+    label: &'a str,
+    similarity: f32,
+}
+
+/// The smallest planar clearance of a path to one object's edge, before and after.
+#[derive(Debug, Serialize)]
+struct ClearanceJson<'a> {
+    label: &'a str,
+    original_m: f64,
+    reshaped_m: f64,
+}
+
+#[derive(Debug, Serialize)]
+struct SafetyJson {
+    ok: bool,
+    violations: Vec<String>,
+    assumed_robot_at_start: bool,
+}
+
+/// Runs `sayshape reshape`.
+pub fn run(args: ReshapeArgs) -> anyhow::Result<()> {
+    let scene = load_scene(args.scene.as_deref())?;
+    let original = original_trajectory(&scene)?;
+    let reshaper = args.models.load()?;
+    let checker = SafetyChecker::for_scene(&scene);
+    let proposal = propose(&reshaper, &checker, &scene, &original, &args.command, None)?;
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&to_json(&scene, &args.command, &proposal))?);
+    } else {
+        print_report(&scene, &args.command, &proposal);
+    }
+    Ok(())
+}
+
+/// The minimum clearance of `path` to each object, in scene order.
+fn clearances<'a>(scene: &'a Scene, original: &Trajectory, reshaped: &Trajectory) -> Vec<ClearanceJson<'a>> {
+    let min_clearance = |path: &Trajectory, object: &reshaper::Object| {
+        path.waypoints().iter().map(|p| object.clearance(p)).fold(f64::INFINITY, f64::min)
+    };
+    scene
+        .objects
+        .iter()
+        .map(|object| ClearanceJson {
+            label: &object.label,
+            original_m: min_clearance(original, object),
+            reshaped_m: min_clearance(reshaped, object),
+        })
+        .collect()
+}
+
+fn to_json<'a>(scene: &'a Scene, command: &'a str, proposal: &'a CheckedProposal) -> ReshapeJson<'a> {
+    let reshape = &proposal.reshape;
+    ReshapeJson {
+        scene: &scene.name,
+        command,
+        command_truncated: reshape.command_truncated,
+        original: reshape.original.waypoints(),
+        reshaped: reshape.reshaped.waypoints(),
+        target: TargetJson { label: &reshape.target.label, similarity: reshape.target.similarity },
+        similarities: reshape
+            .similarities
+            .iter()
+            .map(|s| TargetJson { label: &s.label, similarity: s.similarity })
+            .collect(),
+        clearances: clearances(scene, &reshape.original, &reshape.reshaped),
+        safety: SafetyJson {
+            ok: proposal.safety.is_ok(),
+            violations: proposal.safety.messages(),
+            assumed_robot_at_start: proposal.safety.assumed_robot_at_start,
+        },
+        timing_ms: reshape.timing_ms,
+    }
+}
+
+fn print_report(scene: &Scene, command: &str, proposal: &CheckedProposal) {
+    let reshape = &proposal.reshape;
+    println!("scene    {}", scene.name);
+    println!("command  \"{command}\"{}", if reshape.command_truncated { " (truncated)" } else { "" });
+    println!("target   {} (similarity {:.2})", reshape.target.label, reshape.target.similarity);
+    for similarity in &reshape.similarities {
+        println!("           {:<24} {:.2}", similarity.label, similarity.similarity);
+    }
+    println!("clearance to each object's edge (m), original -> reshaped:");
+    for c in clearances(scene, &reshape.original, &reshape.reshaped) {
+        println!("           {:<24} {:+.3} -> {:+.3}", c.label, c.original_m, c.reshaped_m);
+    }
+    println!("reshaped path ({} waypoints, m):", reshape.reshaped.len());
+    for point in reshape.reshaped.waypoints() {
+        println!("           [{:.3}, {:.3}, {:.3}]", point[0], point[1], point[2]);
+    }
+    if proposal.safety.is_ok() {
+        println!("safety   ok");
+    } else {
+        println!("safety   {} violation(s):", proposal.safety.violations.len());
+        for message in proposal.safety.messages() {
+            println!("           - {message}");
+        }
+    }
+    if proposal.safety.assumed_robot_at_start {
+        println!("           (no robot connected: the robot is assumed at rest at the path's start)");
+    }
+    let t = reshape.timing_ms;
+    println!("timing   encode {:.1} ms, decode {:.1} ms, total {:.1} ms", t.encode, t.decode, t.total);
+}

@@ -1,0 +1,52 @@
+//! `sayshape run SCRIPT [--out DIR]`: replays a headless script (see [`crate::script`]) through
+//! the console's app with the real services, then prints where the log and recording went and the
+//! session's study table.
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+
+use crate::commands::console::DEFAULT_SESSIONS;
+use crate::pipeline::ModelChoice;
+use crate::recording::LiveViewer;
+use crate::script::{self, ScriptSetup};
+use crate::services::RobotArgs;
+use crate::session::read_session;
+use crate::study::StudyTable;
+
+/// Arguments of `sayshape run`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct RunArgs {
+    /// The script (TOML; the format is documented in the README and `recordings/scripts/`).
+    pub script: PathBuf,
+    /// Directory of the session log (`.jsonl`) and recording (`.rrd`).
+    #[arg(long, value_name = "DIR", default_value = DEFAULT_SESSIONS)]
+    pub out: PathBuf,
+    /// The robot.
+    #[command(flatten)]
+    pub robot: RobotArgs,
+    /// The reshaping model.
+    #[command(flatten)]
+    pub models: ModelChoice,
+    /// A GGML whisper model for `speak` steps instead of the store's tiny.en.
+    #[arg(long, value_name = "PATH")]
+    pub whisper_model: Option<PathBuf>,
+}
+
+/// Runs `sayshape run`.
+pub fn run(args: RunArgs) -> anyhow::Result<()> {
+    let setup = ScriptSetup {
+        models: args.models,
+        robot: &args.robot,
+        whisper_model: args.whisper_model,
+        out: &args.out,
+        live: LiveViewer::Off,
+    };
+    let report = script::run(&args.script, setup).with_context(|| format!("script {}", args.script.display()))?;
+    let session = read_session(&report.log).context("reading the session log back")?;
+    let table = StudyTable::from_sessions(std::slice::from_ref(&session));
+    println!("session log: {}", report.log.display());
+    println!("recording:   {}", report.recording.display());
+    print!("{}", table.to_markdown());
+    Ok(())
+}

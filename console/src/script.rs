@@ -1,0 +1,563 @@
+//! Headless scripts: a TOML file of operator steps, replayed through the console's own app state
+//! machine (the same [`Action`]s the keys produce) with the real services, the session log and
+//! the Rerun recording.
+//!
+//! ```toml
+//! participant = "P01"        # written to the session log
+//! interface = "nl"           # nl (the only interface the console offers so far)
+//! scene = "../../scenes/bartender.toml"   # optional, relative to the script; the demo scene if omitted
+//! first_trial = 1            # optional
+//!
+//! [[step]]
+//! do = "type"                # type a command and press Enter; waits for the proposal
+//! text = "stay further away from the crystal glasses"
+//!
+//! [[step]]
+//! do = "speak"               # push-to-talk with a recorded WAV (relative to the script); the
+//! file = "../cmd03.wav"      # transcript goes into the command line and is submitted
+//!
+//! [[step]]
+//! do = "expect_target"       # the pending proposal is about this scene object
+//! object = "crystal glasses"
+//!
+//! [[step]]
+//! do = "expect_safety"       # the pending proposal's safety check: "ok" or "violation"
+//! result = "ok"
+//!
+//! [[step]]
+//! do = "confirm"             # also "reject", "undo", "redo"
+//!
+//! [[step]]
+//! do = "wait_outcome"        # waits for the execution to end; expect: succeeded (default),
+//! expect = "succeeded"       # cancelled, failed or refused
+//!
+//! [[step]]
+//! do = "mark"                # the coordinator's mark: "success" or "failure"; the next trial starts
+//! result = "success"
+//! ```
+//!
+//! A step whose expectation is not met stops the script with a [`StepFailed`] naming the step
+//! number (from 1), what was expected and what was seen.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use anyhow::Context;
+use serde::Deserialize;
+
+use crate::journal::Journal;
+use crate::pipeline::{ModelChoice, load_scene, original_trajectory};
+use crate::recording::LiveViewer;
+use crate::services::{LinkRobot, ModelReshaper, RobotArgs, WavQueue, WavSpeech};
+use crate::session::{Interface, SessionInfo};
+use crate::tui::action::{Action, ActionQueue, TrialResult};
+use crate::tui::app::App;
+use crate::tui::boundary::{LinkState, Outcome, Services};
+use crate::tui::keys::KeyConfig;
+use crate::tui::runtime;
+use crate::tui::session::{ReshapeState, SpeechState, StudyLabels};
+
+/// How long a reshape may take (the first one loads the model).
+const RESHAPE_TIMEOUT: Duration = Duration::from_secs(300);
+/// How long a transcription may take (the first one loads the whisper model).
+const SPEECH_TIMEOUT: Duration = Duration::from_secs(300);
+/// How long the robot link may take to connect.
+const CONNECT_TIMEOUT: Duration = Duration::from_secs(60);
+/// How long an execution may take.
+const EXECUTION_TIMEOUT: Duration = Duration::from_secs(600);
+
+/// A headless script, as read from its TOML file.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Script {
+    /// The participant's id.
+    pub participant: String,
+    /// The interface under test.
+    pub interface: Interface,
+    /// The scene file, relative to the script; the demo scene when omitted.
+    pub scene: Option<PathBuf>,
+    /// The first trial's number.
+    #[serde(default = "first_trial")]
+    pub first_trial: u32,
+    /// The operator's steps, in order.
+    #[serde(rename = "step", default)]
+    pub steps: Vec<Step>,
+}
+
+fn first_trial() -> u32 {
+    1
+}
+
+/// The safety result a step expects.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SafetyExpectation {
+    /// No violation.
+    Ok,
+    /// At least one violation.
+    Violation,
+}
+
+/// The execution outcome a step expects.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum OutcomeExpectation {
+    /// The robot reached the goal.
+    #[default]
+    Succeeded,
+    /// The execution was cancelled.
+    Cancelled,
+    /// The robot or the link failed.
+    Failed,
+    /// The last safety check refused the path.
+    Refused,
+}
+
+/// The coordinator's mark.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MarkExpectation {
+    /// The trial succeeded.
+    Success,
+    /// The trial failed.
+    Failure,
+}
+
+/// One operator step.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(tag = "do", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Step {
+    /// Type a command and submit it; waits for the proposal.
+    Type {
+        /// The command.
+        text: String,
+    },
+    /// Push-to-talk with a WAV file; the transcript is submitted; waits for the proposal.
+    Speak {
+        /// The WAV file, relative to the script.
+        file: PathBuf,
+    },
+    /// The pending proposal is about `object`.
+    ExpectTarget {
+        /// The scene object's label.
+        object: String,
+    },
+    /// The pending proposal's safety check gives `result`.
+    ExpectSafety {
+        /// `ok` or `violation`.
+        result: SafetyExpectation,
+    },
+    /// Confirm the pending proposal (it is sent to the robot).
+    Confirm,
+    /// Reject the pending proposal.
+    Reject,
+    /// Go back to the previous accepted path.
+    Undo,
+    /// Go forward to the path that was undone.
+    Redo,
+    /// Wait for the running execution to end with `expect`.
+    WaitOutcome {
+        /// The outcome expected.
+        #[serde(default)]
+        expect: OutcomeExpectation,
+    },
+    /// Mark the trial.
+    Mark {
+        /// `success` or `failure`.
+        result: MarkExpectation,
+    },
+}
+
+impl Step {
+    /// The step's name as written in the script.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Step::Type { .. } => "type",
+            Step::Speak { .. } => "speak",
+            Step::ExpectTarget { .. } => "expect_target",
+            Step::ExpectSafety { .. } => "expect_safety",
+            Step::Confirm => "confirm",
+            Step::Reject => "reject",
+            Step::Undo => "undo",
+            Step::Redo => "redo",
+            Step::WaitOutcome { .. } => "wait_outcome",
+            Step::Mark { .. } => "mark",
+        }
+    }
+}
+
+/// Why a script could not be read.
+#[derive(Debug, thiserror::Error)]
+pub enum ScriptError {
+    /// The file could not be read.
+    #[error("cannot read the script {path}: {reason}")]
+    Read {
+        /// The script file.
+        path: String,
+        /// The operating system's reason.
+        reason: String,
+    },
+    /// The file is not a valid script.
+    #[error("{path} is not a valid script: {reason}")]
+    Parse {
+        /// The script file.
+        path: String,
+        /// What the TOML parser said.
+        reason: String,
+    },
+}
+
+/// A step whose expectation was not met.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("step {step} ({name}): expected {expected}, but {seen}")]
+pub struct StepFailed {
+    /// The step's number, from 1.
+    pub step: usize,
+    /// The step's name (`expect_target`, …).
+    pub name: &'static str,
+    /// What the step expected.
+    pub expected: String,
+    /// What happened instead.
+    pub seen: String,
+}
+
+impl Script {
+    /// Reads the script at `path`.
+    pub fn load(path: &Path) -> Result<Script, ScriptError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|error| ScriptError::Read { path: path.display().to_string(), reason: error.to_string() })?;
+        toml::from_str(&text)
+            .map_err(|error| ScriptError::Parse { path: path.display().to_string(), reason: error.to_string() })
+    }
+}
+
+/// What a finished script produced.
+#[derive(Debug, Clone)]
+pub struct ScriptReport {
+    /// The session log.
+    pub log: PathBuf,
+    /// The Rerun recording.
+    pub recording: PathBuf,
+}
+
+/// The services and options a script runs with.
+pub struct ScriptSetup<'a> {
+    /// The reshaping model.
+    pub models: ModelChoice,
+    /// The robot.
+    pub robot: &'a RobotArgs,
+    /// A GGML whisper model instead of the store's tiny.en.
+    pub whisper_model: Option<PathBuf>,
+    /// Where the session log and recording go.
+    pub out: &'a Path,
+    /// Whether to stream the recording live.
+    pub live: LiveViewer,
+}
+
+/// Runs the script at `path` to its end. The session log and the recording are closed even when
+/// a step fails; the error then names the step.
+pub fn run(path: &Path, setup: ScriptSetup<'_>) -> anyhow::Result<ScriptReport> {
+    let script = Script::load(path)?;
+    let interface = crate::commands::console::supported_interface(script.interface)?;
+    let base = path.parent().unwrap_or(Path::new("."));
+    let scene_path = script.scene.as_ref().map(|scene| base.join(scene));
+    let scene = load_scene(scene_path.as_deref())?;
+    let original = original_trajectory(&scene)?;
+    setup.models.prepare()?;
+    let mut journal = Journal::create(
+        setup.out,
+        SessionInfo {
+            participant: script.participant.clone(),
+            interface,
+            first_trial: script.first_trial,
+            scene: scene.name.clone(),
+        },
+        &scene,
+        &original,
+        &setup.live,
+    )?;
+    let report = ScriptReport { log: journal.log_path(), recording: journal.recording_path() };
+    let runtime =
+        tokio::runtime::Builder::new_multi_thread().enable_all().build().context("cannot start the async runtime")?;
+    let queue = ActionQueue::new();
+    let robot = {
+        let _entered = runtime.enter();
+        LinkRobot::start(setup.robot, &scene, &original, queue.sender())?
+    };
+    let (speech, wavs) = WavSpeech::start(setup.whisper_model.clone(), &scene);
+    let services = Services {
+        reshaper: Some(Box::new(ModelReshaper::start(setup.models.clone(), Some(robot.joint_states())))),
+        speech: Some(Box::new(speech)),
+        robot: Some(Box::new(robot)),
+    };
+    let labels = StudyLabels { participant: script.participant.clone(), interface, first_trial: script.first_trial };
+    let app = App::new(Arc::new(scene), original, labels, KeyConfig::default(), Instant::now());
+    let mut player = Player { app, queue, services, journal: &mut journal, wavs, base: base.to_owned() };
+    let played = runtime.block_on(async {
+        for (index, step) in script.steps.iter().enumerate() {
+            player.play(index + 1, step).await?;
+        }
+        anyhow::Ok(())
+    });
+    drop(player);
+    let finished = journal.finish();
+    played?;
+    finished?;
+    Ok(report)
+}
+
+/// Plays steps into the app.
+struct Player<'a> {
+    app: App,
+    queue: ActionQueue,
+    services: Services,
+    journal: &'a mut Journal,
+    wavs: WavQueue,
+    base: PathBuf,
+}
+
+impl Player<'_> {
+    fn apply(&mut self, action: Action) -> anyhow::Result<()> {
+        let reply = self.queue.sender();
+        runtime::apply(&mut self.app, action, &mut self.services, &reply, &mut *self.journal)?;
+        Ok(())
+    }
+
+    /// Applies the services' answers until `done` holds, or fails after `limit`.
+    async fn wait(
+        &mut self,
+        failed: impl Fn(String) -> StepFailed,
+        limit: Duration,
+        done: impl Fn(&App) -> bool,
+    ) -> anyhow::Result<()> {
+        let deadline = tokio::time::Instant::now() + limit;
+        while !done(&self.app) {
+            match tokio::time::timeout_at(deadline, self.queue.next()).await {
+                Ok(Some(action)) => self.apply(action)?,
+                Ok(None) => return Err(failed("the console's queue closed".to_string()).into()),
+                Err(_) => return Err(failed(format!("nothing happened for {} s", limit.as_secs())).into()),
+            }
+        }
+        self.apply(Action::Tick(Instant::now()))
+    }
+
+    fn status(&self) -> String {
+        match &self.app.session().status {
+            Some(status) => format!("the console said '{status}'"),
+            None => "the console said nothing".to_string(),
+        }
+    }
+
+    async fn wait_for_proposal(&mut self, step: usize, name: &'static str) -> anyhow::Result<()> {
+        let failed = |seen| StepFailed { step, name, expected: "a proposal".to_string(), seen };
+        self.wait(failed, RESHAPE_TIMEOUT, |app| !matches!(app.session().reshape, ReshapeState::Running { .. }))
+            .await?;
+        match &self.app.session().reshape {
+            ReshapeState::Proposed { .. } => Ok(()),
+            ReshapeState::Failed { reason, .. } => Err(failed(format!("the reshaper failed: {reason}")).into()),
+            _ => Err(failed(self.status()).into()),
+        }
+    }
+
+    async fn play(&mut self, step: usize, todo: &Step) -> anyhow::Result<()> {
+        let name = todo.name();
+        let failed = |expected: &str, seen: String| StepFailed { step, name, expected: expected.to_string(), seen };
+        self.apply(Action::Tick(Instant::now()))?;
+        match todo {
+            Step::Type { text } => {
+                self.apply(Action::Submit(text.clone()))?;
+                self.wait_for_proposal(step, name).await
+            }
+            Step::Speak { file } => {
+                let file = self.base.join(file);
+                self.journal.set_audio_source(&file.display().to_string());
+                self.wavs.queue(file.clone());
+                self.apply(Action::Talk)?;
+                self.apply(Action::Talk)?;
+                let transcript = |seen| StepFailed { step, name, expected: "a transcript".to_string(), seen };
+                self.wait(transcript, SPEECH_TIMEOUT, |app| app.session().speech != SpeechState::Transcribing)
+                    .await?;
+                if let SpeechState::Failed(reason) = &self.app.session().speech {
+                    return Err(failed("a transcript", format!("speech failed: {reason}")).into());
+                }
+                let command = self.app.command_text();
+                self.apply(Action::Submit(command))?;
+                self.wait_for_proposal(step, name).await
+            }
+            Step::ExpectTarget { object } => match self.app.session().pending() {
+                Some(proposal) if proposal.target.label == *object => Ok(()),
+                Some(proposal) => Err(failed(
+                    &format!("target '{object}'"),
+                    format!("the proposal is about '{}' (similarity {:.2})", proposal.target.label, proposal.target.score),
+                )
+                .into()),
+                None => Err(failed(&format!("target '{object}'"), "no proposal is pending".to_string()).into()),
+            },
+            Step::ExpectSafety { result } => {
+                let expected = match result {
+                    SafetyExpectation::Ok => "safety ok",
+                    SafetyExpectation::Violation => "a safety violation",
+                };
+                match self.app.session().pending() {
+                    Some(proposal) if proposal.safety.is_ok() == (*result == SafetyExpectation::Ok) => Ok(()),
+                    Some(proposal) if proposal.safety.is_ok() => {
+                        Err(failed(expected, "the safety check passed".to_string()).into())
+                    }
+                    Some(proposal) => Err(failed(
+                        expected,
+                        format!("the safety check found: {}", proposal.safety.violations.join("; ")),
+                    )
+                    .into()),
+                    None => Err(failed(expected, "no proposal is pending".to_string()).into()),
+                }
+            }
+            Step::Confirm => {
+                let connect = |seen| StepFailed { step, name, expected: "a connected robot".to_string(), seen };
+                self.wait(connect, CONNECT_TIMEOUT, |app| app.session().robot.link != LinkState::Connecting).await?;
+                if self.app.session().robot.link == LinkState::Disconnected {
+                    return Err(failed("a connected robot", "the robot link is disconnected".to_string()).into());
+                }
+                self.apply(Action::Confirm)?;
+                let robot = &self.app.session().robot;
+                if robot.running.is_some() || robot.last_outcome.is_some() {
+                    Ok(())
+                } else {
+                    Err(failed("the proposal sent to the robot", self.status()).into())
+                }
+            }
+            Step::Reject => {
+                if self.app.session().pending().is_none() {
+                    return Err(failed("a proposal to reject", "no proposal is pending".to_string()).into());
+                }
+                self.apply(Action::Reject)
+            }
+            Step::Undo | Step::Redo => {
+                let before = self.app.session().history.current_index();
+                self.apply(if *todo == Step::Undo { Action::Undo } else { Action::Redo })?;
+                if self.app.session().history.current_index() == before {
+                    return Err(failed(&format!("an accepted path to {name}"), self.status()).into());
+                }
+                Ok(())
+            }
+            Step::WaitOutcome { expect } => {
+                let waiting = |seen| StepFailed { step, name, expected: "the execution's end".to_string(), seen };
+                self.wait(waiting, EXECUTION_TIMEOUT, |app| app.session().robot.running.is_none()).await?;
+                let outcome = self.app.session().robot.last_outcome.clone();
+                let matches = matches!(
+                    (&outcome, expect),
+                    (Some(Outcome::Succeeded { .. }), OutcomeExpectation::Succeeded)
+                        | (Some(Outcome::Cancelled), OutcomeExpectation::Cancelled)
+                        | (Some(Outcome::Failed { .. }), OutcomeExpectation::Failed)
+                        | (Some(Outcome::Refused { .. }), OutcomeExpectation::Refused)
+                );
+                if matches {
+                    Ok(())
+                } else {
+                    let seen = match outcome {
+                        Some(outcome) => format!("the execution ended {outcome:?}"),
+                        None => "no execution ran".to_string(),
+                    };
+                    Err(failed(&format!("the outcome {expect:?}").to_lowercase(), seen).into())
+                }
+            }
+            Step::Mark { result } => {
+                let before = self.app.session().study.finished.len();
+                self.apply(Action::MarkTrial(match result {
+                    MarkExpectation::Success => TrialResult::Success,
+                    MarkExpectation::Failure => TrialResult::Failure,
+                }))?;
+                if self.app.session().study.finished.len() == before {
+                    return Err(failed("the trial marked", self.status()).into());
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const BARTENDER_NL: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../recordings/scripts/bartender_nl.toml");
+
+    #[test]
+    fn the_committed_bartender_script_parses_and_names_files_that_exist() {
+        let script = Script::load(Path::new(BARTENDER_NL)).unwrap();
+        assert_eq!((script.participant.as_str(), script.interface), ("P01", Interface::Nl));
+        let marks = script.steps.iter().filter(|step| matches!(step, Step::Mark { .. })).count();
+        assert_eq!(marks, 3);
+        let base = Path::new(BARTENDER_NL).parent().unwrap();
+        assert!(base.join(script.scene.as_ref().unwrap()).is_file());
+        for step in &script.steps {
+            if let Step::Speak { file } = step {
+                assert!(base.join(file).is_file(), "{} is missing", file.display());
+            }
+        }
+    }
+
+    #[test]
+    fn every_step_kind_parses_from_its_documented_form() {
+        let text = r#"
+            participant = "P09"
+            interface = "nl"
+            [[step]]
+            do = "type"
+            text = "closer to the bottle"
+            [[step]]
+            do = "speak"
+            file = "a.wav"
+            [[step]]
+            do = "expect_target"
+            object = "wine bottle"
+            [[step]]
+            do = "expect_safety"
+            result = "violation"
+            [[step]]
+            do = "confirm"
+            [[step]]
+            do = "reject"
+            [[step]]
+            do = "undo"
+            [[step]]
+            do = "redo"
+            [[step]]
+            do = "wait_outcome"
+            [[step]]
+            do = "mark"
+            result = "failure"
+        "#;
+        let script: Script = toml::from_str(text).unwrap();
+        let names: Vec<&str> = script.steps.iter().map(Step::name).collect();
+        assert_eq!(
+            names,
+            ["type", "speak", "expect_target", "expect_safety", "confirm", "reject", "undo", "redo", "wait_outcome", "mark"]
+        );
+        assert_eq!(script.steps[8], Step::WaitOutcome { expect: OutcomeExpectation::Succeeded });
+        assert_eq!(script.first_trial, 1);
+    }
+
+    #[test]
+    fn a_misspelt_step_is_refused_with_the_file_name() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("typo.toml");
+        std::fs::write(&path, "participant = \"P1\"\ninterface = \"nl\"\n[[step]]\ndo = \"confrim\"\n").unwrap();
+        let error = Script::load(&path).unwrap_err().to_string();
+        assert!(error.contains("typo.toml is not a valid script") && error.contains("confrim"), "{error}");
+    }
+
+    #[test]
+    fn a_failed_step_names_its_number_the_expectation_and_what_was_seen() {
+        let failed = StepFailed {
+            step: 4,
+            name: "expect_target",
+            expected: "target 'cellphone'".into(),
+            seen: "the proposal is about 'wine bottle' (similarity 0.81)".into(),
+        };
+        assert_eq!(
+            failed.to_string(),
+            "step 4 (expect_target): expected target 'cellphone', but the proposal is about 'wine bottle' (similarity 0.81)"
+        );
+    }
+}

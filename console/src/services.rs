@@ -1,0 +1,443 @@
+//! The real services behind the console's boundary: the reshaping model, the robot link and
+//! speech. Each call returns at once; the work runs on a worker thread or a tokio task and answers
+//! through the [`ActionSender`] it was given.
+
+use std::collections::HashMap;
+use std::path::PathBuf;
+use std::sync::mpsc;
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use reshaper::{Scene, Trajectory};
+use robot_link::{
+    Canceller, ExecutionEvent, JointStateSample, JointVector, LinkTimeouts, NetworkScope, PandaKinematics,
+    RobotLink, RosConfig, RosLink, SimPanda, SimPandaConfig,
+};
+use tokio::sync::watch;
+
+use crate::pipeline::{ModelChoice, SafetyChecker, propose};
+use crate::tui::action::{Action, ActionSender};
+use crate::tui::boundary::{
+    Correction, ExecuteRequest, ExecutionId, LinkState, Outcome, Proposal, ReshapeRequest, ReshapeService,
+    ReshapeTiming, RobotFeedback, RobotService, SafetyResult, Similarity, SpeechService, Transcript,
+};
+
+/// How long the console waits for the first joint state before it calls the robot unreachable.
+const CONNECT_TIMEOUT: Duration = Duration::from_secs(20);
+
+/// The robot's latest joint state, shared by the robot link with the reshaper's safety check.
+pub type JointStates = watch::Receiver<Option<JointStateSample>>;
+
+fn latest_joints(joints: Option<&JointStates>) -> Option<JointVector> {
+    joints.and_then(|joints| joints.borrow().as_ref().map(|sample| sample.positions))
+}
+
+// --- reshaping ------------------------------------------------------------------------------------
+
+/// The reshaping model on its own worker thread: loaded once, then one request after the other.
+pub struct ModelReshaper {
+    requests: mpsc::Sender<(ReshapeRequest, ActionSender)>,
+}
+
+impl ModelReshaper {
+    /// Starts loading `models` on a worker thread (call [`ModelChoice::prepare`] first); requests
+    /// wait for the load. When loading fails, every request is answered with the reason.
+    pub fn start(models: ModelChoice, joints: Option<JointStates>) -> ModelReshaper {
+        let (requests, inbox) = mpsc::channel::<(ReshapeRequest, ActionSender)>();
+        std::thread::spawn(move || {
+            let loaded = models.load_prepared().map_err(|error| format!("{error:#}"));
+            for (request, reply) in inbox {
+                let answer = match &loaded {
+                    Ok(reshaper) => reshape(reshaper, &request, latest_joints(joints.as_ref())),
+                    Err(reason) => Err(reason.clone()),
+                };
+                reply.send(match answer {
+                    Ok(proposal) => Action::ProposalReady(request.id, proposal),
+                    Err(reason) => Action::ReshapeFailed(request.id, reason),
+                });
+            }
+        });
+        ModelReshaper { requests }
+    }
+}
+
+fn reshape(
+    reshaper: &reshaper::model::Reshaper,
+    request: &ReshapeRequest,
+    joints: Option<JointVector>,
+) -> Result<Proposal, String> {
+    let checker = SafetyChecker::for_scene(&request.scene);
+    let checked = propose(reshaper, &checker, &request.scene, &request.original, &request.command, joints.as_ref())
+        .map_err(|error| format!("{error:#}"))?;
+    let output = checked.reshape;
+    let millis = |ms: f64| Duration::from_secs_f64(ms.max(0.0) / 1000.0);
+    Ok(Proposal {
+        original: output.original,
+        reshaped: output.reshaped,
+        target: Similarity { label: output.target.label, score: f64::from(output.target.similarity) },
+        similarities: output
+            .similarities
+            .into_iter()
+            .map(|similarity| Similarity { label: similarity.label, score: f64::from(similarity.similarity) })
+            .collect(),
+        safety: SafetyResult { violations: checked.safety.messages() },
+        timing: ReshapeTiming {
+            encode: millis(output.timing_ms.encode),
+            decode: millis(output.timing_ms.decode),
+            total: millis(output.timing_ms.total),
+        },
+    })
+}
+
+impl ReshapeService for ModelReshaper {
+    fn reshape(&mut self, request: ReshapeRequest, reply: ActionSender) {
+        let id = request.id;
+        if self.requests.send((request, reply.clone())).is_err() {
+            reply.send(Action::ReshapeFailed(id, "the reshaper's worker thread has stopped".to_string()));
+        }
+    }
+}
+
+// --- robot ----------------------------------------------------------------------------------------
+
+/// Which robot the console drives.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum RobotChoice {
+    /// The simulated Panda, in this process, over DDS restricted to this machine.
+    #[default]
+    Sim,
+    /// A real controller over ROS 2 (`FollowJointTrajectory` + `/joint_states`).
+    Ros,
+}
+
+/// The robot link options of `sayshape console` and `sayshape run`.
+#[derive(Debug, Clone, Default, PartialEq, clap::Args)]
+pub struct RobotArgs {
+    /// The robot: `sim` (SimPanda in this process) or `ros` (a real controller).
+    #[arg(long, value_enum, default_value_t = RobotChoice::Sim)]
+    pub robot: RobotChoice,
+    /// Let DDS use every network interface (a real cell's LAN); without it, or
+    /// ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET, DDS stays on this machine. Only with `--robot ros`.
+    #[arg(long)]
+    pub ros_network: bool,
+    /// SimPanda's simulated seconds per wall second.
+    #[arg(long, value_name = "SCALE", default_value_t = 1.0)]
+    pub sim_time_scale: f64,
+}
+
+/// Why the robot link could not start.
+#[derive(Debug, thiserror::Error)]
+pub enum RobotStartError {
+    /// The ROS 2 environment variables ask for something unsupported.
+    #[error("reading the ROS 2 environment: {0}")]
+    Environment(#[from] robot_link::ConfigError),
+    /// `--ros-network` was given for the simulated robot.
+    #[error("--ros-network is only for --robot ros; SimPanda always stays on this machine")]
+    NetworkForSim,
+    /// SimPanda's time scale is not a positive number.
+    #[error("--sim-time-scale must be a positive number, not {0}")]
+    TimeScale(f64),
+    /// SimPanda or the link failed to start.
+    #[error("starting the robot link: {0}")]
+    Link(#[from] robot_link::LinkError),
+}
+
+/// The robot behind the link: the safety check runs once more right before every send.
+pub struct LinkRobot {
+    link: Arc<RosLink>,
+    _sim: Option<SimPanda>,
+    checker: SafetyChecker,
+    scene_path: Trajectory,
+    runtime: tokio::runtime::Handle,
+    running: Arc<Mutex<HashMap<ExecutionId, Canceller>>>,
+}
+
+impl LinkRobot {
+    /// Starts the robot `args` chooses and reports the link's state on `reply`. Must be called
+    /// inside a tokio runtime (executions run as its tasks).
+    pub fn start(
+        args: &RobotArgs,
+        scene: &Scene,
+        scene_path: &Trajectory,
+        reply: ActionSender,
+    ) -> Result<LinkRobot, RobotStartError> {
+        let mut config = RosConfig::from_environment(|name| std::env::var(name).ok())?;
+        let (sim, peer) = match args.robot {
+            RobotChoice::Sim => {
+                if args.ros_network {
+                    return Err(RobotStartError::NetworkForSim);
+                }
+                if !(args.sim_time_scale.is_finite() && args.sim_time_scale > 0.0) {
+                    return Err(RobotStartError::TimeScale(args.sim_time_scale));
+                }
+                config.network = NetworkScope::Localhost;
+                let sim = SimPanda::spawn(SimPandaConfig {
+                    ros: config.clone(),
+                    time_scale: args.sim_time_scale,
+                    ..SimPandaConfig::default()
+                })?;
+                (Some(sim), "SimPanda (this machine)".to_string())
+            }
+            RobotChoice::Ros => {
+                if args.ros_network {
+                    config.network = NetworkScope::Network;
+                }
+                let scope = match config.network {
+                    NetworkScope::Localhost => "this machine",
+                    NetworkScope::Network => "cell network",
+                };
+                (None, format!("{} @ domain {} ({scope})", config.controller, config.domain_id))
+            }
+        };
+        let link = Arc::new(RosLink::start(config, LinkTimeouts::default())?);
+        let runtime = tokio::runtime::Handle::current();
+        reply.send(Action::LinkChanged(LinkState::Connecting));
+        let waiting = link.clone();
+        runtime.spawn(async move {
+            let state = match waiting.wait_for_joint_state(CONNECT_TIMEOUT).await {
+                Ok(_) => LinkState::Connected { peer },
+                Err(_) => LinkState::Disconnected,
+            };
+            reply.send(Action::LinkChanged(state));
+        });
+        Ok(LinkRobot {
+            link,
+            _sim: sim,
+            checker: SafetyChecker::for_scene(scene),
+            scene_path: scene_path.clone(),
+            runtime,
+            running: Arc::new(Mutex::new(HashMap::new())),
+        })
+    }
+
+    /// The robot's joint states, for the reshaper's safety check.
+    pub fn joint_states(&self) -> JointStates {
+        self.link.joint_state_updates()
+    }
+}
+
+impl RobotService for LinkRobot {
+    fn execute(&mut self, request: ExecuteRequest, reply: ActionSender) {
+        let joints = self.link.joint_state().map(|sample| sample.positions);
+        // Every accepted path keeps the scene path's start and goal, so it is the reference here.
+        let report = self.checker.check(&self.scene_path, &request.trajectory, joints.as_ref());
+        let mut violations = report.messages();
+        if joints.is_none() {
+            violations.push("the robot's joint state is unknown (is the robot connected?)".to_string());
+        }
+        let plan = match (violations.is_empty(), report.plan) {
+            (true, Some(plan)) => plan,
+            (_, plan) => {
+                if plan.is_none() && violations.is_empty() {
+                    violations.push("the path could not be planned for the robot".to_string());
+                }
+                reply.send(Action::Outcome(request.id, Outcome::Refused { violations }));
+                return;
+            }
+        };
+        let mut execution = self.link.execute(plan);
+        self.running.lock().unwrap_or_else(|poisoned| poisoned.into_inner()).insert(request.id, execution.canceller());
+        let running = self.running.clone();
+        let id = request.id;
+        self.runtime.spawn(async move {
+            let kinematics = PandaKinematics::default();
+            let started = Instant::now();
+            let mut outcome = Outcome::Failed { reason: "the robot link closed during the execution".to_string() };
+            while let Some(event) = execution.next_event().await {
+                match event {
+                    ExecutionEvent::Progress(progress) => {
+                        let fraction =
+                            if progress.duration > 0.0 { progress.time_from_start / progress.duration } else { 0.0 };
+                        let tool = kinematics.forward(&progress.actual).translation.vector;
+                        reply.send(Action::RobotFeedback(RobotFeedback {
+                            execution: id,
+                            progress: fraction,
+                            tool_position: Some([tool.x, tool.y, tool.z]),
+                        }));
+                    }
+                    ExecutionEvent::Finished(result) => {
+                        outcome = match result {
+                            Ok(robot_link::Outcome::Succeeded) => Outcome::Succeeded { duration: started.elapsed() },
+                            Ok(robot_link::Outcome::Cancelled) => Outcome::Cancelled,
+                            Ok(other) => Outcome::Failed { reason: other.to_string() },
+                            Err(error) => Outcome::Failed { reason: error.to_string() },
+                        };
+                        break;
+                    }
+                    ExecutionEvent::Accepted | ExecutionEvent::CancelRequested => {}
+                }
+            }
+            running.lock().unwrap_or_else(|poisoned| poisoned.into_inner()).remove(&id);
+            reply.send(Action::Outcome(id, outcome));
+        });
+    }
+
+    fn cancel(&mut self, id: ExecutionId, _reply: ActionSender) {
+        if let Some(canceller) = self.running.lock().unwrap_or_else(|poisoned| poisoned.into_inner()).get(&id) {
+            canceller.cancel();
+        }
+    }
+}
+
+// --- speech ---------------------------------------------------------------------------------------
+
+/// The whisper model and the scene's labels, loaded once on first use.
+struct SpeechModel {
+    model: Option<PathBuf>,
+    labels: Vec<String>,
+    transcriber: Option<speech::Transcriber>,
+}
+
+impl SpeechModel {
+    fn new(model: Option<PathBuf>, scene: &Scene) -> SpeechModel {
+        SpeechModel { model, labels: scene.labels().into_iter().map(str::to_owned).collect(), transcriber: None }
+    }
+
+    fn transcriber(&mut self) -> Result<&mut speech::Transcriber, String> {
+        if self.transcriber.is_none() {
+            let path = match &self.model {
+                Some(path) => path.clone(),
+                None => {
+                    let store = model_store::ModelStore::open_default().map_err(|error| error.to_string())?;
+                    speech::ensure_tiny_en_ggml(&store).map_err(|error| error.to_string())?
+                }
+            };
+            let loaded = speech::Transcriber::load(&path, speech::TranscriberOptions::default())
+                .map_err(|error| format!("loading the whisper model {}: {error}", path.display()))?;
+            self.transcriber = Some(loaded);
+        }
+        self.transcriber.as_mut().ok_or_else(|| "the whisper model is not loaded".to_string())
+    }
+
+    fn transcribe(&mut self, samples: &[f32]) -> Result<Transcript, String> {
+        let labels = self.labels.clone();
+        let transcript = self.transcriber()?.transcribe(samples, &labels).map_err(|error| error.to_string())?;
+        Ok(Transcript {
+            text: transcript.text,
+            heard: transcript.heard,
+            corrections: transcript
+                .corrections
+                .into_iter()
+                .map(|correction| Correction { heard: correction.heard, corrected: correction.corrected })
+                .collect(),
+        })
+    }
+}
+
+fn answer(reply: &ActionSender, transcript: Result<Transcript, String>) {
+    reply.send(match transcript {
+        Ok(transcript) => Action::TranscriptReady(transcript),
+        Err(reason) => Action::SpeechFailed(reason),
+    });
+}
+
+/// What the microphone thread is told.
+enum MicrophoneOrder {
+    Start(ActionSender),
+    Stop(ActionSender),
+}
+
+/// Push-to-talk on the default input device, transcribed with the scene's labels.
+pub struct MicrophoneSpeech {
+    orders: mpsc::Sender<MicrophoneOrder>,
+}
+
+impl MicrophoneSpeech {
+    /// Starts the microphone thread (the device is opened on the first talk key).
+    pub fn start(model: Option<PathBuf>, scene: &Scene) -> MicrophoneSpeech {
+        let (orders, inbox) = mpsc::channel();
+        let mut model = SpeechModel::new(model, scene);
+        std::thread::spawn(move || {
+            let mut recording: Option<speech::Recording> = None;
+            for order in inbox {
+                match order {
+                    MicrophoneOrder::Start(reply) => {
+                        let started = speech::Microphone::open(None).and_then(|microphone| microphone.start());
+                        match started {
+                            Ok(started) => recording = Some(started),
+                            Err(error) => {
+                                reply.send(Action::SpeechFailed(error.to_string()));
+                            }
+                        }
+                    }
+                    MicrophoneOrder::Stop(reply) => match recording.take() {
+                        Some(started) => {
+                            let samples = started.stop().map_err(|error| error.to_string());
+                            answer(&reply, samples.and_then(|samples| model.transcribe(&samples)));
+                        }
+                        None => {
+                            reply.send(Action::SpeechFailed("the microphone was not recording".to_string()));
+                        }
+                    },
+                }
+            }
+        });
+        MicrophoneSpeech { orders }
+    }
+}
+
+impl SpeechService for MicrophoneSpeech {
+    fn start_listening(&mut self, reply: ActionSender) {
+        if self.orders.send(MicrophoneOrder::Start(reply.clone())).is_err() {
+            reply.send(Action::SpeechFailed("the microphone thread has stopped".to_string()));
+        }
+    }
+
+    fn stop_listening(&mut self, reply: ActionSender) {
+        if self.orders.send(MicrophoneOrder::Stop(reply.clone())).is_err() {
+            reply.send(Action::SpeechFailed("the microphone thread has stopped".to_string()));
+        }
+    }
+}
+
+/// Speech from WAV files, for headless scripts: the file queued with [`WavSpeech::queue`] is
+/// "heard" when listening stops.
+pub struct WavSpeech {
+    next: Arc<Mutex<Option<PathBuf>>>,
+    files: mpsc::Sender<(PathBuf, ActionSender)>,
+}
+
+/// Queues the WAV file the next push-to-talk hears; cheap to clone.
+#[derive(Clone)]
+pub struct WavQueue(Arc<Mutex<Option<PathBuf>>>);
+
+impl WavQueue {
+    /// The next push-to-talk hears `file`.
+    pub fn queue(&self, file: PathBuf) {
+        *self.0.lock().unwrap_or_else(|poisoned| poisoned.into_inner()) = Some(file);
+    }
+}
+
+impl WavSpeech {
+    /// Starts the transcription thread; the whisper model is loaded on first use.
+    pub fn start(model: Option<PathBuf>, scene: &Scene) -> (WavSpeech, WavQueue) {
+        let (files, inbox) = mpsc::channel::<(PathBuf, ActionSender)>();
+        let mut model = SpeechModel::new(model, scene);
+        std::thread::spawn(move || {
+            for (file, reply) in inbox {
+                let samples = speech::load_wav(&file).map_err(|error| format!("{}: {error}", file.display()));
+                answer(&reply, samples.and_then(|samples| model.transcribe(&samples)));
+            }
+        });
+        let next = Arc::new(Mutex::new(None));
+        (WavSpeech { next: next.clone(), files }, WavQueue(next))
+    }
+}
+
+impl SpeechService for WavSpeech {
+    fn start_listening(&mut self, _reply: ActionSender) {}
+
+    fn stop_listening(&mut self, reply: ActionSender) {
+        let file = self.next.lock().unwrap_or_else(|poisoned| poisoned.into_inner()).take();
+        match file {
+            Some(file) => {
+                if self.files.send((file, reply.clone())).is_err() {
+                    reply.send(Action::SpeechFailed("the transcription thread has stopped".to_string()));
+                }
+            }
+            None => {
+                reply.send(Action::SpeechFailed("no WAV file was queued for this push-to-talk".to_string()));
+            }
+        }
+    }
+}
