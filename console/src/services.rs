@@ -441,3 +441,108 @@ impl SpeechService for WavSpeech {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use robot_link::isolation;
+
+    use super::*;
+    use crate::tui::action::ActionQueue;
+
+    fn sim_args() -> RobotArgs {
+        RobotArgs { robot: RobotChoice::Sim, ros_network: false, sim_time_scale: 4.0 }
+    }
+
+    /// Applies nothing: collects the robot's answers until `done` says stop (or 60 s pass).
+    async fn answers_until(queue: &mut ActionQueue, done: impl Fn(&Action) -> bool) -> Vec<Action> {
+        let mut seen = Vec::new();
+        let deadline = tokio::time::Instant::now() + Duration::from_secs(60);
+        while let Ok(Some(action)) = tokio::time::timeout_at(deadline, queue.next()).await {
+            let stop = done(&action);
+            seen.push(action);
+            if stop {
+                break;
+            }
+        }
+        seen
+    }
+
+    #[test]
+    fn the_robot_refuses_a_path_that_fails_the_last_safety_check_and_executes_a_safe_one() {
+        let Some(_network) = isolation::private_network() else { return };
+        let runtime = tokio::runtime::Builder::new_multi_thread().worker_threads(2).enable_all().build().unwrap();
+        let scene = Scene::demo();
+        let path = scene.trajectory().unwrap().clone();
+        let mut queue = ActionQueue::new();
+        let mut robot = {
+            let _entered = runtime.enter();
+            LinkRobot::start(&sim_args(), &scene, &path, queue.sender()).unwrap()
+        };
+        runtime.block_on(async {
+            let link = answers_until(&mut queue, |action| {
+                matches!(action, Action::LinkChanged(LinkState::Connected { .. } | LinkState::Disconnected))
+            })
+            .await;
+            assert!(
+                matches!(link.last(), Some(Action::LinkChanged(LinkState::Connected { .. }))),
+                "{link:?}"
+            );
+
+            // The same path with its start moved 20 cm: the envelope must refuse it.
+            let mut moved = path.waypoints().to_vec();
+            moved[0][1] += 0.2;
+            robot.execute(
+                ExecuteRequest { id: ExecutionId(1), trajectory: Trajectory::new(moved) },
+                queue.sender(),
+            );
+            let refused = answers_until(&mut queue, |action| matches!(action, Action::Outcome(..))).await;
+            assert!(
+                matches!(refused.last(), Some(Action::Outcome(ExecutionId(1), Outcome::Refused { violations })) if !violations.is_empty()),
+                "{refused:?}"
+            );
+
+            // The demo path passes too close to the glasses; bowed up to 12 cm towards the robot
+            // it is safe.
+            let last = (path.len() - 1) as f64;
+            let bent = path
+                .waypoints()
+                .iter()
+                .enumerate()
+                .map(|(index, p)| [p[0] - 0.12 * (std::f64::consts::PI * index as f64 / last).sin(), p[1], p[2]])
+                .collect();
+            robot.execute(ExecuteRequest { id: ExecutionId(2), trajectory: Trajectory::new(bent) }, queue.sender());
+            let executed = answers_until(&mut queue, |action| matches!(action, Action::Outcome(..))).await;
+            assert!(
+                matches!(executed.last(), Some(Action::Outcome(ExecutionId(2), Outcome::Succeeded { .. }))),
+                "{executed:?}"
+            );
+            assert!(
+                executed.iter().any(|action| matches!(action, Action::RobotFeedback(feedback) if feedback.tool_position.is_some())),
+                "no feedback with a tool position: {executed:?}"
+            );
+        });
+    }
+
+    #[test]
+    fn the_network_flag_is_refused_for_the_simulated_robot() {
+        let scene = Scene::demo();
+        let path = scene.trajectory().unwrap().clone();
+        let queue = ActionQueue::new();
+        let runtime = tokio::runtime::Builder::new_current_thread().enable_all().build().unwrap();
+        let _entered = runtime.enter();
+        let args = RobotArgs { ros_network: true, ..sim_args() };
+        let error = LinkRobot::start(&args, &scene, &path, queue.sender()).err().unwrap();
+        assert!(matches!(error, RobotStartError::NetworkForSim), "{error}");
+    }
+
+    #[test]
+    fn a_wav_push_to_talk_without_a_queued_file_says_so() {
+        let (mut speech, _queue) = WavSpeech::start(None, &Scene::demo());
+        let mut actions = ActionQueue::new();
+        speech.start_listening(actions.sender());
+        speech.stop_listening(actions.sender());
+        assert!(
+            matches!(actions.try_next(), Some(Action::SpeechFailed(reason)) if reason.contains("no WAV file")),
+        );
+    }
+}

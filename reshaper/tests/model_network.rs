@@ -166,6 +166,13 @@ impl TrainObserver for LossLog {
     fn on_validation(&mut self, _point: &HistoryPoint, _improved: bool) {}
 }
 
+/// Teacher-forced MSE of `model` on `samples`.
+fn teacher_forced_mse(model: &ReshapeModel, samples: &ModelSamples) -> f32 {
+    let (input, target) = samples.to_tensors(&Device::Cpu).unwrap();
+    let predicted = model.teacher_forced(&input, &target).unwrap();
+    candle_nn::loss::mse(&predicted, &target).unwrap().to_scalar::<f32>().unwrap()
+}
+
 #[test]
 fn a_tiny_model_trains_on_generated_data_and_its_loss_falls() {
     let generator = GeneratorConfig { samples: 120, seed: 11, waypoints: 12, ..GeneratorConfig::default() };
@@ -180,19 +187,22 @@ fn a_tiny_model_trains_on_generated_data_and_its_loss_falls() {
     };
     let (train, validation) = (samples(Split::Train), samples(Split::Validation));
     assert!(!train.is_empty() && !validation.is_empty());
+    let seed = 1;
+    // The trainer initialises from the seed alone, so this is its starting point.
+    let initial = ReshapeModel::new(&config, seeded_var_builder(&VarMap::new(), seed, &Device::Cpu)).unwrap();
     let train_config = TrainConfig {
-        seed: 1,
-        batch_size: 16,
-        learning_rate: 3e-3,
+        seed,
+        batch_size: 32,
+        learning_rate: 5e-3,
         warmup_steps: 5,
-        steps: 40,
-        finetune_steps: 10,
-        finetune_learning_rate: 1e-3,
+        steps: 20,
+        finetune_steps: 60,
+        finetune_learning_rate: 3e-3,
         weight_decay: 0.0,
         huber_delta: 0.05,
         distance_weight: 4.0,
         gradient_clip: 1.0,
-        eval_every: 25,
+        eval_every: 80,
         patience: 0,
         validation_generation_samples: 8,
         augmentation: Augmentation::standard(),
@@ -202,13 +212,12 @@ fn a_tiny_model_trains_on_generated_data_and_its_loss_falls() {
     let trainer = Trainer::new(config, train_config, source, dir.path()).unwrap();
     let mut log = LossLog(Vec::new());
     let summary = trainer.run(&train, &validation, false, &mut log).unwrap();
-    assert_eq!(summary.steps, 50);
-    let mean = |values: &[f64]| values.iter().sum::<f64>() / values.len() as f64;
-    let (first, last) = (mean(&log.0[..5]), mean(&log.0[log.0.len() - 5..]));
-    assert!(last < 0.85 * first, "loss fell from {first} to {last} only");
+    assert_eq!(summary.steps, 80);
+    assert_eq!(log.0.len(), 80);
     assert!(dir.path().join("model.safetensors").exists() && dir.path().join("loss.png").exists());
-    let history = &summary.history;
-    assert!(history.last().unwrap().validation_loss < history.first().unwrap().validation_loss * 1.5);
+    let trained = reshaper::model::Checkpoint::load(dir.path()).unwrap();
+    let (before, after) = (teacher_forced_mse(&initial, &train), teacher_forced_mse(&trained.model, &train));
+    assert!(after < 0.8 * before, "training MSE fell from {before:.3e} to {after:.3e} only");
 }
 
 /// all-MiniLM-L6-v2: `SAYSHAPE_MINILM_DIR` when set, else the model store's copy.

@@ -316,6 +316,19 @@ fn count_layers(model: &Ct2Model, prefix: &str) -> usize {
     (0..).take_while(|index| model.has(&format!("{prefix}/layer_{index}/ffn/linear_0/weight"))).count()
 }
 
+/// The layer norm and fused q/k/v self-attention of one transformer block.
+fn self_attention(plan: &mut Vec<TensorPlan>, ggml: &str, ct2: &str, state: usize) {
+    let fused = format!("{ct2}/self_attention/linear_0");
+    layer_norm(plan, &format!("{ggml}.attn_ln"), &format!("{ct2}/self_attention/layer_norm"));
+    attention(
+        plan,
+        &format!("{ggml}.attn"),
+        state,
+        [(&fused, 0), (&fused, 1), (&fused, 2)],
+        &format!("{ct2}/self_attention/linear_1"),
+    );
+}
+
 fn tensor_plan(encoder_layers: usize, decoder_layers: usize, state: usize) -> Vec<TensorPlan> {
     let mut plan = Vec::new();
     for conv in ["conv1", "conv2"] {
@@ -330,15 +343,7 @@ fn tensor_plan(encoder_layers: usize, decoder_layers: usize, state: usize) -> Ve
     for layer in 0..encoder_layers {
         let ggml = format!("encoder.blocks.{layer}");
         let ct2 = format!("encoder/layer_{layer}");
-        let fused = format!("{ct2}/self_attention/linear_0");
-        layer_norm(&mut plan, &format!("{ggml}.attn_ln"), &format!("{ct2}/self_attention/layer_norm"));
-        attention(
-            &mut plan,
-            &format!("{ggml}.attn"),
-            state,
-            [(&fused, 0), (&fused, 1), (&fused, 2)],
-            &format!("{ct2}/self_attention/linear_1"),
-        );
+        self_attention(&mut plan, &ggml, &ct2, state);
         feed_forward(&mut plan, &ggml, &ct2);
     }
     layer_norm(&mut plan, "encoder.ln_post", "encoder/layer_norm");
@@ -352,15 +357,7 @@ fn tensor_plan(encoder_layers: usize, decoder_layers: usize, state: usize) -> Ve
     for layer in 0..decoder_layers {
         let ggml = format!("decoder.blocks.{layer}");
         let ct2 = format!("decoder/layer_{layer}");
-        let fused = format!("{ct2}/self_attention/linear_0");
-        layer_norm(&mut plan, &format!("{ggml}.attn_ln"), &format!("{ct2}/self_attention/layer_norm"));
-        attention(
-            &mut plan,
-            &format!("{ggml}.attn"),
-            state,
-            [(&fused, 0), (&fused, 1), (&fused, 2)],
-            &format!("{ct2}/self_attention/linear_1"),
-        );
+        self_attention(&mut plan, &ggml, &ct2, state);
         let query = format!("{ct2}/attention/linear_0");
         let key_value = format!("{ct2}/attention/linear_1");
         layer_norm(&mut plan, &format!("{ggml}.cross_attn_ln"), &format!("{ct2}/attention/layer_norm"));

@@ -241,7 +241,7 @@ impl Transcriber {
             let piece = segment.to_str_lossy().map_err(|error| SpeechError::Whisper { detail: error.to_string() })?;
             text.push_str(&piece);
         }
-        Ok(text.trim().to_string())
+        Ok(collapse_repetitions(&text))
     }
 
     /// The underlying whisper context, for comparisons against bare whisper-rs.
@@ -261,4 +261,54 @@ pub(crate) fn bare_params<'a, 'b>(threads: usize) -> FullParams<'a, 'b> {
     params.set_print_special(false);
     params.set_print_timestamps(false);
     params
+}
+
+/// Whisper's text without the repetition it produces when the encoder window is shortened:
+/// a sentence or clause identical to the one before it (or a cut-off start of it) is dropped,
+/// and stray leading punctuation is trimmed. "Go left. Go left. Go le" becomes "Go left."
+fn collapse_repetitions(text: &str) -> String {
+    let normalise = |sentence: &str| -> String {
+        sentence
+            .chars()
+            .filter(|c| c.is_alphanumeric() || c.is_whitespace())
+            .collect::<String>()
+            .to_lowercase()
+            .split_whitespace()
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+    let mut kept: Vec<&str> = Vec::new();
+    let mut last = String::new();
+    for sentence in text.split_inclusive(['.', '!', '?', ',']) {
+        let normal = normalise(sentence);
+        if normal.is_empty() || (!last.is_empty() && last.starts_with(&normal)) {
+            continue;
+        }
+        kept.push(sentence.trim());
+        last = normal;
+    }
+    kept.join(" ").trim_start_matches(|c: char| !c.is_alphanumeric()).trim().to_string()
+}
+
+#[cfg(test)]
+mod repetition_tests {
+    use super::collapse_repetitions;
+
+    #[test]
+    fn repeated_sentences_and_cut_off_repeats_are_dropped() {
+        assert_eq!(collapse_repetitions(" Go to the left. Go to the left. Go to the left. Go to the"), "Go to the left.");
+        assert_eq!(
+            collapse_repetitions("Stay far away from the glasses. Stay far away from the"),
+            "Stay far away from the glasses."
+        );
+        assert_eq!(collapse_repetitions("Go higher, go higher, go higher."), "Go higher,");
+    }
+
+    #[test]
+    fn different_sentences_and_leading_punctuation() {
+        assert_eq!(collapse_repetitions(", past close to the mug."), "past close to the mug.");
+        assert_eq!(collapse_repetitions("Go left. Then stop."), "Go left. Then stop.");
+        assert_eq!(collapse_repetitions("Slowly, move left."), "Slowly, move left.");
+        assert_eq!(collapse_repetitions("move closer"), "move closer");
+    }
 }

@@ -156,3 +156,31 @@ pub fn run(args: ConsoleArgs) -> anyhow::Result<()> {
     eprintln!("session log: {}\nrecording:   {}", log.display(), recording.display());
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn recording(rerun: &[&str]) -> RecordingArgs {
+        RecordingArgs { rerun: rerun.iter().map(|word| word.to_string()).collect(), sessions: PathBuf::from("s") }
+    }
+
+    #[test]
+    fn rerun_options_give_the_live_viewer_or_name_the_mistake() {
+        assert_eq!(recording(&[]).live_viewer().unwrap(), LiveViewer::Off);
+        assert_eq!(recording(&["spawn"]).live_viewer().unwrap(), LiveViewer::Spawn);
+        assert_eq!(
+            recording(&["connect", "127.0.0.1:9876"]).live_viewer().unwrap(),
+            LiveViewer::Connect("127.0.0.1:9876".into())
+        );
+        assert!(recording(&["connect"]).live_viewer().unwrap_err().to_string().contains("HOST:PORT"));
+        assert!(recording(&["stream"]).live_viewer().unwrap_err().to_string().contains("'stream'"));
+    }
+
+    #[test]
+    fn only_the_interfaces_the_console_offers_are_accepted() {
+        assert_eq!(supported_interface(Interface::Nl).unwrap(), Interface::Nl);
+        let error = supported_interface(Interface::Draw).unwrap_err().to_string();
+        assert!(error.contains("'draw'") && error.contains("not implemented"), "{error}");
+    }
+}

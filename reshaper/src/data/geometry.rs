@@ -118,26 +118,19 @@ pub fn mean_displacement(a: &[Point2], b: &[Point2]) -> f64 {
 
 /// `n` points evenly spaced by arc length along the polyline `path` (ends kept exactly).
 pub fn resample_polyline(path: &[Point2], n: usize) -> Vec<Point2> {
-    let trajectory =
-        crate::trajectory::Trajectory::new(path.iter().map(|p| [p[0], p[1], 0.0]).collect());
-    trajectory
-        .resample(n)
-        .waypoints()
-        .iter()
-        .map(|p| [p[0], p[1]])
-        .collect()
+    through_trajectory(path, |trajectory| trajectory.resample(n))
 }
 
 /// `n` points evenly spaced along a centripetal Catmull-Rom spline through `path` (ends kept).
 pub fn resample_spline(path: &[Point2], n: usize) -> Vec<Point2> {
+    through_trajectory(path, |trajectory| trajectory.resample_smooth(n))
+}
+
+/// Applies a world-trajectory operation to a planar path (at height 0).
+fn through_trajectory(path: &[Point2], operation: impl Fn(&crate::trajectory::Trajectory) -> crate::trajectory::Trajectory) -> Vec<Point2> {
     let trajectory =
         crate::trajectory::Trajectory::new(path.iter().map(|p| [p[0], p[1], 0.0]).collect());
-    trajectory
-        .resample_smooth(n)
-        .waypoints()
-        .iter()
-        .map(|p| [p[0], p[1]])
-        .collect()
+    operation(&trajectory).waypoints().iter().map(|p| [p[0], p[1]]).collect()
 }
 
 #[cfg(test)]

@@ -49,13 +49,25 @@ pub enum ReshapeError {
     },
     /// The text features could not be built (empty command, encoder failure).
     #[error(transparent)]
-    Text(#[from] TextError),
+    Text(Box<TextError>),
     /// Loading or running the model failed.
     #[error(transparent)]
-    Model(#[from] ModelError),
+    Model(Box<ModelError>),
     /// The single-threaded inference pool could not be created.
     #[error("cannot create the inference thread pool: {0}")]
     ThreadPool(String),
+}
+
+impl From<TextError> for ReshapeError {
+    fn from(error: TextError) -> ReshapeError {
+        ReshapeError::Text(Box::new(error))
+    }
+}
+
+impl From<ModelError> for ReshapeError {
+    fn from(error: ModelError) -> ReshapeError {
+        ReshapeError::Model(Box::new(error))
+    }
 }
 
 /// The object a command is taken to be about.

@@ -51,7 +51,7 @@ impl ModelInput {
 #[derive(Debug, Clone)]
 pub enum ReshapeModel {
     /// The encoder-decoder transformer.
-    Transformer(ReshapeTransformer),
+    Transformer(Box<ReshapeTransformer>),
     /// The fully connected baseline.
     Fcn(FcnBaseline),
 }
@@ -62,9 +62,9 @@ impl ReshapeModel {
         config.validate()?;
         let context = "building the model";
         Ok(match &config.architecture {
-            Architecture::Transformer(t) => ReshapeModel::Transformer(
+            Architecture::Transformer(t) => ReshapeModel::Transformer(Box::new(
                 ReshapeTransformer::new(config, t, vb).map_err(ModelError::tensor(context))?,
-            ),
+            )),
             Architecture::Fcn(f) => {
                 ReshapeModel::Fcn(FcnBaseline::new(config, f, vb).map_err(ModelError::tensor(context))?)
             }

@@ -7,11 +7,14 @@ use plotters::prelude::*;
 use super::ModelError;
 use super::train::HistoryPoint;
 
+/// A plotted quantity: its legend, colour and value at a validation.
+type Series = (&'static str, RGBColor, fn(&HistoryPoint) -> f64);
+
 /// Draws training loss, validation loss and validation generation MSE against the step, on a
 /// log scale, into the PNG `path`.
 pub fn draw_loss_curve(history: &[HistoryPoint], path: &Path) -> Result<(), ModelError> {
     let plot_error = |e: &dyn std::fmt::Display| ModelError::Plot { path: path.to_path_buf(), reason: e.to_string() };
-    let series: [(&str, RGBColor, fn(&HistoryPoint) -> f64); 4] = [
+    let series: [Series; 4] = [
         ("train Huber", RGBColor(40, 90, 200), |p| p.train_loss),
         ("validation Huber", RGBColor(215, 60, 40), |p| p.validation_loss),
         ("validation MSE (teacher forced)", RGBColor(90, 160, 60), |p| p.validation_mse),

@@ -88,16 +88,13 @@ pub fn cached_text_features(
         "last_text": split.records.last().map(|r| r.text.clone()),
     });
     let stored_key = std::fs::read_to_string(&key_path).ok().and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok());
-    if stored_key.as_ref() == Some(&key) {
-        if let Ok(tensors) = candle_core::safetensors::load(path, &Device::Cpu) {
-            if let Some(features) = tensors.get("text") {
-                if let Ok(values) = features.flatten_all().and_then(|t| t.to_vec1::<f32>()) {
-                    if values.len() == split.len() * text_dim {
-                        return Ok(values);
-                    }
-                }
-            }
-        }
+    if stored_key.as_ref() == Some(&key)
+        && let Ok(tensors) = candle_core::safetensors::load(path, &Device::Cpu)
+        && let Some(features) = tensors.get("text")
+        && let Ok(values) = features.flatten_all().and_then(|t| t.to_vec1::<f32>())
+        && values.len() == split.len() * text_dim
+    {
+        return Ok(values);
     }
     let features = precompute_text_features(encoder, split, max_objects)?;
     let tensor = Tensor::from_slice(&features, (split.len(), text_dim), &Device::Cpu)

@@ -84,7 +84,7 @@ impl TrainConfig {
         if !(self.distance_weight > 0.0 && self.distance_weight.is_finite()) {
             return bad("distance_weight", self.distance_weight.to_string(), "positive");
         }
-        if !(self.huber_delta > 0.0) {
+        if !self.huber_delta.is_finite() || self.huber_delta <= 0.0 {
             return bad("huber_delta", self.huber_delta.to_string(), "positive");
         }
         let a = &self.augmentation;
@@ -347,7 +347,7 @@ impl Trainer {
             mse_sum += mse;
             since_validation += 1;
             observer.on_step(&StepReport { step: state.step, total_steps, stage: state.stage, loss, mse, learning_rate });
-            if state.step % self.config.eval_every == 0 || state.step == total_steps {
+            if state.step.is_multiple_of(self.config.eval_every) || state.step == total_steps {
                 let (validation_loss, validation_mse) = teacher_forced_losses(&model, validation, self.config.huber_delta)?;
                 let generated = generate_all(&model, &validation_generation)?;
                 let generation_mse = mean_squared(&generated, &validation_generation.reshaped);
