@@ -135,12 +135,6 @@ impl SafetyChecker {
         }
     }
 
-    /// Uses `timing` (e.g. a slower speed scale) for the joint trajectories it plans.
-    pub fn with_timing(mut self, timing: TimeParameterisation) -> SafetyChecker {
-        self.timing = timing;
-        self
-    }
-
     /// Plans `proposed` from the robot's joints and names every violation. The start and goal
     /// must stay those of `original`. Without a robot state the robot is assumed at rest at the
     /// path's start (and the report says so).

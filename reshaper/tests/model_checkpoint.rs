@@ -23,27 +23,33 @@ fn clearance(scene: &Scene, trajectory: &Trajectory, label: &str) -> f64 {
     trajectory.resample(400).waypoints().iter().map(|p| object.clearance(p)).fold(f64::INFINITY, f64::min)
 }
 
+/// The demo scene with the route the planner gives it between the scene's start and goal.
+///
+/// The scene file's hand-drawn path passes 8 mm from the glasses; the planner that made every
+/// training original keeps 5 cm from objects (training originals pass their target at 5 to 8 cm),
+/// so that path is far outside what the model was trained on (see models/README.md).
+fn demo_with_planned_route() -> (Scene, Trajectory) {
+    let scene = Scene::demo();
+    let route = reshaper::data::plan_route(&scene).expect("the demo scene has a route");
+    (scene, route)
+}
+
 #[test]
 fn further_command_increases_clearance_to_the_glasses_on_the_demo_scene() {
-    let scene = Scene::demo();
-    let original = scene.trajectory().expect("the demo scene has waypoints").clone();
+    let (scene, original) = demo_with_planned_route();
     let output = reshaper().reshape(&scene, &original, "stay further away from the glasses").unwrap();
     assert_eq!(output.target.label, "crystal glasses");
     let (before, after) = (clearance(&scene, &original, "crystal glasses"), clearance(&scene, &output.reshaped, "crystal glasses"));
-    assert!(after > before + 0.002, "clearance to the glasses went from {before:.3} m to {after:.3} m");
+    assert!(after > before + 0.005, "clearance to the glasses went from {before:.3} m to {after:.3} m");
 }
 
 #[test]
 fn closer_command_decreases_clearance_to_the_glasses_without_touching_them() {
-    let scene = Scene::demo();
-    // The demo path passes 2 cm from the glasses; start from one that passes further away, so
-    // that "closer" has room.
-    let further = reshaper().reshape(&scene, scene.trajectory().unwrap(), "stay much further away from the glasses").unwrap();
-    let original = further.reshaped;
+    let (scene, original) = demo_with_planned_route();
     let output = reshaper().reshape(&scene, &original, "get closer to the glasses").unwrap();
     assert_eq!(output.target.label, "crystal glasses");
     let (before, after) = (clearance(&scene, &original, "crystal glasses"), clearance(&scene, &output.reshaped, "crystal glasses"));
-    assert!(after < before - 0.002, "clearance to the glasses went from {before:.3} m to {after:.3} m");
+    assert!(after < before - 0.005, "clearance to the glasses went from {before:.3} m to {after:.3} m");
     assert!(after > 0.0, "the path touches the glasses (clearance {after:.3} m)");
 }
 

@@ -132,6 +132,7 @@ fn probe_train() {
         weight_decay: 0.01,
         huber_delta: 0.02,
         distance_weight: env("DW", 5.0),
+        decoder_input_noise: 0.0,
         gradient_clip: 1.0,
         eval_every: env("EVAL", 100.0) as usize,
         patience: 0,
@@ -151,7 +152,7 @@ fn probe_demo() {
     let dir = std::path::PathBuf::from(std::env::var("CKPT").unwrap());
     let r = Reshaper::with_default_encoder(&dir).unwrap();
     let scene = reshaper::Scene::demo();
-    let original = scene.trajectory().unwrap().clone();
+    let original = if std::env::var("ASTAR").is_ok() { reshaper::data::plan_route(&scene).unwrap() } else { scene.trajectory().unwrap().clone() };
     let glasses = scene.object("crystal glasses").unwrap().clone();
     let clear = |t: &reshaper::Trajectory| t.resample(400).waypoints().iter().map(|p| glasses.clearance(p)).fold(f64::INFINITY, f64::min);
     eprintln!("original clearance {:.4}", clear(&original));

@@ -1,5 +1,6 @@
 //! `sayshape reshape`: one reshape of a scene's path by a command, printed or as JSON.
 
+use std::io::Write;
 use std::path::PathBuf;
 
 use clap::Args;
@@ -69,12 +70,17 @@ pub fn run(args: ReshapeArgs) -> anyhow::Result<()> {
     let reshaper = args.models.load()?;
     let checker = SafetyChecker::for_scene(&scene);
     let proposal = propose(&reshaper, &checker, &scene, &original, &args.command, None)?;
-    if args.json {
-        println!("{}", serde_json::to_string_pretty(&to_json(&scene, &args.command, &proposal))?);
+    let mut out = std::io::stdout().lock();
+    let written = if args.json {
+        writeln!(out, "{}", serde_json::to_string_pretty(&to_json(&scene, &args.command, &proposal))?)
     } else {
-        print_report(&scene, &args.command, &proposal);
+        print_report(&mut out, &scene, &args.command, &proposal)
+    };
+    match written {
+        // A reader that stops early (`| head`) is not an error.
+        Err(error) if error.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        other => Ok(other?),
     }
-    Ok(())
 }
 
 /// The minimum clearance of `path` to each object, in scene order.
@@ -117,33 +123,34 @@ fn to_json<'a>(scene: &'a Scene, command: &'a str, proposal: &'a CheckedProposal
     }
 }
 
-fn print_report(scene: &Scene, command: &str, proposal: &CheckedProposal) {
+fn print_report(out: &mut impl Write, scene: &Scene, command: &str, proposal: &CheckedProposal) -> std::io::Result<()> {
     let reshape = &proposal.reshape;
-    println!("scene    {}", scene.name);
-    println!("command  \"{command}\"{}", if reshape.command_truncated { " (truncated)" } else { "" });
-    println!("target   {} (similarity {:.2})", reshape.target.label, reshape.target.similarity);
+    writeln!(out, "scene    {}", scene.name)?;
+    writeln!(out, "command  \"{command}\"{}", if reshape.command_truncated { " (truncated)" } else { "" })?;
+    writeln!(out, "target   {} (similarity {:.2})", reshape.target.label, reshape.target.similarity)?;
     for similarity in &reshape.similarities {
-        println!("           {:<24} {:.2}", similarity.label, similarity.similarity);
+        writeln!(out, "           {:<24} {:.2}", similarity.label, similarity.similarity)?;
     }
-    println!("clearance to each object's edge (m), original -> reshaped:");
+    writeln!(out, "clearance to each object's edge (m), original -> reshaped:")?;
     for c in clearances(scene, &reshape.original, &reshape.reshaped) {
-        println!("           {:<24} {:+.3} -> {:+.3}", c.label, c.original_m, c.reshaped_m);
+        writeln!(out, "           {:<24} {:+.3} -> {:+.3}", c.label, c.original_m, c.reshaped_m)?;
     }
-    println!("reshaped path ({} waypoints, m):", reshape.reshaped.len());
+    writeln!(out, "reshaped path ({} waypoints, m):", reshape.reshaped.len())?;
     for point in reshape.reshaped.waypoints() {
-        println!("           [{:.3}, {:.3}, {:.3}]", point[0], point[1], point[2]);
+        writeln!(out, "           [{:.3}, {:.3}, {:.3}]", point[0], point[1], point[2])?;
     }
     if proposal.safety.is_ok() {
-        println!("safety   ok");
+        writeln!(out, "safety   ok")?;
     } else {
-        println!("safety   {} violation(s):", proposal.safety.violations.len());
+        writeln!(out, "safety   {} violation(s):", proposal.safety.violations.len())?;
         for message in proposal.safety.messages() {
-            println!("           - {message}");
+            writeln!(out, "           - {message}")?;
         }
     }
     if proposal.safety.assumed_robot_at_start {
-        println!("           (no robot connected: the robot is assumed at rest at the path's start)");
+        writeln!(out, "           (no robot connected: the robot is assumed at rest at the path's start)")?;
     }
     let t = reshape.timing_ms;
-    println!("timing   encode {:.1} ms, decode {:.1} ms, total {:.1} ms", t.encode, t.decode, t.total);
+    writeln!(out, "timing   encode {:.1} ms, decode {:.1} ms, total {:.1} ms", t.encode, t.decode, t.total)?;
+    Ok(())
 }

@@ -92,6 +92,9 @@ pub struct TrainArgs {
     /// Loss weight of closer / further samples relative to direction samples.
     #[arg(long, default_value_t = 5.0)]
     pub distance_weight: f64,
+    /// Noise (model units) added to the decoder's teacher-forced input waypoints.
+    #[arg(long, default_value_t = 0.0)]
+    pub decoder_input_noise: f64,
     /// Global gradient-norm clip (0: none).
     #[arg(long, default_value_t = 1.0)]
     pub gradient_clip: f64,
@@ -160,6 +163,7 @@ impl TrainArgs {
             weight_decay: self.weight_decay,
             huber_delta: self.huber_delta,
             distance_weight: self.distance_weight,
+            decoder_input_noise: self.decoder_input_noise,
             gradient_clip: self.gradient_clip,
             eval_every: self.eval_every,
             patience: self.patience,

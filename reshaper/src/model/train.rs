@@ -20,6 +20,7 @@ use super::augment::Augmentation;
 use super::checkpoint::{CONFIG_FILE, CheckpointInfo, WEIGHTS_FILE, save_weights, write_info};
 use super::optim::AdamW;
 use super::samples::ModelSamples;
+use super::init::standard_normal;
 use super::{ModelConfig, ModelError, ReshapeModel, seeded_var_builder};
 
 /// Samples per batch when only evaluating.
@@ -50,6 +51,11 @@ pub struct TrainConfig {
     /// command's reshape moves the path far less than a direction command's, so unweighted
     /// its signal drowns); weights are normalised to mean 1 per batch.
     pub distance_weight: f64,
+    /// Standard deviation (model units) of Gaussian noise added to the previous waypoints the
+    /// decoder reads under teacher forcing (not to the targets), so that it learns to recover
+    /// from its own errors when generating.
+    #[serde(default)]
+    pub decoder_input_noise: f64,
     /// Global gradient-norm clip (0: none).
     pub gradient_clip: f64,
     /// Steps between validations (and resumable snapshots).
@@ -422,8 +428,16 @@ impl Trainer {
             .iter()
             .map(|c| if c.has_target() { self.config.distance_weight as f32 } else { 1.0 })
             .collect();
+        let noise: Vec<f32> = (0..batch.reshaped.len())
+            .map(|_| (self.config.decoder_input_noise * standard_normal(&mut rng)) as f32)
+            .collect();
         let mut step = || -> candle_core::Result<(f64, f64)> {
-            let predicted = model.teacher_forced(&input, &target)?;
+            let decoder_input = if self.config.decoder_input_noise > 0.0 {
+                (&target + Tensor::from_vec(noise.clone(), target.shape(), &Device::Cpu)?)?
+            } else {
+                target.clone()
+            };
+            let predicted = model.teacher_forced(&input, &decoder_input)?;
             let weights = Tensor::from_vec(weights.clone(), (batch.len(), 1, 1), &Device::Cpu)?;
             let loss = weighted_huber(&predicted, &target, &weights, self.config.huber_delta)?;
             let mse = candle_nn::loss::mse(&predicted.detach(), &target)?.to_scalar::<f32>()? as f64;
