@@ -21,6 +21,9 @@ use robot_link::{
 /// The release checkpoint committed with the source.
 pub const DEFAULT_CHECKPOINT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/reshaper");
 
+/// The longest Cartesian step between the points the IK follows, metres.
+const MAX_IK_STEP_M: f64 = 0.02;
+
 /// Where the model files come from: the defaults, or the user's own directories.
 #[derive(Debug, Clone, Default, clap::Args)]
 pub struct ModelChoice {
@@ -135,7 +138,7 @@ impl SafetyChecker {
         }
     }
 
-    /// Plans `proposed` from the robot's joints and names every violation. The start and goal
+    /// Plans `proposed` (followed at 2 cm steps) from the robot's joints and names every violation. The start and goal
     /// must stay those of `original`. Without a robot state the robot is assumed at rest at the
     /// path's start (and the report says so).
     pub fn check(
@@ -144,7 +147,10 @@ impl SafetyChecker {
         proposed: &Trajectory,
         robot_joints: Option<&JointVector>,
     ) -> SafetyReport {
-        let path = proposed.waypoints();
+        // IK follows the path at 2 cm steps, so the joints move smoothly between sparse waypoints.
+        let steps = (proposed.arc_length() / MAX_IK_STEP_M).ceil() as usize;
+        let dense = proposed.resample(steps.max(proposed.len().saturating_sub(1)) + 1);
+        let path = dense.waypoints();
         let orientation = PandaKinematics::gripper_down();
         let assumed = robot_joints.is_none();
         let start_joints = match robot_joints {

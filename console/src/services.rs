@@ -501,16 +501,8 @@ mod tests {
                 "{refused:?}"
             );
 
-            // The demo path passes too close to the glasses; bowed up to 12 cm towards the robot
-            // it is safe.
-            let last = (path.len() - 1) as f64;
-            let bent = path
-                .waypoints()
-                .iter()
-                .enumerate()
-                .map(|(index, p)| [p[0] - 0.12 * (std::f64::consts::PI * index as f64 / last).sin(), p[1], p[2]])
-                .collect();
-            robot.execute(ExecuteRequest { id: ExecutionId(2), trajectory: Trajectory::new(bent) }, queue.sender());
+            // The demo path itself keeps its clearances: it is executed.
+            robot.execute(ExecuteRequest { id: ExecutionId(2), trajectory: path.clone() }, queue.sender());
             let executed = answers_until(&mut queue, |action| matches!(action, Action::Outcome(..))).await;
             assert!(
                 matches!(executed.last(), Some(Action::Outcome(ExecutionId(2), Outcome::Succeeded { .. }))),

@@ -31,6 +31,7 @@ fn tiny_transformer(layer_norm: bool) -> ModelConfig {
             layer_norm,
             text_tokens: 2,
             similarity_temperature: 0.05,
+            text_context: true,
         }),
     }
 }

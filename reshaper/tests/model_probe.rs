@@ -111,6 +111,7 @@ fn probe_train() {
             layer_norm: env("LN", 0.0) > 0.0,
             text_tokens: 1,
             similarity_temperature: 0.05,
+            text_context: false,
         })
     };
     let config = ModelConfig { waypoints: env("N", 10.0) as usize, max_objects: 6, embedding_dim: 384, architecture };

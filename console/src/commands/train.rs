@@ -59,6 +59,9 @@ pub struct TrainArgs {
     /// Memory tokens made from the text feature.
     #[arg(long, default_value_t = 1)]
     pub text_tokens: usize,
+    /// Add a linear map of the text feature to every transformer token.
+    #[arg(long)]
+    pub text_context: bool,
     /// FCN hidden widths, comma separated.
     #[arg(long, value_delimiter = ',', default_value = "1024,512,512,512,512,512")]
     pub fcn_hidden: Vec<usize>,
@@ -145,6 +148,7 @@ impl TrainArgs {
                 layer_norm: self.layer_norm,
                 text_tokens: self.text_tokens,
                 similarity_temperature: 0.05,
+                text_context: self.text_context,
             }),
             ModelKind::Fcn => Architecture::Fcn(FcnConfig { hidden: self.fcn_hidden.clone() }),
         };

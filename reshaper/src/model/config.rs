@@ -46,6 +46,9 @@ pub struct TransformerConfig {
     pub text_tokens: usize,
     /// Temperature of the softmax over object similarities given to each object token.
     pub similarity_temperature: f64,
+    /// Also add a linear map of the text feature to every encoder and decoder token.
+    #[serde(default)]
+    pub text_context: bool,
 }
 
 /// Sizes of the fully connected baseline.
@@ -67,6 +70,7 @@ impl TransformerConfig {
             layer_norm: false,
             text_tokens: 1,
             similarity_temperature: 0.05,
+            text_context: false,
         }
     }
 }
@@ -144,7 +148,7 @@ impl ModelConfig {
                 let tokens = m + n;
                 let memory = tokens + t.text_tokens as u64;
                 let steps = n - 1;
-                let embed = 2 * (tokens + 2 * steps) * 2 * d + 2 * m * 3 * d + 2 * text_dim * d * t.text_tokens as u64;
+                let embed = 2 * (tokens + 2 * steps) * 2 * d + 2 * m * 3 * d + 2 * text_dim * d * (t.text_tokens + usize::from(t.text_context)) as u64;
                 let block = |count: u64, context: u64| 2 * count * (4 * d * d + 2 * d * ff) + 2 * 2 * count * context * d;
                 let encoder = t.encoder_layers as u64 * block(tokens, tokens);
                 // Each decoding step: self-attention over the prefix (mean length steps/2 + 1),

@@ -107,7 +107,9 @@ enum TokenType {
 /// waypoints]; the projected text feature joins the encoder output as memory token(s). The
 /// decoder starts from the original's first waypoint and predicts each next waypoint as an
 /// offset from the original waypoint at that index; each decoder token carries the previous
-/// point and (through a second linear map) that original waypoint.
+/// point and (through a second linear map) that original waypoint. Optionally a linear text
+/// context is added to every encoder and decoder token, so that the command conditions every
+/// token directly and not only through attention to the text memory token.
 #[derive(Debug, Clone)]
 pub struct ReshapeTransformer {
     waypoints: usize,
@@ -123,6 +125,7 @@ pub struct ReshapeTransformer {
     encoder_positions: Tensor,
     decoder_positions: Tensor,
     text_projection: Linear,
+    text_context: Option<Linear>,
     encoder: Vec<EncoderBlock>,
     encoder_norm: MaybeNorm,
     decoder: Vec<DecoderBlock>,
@@ -133,6 +136,8 @@ pub struct ReshapeTransformer {
 
 /// The encoder's output and the text tokens, with the mask of padded object slots.
 struct Memory {
+    /// The text context added to every token (zeros without one), (batch, 1, d_model).
+    context: Tensor,
     /// Per decoder block: keys and values of the memory.
     key_values: Vec<KeyValues>,
     /// Additive mask, (batch, 1, 1, memory_len).
@@ -179,6 +184,11 @@ impl ReshapeTransformer {
             encoder_positions: vb.get_with_hints((config.waypoints, d), "encoder_positions", embedding)?,
             decoder_positions: vb.get_with_hints((config.waypoints - 1, d), "decoder_positions", embedding)?,
             text_projection: linear(config.text_dim(), d * t.text_tokens, 0.7, vb.pp("text_projection"))?,
+            text_context: if t.text_context {
+                Some(linear(config.text_dim(), d, 0.7, vb.pp("text_context"))?)
+            } else {
+                None
+            },
             encoder,
             encoder_norm: MaybeNorm::new(t.layer_norm, d, vb.pp("encoder_norm"))?,
             decoder,
@@ -214,7 +224,11 @@ impl ReshapeTransformer {
             .broadcast_add(&self.encoder_positions.unsqueeze(0)?)?;
         let keep = Tensor::cat(&[&input.object_mask, &Tensor::ones((batch, self.waypoints), DType::F32, input.original.device())?], 1)?;
         let mask = additive_key_mask(&keep)?;
-        let mut xs = Tensor::cat(&[objects, waypoints], 1)?;
+        let context = match &self.text_context {
+            Some(map) => map.forward(&input.text)?.unsqueeze(1)?,
+            None => Tensor::zeros((batch, 1, self.d_model), DType::F32, input.text.device())?,
+        };
+        let mut xs = Tensor::cat(&[objects, waypoints], 1)?.broadcast_add(&context)?;
         for block in &self.encoder {
             xs = block.forward(&xs, &mask)?;
         }
@@ -227,6 +241,7 @@ impl ReshapeTransformer {
         let memory = Tensor::cat(&[encoded, text], 1)?;
         let keep = Tensor::cat(&[keep, Tensor::ones((batch, self.text_tokens), DType::F32, input.original.device())?], 1)?;
         Ok(Memory {
+            context,
             key_values: self.decoder.iter().map(|block| block.memory_key_values(&memory)).collect::<Result<_>>()?,
             mask: additive_key_mask(&keep)?,
         })
@@ -234,13 +249,14 @@ impl ReshapeTransformer {
 
     /// Decoder input tokens at decoder positions `offset..offset + len`: the previous points
     /// (shared point embedding) plus the original waypoints they are to predict offsets from
-    /// (their own embedding, so that the two points stay distinguishable).
+    /// (their own embedding, so that the two points stay distinguishable) plus the text context.
     /// (batch, len, 2), original (batch, waypoints, 2) -> (batch, len, d_model)
-    fn decoder_tokens(&self, previous: &Tensor, original: &Tensor, offset: usize) -> Result<Tensor> {
+    fn decoder_tokens(&self, previous: &Tensor, original: &Tensor, offset: usize, memory: &Memory) -> Result<Tensor> {
         let len = previous.dim(1)?;
         let next_original = original.narrow(1, offset + 1, len)?;
         (self.point_embedding.forward(previous)? + self.next_original_embedding.forward(&next_original)?)?
             .broadcast_add(&self.token_type(TokenType::Decoded)?)?
+            .broadcast_add(&memory.context)?
             .broadcast_add(&self.decoder_positions.narrow(0, offset, len)?.unsqueeze(0)?)
     }
 
@@ -273,7 +289,7 @@ impl ReshapeTransformer {
         let previous = Tensor::cat(&[&start, &target.narrow(1, 1, steps - 1)?], 1)?;
         let causal = causal_mask(steps, previous.device())?;
         let mut caches = vec![None; self.decoder.len()];
-        let states = self.decode(self.decoder_tokens(&previous, &input.original, 0)?, &memory, &mut caches, Some(&causal))?;
+        let states = self.decode(self.decoder_tokens(&previous, &input.original, 0, &memory)?, &memory, &mut caches, Some(&causal))?;
         let predicted = (input.original.narrow(1, 1, steps)? + self.head(&states)?)?;
         Tensor::cat(&[&start, &predicted], 1)
     }
@@ -286,7 +302,7 @@ impl ReshapeTransformer {
         let mut previous = input.original.narrow(1, 0, 1)?;
         let mut path = vec![previous.clone()];
         for step in 0..self.waypoints - 1 {
-            let states = self.decode(self.decoder_tokens(&previous, &input.original, step)?, &memory, &mut caches, None)?;
+            let states = self.decode(self.decoder_tokens(&previous, &input.original, step, &memory)?, &memory, &mut caches, None)?;
             previous = (input.original.narrow(1, step + 1, 1)? + self.head(&states)?)?;
             path.push(previous.clone());
         }
@@ -302,7 +318,7 @@ impl ReshapeTransformer {
             let prefix = Tensor::cat(&path, 1)?;
             let causal = causal_mask(step + 1, prefix.device())?;
             let mut caches = vec![None; self.decoder.len()];
-            let states = self.decode(self.decoder_tokens(&prefix, &input.original, 0)?, &memory, &mut caches, Some(&causal))?;
+            let states = self.decode(self.decoder_tokens(&prefix, &input.original, 0, &memory)?, &memory, &mut caches, Some(&causal))?;
             let last = states.narrow(1, step, 1)?;
             path.push((input.original.narrow(1, step + 1, 1)? + self.head(&last)?)?);
         }
