@@ -2,7 +2,8 @@
 //!
 //! - `cargo xtask demo`: installs what is missing, then runs the sayshape console on the demo scene.
 //! - `cargo xtask test`: installs what is missing, fetches the pinned models, then runs the whole
-//!   test suite inside a private network namespace, so no test packet can leave the machine.
+//!   test suite; every test that starts DDS participants isolates itself in a private network
+//!   namespace, so no test packet can leave the machine.
 //!
 //! Both are idempotent: on a machine that already has everything they only check and go on.
 
@@ -130,22 +131,8 @@ fn test(args: &[OsString]) -> Result<(), String> {
     setup(true)?;
     run(cargo().args(["build", "--workspace", "--tests", "--bins"]))?;
     run(cargo().args(["run", "--quiet", "--package", "sayshape", "--bin", "sayshape", "--", "models", "fetch"]))?;
-    let mut test = cargo();
-    test.args(["test", "--workspace", "--offline"]).args(args);
-    if is_root() && succeeds(Command::new("unshare").args(["-n", "true"])) {
-        // Loopback only, with multicast, so DDS discovery works and stays on this machine.
-        let mut isolated = Command::new("unshare");
-        isolated
-            .args(["-n", "sh", "-c"])
-            .arg("ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo && exec \"$@\"")
-            .arg("isolated")
-            .arg(test.get_program())
-            .args(test.get_args())
-            .current_dir(root());
-        eprintln!("xtask: running the tests in a private network namespace (loopback only)");
-        run(&mut isolated)
-    } else {
-        eprintln!("xtask: not root: tests that start DDS participants isolate themselves");
-        run(&mut test)
-    }
+    // Every test that starts DDS participants re-runs itself in its own private network
+    // namespace (`robot_link::isolation`), so no packet leaves the machine and no two tests'
+    // participants meet. One namespace around the whole suite would let them meet.
+    run(cargo().args(["test", "--workspace", "--offline"]).args(args))
 }

@@ -91,7 +91,7 @@ fn print_report(report: &SplitReport) {
     for row in &report.rows {
         let m = &row.overall;
         println!(
-            "| {} | {} | {:.5} | {:.5} | {:.2} | {:.1}% | {:.4} | {:.4} | {:.1}% | {:.2e} | {:.4} |",
+            "| {} | {} | {:.2e} | {:.2e} | {:.3} | {:.1}% | {:.4} | {:.4} | {:.1}% | {:.2e} | {:.4} |",
             row.name,
             row.parameters.map_or("–".to_string(), |p| format!("{:.2}M", p as f64 / 1e6)),
             row.teacher_forced_mse,
@@ -111,7 +111,7 @@ fn print_report(report: &SplitReport) {
         println!("|---|---|---|---|---|---|---|");
         for (class, m) in &row.per_class {
             println!(
-                "| {class} | {} | {:.5} | {:.1}% | {:.4} | {:.1}% | {:.4} |",
+                "| {class} | {} | {:.2e} | {:.1}% | {:.4} | {:.1}% | {:.4} |",
                 m.samples,
                 m.mse,
                 100.0 * m.semantic_success,
