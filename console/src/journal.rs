@@ -52,8 +52,8 @@ impl Journal {
         live: &LiveViewer,
     ) -> anyhow::Result<Journal> {
         let log = SessionLog::create(dir, info).context("creating the session log")?;
-        let recorder = Recorder::create(&log.recording_path(), scene, scene_path, live)
-            .context("creating the Rerun recording")?;
+        let recorder =
+            Recorder::create(&log.recording_path(), scene, scene_path, live).context("creating the Rerun recording")?;
         Ok(Journal {
             log,
             recorder,
@@ -125,8 +125,8 @@ impl Journal {
             command: command.clone(),
             original: proposal.original.waypoints().to_vec(),
             reshaped: proposal.reshaped.waypoints().to_vec(),
-            target: proposal.target.label.clone(),
-            similarity: proposal.target.score,
+            target: proposal.target.as_ref().map(|target| target.label.clone()),
+            similarity: proposal.target.as_ref().and_then(|target| target.similarity),
             timing: TimingMs {
                 encode_ms: millis(proposal.timing.encode),
                 decode_ms: millis(proposal.timing.decode),
@@ -202,10 +202,8 @@ impl Observer for Journal {
             }
             (Action::Undo, _) if session.history.current_index() < before.history_index => self.write(Event::Undo),
             (Action::Redo, _) if session.history.current_index() > before.history_index => self.write(Event::Redo),
-            (Action::Outcome(id, outcome), _) if before.running == Some(*id) => self.write(Event::Outcome {
-                result: execution_result(outcome),
-                executed: session.robot.executed.clone(),
-            }),
+            (Action::Outcome(id, outcome), _) if before.running == Some(*id) => self
+                .write(Event::Outcome { result: execution_result(outcome), executed: session.robot.executed.clone() }),
             (Action::MarkTrial(result), _) if session.study.finished.len() > before.finished_trials => {
                 self.marked(app, *result)
             }
@@ -225,8 +223,8 @@ mod tests {
     use crate::session::{Interface, read_session};
     use crate::tui::action::{ActionQueue, ActionSender};
     use crate::tui::boundary::{
-        ExecuteRequest, Proposal, ReshapeRequest, ReshapeService, ReshapeTiming, RobotService, SafetyResult,
-        Services, Similarity, Transcript,
+        ExecuteRequest, Proposal, ReshapeRequest, ReshapeService, ReshapeTiming, RobotService, SafetyResult, Services,
+        Similarity, Target, Transcript,
     };
     use crate::tui::keys::KeyConfig;
     use crate::tui::runtime;
@@ -247,14 +245,14 @@ mod tests {
                 .enumerate()
                 .map(|(index, p)| if index == 0 || index == last { *p } else { [p[0] - 0.05, p[1], p[2]] })
                 .collect();
-            let target = Similarity { label: "crystal glasses".into(), score: 0.9 };
+            let similarity = Similarity { label: "crystal glasses".into(), score: 0.9 };
             reply.send(Action::ProposalReady(
                 request.id,
                 Proposal {
                     original: request.original,
                     reshaped: Trajectory::new(reshaped),
-                    target: target.clone(),
-                    similarities: vec![target],
+                    target: Some(Target { label: similarity.label.clone(), similarity: Some(similarity.score) }),
+                    similarities: vec![similarity],
                     safety: SafetyResult { violations: self.violations.clone() },
                     timing: ReshapeTiming { total: Duration::from_millis(20), ..ReshapeTiming::default() },
                 },
@@ -310,8 +308,8 @@ mod tests {
         let mut journal = Journal::create(dir.path(), info(), &scene, &path, &LiveViewer::Off).unwrap();
         let mut services = Services {
             reshaper: Some(Box::new(BendingReshaper { violations: Vec::new() })),
-            speech: None,
             robot: Some(Box::new(InstantRobot)),
+            ..Services::default()
         };
         let mut app = app(&scene);
         play(
@@ -363,7 +361,9 @@ mod tests {
             ]
         );
         let records = read_session(&log).unwrap().records;
-        assert!(matches!(&records[6].event, Event::Command { input: CommandInput::Audio { file } } if file == MICROPHONE_SOURCE));
+        assert!(
+            matches!(&records[6].event, Event::Command { input: CommandInput::Audio { file } } if file == MICROPHONE_SOURCE)
+        );
         assert!(matches!(&records[10].event, Event::Confirm { iteration: 2 }));
         assert!(matches!(&records[12].event, Event::Outcome { executed, .. } if executed.len() == 1));
     }
@@ -378,10 +378,7 @@ mod tests {
         play(&mut app, &mut Services::default(), &mut journal, vec![Action::MarkTrial(TrialResult::Failure)]);
         let log = journal.log_path();
         journal.finish().unwrap();
-        assert_eq!(
-            tags(&log),
-            [(1, "session_start"), (1, "trial_start"), (1, "trial_marked"), (1, "session_end")]
-        );
+        assert_eq!(tags(&log), [(1, "session_start"), (1, "trial_start"), (1, "trial_marked"), (1, "session_end")]);
     }
 
     #[test]
@@ -391,17 +388,28 @@ mod tests {
         let path = scene.trajectory().unwrap().clone();
         let mut journal = Journal::create(dir.path(), info(), &scene, &path, &LiveViewer::Off).unwrap();
         let mut services = Services {
-            reshaper: Some(Box::new(BendingReshaper { violations: vec!["waypoint 3 is inside 'crystal glasses'".into()] })),
-            speech: None,
+            reshaper: Some(Box::new(BendingReshaper {
+                violations: vec!["waypoint 3 is inside 'crystal glasses'".into()],
+            })),
             robot: Some(Box::new(InstantRobot)),
+            ..Services::default()
         };
         let mut app = app(&scene);
-        play(&mut app, &mut services, &mut journal, vec![Action::Submit("closer to the glasses".into()), Action::Confirm]);
+        play(
+            &mut app,
+            &mut services,
+            &mut journal,
+            vec![Action::Submit("closer to the glasses".into()), Action::Confirm],
+        );
         let log = journal.log_path();
         journal.finish().unwrap();
         let logged = tags(&log);
         assert_eq!(logged.iter().filter(|(_, tag)| *tag == "confirm" || *tag == "send").count(), 0, "{logged:?}");
         let records = read_session(&log).unwrap().records;
-        assert!(records.iter().any(|record| matches!(&record.event, Event::Safety { ok: false, violations } if violations.len() == 1)));
+        assert!(
+            records.iter().any(
+                |record| matches!(&record.event, Event::Safety { ok: false, violations } if violations.len() == 1)
+            )
+        );
     }
 }

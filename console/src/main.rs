@@ -5,6 +5,7 @@
 mod cli;
 mod commands;
 mod journal;
+mod manual;
 mod pipeline;
 mod recording;
 mod script;

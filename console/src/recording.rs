@@ -197,7 +197,11 @@ impl Recorder {
                 self.iteration += 1;
                 self.stream.set_time_sequence("iteration", self.iteration);
                 self.log(ORIGINAL_ENTITY, &path_strip(original, "original", ORIGINAL_COLOR))?;
-                let label = format!("#{iteration}: {command} → {target} ({similarity:.2})");
+                let label = match (target, similarity) {
+                    (Some(target), Some(similarity)) => format!("#{iteration}: {command} → {target} ({similarity:.2})"),
+                    (Some(target), None) => format!("#{iteration}: {command} → {target}"),
+                    (None, _) => format!("#{iteration}: {command}"),
+                };
                 self.log(PROPOSAL_ENTITY, &path_strip(reshaped, &label, PROPOSAL_COLOR))?;
                 self.log(ENCODE_LATENCY_ENTITY, &Scalars::single(timing.encode_ms))?;
                 self.log(DECODE_LATENCY_ENTITY, &Scalars::single(timing.decode_ms))?;
@@ -414,8 +418,8 @@ mod tests {
                     command: "stay away from the crystal glasses".into(),
                     original,
                     reshaped: reshaped.clone(),
-                    target: "crystal glasses".into(),
-                    similarity: 0.93,
+                    target: Some("crystal glasses".into()),
+                    similarity: Some(0.93),
                     timing: TimingMs { encode_ms: 11.0, decode_ms: 25.0, total_ms: 38.5 },
                 },
             ),

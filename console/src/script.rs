@@ -4,7 +4,7 @@
 //!
 //! ```toml
 //! participant = "P01"        # written to the session log
-//! interface = "nl"           # nl (the only interface the console offers so far)
+//! interface = "nl"           # nl, prog, draw or kinesthetic; the steps must suit it
 //! scene = "../../scenes/bartender.toml"   # optional, relative to the script; the demo scene if omitted
 //! first_trial = 1            # optional
 //!
@@ -15,6 +15,25 @@
 //! [[step]]
 //! do = "speak"               # push-to-talk with a recorded WAV (relative to the script); the
 //! file = "../cmd03.wav"      # transcript goes into the command line and is submitted
+//!
+//! [[step]]
+//! do = "set_weights"         # prog: set the CHOMP cost weights and optimise (like Enter);
+//! target = "crystal glasses" # waits for the proposal. `target` (a scene label, default the
+//! distance = 1.5             # first object) is what `distance` is about: positive further,
+//! back = 0.5                 # negative closer; `left`, `right`, `front`, `back` pull the path
+//!                            # towards the operator's side; every weight defaults to 0
+//!
+//! [[step]]
+//! do = "draw"                # draw: press the mouse at the first point, drag through the
+//! points = [[0.42, -0.42], [0.33, 0.0], [0.55, 0.42]]   # others, release; table [x, y] in
+//!                            # metres (world frame); waits for the proposal
+//!
+//! [[step]]
+//! do = "guide"               # kinesthetic: the simulated hand takes the arm to the first
+//! points = [[0.42, -0.42, 0.20], [0.33, 0.0, 0.25], [0.55, 0.42, 0.20]]   # point; then the
+//!                            # console records /joint_states while the hand pushes the arm
+//!                            # through the others ([x, y, z], metres), stops recording and
+//!                            # waits for the proposal of the recorded path
 //!
 //! [[step]]
 //! do = "expect_target"       # the pending proposal is about this scene object
@@ -36,8 +55,10 @@
 //! result = "success"
 //! ```
 //!
-//! A step whose expectation is not met stops the script with a [`StepFailed`] naming the step
-//! number (from 1), what was expected and what was seen.
+//! `type` and `speak` need the nl interface, `set_weights` prog, `draw` draw and `guide`
+//! kinesthetic; a script that mixes them is refused when it is read. A step whose expectation is
+//! not met stops the script with a [`StepFailed`] naming the step number (from 1), what was
+//! expected and what was seen.
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -49,11 +70,11 @@ use serde::Deserialize;
 use crate::journal::Journal;
 use crate::pipeline::{ModelChoice, load_scene, original_trajectory};
 use crate::recording::LiveViewer;
-use crate::services::{LinkRobot, ModelReshaper, RobotArgs, WavQueue, WavSpeech};
+use crate::services::{HandRecorder, LinkRobot, ManualPaths, ModelReshaper, RobotArgs, WavQueue, WavSpeech};
 use crate::session::{Interface, SessionInfo};
 use crate::tui::action::{Action, ActionQueue, TrialResult};
 use crate::tui::app::App;
-use crate::tui::boundary::{LinkState, Outcome, Services};
+use crate::tui::boundary::{CostWeights, HandMove, LinkState, Outcome, ReshapeService, Services};
 use crate::tui::keys::KeyConfig;
 use crate::tui::runtime;
 use crate::tui::session::{ReshapeState, SpeechState, StudyLabels};
@@ -66,6 +87,10 @@ const SPEECH_TIMEOUT: Duration = Duration::from_secs(300);
 const CONNECT_TIMEOUT: Duration = Duration::from_secs(60);
 /// How long an execution may take.
 const EXECUTION_TIMEOUT: Duration = Duration::from_secs(600);
+/// How long the guiding hand may take for one push, and the recorder to hand its path back.
+const HAND_TIMEOUT: Duration = Duration::from_secs(120);
+/// How close the guiding hand must bring the flange to a point (m).
+const HAND_TOLERANCE_M: f64 = 0.005;
 
 /// A headless script, as read from its TOML file.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -138,6 +163,39 @@ pub enum Step {
         /// The WAV file, relative to the script.
         file: PathBuf,
     },
+    /// Prog: set the cost weights and optimise; waits for the proposal.
+    SetWeights {
+        /// The scene object the distance weight is about; the scene's first object if omitted.
+        #[serde(default)]
+        target: Option<String>,
+        /// Positive: further from the target; negative: closer.
+        #[serde(default)]
+        distance: f64,
+        /// Pull towards the operator's left.
+        #[serde(default)]
+        left: f64,
+        /// Pull towards the operator's right.
+        #[serde(default)]
+        right: f64,
+        /// Pull towards the operator's front.
+        #[serde(default)]
+        front: f64,
+        /// Pull towards the operator's back.
+        #[serde(default)]
+        back: f64,
+    },
+    /// Draw: a stroke through table points `[x, y]` (m), released at the last; waits for the
+    /// proposal.
+    Draw {
+        /// The stroke's points, in drawing order.
+        points: Vec<[f64; 2]>,
+    },
+    /// Kinesthetic: the simulated hand takes the arm to the first point, then pushes it through
+    /// the others (`[x, y, z]`, m) while `/joint_states` is recorded; waits for the proposal.
+    Guide {
+        /// The hand's points, in order.
+        points: Vec<[f64; 3]>,
+    },
     /// The pending proposal is about `object`.
     ExpectTarget {
         /// The scene object's label.
@@ -175,6 +233,9 @@ impl Step {
         match self {
             Step::Type { .. } => "type",
             Step::Speak { .. } => "speak",
+            Step::SetWeights { .. } => "set_weights",
+            Step::Draw { .. } => "draw",
+            Step::Guide { .. } => "guide",
             Step::ExpectTarget { .. } => "expect_target",
             Step::ExpectSafety { .. } => "expect_safety",
             Step::Confirm => "confirm",
@@ -183,6 +244,19 @@ impl Step {
             Step::Redo => "redo",
             Step::WaitOutcome { .. } => "wait_outcome",
             Step::Mark { .. } => "mark",
+        }
+    }
+}
+
+impl Step {
+    /// The interface the step belongs to; `None` for the steps every interface has.
+    pub fn interface(&self) -> Option<Interface> {
+        match self {
+            Step::Type { .. } | Step::Speak { .. } => Some(Interface::Nl),
+            Step::SetWeights { .. } => Some(Interface::Prog),
+            Step::Draw { .. } => Some(Interface::Draw),
+            Step::Guide { .. } => Some(Interface::Kinesthetic),
+            _ => None,
         }
     }
 }
@@ -206,6 +280,20 @@ pub enum ScriptError {
         /// What the TOML parser said.
         reason: String,
     },
+    /// A step of another interface than the script's.
+    #[error("{path}: step {step} ({name}) belongs to the {needs} interface, but the script tests {interface}")]
+    WrongInterface {
+        /// The script file.
+        path: String,
+        /// The step's number, from 1.
+        step: usize,
+        /// The step's name.
+        name: &'static str,
+        /// The interface the step needs.
+        needs: Interface,
+        /// The script's interface.
+        interface: Interface,
+    },
 }
 
 /// A step whose expectation was not met.
@@ -227,8 +315,20 @@ impl Script {
     pub fn load(path: &Path) -> Result<Script, ScriptError> {
         let text = std::fs::read_to_string(path)
             .map_err(|error| ScriptError::Read { path: path.display().to_string(), reason: error.to_string() })?;
-        toml::from_str(&text)
-            .map_err(|error| ScriptError::Parse { path: path.display().to_string(), reason: error.to_string() })
+        let script: Script = toml::from_str(&text)
+            .map_err(|error| ScriptError::Parse { path: path.display().to_string(), reason: error.to_string() })?;
+        for (index, step) in script.steps.iter().enumerate() {
+            if let Some(needs) = step.interface().filter(|needs| *needs != script.interface) {
+                return Err(ScriptError::WrongInterface {
+                    path: path.display().to_string(),
+                    step: index + 1,
+                    name: step.name(),
+                    needs,
+                    interface: script.interface,
+                });
+            }
+        }
+        Ok(script)
     }
 }
 
@@ -259,12 +359,15 @@ pub struct ScriptSetup<'a> {
 /// a step fails; the error then names the step.
 pub fn run(path: &Path, setup: ScriptSetup<'_>) -> anyhow::Result<ScriptReport> {
     let script = Script::load(path)?;
-    let interface = crate::commands::console::supported_interface(script.interface)?;
+    let interface = script.interface;
     let base = path.parent().unwrap_or(Path::new("."));
     let scene_path = script.scene.as_ref().map(|scene| base.join(scene));
     let scene = load_scene(scene_path.as_deref())?;
     let original = original_trajectory(&scene)?;
-    setup.models.prepare()?;
+    let nl = interface == Interface::Nl;
+    if nl {
+        setup.models.prepare()?;
+    }
     let mut journal = Journal::create(
         setup.out,
         SessionInfo {
@@ -286,8 +389,17 @@ pub fn run(path: &Path, setup: ScriptSetup<'_>) -> anyhow::Result<ScriptReport> 
         LinkRobot::start(setup.robot, &scene, &original, queue.sender())?
     };
     let (speech, wavs) = WavSpeech::start(setup.whisper_model.clone(), &scene);
+    let guide = {
+        let _entered = runtime.enter();
+        HandRecorder::new(robot.hand(), robot.joint_states())
+    };
+    // The model and whisper load only for the interface that uses them.
     let services = Services {
-        reshaper: Some(Box::new(ModelReshaper::start(setup.models.clone(), Some(robot.joint_states())))),
+        reshaper: nl.then(|| {
+            Box::new(ModelReshaper::start(setup.models.clone(), Some(robot.joint_states()))) as Box<dyn ReshapeService>
+        }),
+        paths: Some(Box::new(ManualPaths::start(Some(robot.joint_states())))),
+        guide: Some(Box::new(guide)),
         speech: Some(Box::new(speech)),
         robot: Some(Box::new(robot)),
     };
@@ -342,6 +454,52 @@ impl Player<'_> {
         self.apply(Action::Tick(Instant::now()))
     }
 
+    /// Applies the services' answers until one satisfies `wanted`, and returns it (applied).
+    async fn wait_for_action(
+        &mut self,
+        failed: impl Fn(String) -> StepFailed,
+        limit: Duration,
+        wanted: impl Fn(&Action) -> bool,
+    ) -> anyhow::Result<Action> {
+        let deadline = tokio::time::Instant::now() + limit;
+        loop {
+            match tokio::time::timeout_at(deadline, self.queue.next()).await {
+                Ok(Some(action)) => {
+                    let found = wanted(&action).then(|| action.clone());
+                    self.apply(action)?;
+                    if let Some(found) = found {
+                        return Ok(found);
+                    }
+                }
+                Ok(None) => return Err(failed("the console's queue closed".to_string()).into()),
+                Err(_) => return Err(failed(format!("nothing happened for {} s", limit.as_secs())).into()),
+            }
+        }
+    }
+
+    /// Pushes the hand to `point` and waits until it holds the flange there.
+    async fn push_hand(&mut self, step: usize, name: &'static str, point: [f64; 3]) -> anyhow::Result<()> {
+        let expected = format!("the hand at ({:.3}, {:.3}, {:.3})", point[0], point[1], point[2]);
+        let failed = |seen| StepFailed { step, name, expected: expected.clone(), seen };
+        self.apply(Action::PushHand(HandMove::To(point)))?;
+        let answer = self
+            .wait_for_action(failed, HAND_TIMEOUT, |action| {
+                matches!(action, Action::HandSettled(_) | Action::GuideFailed(_))
+            })
+            .await?;
+        match answer {
+            Action::HandSettled(report) => match report.blocked {
+                Some(reason) => Err(failed(format!("the arm stopped at {:.3?}: {reason}", report.position)).into()),
+                None if reshaper::trajectory::distance(&report.position, &point) > HAND_TOLERANCE_M => {
+                    Err(failed(format!("the hand holds the flange at {:.3?}", report.position)).into())
+                }
+                None => Ok(()),
+            },
+            Action::GuideFailed(reason) => Err(failed(reason).into()),
+            _ => Err(failed(self.status()).into()),
+        }
+    }
+
     fn status(&self) -> String {
         match &self.app.session().status {
             Some(status) => format!("the console said '{status}'"),
@@ -376,8 +534,7 @@ impl Player<'_> {
                 self.apply(Action::Talk)?;
                 self.apply(Action::Talk)?;
                 let transcript = |seen| StepFailed { step, name, expected: "a transcript".to_string(), seen };
-                self.wait(transcript, SPEECH_TIMEOUT, |app| app.session().speech != SpeechState::Transcribing)
-                    .await?;
+                self.wait(transcript, SPEECH_TIMEOUT, |app| app.session().speech != SpeechState::Transcribing).await?;
                 if let SpeechState::Failed(reason) = &self.app.session().speech {
                     return Err(failed("a transcript", format!("speech failed: {reason}")).into());
                 }
@@ -385,11 +542,79 @@ impl Player<'_> {
                 self.apply(Action::Submit(command))?;
                 self.wait_for_proposal(step, name).await
             }
+            Step::SetWeights { target, distance, left, right, front, back } => {
+                let objects = &self.app.session().scene.objects;
+                let index = match target {
+                    None => 0,
+                    Some(label) => match objects.iter().position(|object| object.label == *label) {
+                        Some(index) => index,
+                        None => {
+                            let known: Vec<&str> = objects.iter().map(|object| object.label.as_str()).collect();
+                            let seen = format!("the scene has {}", known.join(", "));
+                            return Err(failed(&format!("a scene object named '{label}'"), seen).into());
+                        }
+                    },
+                };
+                let weights = CostWeights {
+                    target: index,
+                    distance: *distance,
+                    left: *left,
+                    right: *right,
+                    front: *front,
+                    back: *back,
+                };
+                self.apply(Action::SetWeights(weights))?;
+                self.apply(Action::ProgOptimise)?;
+                self.wait_for_proposal(step, name).await
+            }
+            Step::Draw { points } => {
+                let Some((first, rest)) = points.split_first() else {
+                    return Err(failed("a stroke", "the step has no points".to_string()).into());
+                };
+                self.apply(Action::DrawStart(*first))?;
+                for point in rest {
+                    self.apply(Action::DrawTo(*point))?;
+                }
+                self.apply(Action::DrawEnd)?;
+                self.wait_for_proposal(step, name).await
+            }
+            Step::Guide { points } => {
+                let Some((first, rest)) = points.split_first() else {
+                    return Err(failed("a guided path", "the step has no points".to_string()).into());
+                };
+                self.push_hand(step, name, *first).await?;
+                self.apply(Action::ToggleRecording)?;
+                if !self.app.session().guide.recording {
+                    return Err(failed("the recording started", self.status()).into());
+                }
+                for point in rest {
+                    self.push_hand(step, name, *point).await?;
+                }
+                self.apply(Action::ToggleRecording)?;
+                let recording = |seen| StepFailed { step, name, expected: "the recorded path".to_string(), seen };
+                let answer = self
+                    .wait_for_action(recording, HAND_TIMEOUT, |action| {
+                        matches!(action, Action::Recorded(_) | Action::GuideFailed(_))
+                    })
+                    .await?;
+                if let Action::GuideFailed(reason) = answer {
+                    return Err(failed("the recorded path", reason).into());
+                }
+                self.wait_for_proposal(step, name).await
+            }
             Step::ExpectTarget { object } => match self.app.session().pending() {
-                Some(proposal) if proposal.target.label == *object => Ok(()),
+                Some(proposal) if proposal.target.as_ref().is_some_and(|target| target.label == *object) => Ok(()),
                 Some(proposal) => Err(failed(
                     &format!("target '{object}'"),
-                    format!("the proposal is about '{}' (similarity {:.2})", proposal.target.label, proposal.target.score),
+                    match &proposal.target {
+                        Some(target) => match target.similarity {
+                            Some(similarity) => {
+                                format!("the proposal is about '{}' (similarity {similarity:.2})", target.label)
+                            }
+                            None => format!("the proposal is about '{}'", target.label),
+                        },
+                        None => "the proposal is about no object".to_string(),
+                    },
                 )
                 .into()),
                 None => Err(failed(&format!("target '{object}'"), "no proposal is pending".to_string()).into()),
@@ -532,10 +757,79 @@ mod tests {
         let names: Vec<&str> = script.steps.iter().map(Step::name).collect();
         assert_eq!(
             names,
-            ["type", "speak", "expect_target", "expect_safety", "confirm", "reject", "undo", "redo", "wait_outcome", "mark"]
+            [
+                "type",
+                "speak",
+                "expect_target",
+                "expect_safety",
+                "confirm",
+                "reject",
+                "undo",
+                "redo",
+                "wait_outcome",
+                "mark"
+            ]
         );
         assert_eq!(script.steps[8], Step::WaitOutcome { expect: OutcomeExpectation::Succeeded });
         assert_eq!(script.first_trial, 1);
+    }
+
+    #[test]
+    fn the_other_interfaces_steps_parse_from_their_documented_form() {
+        let text = r#"
+            participant = "P09"
+            interface = "prog"
+            [[step]]
+            do = "set_weights"
+            target = "crystal glasses"
+            distance = 1.5
+            back = 0.5
+            [[step]]
+            do = "draw"
+            points = [[0.42, -0.42], [0.33, 0.0], [0.55, 0.42]]
+            [[step]]
+            do = "guide"
+            points = [[0.42, -0.42, 0.20], [0.55, 0.42, 0.20]]
+        "#;
+        let script: Script = toml::from_str(text).unwrap();
+        assert_eq!(
+            script.steps[0],
+            Step::SetWeights {
+                target: Some("crystal glasses".into()),
+                distance: 1.5,
+                left: 0.0,
+                right: 0.0,
+                front: 0.0,
+                back: 0.5
+            }
+        );
+        assert_eq!(script.steps[1], Step::Draw { points: vec![[0.42, -0.42], [0.33, 0.0], [0.55, 0.42]] });
+        assert_eq!(script.steps[2].interface(), Some(Interface::Kinesthetic));
+    }
+
+    #[test]
+    fn a_step_of_another_interface_is_refused_naming_both() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("mixed.toml");
+        let text = "participant = \"P1\"\ninterface = \"draw\"\n[[step]]\ndo = \"type\"\ntext = \"closer\"\n";
+        std::fs::write(&path, text).unwrap();
+        let error = Script::load(&path).unwrap_err().to_string();
+        assert!(error.ends_with("step 1 (type) belongs to the nl interface, but the script tests draw"), "{error}");
+    }
+
+    #[test]
+    fn the_committed_scripts_of_the_other_interfaces_parse_with_three_trials_each() {
+        for (file, interface) in [
+            ("bartender_prog.toml", Interface::Prog),
+            ("bartender_draw.toml", Interface::Draw),
+            ("bartender_kinesthetic.toml", Interface::Kinesthetic),
+        ] {
+            let path = Path::new(BARTENDER_NL).with_file_name(file);
+            let script = Script::load(&path).unwrap();
+            assert_eq!(script.interface, interface, "{file}");
+            let marks = script.steps.iter().filter(|step| matches!(step, Step::Mark { .. })).count();
+            assert_eq!(marks, 3, "{file}");
+        }
     }
 
     #[test]

@@ -1,6 +1,7 @@
-//! The real services behind the console's boundary: the reshaping model, the robot link and
-//! speech. Each call returns at once; the work runs on a worker thread or a tokio task and answers
-//! through the [`ActionSender`] it was given.
+//! The real services behind the console's boundary: the reshaping model, the manual interfaces'
+//! paths, the robot link, its guiding hand and joint-state recorder, and speech. Each call returns
+//! at once; the work runs on a worker thread or a tokio task and answers through the
+//! [`ActionSender`] it was given.
 
 use std::collections::HashMap;
 use std::path::PathBuf;
@@ -8,18 +9,21 @@ use std::sync::mpsc;
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
+use reshaper::Point3;
 use reshaper::{Scene, Trajectory};
 use robot_link::{
-    Canceller, ExecutionEvent, JointStateSample, JointVector, LinkTimeouts, NetworkScope, PandaKinematics,
-    RobotLink, RosConfig, RosLink, SimPanda, SimPandaConfig,
+    Canceller, ExecutionEvent, HandGuide, HandPush, HandState, JointStateSample, JointVector, LinkTimeouts,
+    NetworkScope, PandaKinematics, RobotLink, RosConfig, RosLink, SimPanda, SimPandaConfig,
 };
-use tokio::sync::watch;
+use tokio::sync::{oneshot, watch};
 
+use crate::manual::{drawn_path, guided_path, weighted_path};
 use crate::pipeline::{ModelChoice, SafetyChecker, propose};
 use crate::tui::action::{Action, ActionSender};
 use crate::tui::boundary::{
-    Correction, ExecuteRequest, ExecutionId, LinkState, Outcome, Proposal, ReshapeRequest, ReshapeService,
-    ReshapeTiming, RobotFeedback, RobotService, SafetyResult, Similarity, SpeechService, Transcript,
+    Correction, ExecuteRequest, ExecutionId, GuideService, HandMove, HandReport, LinkState, ManualInput, Outcome,
+    PathService, PlanRequest, Proposal, ReshapeRequest, ReshapeService, ReshapeTiming, RobotFeedback, RobotService,
+    SafetyResult, Similarity, SpeechService, Target, Transcript,
 };
 
 /// How long the console waits for the first joint state before it calls the robot unreachable.
@@ -74,7 +78,7 @@ fn reshape(
     Ok(Proposal {
         original: output.original,
         reshaped: output.reshaped,
-        target: Similarity { label: output.target.label, score: f64::from(output.target.similarity) },
+        target: Some(Target { label: output.target.label, similarity: Some(f64::from(output.target.similarity)) }),
         similarities: output
             .similarities
             .into_iter()
@@ -94,6 +98,192 @@ impl ReshapeService for ModelReshaper {
         let id = request.id;
         if self.requests.send((request, reply.clone())).is_err() {
             reply.send(Action::ReshapeFailed(id, "the reshaper's worker thread has stopped".to_string()));
+        }
+    }
+}
+
+// --- manual paths ---------------------------------------------------------------------------------
+
+/// The Prog, Draw and Kinesthetic paths on their own worker thread, each checked for safety with
+/// the robot's latest joints.
+pub struct ManualPaths {
+    requests: mpsc::Sender<(PlanRequest, ActionSender)>,
+}
+
+impl ManualPaths {
+    /// Starts the worker thread.
+    pub fn start(joints: Option<JointStates>) -> ManualPaths {
+        let (requests, inbox) = mpsc::channel::<(PlanRequest, ActionSender)>();
+        std::thread::spawn(move || {
+            for (request, reply) in inbox {
+                reply.send(match manual_proposal(&request, latest_joints(joints.as_ref())) {
+                    Ok(proposal) => Action::ProposalReady(request.id, proposal),
+                    Err(reason) => Action::ReshapeFailed(request.id, reason),
+                });
+            }
+        });
+        ManualPaths { requests }
+    }
+}
+
+/// The path of a manual input and its safety verdict.
+fn manual_proposal(request: &PlanRequest, joints: Option<JointVector>) -> Result<Proposal, String> {
+    let started = Instant::now();
+    let (scene, original) = (&request.scene, &request.original);
+    let (reshaped, target) = match &request.input {
+        ManualInput::Weights(weights) => {
+            let target = (weights.distance != 0.0)
+                .then(|| scene.objects.get(weights.target))
+                .flatten()
+                .map(|object| Target { label: object.label.clone(), similarity: None });
+            (weighted_path(scene, original, weights), target)
+        }
+        ManualInput::Drawn(stroke) => (drawn_path(scene, original, stroke), None),
+        ManualInput::Guided(recorded) => (guided_path(original, recorded), None),
+    };
+    let reshaped = reshaped.map_err(|error| error.to_string())?;
+    let total = started.elapsed();
+    let safety = SafetyChecker::for_scene(scene).check(original, &reshaped, joints.as_ref());
+    Ok(Proposal {
+        original: original.clone(),
+        reshaped,
+        target,
+        similarities: Vec::new(),
+        safety: SafetyResult { violations: safety.messages() },
+        timing: ReshapeTiming { total, ..ReshapeTiming::default() },
+    })
+}
+
+impl PathService for ManualPaths {
+    fn plan(&mut self, request: PlanRequest, reply: ActionSender) {
+        let id = request.id;
+        if self.requests.send((request, reply.clone())).is_err() {
+            reply.send(Action::ReshapeFailed(id, "the path worker thread has stopped".to_string()));
+        }
+    }
+}
+
+// --- kinesthetic teaching -------------------------------------------------------------------------
+
+/// How far the flange moves before the recorder shows it again on the plot (m).
+const LIVE_SPACING_M: f64 = 0.005;
+/// How close the joint states must show the flange to where the hand left it (m).
+const ARRIVED_M: f64 = 0.001;
+/// How long to wait for the joint states to show it there.
+const ARRIVAL_TIMEOUT: Duration = Duration::from_secs(2);
+/// What the hand keys answer on a real robot.
+const NO_SIMULATED_HAND: &str =
+    "the hand keys push the simulated Panda only; guide the real arm by hand while recording";
+
+/// The guiding hand (SimPanda's, when the robot is simulated) and a recorder of the robot's
+/// `/joint_states`, which records a real arm just the same.
+pub struct HandRecorder {
+    hand: Option<HandGuide>,
+    joints: JointStates,
+    runtime: tokio::runtime::Handle,
+    stop: Option<oneshot::Sender<()>>,
+}
+
+impl HandRecorder {
+    /// A recorder of `joints`, with SimPanda's `hand` when there is one. Must be called inside a
+    /// tokio runtime (the recording runs as its task).
+    pub fn new(hand: Option<HandGuide>, joints: JointStates) -> HandRecorder {
+        HandRecorder { hand, joints, runtime: tokio::runtime::Handle::current(), stop: None }
+    }
+}
+
+/// The flange position of a joint state.
+fn flange(kinematics: &PandaKinematics, sample: &JointStateSample) -> Point3 {
+    kinematics.forward(&sample.positions).translation.vector.into()
+}
+
+impl GuideService for HandRecorder {
+    fn push(&mut self, push: HandMove, reply: ActionSender) {
+        let Some(hand) = self.hand.clone() else {
+            reply.send(Action::GuideFailed(NO_SIMULATED_HAND.to_string()));
+            return;
+        };
+        let order = match push {
+            HandMove::By(offset) => HandPush::By(offset),
+            HandMove::To(point) => HandPush::To(point),
+        };
+        if let Err(error) = hand.push(order) {
+            reply.send(Action::GuideFailed(error.to_string()));
+            return;
+        }
+        let mut joints = self.joints.clone();
+        self.runtime.spawn(async move {
+            let settled = hand.settled().await;
+            if let Ok(HandState::Holding { position } | HandState::Blocked { position, .. }) = &settled {
+                // Answer once /joint_states shows the arm there, so the recording and the next
+                // safety check see where the hand left it.
+                let kinematics = PandaKinematics::default();
+                let arrived = joints.wait_for(|sample| {
+                    sample.as_ref().is_some_and(|sample| {
+                        reshaper::trajectory::distance(&flange(&kinematics, sample), position) < ARRIVED_M
+                    })
+                });
+                let _ = tokio::time::timeout(ARRIVAL_TIMEOUT, arrived).await;
+            }
+            reply.send(match settled {
+                Ok(HandState::Holding { position }) => Action::HandSettled(HandReport { position, blocked: None }),
+                Ok(HandState::Blocked { position, reason }) => {
+                    Action::HandSettled(HandReport { position, blocked: Some(reason) })
+                }
+                Ok(state) => Action::GuideFailed(format!("the hand let go of the arm ({state:?})")),
+                Err(error) => Action::GuideFailed(error.to_string()),
+            });
+        });
+    }
+
+    fn start_recording(&mut self, reply: ActionSender) {
+        if self.stop.as_ref().is_some_and(|running| !running.is_closed()) {
+            return;
+        }
+        let (stop, mut stopped) = oneshot::channel();
+        self.stop = Some(stop);
+        let mut updates = self.joints.clone();
+        self.runtime.spawn(async move {
+            let kinematics = PandaKinematics::default();
+            let mut recorded: Vec<Point3> = Vec::new();
+            let mut shown: Option<Point3> = None;
+            let mut record = |sample: Option<JointStateSample>, recorded: &mut Vec<Point3>| {
+                let Some(sample) = sample else { return };
+                let point = flange(&kinematics, &sample);
+                recorded.push(point);
+                if shown.is_none_or(|last| reshaper::trajectory::distance(&last, &point) >= LIVE_SPACING_M) {
+                    shown = Some(point);
+                    reply.send(Action::GuideSample(point));
+                }
+            };
+            record(updates.borrow_and_update().clone(), &mut recorded);
+            loop {
+                tokio::select! {
+                    changed = updates.changed() => {
+                        if changed.is_err() {
+                            reply.send(Action::GuideFailed("the robot's joint states stopped".to_string()));
+                            return;
+                        }
+                        record(updates.borrow_and_update().clone(), &mut recorded);
+                    }
+                    _ = &mut stopped => break,
+                }
+            }
+            record(updates.borrow().clone(), &mut recorded);
+            reply.send(Action::Recorded(recorded));
+        });
+    }
+
+    fn stop_recording(&mut self, reply: ActionSender) {
+        match self.stop.take() {
+            Some(stop) => {
+                if stop.send(()).is_err() {
+                    reply.send(Action::GuideFailed("the recording had already ended".to_string()));
+                }
+            }
+            None => {
+                reply.send(Action::GuideFailed("nothing was being recorded".to_string()));
+            }
         }
     }
 }
@@ -145,7 +335,8 @@ pub enum RobotStartError {
 /// The robot behind the link: the safety check runs once more right before every send.
 pub struct LinkRobot {
     link: Arc<RosLink>,
-    _sim: Option<SimPanda>,
+    /// SimPanda, when the robot is simulated (kept alive with the link).
+    sim: Option<SimPanda>,
     checker: SafetyChecker,
     scene_path: Trajectory,
     runtime: tokio::runtime::Handle,
@@ -202,7 +393,7 @@ impl LinkRobot {
         });
         Ok(LinkRobot {
             link,
-            _sim: sim,
+            sim,
             checker: SafetyChecker::for_scene(scene),
             scene_path: scene_path.clone(),
             runtime,
@@ -210,9 +401,14 @@ impl LinkRobot {
         })
     }
 
-    /// The robot's joint states, for the reshaper's safety check.
+    /// The robot's joint states, for the reshaper's safety check and the recorder.
     pub fn joint_states(&self) -> JointStates {
         self.link.joint_state_updates()
+    }
+
+    /// SimPanda's guiding hand; `None` for a real robot.
+    pub fn hand(&self) -> Option<HandGuide> {
+        self.sim.as_ref().map(SimPanda::hand)
     }
 }
 
@@ -516,6 +712,63 @@ mod tests {
     }
 
     #[test]
+    fn the_recorder_records_over_ros_the_path_the_simulated_hand_pushes_the_arm_along() {
+        let Some(_network) = isolation::private_network() else { return };
+        let runtime = tokio::runtime::Builder::new_multi_thread().worker_threads(2).enable_all().build().unwrap();
+        let scene = Scene::demo();
+        let path = scene.trajectory().unwrap().clone();
+        let mut queue = ActionQueue::new();
+        let (robot, mut guide) = {
+            let _entered = runtime.enter();
+            let robot = LinkRobot::start(&sim_args(), &scene, &path, queue.sender()).unwrap();
+            let guide = HandRecorder::new(robot.hand(), robot.joint_states());
+            (robot, guide)
+        };
+        let (start, end) = ([0.42, -0.42, 0.20], [0.42, -0.22, 0.20]);
+        runtime.block_on(async {
+            answers_until(&mut queue, |action| matches!(action, Action::LinkChanged(LinkState::Connected { .. })))
+                .await;
+            guide.push(HandMove::To(start), queue.sender());
+            let settled = answers_until(&mut queue, |action| matches!(action, Action::HandSettled(_))).await;
+            assert!(
+                matches!(settled.last(), Some(Action::HandSettled(HandReport { blocked: None, .. }))),
+                "{settled:?}"
+            );
+            guide.start_recording(queue.sender());
+            guide.push(HandMove::To(end), queue.sender());
+            let pushed = answers_until(&mut queue, |action| matches!(action, Action::HandSettled(_))).await;
+            guide.stop_recording(queue.sender());
+            let answers = answers_until(&mut queue, |action| matches!(action, Action::Recorded(_))).await;
+            let Some(Action::Recorded(recorded)) = answers.last() else { panic!("{answers:?}") };
+            assert!(recorded.len() > 10, "{} samples", recorded.len());
+            let near = |a: &Point3, b: &Point3| reshaper::trajectory::distance(a, b) < 0.002;
+            assert!(near(&recorded[0], &start) && near(recorded.last().unwrap(), &end), "{recorded:?}");
+            assert!(
+                recorded.iter().all(|p| (p[0] - 0.42).abs() < 0.002 && (p[2] - 0.20).abs() < 0.002),
+                "{recorded:?}"
+            );
+            assert!(
+                pushed.iter().filter(|action| matches!(action, Action::GuideSample(_))).count() > 5,
+                "the plot sees the path live while the hand pushes: {pushed:?}"
+            );
+        });
+        drop(robot);
+    }
+
+    #[test]
+    fn the_hand_keys_name_the_real_robot_case() {
+        let (_, joints) = watch::channel(None);
+        let runtime = tokio::runtime::Builder::new_current_thread().enable_all().build().unwrap();
+        let _entered = runtime.enter();
+        let mut guide = HandRecorder::new(None, joints);
+        let mut queue = ActionQueue::new();
+        guide.push(HandMove::By([0.02, 0.0, 0.0]), queue.sender());
+        assert!(
+            matches!(queue.try_next(), Some(Action::GuideFailed(reason)) if reason.contains("guide the real arm by hand"))
+        );
+    }
+
+    #[test]
     fn the_network_flag_is_refused_for_the_simulated_robot() {
         let scene = Scene::demo();
         let path = scene.trajectory().unwrap().clone();
@@ -533,8 +786,6 @@ mod tests {
         let mut actions = ActionQueue::new();
         speech.start_listening(actions.sender());
         speech.stop_listening(actions.sender());
-        assert!(
-            matches!(actions.try_next(), Some(Action::SpeechFailed(reason)) if reason.contains("no WAV file")),
-        );
+        assert!(matches!(actions.try_next(), Some(Action::SpeechFailed(reason)) if reason.contains("no WAV file")),);
     }
 }

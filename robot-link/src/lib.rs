@@ -20,5 +20,5 @@ pub use link::{
 };
 pub use messages::TrajectoryErrorCode;
 pub use safety::{Obstacle, PlanError, ProposalToCheck, SafetyEnvelope, Violation, Workspace, plan_cartesian_path};
-pub use sim_panda::{SimPanda, SimPandaConfig};
+pub use sim_panda::{HandGuide, HandPush, HandState, SimPanda, SimPandaConfig};
 pub use timing::{JointTrajectory, TimeParameterisation, TimingError, TrajectoryPoint};

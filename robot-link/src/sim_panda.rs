@@ -1,24 +1,31 @@
 //! A simulated Panda serving the same ROS 2 interfaces as the real controller: the
 //! `FollowJointTrajectory` action and `/joint_states`. It tracks commanded trajectories perfectly,
 //! in real time or scaled time.
+//!
+//! Hand-guiding mode stands in for a person guiding the real arm by hand (kinesthetic teaching):
+//! a [`HandGuide`] pushes the flange, the simulation moves it there at a hand's pace with the
+//! gripper held down, solving IK as it goes, and publishes `/joint_states` as the joints move.
+//! A trajectory goal takes the arm out of the hand.
 
 use std::cell::RefCell;
 use std::rc::Rc;
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use nalgebra::{Isometry3, Translation3};
 use ros2_client::action::{AsyncActionServer, ExecutingGoalHandle, GoalEndStatus};
 use ros2_client::{Publisher, ServiceMapping};
-use tokio::sync::oneshot;
+use tokio::sync::{mpsc, oneshot, watch};
 
 use crate::config::{JOINT_STATES_TOPIC, RosConfig};
 use crate::kinematics::{
-    JOINT_COUNT, JOINT_POSITION_MAX, JOINT_POSITION_MIN, JOINT_VELOCITY_MAX, JointVector, READY_POSE,
+    JOINT_COUNT, JOINT_POSITION_MAX, JOINT_POSITION_MIN, JOINT_VELOCITY_MAX, JointVector, PandaKinematics, READY_POSE,
 };
 use crate::link::LinkError;
 use crate::messages::{
-    self, FollowJointTrajectoryFeedback, FollowJointTrajectoryGoal, FollowJointTrajectoryResult,
-    TrajectoryErrorCode,
+    self, FollowJointTrajectoryFeedback, FollowJointTrajectoryGoal, FollowJointTrajectoryResult, TrajectoryErrorCode,
 };
 use crate::ros;
 use crate::timing::JointTrajectory;
@@ -38,6 +45,8 @@ pub struct SimPandaConfig {
     pub feedback_rate: f64,
     /// Largest distance (rad, any joint) between the robot and a trajectory's first point.
     pub start_tolerance: f64,
+    /// How fast a guiding hand moves the flange (m per simulated second).
+    pub hand_speed: f64,
 }
 
 impl Default for SimPandaConfig {
@@ -49,6 +58,7 @@ impl Default for SimPandaConfig {
             joint_state_rate: 50.0,
             feedback_rate: 20.0,
             start_tolerance: 0.05,
+            hand_speed: 0.25,
         }
     }
 }
@@ -58,6 +68,7 @@ impl Default for SimPandaConfig {
 #[derive(Debug)]
 pub struct SimPanda {
     joints: Arc<Mutex<JointVector>>,
+    hand: HandGuide,
     stop: Option<oneshot::Sender<()>>,
     thread: Option<std::thread::JoinHandle<()>>,
 }
@@ -68,11 +79,17 @@ impl SimPanda {
         if !(config.time_scale > 0.0 && config.time_scale.is_finite()) {
             return Err(LinkError::Dds(format!("time scale {} must be positive", config.time_scale)));
         }
+        if !(config.hand_speed > 0.0 && config.hand_speed.is_finite()) {
+            return Err(LinkError::Dds(format!("hand speed {} must be positive", config.hand_speed)));
+        }
         let joints = Arc::new(Mutex::new(config.initial_joints));
         let (stop, stopped) = oneshot::channel();
         let shared = Arc::clone(&joints);
+        let (orders, hand_orders) = mpsc::unbounded_channel();
+        let (hand_state, hand_states) = watch::channel((0, HandState::Released));
+        let hand = HandGuide { orders, state: hand_states, sent: Arc::new(AtomicU64::new(0)) };
         let thread = ros::spawn_ros_thread("sayshape-sim-panda", move |ready| async move {
-            match Simulation::set_up(config, shared) {
+            match Simulation::set_up(config, shared, hand_orders, hand_state) {
                 Ok(simulation) => {
                     let _ = ready.send(Ok(()));
                     tokio::select! {
@@ -85,7 +102,12 @@ impl SimPanda {
                 }
             }
         })?;
-        Ok(Self { joints, stop: Some(stop), thread: Some(thread) })
+        Ok(Self { joints, hand, stop: Some(stop), thread: Some(thread) })
+    }
+
+    /// A hand on the arm: hand-guiding mode (see the module docs).
+    pub fn hand(&self) -> HandGuide {
+        self.hand.clone()
     }
 
     /// The simulated joint positions now.
@@ -114,6 +136,74 @@ impl Drop for SimPanda {
     }
 }
 
+/// Where a guiding hand pushes the flange (base frame `panda_link0`, metres).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum HandPush {
+    /// To this point.
+    To([f64; 3]),
+    /// By this offset from where the hand is heading (or from the flange, when it is not
+    /// pushing).
+    By([f64; 3]),
+}
+
+/// What the guiding hand is doing.
+#[derive(Debug, Clone, PartialEq)]
+pub enum HandState {
+    /// No hand on the arm (at start, and once a trajectory goal arrives).
+    Released,
+    /// Moving the flange towards `target`.
+    Pushing {
+        /// Where the flange is being pushed (m).
+        target: [f64; 3],
+    },
+    /// The flange reached the push's target and is held there.
+    Holding {
+        /// The flange position (m).
+        position: [f64; 3],
+    },
+    /// The arm cannot follow the push any further; the flange stays where it got to.
+    Blocked {
+        /// The flange position (m).
+        position: [f64; 3],
+        /// Why (unreachable pose, a joint jump), for the operator.
+        reason: String,
+    },
+}
+
+/// A person's hand on the simulated arm; cheap to clone, usable from any thread.
+#[derive(Debug, Clone)]
+pub struct HandGuide {
+    orders: mpsc::UnboundedSender<(u64, HandPush)>,
+    /// The number of the last push the simulation handled, and the hand's state after it.
+    state: watch::Receiver<(u64, HandState)>,
+    sent: Arc<AtomicU64>,
+}
+
+impl HandGuide {
+    /// Starts a push and returns at once; [`HandGuide::settled`] waits for its end.
+    pub fn push(&self, push: HandPush) -> Result<(), LinkError> {
+        let number = self.sent.fetch_add(1, Ordering::SeqCst) + 1;
+        self.orders.send((number, push)).map_err(|_| LinkError::LinkClosed)
+    }
+
+    /// What the hand is doing now.
+    pub fn state(&self) -> HandState {
+        self.state.borrow().1.clone()
+    }
+
+    /// Waits until every push sent so far has ended: the hand holds the flange at the last
+    /// target, is blocked, or was released by a trajectory goal.
+    pub async fn settled(&self) -> Result<HandState, LinkError> {
+        let sent = self.sent.load(Ordering::SeqCst);
+        let mut state = self.state.clone();
+        let settled = state
+            .wait_for(|(handled, hand)| *handled >= sent && !matches!(hand, HandState::Pushing { .. }))
+            .await
+            .map_err(|_| LinkError::LinkClosed)?;
+        Ok(settled.1.clone())
+    }
+}
+
 type Server = AsyncActionServer<FollowJointTrajectoryGoal, FollowJointTrajectoryResult, FollowJointTrajectoryFeedback>;
 
 struct Simulation {
@@ -123,8 +213,17 @@ struct Simulation {
     joint_states: Publisher<messages::JointState>,
     state: RefCell<(JointVector, JointVector)>,
     shared: Arc<Mutex<JointVector>>,
+    hand_orders: RefCell<Option<mpsc::UnboundedReceiver<(u64, HandPush)>>>,
+    hand_state: watch::Sender<(u64, HandState)>,
+    kinematics: PandaKinematics,
     _node: ros2_client::Node,
     spinner: RefCell<Option<ros2_client::Spinner>>,
+}
+
+/// The hand's push in progress, inside the simulation.
+struct Push {
+    number: u64,
+    target: [f64; 3],
 }
 
 /// A goal the simulation refuses, with the standard code.
@@ -134,7 +233,12 @@ struct Refusal {
 }
 
 impl Simulation {
-    fn set_up(config: SimPandaConfig, shared: Arc<Mutex<JointVector>>) -> Result<Rc<Self>, LinkError> {
+    fn set_up(
+        config: SimPandaConfig,
+        shared: Arc<Mutex<JointVector>>,
+        hand_orders: mpsc::UnboundedReceiver<(u64, HandPush)>,
+        hand_state: watch::Sender<(u64, HandState)>,
+    ) -> Result<Rc<Self>, LinkError> {
         let dds = |error: ros2_client::CreateError| LinkError::Dds(format!("{error:?}"));
         let mut node = ros::create_node(&config.ros, "sim_panda")?;
         let server = node
@@ -146,7 +250,11 @@ impl Simulation {
             )
             .map_err(dds)?;
         let topic = node
-            .create_topic(&ros::name(&config.ros.namespace, JOINT_STATES_TOPIC)?, ros::joint_state_type(), &ros::topic_qos())
+            .create_topic(
+                &ros::name(&config.ros.namespace, JOINT_STATES_TOPIC)?,
+                ros::joint_state_type(),
+                &ros::topic_qos(),
+            )
             .map_err(dds)?;
         let joint_states = node.create_publisher(&topic, None).map_err(dds)?;
         let spinner = node.spinner().map_err(dds)?;
@@ -158,6 +266,9 @@ impl Simulation {
             joint_states,
             state: RefCell::new((initial, [0.0; JOINT_COUNT])),
             shared,
+            hand_orders: RefCell::new(Some(hand_orders)),
+            hand_state,
+            kinematics: PandaKinematics::default(),
             _node: node,
             spinner: RefCell::new(Some(spinner)),
         }))
@@ -169,16 +280,43 @@ impl Simulation {
         }
         let publisher = Rc::clone(&self);
         tokio::task::spawn_local(async move {
-            let mut tick = tokio::time::interval(Duration::from_secs_f64(1.0 / publisher.config.joint_state_rate.max(1.0)));
+            let mut tick =
+                tokio::time::interval(Duration::from_secs_f64(1.0 / publisher.config.joint_state_rate.max(1.0)));
             loop {
                 tick.tick().await;
                 publisher.publish_joint_state();
             }
         });
+        let Some(mut hand_orders) = self.hand_orders.borrow_mut().take() else { return };
+        let mut push: Option<Push> = None;
+        let mut hand_step = tokio::time::interval(ros::WATCH_PERIOD / 2);
+        hand_step.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Delay);
         loop {
             tokio::select! {
+                Some((number, order)) = hand_orders.recv() => {
+                    let from = match (&push, order) {
+                        (Some(current), HandPush::By(_)) => current.target,
+                        _ => self.flange(),
+                    };
+                    let target = match order {
+                        HandPush::To(point) => point,
+                        HandPush::By(offset) => std::array::from_fn(|i| from[i] + offset[i]),
+                    };
+                    push = Some(Push { number, target });
+                    self.hand_state.send_replace((number, HandState::Pushing { target }));
+                }
+                _ = hand_step.tick(), if push.is_some() => {
+                    if let Some(current) = push.take() {
+                        push = self.step_hand(current);
+                    }
+                }
                 new_goal = self.server.receive_new_goal() => {
                     let Ok(handle) = new_goal else { continue };
+                    if let Some(released) = push.take() {
+                        self.hand_state.send_replace((released.number, HandState::Released));
+                    } else {
+                        self.hand_state.send_modify(|(_, hand)| *hand = HandState::Released);
+                    }
                     let Some(goal) = self.server.get_new_goal(handle.clone()) else { continue };
                     let Ok(accepted) = self.server.accept_goal(handle).await else { continue };
                     let Ok(executing) = self.server.start_executing_goal(accepted).await else { continue };
@@ -198,6 +336,54 @@ impl Simulation {
                         let _ = self.server.respond_to_cancel_requests(&cancel, std::iter::empty()).await;
                     }
                 }
+            }
+        }
+    }
+
+    /// The flange position now.
+    fn flange(&self) -> [f64; 3] {
+        let (positions, _) = *self.state.borrow();
+        self.kinematics.forward(&positions).translation.vector.into()
+    }
+
+    /// Moves the flange one hand step towards the push's target; the push while it goes on.
+    fn step_hand(&self, push: Push) -> Option<Push> {
+        let dt = (ros::WATCH_PERIOD / 2).as_secs_f64() * self.config.time_scale;
+        let reach = self.config.hand_speed * dt;
+        let (current, _) = *self.state.borrow();
+        let here = self.flange();
+        let remaining: [f64; 3] = std::array::from_fn(|i| push.target[i] - here[i]);
+        let distance = remaining.iter().map(|d| d * d).sum::<f64>().sqrt();
+        let next: [f64; 3] = if distance <= reach {
+            push.target
+        } else {
+            std::array::from_fn(|i| here[i] + remaining[i] * reach / distance)
+        };
+        let pose = Isometry3::from_parts(Translation3::new(next[0], next[1], next[2]), PandaKinematics::gripper_down());
+        let solved =
+            self.kinematics.inverse(&pose, &current, 0).map_err(|error| error.to_string()).and_then(|joints| {
+                let (joint, jump) = crate::kinematics::largest_difference(&current, &joints);
+                let threshold = self.kinematics.settings.joint_jump_threshold;
+                if jump > threshold {
+                    Err(format!("{} would jump {jump:.2} rad (more than {threshold:.2} rad)", self.names[joint]))
+                } else {
+                    Ok(joints)
+                }
+            });
+        match solved {
+            Err(reason) => {
+                self.set_state(current, [0.0; JOINT_COUNT]);
+                self.hand_state.send_replace((push.number, HandState::Blocked { position: here, reason }));
+                None
+            }
+            Ok(joints) if next == push.target => {
+                self.set_state(joints, [0.0; JOINT_COUNT]);
+                self.hand_state.send_replace((push.number, HandState::Holding { position: self.flange() }));
+                None
+            }
+            Ok(joints) => {
+                self.set_state(joints, std::array::from_fn(|i| (joints[i] - current[i]) / dt));
+                Some(push)
             }
         }
     }
@@ -243,7 +429,10 @@ impl Simulation {
                 || !(p.velocities.is_empty() || p.velocities.len() == JOINT_COUNT)
                 || !(p.accelerations.is_empty() || p.accelerations.len() == JOINT_COUNT)
         }) {
-            return Err(refuse(TrajectoryErrorCode::InvalidGoal, format!("point {index} has the wrong number of values")));
+            return Err(refuse(
+                TrajectoryErrorCode::InvalidGoal,
+                format!("point {index} has the wrong number of values"),
+            ));
         }
         let stamp = &message.header.stamp;
         let duration = message.points.last().map_or(0.0, |p| p.time_from_start.as_secs_f64());
@@ -373,4 +562,73 @@ impl Simulation {
 
 fn result(code: TrajectoryErrorCode, detail: String) -> FollowJointTrajectoryResult {
     FollowJointTrajectoryResult { error_code: code.code(), error_string: detail }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::time::Duration;
+
+    use super::*;
+    use crate::isolation;
+    use crate::link::{LinkTimeouts, RobotLink, RosLink};
+
+    fn distance(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+        a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt()
+    }
+
+    #[test]
+    fn a_pushed_hand_moves_the_flange_and_joint_states_follow_over_ros() {
+        let Some(_network) = isolation::private_network() else { return };
+        let runtime = tokio::runtime::Builder::new_multi_thread().worker_threads(2).enable_all().build().unwrap();
+        let sim = SimPanda::spawn(SimPandaConfig { time_scale: 4.0, ..SimPandaConfig::default() }).unwrap();
+        let link = RosLink::start(RosConfig::default(), LinkTimeouts::default()).unwrap();
+        let hand = sim.hand();
+        assert_eq!(hand.state(), HandState::Released);
+        let kinematics = PandaKinematics::default();
+        runtime.block_on(async {
+            link.wait_for_joint_state(Duration::from_secs(10)).await.unwrap();
+            let target = [0.42, -0.42, 0.20];
+            hand.push(HandPush::To(target)).unwrap();
+            let settled = tokio::time::timeout(Duration::from_secs(30), hand.settled()).await.unwrap().unwrap();
+            let HandState::Holding { position } = settled else {
+                panic!("the hand should hold the flange: {settled:?}")
+            };
+            assert!(distance(&position, &target) < 1e-4, "{position:?}");
+            hand.push(HandPush::By([0.0, 0.05, 0.0])).unwrap();
+            hand.push(HandPush::By([0.0, 0.05, 0.0])).unwrap();
+            let settled = tokio::time::timeout(Duration::from_secs(30), hand.settled()).await.unwrap().unwrap();
+            let expected = [0.42, -0.32, 0.20];
+            assert!(
+                matches!(settled, HandState::Holding { position } if distance(&position, &expected) < 1e-4),
+                "{settled:?}"
+            );
+            // The joint states on the topic show the arm where the hand left it.
+            tokio::time::sleep(Duration::from_millis(200)).await;
+            let sample = link.joint_state().unwrap();
+            let flange: [f64; 3] = kinematics.forward(&sample.positions).translation.vector.into();
+            assert!(distance(&flange, &expected) < 1e-3, "{flange:?}");
+        });
+    }
+
+    #[test]
+    fn a_push_out_of_reach_leaves_the_hand_blocked_with_the_reason() {
+        let Some(_network) = isolation::private_network() else { return };
+        let runtime = tokio::runtime::Builder::new_multi_thread().worker_threads(2).enable_all().build().unwrap();
+        let sim =
+            SimPanda::spawn(SimPandaConfig { time_scale: 8.0, hand_speed: 0.5, ..SimPandaConfig::default() }).unwrap();
+        let hand = sim.hand();
+        runtime.block_on(async {
+            hand.push(HandPush::To([1.6, 0.0, 0.3])).unwrap();
+            let settled = tokio::time::timeout(Duration::from_secs(60), hand.settled()).await.unwrap().unwrap();
+            let HandState::Blocked { position, reason } = settled else { panic!("{settled:?}") };
+            assert!(position[0] > 0.5 && position[0] < 1.2, "the hand got part of the way: {position:?}");
+            assert!(!reason.is_empty());
+        });
+    }
+
+    #[test]
+    fn a_non_positive_hand_speed_is_refused_naming_it() {
+        let error = SimPanda::spawn(SimPandaConfig { hand_speed: 0.0, ..SimPandaConfig::default() }).unwrap_err();
+        assert!(error.to_string().contains("hand speed 0"), "{error}");
+    }
 }

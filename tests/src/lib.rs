@@ -13,10 +13,7 @@ pub fn workspace_root() -> PathBuf {
 /// Panics with the command to run when it has not been built.
 pub fn sayshape_binary() -> PathBuf {
     let exe = std::env::current_exe().expect("the test executable has a path");
-    let profile_dir = exe
-        .parent()
-        .and_then(Path::parent)
-        .expect("test executables live in target/<profile>/deps");
+    let profile_dir = exe.parent().and_then(Path::parent).expect("test executables live in target/<profile>/deps");
     let binary = profile_dir.join("sayshape");
     assert!(
         binary.is_file(),
@@ -60,4 +57,28 @@ pub fn run_err(command: &mut Command) -> String {
 /// A file or directory under `tests/fixtures/`.
 pub fn fixture(relative: &str) -> PathBuf {
     workspace_root().join("tests").join("fixtures").join(relative)
+}
+
+/// The files in `dir` (not its subdirectories) whose extension is `extension`, sorted.
+pub fn files_with_extension(dir: &Path, extension: &str) -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .expect("the output directory exists")
+        .map(|entry| entry.expect("a directory entry").path())
+        .filter(|path| path.extension().is_some_and(|found| found == extension))
+        .collect();
+    files.sort();
+    files
+}
+
+/// Replays `script` (relative to the workspace root) with `sayshape run` against SimPanda at four
+/// times real time, writing into `out`; returns what it printed. Call it inside a private network
+/// (`robot_link::isolation::private_network`).
+pub fn replay_script(script: &str, out: &Path) -> String {
+    let replay = run_ok(sayshape().args(["run", script, "--sim-time-scale", "4", "--out"]).arg(out));
+    String::from_utf8(replay.stdout).expect("sayshape prints UTF-8")
+}
+
+/// The JSON study table of the session logs in `sessions` (`sayshape study export --format json`).
+pub fn export_study_json(sessions: &Path) -> Vec<u8> {
+    run_ok(sayshape().args(["study", "export", "--format", "json", "--sessions"]).arg(sessions)).stdout
 }

@@ -6,23 +6,12 @@
 //! `pipeline::DEFAULT_CHECKPOINT`); without it `sayshape run` stops with a clear error and the
 //! replay test fails saying so.
 
-use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use robot_link::isolation;
-use sayshape_e2e::{run_err, run_ok, sayshape};
+use sayshape_e2e::{export_study_json, files_with_extension, replay_script, run_err, sayshape};
 
 const BARTENDER_NL: &str = "recordings/scripts/bartender_nl.toml";
-
-fn files_with_extension(dir: &Path, extension: &str) -> Vec<PathBuf> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
-        .expect("the output directory exists")
-        .map(|entry| entry.expect("a directory entry").path())
-        .filter(|path| path.extension().is_some_and(|found| found == extension))
-        .collect();
-    files.sort();
-    files
-}
 
 /// Runs the Rerun CLI (usage analytics off) and returns its standard output.
 fn rerun(args: &[&std::ffi::OsStr]) -> String {
@@ -45,12 +34,10 @@ fn rerun(args: &[&std::ffi::OsStr]) -> String {
 fn the_bartender_script_replays_on_sim_panda_into_the_paper_table_and_a_valid_recording() {
     let Some(_network) = isolation::private_network() else { return };
     let out = tempfile::tempdir().unwrap();
-    let replay = run_ok(sayshape().args(["run", BARTENDER_NL, "--sim-time-scale", "4", "--out"]).arg(out.path()));
-    let printed = String::from_utf8(replay.stdout).unwrap();
+    let printed = replay_script(BARTENDER_NL, out.path());
     assert!(printed.contains("session log:") && printed.contains("recording:"), "{printed}");
 
-    let export = run_ok(sayshape().args(["study", "export", "--format", "json", "--sessions"]).arg(out.path()));
-    let table: serde_json::Value = serde_json::from_slice(&export.stdout).unwrap();
+    let table: serde_json::Value = serde_json::from_slice(&export_study_json(out.path())).unwrap();
     let rows = table["interfaces"].as_array().expect("an interfaces array");
     assert_eq!(rows.len(), 1, "{table}");
     let nl = &rows[0];

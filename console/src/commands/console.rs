@@ -11,11 +11,11 @@ use anyhow::Context;
 use crate::journal::Journal;
 use crate::pipeline::{ModelChoice, load_scene, original_trajectory};
 use crate::recording::LiveViewer;
-use crate::services::{LinkRobot, MicrophoneSpeech, ModelReshaper, RobotArgs};
+use crate::services::{HandRecorder, LinkRobot, ManualPaths, MicrophoneSpeech, ModelReshaper, RobotArgs};
 use crate::session::{Interface, SessionInfo};
 use crate::tui::action::ActionQueue;
 use crate::tui::app::App;
-use crate::tui::boundary::Services;
+use crate::tui::boundary::{ReshapeService, Services};
 use crate::tui::keys::KeyConfig;
 use crate::tui::runtime;
 use crate::tui::session::StudyLabels;
@@ -61,7 +61,8 @@ pub struct ConsoleArgs {
     /// Participant id shown in the study panel and written to the session log.
     #[arg(long, value_name = "P", default_value = DEFAULT_PARTICIPANT)]
     pub participant: String,
-    /// Interface under test: nl, kinesthetic, draw or prog (the console offers nl).
+    /// Interface under test: nl (typed or spoken commands), prog (CHOMP weights with the keyboard),
+    /// draw (a path drawn with the mouse) or kinesthetic (the arm guided by hand, recorded).
     #[arg(long, value_name = "I", default_value = "nl")]
     pub interface: Interface,
     /// Number of the first trial.
@@ -97,25 +98,17 @@ impl Default for ConsoleArgs {
     }
 }
 
-/// Refuses the interfaces the console does not offer yet, rather than logging a fake session.
-pub fn supported_interface(interface: Interface) -> anyhow::Result<Interface> {
-    match interface {
-        Interface::Nl => Ok(interface),
-        other => anyhow::bail!(
-            "the console offers the nl interface only; '{other}' ({}) is not implemented yet",
-            other.display_name()
-        ),
-    }
-}
-
 /// Runs the console until the operator quits.
 pub fn run(args: ConsoleArgs) -> anyhow::Result<()> {
-    let interface = supported_interface(args.interface)?;
+    let interface = args.interface;
     let live = args.recording.live_viewer()?;
     let scene = load_scene(args.scene.as_deref())?;
     let original = original_trajectory(&scene)?;
     crate::tui::tui::ensure_terminal()?;
-    args.models.prepare()?;
+    let nl = interface == Interface::Nl;
+    if nl {
+        args.models.prepare()?;
+    }
     let mut journal = Journal::create(
         &args.recording.sessions,
         SessionInfo {
@@ -135,15 +128,23 @@ pub fn run(args: ConsoleArgs) -> anyhow::Result<()> {
         let _entered = runtime.enter();
         LinkRobot::start(&args.robot, &scene, &original, queue.sender())?
     };
+    let guide = {
+        let _entered = runtime.enter();
+        HandRecorder::new(robot.hand(), robot.joint_states())
+    };
     let mut services = Services {
-        reshaper: Some(Box::new(ModelReshaper::start(args.models.clone(), Some(robot.joint_states())))),
+        reshaper: nl.then(|| {
+            Box::new(ModelReshaper::start(args.models.clone(), Some(robot.joint_states()))) as Box<dyn ReshapeService>
+        }),
+        paths: Some(Box::new(ManualPaths::start(Some(robot.joint_states())))),
+        guide: Some(Box::new(guide)),
         speech: Some(Box::new(MicrophoneSpeech::start(args.whisper_model.clone(), &scene))),
         robot: Some(Box::new(robot)),
     };
     let labels = StudyLabels { participant: args.participant, interface, first_trial: args.trial };
     let mut app = App::new(Arc::new(scene), original, labels, KeyConfig::default(), Instant::now());
     let result = {
-        let mut tui = Tui::enter()?;
+        let mut tui = Tui::enter(interface == Interface::Draw)?;
         runtime.block_on(async {
             let events = crossterm::event::EventStream::new();
             runtime::run(tui.terminal(), &mut app, events, &mut queue, &mut services, &mut journal).await
@@ -175,12 +176,5 @@ mod tests {
         );
         assert!(recording(&["connect"]).live_viewer().unwrap_err().to_string().contains("HOST:PORT"));
         assert!(recording(&["stream"]).live_viewer().unwrap_err().to_string().contains("'stream'"));
-    }
-
-    #[test]
-    fn only_the_interfaces_the_console_offers_are_accepted() {
-        assert_eq!(supported_interface(Interface::Nl).unwrap(), Interface::Nl);
-        let error = supported_interface(Interface::Draw).unwrap_err().to_string();
-        assert!(error.contains("'draw'") && error.contains("not implemented"), "{error}");
     }
 }

@@ -98,6 +98,10 @@ pub struct TrainArgs {
     /// Noise (model units) added to the decoder's teacher-forced input waypoints.
     #[arg(long, default_value_t = 0.0)]
     pub decoder_input_noise: f64,
+    /// Fraction of each batch whose decoder reads the model's own free-running decoding
+    /// (scheduled sampling) instead of the target's waypoints.
+    #[arg(long, default_value_t = 0.0)]
+    pub self_feed: f64,
     /// Global gradient-norm clip (0: none).
     #[arg(long, default_value_t = 1.0)]
     pub gradient_clip: f64,
@@ -168,6 +172,7 @@ impl TrainArgs {
             huber_delta: self.huber_delta,
             distance_weight: self.distance_weight,
             decoder_input_noise: self.decoder_input_noise,
+            self_feed: self.self_feed,
             gradient_clip: self.gradient_clip,
             eval_every: self.eval_every,
             patience: self.patience,

@@ -127,10 +127,12 @@ pub enum Event {
         original: Vec<Waypoint>,
         /// The proposed path.
         reshaped: Vec<Waypoint>,
-        /// The scene object the command is about.
-        target: String,
-        /// The command's similarity to `target` (1 = identical).
-        similarity: f64,
+        /// The scene object the proposal is about; absent for drawn and guided paths.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        target: Option<String>,
+        /// The command's similarity to `target` (1 = identical); NL only.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        similarity: Option<f64>,
         /// Reshape latency.
         timing: TimingMs,
     },
@@ -310,9 +312,18 @@ mod tests {
                 command: "stay further from the glasses".into(),
                 original: vec![[0.3, -0.2, 0.2], [0.5, 0.2, 0.25]],
                 reshaped: vec![[0.3, -0.2, 0.2], [0.45, 0.0, 0.22], [0.5, 0.2, 0.25]],
-                target: "crystal glasses".into(),
-                similarity: 0.875,
+                target: Some("crystal glasses".into()),
+                similarity: Some(0.875),
                 timing: TimingMs { encode_ms: 12.5, decode_ms: 30.0, total_ms: 44.25 },
+            },
+            Event::Proposal {
+                iteration: 2,
+                command: "drawn path (14 points)".into(),
+                original: vec![[0.3, -0.2, 0.2], [0.5, 0.2, 0.25]],
+                reshaped: vec![[0.3, -0.2, 0.2], [0.5, 0.2, 0.25]],
+                target: None,
+                similarity: None,
+                timing: TimingMs { encode_ms: 0.0, decode_ms: 0.0, total_ms: 3.5 },
             },
             Event::Safety { ok: false, violations: vec!["waypoint 4 is 0.010 m from 'crystal glasses'".into()] },
             Event::Reject { iteration: 1 },

@@ -5,8 +5,11 @@ use std::time::Instant;
 
 use tokio::sync::mpsc;
 
+use reshaper::Point3;
+
 use super::boundary::{
-    ExecuteRequest, ExecutionId, LinkState, Outcome, Proposal, RequestId, ReshapeRequest, RobotFeedback, Transcript,
+    CostWeights, ExecuteRequest, ExecutionId, HandMove, HandReport, LinkState, Outcome, PlanRequest, Proposal,
+    RequestId, ReshapeRequest, RobotFeedback, Transcript,
 };
 
 /// How a study trial ended, as marked by the coordinator.
@@ -23,6 +26,38 @@ pub enum TrialResult {
 pub enum Action {
     /// The operator submitted a command.
     Submit(String),
+    /// Prog: select the next weight.
+    ProgNextField,
+    /// Prog: select the previous weight.
+    ProgPreviousField,
+    /// Prog: raise the selected weight (or take the next target object).
+    ProgIncrease,
+    /// Prog: lower the selected weight (or take the previous target object).
+    ProgDecrease,
+    /// Prog: set every weight at once (headless scripts).
+    SetWeights(CostWeights),
+    /// Prog: optimise the original under the weights; the result is a proposal.
+    ProgOptimise,
+    /// Draw: the mouse went down on the table at `[x, y]` (metres): a new stroke starts.
+    DrawStart([f64; 2]),
+    /// Draw: the mouse was dragged to `[x, y]`.
+    DrawTo([f64; 2]),
+    /// Draw: the mouse was released; the stroke becomes a proposal.
+    DrawEnd,
+    /// Draw: throw the stroke away.
+    DrawClear,
+    /// Kinesthetic: push the arm with the guiding hand.
+    PushHand(HandMove),
+    /// Kinesthetic: start recording the joint states, or stop and propose the recorded path.
+    ToggleRecording,
+    /// Kinesthetic: a push ended.
+    HandSettled(HandReport),
+    /// Kinesthetic: the recorder saw the flange here (a thinned live view).
+    GuideSample(Point3),
+    /// Kinesthetic: recording stopped; the flange path it recorded.
+    Recorded(Vec<Point3>),
+    /// Kinesthetic: the hand or the recorder failed; the reason is for the operator.
+    GuideFailed(String),
     /// The operator confirmed the pending proposal: send it to the robot.
     Confirm,
     /// The operator rejected the pending proposal.
@@ -64,6 +99,14 @@ pub enum Action {
 pub enum Effect {
     /// Reshape the current original with a command.
     Reshape(ReshapeRequest),
+    /// Make and check the path of a manual input (weights, drawing, guiding).
+    Plan(PlanRequest),
+    /// Push the arm with the guiding hand.
+    PushHand(HandMove),
+    /// Start recording the joint states.
+    StartRecording,
+    /// Stop recording and hand back the recorded path.
+    StopRecording,
     /// Execute a confirmed path. The app emits this only after an explicit confirmation.
     Execute(ExecuteRequest),
     /// Stop an execution.

@@ -4,28 +4,40 @@
 //! The rule the console exists for lives here: a path reaches the robot only as the
 //! [`Effect::Execute`] of an explicit [`Action::Confirm`] of a proposal whose safety check passed.
 
+use std::cell::Cell;
 use std::sync::Arc;
 use std::time::Instant;
 
-use crossterm::event::{KeyEvent, KeyEventKind};
+use crossterm::event::{KeyEvent, KeyEventKind, MouseButton, MouseEvent, MouseEventKind};
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Rect};
 use reshaper::{Scene, Trajectory};
 
 use super::action::{Action, Effect, TrialResult};
-use super::boundary::{ExecuteRequest, ExecutionId, RequestId, ReshapeRequest};
+use super::boundary::{ExecuteRequest, ExecutionId, ManualInput, PlanRequest, RequestId, ReshapeRequest};
 use super::components::Component;
 use super::components::command_line::CommandLine;
+use super::components::drawing::DrawPanel;
+use super::components::guide::GuidePanel;
 use super::components::help_bar::HelpBar;
 use super::components::history::HistoryPanel;
+use super::components::plot;
 use super::components::plot::ScenePlot;
+use super::components::prog::ProgPanel;
 use super::components::proposal::ProposalPanel;
 use super::components::robot::RobotPanel;
 use super::components::study::StudyPanel;
 use super::keys::{KeyCommand, KeyConfig};
 use super::popups::confirm::{ConfirmPopup, Question};
-use super::session::{PathHistory, ReshapeState, RunningExecution, Session, SpeechState, StudyLabels, TrialRecord};
+use super::session::{
+    DrawState, GuideState, PathHistory, ProgState, ReshapeState, RunningExecution, Session, SpeechState, StudyLabels,
+    TrialRecord,
+};
 use super::strings;
+use crate::session::Interface;
+
+/// The fewest points a drawn stroke needs to become a path.
+const MIN_STROKE_POINTS: usize = 2;
 
 /// The operator console's state and behaviour, independent of any terminal.
 pub struct App {
@@ -33,12 +45,17 @@ pub struct App {
     keys: Arc<KeyConfig>,
     plot: ScenePlot,
     command_line: CommandLine,
+    prog: ProgPanel,
+    drawing: DrawPanel,
+    guide: GuidePanel,
     proposal: ProposalPanel,
     history: HistoryPanel,
     robot: RobotPanel,
     study: StudyPanel,
     help: HelpBar,
     confirm: ConfirmPopup,
+    /// Where the plot was last drawn, for mapping the mouse onto the table.
+    plot_area: Cell<Rect>,
     next_request: u64,
     next_execution: u64,
     should_quit: bool,
@@ -60,16 +77,21 @@ impl App {
     /// A console on `scene`, starting from `original`, at the start of the first trial (`now`).
     pub fn new(scene: Arc<Scene>, original: Trajectory, labels: StudyLabels, keys: KeyConfig, now: Instant) -> App {
         let keys = Arc::new(keys);
+        let start = original.start().unwrap_or_default();
         App {
+            guide: GuidePanel::new(keys.clone(), scene.view, start),
             session: Session::new(scene, original, labels, now),
             plot: ScenePlot,
             command_line: CommandLine::new(keys.clone()),
+            prog: ProgPanel::new(keys.clone()),
+            drawing: DrawPanel::new(keys.clone()),
             proposal: ProposalPanel,
             history: HistoryPanel::new(keys.clone()),
             robot: RobotPanel::new(keys.clone()),
             study: StudyPanel::new(keys.clone()),
             help: HelpBar::new(keys.clone()),
             confirm: ConfirmPopup::new(keys.clone()),
+            plot_area: Cell::new(Rect::default()),
             keys,
             next_request: 0,
             next_execution: 0,
@@ -109,11 +131,38 @@ impl App {
         if self.confirm.is_open() {
             return self.confirm.handle_key(&key);
         }
+        let input: &mut dyn Component = match self.session.study.interface {
+            Interface::Nl => &mut self.command_line,
+            Interface::Prog => &mut self.prog,
+            Interface::Draw => &mut self.drawing,
+            Interface::Kinesthetic => &mut self.guide,
+        };
         self.robot
             .handle_key(&key)
             .or_else(|| self.history.handle_key(&key))
             .or_else(|| self.study.handle_key(&key))
-            .or_else(|| self.command_line.handle_key(&key))
+            .or_else(|| input.handle_key(&key))
+    }
+
+    /// The action a mouse event stands for: in the Draw interface, pressing, dragging and
+    /// releasing the left button on the plot draw a stroke on the table.
+    pub fn handle_mouse(&mut self, mouse: MouseEvent) -> Option<Action> {
+        if self.session.study.interface != Interface::Draw || self.confirm.is_open() {
+            return None;
+        }
+        let point = plot::cell_to_table(&self.session.scene, self.plot_area.get(), mouse.column, mouse.row);
+        match mouse.kind {
+            MouseEventKind::Down(MouseButton::Left) => match point {
+                Some(point) => Some(Action::DrawStart(point)),
+                None => {
+                    self.set_status(strings::STATUS_DRAW_OFF_TABLE);
+                    None
+                }
+            },
+            MouseEventKind::Drag(MouseButton::Left) if self.session.draw.drawing => point.map(Action::DrawTo),
+            MouseEventKind::Up(MouseButton::Left) if self.session.draw.drawing => Some(Action::DrawEnd),
+            _ => None,
+        }
     }
 
     /// Applies an action; returns the work the services must start, if any.
@@ -127,7 +176,96 @@ impl App {
                 }
                 None
             }
+            Action::ProgNextField | Action::ProgPreviousField => {
+                let steps = if action == Action::ProgNextField { 1 } else { -1 };
+                self.session.prog.field = self.session.prog.field.step(steps);
+                None
+            }
+            Action::ProgIncrease | Action::ProgDecrease => {
+                let steps = if action == Action::ProgIncrease { 1 } else { -1 };
+                let objects = self.session.scene.objects.len();
+                self.session.prog.adjust(steps, objects);
+                None
+            }
+            Action::SetWeights(weights) => {
+                self.session.prog.weights = weights;
+                None
+            }
+            Action::ProgOptimise => {
+                let weights = self.session.prog.weights;
+                let description = weights.describe(&self.session.scene);
+                self.propose_manual(ManualInput::Weights(weights), description)
+            }
+            Action::DrawStart(point) => {
+                if self.session.pending().is_some() {
+                    self.set_status(strings::STATUS_ANSWER_FIRST);
+                } else {
+                    self.session.draw = DrawState { stroke: vec![point], drawing: true };
+                    self.session.status = None;
+                }
+                None
+            }
+            Action::DrawTo(point) => {
+                let draw = &mut self.session.draw;
+                if draw.drawing && draw.stroke.last() != Some(&point) {
+                    draw.stroke.push(point);
+                }
+                None
+            }
+            Action::DrawEnd => {
+                let draw = &mut self.session.draw;
+                if !draw.drawing {
+                    return None;
+                }
+                draw.drawing = false;
+                if draw.stroke.len() < MIN_STROKE_POINTS {
+                    self.set_status(strings::STATUS_DRAW_TOO_SHORT);
+                    return None;
+                }
+                let stroke = draw.stroke.clone();
+                let description = format!("{} ({} points)", strings::DRAWN_PATH, stroke.len());
+                self.propose_manual(ManualInput::Drawn(stroke), description)
+            }
+            Action::DrawClear => {
+                self.session.draw = DrawState::default();
+                None
+            }
+            Action::PushHand(push) => {
+                if self.session.robot.running.is_some() {
+                    self.set_status(strings::STATUS_ROBOT_BUSY);
+                    return None;
+                }
+                Some(Effect::PushHand(push))
+            }
+            Action::ToggleRecording => self.toggle_recording(),
+            Action::HandSettled(report) => {
+                self.session.guide.hand = Some(report.position);
+                if let Some(reason) = report.blocked {
+                    self.set_status(&format!("{}: {reason}", strings::STATUS_HAND_BLOCKED));
+                }
+                None
+            }
+            Action::GuideSample(point) => {
+                let guide = &mut self.session.guide;
+                guide.hand = Some(point);
+                if guide.recording {
+                    guide.live.push(point);
+                }
+                None
+            }
+            Action::Recorded(points) => {
+                let description = format!("{} ({} samples)", strings::GUIDED_PATH, points.len());
+                self.propose_manual(ManualInput::Guided(points), description)
+            }
+            Action::GuideFailed(reason) => {
+                self.session.guide.recording = false;
+                self.set_status(&reason);
+                None
+            }
             Action::EditCommand => {
+                if self.session.study.interface != Interface::Nl {
+                    return None;
+                }
                 if let Some(command) = self.take_pending() {
                     self.command_line.set_text(&command);
                     self.set_status(strings::STATUS_EDIT);
@@ -171,9 +309,9 @@ impl App {
                     let command = command.clone();
                     self.confirm.ask(Question {
                         command: command.clone(),
-                        target: proposal.target.label.clone(),
-                        similarity: proposal.target.score,
+                        target: proposal.target.clone(),
                         violations: proposal.safety.violations.len(),
+                        editable: self.session.study.interface == Interface::Nl,
                     });
                     self.session.reshape = ReshapeState::Proposed { command, proposal: Box::new(proposal) };
                 }
@@ -228,7 +366,14 @@ impl App {
         self.robot.draw(frame, areas.robot, session);
         self.study.draw(frame, areas.study, session);
         self.history.draw(frame, areas.history, session);
-        self.command_line.draw(frame, areas.command, session);
+        self.plot_area.set(areas.plot);
+        let input: &dyn Component = match session.study.interface {
+            Interface::Nl => &self.command_line,
+            Interface::Prog => &self.prog,
+            Interface::Draw => &self.drawing,
+            Interface::Kinesthetic => &self.guide,
+        };
+        input.draw(frame, areas.command, session);
         self.help.draw(frame, areas.help, session);
         if self.confirm.is_open() {
             self.confirm.draw(frame, areas.main);
@@ -236,9 +381,11 @@ impl App {
     }
 
     fn layout(&self, area: Rect) -> Areas {
-        let help_rows = self.help.rows_needed(&self.session, area.width).min(2);
+        let help_rows = self.help.rows_needed(&self.session, area.width).min(3);
+        let input_rows = if self.session.study.interface == Interface::Prog { 4 } else { 3 };
         let [main, command, help] =
-            Layout::vertical([Constraint::Fill(1), Constraint::Length(3), Constraint::Length(help_rows)]).areas(area);
+            Layout::vertical([Constraint::Fill(1), Constraint::Length(input_rows), Constraint::Length(help_rows)])
+                .areas(area);
         let plot_share = if area.width >= 120 { 60 } else { 50 };
         let [plot, side] = Layout::horizontal([Constraint::Percentage(plot_share), Constraint::Fill(1)]).areas(main);
         let (panel, history) = if main.height >= 30 { (5, 8) } else { (4, 4) };
@@ -262,6 +409,19 @@ impl App {
             self.set_status(strings::STATUS_EMPTY_COMMAND);
             return None;
         }
+        let id = self.start_request(command.clone())?;
+        Some(Effect::Reshape(ReshapeRequest {
+            id,
+            scene: self.session.scene.clone(),
+            original: self.session.history.current().trajectory.clone(),
+            command,
+        }))
+    }
+
+    /// Starts the request of one iteration about `command` (a command, or what the operator did
+    /// in another interface); `None`, with the reason on the status line, while a proposal waits
+    /// for an answer.
+    fn start_request(&mut self, command: String) -> Option<RequestId> {
         if self.session.pending().is_some() {
             self.set_status(strings::STATUS_ANSWER_FIRST);
             return None;
@@ -270,13 +430,40 @@ impl App {
         self.session.study.iterations += 1;
         self.next_request += 1;
         let id = RequestId(self.next_request);
-        self.session.reshape = ReshapeState::Running { id, command: command.clone() };
-        Some(Effect::Reshape(ReshapeRequest {
+        self.session.reshape = ReshapeState::Running { id, command };
+        Some(id)
+    }
+
+    /// Asks the path service for the proposal of a manual input, like a submitted command.
+    fn propose_manual(&mut self, input: ManualInput, description: String) -> Option<Effect> {
+        let id = self.start_request(description)?;
+        Some(Effect::Plan(PlanRequest {
             id,
             scene: self.session.scene.clone(),
             original: self.session.history.current().trajectory.clone(),
-            command,
+            input,
         }))
+    }
+
+    fn toggle_recording(&mut self) -> Option<Effect> {
+        if self.session.guide.recording {
+            self.session.guide.recording = false;
+            self.set_status(strings::STATUS_RECORDED);
+            return Some(Effect::StopRecording);
+        }
+        if self.session.robot.running.is_some() {
+            self.set_status(strings::STATUS_ROBOT_BUSY);
+            return None;
+        }
+        if self.session.pending().is_some() {
+            self.set_status(strings::STATUS_ANSWER_FIRST);
+            return None;
+        }
+        let guide = &mut self.session.guide;
+        guide.recording = true;
+        guide.live.clear();
+        self.set_status(strings::STATUS_RECORDING);
+        Some(Effect::StartRecording)
     }
 
     /// Closes the popup and returns the pending proposal's command, if one was pending.
@@ -348,6 +535,10 @@ impl App {
             self.set_status(strings::STATUS_ROBOT_BUSY);
             return;
         }
+        if self.session.guide.recording {
+            self.set_status(strings::STATUS_STOP_RECORDING_FIRST);
+            return;
+        }
         self.take_pending();
         let session = &mut self.session;
         let study = &mut session.study;
@@ -364,6 +555,9 @@ impl App {
         session.history = PathHistory::new(session.scene_path.clone());
         session.reshape = ReshapeState::Idle;
         session.robot.executed.clear();
+        session.prog = ProgState::default();
+        session.draw = DrawState::default();
+        session.guide = GuideState { hand: session.guide.hand, ..GuideState::default() };
         let result = match result {
             TrialResult::Success => strings::TRIAL_SUCCESS,
             TrialResult::Failure => strings::TRIAL_FAILURE,

@@ -35,6 +35,34 @@ pub enum KeyCommand {
     Reject,
     /// In the confirmation popup: edit the command.
     Edit,
+    /// Prog: select the next weight.
+    ProgNextField,
+    /// Prog: select the previous weight.
+    ProgPreviousField,
+    /// Prog: raise the selected weight.
+    ProgIncrease,
+    /// Prog: lower the selected weight.
+    ProgDecrease,
+    /// Prog: optimise the path under the weights.
+    ProgOptimise,
+    /// Draw: throw the stroke away.
+    DrawClear,
+    /// Kinesthetic: push the hand towards the operator's left.
+    HandLeft,
+    /// Kinesthetic: push the hand towards the operator's right.
+    HandRight,
+    /// Kinesthetic: push the hand towards the operator's front.
+    HandFront,
+    /// Kinesthetic: push the hand towards the operator's back.
+    HandBack,
+    /// Kinesthetic: raise the hand.
+    HandUp,
+    /// Kinesthetic: lower the hand.
+    HandDown,
+    /// Kinesthetic: push the hand to the path's start.
+    HandToStart,
+    /// Kinesthetic: start or stop recording.
+    ToggleRecording,
 }
 
 impl KeyCommand {
@@ -54,6 +82,18 @@ impl KeyCommand {
             KeyCommand::Send => strings::KEY_SEND,
             KeyCommand::Reject => strings::KEY_REJECT,
             KeyCommand::Edit => strings::KEY_EDIT,
+            KeyCommand::ProgNextField => strings::KEY_PROG_NEXT,
+            KeyCommand::ProgPreviousField => strings::KEY_PROG_PREVIOUS,
+            KeyCommand::ProgIncrease => strings::KEY_PROG_INCREASE,
+            KeyCommand::ProgDecrease => strings::KEY_PROG_DECREASE,
+            KeyCommand::ProgOptimise => strings::KEY_PROG_OPTIMISE,
+            KeyCommand::DrawClear => strings::KEY_DRAW_CLEAR,
+            KeyCommand::HandLeft | KeyCommand::HandRight | KeyCommand::HandFront | KeyCommand::HandBack => {
+                strings::KEY_HAND_PUSH
+            }
+            KeyCommand::HandUp | KeyCommand::HandDown => strings::KEY_HAND_LIFT,
+            KeyCommand::HandToStart => strings::KEY_HAND_TO_START,
+            KeyCommand::ToggleRecording => strings::KEY_RECORD,
         }
     }
 }
@@ -61,8 +101,16 @@ impl KeyCommand {
 /// Where a binding applies.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum KeyContext {
-    /// The main screen (the command line has the focus).
+    /// The main screen of every interface.
     Main,
+    /// The main screen of the NL interface (the command line has the focus).
+    Nl,
+    /// The main screen of the Prog interface (the weights have the focus).
+    Prog,
+    /// The main screen of the Draw interface.
+    Draw,
+    /// The main screen of the Kinesthetic interface (the guiding hand has the focus).
+    Guide,
     /// The confirmation popup is open.
     Confirm,
     /// Everywhere.
@@ -120,6 +168,11 @@ impl fmt::Display for KeyBinding {
             KeyCode::Left => f.write_str("←"),
             KeyCode::Right => f.write_str("→"),
             KeyCode::Tab => f.write_str("Tab"),
+            KeyCode::BackTab => f.write_str("Shift-Tab"),
+            KeyCode::PageUp => f.write_str("PgUp"),
+            KeyCode::PageDown => f.write_str("PgDn"),
+            KeyCode::Home => f.write_str("Home"),
+            KeyCode::Backspace => f.write_str("Backspace"),
             KeyCode::F(n) => write!(f, "F{n}"),
             other => write!(f, "{other:?}"),
         }
@@ -146,19 +199,34 @@ pub struct KeyConfig {
 impl Default for KeyConfig {
     fn default() -> Self {
         use KeyCommand as C;
-        use KeyContext::{Confirm, Global, Main};
+        use KeyContext::{Confirm, Draw, Global, Guide, Main, Nl, Prog};
         let entry = |command, keys: &[KeyBinding], context| KeyEntry { command, keys: keys.to_vec(), context };
+        let plain = KeyBinding::plain;
         KeyConfig {
             entries: vec![
-                entry(C::Submit, &[KeyBinding::plain(KeyCode::Enter)], Main),
-                entry(C::Talk, &[KeyBinding::ctrl('t')], Main),
+                entry(C::ProgNextField, &[plain(KeyCode::Tab), plain(KeyCode::Down)], Prog),
+                entry(C::ProgPreviousField, &[plain(KeyCode::BackTab), plain(KeyCode::Up)], Prog),
+                entry(C::ProgIncrease, &[plain(KeyCode::Right), plain(KeyCode::Char('+'))], Prog),
+                entry(C::ProgDecrease, &[plain(KeyCode::Left), plain(KeyCode::Char('-'))], Prog),
+                entry(C::ProgOptimise, &[plain(KeyCode::Enter)], Prog),
+                entry(C::DrawClear, &[plain(KeyCode::Backspace)], Draw),
+                entry(C::HandLeft, &[plain(KeyCode::Left)], Guide),
+                entry(C::HandRight, &[plain(KeyCode::Right)], Guide),
+                entry(C::HandFront, &[plain(KeyCode::Up)], Guide),
+                entry(C::HandBack, &[plain(KeyCode::Down)], Guide),
+                entry(C::HandUp, &[plain(KeyCode::PageUp)], Guide),
+                entry(C::HandDown, &[plain(KeyCode::PageDown)], Guide),
+                entry(C::HandToStart, &[plain(KeyCode::Home)], Guide),
+                entry(C::ToggleRecording, &[plain(KeyCode::Char(' '))], Guide),
+                entry(C::Submit, &[KeyBinding::plain(KeyCode::Enter)], Nl),
+                entry(C::Talk, &[KeyBinding::ctrl('t')], Nl),
                 entry(C::Undo, &[KeyBinding::ctrl('z')], Main),
                 entry(C::Redo, &[KeyBinding::ctrl('y')], Main),
                 entry(C::CancelExecution, &[KeyBinding::plain(KeyCode::Esc)], Main),
                 entry(C::MarkSuccess, &[KeyBinding::ctrl('s')], Main),
                 entry(C::MarkFailure, &[KeyBinding::ctrl('f')], Main),
-                entry(C::HistoryOlder, &[KeyBinding::plain(KeyCode::Up)], Main),
-                entry(C::HistoryNewer, &[KeyBinding::plain(KeyCode::Down)], Main),
+                entry(C::HistoryOlder, &[KeyBinding::plain(KeyCode::Up)], Nl),
+                entry(C::HistoryNewer, &[KeyBinding::plain(KeyCode::Down)], Nl),
                 entry(C::Send, &[KeyBinding::plain(KeyCode::Enter), KeyBinding::plain(KeyCode::Char('y'))], Confirm),
                 entry(C::Reject, &[KeyBinding::plain(KeyCode::Esc), KeyBinding::plain(KeyCode::Char('n'))], Confirm),
                 entry(C::Edit, &[KeyBinding::plain(KeyCode::Char('e'))], Confirm),
@@ -196,17 +264,24 @@ impl KeyConfig {
             .join("/")
     }
 
-    /// The commands that apply in `context` with their keys, global ones last.
-    pub fn help(&self, context: KeyContext) -> Vec<(KeyCommand, String)> {
-        let in_context = self.entries.iter().filter(|entry| entry.context == context);
+    /// The commands that apply in any of `contexts` with their keys, in table order, global ones
+    /// last. Neighbouring commands with the same description are shown once with all their keys
+    /// ("←/→/↑/↓ push hand").
+    pub fn help(&self, contexts: &[KeyContext]) -> Vec<(KeyCommand, String)> {
+        let in_context = self.entries.iter().filter(|entry| contexts.contains(&entry.context));
         let global = self.entries.iter().filter(|entry| entry.context == KeyContext::Global);
-        in_context
-            .chain(global)
-            .map(|entry| {
-                let keys = entry.keys.iter().map(ToString::to_string).collect::<Vec<_>>().join("/");
-                (entry.command, keys)
-            })
-            .collect()
+        let mut shown: Vec<(KeyCommand, String)> = Vec::new();
+        for entry in in_context.chain(global) {
+            let keys = entry.keys.iter().map(ToString::to_string).collect::<Vec<_>>().join("/");
+            match shown.last_mut() {
+                Some((previous, previous_keys)) if previous.description() == entry.command.description() => {
+                    previous_keys.push('/');
+                    previous_keys.push_str(&keys);
+                }
+                _ => shown.push((entry.command, keys)),
+            }
+        }
+        shown
     }
 }
 
@@ -234,7 +309,7 @@ mod tests {
 
     #[test]
     fn help_lists_the_context_keys_then_the_global_ones() {
-        let help = KeyConfig::default().help(KeyContext::Confirm);
+        let help = KeyConfig::default().help(&[KeyContext::Confirm]);
         let shown: Vec<String> =
             help.iter().map(|(command, keys)| format!("{keys} {}", command.description())).collect();
         assert_eq!(
@@ -254,6 +329,14 @@ mod tests {
         assert!(keys.matches(KeyCommand::Undo, &key(KeyCode::Char('u'), KeyModifiers::CONTROL)));
         assert!(!keys.matches(KeyCommand::Undo, &key(KeyCode::Char('z'), KeyModifiers::CONTROL)));
         assert_eq!(keys.keys_of(KeyCommand::Undo), "Ctrl-U");
-        assert!(keys.help(KeyContext::Main).contains(&(KeyCommand::Undo, "Ctrl-U".to_string())));
+        assert!(keys.help(&[KeyContext::Main]).contains(&(KeyCommand::Undo, "Ctrl-U".to_string())));
+    }
+
+    #[test]
+    fn neighbouring_commands_with_one_description_share_a_help_entry() {
+        let help = KeyConfig::default().help(&[KeyContext::Guide]);
+        assert_eq!(help[0], (KeyCommand::HandLeft, "←/→/↑/↓".to_string()));
+        assert_eq!(help[1], (KeyCommand::HandUp, "PgUp/PgDn".to_string()));
+        assert!(help.iter().all(|(command, _)| *command != KeyCommand::Submit), "NL keys are not shown");
     }
 }

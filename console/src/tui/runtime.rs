@@ -11,7 +11,7 @@ use ratatui::backend::Backend;
 
 use super::action::{Action, ActionQueue, ActionSender, Effect};
 use super::app::App;
-use super::boundary::{Outcome, Services};
+use super::boundary::{GuideService, Outcome, Services};
 use super::strings;
 
 /// How often the clock ticks (the study timer shows seconds).
@@ -73,6 +73,15 @@ pub fn dispatch(effect: Effect, services: &mut Services, reply: &ActionSender) {
                 reply.send(Action::ReshapeFailed(request.id, strings::NO_RESHAPER.to_string()));
             }
         },
+        Effect::Plan(request) => match services.paths.as_mut() {
+            Some(paths) => paths.plan(request, reply.clone()),
+            None => {
+                reply.send(Action::ReshapeFailed(request.id, strings::NO_PATHS.to_string()));
+            }
+        },
+        Effect::PushHand(push) => with_guide(services, reply, |guide, reply| guide.push(push, reply)),
+        Effect::StartRecording => with_guide(services, reply, |guide, reply| guide.start_recording(reply)),
+        Effect::StopRecording => with_guide(services, reply, |guide, reply| guide.stop_recording(reply)),
         Effect::Execute(request) => match services.robot.as_mut() {
             Some(robot) => robot.execute(request, reply.clone()),
             None => {
@@ -96,6 +105,16 @@ pub fn dispatch(effect: Effect, services: &mut Services, reply: &ActionSender) {
                 reply.send(Action::SpeechFailed(strings::NO_SPEECH.to_string()));
             }
         },
+    }
+}
+
+/// Hands a kinesthetic effect to the guide service, or answers at once that none is plugged in.
+fn with_guide(services: &mut Services, reply: &ActionSender, ask: impl FnOnce(&mut dyn GuideService, ActionSender)) {
+    match services.guide.as_mut() {
+        Some(guide) => ask(guide.as_mut(), reply.clone()),
+        None => {
+            reply.send(Action::GuideFailed(strings::NO_GUIDE.to_string()));
+        }
     }
 }
 
@@ -142,6 +161,11 @@ where
             event = events.next() => match event {
                 Some(Ok(Event::Key(key))) => {
                     if let Some(action) = app.handle_key(key) {
+                        sender.send(action);
+                    }
+                }
+                Some(Ok(Event::Mouse(mouse))) => {
+                    if let Some(action) = app.handle_mouse(mouse) {
                         sender.send(action);
                     }
                 }

@@ -7,8 +7,97 @@ use std::time::{Duration, Instant};
 use reshaper::{Point3, Scene, Trajectory};
 
 use super::action::TrialResult;
+use super::boundary::{CostWeights, ExecutionId, LinkState, Outcome, Proposal, RequestId, Transcript};
 use crate::session::Interface;
-use super::boundary::{ExecutionId, LinkState, Outcome, Proposal, RequestId, Transcript};
+
+/// How much one key press changes a Prog weight.
+pub const WEIGHT_STEP: f64 = 0.25;
+/// The largest Prog weight, either sign.
+pub const WEIGHT_LIMIT: f64 = 3.0;
+
+/// The Prog weight the arrow keys change.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ProgField {
+    /// The target object of the distance weight.
+    #[default]
+    Target,
+    /// The signed distance weight (further positive, closer negative).
+    Distance,
+    /// The left pull.
+    Left,
+    /// The right pull.
+    Right,
+    /// The front pull.
+    Front,
+    /// The back pull.
+    Back,
+}
+
+impl ProgField {
+    /// Every field, in screen order.
+    pub const ALL: [ProgField; 6] =
+        [ProgField::Target, ProgField::Distance, ProgField::Left, ProgField::Right, ProgField::Front, ProgField::Back];
+
+    /// The field `steps` places further on, wrapping around.
+    pub fn step(self, steps: isize) -> ProgField {
+        let count = ProgField::ALL.len() as isize;
+        let index = ProgField::ALL.iter().position(|field| *field == self).unwrap_or(0) as isize;
+        ProgField::ALL[(index + steps).rem_euclid(count) as usize]
+    }
+}
+
+/// The Prog interface: the weights being edited and the selected one.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ProgState {
+    /// The weights.
+    pub weights: CostWeights,
+    /// The weight the arrow keys change.
+    pub field: ProgField,
+}
+
+impl ProgState {
+    /// Changes the selected weight by `steps` key presses in a scene of `objects` objects: the
+    /// target cycles through the objects, the weights move by [`WEIGHT_STEP`] within
+    /// ±[`WEIGHT_LIMIT`].
+    pub fn adjust(&mut self, steps: i32, objects: usize) {
+        let weights = &mut self.weights;
+        let value = match self.field {
+            ProgField::Target => {
+                if objects > 0 {
+                    let next = (weights.target as i64 + i64::from(steps)).rem_euclid(objects as i64);
+                    weights.target = next as usize;
+                }
+                return;
+            }
+            ProgField::Distance => &mut weights.distance,
+            ProgField::Left => &mut weights.left,
+            ProgField::Right => &mut weights.right,
+            ProgField::Front => &mut weights.front,
+            ProgField::Back => &mut weights.back,
+        };
+        *value = (*value + f64::from(steps) * WEIGHT_STEP).clamp(-WEIGHT_LIMIT, WEIGHT_LIMIT);
+    }
+}
+
+/// The Draw interface: the stroke on the plot.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct DrawState {
+    /// The stroke's points, table coordinates `[x, y]` (m), in drawing order.
+    pub stroke: Vec<[f64; 2]>,
+    /// Whether the mouse button is down.
+    pub drawing: bool,
+}
+
+/// The Kinesthetic interface: the guiding hand and the recording.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct GuideState {
+    /// Whether `/joint_states` is being recorded.
+    pub recording: bool,
+    /// The flange positions seen while recording (thinned), for the plot.
+    pub live: Vec<Point3>,
+    /// Where the hand last left the flange, once known.
+    pub hand: Option<Point3>,
+}
 
 /// One accepted path: the scene's original, or a confirmed proposal.
 #[derive(Debug, Clone, PartialEq)]
@@ -205,6 +294,12 @@ pub struct Session {
     pub robot: RobotState,
     /// The study.
     pub study: Study,
+    /// The Prog interface's weights.
+    pub prog: ProgState,
+    /// The Draw interface's stroke.
+    pub draw: DrawState,
+    /// The Kinesthetic interface's hand and recording.
+    pub guide: GuideState,
     /// A one-line message about the last thing that happened.
     pub status: Option<String>,
 }
@@ -233,6 +328,9 @@ impl Session {
                 now,
                 finished: Vec::new(),
             },
+            prog: ProgState::default(),
+            draw: DrawState::default(),
+            guide: GuideState::default(),
             status: None,
         }
     }
@@ -252,6 +350,20 @@ mod tests {
 
     fn path(x: f64) -> Trajectory {
         Trajectory::new(vec![[x, 0.0, 0.2], [x, 0.1, 0.2]])
+    }
+
+    #[test]
+    fn prog_fields_wrap_and_weights_stay_within_their_limit() {
+        assert_eq!(ProgField::Target.step(-1), ProgField::Back);
+        assert_eq!(ProgField::Back.step(1), ProgField::Target);
+        let mut prog = ProgState::default();
+        prog.adjust(-1, 3);
+        assert_eq!(prog.weights.target, 2, "the target cycles backwards through the objects");
+        prog.field = ProgField::Distance;
+        prog.adjust(-3, 3);
+        assert_eq!(prog.weights.distance, -0.75);
+        prog.adjust(100, 3);
+        assert_eq!(prog.weights.distance, WEIGHT_LIMIT);
     }
 
     #[test]

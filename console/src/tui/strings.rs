@@ -155,3 +155,88 @@ pub const NO_RESHAPER: &str = "no reshaping model is loaded";
 pub const NO_SPEECH: &str = "no speech model is loaded";
 /// A service is missing: robot.
 pub const NO_ROBOT: &str = "no robot link is connected";
+
+/// Help text of the Prog next-weight key.
+pub const KEY_PROG_NEXT: &str = "next weight";
+/// Help text of the Prog previous-weight key.
+pub const KEY_PROG_PREVIOUS: &str = "previous";
+/// Help text of the Prog increase key.
+pub const KEY_PROG_INCREASE: &str = "raise";
+/// Help text of the Prog decrease key.
+pub const KEY_PROG_DECREASE: &str = "lower";
+/// Help text of the Prog optimise key.
+pub const KEY_PROG_OPTIMISE: &str = "optimise";
+/// Help text of the Draw clear key.
+pub const KEY_DRAW_CLEAR: &str = "clear drawing";
+/// Help text of the hand push keys.
+pub const KEY_HAND_PUSH: &str = "push hand";
+/// Help text of the hand raise / lower keys.
+pub const KEY_HAND_LIFT: &str = "up/down";
+/// Help text of the hand-to-start key.
+pub const KEY_HAND_TO_START: &str = "hand to start";
+/// Help text of the record key.
+pub const KEY_RECORD: &str = "record/stop";
+
+/// Title of the Prog weights panel.
+pub const PROG_TITLE: &str = "Weights (CHOMP cost)";
+/// Prog: label of the target object.
+pub const PROG_TARGET: &str = "target";
+/// Prog: label of the distance weight.
+pub const PROG_DISTANCE: &str = "distance";
+/// Prog: a positive distance weight.
+pub const PROG_FURTHER: &str = "further";
+/// Prog: a negative distance weight.
+pub const PROG_CLOSER: &str = "closer";
+/// Prog: labels of the direction weights, in the optimiser's order.
+pub const PROG_DIRECTIONS: [&str; 4] = ["left", "right", "front", "back"];
+
+/// Title of the Draw panel.
+pub const DRAW_TITLE: &str = "Draw";
+/// Draw: what to do, before any stroke.
+pub const DRAW_HINT: &str = "drag on the plot with the mouse from S to G; release to propose";
+/// Draw: while drawing, before the point count.
+pub const DRAW_DRAWING: &str = "drawing…";
+/// Draw: after a stroke, before its point count.
+pub const DRAW_STROKE: &str = "stroke";
+/// Draw: the command text of a drawn proposal, before its point count.
+pub const DRAWN_PATH: &str = "drawn path";
+/// Status: a click outside the table.
+pub const STATUS_DRAW_OFF_TABLE: &str = "start the stroke on the table";
+/// Status: a stroke too short to be a path.
+pub const STATUS_DRAW_TOO_SHORT: &str = "the stroke is too short: drag from S to G";
+
+/// Title of the Kinesthetic panel.
+pub const GUIDE_TITLE: &str = "Guide the arm";
+/// Kinesthetic: what to do, before recording.
+pub const GUIDE_HINT: &str = "Home takes the hand to S; Space records while you push the arm to G";
+/// Kinesthetic: while recording, before the sample count.
+pub const GUIDE_RECORDING: &str = "● recording /joint_states";
+/// Kinesthetic: label of the hand position.
+pub const GUIDE_HAND: &str = "hand";
+/// Kinesthetic: the command text of a guided proposal, before its sample count.
+pub const GUIDED_PATH: &str = "guided path";
+/// Status: recording started.
+pub const STATUS_RECORDING: &str = "recording: push the arm along the new path, then press the record key";
+/// Status: recording stopped, the path is being made.
+pub const STATUS_RECORDED: &str = "recording stopped: making the proposal";
+/// Status: stop recording before something else.
+pub const STATUS_STOP_RECORDING_FIRST: &str = "stop the recording first";
+/// Status: the hand could not follow, before the reason.
+pub const STATUS_HAND_BLOCKED: &str = "the arm cannot follow the hand";
+
+/// A service is missing: manual paths.
+pub const NO_PATHS: &str = "no path service is running";
+/// A service is missing: the guiding hand.
+pub const NO_GUIDE: &str = "no guiding hand or joint-state recorder is connected";
+/// The start of the path on the plot (Draw and Kinesthetic).
+pub const PLOT_START: &str = "S";
+/// The goal of the path on the plot (Draw and Kinesthetic).
+pub const PLOT_GOAL: &str = "G";
+/// The guiding hand on the plot.
+pub const PLOT_HAND: &str = "●";
+/// The proposal panel before any proposal, Prog.
+pub const PROPOSAL_IDLE_PROG: &str = "No proposal. Set the weights below and press Enter to optimise the path.";
+/// The proposal panel before any proposal, Draw.
+pub const PROPOSAL_IDLE_DRAW: &str = "No proposal. Draw the new path on the plot with the mouse.";
+/// The proposal panel before any proposal, Kinesthetic.
+pub const PROPOSAL_IDLE_GUIDE: &str = "No proposal. Guide the arm along the new path while recording.";

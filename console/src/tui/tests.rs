@@ -3,7 +3,7 @@
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
-use crossterm::event::{Event, KeyCode, KeyEvent, KeyModifiers};
+use crossterm::event::{Event, KeyCode, KeyEvent, KeyModifiers, MouseButton, MouseEvent, MouseEventKind};
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 use ratatui::style::Color;
@@ -13,8 +13,9 @@ use super::action::{Action, ActionQueue, ActionSender, Effect, TrialResult};
 use super::app::App;
 use super::bench;
 use super::boundary::{
-    Correction, ExecuteRequest, ExecutionId, LinkState, Outcome, Proposal, ReshapeRequest, ReshapeService,
-    ReshapeTiming, RobotFeedback, RobotService, SafetyResult, Services, Similarity, Transcript,
+    Correction, CostWeights, ExecuteRequest, ExecutionId, HandMove, HandReport, LinkState, ManualInput, Outcome,
+    PlanRequest, Proposal, ReshapeRequest, ReshapeService, ReshapeTiming, RobotFeedback, RobotService, SafetyResult,
+    Services, Similarity, Target, Transcript,
 };
 use super::components::plot::{EXECUTED_COLOUR, ORIGINAL_COLOUR, PROPOSAL_COLOUR};
 use super::keys::KeyConfig;
@@ -43,7 +44,7 @@ fn proposal_from(original: &Trajectory, violations: &[&str]) -> Proposal {
     Proposal {
         original: original.clone(),
         reshaped: Trajectory::new(reshaped),
-        target: similarity("crystal glasses", 0.93),
+        target: Some(Target { label: "crystal glasses".into(), similarity: Some(0.93) }),
         similarities: vec![
             similarity("wine bottle", 0.41),
             similarity("crystal glasses", 0.93),
@@ -62,10 +63,14 @@ fn labels() -> StudyLabels {
     StudyLabels { participant: "P07".into(), interface: Interface::Nl, first_trial: 1 }
 }
 
-fn demo_app(keys: KeyConfig) -> App {
+fn app_for(interface: Interface, keys: KeyConfig) -> App {
     let scene = Scene::demo();
     let original = demo_path();
-    App::new(Arc::new(scene), original, labels(), keys, Instant::now())
+    App::new(Arc::new(scene), original, StudyLabels { interface, ..labels() }, keys, Instant::now())
+}
+
+fn demo_app(keys: KeyConfig) -> App {
+    app_for(Interface::Nl, keys)
 }
 
 /// Drives an app with keys and actions, keeping every effect it asked for.
@@ -76,7 +81,26 @@ struct Harness {
 
 impl Harness {
     fn new() -> Harness {
-        Harness { app: demo_app(KeyConfig::default()), effects: Vec::new() }
+        Harness::for_interface(Interface::Nl)
+    }
+
+    fn for_interface(interface: Interface) -> Harness {
+        Harness { app: app_for(interface, KeyConfig::default()), effects: Vec::new() }
+    }
+
+    fn mouse(&mut self, kind: MouseEventKind, column: u16, row: u16) {
+        let event = MouseEvent { kind, column, row, modifiers: KeyModifiers::NONE };
+        if let Some(action) = self.app.handle_mouse(event) {
+            self.apply(action);
+        }
+    }
+
+    /// The last effect, which must be a plan request.
+    fn last_plan(&self) -> PlanRequest {
+        match self.effects.last() {
+            Some(Effect::Plan(request)) => request.clone(),
+            other => panic!("expected a plan request, got {other:?}"),
+        }
     }
 
     fn key(&mut self, code: KeyCode, modifiers: KeyModifiers) {
@@ -209,6 +233,153 @@ fn snapshot_after_a_failed_reshape_and_a_finished_trial() {
     let request = harness.submit("avoid the cellphone");
     harness.apply(Action::ReshapeFailed(request.id, strings::NO_RESHAPER.into()));
     insta::assert_snapshot!("failed_80x24", harness.screen(80, 24));
+}
+
+// --- the other interfaces: Prog, Draw, Kinesthetic --------------------------------------------
+
+#[test]
+fn snapshot_prog_weights_with_the_distance_selected() {
+    let mut harness = Harness::for_interface(Interface::Prog);
+    harness.press(KeyCode::Right);
+    harness.press(KeyCode::Tab);
+    for _ in 0..6 {
+        harness.press(KeyCode::Right);
+    }
+    insta::assert_snapshot!("prog_80x24", harness.screen(80, 24));
+}
+
+#[test]
+fn prog_keys_set_the_weights_and_enter_asks_for_the_optimised_path() {
+    let mut harness = Harness::for_interface(Interface::Prog);
+    harness.press(KeyCode::Right);
+    harness.press(KeyCode::Down);
+    harness.press(KeyCode::Char('+'));
+    harness.press(KeyCode::Char('+'));
+    harness.press(KeyCode::Left);
+    for _ in 0..4 {
+        harness.press(KeyCode::Tab);
+    }
+    harness.press(KeyCode::Right);
+    harness.press(KeyCode::Enter);
+    let request = harness.last_plan();
+    let expected = CostWeights { target: 1, distance: 0.25, back: 0.25, ..CostWeights::default() };
+    assert_eq!(request.input, ManualInput::Weights(expected));
+    assert_eq!(request.original, demo_path());
+    assert_eq!(harness.app.session().study.iterations, 1);
+    let proposal = proposal_from(&request.original, &[]);
+    harness.apply(Action::ProposalReady(request.id, proposal.clone()));
+    assert!(harness.app.is_confirming());
+    harness.press(KeyCode::Char('e'));
+    assert!(harness.app.is_confirming(), "a Prog proposal has no command to edit");
+    harness.press(KeyCode::Enter);
+    assert_eq!(harness.last_execution().trajectory, proposal.reshaped);
+    assert_eq!(harness.original(), proposal.reshaped, "the optimised path is the new original");
+}
+
+/// Draws a stroke across the plot of an 80×24 screen from the start's side to the goal's.
+fn draw_stroke(harness: &mut Harness) -> usize {
+    harness.screen(80, 24);
+    let cells: Vec<(u16, u16)> = (0..12).map(|step| (31 - 2 * step, 12 - (step % 3))).collect();
+    harness.mouse(MouseEventKind::Down(MouseButton::Left), cells[0].0, cells[0].1);
+    for &(column, row) in &cells[1..] {
+        harness.mouse(MouseEventKind::Drag(MouseButton::Left), column, row);
+    }
+    cells.len()
+}
+
+#[test]
+fn snapshot_draw_while_a_stroke_is_drawn() {
+    let mut harness = Harness::for_interface(Interface::Draw);
+    draw_stroke(&mut harness);
+    insta::assert_snapshot!("draw_80x24", harness.screen(80, 24));
+}
+
+#[test]
+fn a_mouse_stroke_on_the_plot_becomes_a_drawn_proposal_on_release() {
+    let mut harness = Harness::for_interface(Interface::Draw);
+    harness.screen(80, 24);
+    harness.mouse(MouseEventKind::Down(MouseButton::Left), 0, 0);
+    assert_eq!(harness.app.session().status.as_deref(), Some(strings::STATUS_DRAW_OFF_TABLE));
+    let drawn = draw_stroke(&mut harness);
+    assert!(harness.effects.is_empty(), "nothing is asked before the release");
+    harness.mouse(MouseEventKind::Up(MouseButton::Left), 9, 10);
+    let request = harness.last_plan();
+    let ManualInput::Drawn(stroke) = &request.input else { panic!("{:?}", request.input) };
+    assert_eq!(stroke.len(), drawn);
+    let table = harness.app.session().scene.table;
+    assert!(
+        stroke
+            .iter()
+            .all(|p| p[0] >= table.min[0] && p[0] <= table.max[0] && p[1] >= table.min[1] && p[1] <= table.max[1])
+    );
+    assert!(stroke[drawn - 1][1] > stroke[0][1] + 0.3, "dragging left on the plot goes to the operator's left (+y)");
+    harness.apply(Action::ProposalReady(request.id, proposal_from(&request.original, &VIOLATIONS)));
+    harness.press(KeyCode::Enter);
+    assert!(harness.executions().is_empty(), "an unsafe drawing is never sent");
+    harness.press(KeyCode::Esc);
+    assert!(!harness.app.is_confirming());
+}
+
+#[test]
+fn snapshot_kinesthetic_while_recording() {
+    let mut harness = Harness::for_interface(Interface::Kinesthetic);
+    harness.press(KeyCode::Char(' '));
+    for point in demo_path().waypoints().iter().take(5) {
+        harness.apply(Action::GuideSample(*point));
+    }
+    insta::assert_snapshot!("kinesthetic_80x24", harness.screen(80, 24));
+}
+
+#[test]
+fn hand_keys_push_the_arm_and_the_recording_becomes_a_guided_proposal() {
+    let mut harness = Harness::for_interface(Interface::Kinesthetic);
+    harness.press(KeyCode::Home);
+    let start = demo_path().start().unwrap();
+    assert_eq!(harness.effects.last(), Some(&Effect::PushHand(HandMove::To(start))));
+    harness.press(KeyCode::Left);
+    assert_eq!(
+        harness.effects.last(),
+        Some(&Effect::PushHand(HandMove::By([0.0, 0.02, 0.0]))),
+        "left is +y in the demo"
+    );
+    harness.press(KeyCode::PageUp);
+    assert_eq!(harness.effects.last(), Some(&Effect::PushHand(HandMove::By([0.0, 0.0, 0.02]))));
+    harness.apply(Action::HandSettled(HandReport { position: start, blocked: None }));
+    assert_eq!(harness.app.session().guide.hand, Some(start));
+
+    harness.press(KeyCode::Char(' '));
+    assert_eq!(harness.effects.last(), Some(&Effect::StartRecording));
+    harness.ctrl('s');
+    assert_eq!(harness.app.session().status.as_deref(), Some(strings::STATUS_STOP_RECORDING_FIRST));
+    harness.press(KeyCode::Char(' '));
+    assert_eq!(harness.effects.last(), Some(&Effect::StopRecording));
+    let recorded = demo_path().waypoints().to_vec();
+    harness.apply(Action::Recorded(recorded.clone()));
+    let request = harness.last_plan();
+    assert_eq!(request.input, ManualInput::Guided(recorded));
+    harness.apply(Action::ProposalReady(request.id, proposal_from(&request.original, &[])));
+    assert!(harness.screen(80, 24).contains("guided path (9 samples)"));
+    harness.press(KeyCode::Char('n'));
+    assert!(harness.executions().is_empty());
+    assert_eq!(harness.original(), demo_path());
+}
+
+#[test]
+fn every_interface_names_its_keys_on_the_help_bar() {
+    for (interface, needed) in [
+        (Interface::Prog, vec![strings::KEY_PROG_NEXT, strings::KEY_PROG_OPTIMISE, strings::KEY_UNDO]),
+        (Interface::Draw, vec![strings::KEY_DRAW_CLEAR, strings::KEY_MARK_SUCCESS]),
+        (
+            Interface::Kinesthetic,
+            vec![strings::KEY_HAND_PUSH, strings::KEY_RECORD, strings::KEY_HAND_TO_START, strings::KEY_QUIT],
+        ),
+    ] {
+        let screen = Harness::for_interface(interface).screen(80, 24).replace('\u{a0}', " ");
+        for text in needed {
+            assert!(screen.contains(text), "{interface}: '{text}' missing\n{screen}");
+        }
+        assert!(!screen.contains(strings::KEY_TALK), "{interface} shows no talk key");
+    }
 }
 
 // --- the confirm / reject / undo loop ---------------------------------------------------------
@@ -580,8 +751,8 @@ async fn the_event_loop_carries_a_confirmed_command_to_the_robot() {
     let executions = Arc::new(Mutex::new(Vec::new()));
     let mut services = Services {
         reshaper: Some(Box::new(InstantReshaper(reshapes.clone()))),
-        speech: None,
         robot: Some(Box::new(RecordingRobot(executions.clone()))),
+        ..Services::default()
     };
     let mut keys: Vec<(KeyCode, KeyModifiers)> =
         "closer".chars().map(|c| (KeyCode::Char(c), KeyModifiers::NONE)).collect();

@@ -8,6 +8,11 @@ use ratatui::DefaultTerminal;
 /// The console's terminal. Dropping it restores the terminal.
 pub struct Tui {
     terminal: DefaultTerminal,
+    mouse: bool,
+}
+
+fn release_mouse() {
+    let _ = crossterm::execute!(io::stdout(), crossterm::event::DisableMouseCapture);
 }
 
 /// Why the terminal could not be taken over.
@@ -27,17 +32,30 @@ pub fn ensure_terminal() -> Result<(), TuiError> {
 }
 
 impl Tui {
-    /// Enters raw mode and the alternate screen, and installs a panic hook that restores both
-    /// before the panic message is printed.
-    pub fn enter() -> Result<Tui, TuiError> {
+    /// Enters raw mode and the alternate screen (and captures the mouse when `mouse` is set, for
+    /// drawing), and installs a panic hook that restores all of it before the panic message is
+    /// printed.
+    pub fn enter(mouse: bool) -> Result<Tui, TuiError> {
         ensure_terminal()?;
-        match ratatui::try_init() {
-            Ok(terminal) => Ok(Tui { terminal }),
+        let terminal = match ratatui::try_init() {
+            Ok(terminal) => terminal,
             Err(error) => {
                 ratatui::restore();
-                Err(TuiError::Setup(error))
+                return Err(TuiError::Setup(error));
+            }
+        };
+        if mouse {
+            let restore_terminal = std::panic::take_hook();
+            std::panic::set_hook(Box::new(move |info| {
+                release_mouse();
+                restore_terminal(info);
+            }));
+            if let Err(error) = crossterm::execute!(io::stdout(), crossterm::event::EnableMouseCapture) {
+                ratatui::restore();
+                return Err(TuiError::Setup(error));
             }
         }
+        Ok(Tui { terminal, mouse })
     }
 
     /// The terminal to draw on.
@@ -48,6 +66,9 @@ impl Tui {
 
 impl Drop for Tui {
     fn drop(&mut self) {
+        if self.mouse {
+            release_mouse();
+        }
         ratatui::restore();
     }
 }

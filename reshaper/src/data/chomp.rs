@@ -79,6 +79,38 @@ pub struct SemanticGoal {
     pub intensity: f64,
 }
 
+/// Hand-set semantic weights that act together (the Prog interface: the operator programs the
+/// cost instead of naming one command class): a signed closer / further weight about one target
+/// object and a weight per direction.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct SemanticWeights {
+    /// The object the distance weight is about; needed when `distance` is not zero.
+    pub target: Option<usize>,
+    /// Positive pushes the path further from the target, negative pulls it closer; it scales
+    /// [`ChompParams::distance_weight`] as a goal's intensity does.
+    pub distance: f64,
+    /// Weights of the left, right, front and back pulls (model frame, in that order), each
+    /// scaling [`ChompParams::direction_weight`]; a negative weight pulls the opposite way.
+    pub directions: [f64; 4],
+}
+
+impl SemanticWeights {
+    /// The direction classes `directions` weights, in its order.
+    pub const DIRECTIONS: [CommandClass; 4] = [
+        CommandClass::Left,
+        CommandClass::Right,
+        CommandClass::Front,
+        CommandClass::Back,
+    ];
+}
+
+/// What the semantic terms of one optimisation are: one command's goal or hand-set weights.
+#[derive(Debug, Clone, Copy)]
+enum Semantics<'a> {
+    Goal(&'a SemanticGoal),
+    Weights(&'a SemanticWeights),
+}
+
 /// Why CHOMP could not run.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ChompError {
@@ -104,6 +136,26 @@ pub enum ChompError {
         target: Option<usize>,
         /// How many objects the scene has.
         objects: usize,
+    },
+    /// Hand-set weights with a distance weight but no valid target.
+    #[error(
+        "a distance weight of {distance} needs a target object index below {objects}, got {target:?}"
+    )]
+    BadWeightsTarget {
+        /// The distance weight given.
+        distance: f64,
+        /// The target given.
+        target: Option<usize>,
+        /// How many objects the scene has.
+        objects: usize,
+    },
+    /// A hand-set weight is not a finite number.
+    #[error("the semantic weight {name} = {value} is not a finite number")]
+    BadWeight {
+        /// The weight ("distance", "left", …).
+        name: &'static str,
+        /// The value given.
+        value: f64,
     },
 }
 
@@ -222,6 +274,53 @@ impl Chomp {
                 });
             }
         };
+        self.run(scene, initial, Semantics::Goal(goal), target)
+    }
+
+    /// Optimises `initial` (resampled to `points` waypoints) in `scene` under hand-set `weights`:
+    /// the distance term about the target and every direction term at once.
+    pub fn optimise_weighted(
+        &self,
+        scene: &PlanarScene,
+        initial: &[Point2],
+        weights: &SemanticWeights,
+    ) -> Result<ChompOutcome, ChompError> {
+        if initial.len() < 2 {
+            return Err(ChompError::TooShort(initial.len()));
+        }
+        let named = std::iter::once(("distance", weights.distance)).chain(
+            SemanticWeights::DIRECTIONS
+                .iter()
+                .map(|class| class.name())
+                .zip(weights.directions),
+        );
+        for (name, value) in named {
+            if !value.is_finite() {
+                return Err(ChompError::BadWeight { name, value });
+            }
+        }
+        let target = match weights.target {
+            Some(index) if index < scene.objects.len() => Some(index),
+            _ if weights.distance == 0.0 => None,
+            _ => {
+                return Err(ChompError::BadWeightsTarget {
+                    distance: weights.distance,
+                    target: weights.target,
+                    objects: scene.objects.len(),
+                });
+            }
+        };
+        self.run(scene, initial, Semantics::Weights(weights), target)
+    }
+
+    /// The optimisation loop shared by both kinds of semantic terms.
+    fn run(
+        &self,
+        scene: &PlanarScene,
+        initial: &[Point2],
+        semantics: Semantics<'_>,
+        target: Option<usize>,
+    ) -> Result<ChompOutcome, ChompError> {
         let p = &self.params;
         let original = resample_polyline(initial, p.points);
         let n = p.points - 2;
@@ -233,7 +332,15 @@ impl Chomp {
         let mut converged = false;
         while iterations < p.max_iterations {
             iterations += 1;
-            self.gradient(scene, &original, &path, goal, target, dt, &mut gradient);
+            self.gradient(
+                scene,
+                &original,
+                &path,
+                semantics,
+                target,
+                dt,
+                &mut gradient,
+            );
             // step = α H⁻¹ g, H = (λs / dt) A.
             let scale = p.step_size * dt / p.smoothness_weight;
             let mut largest: f64 = 0.0;
@@ -275,20 +382,13 @@ impl Chomp {
         scene: &PlanarScene,
         original: &[Point2],
         path: &[Point2],
-        goal: &SemanticGoal,
+        semantics: Semantics<'_>,
         target: Option<usize>,
         dt: f64,
         out: &mut [Point2],
     ) {
         let p = &self.params;
         let delta = |t: usize| [path[t][0] - original[t][0], path[t][1] - original[t][1]];
-        let semantic_weight = goal.intensity
-            * if goal.class.has_target() {
-                p.distance_weight
-            } else {
-                p.direction_weight
-            };
-        let direction = goal.class.direction();
         for (index, g) in out.iter_mut().enumerate() {
             let t = index + 1;
             let (previous, here, next) = (delta(t - 1), delta(t), delta(t + 1));
@@ -324,35 +424,73 @@ impl Chomp {
                 }
             }
             // Semantic terms.
-            let semantic = match (target, direction) {
-                (Some(index), _) => {
-                    let object = &scene.objects[index];
-                    let away = [x[0] - object.centre[0], x[1] - object.centre[1]];
-                    let length = away[0].hypot(away[1]).max(1e-12);
-                    let edge = length - object.radius;
-                    if edge < p.distance_radius {
-                        let magnitude =
-                            (1.0 - edge.max(0.0) / p.distance_radius) / p.distance_radius;
-                        // Further: descending pushes away; closer: descending pulls in.
-                        let sign = if goal.class == CommandClass::Further {
-                            -1.0
+            match semantics {
+                Semantics::Goal(goal) => {
+                    let semantic_weight = goal.intensity
+                        * if goal.class.has_target() {
+                            p.distance_weight
                         } else {
-                            1.0
+                            p.direction_weight
                         };
-                        [
-                            sign * magnitude * away[0] / length,
-                            sign * magnitude * away[1] / length,
-                        ]
-                    } else {
-                        [0.0, 0.0]
+                    let semantic = match (target, goal.class.direction()) {
+                        // Further: descending pushes away; closer: descending pulls in.
+                        (Some(index), _) => {
+                            let sign = if goal.class == CommandClass::Further {
+                                -1.0
+                            } else {
+                                1.0
+                            };
+                            self.distance_gradient(scene, index, &x, sign)
+                        }
+                        (None, Some(u)) => [-u[0], -u[1]],
+                        (None, None) => [0.0, 0.0],
+                    };
+                    total[0] += semantic_weight * semantic[0] * dt;
+                    total[1] += semantic_weight * semantic[1] * dt;
+                }
+                Semantics::Weights(weights) => {
+                    if let Some(index) = target {
+                        // A positive weight descends away from the target, as "further" does.
+                        let semantic = self.distance_gradient(scene, index, &x, -1.0);
+                        let weight = weights.distance * p.distance_weight;
+                        total[0] += weight * semantic[0] * dt;
+                        total[1] += weight * semantic[1] * dt;
+                    }
+                    for (class, value) in SemanticWeights::DIRECTIONS.iter().zip(weights.directions)
+                    {
+                        let u = class.direction().unwrap_or([0.0, 0.0]);
+                        let weight = value * p.direction_weight;
+                        total[0] += weight * -u[0] * dt;
+                        total[1] += weight * -u[1] * dt;
                     }
                 }
-                (None, Some(u)) => [-u[0], -u[1]],
-                (None, None) => [0.0, 0.0],
-            };
-            total[0] += semantic_weight * semantic[0] * dt;
-            total[1] += semantic_weight * semantic[1] * dt;
+            }
             *g = total;
+        }
+    }
+
+    /// The closer / further term's gradient at `x` for object `index`, times `sign` (−1 for
+    /// further, 1 for closer): zero beyond `distance_radius` of the object's edge.
+    fn distance_gradient(
+        &self,
+        scene: &PlanarScene,
+        index: usize,
+        x: &Point2,
+        sign: f64,
+    ) -> Point2 {
+        let p = &self.params;
+        let object = &scene.objects[index];
+        let away = [x[0] - object.centre[0], x[1] - object.centre[1]];
+        let length = away[0].hypot(away[1]).max(1e-12);
+        let edge = length - object.radius;
+        if edge < p.distance_radius {
+            let magnitude = (1.0 - edge.max(0.0) / p.distance_radius) / p.distance_radius;
+            [
+                sign * magnitude * away[0] / length,
+                sign * magnitude * away[1] / length,
+            ]
+        } else {
+            [0.0, 0.0]
         }
     }
 
@@ -504,6 +642,87 @@ mod tests {
         };
         let error = chomp.optimise(&scene(), &line(), &goal).unwrap_err();
         assert!(error.to_string().contains("Some(3)"), "{error}");
+    }
+
+    #[test]
+    fn weights_of_one_class_give_that_command_s_path() {
+        let chomp = Chomp::new(ChompParams::default()).unwrap();
+        let further = SemanticGoal {
+            class: CommandClass::Further,
+            target: Some(0),
+            intensity: 1.0,
+        };
+        let by_goal = chomp.optimise(&scene(), &line(), &further).unwrap();
+        let weights = SemanticWeights {
+            target: Some(0),
+            distance: 1.0,
+            directions: [0.0; 4],
+        };
+        let by_weights = chomp
+            .optimise_weighted(&scene(), &line(), &weights)
+            .unwrap();
+        assert_eq!(by_goal.path, by_weights.path);
+        let back = SemanticGoal {
+            class: CommandClass::Back,
+            target: None,
+            intensity: 0.7,
+        };
+        let by_goal = chomp.optimise(&scene(), &line(), &back).unwrap();
+        let weights = SemanticWeights {
+            target: None,
+            distance: 0.0,
+            directions: [0.0, 0.0, 0.0, 0.7],
+        };
+        let by_weights = chomp
+            .optimise_weighted(&scene(), &line(), &weights)
+            .unwrap();
+        for (a, b) in by_goal.path.iter().zip(&by_weights.path) {
+            assert!((a[0] - b[0]).abs() < 1e-12 && (a[1] - b[1]).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn combined_weights_move_the_path_both_ways_at_once() {
+        let chomp = Chomp::new(ChompParams::default()).unwrap();
+        let jug = &scene().objects[0];
+        let weights = SemanticWeights {
+            target: Some(0),
+            distance: 1.5,
+            directions: [0.0, 0.0, 0.0, 1.0],
+        };
+        let outcome = chomp
+            .optimise_weighted(&scene(), &line(), &weights)
+            .unwrap();
+        assert!(outcome.converged);
+        assert!(min_clearance_to(&outcome.path, jug) > min_clearance_to(&line(), jug) + 0.01);
+        assert!(centroid(&outcome.path)[1] < -0.02);
+        assert_eq!(outcome.path[0], [-0.4, 0.0]);
+        assert_eq!(outcome.path[39], [0.4, 0.0]);
+    }
+
+    #[test]
+    fn a_distance_weight_without_a_target_is_an_error_naming_it() {
+        let chomp = Chomp::new(ChompParams::default()).unwrap();
+        let weights = SemanticWeights {
+            target: None,
+            distance: -1.0,
+            directions: [0.0; 4],
+        };
+        let error = chomp
+            .optimise_weighted(&scene(), &line(), &weights)
+            .unwrap_err();
+        assert!(
+            error.to_string().contains("distance weight of -1"),
+            "{error}"
+        );
+        let weights = SemanticWeights {
+            directions: [f64::NAN, 0.0, 0.0, 0.0],
+            ..SemanticWeights::default()
+        };
+        let error = chomp
+            .optimise_weighted(&scene(), &line(), &weights)
+            .unwrap_err();
+        assert!(error.to_string().contains("left = NaN"), "{error}");
     }
 
     #[test]

@@ -33,7 +33,7 @@ mod plot;
 use std::path::Path;
 
 pub use astar::{DEFAULT_ROUTE_WAYPOINTS, GridPlanner, PlanError, plan_route, planar_scene};
-pub use chomp::{Chomp, ChompError, ChompOutcome, ChompParams, SemanticGoal};
+pub use chomp::{Chomp, ChompError, ChompOutcome, ChompParams, SemanticGoal, SemanticWeights};
 pub use dataset::{
     Dataset, FORMAT, GENERATOR_VERSION, Manifest, SampleRecord, Split, SplitData, SplitFractions,
     SplitSummary, SplitTensors,

@@ -56,6 +56,11 @@ pub struct TrainConfig {
     /// from its own errors when generating.
     #[serde(default)]
     pub decoder_input_noise: f64,
+    /// Fraction of each batch whose decoder reads the model's own free-running decoding
+    /// (computed without gradient) instead of the target's waypoints (scheduled sampling), so
+    /// that generation is trained on the errors it makes itself.
+    #[serde(default)]
+    pub self_feed: f64,
     /// Global gradient-norm clip (0: none).
     pub gradient_clip: f64,
     /// Steps between validations (and resumable snapshots).
@@ -89,6 +94,9 @@ impl TrainConfig {
         }
         if !(self.distance_weight > 0.0 && self.distance_weight.is_finite()) {
             return bad("distance_weight", self.distance_weight.to_string(), "positive");
+        }
+        if !(0.0..=1.0).contains(&self.self_feed) {
+            return bad("self_feed", self.self_feed.to_string(), "between 0 and 1");
         }
         if !self.huber_delta.is_finite() || self.huber_delta <= 0.0 {
             return bad("huber_delta", self.huber_delta.to_string(), "positive");
@@ -431,12 +439,19 @@ impl Trainer {
         let noise: Vec<f32> = (0..batch.reshaped.len())
             .map(|_| (self.config.decoder_input_noise * standard_normal(&mut rng)) as f32)
             .collect();
+        let self_fed: Vec<f32> = (0..batch.len())
+            .map(|_| if rng.random_bool(self.config.self_feed) { 1.0 } else { 0.0 })
+            .collect();
         let mut step = || -> candle_core::Result<(f64, f64)> {
-            let decoder_input = if self.config.decoder_input_noise > 0.0 {
-                (&target + Tensor::from_vec(noise.clone(), target.shape(), &Device::Cpu)?)?
-            } else {
-                target.clone()
-            };
+            let mut decoder_input = target.clone();
+            if self_fed.iter().any(|&fed| fed > 0.0) {
+                let generated = model.generate(&input)?.detach();
+                let mask = Tensor::from_vec(self_fed.clone(), (batch.len(), 1, 1), &Device::Cpu)?;
+                decoder_input = (decoder_input.broadcast_mul(&(1.0 - &mask)?)? + generated.broadcast_mul(&mask)?)?;
+            }
+            if self.config.decoder_input_noise > 0.0 {
+                decoder_input = (decoder_input + Tensor::from_vec(noise.clone(), target.shape(), &Device::Cpu)?)?;
+            }
             let predicted = model.teacher_forced(&input, &decoder_input)?;
             let weights = Tensor::from_vec(weights.clone(), (batch.len(), 1, 1), &Device::Cpu)?;
             let loss = weighted_huber(&predicted, &target, &weights, self.config.huber_delta)?;

@@ -9,7 +9,7 @@ use ratatui::style::{Color, Style};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Paragraph};
 
-use super::Component;
+use super::{Component, with_status};
 use crate::tui::action::Action;
 use crate::tui::keys::{KeyCommand, KeyConfig};
 use crate::tui::session::{Session, SpeechState};
@@ -138,9 +138,7 @@ impl Component for CommandLine {
         if let Some(speech) = Self::speech_line(&session.speech) {
             block = block.title(speech);
         }
-        if let Some(status) = &session.status {
-            block = block.title_bottom(Line::styled(format!(" {status} "), Style::new().fg(Color::Yellow)));
-        }
+        block = with_status(block, session);
         let inner = block.inner(area);
         let prompt_width = strings::COMMAND_PROMPT.chars().count();
         let room = usize::from(inner.width).saturating_sub(prompt_width + 1);

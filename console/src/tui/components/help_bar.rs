@@ -9,6 +9,7 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Wrap};
 
 use super::Component;
+use crate::session::Interface;
 use crate::tui::keys::{KeyCommand, KeyConfig, KeyContext};
 use crate::tui::session::Session;
 
@@ -27,8 +28,18 @@ impl HelpBar {
         HelpBar { keys }
     }
 
-    fn context(session: &Session) -> KeyContext {
-        if session.pending().is_some() { KeyContext::Confirm } else { KeyContext::Main }
+    /// The key contexts that apply now: the popup's, or the interface's and the shared ones.
+    fn contexts(session: &Session) -> [KeyContext; 2] {
+        if session.pending().is_some() {
+            return [KeyContext::Confirm, KeyContext::Confirm];
+        }
+        let interface = match session.study.interface {
+            Interface::Nl => KeyContext::Nl,
+            Interface::Prog => KeyContext::Prog,
+            Interface::Draw => KeyContext::Draw,
+            Interface::Kinesthetic => KeyContext::Guide,
+        };
+        [interface, KeyContext::Main]
     }
 
     /// Key and description of each command that can be used now, each kept on one line by
@@ -36,10 +47,12 @@ impl HelpBar {
     fn spans(&self, session: &Session) -> Vec<Span<'static>> {
         let key_style = Style::new().fg(Color::Black).bg(Color::Gray).add_modifier(Modifier::BOLD);
         let sending_blocked = session.pending().is_some_and(|proposal| !proposal.safety.is_ok());
+        let editable = session.study.interface == Interface::Nl;
         self.keys
-            .help(Self::context(session))
+            .help(&Self::contexts(session))
             .into_iter()
             .filter(|(command, _)| !(sending_blocked && *command == KeyCommand::Send))
+            .filter(|(command, _)| editable || *command != KeyCommand::Edit)
             .enumerate()
             .flat_map(|(index, (command, keys))| {
                 let gap = if index == 0 { "" } else { "  " };

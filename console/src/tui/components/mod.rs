@@ -2,9 +2,12 @@
 //! none calls another.
 
 pub mod command_line;
+pub mod drawing;
+pub mod guide;
 pub mod help_bar;
 pub mod history;
 pub mod plot;
+pub mod prog;
 pub mod proposal;
 pub mod robot;
 pub mod study;
@@ -12,6 +15,9 @@ pub mod study;
 use crossterm::event::KeyEvent;
 use ratatui::Frame;
 use ratatui::layout::Rect;
+use ratatui::style::{Color, Style};
+use ratatui::text::Line;
+use ratatui::widgets::Block;
 
 use super::action::Action;
 use super::session::Session;
@@ -24,5 +30,14 @@ pub trait Component {
     /// Turns a key into an action when the key is one of this component's; `None` lets others try.
     fn handle_key(&mut self, _key: &KeyEvent) -> Option<Action> {
         None
+    }
+}
+
+/// `block` with the session's status message along its bottom edge, when there is one (the
+/// input panel of every interface shows it).
+pub fn with_status<'a>(block: Block<'a>, session: &Session) -> Block<'a> {
+    match &session.status {
+        Some(status) => block.title_bottom(Line::styled(format!(" {status} "), Style::new().fg(Color::Yellow))),
+        None => block,
     }
 }

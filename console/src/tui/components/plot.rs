@@ -11,9 +11,10 @@ use ratatui::symbols::Marker;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::Block;
 use ratatui::widgets::canvas::{Canvas, Circle, Context, Line as Segment};
-use reshaper::{Point3, View};
+use reshaper::{Point3, Scene, View};
 
 use super::Component;
+use crate::session::Interface;
 use crate::tui::session::Session;
 use crate::tui::strings;
 
@@ -27,6 +28,8 @@ pub const ORIGINAL_COLOUR: Color = Color::Cyan;
 pub const PROPOSAL_COLOUR: Color = Color::Magenta;
 /// Colour of the executed path.
 pub const EXECUTED_COLOUR: Color = Color::Green;
+/// Colour of the operator's own path: the stroke being drawn, the path being guided.
+pub const OPERATOR_COLOUR: Color = Color::LightBlue;
 
 /// Empty space around the table, as a fraction of its larger side.
 const MARGIN: f64 = 0.08;
@@ -50,6 +53,71 @@ impl Projection {
     fn project(&self, x: f64, y: f64) -> (f64, f64) {
         (x * self.right[0] + y * self.right[1], x * self.front[0] + y * self.front[1])
     }
+
+    /// The world-plane point a screen point shows (right and front are orthonormal).
+    fn unproject(&self, across: f64, up: f64) -> [f64; 2] {
+        [across * self.right[0] + up * self.front[0], across * self.right[1] + up * self.front[1]]
+    }
+}
+
+/// Where the table lies on the plot: the projection, the canvas bounds and the cells they fill.
+#[derive(Debug, Clone)]
+struct PlotGeometry {
+    projection: Projection,
+    corners: Vec<(f64, f64)>,
+    margin: f64,
+    x_bounds: [f64; 2],
+    y_bounds: [f64; 2],
+    /// The canvas inside the plot's border.
+    inner: Rect,
+}
+
+impl PlotGeometry {
+    fn new(scene: &Scene, area: Rect) -> PlotGeometry {
+        let projection = Projection::new(&scene.view);
+        let table = &scene.table;
+        let corners: Vec<(f64, f64)> = [
+            (table.min[0], table.min[1]),
+            (table.max[0], table.min[1]),
+            (table.max[0], table.max[1]),
+            (table.min[0], table.max[1]),
+        ]
+        .iter()
+        .map(|&(x, y)| projection.project(x, y))
+        .collect();
+        let margin = MARGIN * table.size()[0].max(table.size()[1]);
+        let low = [
+            corners.iter().map(|c| c.0).fold(f64::INFINITY, f64::min) - margin,
+            corners.iter().map(|c| c.1).fold(f64::INFINITY, f64::min) - margin,
+        ];
+        let high = [
+            corners.iter().map(|c| c.0).fold(f64::NEG_INFINITY, f64::max) + margin,
+            corners.iter().map(|c| c.1).fold(f64::NEG_INFINITY, f64::max) + margin,
+        ];
+        let inner = Block::bordered().inner(area);
+        let (x_bounds, y_bounds) = fit_bounds(low, high, inner.width, inner.height);
+        PlotGeometry { projection, corners, margin, x_bounds, y_bounds, inner }
+    }
+
+    /// The table point `[x, y]` (metres, world frame) under the centre of a terminal cell, or
+    /// `None` when the cell is not on the canvas.
+    fn cell_to_table(&self, column: u16, row: u16) -> Option<[f64; 2]> {
+        let inner = self.inner;
+        if !inner.contains(ratatui::layout::Position::new(column, row)) {
+            return None;
+        }
+        let across = (f64::from(column - inner.x) + 0.5) / f64::from(inner.width);
+        let down = (f64::from(row - inner.y) + 0.5) / f64::from(inner.height);
+        let x = self.x_bounds[0] + across * (self.x_bounds[1] - self.x_bounds[0]);
+        let y = self.y_bounds[1] - down * (self.y_bounds[1] - self.y_bounds[0]);
+        Some(self.projection.unproject(x, y))
+    }
+}
+
+/// The table point `[x, y]` (metres) under a terminal cell of a plot drawn in `area`, by the same
+/// mapping the plot draws with; `None` off the canvas.
+pub fn cell_to_table(scene: &Scene, area: Rect, column: u16, row: u16) -> Option<[f64; 2]> {
+    PlotGeometry::new(scene, area).cell_to_table(column, row)
 }
 
 /// Widens `[min, max]` so that a canvas of `columns` × `rows` cells (2 × 4 braille dots each) has
@@ -93,34 +161,26 @@ impl Component for ScenePlot {
         let block = Block::bordered()
             .title(format!(" {}: {} ", strings::PLOT_TITLE, scene.name))
             .title_bottom(Line::from(legend));
-        let inner = block.inner(area);
-        let projection = Projection::new(&scene.view);
-        let table = &scene.table;
-        let corners: Vec<(f64, f64)> = [
-            (table.min[0], table.min[1]),
-            (table.max[0], table.min[1]),
-            (table.max[0], table.max[1]),
-            (table.min[0], table.max[1]),
-        ]
-        .iter()
-        .map(|&(x, y)| projection.project(x, y))
-        .collect();
-        let margin = MARGIN * table.size()[0].max(table.size()[1]);
-        let low = [
-            corners.iter().map(|c| c.0).fold(f64::INFINITY, f64::min) - margin,
-            corners.iter().map(|c| c.1).fold(f64::INFINITY, f64::min) - margin,
-        ];
-        let high = [
-            corners.iter().map(|c| c.0).fold(f64::NEG_INFINITY, f64::max) + margin,
-            corners.iter().map(|c| c.1).fold(f64::NEG_INFINITY, f64::max) + margin,
-        ];
-        let (x_bounds, y_bounds) = fit_bounds(low, high, inner.width, inner.height);
+        let PlotGeometry { projection, corners, margin, x_bounds, y_bounds, .. } = PlotGeometry::new(scene, area);
         let original = match session.pending() {
             Some(proposal) => &proposal.original,
             None => &session.history.current().trajectory,
         };
         let proposal = session.pending().map(|p| &p.reshaped);
         let executed = &session.robot.executed;
+        let operator: Vec<Point3> = match session.study.interface {
+            Interface::Draw => session.draw.stroke.iter().map(|p| [p[0], p[1], 0.0]).collect(),
+            Interface::Kinesthetic => session.guide.live.clone(),
+            Interface::Nl | Interface::Prog => Vec::new(),
+        };
+        let hand = match session.study.interface {
+            Interface::Kinesthetic => session.guide.hand,
+            _ => None,
+        };
+        let ends = match session.study.interface {
+            Interface::Draw | Interface::Kinesthetic => original.start().zip(original.goal()),
+            Interface::Nl | Interface::Prog => None,
+        };
         let base = projection.project(0.0, 0.0);
         let canvas =
             Canvas::default().block(block).marker(Marker::Braille).x_bounds(x_bounds).y_bounds(y_bounds).paint(
@@ -144,6 +204,20 @@ impl Component for ScenePlot {
                     }
                     ctx.layer();
                     draw_path(ctx, &projection, executed, EXECUTED_COLOUR);
+                    if !operator.is_empty() {
+                        ctx.layer();
+                        draw_path(ctx, &projection, &operator, OPERATOR_COLOUR);
+                    }
+                    if let Some((start, goal)) = ends {
+                        for (point, mark) in [(start, strings::PLOT_START), (goal, strings::PLOT_GOAL)] {
+                            let (x, y) = projection.project(point[0], point[1]);
+                            ctx.print(x, y, Line::styled(mark, Style::new().fg(ORIGINAL_COLOUR)));
+                        }
+                    }
+                    if let Some(hand) = hand {
+                        let (x, y) = projection.project(hand[0], hand[1]);
+                        ctx.print(x, y, Line::styled(strings::PLOT_HAND, Style::new().fg(OPERATOR_COLOUR)));
+                    }
                 },
             );
         frame.render_widget(canvas, area);
@@ -162,6 +236,23 @@ mod tests {
         let per_dot_y = (y[1] - y[0]) / 40.0;
         assert!((per_dot_x - per_dot_y).abs() < 1e-12, "{per_dot_x} vs {per_dot_y}");
         assert!(x[0] <= 0.0 && x[1] >= 1.0 && y[0] <= 0.0 && y[1] >= 1.0, "the table must stay inside");
+    }
+
+    #[test]
+    fn a_cell_maps_back_to_the_table_point_drawn_there() {
+        let scene = Scene::demo();
+        let area = Rect::new(0, 0, 40, 19);
+        let geometry = PlotGeometry::new(&scene, area);
+        let inner = geometry.inner;
+        let centre = cell_to_table(&scene, area, inner.x + inner.width / 2, inner.y + inner.height / 2).unwrap();
+        let table = scene.table.centre();
+        let cell_size = (geometry.x_bounds[1] - geometry.x_bounds[0]) / f64::from(inner.width);
+        assert!((centre[0] - table[0]).abs() < 2.0 * cell_size && (centre[1] - table[1]).abs() < 2.0 * cell_size);
+        // The demo's front is +x (up on the screen), its left +y (left on the screen).
+        let up = cell_to_table(&scene, area, inner.x + inner.width / 2, inner.y + 1).unwrap();
+        let left = cell_to_table(&scene, area, inner.x + 1, inner.y + inner.height / 2).unwrap();
+        assert!(up[0] > centre[0] + 0.3 && left[1] > centre[1] + 0.3, "{up:?} {left:?}");
+        assert_eq!(cell_to_table(&scene, area, 0, 0), None, "the border is not on the canvas");
     }
 
     #[test]

@@ -10,6 +10,7 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Paragraph, Wrap};
 
 use super::Component;
+use crate::session::Interface;
 use crate::tui::boundary::Proposal;
 use crate::tui::session::{ReshapeState, Session};
 use crate::tui::strings;
@@ -28,14 +29,13 @@ fn label(text: &'static str) -> Span<'static> {
 
 fn proposal_lines(command: &str, proposal: &Proposal) -> Vec<Line<'static>> {
     let timing = &proposal.timing;
-    let mut lines = vec![
-        Line::styled(format!("\"{command}\""), Style::new().add_modifier(Modifier::BOLD)),
-        Line::from(vec![
-            label(strings::PROPOSAL_TARGET),
-            Span::styled(proposal.target.label.clone(), Style::new().fg(Color::Yellow)),
-            Span::raw(format!("  {:.2}", proposal.target.score)),
-        ]),
-    ];
+    let mut lines = vec![Line::styled(format!("\"{command}\""), Style::new().add_modifier(Modifier::BOLD))];
+    if let Some(target) = &proposal.target {
+        let mut spans =
+            vec![label(strings::PROPOSAL_TARGET), Span::styled(target.label.clone(), Style::new().fg(Color::Yellow))];
+        spans.extend(target.similarity.map(|similarity| Span::raw(format!("  {similarity:.2}"))));
+        lines.push(Line::from(spans));
+    }
     let violations = &proposal.safety.violations;
     let verdict = if violations.is_empty() {
         Span::styled(strings::SAFETY_OK, Style::new().fg(Color::Green))
@@ -48,12 +48,16 @@ fn proposal_lines(command: &str, proposal: &Proposal) -> Vec<Line<'static>> {
     );
     lines.push(Line::from(vec![
         label(strings::PROPOSAL_LATENCY),
-        Span::raw(format!(
-            "{} ms (encode {}, decode {})",
-            milliseconds(timing.total),
-            milliseconds(timing.encode),
-            milliseconds(timing.decode)
-        )),
+        Span::raw(if timing.encode.is_zero() && timing.decode.is_zero() {
+            format!("{} ms", milliseconds(timing.total))
+        } else {
+            format!(
+                "{} ms (encode {}, decode {})",
+                milliseconds(timing.total),
+                milliseconds(timing.encode),
+                milliseconds(timing.decode)
+            )
+        }),
     ]));
     let others: Vec<String> = proposal
         .similarities
@@ -69,7 +73,15 @@ fn proposal_lines(command: &str, proposal: &Proposal) -> Vec<Line<'static>> {
 impl Component for ProposalPanel {
     fn draw(&self, frame: &mut Frame, area: Rect, session: &Session) {
         let lines = match &session.reshape {
-            ReshapeState::Idle => vec![Line::styled(strings::PROPOSAL_IDLE, Style::new().fg(Color::DarkGray))],
+            ReshapeState::Idle => {
+                let idle = match session.study.interface {
+                    Interface::Nl => strings::PROPOSAL_IDLE,
+                    Interface::Prog => strings::PROPOSAL_IDLE_PROG,
+                    Interface::Draw => strings::PROPOSAL_IDLE_DRAW,
+                    Interface::Kinesthetic => strings::PROPOSAL_IDLE_GUIDE,
+                };
+                vec![Line::styled(idle, Style::new().fg(Color::DarkGray))]
+            }
             ReshapeState::Running { command, .. } => {
                 vec![Line::styled(
                     format!("{} \"{command}\"…", strings::PROPOSAL_RUNNING),

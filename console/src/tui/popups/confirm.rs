@@ -11,20 +11,21 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Clear, Paragraph, Wrap};
 
 use crate::tui::action::Action;
+use crate::tui::boundary::Target;
 use crate::tui::keys::{KeyCommand, KeyConfig};
 use crate::tui::strings;
 
 /// What the popup asks about.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Question {
-    /// The command the proposal answers.
+    /// The command (or, for the other interfaces, what the operator did).
     pub command: String,
-    /// The target object's label.
-    pub target: String,
-    /// The target's similarity.
-    pub similarity: f64,
-    /// How many safety violations block sending (0 when it may be sent).
+    /// The scene object the proposal is about, if it is about one.
+    pub target: Option<Target>,
+    /// How many safety violations the proposal has.
     pub violations: usize,
+    /// Whether the command can be edited (NL); the other interfaces offer send and reject only.
+    pub editable: bool,
 }
 
 /// The confirmation popup.
@@ -61,19 +62,23 @@ impl ConfirmPopup {
         if question.violations == 0 {
             answers.extend([key(KeyCommand::Send), Span::raw(format!(" {}  ", strings::KEY_SEND))]);
         }
-        answers.extend([
-            key(KeyCommand::Reject),
-            Span::raw(format!(" {}  ", strings::KEY_REJECT)),
-            key(KeyCommand::Edit),
-            Span::raw(format!(" {}", strings::KEY_EDIT)),
-        ]);
+        answers.extend([key(KeyCommand::Reject), Span::raw(format!(" {}  ", strings::KEY_REJECT))]);
+        if question.editable {
+            answers.extend([key(KeyCommand::Edit), Span::raw(format!(" {}", strings::KEY_EDIT))]);
+        }
         let verdict = if question.violations == 0 {
-            Line::from(vec![
-                Span::raw(format!("{} ", strings::PROPOSAL_TARGET)),
-                Span::styled(question.target.clone(), Style::new().fg(Color::Yellow)),
-                Span::raw(format!(" ({:.2}) · {} ", question.similarity, strings::PROPOSAL_SAFETY)),
-                Span::styled(strings::SAFETY_OK, Style::new().fg(Color::Green)),
-            ])
+            let mut spans = Vec::new();
+            if let Some(target) = &question.target {
+                spans.push(Span::raw(format!("{} ", strings::PROPOSAL_TARGET)));
+                spans.push(Span::styled(target.label.clone(), Style::new().fg(Color::Yellow)));
+                if let Some(similarity) = target.similarity {
+                    spans.push(Span::raw(format!(" ({similarity:.2})")));
+                }
+                spans.push(Span::raw(" · "));
+            }
+            spans.push(Span::raw(format!("{} ", strings::PROPOSAL_SAFETY)));
+            spans.push(Span::styled(strings::SAFETY_OK, Style::new().fg(Color::Green)));
+            Line::from(spans)
         } else {
             Line::styled(format!("{} {}", question.violations, strings::CONFIRM_BLOCKED), Style::new().fg(Color::Red))
         };
@@ -116,7 +121,9 @@ impl ConfirmPopup {
             Some(Action::Confirm)
         } else if self.keys.matches(KeyCommand::Reject, key) {
             Some(Action::Reject)
-        } else if self.keys.matches(KeyCommand::Edit, key) {
+        } else if self.question.as_ref().is_some_and(|question| question.editable)
+            && self.keys.matches(KeyCommand::Edit, key)
+        {
             Some(Action::EditCommand)
         } else {
             None
