@@ -11,11 +11,11 @@ use std::sync::Arc;
 use anyhow::Context;
 use reshaper::model::{ReshapeOutput, Reshaper};
 use reshaper::text::BertEncoder;
-use reshaper::{Scene, Trajectory};
+use reshaper::{Point3, Scene, Trajectory};
 use robot_link::kinematics::READY_POSE;
 use robot_link::{
-    JointTrajectory, JointVector, Obstacle, PandaKinematics, ProposalToCheck, SafetyEnvelope,
-    TimeParameterisation, Violation, Workspace, plan_cartesian_path,
+    IkError, JointTrajectory, JointVector, Obstacle, PandaKinematics, PlanError, ProposalToCheck, SafetyEnvelope,
+    TimeParameterisation, TimingError, Violation, Workspace, plan_cartesian_path,
 };
 
 /// The release checkpoint committed with the source.
@@ -88,6 +88,8 @@ pub struct SafetyReport {
     pub plan: Option<JointTrajectory>,
     /// Whether no robot state was known and the robot was assumed at rest at the path's start.
     pub assumed_robot_at_start: bool,
+    /// The points the check followed, placed on the path the operator sees.
+    checked: CheckedPath,
 }
 
 impl SafetyReport {
@@ -96,9 +98,93 @@ impl SafetyReport {
         self.violations.is_empty()
     }
 
-    /// One sentence per violation.
+    /// One sentence per violation; a place on the path is named by the displayed waypoints
+    /// (numbered from 1) and its position in metres, not by the densified points the check followed.
     pub fn messages(&self) -> Vec<String> {
-        self.violations.iter().map(ToString::to_string).collect()
+        self.violations.iter().map(|violation| self.checked.message(violation)).collect()
+    }
+}
+
+/// The densified path the safety check followed, and where its points lie on the displayed path.
+#[derive(Debug, Clone)]
+struct CheckedPath {
+    /// The points the check followed (m).
+    points: Vec<Point3>,
+    /// Cumulative arc length at each displayed waypoint (m).
+    displayed_lengths: Vec<f64>,
+}
+
+/// Two arc lengths this close (m) are the same place on the path.
+const SAME_PLACE_M: f64 = 1e-3;
+
+impl CheckedPath {
+    fn new(displayed: &Trajectory, checked: &Trajectory) -> CheckedPath {
+        CheckedPath { points: checked.waypoints().to_vec(), displayed_lengths: displayed.cumulative_lengths() }
+    }
+
+    /// Where checked point `index` lies: "at waypoint 3 of 9" or "between waypoints 4 and 5 of 9",
+    /// then its position.
+    fn place(&self, index: usize) -> String {
+        let count = self.displayed_lengths.len();
+        let total = self.displayed_lengths.last().copied().unwrap_or(0.0);
+        let last_checked = self.points.len().saturating_sub(1);
+        let position = self
+            .points
+            .get(index)
+            .map(|p| format!(", at ({:.3}, {:.3}, {:.3}) m", p[0], p[1], p[2]))
+            .unwrap_or_default();
+        // The check resamples the displayed path uniformly in arc length, ends kept.
+        let along = if last_checked == 0 { 0.0 } else { total * index.min(last_checked) as f64 / last_checked as f64 };
+        let at = self.displayed_lengths.iter().position(|length| (length - along).abs() <= SAME_PLACE_M);
+        match at {
+            Some(waypoint) => format!("at waypoint {} of {count}{position}", waypoint + 1),
+            None => {
+                let after = self.displayed_lengths.iter().rposition(|length| *length < along).unwrap_or(0);
+                format!("between waypoints {} and {} of {count}{position}", after + 1, after + 2)
+            }
+        }
+    }
+
+    /// The violation's sentence, its places named on the displayed path.
+    fn message(&self, violation: &Violation) -> String {
+        match violation {
+            Violation::OutsideTableArea { first_index, area, .. } => format!(
+                "the path leaves the table area {}; table x {:.2}..{:.2}, y {:.2}..{:.2} m",
+                self.place(*first_index),
+                area.x[0],
+                area.x[1],
+                area.y[0],
+                area.y[1]
+            ),
+            Violation::OutsideHeightBand { first_index, min, max, .. } => {
+                format!("the path leaves the height band {}; allowed z {min:.3}..{max:.3} m", self.place(*first_index))
+            }
+            Violation::TooCloseToObject { object, distance, required, closest_index } => format!(
+                "path passes {distance:.3} m from the centre of '{object}' {}; needs at least {required:.3} m",
+                self.place(*closest_index)
+            ),
+            Violation::PlanningFailed(PlanError::Ik(IkError::Unreachable {
+                index,
+                position_error_mm,
+                orientation_error_deg,
+                ..
+            })) => format!(
+                "no joint trajectory: the path is not reachable {}: residual {position_error_mm:.2} mm, \
+                 {orientation_error_deg:.2}°",
+                self.place(*index)
+            ),
+            Violation::PlanningFailed(PlanError::Ik(IkError::JointJump { index, joint, jump, threshold })) => format!(
+                "no joint trajectory: joint {joint} jumps {jump:.3} rad {} (threshold {threshold:.3} rad)",
+                self.place(*index)
+            ),
+            Violation::PlanningFailed(PlanError::Ik(IkError::NonFinite { point, .. })) => {
+                format!("no joint trajectory: the path has a non-finite coordinate: {point:?}")
+            }
+            Violation::PlanningFailed(PlanError::Timing(TimingError::NoMotion(_))) => {
+                "no joint trajectory: the path does not move any joint".to_string()
+            }
+            other => other.to_string(),
+        }
     }
 }
 
@@ -138,8 +224,8 @@ impl SafetyChecker {
         }
     }
 
-    /// Plans `proposed` (followed at 2 cm steps) from the robot's joints and names every violation. The start and goal
-    /// must stay those of `original`. Without a robot state the robot is assumed at rest at the
+    /// Plans `proposed` (followed at 2 cm steps) from the robot's joints and names every
+    /// violation. The start and goal must stay those of `original`. Without a robot state the robot is assumed at rest at the
     /// path's start (and the report says so).
     pub fn check(
         &self,
@@ -176,7 +262,12 @@ impl SafetyChecker {
             plan: &plan,
             robot_joints: robot.as_ref(),
         });
-        SafetyReport { violations, plan: plan.ok(), assumed_robot_at_start: assumed }
+        SafetyReport {
+            violations,
+            plan: plan.ok(),
+            assumed_robot_at_start: assumed,
+            checked: CheckedPath::new(proposed, &dense),
+        }
     }
 }
 
@@ -217,5 +308,42 @@ pub fn original_trajectory(scene: &Scene) -> anyhow::Result<Trajectory> {
         Some(trajectory) => Ok(trajectory.clone()),
         None => reshaper::data::plan_route(scene)
             .with_context(|| format!("planning the original path of scene '{}'", scene.name)),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_checked_point_is_named_by_the_displayed_waypoints_around_it() {
+        let displayed = Trajectory::new(vec![[0.0, 0.0, 0.2], [0.1, 0.0, 0.2], [0.3, 0.0, 0.2]]);
+        let checked = CheckedPath::new(&displayed, &displayed.resample(16));
+        assert_eq!(checked.place(0), "at waypoint 1 of 3, at (0.000, 0.000, 0.200) m");
+        assert_eq!(checked.place(5), "at waypoint 2 of 3, at (0.100, 0.000, 0.200) m");
+        assert_eq!(checked.place(8), "between waypoints 2 and 3 of 3, at (0.160, 0.000, 0.200) m");
+        assert_eq!(checked.place(15), "at waypoint 3 of 3, at (0.300, 0.000, 0.200) m");
+    }
+
+    #[test]
+    fn a_path_through_an_object_names_the_displayed_waypoints_not_the_densified_ones() {
+        let scene = Scene::demo();
+        let original = original_trajectory(&scene).unwrap();
+        let glasses = scene.objects.iter().find(|object| object.label == "crystal glasses").unwrap();
+        let mut waypoints = original.waypoints().to_vec();
+        waypoints[4] = [glasses.position[0], glasses.position[1], waypoints[4][2]];
+        let report = SafetyChecker::for_scene(&scene).check(&original, &Trajectory::new(waypoints), None);
+        let messages = report.messages();
+        let too_close = messages
+            .iter()
+            .find(|message| message.contains("'crystal glasses'"))
+            .unwrap_or_else(|| panic!("no clearance violation: {messages:?}"));
+        assert!(
+            ["at waypoint 5 of 9", "between waypoints 4 and 5 of 9", "between waypoints 5 and 6 of 9"]
+                .iter()
+                .any(|place| too_close.contains(place)),
+            "{too_close}"
+        );
+        assert!(!messages.iter().any(|message| message.contains('#')), "{messages:?}");
     }
 }

@@ -1,5 +1,6 @@
 //! Helpers for the end-to-end tests in `tests/tests/`: they drive the built `sayshape` binary.
 
+use std::ffi::OsStr;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -32,7 +33,7 @@ pub fn sayshape() -> Command {
 
 /// Runs `command` and returns its output, panicking with both streams if it fails.
 pub fn run_ok(command: &mut Command) -> Output {
-    let output = command.output().expect("sayshape starts");
+    let output = command.output().unwrap_or_else(|error| panic!("{command:?} does not start: {error}"));
     assert!(
         output.status.success(),
         "{command:?} failed ({})\nstdout:\n{}\nstderr:\n{}",
@@ -81,4 +82,25 @@ pub fn replay_script(script: &str, out: &Path) -> String {
 /// The JSON study table of the session logs in `sessions` (`sayshape study export --format json`).
 pub fn export_study_json(sessions: &Path) -> Vec<u8> {
     run_ok(sayshape().args(["study", "export", "--format", "json", "--sessions"]).arg(sessions)).stdout
+}
+
+/// Runs the stock Rerun CLI (usage analytics off; `python3 -m pip install rerun-sdk==0.36.3`)
+/// and returns its standard output, panicking with both streams when it fails.
+fn rerun(args: &[&OsStr]) -> String {
+    let output = run_ok(Command::new("rerun").args(args).env("CI", "1"));
+    String::from_utf8_lossy(&output.stdout).into_owned()
+}
+
+/// Checks the Rerun recording `rrd` with the stock CLI (`rerun rrd verify`) and that
+/// `rerun rrd print` lists every one of `entities`; panics naming the first one missing.
+pub fn assert_recording_holds(rrd: &Path, entities: &[&str]) {
+    rerun(&["rrd".as_ref(), "verify".as_ref(), rrd.as_os_str()]);
+    let contents = rerun(&["rrd".as_ref(), "print".as_ref(), rrd.as_os_str()]);
+    for entity in entities {
+        assert!(
+            contents.contains(&format!("/{entity}")),
+            "{entity} is missing from the recording {}:\n{contents}",
+            rrd.display()
+        );
+    }
 }

@@ -6,29 +6,10 @@
 //! `pipeline::DEFAULT_CHECKPOINT`); without it `sayshape run` stops with a clear error and the
 //! replay test fails saying so.
 
-use std::process::Command;
-
 use robot_link::isolation;
-use sayshape_e2e::{export_study_json, files_with_extension, replay_script, run_err, sayshape};
+use sayshape_e2e::{assert_recording_holds, export_study_json, files_with_extension, replay_script, run_err, sayshape};
 
 const BARTENDER_NL: &str = "recordings/scripts/bartender_nl.toml";
-
-/// Runs the Rerun CLI (usage analytics off) and returns its standard output.
-fn rerun(args: &[&std::ffi::OsStr]) -> String {
-    let output = Command::new("rerun")
-        .args(args)
-        .env("CI", "1")
-        .output()
-        .expect("the Rerun CLI `rerun` is on PATH (python3 -m pip install rerun-sdk==0.36.3)");
-    assert!(
-        output.status.success(),
-        "rerun {args:?} failed ({}):\n{}\n{}",
-        output.status,
-        String::from_utf8_lossy(&output.stdout),
-        String::from_utf8_lossy(&output.stderr)
-    );
-    String::from_utf8_lossy(&output.stdout).into_owned()
-}
 
 #[test]
 fn the_bartender_script_replays_on_sim_panda_into_the_paper_table_and_a_valid_recording() {
@@ -53,25 +34,23 @@ fn the_bartender_script_replays_on_sim_panda_into_the_paper_table_and_a_valid_re
 
     let recordings = files_with_extension(out.path(), "rrd");
     assert_eq!(recordings.len(), 1, "{recordings:?}");
-    let rrd = recordings[0].as_os_str();
-    rerun(&["rrd".as_ref(), "verify".as_ref(), rrd]);
-    let contents = rerun(&["rrd".as_ref(), "print".as_ref(), rrd]);
-    for entity in [
-        "world/table",
-        "world/objects",
-        "world/paths/original",
-        "world/paths/proposal",
-        "world/paths/executed",
-        "log/commands",
-        "log/transcripts",
-        "log/safety",
-        "log/operator",
-        "log/robot",
-        "log/study",
-        "latency/reshape/total_ms",
-    ] {
-        assert!(contents.contains(&format!("/{entity}")), "{entity} is missing from the recording:\n{contents}");
-    }
+    assert_recording_holds(
+        &recordings[0],
+        &[
+            "world/table",
+            "world/objects",
+            "world/paths/original",
+            "world/paths/proposal",
+            "world/paths/executed",
+            "log/commands",
+            "log/transcripts",
+            "log/safety",
+            "log/operator",
+            "log/robot",
+            "log/study",
+            "latency/reshape/total_ms",
+        ],
+    );
 }
 
 #[test]

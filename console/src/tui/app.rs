@@ -14,7 +14,7 @@ use ratatui::layout::{Constraint, Layout, Rect};
 use reshaper::{Scene, Trajectory};
 
 use super::action::{Action, Effect, TrialResult};
-use super::boundary::{ExecuteRequest, ExecutionId, ManualInput, PlanRequest, RequestId, ReshapeRequest};
+use super::boundary::{ExecuteRequest, ExecutionId, ManualInput, Outcome, PlanRequest, RequestId, ReshapeRequest};
 use super::components::Component;
 use super::components::command_line::CommandLine;
 use super::components::drawing::DrawPanel;
@@ -310,7 +310,7 @@ impl App {
                     self.confirm.ask(Question {
                         command: command.clone(),
                         target: proposal.target.clone(),
-                        violations: proposal.safety.violations.len(),
+                        violations: proposal.safety.violations.clone(),
                         editable: self.session.study.interface == Interface::Nl,
                     });
                     self.session.reshape = ReshapeState::Proposed { command, proposal: Box::new(proposal) };
@@ -350,7 +350,18 @@ impl App {
                 let robot = &mut self.session.robot;
                 if robot.running.as_ref().is_some_and(|running| running.id == id) {
                     robot.running = None;
+                    let succeeded = matches!(outcome, Outcome::Succeeded { .. });
                     robot.last_outcome = Some(outcome);
+                    if succeeded {
+                        let success = self.keys.keys_of(KeyCommand::MarkSuccess);
+                        let failure = self.keys.keys_of(KeyCommand::MarkFailure);
+                        self.set_status(&format!(
+                            "{} {success} {} / {failure} {}",
+                            strings::STATUS_EXECUTED,
+                            strings::KEY_MARK_SUCCESS,
+                            strings::KEY_MARK_FAILURE
+                        ));
+                    }
                 }
                 None
             }
@@ -462,7 +473,8 @@ impl App {
         let guide = &mut self.session.guide;
         guide.recording = true;
         guide.live.clear();
-        self.set_status(strings::STATUS_RECORDING);
+        let stop = self.keys.keys_of(KeyCommand::ToggleRecording);
+        self.set_status(&format!("{} {stop}", strings::STATUS_RECORDING));
         Some(Effect::StartRecording)
     }
 

@@ -65,6 +65,8 @@ pub const PROPOSAL_FAILED: &str = "could not reshape";
 pub const PROPOSAL_TARGET: &str = "target";
 /// Label of the latency line.
 pub const PROPOSAL_LATENCY: &str = "latency";
+/// A latency under one millisecond.
+pub const LATENCY_UNDER_1_MS: &str = "< 1 ms";
 /// Label of the safety line.
 pub const PROPOSAL_SAFETY: &str = "safety";
 /// Safety verdict: no violation.
@@ -74,6 +76,8 @@ pub const SAFETY_VIOLATIONS: &str = "violation(s)";
 /// Label of the per-object similarities.
 pub const PROPOSAL_SIMILARITIES: &str = "objects";
 
+/// Ends a line cut to fit its panel.
+pub const ELLIPSIS: &str = "…";
 /// Title of the history panel.
 pub const HISTORY_TITLE: &str = "Accepted paths";
 /// The scene's own path in the history.
@@ -116,12 +120,14 @@ pub const TRIAL_FAILURE: &str = "failure";
 /// Title of the confirmation popup.
 pub const CONFIRM_TITLE: &str = "Send this path to the robot?";
 /// Shown when safety violations block sending, after their count.
-pub const CONFIRM_BLOCKED: &str = "safety violation(s): sending is blocked (see Proposal)";
+pub const CONFIRM_BLOCKED: &str = "safety violation(s): sending is blocked";
 
 /// Status: a command was empty.
 pub const STATUS_EMPTY_COMMAND: &str = "nothing to reshape: the command is empty";
 /// Status: the proposal was sent.
 pub const STATUS_SENT: &str = "sent to the robot; the proposal is the new original";
+/// Status: the robot followed the path, before the trial-marking keys.
+pub const STATUS_EXECUTED: &str = "done: correct again, or";
 /// Status: the proposal was rejected.
 pub const STATUS_REJECTED: &str = "rejected: the original is unchanged";
 /// Status: edit the command.
@@ -215,8 +221,8 @@ pub const GUIDE_RECORDING: &str = "● recording /joint_states";
 pub const GUIDE_HAND: &str = "hand";
 /// Kinesthetic: the command text of a guided proposal, before its sample count.
 pub const GUIDED_PATH: &str = "guided path";
-/// Status: recording started.
-pub const STATUS_RECORDING: &str = "recording: push the arm along the new path, then press the record key";
+/// Status: recording started, before the record key.
+pub const STATUS_RECORDING: &str = "recording: push the arm along the new path to G, then stop with";
 /// Status: recording stopped, the path is being made.
 pub const STATUS_RECORDED: &str = "recording stopped: making the proposal";
 /// Status: stop recording before something else.

@@ -24,8 +24,10 @@ use super::session::{ReshapeState, SpeechState, StudyLabels};
 use super::strings;
 use crate::session::Interface;
 
-const VIOLATIONS: [&str; 2] =
-    ["waypoint 4 is 0.004 m from 'crystal glasses' (needs 0.02 m)", "waypoint 6 is 0.64 m high, above the 0.60 m band"];
+const VIOLATIONS: [&str; 2] = [
+    "path passes 0.004 m from the centre of 'crystal glasses' between waypoints 4 and 5 of 9, at (0.390, -0.050, 0.250) m; needs at least 0.070 m",
+    "the path leaves the height band at waypoint 6 of 9, at (0.400, 0.100, 0.640) m; allowed z 0.050..0.600 m",
+];
 
 fn demo_path() -> Trajectory {
     Scene::demo().trajectory().expect("the demo gives waypoints").clone()
@@ -246,6 +248,26 @@ fn snapshot_prog_weights_with_the_distance_selected() {
         harness.press(KeyCode::Right);
     }
     insta::assert_snapshot!("prog_80x24", harness.screen(80, 24));
+    insta::assert_snapshot!("prog_160x48", harness.screen(160, 48));
+}
+
+#[test]
+fn snapshot_prog_proposal_with_its_sub_millisecond_latency() {
+    let mut harness = Harness::for_interface(Interface::Prog);
+    harness.press(KeyCode::Tab);
+    harness.press(KeyCode::Right);
+    harness.press(KeyCode::Enter);
+    let request = harness.last_plan();
+    let proposal = Proposal {
+        target: Some(Target { label: "wine bottle".into(), similarity: None }),
+        similarities: Vec::new(),
+        timing: ReshapeTiming { encode: Duration::ZERO, decode: Duration::ZERO, total: Duration::from_micros(300) },
+        ..proposal_from(&request.original, &[])
+    };
+    harness.apply(Action::ProposalReady(request.id, proposal));
+    let screen = harness.screen(160, 48);
+    assert!(screen.contains(&format!("latency  {}", strings::LATENCY_UNDER_1_MS)), "{screen}");
+    insta::assert_snapshot!("prog_proposal_160x48", screen);
 }
 
 #[test]
@@ -292,6 +314,7 @@ fn snapshot_draw_while_a_stroke_is_drawn() {
     let mut harness = Harness::for_interface(Interface::Draw);
     draw_stroke(&mut harness);
     insta::assert_snapshot!("draw_80x24", harness.screen(80, 24));
+    insta::assert_snapshot!("draw_160x48", harness.screen(160, 48));
 }
 
 #[test]
@@ -328,6 +351,16 @@ fn snapshot_kinesthetic_while_recording() {
         harness.apply(Action::GuideSample(*point));
     }
     insta::assert_snapshot!("kinesthetic_80x24", harness.screen(80, 24));
+    insta::assert_snapshot!("kinesthetic_160x48", harness.screen(160, 48));
+}
+
+#[test]
+fn the_recording_status_names_the_key_that_stops_it() {
+    let mut harness = Harness::for_interface(Interface::Kinesthetic);
+    harness.press(KeyCode::Char(' '));
+    let status = harness.app.session().status.clone().unwrap_or_default();
+    assert_eq!(status, format!("{} Space", strings::STATUS_RECORDING));
+    assert!(harness.screen(80, 24).contains(&status), "the status fits an 80-column screen");
 }
 
 #[test]
@@ -530,6 +563,34 @@ fn undo_drops_an_answer_computed_for_the_old_original() {
     harness.ctrl('z');
     harness.apply(Action::ProposalReady(in_flight.id, proposal_from(&in_flight.original, &[])));
     assert!(!harness.app.is_confirming());
+}
+
+#[test]
+fn after_a_successful_execution_the_status_names_the_trial_keys() {
+    let mut harness = Harness::new();
+    harness.propose("stay further away from the glasses", &[]);
+    harness.press(KeyCode::Enter);
+    let sent = harness.last_execution();
+    harness.apply(Action::Outcome(sent.id, Outcome::Succeeded { duration: Duration::from_secs(3) }));
+    let expected = format!(
+        "{} Ctrl-S {} / Ctrl-F {}",
+        strings::STATUS_EXECUTED,
+        strings::KEY_MARK_SUCCESS,
+        strings::KEY_MARK_FAILURE
+    );
+    assert_eq!(harness.app.session().status.as_deref(), Some(expected.as_str()));
+    assert!(harness.screen(80, 24).contains(&expected), "the status fits an 80-column screen");
+}
+
+#[test]
+fn a_long_accepted_command_ends_in_an_ellipsis_in_the_history() {
+    let mut harness = Harness::new();
+    let command = "stay much further away from the crystal glasses on the left";
+    harness.propose(command, &[]);
+    harness.press(KeyCode::Enter);
+    let screen = harness.screen(80, 24);
+    assert!(screen.contains(&format!("▶ 1 \"stay much further away from the {}", strings::ELLIPSIS)), "{screen}");
+    assert!(!screen.contains(command));
 }
 
 #[test]

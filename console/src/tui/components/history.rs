@@ -28,10 +28,21 @@ impl HistoryPanel {
     }
 }
 
+/// `text` cut to `width` characters, its end replaced by an ellipsis when it was cut.
+fn fit(text: String, width: usize) -> String {
+    if text.chars().count() <= width {
+        return text;
+    }
+    let kept: String = text.chars().take(width.saturating_sub(1)).collect();
+    format!("{kept}{}", strings::ELLIPSIS)
+}
+
 impl Component for HistoryPanel {
     fn draw(&self, frame: &mut Frame, area: Rect, session: &Session) {
         let history = &session.history;
         let current = history.current_index();
+        let block = Block::bordered().title(format!(" {} ", strings::HISTORY_TITLE));
+        let width = usize::from(block.inner(area).width);
         let lines: Vec<Line> = history
             .entries()
             .iter()
@@ -45,10 +56,9 @@ impl Component for HistoryPanel {
                     std::cmp::Ordering::Less => Style::new(),
                     std::cmp::Ordering::Greater => Style::new().fg(Color::DarkGray),
                 };
-                Line::styled(format!("{marker} {index} {name}"), style)
+                Line::styled(fit(format!("{marker} {index} {name}"), width), style)
             })
             .collect();
-        let block = Block::bordered().title(format!(" {} ", strings::HISTORY_TITLE));
         let rows = usize::from(block.inner(area).height);
         let first_shown = (current + 1).saturating_sub(rows).min(lines.len().saturating_sub(rows));
         let shown: Vec<Line> = lines.into_iter().skip(first_shown).collect();

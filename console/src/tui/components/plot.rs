@@ -134,6 +134,30 @@ fn fit_bounds(min: [f64; 2], max: [f64; 2], columns: u16, rows: u16) -> ([f64; 2
     (bounds(0), bounds(1))
 }
 
+/// Canvas coordinates at which a label lands on the braille cell that draws the point `(x, y)`:
+/// the canvas places labels on a coarser grid than its dots, up to a cell away from them.
+fn on_dot_cell(x: f64, y: f64, x_bounds: [f64; 2], y_bounds: [f64; 2], inner: Rect) -> (f64, f64) {
+    let (columns, rows) = (f64::from(inner.width), f64::from(inner.height));
+    let (width, height) = (x_bounds[1] - x_bounds[0], y_bounds[1] - y_bounds[0]);
+    if columns < 2.0 || rows < 2.0 || width <= 0.0 || height <= 0.0 {
+        return (x, y);
+    }
+    let column = (((x - x_bounds[0]) * (2.0 * columns - 1.0) / width).round() / 2.0).floor();
+    let row = (((y_bounds[1] - y) * (4.0 * rows - 1.0) / height).round() / 4.0).floor();
+    let across = ((column + 0.25) / (columns - 1.0)).min(1.0);
+    let down = ((row + 0.25) / (rows - 1.0)).min(1.0);
+    (x_bounds[0] + across * width, y_bounds[1] - down * height)
+}
+
+/// Where an object's label starts: one cell right of its circle, or one cell left of it when
+/// the label would run over the table's right edge and fits on the left.
+fn label_column(centre: f64, radius: f64, label: &str, cell_width: f64, table_x: [f64; 2]) -> f64 {
+    let length = label.chars().count() as f64 * cell_width;
+    let right = centre + radius + cell_width;
+    let left = centre - radius - cell_width - length;
+    if right + length > table_x[1] && left >= table_x[0] { left } else { right }
+}
+
 fn draw_path(ctx: &mut Context, projection: &Projection, points: &[Point3], colour: Color) {
     for pair in points.windows(2) {
         let (x1, y1) = projection.project(pair[0][0], pair[0][1]);
@@ -161,7 +185,12 @@ impl Component for ScenePlot {
         let block = Block::bordered()
             .title(format!(" {}: {} ", strings::PLOT_TITLE, scene.name))
             .title_bottom(Line::from(legend));
-        let PlotGeometry { projection, corners, margin, x_bounds, y_bounds, .. } = PlotGeometry::new(scene, area);
+        let PlotGeometry { projection, corners, margin, x_bounds, y_bounds, inner } = PlotGeometry::new(scene, area);
+        let cell_width = (x_bounds[1] - x_bounds[0]) / f64::from(inner.width.max(1));
+        let table_x = [
+            corners.iter().map(|c| c.0).fold(f64::INFINITY, f64::min),
+            corners.iter().map(|c| c.0).fold(f64::NEG_INFINITY, f64::max),
+        ];
         let original = match session.pending() {
             Some(proposal) => &proposal.original,
             None => &session.history.current().trajectory,
@@ -182,6 +211,7 @@ impl Component for ScenePlot {
             Interface::Nl | Interface::Prog => None,
         };
         let base = projection.project(0.0, 0.0);
+        let on_cell = move |(x, y): (f64, f64)| on_dot_cell(x, y, x_bounds, y_bounds, inner);
         let canvas =
             Canvas::default().block(block).marker(Marker::Braille).x_bounds(x_bounds).y_bounds(y_bounds).paint(
                 move |ctx| {
@@ -194,7 +224,9 @@ impl Component for ScenePlot {
                     for object in &scene.objects {
                         let (x, y) = projection.project(object.position[0], object.position[1]);
                         ctx.draw(&Circle::new(x, y, object.radius, OBJECT_COLOUR));
-                        ctx.print(x + object.radius, y, Line::styled(object.label.clone(), OBJECT_COLOUR));
+                        let label_x = label_column(x, object.radius, &object.label, cell_width, table_x);
+                        let (label_x, label_y) = on_cell((label_x, y));
+                        ctx.print(label_x, label_y, Line::styled(object.label.clone(), OBJECT_COLOUR));
                     }
                     ctx.layer();
                     draw_path(ctx, &projection, original.waypoints(), ORIGINAL_COLOUR);
@@ -210,12 +242,12 @@ impl Component for ScenePlot {
                     }
                     if let Some((start, goal)) = ends {
                         for (point, mark) in [(start, strings::PLOT_START), (goal, strings::PLOT_GOAL)] {
-                            let (x, y) = projection.project(point[0], point[1]);
+                            let (x, y) = on_cell(projection.project(point[0], point[1]));
                             ctx.print(x, y, Line::styled(mark, Style::new().fg(ORIGINAL_COLOUR)));
                         }
                     }
                     if let Some(hand) = hand {
-                        let (x, y) = projection.project(hand[0], hand[1]);
+                        let (x, y) = on_cell(projection.project(hand[0], hand[1]));
                         ctx.print(x, y, Line::styled(strings::PLOT_HAND, Style::new().fg(OPERATOR_COLOUR)));
                     }
                 },

@@ -48,7 +48,9 @@ fn proposal_lines(command: &str, proposal: &Proposal) -> Vec<Line<'static>> {
     );
     lines.push(Line::from(vec![
         label(strings::PROPOSAL_LATENCY),
-        Span::raw(if timing.encode.is_zero() && timing.decode.is_zero() {
+        Span::raw(if timing.total < Duration::from_millis(1) {
+            strings::LATENCY_UNDER_1_MS.to_string()
+        } else if timing.encode.is_zero() && timing.decode.is_zero() {
             format!("{} ms", milliseconds(timing.total))
         } else {
             format!(
@@ -62,7 +64,8 @@ fn proposal_lines(command: &str, proposal: &Proposal) -> Vec<Line<'static>> {
     let others: Vec<String> = proposal
         .similarities
         .iter()
-        .map(|similarity| format!("{} {:.2}", similarity.label, similarity.score))
+        // No-break spaces inside an entry, so a narrow panel wraps between objects, not inside one.
+        .map(|similarity| format!("{}\u{a0}{:.2}", similarity.label.replace(' ', "\u{a0}"), similarity.score))
         .collect();
     if !others.is_empty() {
         lines.push(Line::from(vec![label(strings::PROPOSAL_SIMILARITIES), Span::raw(others.join(" · "))]));

@@ -22,8 +22,8 @@ pub struct Question {
     pub command: String,
     /// The scene object the proposal is about, if it is about one.
     pub target: Option<Target>,
-    /// How many safety violations the proposal has.
-    pub violations: usize,
+    /// The proposal's safety violations, one sentence each; empty when it may be sent.
+    pub violations: Vec<String>,
     /// Whether the command can be edited (NL); the other interfaces offer send and reject only.
     pub editable: bool,
 }
@@ -59,14 +59,14 @@ impl ConfirmPopup {
     fn lines(&self, question: &Question) -> Vec<Line<'static>> {
         let key = |command| Span::styled(self.keys.keys_of(command), Style::new().fg(Color::Black).bg(Color::Gray));
         let mut answers = Vec::new();
-        if question.violations == 0 {
+        if question.violations.is_empty() {
             answers.extend([key(KeyCommand::Send), Span::raw(format!(" {}  ", strings::KEY_SEND))]);
         }
         answers.extend([key(KeyCommand::Reject), Span::raw(format!(" {}  ", strings::KEY_REJECT))]);
         if question.editable {
             answers.extend([key(KeyCommand::Edit), Span::raw(format!(" {}", strings::KEY_EDIT))]);
         }
-        let verdict = if question.violations == 0 {
+        let verdict = if question.violations.is_empty() {
             let mut spans = Vec::new();
             if let Some(target) = &question.target {
                 spans.push(Span::raw(format!("{} ", strings::PROPOSAL_TARGET)));
@@ -80,13 +80,19 @@ impl ConfirmPopup {
             spans.push(Span::styled(strings::SAFETY_OK, Style::new().fg(Color::Green)));
             Line::from(spans)
         } else {
-            Line::styled(format!("{} {}", question.violations, strings::CONFIRM_BLOCKED), Style::new().fg(Color::Red))
+            let count = question.violations.len();
+            Line::styled(format!("{count} {}", strings::CONFIRM_BLOCKED), Style::new().fg(Color::Red))
         };
-        vec![
-            Line::styled(format!("\"{}\"", question.command), Style::new().add_modifier(Modifier::BOLD)),
-            verdict,
-            Line::from(answers),
-        ]
+        let mut lines =
+            vec![Line::styled(format!("\"{}\"", question.command), Style::new().add_modifier(Modifier::BOLD)), verdict];
+        lines.extend(
+            question
+                .violations
+                .iter()
+                .map(|violation| Line::styled(format!("✗ {violation}"), Style::new().fg(Color::Red))),
+        );
+        lines.push(Line::from(answers));
+        lines
     }
 
     /// Where the popup goes: centred at the bottom of `over`, as tall as its wrapped text.
@@ -108,7 +114,7 @@ impl ConfirmPopup {
         let Some(question) = &self.question else { return };
         let lines = self.lines(question);
         let area = Self::area(&lines, over);
-        let border = if question.violations == 0 { Color::Magenta } else { Color::Red };
+        let border = if question.violations.is_empty() { Color::Magenta } else { Color::Red };
         let block =
             Block::bordered().title(format!(" {} ", strings::CONFIRM_TITLE)).border_style(Style::new().fg(border));
         frame.render_widget(Clear, area);
@@ -128,5 +134,40 @@ impl ConfirmPopup {
         } else {
             None
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn question(violations: &[&str]) -> Question {
+        Question {
+            command: "closer to the glasses".into(),
+            target: None,
+            violations: violations.iter().map(ToString::to_string).collect(),
+            editable: true,
+        }
+    }
+
+    fn text(question: &Question) -> Vec<String> {
+        ConfirmPopup::new(Arc::new(KeyConfig::default())).lines(question).iter().map(ToString::to_string).collect()
+    }
+
+    #[test]
+    fn a_blocked_question_lists_each_violation_and_offers_no_send_key() {
+        let violations = ["path passes 0.004 m from 'glasses' at waypoint 5 of 9", "the path leaves the table area"];
+        let lines = text(&question(&violations));
+        for violation in violations {
+            assert!(lines.contains(&format!("✗ {violation}")), "{violation}: {lines:?}");
+        }
+        assert!(lines.iter().all(|line| !line.contains(strings::KEY_SEND)), "{lines:?}");
+    }
+
+    #[test]
+    fn a_safe_question_lists_no_violation_and_offers_the_send_key() {
+        let lines = text(&question(&[]));
+        assert!(lines.iter().all(|line| !line.starts_with('✗')), "{lines:?}");
+        assert!(lines.iter().any(|line| line.contains(strings::KEY_SEND)), "{lines:?}");
     }
 }
