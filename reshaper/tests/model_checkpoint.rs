@@ -35,7 +35,6 @@ fn demo_with_planned_route() -> (Scene, Trajectory) {
 }
 
 #[test]
-#[ignore = "the release checkpoint does not yet move the demo path the way distance commands say (issue 5)"]
 fn further_command_increases_clearance_to_the_glasses_on_the_demo_scene() {
     let (scene, original) = demo_with_planned_route();
     let output = reshaper().reshape(&scene, &original, "stay further away from the glasses").unwrap();
@@ -45,7 +44,6 @@ fn further_command_increases_clearance_to_the_glasses_on_the_demo_scene() {
 }
 
 #[test]
-#[ignore = "the release checkpoint does not yet move the demo path the way distance commands say (issue 5)"]
 fn closer_command_decreases_clearance_to_the_glasses_without_touching_them() {
     let (scene, original) = demo_with_planned_route();
     let output = reshaper().reshape(&scene, &original, "get closer to the glasses").unwrap();

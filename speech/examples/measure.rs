@@ -6,7 +6,7 @@
 use std::path::PathBuf;
 
 use speech::evaluation::{RecordingSet, evaluate};
-use speech::{EncoderWindow, Transcriber, TranscriberOptions};
+use speech::{Decoding, EncoderWindow, Transcriber, TranscriberOptions};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut arguments: Vec<String> = std::env::args().skip(1).collect();
@@ -22,18 +22,26 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     let plain = TranscriberOptions::plain();
     let mut configurations = vec![("plain whisper, full window".to_string(), plain.clone())];
-    for padding in [64, 256] {
+    for padding in [128, 256, 384, 512] {
         configurations.push((
             format!("fit window +{padding}"),
             TranscriberOptions { window: EncoderWindow::FitToClip { padding }, ..plain.clone() },
         ));
     }
-    let best_window = TranscriberOptions::default().window;
-    let windowed = TranscriberOptions { window: best_window, ..plain.clone() };
+    let defaults = TranscriberOptions::default();
+    let windowed = TranscriberOptions { window: defaults.window, ..plain.clone() };
     configurations.push(("default window + command prompt".into(), TranscriberOptions { command_prompt: true, ..windowed.clone() }));
     configurations.push(("default window + scene prompt".into(), TranscriberOptions { scene_prompt: true, ..windowed.clone() }));
     configurations.push(("default window + snapping".into(), TranscriberOptions { snap_to_scene: true, ..windowed.clone() }));
-    configurations.push(("defaults".into(), TranscriberOptions::default()));
+    configurations.push(("default window + verb correction".into(), TranscriberOptions { correct_verbs: true, ..windowed.clone() }));
+    configurations.push(("defaults, no temperature fallback".into(), TranscriberOptions { temperature_fallback: false, ..defaults.clone() }));
+    for beam_size in [2, 3, 5] {
+        configurations.push((
+            format!("defaults, beam search {beam_size}"),
+            TranscriberOptions { decoding: Decoding::BeamSearch { beam_size }, ..defaults.clone() },
+        ));
+    }
+    configurations.push(("defaults".into(), defaults));
 
     println!("{:<36} {:>7} {:>8} {:>9}", "configuration", "WER %", "target %", "mean ms");
     for (name, options) in configurations {

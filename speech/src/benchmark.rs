@@ -6,7 +6,7 @@ use std::time::Instant;
 use serde::Serialize;
 
 use crate::evaluation::RecordingSet;
-use crate::transcriber::{Transcriber, bare_params};
+use crate::transcriber::{Transcriber, bare_params, new_state};
 use crate::{SpeechError, WHISPER_SAMPLE_RATE};
 
 /// Timings of one clip, best of the repeats.
@@ -50,7 +50,16 @@ pub struct BenchmarkReport {
     pub transcriber: LatencySummary,
     /// Summary for bare whisper-rs.
     pub bare_whisper: LatencySummary,
+    /// Clips of [`THREE_SECONDS`] (the goal is ≤ 0.4 s for a 3 s command).
+    pub three_second_clips: usize,
+    /// Summary for the transcriber on those clips.
+    pub transcriber_three_seconds: LatencySummary,
+    /// Summary for bare whisper-rs on those clips.
+    pub bare_whisper_three_seconds: LatencySummary,
 }
+
+/// Recording lengths, in seconds, that count as a 3 s command.
+pub const THREE_SECONDS: std::ops::RangeInclusive<f64> = 2.5..=3.5;
 
 fn summarise(latencies_ms: &[f64], audio_seconds: f64) -> LatencySummary {
     let mut sorted = latencies_ms.to_vec();
@@ -82,10 +91,7 @@ pub fn compare_with_bare_whisper(
 ) -> Result<BenchmarkReport, SpeechError> {
     let repeats = repeats.max(1);
     let threads = transcriber.options().threads;
-    let mut bare_state = transcriber
-        .context()
-        .create_state()
-        .map_err(|error| SpeechError::Whisper { detail: format!("cannot create a decoding state: {error}") })?;
+    let mut bare_state = new_state(transcriber.context())?;
     let mut clips = Vec::with_capacity(set.clips.len());
     for clip in &set.clips {
         let samples = crate::audio::load_wav(&set.path(clip))?;
@@ -113,14 +119,26 @@ pub fn compare_with_bare_whisper(
             bare_ms,
         });
     }
-    let audio: f64 = clips.iter().map(|clip| clip.audio_seconds).sum();
-    let ours: Vec<f64> = clips.iter().map(|clip| clip.transcriber_ms).collect();
-    let bare: Vec<f64> = clips.iter().map(|clip| clip.bare_ms).collect();
+    let three_seconds: Vec<ClipTiming> =
+        clips.iter().filter(|clip| THREE_SECONDS.contains(&clip.audio_seconds)).cloned().collect();
+    let (transcriber, bare_whisper) = summarise_both(&clips);
+    let (transcriber_three_seconds, bare_whisper_three_seconds) = summarise_both(&three_seconds);
     Ok(BenchmarkReport {
         threads,
         repeats,
-        transcriber: summarise(&ours, audio),
-        bare_whisper: summarise(&bare, audio),
+        transcriber,
+        bare_whisper,
+        three_second_clips: three_seconds.len(),
+        transcriber_three_seconds,
+        bare_whisper_three_seconds,
         clips,
     })
+}
+
+/// Summaries of the transcriber's and bare whisper-rs's timings of `clips`.
+fn summarise_both(clips: &[ClipTiming]) -> (LatencySummary, LatencySummary) {
+    let audio: f64 = clips.iter().map(|clip| clip.audio_seconds).sum();
+    let ours: Vec<f64> = clips.iter().map(|clip| clip.transcriber_ms).collect();
+    let bare: Vec<f64> = clips.iter().map(|clip| clip.bare_ms).collect();
+    (summarise(&ours, audio), summarise(&bare, audio))
 }

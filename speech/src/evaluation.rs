@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::scene::words;
+use crate::scene::{edit_distance, words};
 use crate::transcriber::{Transcriber, TranscriberOptions};
 use crate::SpeechError;
 
@@ -93,17 +93,7 @@ impl RecordingSet {
 pub fn word_errors(reference: &str, hypothesis: &str) -> (usize, usize) {
     let normalise = |text: &str| words(&text.replace('-', " "));
     let (reference, hypothesis) = (normalise(reference), normalise(hypothesis));
-    let mut previous: Vec<usize> = (0..=hypothesis.len()).collect();
-    let mut current = vec![0; hypothesis.len() + 1];
-    for (i, reference_word) in reference.iter().enumerate() {
-        current[0] = i + 1;
-        for (j, hypothesis_word) in hypothesis.iter().enumerate() {
-            let substitution = previous[j] + usize::from(reference_word != hypothesis_word);
-            current[j + 1] = substitution.min(previous[j + 1] + 1).min(current[j] + 1);
-        }
-        std::mem::swap(&mut previous, &mut current);
-    }
-    (previous[hypothesis.len()], reference.len())
+    (edit_distance(&reference, &hypothesis), reference.len())
 }
 
 /// The outcome for one clip.

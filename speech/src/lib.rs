@@ -5,8 +5,9 @@
 //! - [`load_wav`], [`trim_silence`], [`Microphone`]: audio in, as 16 kHz mono f32.
 //! - [`ensure_tiny_en_ggml`], [`convert_ct2_to_ggml`], [`inspect_ggml`]: the model file
 //!   whisper.cpp needs.
-//! - [`Transcriber`]: greedy English transcription returning a [`Transcript`] with the scene
-//!   object it refers to and the corrections made.
+//! - [`Transcriber`]: English transcription (greedy by default) returning a [`Transcript`] with
+//!   the scene object it refers to and the corrections made (misheard object names snapped to the
+//!   scene's labels, a misheard first verb snapped to the command verbs).
 //! - [`evaluation`] and [`benchmark`]: accuracy and latency on the recordings set.
 
 mod audio;
@@ -28,5 +29,5 @@ pub use mel::slaney_mel_filters;
 pub use store::{TINY_EN_GGML, ensure_tiny_en_ggml};
 pub use microphone::{Microphone, Recording, input_device_names};
 pub use transcriber::{
-    Correction, EncoderWindow, MAX_SPEECH_SECONDS, Transcriber, TranscriberOptions, Transcript,
+    COMMAND_VERB_LABEL, Correction, Decoding, EncoderWindow, MAX_SPEECH_SECONDS, Transcriber, TranscriberOptions, Transcript,
 };

@@ -11,6 +11,10 @@ pub const COMMAND_WORDS: &[&str] = &[
     "bit", "little", "lot", "much", "more", "less", "slightly", "far", "safe", "distance", "very",
 ];
 
+/// Verbs a command starts with: the command grammar is imperative.
+pub const COMMAND_VERBS: &[&str] =
+    &["move", "go", "stay", "keep", "pass", "fly", "slow", "speed", "get", "come", "stop", "turn"];
+
 /// Function words that never start, end or belong to an object phrase.
 const FUNCTION_WORDS: &[&str] = &[
     "the", "a", "an", "to", "of", "from", "at", "on", "in", "into", "onto", "with", "and", "or",
@@ -114,11 +118,10 @@ pub fn find_object(text: &str, labels: &[String], fuzzy: bool) -> Option<ObjectM
                         }
                     };
                     if better {
-                        let corrected = if exact { heard.clone() } else { alias.clone() };
                         best = Some(ObjectMatch {
                             label: label.clone(),
+                            corrected: replacement(&heard, &alias, label, exact),
                             heard: heard.clone(),
-                            corrected,
                             span: span.clone(),
                             score,
                         });
@@ -128,6 +131,24 @@ pub fn find_object(text: &str, labels: &[String], fuzzy: bool) -> Option<ObjectM
         }
     }
     best
+}
+
+/// The words that replace `heard`, matched to `alias` of `label`. A mention spelled apart ("cell
+/// phone") takes the label's spelling and the end of a compound ("phone") is kept as said; a
+/// misheard phrase becomes the label's last words as many as were heard ("metal" → "bottle",
+/// "wind glasses" → "crystal glasses"), or `alias` when the label has fewer words.
+fn replacement(heard: &str, alias: &str, label: &str, exact: bool) -> String {
+    if letters(heard) == letters(alias) {
+        return alias.to_string();
+    }
+    if exact {
+        return heard.to_string();
+    }
+    let heard_count = words(heard).len();
+    aliases(label)
+        .into_iter()
+        .find(|candidate| words(candidate).len() == heard_count)
+        .unwrap_or_else(|| alias.to_string())
 }
 
 /// The ways a transcript may name `label`: the whole label and each of its word suffixes
@@ -158,7 +179,7 @@ pub fn similarity(heard: &str, label: &str) -> f32 {
     }
     let spelling = normalized_similarity(&heard, &label);
     let sound = normalized_similarity(&phonetic_key(&heard), &phonetic_key(&label));
-    (spelling + sound) / 2.0
+    (spelling + 2.0 * sound) / 3.0
 }
 
 /// 1 − edit distance / longer length; 0 when both are empty.
@@ -171,8 +192,8 @@ fn normalized_similarity(left: &str, right: &str) -> f32 {
     1.0 - edit_distance(&left, &right) as f32 / longest as f32
 }
 
-/// Levenshtein distance.
-fn edit_distance<T: PartialEq>(left: &[T], right: &[T]) -> usize {
+/// Levenshtein distance between two sequences.
+pub(crate) fn edit_distance<T: PartialEq>(left: &[T], right: &[T]) -> usize {
     let mut previous: Vec<usize> = (0..=right.len()).collect();
     let mut current = vec![0; right.len() + 1];
     for (i, left_item) in left.iter().enumerate() {
@@ -187,8 +208,9 @@ fn edit_distance<T: PartialEq>(left: &[T], right: &[T]) -> usize {
 }
 
 /// A consonant skeleton of an English word that sounds alike for words that sound alike:
-/// similar consonants share a class (b/p, f/v/ph, c/k/g/q/j, s/z/x and soft c, d/t/th, m/n),
-/// vowels and h/w/y are dropped and repeats collapse ("bottle" → "PTL", "model" → "NTL").
+/// similar consonants share a class (the bilabials b/p/m, f/v/ph, c/k/g/q/j, s/z/x and soft c,
+/// d/t/th), vowels and h/w/y are dropped and repeats collapse ("bottle" and "model" → "PTL").
+/// m goes with b and p, where it is made, rather than with n: whisper hears a synthetic b as m.
 pub fn phonetic_key(word: &str) -> String {
     let letters: Vec<char> = letters(word).chars().collect();
     let mut key = String::new();
@@ -202,12 +224,12 @@ pub fn phonetic_key(word: &str) -> String {
             ('s', Some('h')) | ('c', Some('h')) => (Some('S'), 2),
             ('c', Some('k')) => (Some('K'), 2),
             ('c', Some('e' | 'i' | 'y')) => (Some('S'), 1),
-            ('b' | 'p', _) => (Some('P'), 1),
+            ('b' | 'p' | 'm', _) => (Some('P'), 1),
             ('f' | 'v', _) => (Some('F'), 1),
             ('c' | 'k' | 'g' | 'q' | 'j', _) => (Some('K'), 1),
             ('s' | 'z' | 'x', _) => (Some('S'), 1),
             ('d' | 't', _) => (Some('T'), 1),
-            ('m' | 'n', _) => (Some('N'), 1),
+            ('n', _) => (Some('N'), 1),
             ('l', _) => (Some('L'), 1),
             ('r', _) => (Some('R'), 1),
             (digit, _) if digit.is_ascii_digit() => (Some(digit), 1),
@@ -225,5 +247,82 @@ pub fn phonetic_key(word: &str) -> String {
 
 /// `text` with the object phrase of `found` replaced by the label words it stands for.
 pub fn apply_correction(text: &str, found: &ObjectMatch) -> String {
-    format!("{}{}{}", &text[..found.span.start], found.corrected, &text[found.span.end..])
+    apply_replacements(text, &[(found.span.clone(), found.corrected.as_str())])
+}
+
+/// `text` with each byte range replaced by its words; ranges that overlap an earlier one are
+/// skipped.
+pub fn apply_replacements(text: &str, replacements: &[(std::ops::Range<usize>, &str)]) -> String {
+    let mut sorted: Vec<&(std::ops::Range<usize>, &str)> = replacements.iter().collect();
+    sorted.sort_by_key(|(span, _)| span.start);
+    let mut result = String::with_capacity(text.len());
+    let mut copied = 0;
+    for (span, words) in sorted {
+        if span.start < copied || span.end > text.len() {
+            continue;
+        }
+        result.push_str(&text[copied..span.start]);
+        result.push_str(words);
+        copied = span.end;
+    }
+    result.push_str(&text[copied..]);
+    result
+}
+
+/// Least similarity for replacing a sentence's first word by a command verb.
+pub const VERB_THRESHOLD: f32 = 0.55;
+
+/// A sentence's first word taken for a misheard command verb.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VerbMatch {
+    /// The word as heard.
+    pub heard: String,
+    /// The verb that replaces it, capitalised like the heard word.
+    pub corrected: String,
+    /// Byte range of the word in the transcript.
+    pub span: std::ops::Range<usize>,
+    /// Similarity in [0, 1].
+    pub score: f32,
+}
+
+/// The sentences of `text` that do not start with a command verb (neither their first nor their
+/// second word is one: "Slowly, move left" is fine) and whose first word is, by [`similarity`],
+/// at least [`VERB_THRESHOLD`] close to one: "Low down" → "Slow down", "past close" → "pass
+/// close". The words are compared with the fixed verb list only, never with the scene.
+pub fn find_misheard_verbs(text: &str) -> Vec<VerbMatch> {
+    let positions = word_positions(text);
+    let mut found = Vec::new();
+    for (index, (word, span)) in positions.iter().enumerate() {
+        let starts_sentence = index == 0
+            || text[positions[index - 1].1.end..span.start].contains(['.', '!', '?']);
+        if !starts_sentence {
+            continue;
+        }
+        let next = positions.get(index + 1).filter(|(_, next_span)| {
+            !text[span.end..next_span.start].contains(['.', '!', '?'])
+        });
+        let is_verb = |word: &str| COMMAND_VERBS.contains(&word);
+        if is_verb(word) || next.is_some_and(|(next_word, _)| is_verb(next_word)) {
+            continue;
+        }
+        let best = COMMAND_VERBS
+            .iter()
+            .map(|verb| (*verb, similarity(word, verb)))
+            .max_by(|left, right| left.1.total_cmp(&right.1));
+        if let Some((verb, score)) = best
+            && score >= VERB_THRESHOLD
+        {
+            let heard = text[span.clone()].to_string();
+            let capitalised = heard.chars().next().is_some_and(char::is_uppercase);
+            let corrected = if capitalised { capitalise(verb) } else { verb.to_string() };
+            found.push(VerbMatch { heard, corrected, span: span.clone(), score });
+        }
+    }
+    found
+}
+
+/// `text` with its first character in upper case.
+pub(crate) fn capitalise(text: &str) -> String {
+    let mut characters = text.chars();
+    characters.next().map(|first| first.to_uppercase().chain(characters).collect()).unwrap_or_default()
 }

@@ -7,7 +7,7 @@ use whisper_rs::{FullParams, SamplingStrategy, WhisperContext, WhisperContextPar
 
 use crate::audio::{WHISPER_SAMPLE_RATE, trim_silence};
 use crate::ggml::{GgmlHeader, inspect_ggml};
-use crate::scene::{apply_correction, find_object, initial_prompt};
+use crate::scene::{apply_replacements, capitalise, find_misheard_verbs, find_object, initial_prompt};
 use crate::SpeechError;
 
 /// Longest speech accepted, in seconds: one whisper window. Longer speech is refused, not split:
@@ -53,17 +53,37 @@ impl EncoderWindow {
     }
 }
 
-/// Which tricks the transcriber uses; [`Default`] is the combination the recordings set supports.
+/// How whisper picks the next token.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub enum Decoding {
+    /// The most likely token at each step.
+    Greedy,
+    /// Beam search keeping `beam_size` hypotheses.
+    BeamSearch { beam_size: u32 },
+}
+
+/// Which tricks the transcriber uses. [`Default`] is the combination the recordings set supports
+/// (`examples/measure.rs`): the window fitted to the clip plus 384 positions (+256 drops "lower"
+/// from "go lower near the phone", the full window loops on "go down a bit" and costs ~4× the
+/// time), greedy decoding with whisper's temperature fallback (beam search 2–5 was no more
+/// accurate and 2–5× slower), both prompts, snapping and verb correction.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct TranscriberOptions {
     /// Encoder window sizing.
     pub window: EncoderWindow,
+    /// Token search.
+    pub decoding: Decoding,
+    /// Decode again at higher temperatures when the result looks unreliable (whisper's fallback).
+    pub temperature_fallback: bool,
     /// Put example commands (directions, intensities, verbs) into the initial prompt.
     pub command_prompt: bool,
     /// Put the scene's object labels into the initial prompt.
     pub scene_prompt: bool,
     /// Replace a misheard object phrase by the nearest scene label.
     pub snap_to_scene: bool,
+    /// Replace a sentence's first word by the nearest command verb when it is none
+    /// ([`crate::scene::find_misheard_verbs`]).
+    pub correct_verbs: bool,
     /// CPU threads for whisper.
     pub threads: usize,
 }
@@ -71,10 +91,13 @@ pub struct TranscriberOptions {
 impl Default for TranscriberOptions {
     fn default() -> Self {
         Self {
-            window: EncoderWindow::FitToClip { padding: 256 },
+            window: EncoderWindow::FitToClip { padding: 384 },
+            decoding: Decoding::Greedy,
+            temperature_fallback: true,
             command_prompt: true,
             scene_prompt: true,
             snap_to_scene: true,
+            correct_verbs: true,
             threads: std::thread::available_parallelism().map(usize::from).unwrap_or(1),
         }
     }
@@ -88,10 +111,14 @@ impl TranscriberOptions {
             command_prompt: false,
             scene_prompt: false,
             snap_to_scene: false,
+            correct_verbs: false,
             ..Self::default()
         }
     }
 }
+
+/// The [`Correction::label`] of a misheard command verb.
+pub const COMMAND_VERB_LABEL: &str = "command verb";
 
 /// A replaced phrase of the transcript.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -100,14 +127,15 @@ pub struct Correction {
     pub heard: String,
     /// The words that replaced them.
     pub corrected: String,
-    /// The scene label the correction points at.
+    /// What the corrected words name: the scene label, or [`COMMAND_VERB_LABEL`] for a
+    /// misheard command verb.
     pub label: String,
 }
 
 /// The result of transcribing one command.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Transcript {
-    /// The command text after corrections.
+    /// The command text after corrections, starting with a capital letter.
     pub text: String,
     /// What whisper heard, before corrections.
     pub heard: String,
@@ -124,7 +152,6 @@ pub struct Transcript {
 /// A loaded whisper model ready to transcribe commands.
 pub struct Transcriber {
     context: WhisperContext,
-    state: WhisperState,
     header: GgmlHeader,
     options: TranscriberOptions,
 }
@@ -143,10 +170,7 @@ impl Transcriber {
         let path_text = model.to_str().ok_or_else(|| SpeechError::WhisperLoad { path: model.to_path_buf() })?;
         let context = WhisperContext::new_with_params(path_text, WhisperContextParameters::default())
             .map_err(|_| SpeechError::WhisperLoad { path: model.to_path_buf() })?;
-        let state = context
-            .create_state()
-            .map_err(|error| SpeechError::Whisper { detail: format!("cannot create a decoding state: {error}") })?;
-        Ok(Self { context, state, header, options })
+        Ok(Self { context, header, options })
     }
 
     /// The model's hyper-parameters.
@@ -198,18 +222,35 @@ impl Transcriber {
             return Err(SpeechError::NoSpeech);
         }
         let found = find_object(&heard, labels, self.options.snap_to_scene);
-        let mut text = heard.clone();
+        let mut replacements = Vec::new();
         let mut corrections = Vec::new();
         if let Some(found) = &found
             && found.heard != found.corrected
         {
-            text = apply_correction(&heard, found);
+            replacements.push((found.span.clone(), found.corrected.as_str()));
             corrections.push(Correction {
                 heard: found.heard.clone(),
                 corrected: found.corrected.clone(),
                 label: found.label.clone(),
             });
         }
+        let verbs = if self.options.correct_verbs { find_misheard_verbs(&heard) } else { Vec::new() };
+        for verb in &verbs {
+            let overlaps_object = found.as_ref().is_some_and(|found| {
+                found.heard != found.corrected && verb.span.start < found.span.end && found.span.start < verb.span.end
+            });
+            if overlaps_object {
+                continue;
+            }
+            replacements.push((verb.span.clone(), verb.corrected.as_str()));
+            corrections.push(Correction {
+                heard: verb.heard.clone(),
+                corrected: verb.corrected.clone(),
+                label: COMMAND_VERB_LABEL.to_string(),
+            });
+        }
+        // whisper starts some sentences in lower case; the command text always starts in upper case.
+        let text = capitalise(&apply_replacements(&heard, &replacements));
         Ok(Transcript {
             text,
             heard,
@@ -220,9 +261,19 @@ impl Transcriber {
         })
     }
 
-    /// One greedy English whisper pass over `speech`; returns the trimmed text.
+    /// One English whisper pass over `speech` with the configured decoding; returns the trimmed
+    /// text.
     fn run_whisper(&mut self, speech: &[f32], prompt: &str, audio_ctx: i32) -> Result<String, SpeechError> {
-        let mut params = bare_params(self.options.threads);
+        let strategy = match self.options.decoding {
+            Decoding::Greedy => SamplingStrategy::Greedy { best_of: 1 },
+            Decoding::BeamSearch { beam_size } => {
+                SamplingStrategy::BeamSearch { beam_size: beam_size.clamp(1, 16) as i32, patience: -1.0 }
+            }
+        };
+        let mut params = english_params(strategy, self.options.threads);
+        if !self.options.temperature_fallback {
+            params.set_temperature_inc(0.0);
+        }
         params.set_audio_ctx(audio_ctx);
         let seconds = speech.len() as f32 / WHISPER_SAMPLE_RATE as f32;
         params.set_max_tokens((BASE_TOKENS + TOKENS_PER_SECOND * seconds).ceil() as i32);
@@ -233,11 +284,14 @@ impl Transcriber {
         if !prompt.is_empty() {
             params.set_initial_prompt(prompt);
         }
-        self.state
+        // A fresh state per command: whisper.cpp seeds the sampler of the temperature fallback
+        // once per state, so a reused state makes a command's text depend on the ones before it.
+        let mut state = new_state(&self.context)?;
+        state
             .full(params, speech)
             .map_err(|error| SpeechError::Whisper { detail: error.to_string() })?;
         let mut text = String::new();
-        for segment in self.state.as_iter() {
+        for segment in state.as_iter() {
             let piece = segment.to_str_lossy().map_err(|error| SpeechError::Whisper { detail: error.to_string() })?;
             text.push_str(&piece);
         }
@@ -250,9 +304,21 @@ impl Transcriber {
     }
 }
 
+/// A decoding state for `context`.
+pub(crate) fn new_state(context: &WhisperContext) -> Result<WhisperState, SpeechError> {
+    context
+        .create_state()
+        .map_err(|error| SpeechError::Whisper { detail: format!("cannot create a decoding state: {error}") })
+}
+
 /// Greedy English decoding without timestamps or console output: whisper-rs as it comes.
 pub(crate) fn bare_params<'a, 'b>(threads: usize) -> FullParams<'a, 'b> {
-    let mut params = FullParams::new(SamplingStrategy::Greedy { best_of: 1 });
+    english_params(SamplingStrategy::Greedy { best_of: 1 }, threads)
+}
+
+/// English decoding with `strategy` on `threads` threads, without past context or console output.
+fn english_params<'a, 'b>(strategy: SamplingStrategy, threads: usize) -> FullParams<'a, 'b> {
+    let mut params = FullParams::new(strategy);
     params.set_n_threads(threads.clamp(1, i32::MAX as usize) as i32);
     params.set_language(Some("en"));
     params.set_no_context(true);

@@ -1,7 +1,9 @@
 //! Object-phrase matching, the prompt and word error rate, without a model.
 
 use speech::evaluation::word_errors;
-use speech::scene::{apply_correction, find_object, initial_prompt, phonetic_key, similarity};
+use speech::scene::{
+    apply_correction, apply_replacements, find_misheard_verbs, find_object, initial_prompt, phonetic_key, similarity,
+};
 
 fn labels(names: &[&str]) -> Vec<String> {
     names.iter().map(|name| name.to_string()).collect()
@@ -18,7 +20,6 @@ fn exact_mentions_find_the_label_without_correction() {
         ("move closer to the wine bottle", "wine bottle"),
         ("Pass closer to the cellphone!", "cellphone"),
         ("go lower near the phone", "cellphone"),
-        ("move closer to the cell phone", "cellphone"),
     ] {
         let found = find_object(text, &bartender(), false).unwrap_or_else(|| panic!("nothing in {text:?}"));
         assert_eq!(found.label, label, "{text:?}");
@@ -36,6 +37,11 @@ fn misheard_object_snaps_to_the_nearest_label_only_when_fuzzy() {
 
     let found = find_object("stay away from the crystal glasss", &scene, true).unwrap();
     assert_eq!(found.label, "crystal glasses");
+
+    let found = find_object("Move closer to the metal.", &scene, true).unwrap();
+    assert_eq!((found.label.as_str(), found.corrected.as_str()), ("wine bottle", "bottle"));
+    let found = find_object("pass close to the mule", &labels(&["coffee mug", "fruit bowl", "kettle"]), true).unwrap();
+    assert_eq!((found.label.as_str(), found.corrected.as_str()), ("fruit bowl", "bowl"));
 }
 
 #[test]
@@ -55,7 +61,8 @@ fn sound_alike_words_share_a_phonetic_key() {
     assert_eq!(phonetic_key("cellphone"), phonetic_key("sell phone"));
     assert_eq!(phonetic_key("kettle"), phonetic_key("cattle"));
     assert_eq!(phonetic_key("bottle"), "PTL");
-    assert_eq!(phonetic_key("model"), "NTL");
+    assert_eq!(phonetic_key("model"), "PTL");
+    assert_eq!(phonetic_key("mule"), phonetic_key("bowl"));
 }
 
 #[test]
@@ -81,4 +88,37 @@ fn word_errors_count_substitutions_insertions_and_deletions_ignoring_case_and_pu
     assert_eq!(word_errors("go left", "go to the left"), (2, 2));
     assert_eq!(word_errors("go left", ""), (2, 2));
     assert_eq!(word_errors("move a bit faster", "move a-bit faster"), (0, 4));
+}
+
+#[test]
+fn a_sentence_starting_with_a_near_miss_of_a_verb_gets_the_verb() {
+    for (text, heard, corrected) in [
+        ("Low down when near the laptop.", "Low", "Slow"),
+        ("past close to the mule.", "past", "pass"),
+        ("Slowed down near the bottle.", "Slowed", "Slow"),
+        ("Go left. Stage a bit further away.", "Stage", "Stay"),
+    ] {
+        let found = find_misheard_verbs(text);
+        assert_eq!(found.len(), 1, "{text:?}: {found:?}");
+        assert_eq!((found[0].heard.as_str(), found[0].corrected.as_str()), (heard, corrected), "{text:?}");
+        assert_eq!(&text[found[0].span.clone()], heard);
+    }
+}
+
+#[test]
+fn sentences_that_start_with_a_verb_or_no_near_verb_keep_their_first_word() {
+    for text in ["Go to the left.", "Slowly, move left.", "Please go higher.", "Left.", "Up a bit.", "Higher.", "A bit more to the right.", "We'll closer to the model."] {
+        assert_eq!(find_misheard_verbs(text), Vec::new(), "{text:?}");
+    }
+}
+
+#[test]
+fn replacements_apply_together_and_a_label_spelled_apart_takes_the_label_spelling() {
+    let text = "past close to the cell phone.";
+    let found = find_object(text, &bartender(), true).unwrap();
+    assert_eq!((found.heard.as_str(), found.corrected.as_str()), ("cell phone", "cellphone"));
+    let verb = &find_misheard_verbs(text)[0];
+    let corrected =
+        apply_replacements(text, &[(found.span.clone(), found.corrected.as_str()), (verb.span.clone(), verb.corrected.as_str())]);
+    assert_eq!(corrected, "pass close to the cellphone.");
 }

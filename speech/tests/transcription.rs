@@ -23,11 +23,10 @@ fn transcriber() -> Transcriber {
 }
 
 /// Issue 6 asks for WER ≤ 10 % and ≥ 95 % correct targets with scene awareness. Measured on the
-/// committed set: WER 12.3 %, targets 91.7 % (33 of 36), against WER 27.0 % and 63.9 % for bare
-/// whisper on the full window. Until the goal is met this guards the measured level, so a change
-/// that makes recognition clearly worse fails here (one clip of slack for build differences).
+/// committed set with the defaults: WER 8.5 % (18 of 211 words), targets 97.2 % (35 of 36),
+/// against WER 27.0 % and 63.9 % for bare whisper on the full window.
 #[test]
-fn recordings_set_keeps_the_measured_accuracy_with_scene_awareness() {
+fn recordings_set_meets_the_accuracy_goal_with_scene_awareness() {
     let set = recordings();
     assert!(set.clips.len() >= 30, "only {} clips", set.clips.len());
     let evaluation = evaluate(&mut transcriber(), &set, TranscriberOptions::default()).unwrap();
@@ -37,8 +36,8 @@ fn recordings_set_keeps_the_measured_accuracy_with_scene_awareness() {
         .filter(|clip| clip.word_errors > 0 || clip.found_target != clip.expected_target)
         .map(|clip| format!("{}: {:?} → {:?} ({:?})", clip.file.display(), clip.reference, clip.text, clip.found_target))
         .collect();
-    assert!(evaluation.word_error_rate <= 0.15, "WER {:.3}; misses: {misses:#?}", evaluation.word_error_rate);
-    assert!(evaluation.target_accuracy >= 0.88, "targets {:.3}; misses: {misses:#?}", evaluation.target_accuracy);
+    assert!(evaluation.word_error_rate <= 0.10, "WER {:.3}; misses: {misses:#?}", evaluation.word_error_rate);
+    assert!(evaluation.target_accuracy >= 0.95, "targets {:.3}; misses: {misses:#?}", evaluation.target_accuracy);
 }
 
 #[test]
@@ -69,6 +68,19 @@ fn resampled_stereo_copy_of_a_recording_transcribes_like_the_original() {
     let from_copy = transcriber.transcribe_file(&copy, labels).unwrap();
     assert_eq!(from_copy.text, from_original.text);
     assert_eq!(from_copy.target, clip.target);
+}
+
+#[test]
+fn a_command_transcribes_the_same_whatever_was_transcribed_before() {
+    let set = recordings();
+    let mut transcriber = transcriber();
+    let clip = |name: &str| set.clips.iter().find(|clip| clip.file == Path::new(name)).unwrap();
+    // cmd14 needs whisper's temperature fallback, which samples.
+    let (first, other) = (clip("cmd14.wav"), clip("cmd20.wav"));
+    let before = transcriber.transcribe_file(&set.path(first), set.labels(&first.scene)).unwrap();
+    transcriber.transcribe_file(&set.path(other), set.labels(&other.scene)).unwrap();
+    let after = transcriber.transcribe_file(&set.path(first), set.labels(&first.scene)).unwrap();
+    assert_eq!(after.heard, before.heard);
 }
 
 #[test]
