@@ -1,6 +1,8 @@
-//! `sayshape bench console`: the console's speed targets, as JSON on standard output — the time
-//! to render one frame (goal ≤ 5 ms) and the CPU the idle event loop uses (goal < 2 %).
+//! `sayshape bench console|speech`, as JSON on standard output: the console's speed targets — the
+//! time to render one frame (goal ≤ 5 ms) and the CPU the idle event loop uses (goal < 2 %) — and
+//! speech latency per clip against bare whisper with the full 30 s window (goal ≤ 0.4 s for 3 s).
 
+use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
@@ -36,6 +38,23 @@ pub struct BenchArgs {
 pub enum BenchCommand {
     /// Frame render time on the demo scene and idle CPU of the event loop.
     Console(ConsoleBenchArgs),
+    /// Transcription latency and real-time factor per clip of a recordings set, against bare
+    /// whisper-rs with the full 30 s window on the same clips in the same run.
+    Speech(SpeechBenchArgs),
+}
+
+/// Arguments of `sayshape bench speech`.
+#[derive(Debug, Args)]
+pub struct SpeechBenchArgs {
+    /// The recordings directory (with its `manifest.toml`).
+    #[arg(long, default_value = "recordings")]
+    pub recordings: PathBuf,
+    /// Runs per clip and method; the fastest counts.
+    #[arg(long, default_value_t = 3)]
+    pub repeats: usize,
+    /// A GGML whisper model to use instead of the store's tiny.en.
+    #[arg(long, value_name = "PATH")]
+    pub whisper_model: Option<PathBuf>,
 }
 
 /// Arguments of `sayshape bench console`.
@@ -74,7 +93,19 @@ struct ConsoleBench {
 pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     match args.command {
         BenchCommand::Console(args) => console(args),
+        BenchCommand::Speech(args) => speech_latency(args),
     }
+}
+
+fn speech_latency(args: SpeechBenchArgs) -> anyhow::Result<()> {
+    anyhow::ensure!(args.repeats > 0, "--repeats must be at least 1");
+    let set = speech::evaluation::RecordingSet::load(&args.recordings)
+        .with_context(|| format!("reading the recordings in {}", args.recordings.display()))?;
+    let mut transcriber = super::transcribe::load_transcriber(args.whisper_model.as_deref())?;
+    let report = speech::benchmark::compare_with_bare_whisper(&mut transcriber, &set, args.repeats)
+        .context("timing the recordings")?;
+    println!("{}", serde_json::to_string_pretty(&report)?);
+    Ok(())
 }
 
 fn demo_app() -> anyhow::Result<App> {

@@ -1,7 +1,7 @@
 //! `sayshape transcribe FILE.wav [--scene FILE] [--json] [--whisper-model PATH]`: one spoken
 //! command to text, with the scene's object names corrected.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use clap::Args;
@@ -24,6 +24,20 @@ pub struct TranscribeArgs {
     pub whisper_model: Option<PathBuf>,
 }
 
+/// The transcriber with default options on `whisper_model`, or on the store's tiny.en (built on
+/// first use) when none is given.
+pub(crate) fn load_transcriber(whisper_model: Option<&Path>) -> anyhow::Result<Transcriber> {
+    let model = match whisper_model {
+        Some(path) => path.to_path_buf(),
+        None => {
+            let store = ModelStore::open_default().context("opening the model store")?;
+            speech::ensure_tiny_en_ggml(&store).context("preparing the whisper tiny.en model")?
+        }
+    };
+    Transcriber::load(&model, TranscriberOptions::default())
+        .with_context(|| format!("loading the whisper model {}", model.display()))
+}
+
 /// Runs `sayshape transcribe`.
 pub fn run(args: TranscribeArgs) -> anyhow::Result<()> {
     let labels: Vec<String> = match &args.scene {
@@ -35,15 +49,7 @@ pub fn run(args: TranscribeArgs) -> anyhow::Result<()> {
             .collect(),
         None => Vec::new(),
     };
-    let model = match &args.whisper_model {
-        Some(path) => path.clone(),
-        None => {
-            let store = ModelStore::open_default().context("opening the model store")?;
-            speech::ensure_tiny_en_ggml(&store).context("preparing the whisper tiny.en model")?
-        }
-    };
-    let mut transcriber = Transcriber::load(&model, TranscriberOptions::default())
-        .with_context(|| format!("loading the whisper model {}", model.display()))?;
+    let mut transcriber = load_transcriber(args.whisper_model.as_deref())?;
     let transcript = transcriber
         .transcribe_file(&args.file, &labels)
         .with_context(|| format!("transcribing {}", args.file.display()))?;
