@@ -115,7 +115,7 @@ fn last_line(text: &str) -> String {
     text.lines()
         .map(str::trim)
         .filter(|line| !line.is_empty())
-        .last()
+        .next_back()
         .unwrap_or("no output")
         .to_owned()
 }
