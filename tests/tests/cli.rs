@@ -49,3 +49,15 @@ fn an_unwritable_store_is_named() {
     let stderr = run_err(sayshape().args(["models", "list"]).env("SAYSHAPE_HOME", &file));
     assert!(stderr.contains("not writable"), "{stderr}");
 }
+
+#[test]
+fn training_into_an_existing_run_without_resume_is_refused_and_keeps_the_run() {
+    let run = tempfile::tempdir().unwrap();
+    for file in ["state.json", "last.safetensors", "model.safetensors"] {
+        std::fs::write(run.path().join(file), "recorded").unwrap();
+    }
+    let out = run.path().to_str().unwrap();
+    let error = run_err(sayshape().args(["train", "--data", "no-such-dataset", "--out", out]));
+    assert!(error.contains("already holds a training run") && error.contains("--resume"), "{error}");
+    assert_eq!(std::fs::read_to_string(run.path().join("model.safetensors")).unwrap(), "recorded");
+}

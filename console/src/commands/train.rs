@@ -227,6 +227,11 @@ impl TrainObserver for Progress {
 
 /// Runs `sayshape train`.
 pub fn run(args: TrainArgs) -> anyhow::Result<()> {
+    anyhow::ensure!(
+        args.resume || !Trainer::has_snapshot(&args.out),
+        "{} already holds a training run; pass --resume to continue it, or choose another --out",
+        args.out.display()
+    );
     let dataset = Dataset::load(&args.data).with_context(|| format!("reading the dataset in {}", args.data.display()))?;
     let encoder = text_encoder(args.text_model.as_deref())?;
     let config = args.model_config(dataset.manifest.config.scene.max_objects, encoder.dim());
