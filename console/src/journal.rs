@@ -286,6 +286,14 @@ mod tests {
         App::new(Arc::new(scene.clone()), path, labels, KeyConfig::default(), Instant::now())
     }
 
+    /// The demo scene and a journal of a session on it in `dir`, without a live viewer.
+    fn demo_journal(dir: &Path) -> (Scene, Journal) {
+        let scene = Scene::demo();
+        let path = scene.trajectory().unwrap().clone();
+        let journal = Journal::create(dir, info(), &scene, &path, &LiveViewer::Off).unwrap();
+        (scene, journal)
+    }
+
     /// Applies `actions` one by one, each followed by the services' answers.
     fn play(app: &mut App, services: &mut Services, journal: &mut Journal, actions: Vec<Action>) {
         let mut queue = ActionQueue::new();
@@ -303,9 +311,7 @@ mod tests {
     #[test]
     fn the_operator_loop_is_logged_step_by_step_and_the_next_trial_opens_with_its_first_event() {
         let dir = tempfile::tempdir().unwrap();
-        let scene = Scene::demo();
-        let path = scene.trajectory().unwrap().clone();
-        let mut journal = Journal::create(dir.path(), info(), &scene, &path, &LiveViewer::Off).unwrap();
+        let (scene, mut journal) = demo_journal(dir.path());
         let mut services = Services {
             reshaper: Some(Box::new(BendingReshaper { violations: Vec::new() })),
             robot: Some(Box::new(InstantRobot)),
@@ -371,9 +377,7 @@ mod tests {
     #[test]
     fn a_session_ending_right_after_a_mark_has_no_empty_trial() {
         let dir = tempfile::tempdir().unwrap();
-        let scene = Scene::demo();
-        let path = scene.trajectory().unwrap().clone();
-        let mut journal = Journal::create(dir.path(), info(), &scene, &path, &LiveViewer::Off).unwrap();
+        let (scene, mut journal) = demo_journal(dir.path());
         let mut app = app(&scene);
         play(&mut app, &mut Services::default(), &mut journal, vec![Action::MarkTrial(TrialResult::Failure)]);
         let log = journal.log_path();
@@ -384,9 +388,7 @@ mod tests {
     #[test]
     fn a_confirm_the_app_refuses_writes_nothing() {
         let dir = tempfile::tempdir().unwrap();
-        let scene = Scene::demo();
-        let path = scene.trajectory().unwrap().clone();
-        let mut journal = Journal::create(dir.path(), info(), &scene, &path, &LiveViewer::Off).unwrap();
+        let (scene, mut journal) = demo_journal(dir.path());
         let mut services = Services {
             reshaper: Some(Box::new(BendingReshaper {
                 violations: vec!["waypoint 3 is inside 'crystal glasses'".into()],
