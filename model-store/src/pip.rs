@@ -114,8 +114,7 @@ fn bytes_read(io_counter: &Path) -> Option<u64> {
 fn last_line(text: &str) -> String {
     text.lines()
         .map(str::trim)
-        .filter(|line| !line.is_empty())
-        .next_back()
+        .rfind(|line| !line.is_empty())
         .unwrap_or("no output")
         .to_owned()
 }
