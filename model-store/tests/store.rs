@@ -165,3 +165,31 @@ fn derived_files_are_built_once() {
     assert!(matches!(failed, Err(StoreError::Derive { .. })));
     assert!(!store.root().join("derived/broken.bin").exists());
 }
+
+/// Two threads asking for the same derived file at once (as parallel tests do on a fresh store):
+/// one builds it, the other waits and finds it; both manifest entries survive.
+#[test]
+fn concurrent_requests_build_a_derived_file_once() {
+    let f = fixture();
+    let builds = std::sync::atomic::AtomicUsize::new(0);
+    std::thread::scope(|scope| {
+        for name in ["converted.bin", "converted.bin", "other.bin"] {
+            let (root, builds) = (&f.root, &builds);
+            scope.spawn(move || {
+                let store = ModelStore::open(root).unwrap();
+                let path = store
+                    .ensure_derived(name, |out| {
+                        builds.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+                        std::fs::write(out, b"first half")?;
+                        std::thread::sleep(std::time::Duration::from_millis(200));
+                        std::fs::OpenOptions::new().append(true).open(out)?.write_all(b", second half")
+                    })
+                    .unwrap();
+                assert_eq!(std::fs::read(&path).unwrap(), b"first half, second half");
+            });
+        }
+    });
+    assert_eq!(builds.load(std::sync::atomic::Ordering::SeqCst), 2);
+    let manifest = ModelStore::open(&f.root).unwrap().manifest().unwrap();
+    assert!(manifest.get("converted.bin").is_some() && manifest.get("other.bin").is_some());
+}

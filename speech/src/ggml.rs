@@ -24,8 +24,41 @@ const N_FFT: usize = 400;
 const GGML_TYPE_F32: i32 = 0;
 /// ggml type code for 16-bit floats.
 const GGML_TYPE_F16: i32 = 1;
-/// `ftype` of a file whose matrices are 16-bit floats.
-const FTYPE_MOSTLY_F16: i32 = 1;
+/// ggml type code for 8-bit blocks (`q8_0`): 32 signed bytes sharing one f16 scale.
+const GGML_TYPE_Q8_0: i32 = 8;
+/// Values per `q8_0` block.
+const Q8_0_BLOCK: usize = 32;
+/// ggml's quantisation format version, stored as `ftype / 1000` in quantised files.
+const GGML_QUANTISATION_VERSION: i32 = 2;
+
+/// How a converted file stores the matrices of the linear layers and the token embedding (the
+/// convolutions stay f16, as whisper.cpp expects).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub enum MatrixFormat {
+    /// 16-bit floats, as the CTranslate2 model stores them.
+    F16,
+    /// ggml's `q8_0`: blocks of 32 signed bytes with an f16 scale each, which whisper.cpp
+    /// multiplies with integer instructions.
+    Q8_0,
+}
+
+impl MatrixFormat {
+    /// The header's `ftype` for a file in this format.
+    fn ftype(self) -> i32 {
+        match self {
+            MatrixFormat::F16 => 1,
+            MatrixFormat::Q8_0 => 7 + 1000 * GGML_QUANTISATION_VERSION,
+        }
+    }
+
+    /// The ggml type code of a matrix in this format.
+    fn ggml_type(self) -> i32 {
+        match self {
+            MatrixFormat::F16 => GGML_TYPE_F16,
+            MatrixFormat::Q8_0 => GGML_TYPE_Q8_0,
+        }
+    }
+}
 
 /// The hyper-parameters at the start of a GGML whisper file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -246,8 +279,10 @@ fn read_vocabulary(path: &Path) -> Result<Vec<Vec<u8>>, SpeechError> {
 /// How a GGML tensor is stored.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Storage {
-    /// Matrix of a linear or convolution layer, or the token embedding: f16.
+    /// Matrix of a linear layer, or the token embedding: in the file's [`MatrixFormat`].
     Matrix,
+    /// Kernel of a convolution: f16.
+    Convolution,
     /// Bias, layer norm or positional embedding: f32, shape unchanged.
     Vector,
     /// Convolution bias: f32, shaped `(n, 1)`.
@@ -332,7 +367,7 @@ fn self_attention(plan: &mut Vec<TensorPlan>, ggml: &str, ct2: &str, state: usiz
 fn tensor_plan(encoder_layers: usize, decoder_layers: usize, state: usize) -> Vec<TensorPlan> {
     let mut plan = Vec::new();
     for conv in ["conv1", "conv2"] {
-        plan.push(TensorPlan::new(format!("encoder.{conv}.weight"), format!("encoder/{conv}/weight"), Storage::Matrix));
+        plan.push(TensorPlan::new(format!("encoder.{conv}.weight"), format!("encoder/{conv}/weight"), Storage::Convolution));
         plan.push(TensorPlan::new(format!("encoder.{conv}.bias"), format!("encoder/{conv}/bias"), Storage::ConvBias));
     }
     plan.push(TensorPlan::new(
@@ -424,6 +459,26 @@ fn tensor_bytes(
     Ok(out)
 }
 
+/// Little-endian f32 `values` as ggml `q8_0` blocks (ggml's reference rounding: scale =
+/// max |x| / 127, each value rounded to the nearest multiple of it); `None` when the values do not
+/// split into whole blocks.
+fn quantise_q8_0(values: &[u8]) -> Option<Vec<u8>> {
+    let floats: Vec<f32> =
+        values.chunks_exact(4).map(|quad| f32::from_le_bytes([quad[0], quad[1], quad[2], quad[3]])).collect();
+    if floats.is_empty() || floats.len() % Q8_0_BLOCK != 0 {
+        return None;
+    }
+    let mut out = Vec::with_capacity(floats.len() / Q8_0_BLOCK * (2 + Q8_0_BLOCK));
+    for block in floats.chunks_exact(Q8_0_BLOCK) {
+        let largest = block.iter().fold(0.0f32, |largest, value| largest.max(value.abs()));
+        let scale = largest / 127.0;
+        let inverse = if scale > 0.0 { 1.0 / scale } else { 0.0 };
+        out.extend_from_slice(&f16::from_f32(scale).to_le_bytes());
+        out.extend(block.iter().map(|value| (value * inverse).round() as i8 as u8));
+    }
+    Some(out)
+}
+
 /// Where the weights of a CTranslate2 model directory are: `model.bin`, or the two halves
 /// `model.bin.part1` + `model.bin.part2` some packages split it into.
 fn read_ct2_weights(model_dir: &Path) -> Result<Ct2Model, SpeechError> {
@@ -445,9 +500,10 @@ fn read_ct2_weights(model_dir: &Path) -> Result<Ct2Model, SpeechError> {
     })
 }
 
-/// Converts the CTranslate2 whisper model in `model_dir` (`model.bin`, `vocabulary.txt`) into an
-/// f16 GGML file at `output` that whisper.cpp loads; returns the header written.
-pub fn convert_ct2_to_ggml(model_dir: &Path, output: &Path) -> Result<GgmlHeader, SpeechError> {
+/// Converts the CTranslate2 whisper model in `model_dir` (`model.bin`, `vocabulary.txt`) into a
+/// GGML file at `output` that whisper.cpp loads, its matrices stored as `format`; returns the
+/// header written.
+pub fn convert_ct2_to_ggml(model_dir: &Path, output: &Path, format: MatrixFormat) -> Result<GgmlHeader, SpeechError> {
     let model = read_ct2_weights(model_dir)?;
     let vocabulary = read_vocabulary(&model_dir.join("vocabulary.txt"))?;
     let invalid = |detail: String| SpeechError::InvalidCt2 { path: model_dir.to_path_buf(), detail };
@@ -476,7 +532,7 @@ pub fn convert_ct2_to_ggml(model_dir: &Path, output: &Path) -> Result<GgmlHeader
         n_text_head: model.scalar("decoder/num_heads")? as i32,
         n_text_layer: as_i32(decoder_layers, "n_text_layer")?,
         n_mels: as_i32(conv1.dims[1], "n_mels")?,
-        ftype: FTYPE_MOSTLY_F16,
+        ftype: format.ftype(),
     };
     if let Some(problem) = header.implausibility() {
         return Err(invalid(format!("implausible hyper-parameters: {problem}")));
@@ -512,11 +568,20 @@ pub fn convert_ct2_to_ggml(model_dir: &Path, output: &Path) -> Result<GgmlHeader
         if tensor.storage == Storage::ConvBias {
             dims.push(1);
         }
-        let as_f16 = tensor.storage == Storage::Matrix;
-        let data = tensor_bytes(&model, &tensor.source, variable, tensor.rows.as_ref(), as_f16)?;
+        let ggml_type = match tensor.storage {
+            Storage::Matrix => format.ggml_type(),
+            Storage::Convolution => GGML_TYPE_F16,
+            Storage::Vector | Storage::ConvBias => GGML_TYPE_F32,
+        };
+        let as_f16 = ggml_type == GGML_TYPE_F16;
+        let mut data = tensor_bytes(&model, &tensor.source, variable, tensor.rows.as_ref(), as_f16)?;
+        if ggml_type == GGML_TYPE_Q8_0 {
+            data = quantise_q8_0(&data).ok_or_else(|| {
+                invalid(format!("{}: rows of {:?} do not split into blocks of {Q8_0_BLOCK}", tensor.name, dims))
+            })?;
+        }
         out.write_all(&(dims.len() as i32).to_le_bytes()).map_err(io)?;
         out.write_all(&(tensor.name.len() as i32).to_le_bytes()).map_err(io)?;
-        let ggml_type = if as_f16 { GGML_TYPE_F16 } else { GGML_TYPE_F32 };
         out.write_all(&ggml_type.to_le_bytes()).map_err(io)?;
         for &dim in dims.iter().rev() {
             out.write_all(&as_i32(dim, "tensor dimension")?.to_le_bytes()).map_err(io)?;
@@ -526,4 +591,40 @@ pub fn convert_ct2_to_ggml(model_dir: &Path, output: &Path) -> Result<GgmlHeader
     }
     out.flush().map_err(io)?;
     Ok(header)
+}
+
+#[cfg(test)]
+mod quantisation_tests {
+    use super::{Q8_0_BLOCK, quantise_q8_0};
+    use half::f16;
+
+    fn as_bytes(values: &[f32]) -> Vec<u8> {
+        values.iter().flat_map(|value| value.to_le_bytes()).collect()
+    }
+
+    #[test]
+    fn q8_0_blocks_hold_a_scale_and_32_rounded_values() {
+        let values: Vec<f32> = (0..2 * Q8_0_BLOCK).map(|index| (index as f32 - 20.0) * 0.01).collect();
+        let blocks = quantise_q8_0(&as_bytes(&values)).unwrap();
+        assert_eq!(blocks.len(), 2 * 34);
+        for (block, originals) in blocks.chunks_exact(34).zip(values.chunks_exact(Q8_0_BLOCK)) {
+            let scale = f16::from_le_bytes([block[0], block[1]]).to_f32();
+            let largest = originals.iter().fold(0.0f32, |largest, value| largest.max(value.abs()));
+            assert!((scale - largest / 127.0).abs() <= largest / 127.0 * 1e-3);
+            for (&byte, &original) in block[2..].iter().zip(originals) {
+                let restored = byte as i8 as f32 * scale;
+                assert!((restored - original).abs() <= scale * 0.51, "{original} came back as {restored}");
+            }
+        }
+        // The largest magnitude of a block maps to ±127.
+        assert_eq!(blocks[34 + 2 + Q8_0_BLOCK - 1] as i8, 127);
+    }
+
+    #[test]
+    fn zero_blocks_and_partial_blocks() {
+        let zeros = quantise_q8_0(&as_bytes(&[0.0; Q8_0_BLOCK])).unwrap();
+        assert!(zeros.iter().all(|&byte| byte == 0));
+        assert!(quantise_q8_0(&as_bytes(&[1.0; Q8_0_BLOCK + 1])).is_none());
+        assert!(quantise_q8_0(&[]).is_none());
+    }
 }

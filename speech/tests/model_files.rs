@@ -4,8 +4,8 @@
 use std::path::Path;
 
 use speech::{
-    GGML_MAGIC, SpeechError, Transcriber, TranscriberOptions, ensure_tiny_en_ggml, inspect_ggml,
-    slaney_mel_filters,
+    GGML_MAGIC, MatrixFormat, SpeechError, Transcriber, TranscriberOptions, convert_ct2_to_ggml, ensure_tiny_en_ggml,
+    inspect_ggml, slaney_mel_filters,
 };
 
 fn reference_filters() -> Vec<f32> {
@@ -22,6 +22,27 @@ fn computed_mel_filters_equal_the_ones_whisper_ships() {
     assert!(worst <= 1e-9, "largest difference {worst}");
 }
 
+/// The store's file has `q8_0` matrices (ftype 7, quantisation version 2); the f16 conversion of
+/// the same weights hears the same command.
+#[test]
+fn f16_and_q8_0_conversions_load_and_hear_the_same_command() {
+    let store = model_store::ModelStore::open_default().unwrap();
+    let ct2 = store.ensure(&model_store::WHISPER_TINY_EN).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let f16_path = dir.path().join("tiny-f16.ggml");
+    assert_eq!(convert_ct2_to_ggml(&ct2, &f16_path, MatrixFormat::F16).unwrap().ftype, 1);
+    let q8_path = ensure_tiny_en_ggml(&store).unwrap();
+    assert!(std::fs::metadata(&q8_path).unwrap().len() * 10 < std::fs::metadata(&f16_path).unwrap().len() * 6);
+    let clip = Path::new(env!("CARGO_MANIFEST_DIR")).join("../recordings/cmd01.wav");
+    let labels = ["wine bottle".to_string(), "crystal glasses".to_string(), "cellphone".to_string()];
+    let heard: Vec<String> = [&f16_path, &q8_path]
+        .into_iter()
+        .map(|path| Transcriber::load(path, TranscriberOptions::default()).unwrap().transcribe_file(&clip, &labels).unwrap().text)
+        .collect();
+    assert_eq!(heard[0], heard[1]);
+    assert!(heard[0].to_lowercase().contains("glasses"), "{heard:?}");
+}
+
 #[test]
 fn converted_tiny_en_has_whisper_cpp_header_and_mel_filters() {
     let store = model_store::ModelStore::open_default().unwrap();
@@ -33,7 +54,7 @@ fn converted_tiny_en_has_whisper_cpp_header_and_mel_filters() {
     );
     assert_eq!(
         (header.n_text_ctx, header.n_text_state, header.n_text_head, header.n_text_layer, header.n_mels, header.ftype),
-        (448, 384, 6, 4, 80, 1)
+        (448, 384, 6, 4, 80, 2007)
     );
     let bytes = std::fs::read(&path).unwrap();
     let filters: Vec<f32> =

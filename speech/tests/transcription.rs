@@ -23,8 +23,9 @@ fn transcriber() -> Transcriber {
 }
 
 /// Issue 6 asks for WER ≤ 10 % and ≥ 95 % correct targets with scene awareness. Measured on the
-/// committed set with the defaults: WER 8.5 % (18 of 211 words), targets 97.2 % (35 of 36),
-/// against WER 27.0 % and 63.9 % for bare whisper on the full window.
+/// committed set with the defaults and the store's `q8_0` file: WER 9.0 % (19 of 211 words),
+/// targets 97.2 % (35 of 36), against WER 25.1 % and 66.7 % for bare whisper on the full window
+/// (f16 matrices: 8.5 % and 97.2 %).
 #[test]
 fn recordings_set_meets_the_accuracy_goal_with_scene_awareness() {
     let set = recordings();
