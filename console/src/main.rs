@@ -17,6 +17,8 @@ mod tui;
 use clap::Parser;
 
 fn main() -> std::process::ExitCode {
+    // SAFETY: the first statement of `main`, before any thread starts.
+    unsafe { reshaper::threads::settle_candle_thread_count() };
     let cli = cli::Cli::parse();
     match commands::dispatch(cli) {
         Ok(()) => std::process::ExitCode::SUCCESS,

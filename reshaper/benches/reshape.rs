@@ -8,7 +8,7 @@
 
 use std::path::PathBuf;
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, criterion_group};
 use reshaper::Scene;
 use reshaper::model::Reshaper;
 
@@ -74,4 +74,9 @@ criterion_group! {
     config = Criterion::default().sample_size(30);
     targets = bench_reshape
 }
-criterion_main!(benches);
+fn main() {
+    // SAFETY: the first statement of `main`, before any thread starts.
+    unsafe { reshaper::threads::settle_candle_thread_count() };
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+}

@@ -1,12 +1,14 @@
 //! Text encoder speed: one command, a batch of object labels, a command in a scene whose labels
 //! are cached, and model load time. The model comes from `SAYSHAPE_MINILM_DIR` when set, else
-//! from the model store. Run single-threaded inference with `RAYON_NUM_THREADS=1`.
+//! from the model store. `minilm/one_command` runs on the encoder's default single thread,
+//! `minilm/one_command_two_threads` on two. The median of each is in
+//! `target/criterion/<name>/new/estimates.json`.
 
 use std::hint::black_box;
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, criterion_group};
 use reshaper::text::{BertEncoder, TextEncoder, TextFeatureConfig, TextFeaturizer};
 
 const COMMAND: &str = "stay a bit further away from the crystal glasses";
@@ -37,6 +39,10 @@ fn text_benches(criterion: &mut Criterion) {
     criterion.bench_function("minilm/one_command", |bench| {
         bench.iter(|| encoder.embed(black_box(&[COMMAND])).unwrap())
     });
+    let two_threads = BertEncoder::from_dir(&dir).and_then(|encoder| encoder.with_threads(2)).expect("MiniLM loads");
+    criterion.bench_function("minilm/one_command_two_threads", |bench| {
+        bench.iter(|| two_threads.embed(black_box(&[COMMAND])).unwrap())
+    });
     criterion.bench_function("minilm/eight_labels", |bench| {
         bench.iter(|| encoder.embed(black_box(&LABELS)).unwrap())
     });
@@ -61,4 +67,9 @@ fn text_benches(criterion: &mut Criterion) {
 }
 
 criterion_group!(benches, text_benches);
-criterion_main!(benches);
+fn main() {
+    // SAFETY: the first statement of `main`, before any thread starts.
+    unsafe { reshaper::threads::settle_candle_thread_count() };
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+}

@@ -7,6 +7,7 @@ pub mod frame;
 pub mod model;
 pub mod scene;
 pub mod text;
+pub mod threads;
 pub mod trajectory;
 
 pub use frame::{PlanarFrame, Point2};

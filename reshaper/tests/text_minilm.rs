@@ -13,6 +13,19 @@ fn norm(vector: &[f32]) -> f32 {
     vector.iter().map(|x| x * x).sum::<f32>().sqrt()
 }
 
+/// Two worker threads give the single-threaded default's embeddings (up to rounding).
+#[test]
+fn embeddings_do_not_depend_on_the_thread_count() {
+    let reference = reference();
+    let sentences: Vec<&str> = reference.sentences.iter().map(String::as_str).collect();
+    let two_threads = BertEncoder::from_dir(&minilm_dir()).unwrap().with_threads(2).unwrap();
+    let (single, double) = (minilm().embed(&sentences).unwrap(), two_threads.embed(&sentences).unwrap());
+    for index in 0..sentences.len() {
+        let largest = single.row(index).iter().zip(double.row(index)).map(|(a, b)| (a - b).abs()).fold(0.0, f32::max);
+        assert!(largest < 1e-5, "{:?}: largest difference {largest}", sentences[index]);
+    }
+}
+
 #[test]
 fn minilm_loads_with_384_dims_mean_pooling_and_256_tokens() {
     let encoder = minilm();

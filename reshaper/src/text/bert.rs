@@ -41,6 +41,22 @@ pub struct BertEncoder {
     dim: usize,
     identity: String,
     device: Device,
+    /// The threads `embed` computes on. Running inside its own pool, candle's per-operation
+    /// parallel loops stay on these threads instead of handing every operation from the
+    /// caller's thread to rayon's global pool and back (two context switches each).
+    pool: rayon::ThreadPool,
+}
+
+/// Threads a [`BertEncoder`] computes on unless [`BertEncoder::with_threads`] says otherwise.
+pub const DEFAULT_TEXT_THREADS: usize = 1;
+
+/// A rayon pool of `threads` threads for a text encoder.
+fn encoder_pool(threads: usize) -> Result<rayon::ThreadPool, TextError> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .thread_name(|index| format!("text-encoder-{index}"))
+        .build()
+        .map_err(|error| TextError::ThreadPool { threads, message: error.to_string() })
 }
 
 /// The fields of `config.json` needed before choosing a model family.
@@ -129,6 +145,7 @@ impl BertEncoder {
             dim,
             identity,
             device,
+            pool: encoder_pool(DEFAULT_TEXT_THREADS)?,
         })
     }
 
@@ -147,6 +164,12 @@ impl BertEncoder {
     pub fn with_identity(mut self, identity: impl Into<String>) -> Self {
         self.identity = identity.into();
         self
+    }
+
+    /// Computes on `threads` threads (at least 1) instead of [`DEFAULT_TEXT_THREADS`].
+    pub fn with_threads(mut self, threads: usize) -> Result<Self, TextError> {
+        self.pool = encoder_pool(threads.max(1))?;
+        Ok(self)
     }
 
     /// The maximum number of tokens per text, special tokens included; longer texts are cut.
@@ -185,7 +208,8 @@ impl TextEncoder for BertEncoder {
         }
         let batch = self.tokenizer.encode(texts)?;
         let hidden = self
-            .hidden_states(&batch)
+            .pool
+            .install(|| self.hidden_states(&batch))
             .and_then(|hidden| hidden.flatten_all()?.to_vec1::<f32>())
             .map_err(TextError::model(format!("running {}", self.identity)))?;
         let values = pool_and_normalise(&hidden, &batch, self.dim, self.pooling);

@@ -75,6 +75,14 @@ pub enum TextError {
         /// The candle error.
         source: candle_core::Error,
     },
+    /// The encoder's worker threads could not be started.
+    #[error("cannot start the text encoder's {threads} worker thread(s): {message}")]
+    ThreadPool {
+        /// How many threads were asked for.
+        threads: usize,
+        /// What rayon reported.
+        message: String,
+    },
     /// Input bytes are not valid UTF-8.
     #[error("text is not valid UTF-8: byte {byte:#04x} at offset {offset} (valid up to there)")]
     NotUtf8 {

@@ -20,7 +20,7 @@ mod features;
 mod tokenizer;
 mod weights;
 
-pub use bert::{BertEncoder, Pooling};
+pub use bert::{BertEncoder, DEFAULT_TEXT_THREADS, Pooling};
 pub use cache::{CacheStats, EmbeddingCache};
 pub use clip::ClipTextEncoder;
 pub use encoder::{Embeddings, TextEncoder, cosine};
