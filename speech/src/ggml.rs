@@ -459,13 +459,13 @@ fn tensor_bytes(
     Ok(out)
 }
 
-/// Little-endian f32 `values` as ggml `q8_0` blocks (ggml's reference rounding: scale =
-/// max |x| / 127, each value rounded to the nearest multiple of it); `None` when the values do not
-/// split into whole blocks.
-fn quantise_q8_0(values: &[u8]) -> Option<Vec<u8>> {
+/// Little-endian f32 `values`, in rows of `row` values, as ggml `q8_0` blocks (ggml's reference
+/// rounding: scale = max |x| / 127, each value rounded to the nearest multiple of it); `None` when
+/// a row does not split into whole blocks, as ggml needs.
+fn quantise_q8_0(values: &[u8], row: usize) -> Option<Vec<u8>> {
     let floats: Vec<f32> =
         values.chunks_exact(4).map(|quad| f32::from_le_bytes([quad[0], quad[1], quad[2], quad[3]])).collect();
-    if floats.is_empty() || floats.len() % Q8_0_BLOCK != 0 {
+    if floats.is_empty() || row == 0 || row % Q8_0_BLOCK != 0 || floats.len() % row != 0 {
         return None;
     }
     let mut out = Vec::with_capacity(floats.len() / Q8_0_BLOCK * (2 + Q8_0_BLOCK));
@@ -576,7 +576,8 @@ pub fn convert_ct2_to_ggml(model_dir: &Path, output: &Path, format: MatrixFormat
         let as_f16 = ggml_type == GGML_TYPE_F16;
         let mut data = tensor_bytes(&model, &tensor.source, variable, tensor.rows.as_ref(), as_f16)?;
         if ggml_type == GGML_TYPE_Q8_0 {
-            data = quantise_q8_0(&data).ok_or_else(|| {
+            let row = dims.last().copied().unwrap_or(0);
+            data = quantise_q8_0(&data, row).ok_or_else(|| {
                 invalid(format!("{}: rows of {:?} do not split into blocks of {Q8_0_BLOCK}", tensor.name, dims))
             })?;
         }
@@ -605,7 +606,7 @@ mod quantisation_tests {
     #[test]
     fn q8_0_blocks_hold_a_scale_and_32_rounded_values() {
         let values: Vec<f32> = (0..2 * Q8_0_BLOCK).map(|index| (index as f32 - 20.0) * 0.01).collect();
-        let blocks = quantise_q8_0(&as_bytes(&values)).unwrap();
+        let blocks = quantise_q8_0(&as_bytes(&values), 2 * Q8_0_BLOCK).unwrap();
         assert_eq!(blocks.len(), 2 * 34);
         for (block, originals) in blocks.chunks_exact(34).zip(values.chunks_exact(Q8_0_BLOCK)) {
             let scale = f16::from_le_bytes([block[0], block[1]]).to_f32();
@@ -621,10 +622,12 @@ mod quantisation_tests {
     }
 
     #[test]
-    fn zero_blocks_and_partial_blocks() {
-        let zeros = quantise_q8_0(&as_bytes(&[0.0; Q8_0_BLOCK])).unwrap();
+    fn zero_blocks_and_rows_that_split_a_block() {
+        let zeros = quantise_q8_0(&as_bytes(&[0.0; Q8_0_BLOCK]), Q8_0_BLOCK).unwrap();
         assert!(zeros.iter().all(|&byte| byte == 0));
-        assert!(quantise_q8_0(&as_bytes(&[1.0; Q8_0_BLOCK + 1])).is_none());
-        assert!(quantise_q8_0(&[]).is_none());
+        assert!(quantise_q8_0(&as_bytes(&[1.0; Q8_0_BLOCK + 1]), Q8_0_BLOCK + 1).is_none());
+        // Two rows of 48 make 96 values, three blocks' worth, but each row would split a block.
+        assert!(quantise_q8_0(&as_bytes(&[1.0; 96]), 48).is_none());
+        assert!(quantise_q8_0(&[], Q8_0_BLOCK).is_none());
     }
 }
