@@ -203,10 +203,10 @@ mod tests {
             let point = [x, y, z];
             let table_frame = PlanarFrame::for_scene(&Scene::demo());
             prop_assert!(close(&table_frame.to_world(&table_frame.to_model(&point), z), &point, 1e-9));
-            if let Some(frame) = PlanarFrame::for_start_goal(&[sx, sy, 0.0], &[gx, gy, 0.0]) {
-                if (gx - sx).hypot(gy - sy) > 1e-3 {
-                    prop_assert!(close(&frame.to_world(&frame.to_model(&point), z), &point, 1e-9));
-                }
+            if let Some(frame) = PlanarFrame::for_start_goal(&[sx, sy, 0.0], &[gx, gy, 0.0])
+                && (gx - sx).hypot(gy - sy) > 1e-3
+            {
+                prop_assert!(close(&frame.to_world(&frame.to_model(&point), z), &point, 1e-9));
             }
         }
     }

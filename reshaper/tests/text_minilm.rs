@@ -20,9 +20,9 @@ fn embeddings_do_not_depend_on_the_thread_count() {
     let sentences: Vec<&str> = reference.sentences.iter().map(String::as_str).collect();
     let two_threads = BertEncoder::from_dir(&minilm_dir()).unwrap().with_threads(2).unwrap();
     let (single, double) = (minilm().embed(&sentences).unwrap(), two_threads.embed(&sentences).unwrap());
-    for index in 0..sentences.len() {
+    for (index, sentence) in sentences.iter().enumerate() {
         let largest = single.row(index).iter().zip(double.row(index)).map(|(a, b)| (a - b).abs()).fold(0.0, f32::max);
-        assert!(largest < 1e-5, "{:?}: largest difference {largest}", sentences[index]);
+        assert!(largest < 1e-5, "{sentence:?}: largest difference {largest}");
     }
 }
 

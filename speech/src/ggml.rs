@@ -465,7 +465,7 @@ fn tensor_bytes(
 fn quantise_q8_0(values: &[u8], row: usize) -> Option<Vec<u8>> {
     let floats: Vec<f32> =
         values.chunks_exact(4).map(|quad| f32::from_le_bytes([quad[0], quad[1], quad[2], quad[3]])).collect();
-    if floats.is_empty() || row == 0 || row % Q8_0_BLOCK != 0 || floats.len() % row != 0 {
+    if floats.is_empty() || row == 0 || !row.is_multiple_of(Q8_0_BLOCK) || !floats.len().is_multiple_of(row) {
         return None;
     }
     let mut out = Vec::with_capacity(floats.len() / Q8_0_BLOCK * (2 + Q8_0_BLOCK));
