@@ -204,7 +204,11 @@ impl ModelStore {
         let root = root.into();
         fs::create_dir_all(root.join("models")).map_err(|e| StoreError::from_io(&root, e))?;
         fs::create_dir_all(root.join("derived")).map_err(|e| StoreError::from_io(&root, e))?;
-        let probe = root.join(".write-test");
+        // A name of its own per call: stores opened side by side (parallel tests, two programs)
+        // must not remove each other's probe.
+        static PROBES: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+        let probe_number = PROBES.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let probe = root.join(format!(".write-test-{}-{probe_number}", std::process::id()));
         fs::write(&probe, b"ok").map_err(|e| StoreError::from_io(&root, e))?;
         fs::remove_file(&probe).map_err(|e| StoreError::from_io(&root, e))?;
         Ok(ModelStore { root, pip: Pip::default() })
