@@ -28,6 +28,8 @@ pub enum Command {
     Train(crate::commands::train::TrainArgs),
     /// The paper's table and per-class measures of trained checkpoints on the test and novel splits.
     Eval(crate::commands::eval::EvalArgs),
+    /// Fit a checkpoint's target gate: does a command name an object, and is it in the scene.
+    Gate(crate::commands::gate::GateArgs),
     /// Speech to text: transcribe one spoken command from a WAV file, aware of a scene's objects.
     Transcribe(crate::commands::transcribe::TranscribeArgs),
     /// Study statistics: the paper's user-study table from a directory of session logs.

@@ -132,6 +132,8 @@ impl Journal {
                 decode_ms: millis(proposal.timing.decode),
                 total_ms: millis(proposal.timing.total),
             },
+            unknown_target: proposal.unknown_target.clone(),
+            notes: proposal.notes.clone(),
         })?;
         self.write(Event::Safety { ok: proposal.safety.is_ok(), violations: proposal.safety.violations.clone() })
     }
@@ -197,6 +199,10 @@ impl Observer for Journal {
                 self.write(Event::Confirm { iteration: self.proposal_iteration })?;
                 self.write(Event::Send { iteration: self.proposal_iteration, waypoints: request.trajectory.len() })
             }
+            (Action::PickTarget(index), Some(Effect::Reshape(_))) => self.write(Event::TargetPicked {
+                iteration: self.proposal_iteration,
+                object: session.scene.objects.get(*index).map(|object| object.label.clone()).unwrap_or_default(),
+            }),
             (Action::Reject | Action::EditCommand, _) if before.pending && session.pending().is_none() => {
                 self.write(Event::Reject { iteration: self.proposal_iteration })
             }
@@ -255,6 +261,8 @@ mod tests {
                     similarities: vec![similarity],
                     safety: SafetyResult { violations: self.violations.clone() },
                     timing: ReshapeTiming { total: Duration::from_millis(20), ..ReshapeTiming::default() },
+                    unknown_target: None,
+                    notes: Vec::new(),
                 },
             ));
         }

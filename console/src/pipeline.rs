@@ -205,7 +205,7 @@ impl SafetyChecker {
             x: [table.min[0], table.max[0]],
             y: [table.min[1], table.max[1]],
             z: [table.min_height, table.max_height],
-        });
+        }, reshaper::scene::CLEARANCE_MARGIN_M);
         let obstacles = scene
             .objects
             .iter()
@@ -280,16 +280,47 @@ pub struct CheckedProposal {
     pub safety: SafetyReport,
 }
 
-/// Reshapes `original` in `scene` by `command` and checks the result.
+impl CheckedProposal {
+    /// Whether the proposal may be offered for sending: safe, and about an object the scene has.
+    pub fn sendable(&self) -> bool {
+        self.safety.is_ok() && self.reshape.unknown_target.is_none()
+    }
+
+    /// What the operator should know beyond the safety verdict and the unknown object: the
+    /// refinement, the margin's limit on the effect.
+    pub fn notes(&self) -> Vec<String> {
+        let reshape = &self.reshape;
+        let mut notes = Vec::new();
+        if reshape.refinement.moved() || reshape.refinement.unresolved.is_some() {
+            notes.push(reshape.refinement.summary());
+        }
+        notes.extend(reshape.effect_limited.iter().cloned());
+        notes
+    }
+}
+
+/// The scene index of the object labelled `label`, or an error listing the labels.
+pub fn object_index(scene: &Scene, label: &str) -> anyhow::Result<usize> {
+    scene.objects.iter().position(|object| object.label == label).ok_or_else(|| {
+        anyhow::anyhow!("the scene has no object '{label}'; its objects: {}", scene.labels().join(", "))
+    })
+}
+
+/// Reshapes `original` in `scene` by `command` and checks the result; `target` (a scene object
+/// index) is the operator's choice of object when the command's was not in the scene.
 pub fn propose(
     reshaper: &Reshaper,
     checker: &SafetyChecker,
     scene: &Scene,
     original: &Trajectory,
     command: &str,
+    target: Option<usize>,
     robot_joints: Option<&JointVector>,
 ) -> anyhow::Result<CheckedProposal> {
-    let reshape = reshaper.reshape(scene, original, command)?;
+    let reshape = match target {
+        Some(index) => reshaper.reshape_about(scene, original, command, index)?,
+        None => reshaper.reshape(scene, original, command)?,
+    };
     let safety = checker.check(original, &reshape.reshaped, robot_joints);
     Ok(CheckedProposal { reshape, safety })
 }

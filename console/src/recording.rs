@@ -193,7 +193,7 @@ impl Recorder {
                 }
                 self.text(TRANSCRIPTS_ENTITY, TextLogLevel::INFO, text)
             }
-            Event::Proposal { iteration, command, original, reshaped, target, similarity, timing } => {
+            Event::Proposal { iteration, command, original, reshaped, target, similarity, timing, unknown_target, notes } => {
                 self.iteration += 1;
                 self.stream.set_time_sequence("iteration", self.iteration);
                 self.log(ORIGINAL_ENTITY, &path_strip(original, "original", ORIGINAL_COLOR))?;
@@ -205,7 +205,11 @@ impl Recorder {
                 self.log(PROPOSAL_ENTITY, &path_strip(reshaped, &label, PROPOSAL_COLOR))?;
                 self.log(ENCODE_LATENCY_ENTITY, &Scalars::single(timing.encode_ms))?;
                 self.log(DECODE_LATENCY_ENTITY, &Scalars::single(timing.decode_ms))?;
-                self.log(TOTAL_LATENCY_ENTITY, &Scalars::single(timing.total_ms))
+                self.log(TOTAL_LATENCY_ENTITY, &Scalars::single(timing.total_ms))?;
+                for note in unknown_target.iter().chain(notes) {
+                    self.text(OPERATOR_ENTITY, TextLogLevel::INFO, format!("#{iteration}: {note}"))?;
+                }
+                Ok(())
             }
             Event::Safety { ok: true, .. } => self.text(SAFETY_ENTITY, TextLogLevel::INFO, "safe".to_owned()),
             Event::Safety { ok: false, violations } => {
@@ -216,6 +220,9 @@ impl Recorder {
             }
             Event::Reject { iteration } => {
                 self.text(OPERATOR_ENTITY, TextLogLevel::INFO, format!("rejected #{iteration}"))
+            }
+            Event::TargetPicked { iteration, object } => {
+                self.text(OPERATOR_ENTITY, TextLogLevel::INFO, format!("#{iteration} is about '{object}'"))
             }
             Event::Undo => self.text(OPERATOR_ENTITY, TextLogLevel::INFO, "undo".to_owned()),
             Event::Redo => self.text(OPERATOR_ENTITY, TextLogLevel::INFO, "redo".to_owned()),
@@ -421,6 +428,8 @@ mod tests {
                     target: Some("crystal glasses".into()),
                     similarity: Some(0.93),
                     timing: TimingMs { encode_ms: 11.0, decode_ms: 25.0, total_ms: 38.5 },
+                    unknown_target: None,
+                    notes: Vec::new(),
                 },
             ),
             record(2_600, Event::Safety { ok: true, violations: vec![] }),

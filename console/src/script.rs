@@ -40,6 +40,10 @@
 //! object = "crystal glasses"
 //!
 //! [[step]]
+//! do = "pick_target"         # the pending proposal named an object the scene does not have:
+//! object = "wine bottle"     # say which scene object was meant; waits for the new proposal
+//!
+//! [[step]]
 //! do = "expect_safety"       # the pending proposal's safety check: "ok" or "violation"
 //! result = "ok"
 //!
@@ -201,6 +205,12 @@ pub enum Step {
         /// The scene object's label.
         object: String,
     },
+    /// The pending proposal named an object the scene does not have: it is about `object`
+    /// instead; waits for the new proposal.
+    PickTarget {
+        /// The scene object's label.
+        object: String,
+    },
     /// The pending proposal's safety check gives `result`.
     ExpectSafety {
         /// `ok` or `violation`.
@@ -237,6 +247,7 @@ impl Step {
             Step::Draw { .. } => "draw",
             Step::Guide { .. } => "guide",
             Step::ExpectTarget { .. } => "expect_target",
+            Step::PickTarget { .. } => "pick_target",
             Step::ExpectSafety { .. } => "expect_safety",
             Step::Confirm => "confirm",
             Step::Reject => "reject",
@@ -396,7 +407,7 @@ pub fn run(path: &Path, setup: ScriptSetup<'_>) -> anyhow::Result<ScriptReport> 
     // The model and whisper load only for the interface that uses them.
     let services = Services {
         reshaper: nl.then(|| {
-            Box::new(ModelReshaper::start(setup.models.clone(), Some(robot.joint_states()))) as Box<dyn ReshapeService>
+            Box::new(ModelReshaper::start(setup.models.clone(), Some(robot.joint_states()), Arc::new(scene.clone()))) as Box<dyn ReshapeService>
         }),
         paths: Some(Box::new(ManualPaths::start(Some(robot.joint_states())))),
         guide: Some(Box::new(guide)),
@@ -619,6 +630,19 @@ impl Player<'_> {
                 .into()),
                 None => Err(failed(&format!("target '{object}'"), "no proposal is pending".to_string()).into()),
             },
+            Step::PickTarget { object } => {
+                let expected = format!("a proposal asking which object is meant, answered with '{object}'");
+                let Some(index) = self.app.session().scene.objects.iter().position(|o| o.label == *object) else {
+                    return Err(failed(&expected, format!("the scene has no object '{object}'")).into());
+                };
+                match self.app.session().pending() {
+                    Some(proposal) if proposal.unknown_target.is_some() => {}
+                    Some(_) => return Err(failed(&expected, "the proposal's object is in the scene".to_string()).into()),
+                    None => return Err(failed(&expected, "no proposal is pending".to_string()).into()),
+                }
+                self.apply(Action::PickTarget(index))?;
+                self.wait_for_proposal(step, name).await
+            }
             Step::ExpectSafety { result } => {
                 let expected = match result {
                     SafetyExpectation::Ok => "safety ok",

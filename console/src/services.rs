@@ -46,10 +46,15 @@ pub struct ModelReshaper {
 impl ModelReshaper {
     /// Starts loading `models` on a worker thread (call [`ModelChoice::prepare`] first); requests
     /// wait for the load. When loading fails, every request is answered with the reason.
-    pub fn start(models: ModelChoice, joints: Option<JointStates>) -> ModelReshaper {
+    pub fn start(models: ModelChoice, joints: Option<JointStates>, scene: Arc<Scene>) -> ModelReshaper {
         let (requests, inbox) = mpsc::channel::<(ReshapeRequest, ActionSender)>();
         std::thread::spawn(move || {
             let loaded = models.load_prepared().map_err(|error| format!("{error:#}"));
+            // The scene's labels are embedded before the first command, not during it; a scene
+            // the model cannot take is reported by the first request, so the result is dropped.
+            if let Ok(reshaper) = &loaded {
+                let _ = reshaper.warm_up(&scene);
+            }
             for (request, reply) in inbox {
                 let answer = match &loaded {
                     Ok(reshaper) => reshape(reshaper, &request, latest_joints(joints.as_ref())),
@@ -71,14 +76,26 @@ fn reshape(
     joints: Option<JointVector>,
 ) -> Result<Proposal, String> {
     let checker = SafetyChecker::for_scene(&request.scene);
-    let checked = propose(reshaper, &checker, &request.scene, &request.original, &request.command, joints.as_ref())
-        .map_err(|error| format!("{error:#}"))?;
+    let checked = propose(
+        reshaper,
+        &checker,
+        &request.scene,
+        &request.original,
+        &request.command,
+        request.target,
+        joints.as_ref(),
+    )
+    .map_err(|error| format!("{error:#}"))?;
+    let notes = checked.notes();
     let output = checked.reshape;
     let millis = |ms: f64| Duration::from_secs_f64(ms.max(0.0) / 1000.0);
     Ok(Proposal {
         original: output.original,
         reshaped: output.reshaped,
-        target: Some(Target { label: output.target.label, similarity: Some(f64::from(output.target.similarity)) }),
+        target: (output.names_object && output.unknown_target.is_none())
+            .then(|| Target { label: output.target.label, similarity: Some(f64::from(output.target.similarity)) }),
+        unknown_target: output.unknown_target.as_ref().map(reshaper::model::UnknownTarget::message),
+        notes,
         similarities: output
             .similarities
             .into_iter()
@@ -151,6 +168,8 @@ fn manual_proposal(request: &PlanRequest, joints: Option<JointVector>) -> Result
         similarities: Vec::new(),
         safety: SafetyResult { violations: safety.messages() },
         timing: ReshapeTiming { total, ..ReshapeTiming::default() },
+        unknown_target: None,
+        notes: Vec::new(),
     })
 }
 

@@ -1,5 +1,5 @@
 //! Reshape latency on the demo scene with the committed release checkpoint, per stage
-//! (text encoding, model decoding, total), single-threaded inference, next to the model's FLOP
+//! (text encoding, model decoding, the safety refinement, total), single-threaded inference, next to the model's FLOP
 //! count. Every command is new to the encoder's cache (object labels are cached after the first
 //! reshape, as in the console).
 //!
@@ -41,16 +41,18 @@ fn bench_reshape(c: &mut Criterion) {
     let original = scene.trajectory().expect("the demo scene has waypoints").clone();
     let commands = commands();
     reshaper.reshape(&scene, &original, "warm up the label cache").expect("a reshape runs");
-    let (mut encode, mut decode, mut total) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut encode, mut decode, mut refine, mut total) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for command in &commands {
         let output = reshaper.reshape(&scene, &original, command).expect("a reshape runs");
         encode.push(output.timing_ms.encode);
         decode.push(output.timing_ms.decode);
+        refine.push(output.timing_ms.refine);
         total.push(output.timing_ms.total);
     }
     let flops = reshaper.checkpoint().info.model.flops_per_reshape();
     println!("reshape on the demo scene, {} distinct commands, single-threaded:", commands.len());
-    for (stage, values) in [("encode", &mut encode), ("decode", &mut decode), ("total", &mut total)] {
+    let stages = [("encode", &mut encode), ("decode", &mut decode), ("refine", &mut refine), ("total", &mut total)];
+    for (stage, values) in stages {
         println!("  {stage:>6}: p50 {:6.2} ms  p95 {:6.2} ms", percentile(values, 0.5), percentile(values, 0.95));
     }
     println!(

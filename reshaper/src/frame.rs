@@ -4,6 +4,8 @@
 //! operator's right and model +y the operator's front. Heights never enter the model; on the way
 //! back each reshaped waypoint takes the original's height at the same arc-length fraction.
 
+use serde::{Deserialize, Serialize};
+
 use crate::scene::{Scene, View};
 use crate::trajectory::{Point3, Trajectory};
 
@@ -14,6 +16,23 @@ pub type Point2 = [f64; 2];
 pub const FIXED_START: Point2 = [-0.4, -0.4];
 /// Where the paper's fine-tune stage fixes the goal, in the model frame.
 pub const FIXED_GOAL: Point2 = [0.4, 0.4];
+
+/// Metres of the world per model unit in the [`FrameScale::Metric`] frame: a 0.6 m table (the
+/// shipped scenes' size) spans the model's unit square exactly as in the table frame.
+pub const METRES_PER_MODEL_UNIT: f64 = 0.6;
+
+/// How a scene's lengths become model units.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FrameScale {
+    /// The paper's frame: the table, whatever its size, fills [-0.5, 0.5]² (lengths scale with
+    /// the table).
+    #[default]
+    Table,
+    /// Metric: one model unit is [`METRES_PER_MODEL_UNIT`] on every table, centred on the
+    /// table, so clearances and effects mean the same centimetres on a 0.4 m and a 1.2 m table.
+    Metric,
+}
 
 /// A similarity transform (rotation or reflection, uniform scale, translation) of the plane.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -33,12 +52,21 @@ pub struct PlanarFrame {
 impl PlanarFrame {
     /// The table frame: the table, seen from the operator's view, fits [-0.5, 0.5]² centred.
     pub fn for_scene(scene: &Scene) -> PlanarFrame {
+        PlanarFrame::for_scene_scaled(scene, FrameScale::Table)
+    }
+
+    /// The scene's frame at the given scale: the operator's view, centred on the table.
+    pub fn for_scene_scaled(scene: &Scene, scale: FrameScale) -> PlanarFrame {
         let (axis_x, axis_y) = view_axes(&scene.view);
         let size = scene.table.size();
         let extent_x = (axis_x[0] * size[0]).abs() + (axis_x[1] * size[1]).abs();
         let extent_y = (axis_y[0] * size[0]).abs() + (axis_y[1] * size[1]).abs();
+        let scale = match scale {
+            FrameScale::Table => 1.0 / extent_x.max(extent_y),
+            FrameScale::Metric => 1.0 / METRES_PER_MODEL_UNIT,
+        };
         PlanarFrame {
-            scale: 1.0 / extent_x.max(extent_y),
+            scale,
             axis_x,
             axis_y,
             origin_world: scene.table.centre(),

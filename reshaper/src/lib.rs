@@ -5,11 +5,12 @@
 pub mod data;
 pub mod frame;
 pub mod model;
+pub mod refine;
 pub mod scene;
 pub mod text;
 pub mod threads;
 pub mod trajectory;
 
-pub use frame::{PlanarFrame, Point2};
+pub use frame::{FrameScale, METRES_PER_MODEL_UNIT, PlanarFrame, Point2};
 pub use scene::{Axis, Object, Route, Scene, SceneError, Table, View};
 pub use trajectory::{Point3, Trajectory};

@@ -12,6 +12,11 @@ use crate::trajectory::{Point3, Trajectory, planar_distance};
 /// The built-in demo: the paper's robot bartender.
 pub const DEMO_SCENE_TOML: &str = include_str!("../../scenes/bartender.toml");
 
+/// How far (metres) the tool must stay beyond every object's radius where it is not above the
+/// object's top plus this margin. The one owner of the number: the safety envelope is built with
+/// it, the reshaper's refinement keeps it and the data generator never teaches less.
+pub const CLEARANCE_MARGIN_M: f64 = 0.02;
+
 /// The table area in the world frame (`panda_link0`), metres.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -47,7 +47,7 @@ fn the_same_seed_gives_byte_identical_files_whatever_the_thread_count() {
         .write(two.path())
         .unwrap();
     let (a, b) = (files(one.path()), files(two.path()));
-    assert_eq!(a.len(), 9, "manifest plus two files per split");
+    assert_eq!(a.len(), 11, "manifest plus two files per split");
     assert_eq!(a, b);
     let other = tempfile::tempdir().unwrap();
     generate_with_threads(config(6), 2)
@@ -144,6 +144,21 @@ fn splits_share_no_scene_and_the_novel_split_shares_no_object_name() {
         );
     }
     assert!(novel.records.iter().any(|r| r.novel_phrasing));
+    let phrasing = dataset.split(Split::Phrasing);
+    assert!(
+        phrasing
+            .records
+            .iter()
+            .all(|r| r.novel_phrasing && novel_templates.contains(&r.template))
+    );
+    let novel_names: HashSet<&String> = novel.records.iter().flat_map(|r| &r.labels).collect();
+    assert!(
+        phrasing
+            .records
+            .iter()
+            .flat_map(|r| &r.labels)
+            .all(|l| !novel_names.contains(l))
+    );
     assert!(
         dataset.manifest.per_class.values().all(|&count| count > 0),
         "{:?}",

@@ -2,8 +2,9 @@
 
 use proptest::prelude::*;
 use reshaper::data::{
-    Bounds, Chomp, CommandClass, Generator, GeneratorConfig, Intensity, PlanarScene, Sample,
-    SemanticGoal, centroid, mean_displacement, min_clearance_to, resample_polyline,
+    Chomp, CommandClass, Generator, GeneratorConfig, Intensity, PlanarScene, Sample, SemanticGoal,
+    centroid, effect, mean_displacement, min_clearance_to, min_dense_clearance_to,
+    resample_polyline,
 };
 
 fn generator(seed: u64) -> Generator {
@@ -24,7 +25,7 @@ fn samples(generator: &Generator) -> Vec<Sample> {
 fn planar_scene(sample: &Sample) -> PlanarScene {
     PlanarScene {
         objects: sample.objects.clone(),
-        bounds: Bounds::MAP,
+        bounds: sample.bounds,
         start: sample.original[0],
         goal: *sample.original.last().unwrap(),
     }
@@ -38,7 +39,9 @@ proptest! {
         let generator = generator(seed);
         for sample in samples(&generator) {
             let scene = planar_scene(&sample);
-            let on_a_side = |p: &[f64; 2]| (p[0].abs() - 0.42).abs() < 1e-12 || (p[1].abs() - 0.42).abs() < 1e-12;
+            let inset = generator.config().scene.endpoint_inset;
+            let [hx, hy] = scene.bounds.half_extents();
+            let on_a_side = |p: &[f64; 2]| (p[0].abs() - (hx - inset)).abs() < 1e-9 || (p[1].abs() - (hy - inset)).abs() < 1e-9;
             prop_assert!(on_a_side(&sample.original[0]) && on_a_side(sample.original.last().unwrap()));
             prop_assert_eq!(sample.reshaped[0], sample.original[0]);
             prop_assert_eq!(sample.reshaped.last(), sample.original.last());
@@ -46,6 +49,8 @@ proptest! {
             for object in &sample.objects {
                 prop_assert!(min_clearance_to(&sample.original, object) > 0.0, "original enters {}", object.label);
                 prop_assert!(min_clearance_to(&sample.reshaped, object) > 0.0, "reshape enters {}", object.label);
+                let safety = generator.config().safety_clearance;
+                prop_assert!(min_dense_clearance_to(&sample.reshaped, object) >= safety, "reshape comes within {safety} of {}", object.label);
             }
             prop_assert!(sample.reshaped.iter().all(|p| scene.bounds.contains(p)));
         }
@@ -56,22 +61,12 @@ proptest! {
         let generator = generator(seed);
         let margin = generator.config().effect_margin;
         for sample in samples(&generator) {
-            let change = match (sample.class, sample.target) {
-                (CommandClass::Further, Some(t)) => {
-                    let object = &sample.objects[t];
-                    min_clearance_to(&sample.reshaped, object) - min_clearance_to(&sample.original, object)
-                }
-                (CommandClass::Closer, Some(t)) => {
-                    let object = &sample.objects[t];
-                    min_clearance_to(&sample.original, object) - min_clearance_to(&sample.reshaped, object)
-                }
-                (direction, None) => {
-                    let u = direction.direction().unwrap();
-                    let (before, after) = (centroid(&sample.original), centroid(&sample.reshaped));
-                    (after[0] - before[0]) * u[0] + (after[1] - before[1]) * u[1]
-                }
-                (class, target) => panic!("a {class} sample with target {target:?}"),
-            };
+            let change = effect(&sample.objects, &sample.original, &sample.reshaped, sample.class, sample.target)
+                .unwrap_or_else(|| panic!("a {} sample with target {:?}", sample.class, sample.target));
+            if let Some(u) = sample.class.direction() {
+                let (before, after) = (centroid(&sample.original), centroid(&sample.reshaped));
+                prop_assert!(((after[0] - before[0]) * u[0] + (after[1] - before[1]) * u[1] - change).abs() < 1e-12);
+            }
             prop_assert!(change >= margin, "{} ({}): change {change} < {margin}", sample.phrase.text, sample.class);
         }
     }

@@ -86,3 +86,51 @@ fn a_single_waypoint_trajectory_is_rejected() {
     let error = reshaper().reshape(&scene, &single, "stay further away from the glasses").unwrap_err();
     assert!(error.to_string().contains("1 waypoints"), "{error}");
 }
+
+#[test]
+fn an_object_the_scene_does_not_have_is_named_and_not_taken_for_the_closest_one() {
+    let (scene, original) = demo_with_planned_route();
+    let output = reshaper().reshape(&scene, &original, "keep away from the kettle").unwrap();
+    let unknown = output.unknown_target.expect("there is no kettle on the bartender table");
+    assert_eq!(unknown.named.as_deref(), Some("kettle"));
+    assert!(unknown.message().contains("no 'kettle' in this scene"), "{}", unknown.message());
+    for command in ["keep away from the wine bottle", "get a bit closer to the glasses", "stay on the left"] {
+        let output = reshaper().reshape(&scene, &original, command).unwrap();
+        assert!(output.unknown_target.is_none(), "'{command}' was flagged: {:?}", output.unknown_target);
+    }
+}
+
+#[test]
+fn direction_commands_name_no_object_and_distance_commands_do() {
+    let (scene, original) = demo_with_planned_route();
+    for (command, names) in [("move to the left", false), ("go more to the back", false), ("avoid the cellphone", true)] {
+        let output = reshaper().reshape(&scene, &original, command).unwrap();
+        assert_eq!(output.names_object, names, "'{command}'");
+    }
+}
+
+#[test]
+fn the_operator_can_say_which_object_a_command_is_about() {
+    let (scene, original) = demo_with_planned_route();
+    let bottle = scene.objects.iter().position(|o| o.label == "wine bottle").unwrap();
+    let output = reshaper().reshape_about(&scene, &original, "keep away from the kettle", bottle).unwrap();
+    assert_eq!(output.target.label, "wine bottle");
+    assert!(output.unknown_target.is_none());
+    let before = clearance(&scene, &original, "wine bottle");
+    let after = clearance(&scene, &output.reshaped, "wine bottle");
+    assert!(after > before + 0.005, "clearance to the bottle went from {before:.3} m to {after:.3} m");
+    assert!(reshaper().reshape_about(&scene, &original, "avoid it", 7).is_err());
+}
+
+#[test]
+fn every_proposal_keeps_the_safety_margin_between_its_waypoints() {
+    let (scene, original) = demo_with_planned_route();
+    let margin = reshaper::scene::CLEARANCE_MARGIN_M;
+    for command in ["get much closer to the glasses", "move much more to the front", "hug the cellphone", "go right"] {
+        let output = reshaper().reshape(&scene, &original, command).unwrap();
+        for object in &scene.objects {
+            let kept = reshaper::refine::edge_clearance(output.reshaped.waypoints(), object, margin);
+            assert!(kept >= margin - 1e-9, "'{command}' passes {kept:.4} m from the edge of '{}'", object.label);
+        }
+    }
+}

@@ -211,7 +211,13 @@ fn a_tiny_model_trains_on_generated_data_and_its_loss_falls() {
         augmentation: Augmentation::standard(),
     };
     let dir = tempfile::tempdir().unwrap();
-    let source = DataSource { path: "generated".into(), seed: 11, generator_version: "test".into(), text_encoder: encoder.identity().into() };
+    let source = DataSource {
+        path: "generated".into(),
+        seed: 11,
+        generator_version: "test".into(),
+        text_encoder: encoder.identity().into(),
+        frame: reshaper::FrameScale::Table,
+    };
     let trainer = Trainer::new(config, train_config, source, dir.path()).unwrap();
     let mut log = LossLog(Vec::new());
     let summary = trainer.run(&train, &validation, false, &mut log).unwrap();

@@ -51,9 +51,12 @@ pub struct SafetyEnvelope {
 }
 
 impl SafetyEnvelope {
-    /// An envelope with 2 cm clearance margin, 5 mm endpoint tolerance and 0.01 rad staleness.
-    pub fn new(workspace: Workspace) -> Self {
-        Self { workspace, clearance_margin: 0.02, endpoint_tolerance: 0.005, stale_tolerance: 0.01 }
+    /// An envelope keeping `clearance_margin` metres beyond every obstacle's radius, with 5 mm
+    /// endpoint tolerance and 0.01 rad staleness. The margin comes from the caller (the console
+    /// passes the scene's `reshaper::scene::CLEARANCE_MARGIN_M`, which the reshaper's refinement
+    /// also keeps), so the envelope and the proposals agree on one number.
+    pub fn new(workspace: Workspace, clearance_margin: f64) -> Self {
+        Self { workspace, clearance_margin, endpoint_tolerance: 0.005, stale_tolerance: 0.01 }
     }
 }
 
@@ -434,7 +437,7 @@ mod tests {
     use crate::timing::TrajectoryPoint;
 
     fn envelope() -> SafetyEnvelope {
-        SafetyEnvelope::new(Workspace { x: [0.25, 0.7], y: [-0.4, 0.4], z: [0.05, 0.5] })
+        SafetyEnvelope::new(Workspace { x: [0.25, 0.7], y: [-0.4, 0.4], z: [0.05, 0.5] }, 0.02)
     }
 
     fn line(from: [f64; 3], to: [f64; 3], count: usize) -> Vec<[f64; 3]> {

@@ -134,7 +134,7 @@ pub fn run(args: ConsoleArgs) -> anyhow::Result<()> {
     };
     let mut services = Services {
         reshaper: nl.then(|| {
-            Box::new(ModelReshaper::start(args.models.clone(), Some(robot.joint_states()))) as Box<dyn ReshapeService>
+            Box::new(ModelReshaper::start(args.models.clone(), Some(robot.joint_states()), Arc::new(scene.clone()))) as Box<dyn ReshapeService>
         }),
         paths: Some(Box::new(ManualPaths::start(Some(robot.joint_states())))),
         guide: Some(Box::new(guide)),

@@ -60,7 +60,7 @@ pub struct ShowArgs {
     /// The sample's index in the split (the first of 16 with --contact-sheet).
     #[arg(long, default_value_t = 0)]
     pub index: usize,
-    /// The split: train, validation, test or novel.
+    /// The split: train, validation, test, novel or phrasing.
     #[arg(long, default_value = "train")]
     pub split: String,
     /// The PNG file to write.

@@ -1,5 +1,6 @@
 //! `sayshape eval [--json]`: the paper's table and the per-class measures on the test and
-//! novel splits.
+//! novel splits; with `--scenes DIR --commands FILE`, the scene-level evaluation instead
+//! ([`super::scene_eval`]).
 
 use std::path::PathBuf;
 
@@ -9,21 +10,31 @@ use reshaper::data::{Dataset, Split};
 use reshaper::model::{Architecture, Checkpoint, DEFAULT_MARGIN, EvalModel, SplitReport, evaluate_split, load_split};
 
 use super::train::text_encoder;
+use crate::pipeline::ModelChoice;
 
 /// Arguments of `sayshape eval`.
 #[derive(Debug, Args)]
 pub struct EvalArgs {
     /// The dataset directory.
+    #[arg(long, required_unless_present = "scenes", conflicts_with = "scenes")]
+    pub data: Option<PathBuf>,
+    /// Evaluate end to end on the scene files in this directory instead of a dataset (needs
+    /// --commands).
+    #[arg(long, value_name = "DIR", requires = "commands")]
+    pub scenes: Option<PathBuf>,
+    /// The evaluation commands for --scenes (TOML, one [[command]] per command; see
+    /// scenes/eval/commands.toml).
+    #[arg(long, value_name = "FILE", requires = "scenes")]
+    pub commands: Option<PathBuf>,
+    /// The model checkpoint directory (the transformer, usually) [default: the committed release
+    /// checkpoint, or $SAYSHAPE_CHECKPOINT].
     #[arg(long)]
-    pub data: PathBuf,
-    /// The model checkpoint directory (the transformer, usually).
-    #[arg(long, default_value = "models/reshaper")]
-    pub checkpoint: PathBuf,
+    pub checkpoint: Option<PathBuf>,
     /// The FCN baseline checkpoint directory, if any.
     #[arg(long)]
     pub fcn: Option<PathBuf>,
     /// Splits to evaluate, comma separated.
-    #[arg(long, value_delimiter = ',', default_value = "test,novel")]
+    #[arg(long, value_delimiter = ',', default_value = "test,novel,phrasing")]
     pub splits: Vec<String>,
     /// Semantic success margin, model units (0.01 = 1 cm on a 1 m table).
     #[arg(long, default_value_t = DEFAULT_MARGIN)]
@@ -38,8 +49,14 @@ pub struct EvalArgs {
 
 /// Runs `sayshape eval`.
 pub fn run(args: EvalArgs) -> anyhow::Result<()> {
-    let dataset = Dataset::load(&args.data).with_context(|| format!("reading the dataset in {}", args.data.display()))?;
-    let transformer = Checkpoint::load(&args.checkpoint).with_context(|| format!("loading {}", args.checkpoint.display()))?;
+    let models = ModelChoice { checkpoint: args.checkpoint.clone(), bert_dir: args.text_model.clone() };
+    if let (Some(scenes), Some(commands)) = (&args.scenes, &args.commands) {
+        return super::scene_eval::run(scenes, commands, &models, args.json);
+    }
+    let data = args.data.as_ref().context("give --data DIR, or --scenes DIR with --commands FILE")?;
+    let dataset = Dataset::load(data).with_context(|| format!("reading the dataset in {}", data.display()))?;
+    let checkpoint_dir = models.checkpoint_dir();
+    let transformer = Checkpoint::load(&checkpoint_dir).with_context(|| format!("loading {}", checkpoint_dir.display()))?;
     let fcn = args
         .fcn
         .as_ref()
@@ -57,7 +74,7 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
                 Architecture::Transformer(_) => "transformer",
                 Architecture::Fcn(_) => "fcn",
             };
-            let samples = load_split(&dataset, &args.data, split, encoder.clone(), &checkpoint.info.model)
+            let samples = load_split(&dataset, data, split, encoder.clone(), &checkpoint.info.model)
                 .with_context(|| format!("preparing the {split} split"))?;
             let entry = EvalModel { name: row_name, model: &checkpoint.model, parameters: checkpoint.info.parameters };
             let single = evaluate_split(split.name(), &samples, &[entry], args.margin)?;
@@ -74,11 +91,32 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
     if args.json {
         println!("{}", serde_json::to_string_pretty(&reports)?);
     } else {
+        print_effect_sizes(&dataset.manifest.effects);
         for report in &reports {
             print_report(report);
         }
     }
     Ok(())
+}
+
+/// What each intensity means in centimetres on this dataset (its manifest's measured effects).
+fn print_effect_sizes(effects: &[reshaper::data::EffectSize]) {
+    if effects.is_empty() {
+        return;
+    }
+    println!("\n## What the intensities mean on this dataset: mean / median effect, cm\n");
+    println!("| class | intensity | samples | mean | median |");
+    println!("|---|---|---|---|---|");
+    for effect in effects {
+        println!(
+            "| {} | {} | {} | {:.1} | {:.1} |",
+            effect.class,
+            effect.intensity.name(),
+            effect.samples,
+            effect.mean_m * 100.0,
+            effect.median_m * 100.0
+        );
+    }
 }
 
 fn print_report(report: &SplitReport) {

@@ -8,6 +8,8 @@ pub mod reshape;
 pub mod run;
 pub mod train;
 pub mod eval;
+pub mod gate;
+pub mod scene_eval;
 pub mod transcribe;
 pub mod study;
 pub mod sim_panda;
@@ -25,6 +27,7 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Bench(args)) => bench::run(args),
         Some(Command::Train(args)) => train::run(args),
         Some(Command::Eval(args)) => eval::run(args),
+        Some(Command::Gate(args)) => gate::run(args),
         Some(Command::Transcribe(args)) => transcribe::run(args),
         Some(Command::Study(args)) => study::run(args),
         Some(Command::SimPanda(args)) => sim_panda::run(args),

@@ -7,7 +7,9 @@ use clap::Args;
 use reshaper::{Scene, Trajectory};
 use serde::Serialize;
 
-use crate::pipeline::{CheckedProposal, ModelChoice, SafetyChecker, load_scene, original_trajectory, propose};
+use crate::pipeline::{
+    CheckedProposal, ModelChoice, SafetyChecker, load_scene, object_index, original_trajectory, propose,
+};
 
 /// Arguments of `sayshape reshape`.
 #[derive(Debug, Args)]
@@ -18,6 +20,10 @@ pub struct ReshapeArgs {
     /// The correction, e.g. "stay a bit further away from the glasses".
     #[arg(long, value_name = "TEXT")]
     pub command: String,
+    /// The object (scene label) the command is about, when the command names one the scene
+    /// does not have.
+    #[arg(long, value_name = "LABEL")]
+    pub target: Option<String>,
     /// Print one JSON object (fields `original`, `reshaped`, `target`, `similarities`, `safety`,
     /// `timing_ms`, ...) instead of a report.
     #[arg(long)]
@@ -36,10 +42,24 @@ struct ReshapeJson<'a> {
     original: &'a [[f64; 3]],
     reshaped: &'a [[f64; 3]],
     target: TargetJson<'a>,
+    names_object: bool,
+    unknown_target: Option<UnknownJson<'a>>,
+    sendable: bool,
+    notes: Vec<String>,
+    refinement: &'a reshaper::refine::Refinement,
     similarities: Vec<TargetJson<'a>>,
     clearances: Vec<ClearanceJson<'a>>,
     safety: SafetyJson,
     timing_ms: reshaper::model::StageTimings,
+}
+
+/// An object the command names that the scene does not have.
+#[derive(Debug, Serialize)]
+struct UnknownJson<'a> {
+    named: Option<&'a str>,
+    closest: TargetJson<'a>,
+    threshold: f32,
+    message: String,
 }
 
 #[derive(Debug, Serialize)]
@@ -69,7 +89,8 @@ pub fn run(args: ReshapeArgs) -> anyhow::Result<()> {
     let original = original_trajectory(&scene)?;
     let reshaper = args.models.load()?;
     let checker = SafetyChecker::for_scene(&scene);
-    let proposal = propose(&reshaper, &checker, &scene, &original, &args.command, None)?;
+    let target = args.target.as_deref().map(|label| object_index(&scene, label)).transpose()?;
+    let proposal = propose(&reshaper, &checker, &scene, &original, &args.command, target, None)?;
     let mut out = std::io::stdout().lock();
     let written = if args.json {
         writeln!(out, "{}", serde_json::to_string_pretty(&to_json(&scene, &args.command, &proposal))?)
@@ -83,11 +104,11 @@ pub fn run(args: ReshapeArgs) -> anyhow::Result<()> {
     }
 }
 
-/// The minimum clearance of `path` to each object, in scene order.
+/// The minimum clearance of `path` to each object's edge, followed along its segments (not only
+/// at the waypoints), in scene order.
 fn clearances<'a>(scene: &'a Scene, original: &Trajectory, reshaped: &Trajectory) -> Vec<ClearanceJson<'a>> {
-    let min_clearance = |path: &Trajectory, object: &reshaper::Object| {
-        path.waypoints().iter().map(|p| object.clearance(p)).fold(f64::INFINITY, f64::min)
-    };
+    let min_clearance =
+        |path: &Trajectory, object: &reshaper::Object| reshaper::refine::planar_edge_clearance(path.waypoints(), object);
     scene
         .objects
         .iter()
@@ -108,6 +129,16 @@ fn to_json<'a>(scene: &'a Scene, command: &'a str, proposal: &'a CheckedProposal
         original: reshape.original.waypoints(),
         reshaped: reshape.reshaped.waypoints(),
         target: TargetJson { label: &reshape.target.label, similarity: reshape.target.similarity },
+        names_object: reshape.names_object,
+        unknown_target: reshape.unknown_target.as_ref().map(|unknown| UnknownJson {
+            named: unknown.named.as_deref(),
+            closest: TargetJson { label: &unknown.closest.label, similarity: unknown.closest.similarity },
+            threshold: unknown.threshold,
+            message: unknown.message(),
+        }),
+        sendable: proposal.sendable(),
+        notes: proposal.notes(),
+        refinement: &reshape.refinement,
         similarities: reshape
             .similarities
             .iter()
@@ -127,7 +158,11 @@ fn print_report(out: &mut impl Write, scene: &Scene, command: &str, proposal: &C
     let reshape = &proposal.reshape;
     writeln!(out, "scene    {}", scene.name)?;
     writeln!(out, "command  \"{command}\"{}", if reshape.command_truncated { " (truncated)" } else { "" })?;
-    writeln!(out, "target   {} (similarity {:.2})", reshape.target.label, reshape.target.similarity)?;
+    if reshape.names_object {
+        writeln!(out, "target   {} (similarity {:.2})", reshape.target.label, reshape.target.similarity)?;
+    } else {
+        writeln!(out, "target   none: a direction command (most similar {}, {:.2})", reshape.target.label, reshape.target.similarity)?;
+    }
     for similarity in &reshape.similarities {
         writeln!(out, "           {:<24} {:.2}", similarity.label, similarity.similarity)?;
     }
@@ -147,10 +182,23 @@ fn print_report(out: &mut impl Write, scene: &Scene, command: &str, proposal: &C
             writeln!(out, "           - {message}")?;
         }
     }
+    if let Some(unknown) = &reshape.unknown_target {
+        writeln!(out, "unknown  {} (rerun with --target LABEL)", unknown.message())?;
+    }
+    for note in proposal.notes() {
+        writeln!(out, "note     {note}")?;
+    }
+    if !proposal.sendable() {
+        writeln!(out, "not sendable as it is")?;
+    }
     if proposal.safety.assumed_robot_at_start {
         writeln!(out, "           (no robot connected: the robot is assumed at rest at the path's start)")?;
     }
     let t = reshape.timing_ms;
-    writeln!(out, "timing   encode {:.1} ms, decode {:.1} ms, total {:.1} ms", t.encode, t.decode, t.total)?;
+    writeln!(
+        out,
+        "timing   encode {:.1} ms, decode {:.1} ms, refine {:.1} ms, total {:.1} ms",
+        t.encode, t.decode, t.refine, t.total
+    )?;
     Ok(())
 }

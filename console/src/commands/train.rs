@@ -117,6 +117,10 @@ pub struct TrainArgs {
     /// Train without rotation, mirroring and scaling.
     #[arg(long)]
     pub no_augmentation: bool,
+    /// Rotate and mirror but never scale (a metric-frame dataset's centimetres keep their
+    /// meaning, and no scaled path comes closer to an object than the safety margin).
+    #[arg(long, conflicts_with = "no_augmentation")]
+    pub no_scaling: bool,
     /// Continue the run in `--out` from its last snapshot.
     #[arg(long)]
     pub resume: bool,
@@ -179,6 +183,8 @@ impl TrainArgs {
             validation_generation_samples: self.validation_samples,
             augmentation: if self.no_augmentation {
                 Augmentation { rotate: false, mirror: false, min_scale: 1.0, max_scale: 1.0 }
+            } else if self.no_scaling {
+                Augmentation { min_scale: 1.0, max_scale: 1.0, ..Augmentation::standard() }
             } else {
                 Augmentation::standard()
             },
@@ -244,6 +250,7 @@ pub fn run(args: TrainArgs) -> anyhow::Result<()> {
         seed: dataset.manifest.config.seed,
         generator_version: dataset.manifest.generator_version.clone(),
         text_encoder: encoder.identity().to_string(),
+        frame: dataset.manifest.config.frame,
     };
     eprintln!(
         "training on {} samples, validating on {}; {:.1} MFLOP per reshape",
@@ -269,6 +276,7 @@ pub fn run(args: TrainArgs) -> anyhow::Result<()> {
     if let Some(release) = &args.release {
         Checkpoint::export_f16(&summary.dir, release).with_context(|| format!("writing the release checkpoint to {}", release.display()))?;
         println!("release checkpoint (f16): {}", release.display());
+        super::gate::fit_and_save(&train, &validation, &[&summary.dir, release])?;
     }
     Ok(())
 }

@@ -135,6 +135,12 @@ pub enum Event {
         similarity: Option<f64>,
         /// Reshape latency.
         timing: TimingMs,
+        /// Set when the command named an object the scene does not have (the sentence saying so).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        unknown_target: Option<String>,
+        /// What else the operator was told (the refinement, the margin's limit on the effect).
+        #[serde(default, skip_serializing_if = "Vec::is_empty")]
+        notes: Vec<String>,
     },
     /// The safety envelope's verdict on the latest proposal.
     Safety {
@@ -152,6 +158,14 @@ pub enum Event {
     Reject {
         /// The proposal's number within the trial.
         iteration: u32,
+    },
+    /// Proposal `iteration` named an object the scene does not have; the operator said the
+    /// command is about `object`, and it is reshaped again.
+    TargetPicked {
+        /// The proposal's number within the trial.
+        iteration: u32,
+        /// The scene label picked.
+        object: String,
     },
     /// The operator went back to the previous accepted path.
     Undo,
@@ -192,6 +206,7 @@ impl Event {
             Event::Safety { .. } => "safety",
             Event::Confirm { .. } => "confirm",
             Event::Reject { .. } => "reject",
+            Event::TargetPicked { .. } => "target_picked",
             Event::Undo => "undo",
             Event::Redo => "redo",
             Event::Send { .. } => "send",
@@ -315,6 +330,8 @@ mod tests {
                 target: Some("crystal glasses".into()),
                 similarity: Some(0.875),
                 timing: TimingMs { encode_ms: 12.5, decode_ms: 30.0, total_ms: 44.25 },
+                unknown_target: None,
+                notes: Vec::new(),
             },
             Event::Proposal {
                 iteration: 2,
@@ -324,6 +341,8 @@ mod tests {
                 target: None,
                 similarity: None,
                 timing: TimingMs { encode_ms: 0.0, decode_ms: 0.0, total_ms: 3.5 },
+                unknown_target: None,
+                notes: Vec::new(),
             },
             Event::Safety { ok: false, violations: vec!["waypoint 4 is 0.010 m from 'crystal glasses'".into()] },
             Event::Reject { iteration: 1 },

@@ -321,6 +321,8 @@ pub(crate) mod tests {
             target: Some("crystal glasses".into()),
             similarity: Some(0.9),
             timing: TimingMs::default(),
+            unknown_target: None,
+            notes: Vec::new(),
         }
     }
 

@@ -62,6 +62,9 @@ pub enum Action {
     Confirm,
     /// The operator rejected the pending proposal.
     Reject,
+    /// The pending proposal named an object the scene does not have: the operator says which
+    /// scene object (index) the command is about, and it is reshaped again about that one.
+    PickTarget(usize),
     /// The operator wants to edit the pending proposal's command and submit it again.
     EditCommand,
     /// Go back to the previous accepted path.

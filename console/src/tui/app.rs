@@ -176,6 +176,7 @@ impl App {
                 }
                 None
             }
+            Action::PickTarget(index) => self.pick_target(index),
             Action::ProgNextField | Action::ProgPreviousField => {
                 let steps = if action == Action::ProgNextField { 1 } else { -1 };
                 self.session.prog.field = self.session.prog.field.step(steps);
@@ -307,10 +308,17 @@ impl App {
                     && *awaited == id
                 {
                     let command = command.clone();
+                    let choices = match proposal.unknown_target {
+                        Some(_) => self.session.scene.objects.iter().map(|object| object.label.clone()).collect(),
+                        None => Vec::new(),
+                    };
                     self.confirm.ask(Question {
                         command: command.clone(),
                         target: proposal.target.clone(),
                         violations: proposal.safety.violations.clone(),
+                        unknown_target: proposal.unknown_target.clone(),
+                        choices,
+                        notes: proposal.notes.clone(),
                         editable: self.session.study.interface == Interface::Nl,
                     });
                     self.session.reshape = ReshapeState::Proposed { command, proposal: Box::new(proposal) };
@@ -421,12 +429,32 @@ impl App {
             return None;
         }
         let id = self.start_request(command.clone())?;
-        Some(Effect::Reshape(ReshapeRequest {
+        Some(self.reshape_request(id, command, None))
+    }
+
+    fn reshape_request(&self, id: RequestId, command: String, target: Option<usize>) -> Effect {
+        Effect::Reshape(ReshapeRequest {
             id,
             scene: self.session.scene.clone(),
             original: self.session.history.current().trajectory.clone(),
             command,
-        }))
+            target,
+        })
+    }
+
+    /// The operator's answer to "no such object": the same command again, about scene object
+    /// `index`, as part of the same iteration.
+    fn pick_target(&mut self, index: usize) -> Option<Effect> {
+        let asks = self.session.pending().is_some_and(|proposal| proposal.unknown_target.is_some());
+        if !asks || index >= self.session.scene.objects.len() {
+            return None;
+        }
+        let command = self.take_pending()?;
+        self.next_request += 1;
+        let id = RequestId(self.next_request);
+        self.session.reshape = ReshapeState::Running { id, command: command.clone() };
+        self.set_status(&format!("{} '{}'", strings::STATUS_TARGET_PICKED, self.session.scene.objects[index].label));
+        Some(self.reshape_request(id, command, Some(index)))
     }
 
     /// Starts the request of one iteration about `command` (a command, or what the operator did
@@ -490,6 +518,10 @@ impl App {
 
     fn confirm_pending(&mut self) -> Option<Effect> {
         let proposal = self.session.pending()?;
+        if proposal.unknown_target.is_some() {
+            self.set_status(strings::STATUS_PICK_TARGET);
+            return None;
+        }
         if !proposal.safety.is_ok() {
             let count = proposal.safety.violations.len();
             self.set_status(&format!("{count} {}", strings::STATUS_BLOCKED));

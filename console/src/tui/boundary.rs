@@ -164,7 +164,14 @@ pub struct Proposal {
     pub safety: SafetyResult,
     /// Reshape latency, per stage.
     pub timing: ReshapeTiming,
+    /// Set when the command names an object the scene does not have (the sentence saying so):
+    /// the proposal cannot be sent until the operator picks the object meant.
+    pub unknown_target: Option<String>,
+    /// What else the operator should know: how the refinement kept the safety clearance, where
+    /// the margin limited the effect.
+    pub notes: Vec<String>,
 }
+
 
 /// What the reshaper is asked to do for one command.
 #[derive(Debug, Clone, PartialEq)]
@@ -177,6 +184,9 @@ pub struct ReshapeRequest {
     pub original: Trajectory,
     /// The operator's command, as typed or transcribed.
     pub command: String,
+    /// The scene object (index) the operator said the command is about, when the command's own
+    /// object was not in the scene.
+    pub target: Option<usize>,
 }
 
 /// What the robot is asked to execute: a confirmed path.

@@ -121,6 +121,8 @@ pub const TRIAL_FAILURE: &str = "failure";
 pub const CONFIRM_TITLE: &str = "Send this path to the robot?";
 /// Shown when safety violations block sending, after their count.
 pub const CONFIRM_BLOCKED: &str = "safety violation(s): sending is blocked";
+/// Before the numbered objects when the command's object is not in the scene.
+pub const CONFIRM_PICK: &str = "which object did you mean?";
 
 /// Status: a command was empty.
 pub const STATUS_EMPTY_COMMAND: &str = "nothing to reshape: the command is empty";
@@ -136,6 +138,10 @@ pub const STATUS_EDIT: &str = "edit the command and press Enter";
 pub const STATUS_ANSWER_FIRST: &str = "answer the proposal first: send, reject or edit";
 /// Status: sending refused because of violations, after their count.
 pub const STATUS_BLOCKED: &str = "safety violation(s): this path cannot be sent";
+/// Status when sending a proposal whose object is not in the scene.
+pub const STATUS_PICK_TARGET: &str = "the command's object is not in the scene: pick one (1-9) or reject";
+/// Status after the operator picked the object a command is about (the label follows).
+pub const STATUS_TARGET_PICKED: &str = "reshaping again about";
 /// Status: the robot is moving.
 pub const STATUS_ROBOT_BUSY: &str = "the robot is still moving: wait, or press the stop key";
 /// Status: undone.

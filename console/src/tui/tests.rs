@@ -58,6 +58,8 @@ fn proposal_from(original: &Trajectory, violations: &[&str]) -> Proposal {
             decode: Duration::from_millis(19),
             total: Duration::from_millis(24),
         },
+        unknown_target: None,
+        notes: Vec::new(),
     }
 }
 
@@ -896,4 +898,36 @@ fn the_frame_benchmark_refuses_an_empty_terminal() {
     let harness = Harness::new();
     let error = bench::frame_times(&harness.app, 0, 48, 5).unwrap_err();
     assert_eq!(error.to_string(), "cannot render on a 0×48 terminal: both sides must be at least 1");
+}
+
+// --- a command about an object the scene does not have -------------------------------------
+
+#[test]
+fn a_proposal_about_a_missing_object_cannot_be_sent_until_the_operator_picks_one() {
+    let mut harness = Harness::new();
+    let request = harness.submit("keep away from the kettle");
+    let unknown = "no 'kettle' in this scene; closest: wine bottle (0.19, needs 0.35); pick the object to mean";
+    let proposal = Proposal {
+        target: None,
+        unknown_target: Some(unknown.to_string()),
+        ..proposal_from(&request.original, &[])
+    };
+    harness.apply(Action::ProposalReady(request.id, proposal));
+    let screen = harness.screen(160, 48);
+    assert!(screen.contains("no 'kettle' in this scene"), "{screen}");
+    assert!(screen.contains(strings::CONFIRM_PICK) && screen.contains("2 crystal glasses"), "{screen}");
+    harness.press(KeyCode::Enter);
+    assert!(harness.executions().is_empty(), "nothing is sent before the object is picked");
+    harness.press(KeyCode::Char('9'));
+    assert!(matches!(harness.effects.last(), Some(Effect::Reshape(r)) if r.id == request.id), "9 is no object here");
+    harness.press(KeyCode::Char('2'));
+    let again = match harness.effects.last() {
+        Some(Effect::Reshape(again)) => again.clone(),
+        other => panic!("picking an object reshapes again, got {other:?}"),
+    };
+    assert_eq!((again.command.as_str(), again.target), ("keep away from the kettle", Some(1)));
+    assert_ne!(again.id, request.id);
+    harness.apply(Action::ProposalReady(again.id, proposal_from(&again.original, &[])));
+    harness.press(KeyCode::Enter);
+    assert_eq!(harness.executions().len(), 1, "the picked proposal can be sent");
 }

@@ -12,7 +12,7 @@ use std::collections::BinaryHeap;
 use serde::{Deserialize, Serialize};
 
 use super::geometry::{Bounds, PlanarObject, PlanarScene, resample_polyline, resample_spline};
-use crate::frame::{PlanarFrame, Point2};
+use crate::frame::{FrameScale, PlanarFrame, Point2};
 use crate::scene::Scene;
 use crate::trajectory::Trajectory;
 
@@ -206,8 +206,9 @@ impl GridPlanner {
 
     /// The A* cell sequence as points, with the exact start and goal at the ends.
     fn grid_path(&self, scene: &PlanarScene) -> Result<Vec<Point2>, PlanError> {
-        let bounds = Bounds::MAP;
-        let side = ((bounds.max[0] - bounds.min[0]) / self.resolution).ceil() as usize;
+        let bounds = scene.bounds;
+        let side = (((bounds.max[0] - bounds.min[0]) / self.resolution).ceil() as usize).max(1);
+        let rows = (((bounds.max[1] - bounds.min[1]) / self.resolution).ceil() as usize).max(1);
         let centre = |cell: usize| -> Point2 {
             [
                 bounds.min[0] + ((cell % side) as f64 + 0.5) * self.resolution,
@@ -216,12 +217,13 @@ impl GridPlanner {
         };
         let cell_of = |p: &Point2| -> usize {
             let column =
-                (((p[0] - bounds.min[0]) / self.resolution).floor() as usize).min(side - 1);
-            let row = (((p[1] - bounds.min[1]) / self.resolution).floor() as usize).min(side - 1);
+                (((p[0] - bounds.min[0]) / self.resolution).floor().max(0.0) as usize).min(side - 1);
+            let row =
+                (((p[1] - bounds.min[1]) / self.resolution).floor().max(0.0) as usize).min(rows - 1);
             row * side + column
         };
         let (start, goal) = (cell_of(&scene.start), cell_of(&scene.goal));
-        let mut free: Vec<bool> = (0..side * side)
+        let mut free: Vec<bool> = (0..side * rows)
             .map(|cell| self.is_free(scene, &centre(cell), self.margin))
             .collect();
         free[start] = true;
@@ -233,8 +235,8 @@ impl GridPlanner {
             );
             (dx.max(dy) + (std::f64::consts::SQRT_2 - 1.0) * dx.min(dy)) * self.resolution
         };
-        let mut cost = vec![f64::INFINITY; side * side];
-        let mut parent = vec![usize::MAX; side * side];
+        let mut cost = vec![f64::INFINITY; side * rows];
+        let mut parent = vec![usize::MAX; side * rows];
         let mut open = BinaryHeap::new();
         cost[start] = 0.0;
         open.push(OpenEntry {
@@ -264,7 +266,7 @@ impl GridPlanner {
                 (-1, -1),
             ] {
                 let (c, r) = (column + dx, row + dy);
-                if c < 0 || r < 0 || c >= side as isize || r >= side as isize {
+                if c < 0 || r < 0 || c >= side as isize || r >= rows as isize {
                     continue;
                 }
                 let next = r as usize * side + c as usize;
@@ -347,7 +349,13 @@ impl GridPlanner {
 
 /// The scene in the model's table frame, as a planning problem between its route's end points.
 pub fn planar_scene(scene: &Scene) -> (PlanarScene, PlanarFrame) {
-    let frame = PlanarFrame::for_scene(scene);
+    planar_scene_scaled(scene, FrameScale::Table)
+}
+
+/// The scene in the model frame at `scale` (the metric frame for models trained on metric
+/// data), as a planning problem between its route's end points; the bounds are the table's.
+pub fn planar_scene_scaled(scene: &Scene, scale: FrameScale) -> (PlanarScene, PlanarFrame) {
+    let frame = PlanarFrame::for_scene_scaled(scene, scale);
     let objects = scene
         .objects
         .iter()

@@ -40,6 +40,11 @@ pub struct ChompParams {
     pub distance_radius: f64,
     /// Weight of the direction term.
     pub direction_weight: f64,
+    /// The closer term fades out linearly from twice this distance to this distance from the
+    /// target's edge (0: it pulls all the way to the edge), so no weight pulls a path into the
+    /// safety margin.
+    #[serde(default)]
+    pub closer_stop: f64,
     /// Fraction α of the covariant step taken per iteration.
     pub step_size: f64,
     /// Largest move of any waypoint in one iteration.
@@ -60,10 +65,32 @@ impl Default for ChompParams {
             distance_weight: 0.6,
             distance_radius: 0.25,
             direction_weight: 0.7,
+            closer_stop: 0.0,
             step_size: 0.1,
             max_step: 0.01,
             tolerance: 1e-5,
             max_iterations: 1000,
+        }
+    }
+}
+
+impl ChompParams {
+    /// The metric frame's CHOMP (one model unit is 0.6 m): ε = 5 cm (above the 2 cm safety
+    /// margin plus 1 cm), the closer / further reach 25 cm, and semantic weights tuned so a
+    /// normal-intensity command moves the path about 5 cm.
+    pub fn metric() -> ChompParams {
+        let per_metre = 1.0 / crate::frame::METRES_PER_MODEL_UNIT;
+        ChompParams {
+            obstacle_weight: 15.0,
+            clearance: 0.05 * per_metre,
+            distance_radius: 0.25 * per_metre,
+            distance_weight: 3.3,
+            direction_weight: 2.6,
+            closer_stop: 0.028 * per_metre,
+            step_size: 0.05,
+            tolerance: 5e-5,
+            max_iterations: 1500,
+            ..ChompParams::default()
         }
     }
 }
@@ -484,7 +511,11 @@ impl Chomp {
         let length = away[0].hypot(away[1]).max(1e-12);
         let edge = length - object.radius;
         if edge < p.distance_radius {
-            let magnitude = (1.0 - edge.max(0.0) / p.distance_radius) / p.distance_radius;
+            let mut magnitude = (1.0 - edge.max(0.0) / p.distance_radius) / p.distance_radius;
+            if sign > 0.0 && p.closer_stop > 0.0 {
+                // Closer fades out between 2 × closer_stop and closer_stop from the edge.
+                magnitude *= ((edge - p.closer_stop) / p.closer_stop).clamp(0.0, 1.0);
+            }
             [
                 sign * magnitude * away[0] / length,
                 sign * magnitude * away[1] / length,

@@ -8,15 +8,19 @@ use candle_core::{DType, Device, Tensor};
 use serde::{Deserialize, Serialize};
 
 use super::DataError;
-use super::generate::{Generator, GeneratorConfig, Sample, SceneSamples, StageTimes};
-use super::language::{CommandClass, Intensity, LabelGenerator};
+use super::generate::{
+    Generator, GeneratorConfig, Rejections, Sample, SceneSamples, StageTimes, effect,
+};
+use super::geometry::{Bounds, PlanarObject};
+use super::language::{CommandClass, Intensity, LabelGenerator, TemplateCounts, template_counts};
+use crate::frame::{FrameScale, METRES_PER_MODEL_UNIT};
 
 /// The format name written to and checked in every manifest.
 pub const FORMAT: &str = "sayshape-synthetic/1";
 
 /// The generator's version: the crate version and the generator algorithm's revision.
 pub const GENERATOR_VERSION: &str =
-    concat!("reshaper ", env!("CARGO_PKG_VERSION"), ", data generator 1");
+    concat!("reshaper ", env!("CARGO_PKG_VERSION"), ", data generator 2");
 
 /// A map-level split.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
@@ -30,11 +34,20 @@ pub enum Split {
     Test,
     /// Test with unseen scenes, object names and some phrasings.
     Novel,
+    /// Test with unseen scenes and training object names, every command phrased by the held-out
+    /// grammar.
+    Phrasing,
 }
 
 impl Split {
     /// Every split, in file order.
-    pub const ALL: [Split; 4] = [Split::Train, Split::Validation, Split::Test, Split::Novel];
+    pub const ALL: [Split; 5] = [
+        Split::Train,
+        Split::Validation,
+        Split::Test,
+        Split::Novel,
+        Split::Phrasing,
+    ];
 
     /// The lower-case name, also the file stem ("validation").
     pub fn name(self) -> &'static str {
@@ -43,6 +56,7 @@ impl Split {
             Split::Validation => "validation",
             Split::Test => "test",
             Split::Novel => "novel",
+            Split::Phrasing => "phrasing",
         }
     }
 }
@@ -73,6 +87,9 @@ pub struct SplitFractions {
     pub test: f64,
     /// Novel share.
     pub novel: f64,
+    /// Phrasing share (absent in manifests written before the split existed).
+    #[serde(default)]
+    pub phrasing: f64,
 }
 
 impl Default for SplitFractions {
@@ -81,6 +98,7 @@ impl Default for SplitFractions {
             validation: 0.1,
             test: 0.1,
             novel: 0.1,
+            phrasing: 0.1,
         }
     }
 }
@@ -92,6 +110,7 @@ impl SplitFractions {
             ("splits.validation", self.validation),
             ("splits.test", self.test),
             ("splits.novel", self.novel),
+            ("splits.phrasing", self.phrasing),
         ] {
             if !(0.0..1.0).contains(&value) {
                 return Err(DataError::BadParameter {
@@ -101,10 +120,10 @@ impl SplitFractions {
                 });
             }
         }
-        let held_out = self.validation + self.test + self.novel;
+        let held_out = self.validation + self.test + self.novel + self.phrasing;
         if held_out >= 1.0 {
             return Err(DataError::BadParameter {
-                name: "splits (validation + test + novel)",
+                name: "splits (validation + test + novel + phrasing)",
                 value: held_out,
                 expected: "below 1",
             });
@@ -113,19 +132,21 @@ impl SplitFractions {
     }
 
     /// The split of scene `index`: the golden-ratio sequence `frac((index + 1) φ⁻¹)` falls into
-    /// [train | validation | test | novel] intervals, so every prefix of scenes is split close to
-    /// the fractions.
+    /// [train | validation | test | novel | phrasing] intervals, so every prefix of scenes is
+    /// split close to the fractions.
     pub fn split_of(&self, index: usize) -> Split {
         let position = ((index as f64 + 1.0) * 0.618_033_988_749_894_9).fract();
-        let train = 1.0 - self.validation - self.test - self.novel;
+        let train = 1.0 - self.validation - self.test - self.novel - self.phrasing;
         if position < train {
             Split::Train
         } else if position < train + self.validation {
             Split::Validation
         } else if position < train + self.validation + self.test {
             Split::Test
-        } else {
+        } else if position < train + self.validation + self.test + self.novel {
             Split::Novel
+        } else {
+            Split::Phrasing
         }
     }
 }
@@ -170,6 +191,8 @@ pub struct SplitData {
     pub objects: Vec<f32>,
     /// Objects per sample, (n).
     pub object_count: Vec<u32>,
+    /// The table (where paths may go) per sample, (n, 4) = min x, min y, max x, max y.
+    pub bounds: Vec<f32>,
     /// Target object index, -1 for direction commands, (n).
     pub target: Vec<i64>,
     /// Command class index ([`CommandClass::index`]), (n).
@@ -193,6 +216,8 @@ pub struct SplitTensors {
     pub object_mask: Tensor,
     /// (n) u32.
     pub object_count: Tensor,
+    /// (n, 4) f32: min x, min y, max x, max y of the table.
+    pub bounds: Tensor,
     /// (n) i64.
     pub target: Tensor,
     /// (n) u32.
@@ -210,6 +235,7 @@ impl SplitData {
             reshaped: Vec::new(),
             objects: Vec::new(),
             object_count: Vec::new(),
+            bounds: Vec::new(),
             target: Vec::new(),
             class: Vec::new(),
             intensity: Vec::new(),
@@ -235,6 +261,9 @@ impl SplitData {
             }
         }
         self.object_count.push(sample.objects.len() as u32);
+        let b = &sample.bounds;
+        self.bounds
+            .extend([b.min[0], b.min[1], b.max[0], b.max[1]].map(|v| v as f32));
         self.target.push(sample.target.map_or(-1, |t| t as i64));
         self.class.push(sample.class.index());
         self.intensity.push(sample.intensity.weight() as f32);
@@ -290,6 +319,28 @@ impl SplitData {
             .collect()
     }
 
+    /// Sample `index`'s table bounds.
+    pub fn sample_bounds(&self, index: usize) -> Bounds {
+        let b = &self.bounds[4 * index..4 * index + 4];
+        Bounds {
+            min: [b[0] as f64, b[1] as f64],
+            max: [b[2] as f64, b[3] as f64],
+        }
+    }
+
+    /// Sample `index`'s objects as planar discs with their labels.
+    pub fn sample_planar_objects(&self, index: usize) -> Vec<PlanarObject> {
+        self.sample_objects(index)
+            .into_iter()
+            .enumerate()
+            .map(|(slot, [x, y, radius])| PlanarObject {
+                label: self.records[index].labels.get(slot).cloned().unwrap_or_default(),
+                centre: [x, y],
+                radius,
+            })
+            .collect()
+    }
+
     /// The (n, max_objects) mask: 1 for a real object, 0 for padding.
     pub fn object_mask(&self) -> Vec<f32> {
         self.object_count
@@ -309,6 +360,7 @@ impl SplitData {
             objects: Tensor::from_slice(&self.objects, (n, self.max_objects, 3), device)?,
             object_mask: Tensor::from_vec(self.object_mask(), (n, self.max_objects), device)?,
             object_count: Tensor::from_slice(&self.object_count, n, device)?,
+            bounds: Tensor::from_slice(&self.bounds, (n, 4), device)?,
             target: Tensor::from_slice(&self.target, n, device)?,
             class: Tensor::from_slice(&self.class, n, device)?,
             intensity: Tensor::from_slice(&self.intensity, n, device)?,
@@ -361,12 +413,94 @@ pub struct Manifest {
     pub rejected_scenes: usize,
     /// Commands drawn and rejected (not converged, not satisfied by the margin, or unsafe).
     pub rejected_commands: usize,
+    /// Why commands were rejected (absent in older manifests).
+    #[serde(default)]
+    pub rejections: Rejections,
     /// Training object classes.
     pub train_classes: usize,
     /// Novel object classes.
     pub novel_classes: usize,
-    /// Every template id and whether it is novel.
+    /// Every template id and whether it is held out (novel and phrasing splits only).
     pub templates: BTreeMap<String, bool>,
+    /// Template counts of the training and held-out grammars (absent in older manifests).
+    #[serde(default)]
+    pub template_counts: Option<TemplateCounts>,
+    /// Mean and median effect (metres) per class and intensity over every split (absent in
+    /// older manifests; [`effect_sizes`] computes it for any samples).
+    #[serde(default)]
+    pub effects: Vec<EffectSize>,
+}
+
+/// How far the reshapes of one class at one intensity do what they say, in metres.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct EffectSize {
+    /// The command class.
+    pub class: CommandClass,
+    /// The intensity.
+    pub intensity: Intensity,
+    /// Samples measured.
+    pub samples: usize,
+    /// Mean effect, metres.
+    pub mean_m: f64,
+    /// Median effect, metres.
+    pub median_m: f64,
+}
+
+/// Per class × intensity (in [`CommandClass::ALL`] × [`Intensity::ALL`] order, empty cells
+/// left out), the mean and median effect of the samples of `splits` in metres: how much the
+/// smallest clearance to the target (along the path's segments) rises for further or falls for
+/// closer, or how far the waypoints' centroid moves along the direction. Model units become
+/// metres by [`METRES_PER_MODEL_UNIT`]: exact for the metric frame; for the table frame it is
+/// the size on a 0.6 m table.
+pub fn effect_sizes<'a>(
+    splits: impl IntoIterator<Item = &'a SplitData>,
+    frame: FrameScale,
+) -> Vec<EffectSize> {
+    let metres = match frame {
+        FrameScale::Metric | FrameScale::Table => METRES_PER_MODEL_UNIT,
+    };
+    let mut cells: BTreeMap<(CommandClass, Intensity), Vec<f64>> = BTreeMap::new();
+    for data in splits {
+        for (i, record) in data.records.iter().enumerate() {
+            let objects = data.sample_planar_objects(i);
+            let change = effect(
+                &objects,
+                &data.original_path(i),
+                &data.reshaped_path(i),
+                record.class,
+                record.target,
+            );
+            if let Some(change) = change {
+                cells
+                    .entry((record.class, record.intensity))
+                    .or_default()
+                    .push(change * metres);
+            }
+        }
+    }
+    let mut sizes = Vec::new();
+    for class in CommandClass::ALL {
+        for intensity in Intensity::ALL {
+            let Some(values) = cells.get_mut(&(class, intensity)) else {
+                continue;
+            };
+            values.sort_by(f64::total_cmp);
+            let n = values.len();
+            let median = if n % 2 == 1 {
+                values[n / 2]
+            } else {
+                (values[n / 2 - 1] + values[n / 2]) / 2.0
+            };
+            sizes.push(EffectSize {
+                class,
+                intensity,
+                samples: n,
+                mean_m: values.iter().sum::<f64>() / n as f64,
+                median_m: median,
+            });
+        }
+    }
+    sizes
 }
 
 /// A whole dataset in memory.
@@ -443,6 +577,10 @@ impl Dataset {
             per_class,
             rejected_scenes: scenes.iter().map(|s| s.rejected_scenes).sum(),
             rejected_commands: scenes.iter().map(|s| s.rejected_commands).sum(),
+            rejections: scenes.iter().fold(Rejections::default(), |mut total, s| {
+                total += s.rejections;
+                total
+            }),
             train_classes: vocabulary.train_classes.len(),
             novel_classes: vocabulary.novel_classes.len(),
             templates: LabelGenerator
@@ -450,6 +588,8 @@ impl Dataset {
                 .into_iter()
                 .map(|(id, novel)| (id.to_string(), novel))
                 .collect(),
+            template_counts: Some(template_counts()),
+            effects: effect_sizes(splits.values(), config.frame),
         };
         Dataset { manifest, splits }
     }
@@ -478,6 +618,7 @@ impl Dataset {
                 ("reshaped", tensors.reshaped),
                 ("objects", tensors.objects),
                 ("object_count", tensors.object_count),
+                ("bounds", tensors.bounds),
                 ("target", tensors.target),
                 ("class", tensors.class),
                 ("intensity", tensors.intensity),
@@ -514,6 +655,11 @@ impl Dataset {
             (manifest.config.waypoints, manifest.config.scene.max_objects);
         let mut splits = BTreeMap::new();
         for split in Split::ALL {
+            if !manifest.splits.contains_key(&split) {
+                // A split newer than the dataset (phrasing in a generator-1 dataset): empty.
+                splits.insert(split, SplitData::empty(waypoints, max_objects));
+                continue;
+            }
             let path = dir.join(format!("{split}.jsonl"));
             let text = std::fs::read_to_string(&path).map_err(|e| DataError::io(&path, e))?;
             let records = text
@@ -555,6 +701,15 @@ impl Dataset {
                 reshaped: f32s(array("reshaped", DType::F32, &[n, waypoints, 2])?)?,
                 objects: f32s(array("objects", DType::F32, &[n, max_objects, 3])?)?,
                 object_count: u32s(array("object_count", DType::U32, &[n])?)?,
+                bounds: if tensors.contains_key("bounds") {
+                    f32s(array("bounds", DType::F32, &[n, 4])?)?
+                } else {
+                    // Generator 1: every table filled the model's unit square.
+                    let b = Bounds::MAP;
+                    [b.min[0], b.min[1], b.max[0], b.max[1]]
+                        .map(|v| v as f32)
+                        .repeat(n)
+                },
                 target: array("target", DType::I64, &[n])?
                     .to_vec1::<i64>()
                     .map_err(|e| DataError::format(&path, e))?,

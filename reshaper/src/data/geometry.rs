@@ -49,6 +49,22 @@ impl Bounds {
             .min(self.max[1] - point[1])
     }
 
+    /// Centred bounds with the given half extents.
+    pub fn centred(half_x: f64, half_y: f64) -> Bounds {
+        Bounds {
+            min: [-half_x, -half_y],
+            max: [half_x, half_y],
+        }
+    }
+
+    /// Half the extent along x and along y.
+    pub fn half_extents(&self) -> [f64; 2] {
+        [
+            (self.max[0] - self.min[0]) / 2.0,
+            (self.max[1] - self.min[1]) / 2.0,
+        ]
+    }
+
     /// Whether `point` lies inside or on the edge.
     pub fn contains(&self, point: &Point2) -> bool {
         self.signed_distance(point) >= 0.0
@@ -77,6 +93,14 @@ impl PlanarScene {
             .fold(f64::INFINITY, f64::min)
     }
 
+    /// The smallest clearance of the polyline `path`, along its segments, to any object.
+    pub fn dense_path_clearance(&self, path: &[Point2]) -> f64 {
+        self.objects
+            .iter()
+            .map(|o| min_dense_clearance_to(path, o))
+            .fold(f64::INFINITY, f64::min)
+    }
+
     /// The smallest clearance of any point of `path` to any object.
     pub fn path_clearance(&self, path: &[Point2]) -> f64 {
         path.iter()
@@ -95,6 +119,32 @@ pub fn min_clearance_to(path: &[Point2], object: &PlanarObject) -> f64 {
     path.iter()
         .map(|p| object.signed_distance(p))
         .fold(f64::INFINITY, f64::min)
+}
+
+/// The smallest signed distance from the segment `a`–`b` to `object`'s edge (exact).
+pub fn segment_clearance(a: &Point2, b: &Point2, object: &PlanarObject) -> f64 {
+    let d = [b[0] - a[0], b[1] - a[1]];
+    let length2 = d[0] * d[0] + d[1] * d[1];
+    let t = if length2 > 0.0 {
+        (((object.centre[0] - a[0]) * d[0] + (object.centre[1] - a[1]) * d[1]) / length2)
+            .clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    object.signed_distance(&[a[0] + t * d[0], a[1] + t * d[1]])
+}
+
+/// The smallest signed distance from any point of the polyline `path` (along its segments, not
+/// only at its waypoints) to `object`'s edge.
+pub fn min_dense_clearance_to(path: &[Point2], object: &PlanarObject) -> f64 {
+    match path {
+        [] => f64::INFINITY,
+        [only] => object.signed_distance(only),
+        _ => path
+            .windows(2)
+            .map(|w| segment_clearance(&w[0], &w[1], object))
+            .fold(f64::INFINITY, f64::min),
+    }
 }
 
 /// The mean of the points of `path` (the origin for an empty path).
@@ -152,6 +202,18 @@ mod tests {
     fn map_bounds_distance_is_measured_to_the_nearest_edge() {
         assert!((Bounds::MAP.signed_distance(&[0.4, 0.0]) - 0.1).abs() < 1e-12);
         assert!(!Bounds::MAP.contains(&[0.0, -0.6]));
+    }
+
+    #[test]
+    fn dense_clearance_sees_a_segment_cutting_a_disc_between_waypoints() {
+        let cup = PlanarObject {
+            label: "cup".into(),
+            centre: [0.0, 0.0],
+            radius: 0.05,
+        };
+        let path = [[-0.2, 0.01], [0.2, 0.01]];
+        assert!(min_clearance_to(&path, &cup) > 0.1);
+        assert!((min_dense_clearance_to(&path, &cup) + 0.04).abs() < 1e-12);
     }
 
     #[test]

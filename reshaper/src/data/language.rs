@@ -1,11 +1,19 @@
-//! Command classes, intensities, templates and the object-name vocabulary.
+//! Command classes, intensities, the command grammar and the object-name vocabulary.
 //!
-//! Templates are the paper's (`{stay|pass|walk|drive} {a bit|a little|much|a lot|very|-}
-//! {closer to the|further away from the} <obj>`, `keep a {smaller|bigger} distance from the
-//! <obj>`, `{stay on the|go to the|-} {left|right|front|back}`) plus our paraphrases. Some
-//! templates and some intensity words are **novel**: they are only used in the novel split, as
-//! are the object names of every tenth ImageNet class (class id ≡ 7 mod 10) that no other class
-//! shares.
+//! Commands come from a compositional grammar: *frames* (sentence shapes such as
+//! `(stay|pass|go|…) {cmp} (closer to|nearer to|nearer) the {obj}`) whose alternation groups
+//! expand into *surface patterns* (every fixed word chosen), each with at most one intensity slot
+//! (`{cmp}` "a bit" / "" / "much", `{more}` "a bit more" / "more" / "much more", …), the object
+//! `{obj}` and the direction `{dir}`. On top come politeness forms ("please …", "could you …",
+//! "would you mind" + gerund, "…, thanks"). The frames cover the paper's templates, paraphrases,
+//! object-first word order ("the cup, stay away from it"), negations ("don't get so close to the
+//! cup" is further, "not so far from the cup" is closer) and direction synonyms ("bear left",
+//! "drift forward", "further back").
+//!
+//! The training grammar is here; the held-out grammar, with its own verbs, intensity words and
+//! politeness forms, is in `heldout_phrasing.rs` and says the phrasing split and half the novel
+//! split. The novel split also uses the object names of every tenth ImageNet class (class id ≡ 7
+//! mod 10) that no other class shares.
 
 use std::fmt;
 
@@ -13,10 +21,8 @@ use rand::Rng;
 use rand::seq::IndexedRandom;
 use serde::{Deserialize, Serialize};
 
+use super::heldout_phrasing::held_out_grammar;
 use crate::frame::Point2;
-
-/// The ImageNet class list, `class_id<TAB>name|synonym|...` per line after a header.
-pub const IMAGENET_CLASS_NAMES: &str = include_str!("../../data/imagenet_class_names.tsv");
 
 /// What a command asks for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
@@ -99,11 +105,11 @@ impl fmt::Display for CommandClass {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Intensity {
-    /// "a bit", "a little": weight 0.7.
+    /// "a bit", "a little": weight 0.4.
     ABit,
     /// No intensity word: weight 1.0.
     Normal,
-    /// "much", "a lot", "very": weight 1.5.
+    /// "much", "a lot", "far": weight 2.0.
     Much,
 }
 
@@ -111,12 +117,13 @@ impl Intensity {
     /// Every intensity, weakest first.
     pub const ALL: [Intensity; 3] = [Intensity::ABit, Intensity::Normal, Intensity::Much];
 
-    /// The paper's weight of the semantic cost.
+    /// The weight of the semantic cost (the paper's 0.7 / 1.0 / 1.5, spread to 0.4 / 1.0 / 2.0
+    /// in generator 2 so the metric effects are about 2–3, 4–6 and 7–10 cm).
     pub fn weight(self) -> f64 {
         match self {
-            Intensity::ABit => 0.7,
+            Intensity::ABit => 0.4,
             Intensity::Normal => 1.0,
-            Intensity::Much => 1.5,
+            Intensity::Much => 2.0,
         }
     }
 
@@ -130,337 +137,542 @@ impl Intensity {
     }
 }
 
-/// Where a template puts its intensity words.
+// ---------------------------------------------------------------------------------------------
+// The grammar engine, shared by the training grammar below and the held-out grammar in
+// `heldout_phrasing.rs`.
+// ---------------------------------------------------------------------------------------------
+
+/// Which command classes a frame can say.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Slot {
-    /// Before a comparative: "{a bit} closer", "{much} further"; nothing for normal.
-    Comparative,
-    /// A quantity of "more": "{a little more} room"; "more" for normal.
-    More,
-    /// After the phrase: "hug the cup{ a bit}"; nothing for normal.
-    Trailing,
-    /// After an article, before a comparative: "a {much} bigger"; nothing for normal.
-    Article,
-    /// No intensity slot: the template only says normal-intensity commands.
-    None,
+pub(super) enum Classes {
+    /// Closer only.
+    Closer,
+    /// Further only.
+    Further,
+    /// Every direction class; `{dir}` is the class's name.
+    Directions,
+    /// Left and right only (`{dir}` is "left" or "right").
+    LeftRight,
+    /// One class only (its own direction words are in the pattern).
+    Only(CommandClass),
 }
 
-/// One phrasing of a command.
+impl Classes {
+    fn says(self, class: CommandClass) -> bool {
+        match self {
+            Classes::Closer => class == CommandClass::Closer,
+            Classes::Further => class == CommandClass::Further,
+            Classes::Directions => !class.has_target(),
+            Classes::LeftRight => matches!(class, CommandClass::Left | CommandClass::Right),
+            Classes::Only(only) => class == only,
+        }
+    }
+}
+
+/// Which politeness forms a frame takes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Politeness {
+    /// Every prefix ("please", "could you", "would you mind" + gerund, …) and suffix.
+    Full,
+    /// Only the "please"-like prefixes and the suffixes (negations: "please don't …").
+    Light,
+    /// Only suffixes (object-first word order, bare phrases).
+    SuffixOnly,
+}
+
+/// One frame of a grammar: a pattern with alternation groups `(a|b|)` (an empty alternative makes
+/// the group optional), placeholders `{obj}`, `{dir}` and at most one intensity slot `{name}`
+/// (a name of the grammar's slot table).
 #[derive(Debug, Clone, Copy)]
-struct Template {
+pub(super) struct Frame {
+    pub(super) id: &'static str,
+    pub(super) classes: Classes,
+    pub(super) pattern: &'static str,
+    pub(super) politeness: Politeness,
+    /// The one intensity the frame says when its words fix it ("don't come anywhere near").
+    pub(super) fixed: Option<Intensity>,
+}
+
+pub(super) const fn frame(
     id: &'static str,
+    classes: Classes,
     pattern: &'static str,
-    slot: Slot,
-    novel: bool,
-}
-
-const fn t(id: &'static str, pattern: &'static str, slot: Slot, novel: bool) -> Template {
-    Template {
+    politeness: Politeness,
+) -> Frame {
+    Frame {
         id,
+        classes,
         pattern,
-        slot,
-        novel,
+        politeness,
+        fixed: None,
     }
 }
 
-const CLOSER: &[Template] = &[
-    t(
-        "closer/paper-comparative",
-        "{verb} {int} closer to the {obj}",
-        Slot::Comparative,
-        false,
-    ),
-    t(
-        "closer/paper-distance",
-        "keep a {int} smaller distance from the {obj}",
-        Slot::Article,
-        false,
-    ),
-    t(
-        "closer/get-closer",
-        "get {int} closer to the {obj}",
-        Slot::Comparative,
-        false,
-    ),
-    t(
-        "closer/nearer",
-        "move {int} nearer to the {obj}",
-        Slot::Comparative,
-        false,
-    ),
-    t("closer/hug", "hug the {obj}{int}", Slot::Trailing, false),
-    t(
-        "closer/approach",
-        "approach the {obj}{int}",
-        Slot::Trailing,
-        false,
-    ),
-    t(
-        "closer/brush-past",
-        "brush past the {obj}{int}",
-        Slot::Trailing,
-        true,
-    ),
-    t(
-        "closer/less-room",
-        "leave the {obj} {int} less room",
-        Slot::Comparative,
-        true,
-    ),
-    t(
-        "closer/tighter",
-        "swing {int} tighter around the {obj}",
-        Slot::Comparative,
-        true,
-    ),
-];
+/// An intensity slot's words: (intensity, words).
+pub(super) type SlotWords = &'static [(Intensity, &'static str)];
 
-const FURTHER: &[Template] = &[
-    t(
-        "further/paper-comparative",
-        "{verb} {int} further away from the {obj}",
-        Slot::Comparative,
-        false,
-    ),
-    t(
-        "further/paper-distance",
-        "keep a {int} bigger distance from the {obj}",
-        Slot::Article,
-        false,
-    ),
-    t(
-        "further/steer-clear",
-        "steer clear of the {obj}{int}",
-        Slot::Trailing,
-        false,
-    ),
-    t(
-        "further/farther",
-        "move {int} farther from the {obj}",
-        Slot::Comparative,
-        false,
-    ),
-    t(
-        "further/avoid",
-        "avoid the {obj}{int}",
-        Slot::Trailing,
-        false,
-    ),
-    t(
-        "further/more-space",
-        "keep {int} space from the {obj}",
-        Slot::More,
-        false,
-    ),
-    t(
-        "further/more-room",
-        "give the {obj} {int} room",
-        Slot::More,
-        true,
-    ),
-    t(
-        "further/wider",
-        "swing {int} wider around the {obj}",
-        Slot::Comparative,
-        true,
-    ),
-    t(
-        "further/stay-away",
-        "stay away from the {obj}{int}",
-        Slot::Trailing,
-        true,
-    ),
-];
-
-const DIRECTION: &[Template] = &[
-    t(
-        "direction/paper-stay",
-        "stay on the {dir}",
-        Slot::None,
-        false,
-    ),
-    t("direction/paper-go", "go to the {dir}", Slot::None, false),
-    t("direction/paper-bare", "{dir}", Slot::None, false),
-    t(
-        "direction/more-to",
-        "move {int} to the {dir}",
-        Slot::More,
-        false,
-    ),
-    t(
-        "direction/shift",
-        "shift the path {int} to the {dir}",
-        Slot::More,
-        false,
-    ),
-    t(
-        "direction/keep-to",
-        "keep {int} to the {dir}",
-        Slot::More,
-        false,
-    ),
-    t(
-        "direction/veer",
-        "veer {int} towards the {dir}",
-        Slot::More,
-        true,
-    ),
-    t(
-        "direction/favour",
-        "favour the {dir} side{int}",
-        Slot::Trailing,
-        true,
-    ),
-];
-
-const VERBS: &[&str] = &["stay", "pass", "walk", "drive"];
-
-/// Intensity phrases per slot: (intensity, phrase, novel).
-const COMPARATIVE: &[(Intensity, &str, bool)] = &[
-    (Intensity::ABit, "a bit", false),
-    (Intensity::ABit, "a little", false),
-    (Intensity::ABit, "slightly", false),
-    (Intensity::ABit, "somewhat", true),
-    (Intensity::Normal, "", false),
-    (Intensity::Much, "much", false),
-    (Intensity::Much, "a lot", false),
-    (Intensity::Much, "very", false),
-    (Intensity::Much, "far", false),
-    (Intensity::Much, "way", true),
-];
-
-const MORE: &[(Intensity, &str, bool)] = &[
-    (Intensity::ABit, "a bit more", false),
-    (Intensity::ABit, "a little more", false),
-    (Intensity::ABit, "slightly more", false),
-    (Intensity::ABit, "somewhat more", true),
-    (Intensity::Normal, "more", false),
-    (Intensity::Much, "much more", false),
-    (Intensity::Much, "a lot more", false),
-    (Intensity::Much, "far more", false),
-    (Intensity::Much, "way more", true),
-];
-
-const ARTICLE: &[(Intensity, &str, bool)] = &[
-    (Intensity::ABit, "slightly", false),
-    (Intensity::ABit, "somewhat", true),
-    (Intensity::Normal, "", false),
-    (Intensity::Much, "much", false),
-    (Intensity::Much, "far", false),
-    (Intensity::Much, "very much", false),
-    (Intensity::Much, "way", true),
-];
-
-const TRAILING: &[(Intensity, &str, bool)] = &[
-    (Intensity::ABit, " a bit", false),
-    (Intensity::ABit, " a little", false),
-    (Intensity::ABit, " slightly", false),
-    (Intensity::ABit, " just a touch", true),
-    (Intensity::Normal, "", false),
-    (Intensity::Much, " a lot", false),
-    (Intensity::Much, " by a wide margin", false),
-    (Intensity::Much, " by a mile", true),
-];
-
-/// The object names of ImageNet, split into names used in training and names kept for the
-/// novel split.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Vocabulary {
-    /// Per training class, its names (synonyms).
-    pub train_classes: Vec<Vec<String>>,
-    /// Per novel class, its names that no training class uses.
-    pub novel_classes: Vec<Vec<String>>,
+/// A whole grammar's words.
+#[derive(Debug)]
+pub(super) struct GrammarSpec {
+    pub(super) frames: &'static [Frame],
+    /// Intensity slots by placeholder name.
+    pub(super) slots: &'static [(&'static str, SlotWords)],
+    /// Prefixes that need the pattern to start with a verb ("could you"); `true` when the verb
+    /// becomes a gerund ("would you mind staying …").
+    pub(super) verb_prefixes: &'static [(&'static str, bool)],
+    /// Prefixes that go before anything imperative, negations included ("please").
+    pub(super) light_prefixes: &'static [&'static str],
+    /// Suffixes (", please", " thanks").
+    pub(super) suffixes: &'static [&'static str],
+    /// Whether the phrases are reserved for held-out evaluation.
+    pub(super) held_out: bool,
 }
 
-/// A problem with the class-name list.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum VocabularyError {
-    /// A line is not `id<TAB>names`.
-    #[error("class-name line {line} is malformed: {text:?}")]
-    Malformed {
-        /// 1-based line number.
-        line: usize,
-        /// The line.
-        text: String,
-    },
+/// One concrete surface pattern: a frame with every fixed-word choice made; only the object,
+/// the direction and the intensity words are left to fill.
+#[derive(Debug, Clone)]
+pub(super) struct Pattern {
+    pub(super) id: String,
+    pub(super) frame: usize,
+    pub(super) text: String,
+    /// Index into the grammar's slot table.
+    pub(super) slot: Option<usize>,
 }
 
-impl Vocabulary {
-    /// The built-in ImageNet vocabulary.
-    pub fn imagenet() -> Vocabulary {
-        Vocabulary::parse(IMAGENET_CLASS_NAMES).expect("the built-in class list is well formed")
-    }
+/// A grammar with every frame expanded into its surface patterns.
+#[derive(Debug)]
+pub(super) struct Grammar {
+    pub(super) spec: &'static GrammarSpec,
+    pub(super) patterns: Vec<Pattern>,
+    /// Pattern indices per frame.
+    pub(super) by_frame: Vec<Vec<usize>>,
+}
 
-    /// Parses a `class_id<TAB>name|synonym|...` list (first line a header). Classes with id ≡ 7
-    /// (mod 10) are novel; a novel name that a training class also uses is dropped.
-    pub fn parse(text: &str) -> Result<Vocabulary, VocabularyError> {
-        let mut train_classes = Vec::new();
-        let mut novel = Vec::new();
-        for (number, line) in text.lines().enumerate().skip(1) {
-            if line.trim().is_empty() {
-                continue;
-            }
-            let malformed = || VocabularyError::Malformed {
-                line: number + 1,
-                text: line.to_string(),
-            };
-            let (id, names) = line.split_once('\t').ok_or_else(malformed)?;
-            let id: u32 = id.trim().parse().map_err(|_| malformed())?;
-            let names: Vec<String> = names
-                .split('|')
-                .map(str::trim)
-                .filter(|n| !n.is_empty())
-                .map(String::from)
+/// Expands the alternation groups of `pattern` into every surface form, in order.
+pub(super) fn expand(pattern: &str) -> Vec<String> {
+    let mut forms = vec![String::new()];
+    let mut rest = pattern;
+    while !rest.is_empty() {
+        if let Some(inner) = rest.strip_prefix('(') {
+            let close = inner.find(')').expect("an alternation group is closed");
+            let options: Vec<&str> = inner[..close].split('|').collect();
+            forms = forms
+                .iter()
+                .flat_map(|form| options.iter().map(move |o| format!("{form}{o}")))
                 .collect();
-            if names.is_empty() {
-                return Err(malformed());
+            rest = &inner[close + 1..];
+        } else {
+            let next = rest.find('(').unwrap_or(rest.len());
+            for form in &mut forms {
+                form.push_str(&rest[..next]);
             }
-            if id % 10 == 7 {
-                novel.push(names)
-            } else {
-                train_classes.push(names)
-            }
+            rest = &rest[next..];
         }
-        let train_names: std::collections::HashSet<&String> =
-            train_classes.iter().flatten().collect();
-        let novel_classes = novel
-            .iter()
-            .map(|names| {
-                names
+    }
+    forms.into_iter().map(|f| tidy(&f)).collect()
+}
+
+/// Single spaces, no space before a comma, trimmed.
+pub(super) fn tidy(text: &str) -> String {
+    text.split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ")
+        .replace(" ,", ",")
+}
+
+impl Grammar {
+    pub(super) fn build(spec: &'static GrammarSpec) -> Grammar {
+        let mut patterns = Vec::new();
+        let mut by_frame = Vec::new();
+        for (index, frame) in spec.frames.iter().enumerate() {
+            let mut mine = Vec::new();
+            for (k, text) in expand(frame.pattern).into_iter().enumerate() {
+                let slot = spec
+                    .slots
                     .iter()
-                    .filter(|n| !train_names.contains(n))
-                    .cloned()
-                    .collect::<Vec<_>>()
-            })
-            .filter(|names| !names.is_empty())
-            .collect();
-        Ok(Vocabulary {
-            train_classes,
-            novel_classes,
-        })
+                    .position(|(name, _)| text.contains(&format!("{{{name}}}")));
+                mine.push(patterns.len());
+                patterns.push(Pattern {
+                    id: format!("{}#{k}", frame.id),
+                    frame: index,
+                    text,
+                    slot,
+                });
+            }
+            by_frame.push(mine);
+        }
+        Grammar {
+            spec,
+            patterns,
+            by_frame,
+        }
     }
 
-    /// `count` distinct object names from distinct classes of the chosen part.
-    pub fn draw_labels(&self, rng: &mut impl Rng, count: usize, novel: bool) -> Vec<String> {
-        let classes = if novel {
-            &self.novel_classes
-        } else {
-            &self.train_classes
-        };
-        let mut labels: Vec<String> = Vec::with_capacity(count);
-        let chosen = rand::seq::index::sample(rng, classes.len(), count.min(classes.len()));
-        for class in chosen.iter() {
-            let names = &classes[class];
-            let name = names.choose(rng).expect("a class has names");
-            let fallback = names.iter().find(|n| !labels.contains(n));
-            match (labels.contains(name), fallback) {
-                (false, _) => labels.push(name.clone()),
-                (true, Some(other)) => labels.push(other.clone()),
-                (true, None) => {}
+    /// Whether `frame` can say `intensity`.
+    fn frame_says(&self, frame: usize, intensity: Intensity) -> bool {
+        let f = &self.spec.frames[frame];
+        match f.fixed {
+            Some(fixed) => fixed == intensity,
+            None => {
+                let slot = self.patterns[self.by_frame[frame][0]].slot;
+                intensity == Intensity::Normal || slot.is_some()
             }
         }
-        labels
     }
+
+    /// The politeness forms (prefix, gerund, suffix) `pattern` takes, the plain form first.
+    fn politeness_forms(&self, pattern: &Pattern) -> Vec<(&'static str, bool, &'static str)> {
+        let spec = self.spec;
+        let frame = &spec.frames[pattern.frame];
+        let mut prefixes: Vec<(&'static str, bool)> = vec![("", false)];
+        if frame.politeness != Politeness::SuffixOnly {
+            prefixes.extend(spec.light_prefixes.iter().map(|p| (*p, false)));
+        }
+        if frame.politeness == Politeness::Full {
+            let first = pattern.text.split(' ').next().unwrap_or("");
+            for &(prefix, gerund) in spec.verb_prefixes {
+                if !gerund || gerund_of(first).is_some() {
+                    prefixes.push((prefix, gerund));
+                }
+            }
+        }
+        let mut forms = Vec::new();
+        for &(prefix, gerund) in &prefixes {
+            for suffix in std::iter::once(&"").chain(spec.suffixes) {
+                let doubled = prefix.contains("please") && suffix.contains("please");
+                if !doubled {
+                    forms.push((prefix, gerund, *suffix));
+                }
+            }
+        }
+        forms
+    }
+
+    /// Distinct surface patterns without politeness forms.
+    pub(super) fn pattern_count(&self) -> usize {
+        self.patterns
+            .iter()
+            .map(|p| p.text.as_str())
+            .collect::<std::collections::HashSet<_>>()
+            .len()
+    }
+
+    /// Distinct surface patterns counting every politeness form as its own pattern.
+    pub(super) fn polite_pattern_count(&self) -> usize {
+        self.patterns
+            .iter()
+            .map(|p| self.politeness_forms(p).len())
+            .sum()
+    }
+
+    /// A sentence for `class` at `intensity` about `object`: a frame that can say both uniformly,
+    /// one of its patterns uniformly, the plain form 60 % of the time and otherwise a random
+    /// politeness form.
+    pub(super) fn phrase(
+        &self,
+        rng: &mut impl Rng,
+        class: CommandClass,
+        intensity: Intensity,
+        object: &str,
+    ) -> Phrase {
+        let frames: Vec<usize> = (0..self.spec.frames.len())
+            .filter(|&f| self.spec.frames[f].classes.says(class) && self.frame_says(f, intensity))
+            .collect();
+        let frame = *frames
+            .choose(rng)
+            .expect("every class and intensity has a frame");
+        let pattern = &self.patterns[*self.by_frame[frame]
+            .choose(rng)
+            .expect("a frame has patterns")];
+        let word = match pattern.slot {
+            Some(slot) => {
+                let options: Vec<&str> = self.spec.slots[slot]
+                    .1
+                    .iter()
+                    .filter(|(i, _)| *i == intensity)
+                    .map(|(_, w)| *w)
+                    .collect();
+                *options
+                    .choose(rng)
+                    .expect("every slot has words for every intensity")
+            }
+            None => "",
+        };
+        let mut text = pattern.text.clone();
+        if let Some(slot) = pattern.slot {
+            text = text.replace(&format!("{{{}}}", self.spec.slots[slot].0), word);
+        }
+        let text = text
+            .replace("{obj}", object)
+            .replace("{dir}", class.name());
+        let mut text = tidy(&text);
+        if !rng.random_bool(0.6) {
+            let forms = self.politeness_forms(pattern);
+            let &(prefix, gerund, suffix) = forms.choose(rng).expect("the plain form exists");
+            if gerund {
+                let (first, rest) = text.split_once(' ').unwrap_or((text.as_str(), ""));
+                let first = gerund_of(first).unwrap_or(first);
+                text = tidy(&format!("{prefix} {first} {rest}{suffix}"));
+            } else {
+                text = tidy(&format!("{prefix} {text}{suffix}"));
+            }
+        }
+        Phrase {
+            text,
+            template: pattern.id.clone(),
+            novel_phrasing: self.spec.held_out,
+        }
+    }
+}
+
+/// The "-ing" form of the verbs that begin imperative patterns.
+const GERUNDS: &[(&str, &str)] = &[
+    ("approach", "approaching"),
+    ("avoid", "avoiding"),
+    ("back", "backing"),
+    ("bear", "bearing"),
+    ("brush", "brushing"),
+    ("come", "coming"),
+    ("curve", "curving"),
+    ("cut", "cutting"),
+    ("drift", "drifting"),
+    ("drive", "driving"),
+    ("ease", "easing"),
+    ("favor", "favoring"),
+    ("favour", "favouring"),
+    ("get", "getting"),
+    ("give", "giving"),
+    ("go", "going"),
+    ("head", "heading"),
+    ("hug", "hugging"),
+    ("keep", "keeping"),
+    ("lean", "leaning"),
+    ("leave", "leaving"),
+    ("maintain", "maintaining"),
+    ("move", "moving"),
+    ("nudge", "nudging"),
+    ("pass", "passing"),
+    ("prefer", "preferring"),
+    ("pull", "pulling"),
+    ("push", "pushing"),
+    ("run", "running"),
+    ("shave", "shaving"),
+    ("shift", "shifting"),
+    ("skim", "skimming"),
+    ("stay", "staying"),
+    ("steer", "steering"),
+    ("swing", "swinging"),
+    ("tuck", "tucking"),
+    ("turn", "turning"),
+    ("veer", "veering"),
+    ("walk", "walking"),
+    ("arc", "arcing"),
+    ("sidle", "sidling"),
+    ("edge", "edging"),
+    ("inch", "inching"),
+    ("creep", "creeping"),
+    ("scoot", "scooting"),
+    ("slide", "sliding"),
+    ("swerve", "swerving"),
+    ("shun", "shunning"),
+    ("dodge", "dodging"),
+    ("sidestep", "sidestepping"),
+    ("skirt", "skirting"),
+    ("cosy", "cosying"),
+    ("snuggle", "snuggling"),
+    ("close", "closing"),
+    ("crowd", "crowding"),
+    ("shadow", "shadowing"),
+];
+
+fn gerund_of(verb: &str) -> Option<&'static str> {
+    GERUNDS.iter().find(|(v, _)| *v == verb).map(|(_, g)| *g)
+}
+
+// ---------------------------------------------------------------------------------------------
+// The training grammar (training, validation and test splits; half the novel split).
+// ---------------------------------------------------------------------------------------------
+
+use Classes::{Closer as C, Directions as D, Further as F, LeftRight as LR};
+use Politeness::{Full, Light, SuffixOnly};
+
+const fn fixed(mut frame: Frame, intensity: Intensity) -> Frame {
+    frame.fixed = Some(intensity);
+    frame
+}
+
+/// Before a comparative: "{a bit} closer", "{much} further"; nothing for normal.
+const CMP: SlotWords = &[
+    (Intensity::ABit, "a bit"),
+    (Intensity::ABit, "a little"),
+    (Intensity::ABit, "slightly"),
+    (Intensity::ABit, "a tad"),
+    (Intensity::ABit, "just a bit"),
+    (Intensity::ABit, "a little bit"),
+    (Intensity::Normal, ""),
+    (Intensity::Much, "much"),
+    (Intensity::Much, "a lot"),
+    (Intensity::Much, "far"),
+    (Intensity::Much, "a good deal"),
+    (Intensity::Much, "lots"),
+];
+
+/// A quantity of "more": "{a little more} room"; "more" for normal.
+const MORE: SlotWords = &[
+    (Intensity::ABit, "a bit more"),
+    (Intensity::ABit, "a little more"),
+    (Intensity::ABit, "slightly more"),
+    (Intensity::ABit, "a tad more"),
+    (Intensity::Normal, "more"),
+    (Intensity::Much, "much more"),
+    (Intensity::Much, "a lot more"),
+    (Intensity::Much, "far more"),
+    (Intensity::Much, "lots more"),
+    (Intensity::Much, "plenty more"),
+];
+
+/// A quantity of "less": "leave the cup {a bit less} room"; "less" for normal.
+const LESS: SlotWords = &[
+    (Intensity::ABit, "a bit less"),
+    (Intensity::ABit, "a little less"),
+    (Intensity::ABit, "slightly less"),
+    (Intensity::Normal, "less"),
+    (Intensity::Much, "much less"),
+    (Intensity::Much, "a lot less"),
+    (Intensity::Much, "far less"),
+];
+
+/// After the phrase: "hug the cup {a bit}"; nothing for normal.
+const TRAIL: SlotWords = &[
+    (Intensity::ABit, "a bit"),
+    (Intensity::ABit, "a little"),
+    (Intensity::ABit, "slightly"),
+    (Intensity::ABit, "a tad"),
+    (Intensity::ABit, "just a little"),
+    (Intensity::Normal, ""),
+    (Intensity::Much, "a lot"),
+    (Intensity::Much, "by a wide margin"),
+    (Intensity::Much, "by a lot"),
+];
+
+/// After an article, before a comparative: "a {much} bigger distance"; nothing for normal.
+const ART: SlotWords = &[
+    (Intensity::ABit, "slightly"),
+    (Intensity::ABit, "marginally"),
+    (Intensity::Normal, ""),
+    (Intensity::Much, "much"),
+    (Intensity::Much, "far"),
+    (Intensity::Much, "very much"),
+];
+
+/// Before a direction: "move {a bit} to the left", "bear {hard} left"; nothing for normal.
+const ADV: SlotWords = &[
+    (Intensity::ABit, "a bit"),
+    (Intensity::ABit, "a little"),
+    (Intensity::ABit, "slightly"),
+    (Intensity::ABit, "a tad"),
+    (Intensity::ABit, "just a bit"),
+    (Intensity::Normal, ""),
+    (Intensity::Much, "far"),
+    (Intensity::Much, "well"),
+    (Intensity::Much, "a lot"),
+    (Intensity::Much, "much further"),
+];
+
+/// Before a bare "left" / "right": "bear {slightly} left", "veer {hard} right".
+const TURN: SlotWords = &[
+    (Intensity::ABit, "slightly"),
+    (Intensity::ABit, "a little"),
+    (Intensity::ABit, "a bit"),
+    (Intensity::ABit, "gently"),
+    (Intensity::Normal, ""),
+    (Intensity::Much, "hard"),
+    (Intensity::Much, "sharply"),
+    (Intensity::Much, "far"),
+];
+
+const TRAINING_FRAMES: &[Frame] = &[
+    // Closer.
+    frame("closer/comparative", C, "(stay|pass|go|move|drive|walk|get|come|keep|run) {cmp} (closer to|nearer to|nearer) the {obj}", Full),
+    frame("closer/distance", C, "(keep|maintain) a {art} (smaller|shorter|tighter) (distance|gap) from the {obj}", Full),
+    frame("closer/hug", C, "(hug|skim|shave|brush past|brush by|pass close by|cut close to|tuck in by) the {obj} {trail}", Full),
+    frame("closer/approach", C, "approach the {obj} {cmp} (more closely|closer)", Full),
+    frame("closer/less-room", C, "(leave|give) the {obj} {less} (room|space|clearance|berth)", Full),
+    frame("closer/tighter", C, "(swing|pass|curve|cut|go) {cmp} (tighter|closer) (around|past) the {obj}", Full),
+    frame("closer/towards", C, "(lean|drift|move|pull) {more} (towards|toward) the {obj}", Full),
+    frame("closer/bare", C, "{cmp} (closer|nearer) to the {obj}", SuffixOnly),
+    frame("closer/object-first", C, "the {obj}, (get|go|come|stay|move) {cmp} closer to it", SuffixOnly),
+    frame("closer/object-first-hug", C, "the {obj}, (hug|approach) it {trail}", SuffixOnly),
+    frame("closer/free-to", C, "(you can|feel free to) (get|go|pass) {cmp} closer to the {obj}", SuffixOnly),
+    frame("closer/not-so-far", C, "(don't|do not) stay so far (from|away from) the {obj}", Light),
+    frame("closer/not-so-far-bare", C, "not so far (from|away from) the {obj}", SuffixOnly),
+    frame("closer/not-such-distance", C, "(don't|do not) keep (such a|so much) distance from the {obj}", Light),
+    frame("closer/stop-avoiding", C, "stop (avoiding|keeping away from|shying away from) the {obj}", Light),
+    frame("closer/too-far", C, "you are too far (from|away from) the {obj}", SuffixOnly),
+    // Further.
+    frame("further/comparative", F, "(stay|pass|go|move|drive|walk|get|keep|run) {cmp} (further away from|farther away from|further from|farther from) the {obj}", Full),
+    frame("further/distance", F, "(keep|maintain) a {art} (bigger|larger|wider) (distance|gap) from the {obj}", Full),
+    frame("further/berth", F, "give the {obj} a {art} wider berth", Full),
+    frame("further/steer-clear", F, "(steer|keep|stay) clear of the {obj} {trail}", Full),
+    frame("further/away", F, "(avoid|stay away from|keep away from|back off from|get away from|keep off) the {obj} {trail}", Full),
+    frame("further/more-room", F, "(give|leave) the {obj} {more} (room|space|clearance|berth)", Full),
+    frame("further/keep-more", F, "keep {more} (space|distance|room) from the {obj}", Full),
+    frame("further/wider", F, "(swing|pass|curve|go|arc) {cmp} wider (around|of|past) the {obj}", Full),
+    frame("further/pull-away", F, "(pull|ease|move|back) {cmp} away from the {obj}", Full),
+    frame("further/bare", F, "{cmp} (further|farther) (away from|from) the {obj}", SuffixOnly),
+    frame("further/object-first", F, "the {obj}, (stay|keep|move|get) {cmp} (further|farther) away from it", SuffixOnly),
+    frame("further/object-first-avoid", F, "the {obj}, (avoid|steer clear of|stay away from|keep away from) it {trail}", SuffixOnly),
+    frame("further/dont-get-close", F, "(don't|do not) (get|go|come) (so close to|too close to|near) the {obj}", Light),
+    fixed(frame("further/anywhere-near", F, "(don't|do not) (come|get|go) anywhere near the {obj}", Light), Intensity::Much),
+    frame("further/not-so-close", F, "not (so|that|this) close to the {obj}", SuffixOnly),
+    frame("further/stop-hugging", F, "stop (hugging|brushing past|skimming|cutting so close to) the {obj}", Light),
+    frame("further/dont-hug", F, "(don't|do not) (hug|brush past) the {obj}", Light),
+    frame("further/too-close", F, "you are too close to the {obj}", SuffixOnly),
+    // Directions ({dir} is left, right, front or back).
+    frame("direction/paper-stay", D, "stay on the {dir}", Full),
+    frame("direction/paper-go", D, "go to the {dir}", Full),
+    frame("direction/paper-bare", D, "{dir}", SuffixOnly),
+    frame("direction/bare-trailing", D, "{dir} {trail}", SuffixOnly),
+    frame("direction/more-to", D, "{more} to the {dir}", SuffixOnly),
+    frame("direction/move", D, "(move|go|shift|drift|swing|bear|veer|head|pass|ease) {adv} (to the|towards the|toward the|over to the) {dir}", Full),
+    frame("direction/shift-path", D, "(shift|nudge|move|push|swing) the (path|route) {adv} (to the|towards the) {dir}", Full),
+    frame("direction/keep-side", D, "(keep to|stay on) the {dir} side", Full),
+    frame("direction/keep-more", D, "(keep|stay) {more} to the {dir} (side|)", Full),
+    frame("direction/favour", D, "(favour|favor|prefer|hug) the {dir} (side|) {trail}", Full),
+    frame("direction/should", D, "the (path|route) should (go|be|run) {more} to the {dir}", SuffixOnly),
+    frame("direction/turn", LR, "(bear|veer|turn|swing|keep|go) {turn} {dir}", Full),
+    frame("direction/forward", Classes::Only(CommandClass::Front), "(move|go|shift|drift|head|push|ease|nudge) {adv} (forward|forwards|toward the front|towards the front)", Full),
+    frame("direction/further-forward", Classes::Only(CommandClass::Front), "(stay|keep|go|move) {cmp} further forward", Full),
+    frame("direction/backward", Classes::Only(CommandClass::Back), "(move|go|shift|drift|pull|ease|nudge) {adv} (back|backward|backwards|toward the back|towards the back)", Full),
+    frame("direction/further-back", Classes::Only(CommandClass::Back), "(stay|keep|go|move) {cmp} further back", Full),
+];
+
+static TRAINING_SPEC: GrammarSpec = GrammarSpec {
+    frames: TRAINING_FRAMES,
+    slots: &[
+        ("cmp", CMP),
+        ("more", MORE),
+        ("less", LESS),
+        ("trail", TRAIL),
+        ("art", ART),
+        ("adv", ADV),
+        ("turn", TURN),
+    ],
+    verb_prefixes: &[
+        ("could you", false),
+        ("can you", false),
+        ("could you please", false),
+        ("would you mind", true),
+    ],
+    light_prefixes: &["please"],
+    suffixes: &[", please", " please", ", thanks", " thanks", ", thank you"],
+    held_out: false,
+};
+
+/// The training grammar, expanded once.
+pub(super) fn training_grammar() -> &'static Grammar {
+    static GRAMMAR: std::sync::OnceLock<Grammar> = std::sync::OnceLock::new();
+    GRAMMAR.get_or_init(|| Grammar::build(&TRAINING_SPEC))
 }
 
 /// A command sentence and how it was made.
@@ -468,20 +680,64 @@ impl Vocabulary {
 pub struct Phrase {
     /// The command text.
     pub text: String,
-    /// The template's id ("further/steer-clear").
+    /// The surface pattern's id ("further/steer-clear#2"; held-out ones start "heldout/").
     pub template: String,
-    /// Whether the template or an intensity word is reserved for the novel split.
+    /// Whether it comes from the held-out phrasing grammar.
     pub novel_phrasing: bool,
 }
 
-/// Writes command sentences from templates.
+/// Which grammar a sentence comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Phrasing {
+    /// The training grammar (training, validation and test splits).
+    Training,
+    /// The held-out grammar ([`super::heldout_phrasing`]; the phrasing split).
+    HeldOut,
+}
+
+/// How many templates each grammar has.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct TemplateCounts {
+    /// Training frames (a sentence shape with its alternation groups).
+    pub training_frames: usize,
+    /// Distinct training surface patterns: a frame with every fixed word chosen (verb,
+    /// preposition, noun), before the object, direction and intensity words are filled in and
+    /// without politeness forms.
+    pub training_patterns: usize,
+    /// The same, counting each politeness form ("please …", "could you …", "…, thanks") of a
+    /// pattern as its own pattern.
+    pub training_patterns_with_politeness: usize,
+    /// Held-out frames.
+    pub held_out_frames: usize,
+    /// Distinct held-out surface patterns (without politeness forms).
+    pub held_out_patterns: usize,
+}
+
+/// The template counts of both grammars (the lead prints them in `eval` and the README).
+pub fn template_counts() -> TemplateCounts {
+    let (training, held_out) = (training_grammar(), held_out_grammar());
+    TemplateCounts {
+        training_frames: training.spec.frames.len(),
+        training_patterns: training.pattern_count(),
+        training_patterns_with_politeness: training.polite_pattern_count(),
+        held_out_frames: held_out.spec.frames.len(),
+        held_out_patterns: held_out.pattern_count(),
+    }
+}
+
+/// Distinct training surface patterns, without politeness forms (see [`TemplateCounts`]).
+pub fn training_template_count() -> usize {
+    training_grammar().pattern_count()
+}
+
+/// Writes command sentences from the grammars.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct LabelGenerator;
 
 impl LabelGenerator {
     /// A sentence saying `class` at `intensity` about `object` (ignored for directions). With
-    /// `allow_novel`, novel templates are picked about half the time and novel words may appear;
-    /// without it they never do.
+    /// `allow_novel`, the held-out grammar is used about half the time; without it, never.
     pub fn phrase(
         &self,
         rng: &mut impl Rng,
@@ -490,65 +746,35 @@ impl LabelGenerator {
         object: &str,
         allow_novel: bool,
     ) -> Phrase {
-        let templates = match class {
-            CommandClass::Closer => CLOSER,
-            CommandClass::Further => FURTHER,
-            _ => DIRECTION,
-        };
-        let usable =
-            |template: &&Template| intensity == Intensity::Normal || template.slot != Slot::None;
-        let known: Vec<&Template> = templates
-            .iter()
-            .filter(|t| !t.novel)
-            .filter(usable)
-            .collect();
-        let novel: Vec<&Template> = templates
-            .iter()
-            .filter(|t| t.novel)
-            .filter(usable)
-            .collect();
-        let pool = if allow_novel && !novel.is_empty() && rng.random_bool(0.5) {
-            &novel
+        let phrasing = if allow_novel && rng.random_bool(0.5) {
+            Phrasing::HeldOut
         } else {
-            &known
+            Phrasing::Training
         };
-        let template = **pool.choose(rng).expect("every class has a usable template");
-        let words = match template.slot {
-            Slot::Comparative => COMPARATIVE,
-            Slot::More => MORE,
-            Slot::Trailing => TRAILING,
-            Slot::Article => ARTICLE,
-            Slot::None => &[(Intensity::Normal, "", false)][..],
-        };
-        let options: Vec<&(Intensity, &str, bool)> = words
-            .iter()
-            .filter(|(i, _, novel)| *i == intensity && (allow_novel || !novel))
-            .collect();
-        let &(_, word, novel_word) = *options
-            .choose(rng)
-            .expect("every slot has words for every intensity");
-        let verb = *VERBS.choose(rng).expect("verbs exist");
-        let text = template
-            .pattern
-            .replace("{verb}", verb)
-            .replace("{int}", word)
-            .replace("{obj}", object)
-            .replace("{dir}", class.name());
-        let text = text.split_whitespace().collect::<Vec<_>>().join(" ");
-        Phrase {
-            text,
-            template: template.id.to_string(),
-            novel_phrasing: template.novel || novel_word,
-        }
+        self.phrase_in(rng, phrasing, class, intensity, object)
     }
 
-    /// The ids of every template, with whether each is novel.
+    /// A sentence from the chosen grammar.
+    pub fn phrase_in(
+        &self,
+        rng: &mut impl Rng,
+        phrasing: Phrasing,
+        class: CommandClass,
+        intensity: Intensity,
+        object: &str,
+    ) -> Phrase {
+        let grammar = match phrasing {
+            Phrasing::Training => training_grammar(),
+            Phrasing::HeldOut => held_out_grammar(),
+        };
+        grammar.phrase(rng, class, intensity, object)
+    }
+
+    /// The id of every surface pattern of both grammars, with whether it is held out.
     pub fn templates(&self) -> Vec<(&'static str, bool)> {
-        CLOSER
-            .iter()
-            .chain(FURTHER)
-            .chain(DIRECTION)
-            .map(|t| (t.id, t.novel))
+        [training_grammar(), held_out_grammar()]
+            .into_iter()
+            .flat_map(|g| g.patterns.iter().map(move |p| (p.id.as_str(), g.spec.held_out)))
             .collect()
     }
 }
@@ -561,60 +787,68 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_imagenet_vocabulary_keeps_novel_names_out_of_training() {
-        let vocabulary = Vocabulary::imagenet();
-        assert_eq!(vocabulary.train_classes.len(), 900);
-        assert!(vocabulary.novel_classes.len() > 90);
-        let train: std::collections::HashSet<&String> =
-            vocabulary.train_classes.iter().flatten().collect();
-        assert!(
-            vocabulary
-                .novel_classes
-                .iter()
-                .flatten()
-                .all(|n| !train.contains(n))
-        );
-    }
-
-    #[test]
-    fn a_malformed_line_is_reported_with_its_number() {
-        let error = Vocabulary::parse("header\n0\tcup\nnot a line\n").unwrap_err();
-        assert!(error.to_string().contains("line 3"), "{error}");
-    }
-
-    #[test]
-    fn drawn_labels_are_distinct() {
-        let vocabulary = Vocabulary::imagenet();
-        let mut rng = ChaCha8Rng::seed_from_u64(3);
-        for _ in 0..200 {
-            let labels = vocabulary.draw_labels(&mut rng, 6, false);
-            assert_eq!(labels.len(), 6);
-            let unique: std::collections::HashSet<&String> = labels.iter().collect();
-            assert_eq!(unique.len(), 6);
-        }
-    }
-
-    #[test]
     fn phrases_without_novel_allowed_never_use_novel_phrasing() {
         let mut rng = ChaCha8Rng::seed_from_u64(5);
-        for _ in 0..2000 {
+        for _ in 0..4000 {
             let class = *CommandClass::ALL.choose(&mut rng).unwrap();
             let intensity = *Intensity::ALL.choose(&mut rng).unwrap();
             let phrase = LabelGenerator.phrase(&mut rng, class, intensity, "teapot", false);
             assert!(!phrase.novel_phrasing, "{phrase:?}");
-            assert!(!phrase.text.contains("  ") && !phrase.text.is_empty());
-            if class.has_target() {
-                assert!(phrase.text.contains("teapot"), "{phrase:?}");
-            } else {
-                assert!(phrase.text.contains(class.name()), "{phrase:?}");
+            assert!(!phrase.template.starts_with("heldout/"), "{phrase:?}");
+            check_phrase(&phrase.text, class);
+        }
+    }
+
+    /// Says the right object or direction word, and no other direction's word.
+    fn check_phrase(text: &str, class: CommandClass) {
+        assert!(!text.contains("  ") && !text.is_empty() && !text.contains('{'), "{text}");
+        assert!(!text.contains(['(', ')', '|']), "{text}");
+        let words: Vec<&str> = text.split(|c: char| !c.is_alphanumeric()).collect();
+        let says = |w: &[&str]| words.iter().any(|x| w.contains(x));
+        let of = |c: CommandClass| -> &[&str] {
+            match c {
+                CommandClass::Left => &["left", "leftward", "leftwards"],
+                CommandClass::Right => &["right", "rightward", "rightwards"],
+                CommandClass::Front => &["front", "forward", "forwards", "ahead", "onward"],
+                CommandClass::Back => &["back", "backward", "backwards", "rear", "rearward", "rearwards"],
+                _ => &[],
             }
+        };
+        if class.has_target() {
+            assert!(text.contains("teapot"), "{text}");
+            for other in &CommandClass::ALL[2..] {
+                if *other != CommandClass::Back {
+                    assert!(!says(of(*other)), "{class}: {text}");
+                }
+            }
+        } else {
+            assert!(says(of(class)), "{class}: {text}");
+            assert!(!text.contains("teapot"), "{text}");
+            for other in &CommandClass::ALL[2..] {
+                if *other != class {
+                    assert!(!says(of(*other)), "{class}: {text}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn held_out_phrases_are_well_formed_and_marked() {
+        let mut rng = ChaCha8Rng::seed_from_u64(6);
+        for _ in 0..3000 {
+            let class = *CommandClass::ALL.choose(&mut rng).unwrap();
+            let intensity = *Intensity::ALL.choose(&mut rng).unwrap();
+            let phrase =
+                LabelGenerator.phrase_in(&mut rng, Phrasing::HeldOut, class, intensity, "teapot");
+            assert!(phrase.novel_phrasing && phrase.template.starts_with("heldout/"));
+            check_phrase(&phrase.text, class);
         }
     }
 
     #[test]
     fn no_phrase_doubles_an_article_or_an_intensity_word() {
         let mut rng = ChaCha8Rng::seed_from_u64(21);
-        for _ in 0..3000 {
+        for _ in 0..5000 {
             let class = *CommandClass::ALL.choose(&mut rng).unwrap();
             let intensity = *Intensity::ALL.choose(&mut rng).unwrap();
             let text = LabelGenerator
@@ -623,7 +857,11 @@ mod tests {
             assert!(
                 !text.contains("a a ")
                     && !text.contains("more more")
-                    && !text.contains("more less"),
+                    && !text.contains("more less")
+                    && !text.contains("please please")
+                    && !text.contains("please, please")
+                    && !text.contains("please would")
+                    && !text.contains(" ,"),
                 "{text}"
             );
         }
@@ -632,16 +870,94 @@ mod tests {
     #[test]
     fn intensity_words_match_the_intensity() {
         let mut rng = ChaCha8Rng::seed_from_u64(9);
-        for _ in 0..500 {
-            let phrase = LabelGenerator.phrase(
-                &mut rng,
-                CommandClass::Further,
-                Intensity::ABit,
-                "cup",
-                true,
-            );
-            let soft = ["a bit", "a little", "slightly", "somewhat", "a touch"];
-            assert!(soft.iter().any(|w| phrase.text.contains(w)), "{phrase:?}");
+        let soft = [
+            "a bit", "a little", "slightly", "a tad", "marginally", "gently", "somewhat",
+            "a smidge", "a hair", "mildly",
+        ];
+        let strong = [
+            "much", "a lot", "far ", "far,", "lots", "a good deal", "plenty", "by a wide margin",
+            "well", "hard", "sharply", "anywhere near", "way", "loads", "heaps", "considerably",
+            "mile", "massively",
+        ];
+        for _ in 0..3000 {
+            let class = *CommandClass::ALL.choose(&mut rng).unwrap();
+            let allow_novel = rng.random_bool(0.5);
+            let a_bit = LabelGenerator.phrase(&mut rng, class, Intensity::ABit, "cup", allow_novel);
+            assert!(soft.iter().any(|w| a_bit.text.contains(w)), "{a_bit:?}");
+            let much = LabelGenerator.phrase(&mut rng, class, Intensity::Much, "cup", allow_novel);
+            let text = format!("{} ", much.text);
+            assert!(strong.iter().any(|w| text.contains(w)), "{much:?}");
         }
+    }
+
+    #[test]
+    fn the_training_grammar_has_at_least_300_distinct_patterns_and_no_duplicate() {
+        let counts = template_counts();
+        assert!(counts.training_patterns >= 300, "{counts:?}");
+        assert_eq!(training_template_count(), counts.training_patterns);
+        assert!(counts.training_patterns_with_politeness > counts.training_patterns);
+        for grammar in [training_grammar(), held_out_grammar()] {
+            assert_eq!(grammar.pattern_count(), grammar.patterns.len(), "a duplicate pattern");
+            let ids: std::collections::HashSet<&str> =
+                grammar.patterns.iter().map(|p| p.id.as_str()).collect();
+            assert_eq!(ids.len(), grammar.patterns.len());
+            for pattern in &grammar.patterns {
+                let frame = &grammar.spec.frames[pattern.frame];
+                let slots = grammar
+                    .spec
+                    .slots
+                    .iter()
+                    .filter(|(name, _)| pattern.text.contains(&format!("{{{name}}}")))
+                    .count();
+                assert!(slots <= 1, "{}", pattern.text);
+                let has_obj = pattern.text.contains("{obj}");
+                let has_dir = pattern.text.contains("{dir}");
+                match frame.classes {
+                    Classes::Closer | Classes::Further => assert!(has_obj && !has_dir),
+                    Classes::Directions | Classes::LeftRight => assert!(has_dir && !has_obj),
+                    Classes::Only(_) => assert!(!has_dir && !has_obj),
+                }
+            }
+            for (name, words) in grammar.spec.slots {
+                for intensity in Intensity::ALL {
+                    assert!(words.iter().any(|(i, _)| *i == intensity), "{name} {intensity:?}");
+                }
+            }
+            for class in CommandClass::ALL {
+                for intensity in Intensity::ALL {
+                    assert!(
+                        (0..grammar.spec.frames.len()).any(|f| grammar.spec.frames[f]
+                            .classes
+                            .says(class)
+                            && grammar.frame_says(f, intensity)),
+                        "no frame for {class} {intensity:?}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn would_you_mind_takes_a_gerund() {
+        let mut rng = ChaCha8Rng::seed_from_u64(12);
+        let mut seen = 0;
+        for _ in 0..4000 {
+            let class = *CommandClass::ALL.choose(&mut rng).unwrap();
+            let text = LabelGenerator.phrase(&mut rng, class, Intensity::Normal, "cup", false).text;
+            if let Some(rest) = text.strip_prefix("would you mind ") {
+                let verb = rest.split(' ').next().unwrap();
+                assert!(verb.ends_with("ing"), "{text}");
+                seen += 1;
+            }
+        }
+        assert!(seen > 10);
+    }
+
+    #[test]
+    fn alternation_groups_expand_in_order_with_optional_parts() {
+        assert_eq!(
+            expand("(stay|go) on the {dir} (side|)"),
+            vec!["stay on the {dir} side", "stay on the {dir}", "go on the {dir} side", "go on the {dir}"]
+        );
     }
 }

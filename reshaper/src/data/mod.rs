@@ -1,55 +1,69 @@
 //! Synthetic training data: random scenes, A* originals, CHOMP reshapes, language labels.
 //!
-//! Everything is in the model's planar frame, the paper's 100 × 100 map centred to
-//! [-0.5, 0.5]²: model +x is the operator's right, +y the operator's front, so the directions are
-//! left (-1, 0), right (1, 0), front (0, 1) and back (0, -1). Objects are discs.
+//! Everything is in the model's planar frame: model +x is the operator's right, +y the
+//! operator's front, so the directions are left (-1, 0), right (1, 0), front (0, 1) and back
+//! (0, -1). Objects are discs. In the **metric** frame (generator 2's default,
+//! [`FrameScale::Metric`](crate::FrameScale)) one model unit is 0.6 m on every table and each
+//! scene draws its own table (0.4–1.2 m a side, so the bounds vary per sample); in the **table**
+//! frame (generator 1) the table fills [-0.5, 0.5]².
 //!
 //! # On-disk format (`sayshape-synthetic/1`)
 //! A dataset directory holds
-//! * `manifest.json` — [`Manifest`]: format, generator version, every parameter (seed, waypoints
-//!   `N`, scene, planner and CHOMP settings, split fractions), per-split and per-class counts,
-//!   rejection counts, vocabulary sizes and the template ids;
-//! * for each split `train`, `validation`, `test`, `novel`:
+//! * `manifest.json` — [`Manifest`]: format, generator version, every parameter (seed, frame,
+//!   waypoints `N`, scene, planner and CHOMP settings, split fractions), per-split and per-class
+//!   counts, rejection counts, vocabulary sizes, the template ids and counts and the effect
+//!   sizes per class × intensity;
+//! * for each split `train`, `validation`, `test`, `novel`, `phrasing`:
 //!   * `<split>.safetensors` with `original` f32 (n, N, 2), `reshaped` f32 (n, N, 2),
 //!     `objects` f32 (n, max_objects, 3) = (x, y, radius) zero-padded, `object_count` u32 (n),
-//!     `target` i64 (n) (object index, -1 for direction commands), `class` u32 (n)
-//!     (index into [`CommandClass::ALL`]: closer, further, left, right, front, back) and
-//!     `intensity` f32 (n) (0.7, 1.0, 1.5);
+//!     `bounds` f32 (n, 4) = the table's min x, min y, max x, max y (absent in generator-1
+//!     files: [-0.5, 0.5]²), `target` i64 (n) (object index, -1 for direction commands),
+//!     `class` u32 (n) (index into [`CommandClass::ALL`]: closer, further, left, right, front,
+//!     back) and `intensity` f32 (n) (the intensity's weight, [`Intensity::weight`]);
 //!   * `<split>.jsonl`, one [`SampleRecord`] per line in the same order: scene index, text,
 //!     class, intensity, target index and label, all labels, template id, novel phrasing flag.
 //!
 //! Splits are by scene (map): every sample of a scene is in one split. The novel split uses
-//! object names that never occur in the other splits and, about half the time, phrasings that
-//! never do. The same configuration gives byte-identical files, whatever the thread count.
+//! object names that never occur in the other splits and, about half the time, the held-out
+//! phrasing grammar; the phrasing split uses training object names and only the held-out
+//! grammar, whose verbs, intensity words and patterns never occur in the training grammar. The
+//! same configuration gives byte-identical files, whatever the thread count.
 
 mod astar;
 mod chomp;
 mod dataset;
 mod generate;
 mod geometry;
+mod heldout_phrasing;
 mod language;
 mod plot;
+mod vocabulary;
 
 use std::path::Path;
 
-pub use astar::{DEFAULT_ROUTE_WAYPOINTS, GridPlanner, PlanError, plan_route, planar_scene};
+pub use astar::{
+    DEFAULT_ROUTE_WAYPOINTS, GridPlanner, PlanError, plan_route, planar_scene, planar_scene_scaled,
+};
 pub use chomp::{Chomp, ChompError, ChompOutcome, ChompParams, SemanticGoal, SemanticWeights};
 pub use dataset::{
-    Dataset, FORMAT, GENERATOR_VERSION, Manifest, SampleRecord, Split, SplitData, SplitFractions,
-    SplitSummary, SplitTensors,
+    Dataset, EffectSize, FORMAT, GENERATOR_VERSION, Manifest, SampleRecord, Split, SplitData,
+    SplitFractions, SplitSummary, SplitTensors, effect_sizes,
 };
 pub use generate::{
-    Generator, GeneratorConfig, Sample, SceneParams, SceneSamples, StageTimes, draw_scene,
-    satisfies,
+    Generator, GeneratorConfig, Rejections, Sample, SceneParams, SceneSamples, StageTimes, draw_scene, effect,
+    safe, satisfies,
 };
 pub use geometry::{
     Bounds, MAP_HALF_SIZE, PlanarObject, PlanarScene, centroid, distance2, mean_displacement,
-    min_clearance_to, resample_polyline, resample_spline,
+    min_clearance_to, min_dense_clearance_to, resample_polyline, resample_spline,
+    segment_clearance,
 };
+pub use heldout_phrasing::{HELD_OUT_INTENSITY_WORDS, HELD_OUT_OTHER_WORDS, HELD_OUT_VERBS};
 pub use language::{
-    CommandClass, IMAGENET_CLASS_NAMES, Intensity, LabelGenerator, Phrase, Vocabulary,
-    VocabularyError,
+    CommandClass, Intensity, LabelGenerator, Phrase, Phrasing, TemplateCounts, template_counts,
+    training_template_count,
 };
+pub use vocabulary::{IMAGENET_CLASS_NAMES, Vocabulary, VocabularyError};
 pub use plot::{draw_contact_sheet, draw_sample};
 
 /// What went wrong making, writing, reading or drawing a dataset.
@@ -96,7 +110,7 @@ pub enum DataError {
         reason: String,
     },
     /// A split name that does not exist.
-    #[error("unknown split {0:?}; expected train, validation, test or novel")]
+    #[error("unknown split {0:?}; expected train, validation, test, novel or phrasing")]
     UnknownSplit(String),
     /// A sample index beyond the split.
     #[error("sample {index} does not exist: the {split} split has {len} samples")]

@@ -79,11 +79,20 @@ fn draw_panel<DB: DrawingBackend>(
             (8, 4 + 17 * line as i32),
         )?;
     }
-    let mut chart = ChartBuilder::on(&map)
-        .margin(8)
-        .build_cartesian_2d(-0.5f64..0.5, -0.5f64..0.5)?;
+    // A square view around the sample's own table (tables differ in size in the metric frame).
+    let table = data.sample_bounds(index);
+    let centre = [
+        (table.min[0] + table.max[0]) / 2.0,
+        (table.min[1] + table.max[1]) / 2.0,
+    ];
+    let [hx, hy] = table.half_extents();
+    let half = hx.max(hy) * 1.02;
+    let mut chart = ChartBuilder::on(&map).margin(8).build_cartesian_2d(
+        centre[0] - half..centre[0] + half,
+        centre[1] - half..centre[1] + half,
+    )?;
     chart.draw_series(std::iter::once(Rectangle::new(
-        [(-0.5, -0.5), (0.5, 0.5)],
+        [(table.min[0], table.min[1]), (table.max[0], table.max[1])],
         BLACK.stroke_width(1),
     )))?;
     for (slot, [x, y, radius]) in data.sample_objects(index).into_iter().enumerate() {
@@ -135,10 +144,12 @@ fn draw_panel<DB: DrawingBackend>(
         )))?;
     }
     let legend = format!(
-        "{} / {} · scene {}",
+        "{} / {} · scene {} · {:.2} × {:.2} units",
         record.class,
         record.intensity.name(),
-        record.scene
+        record.scene,
+        2.0 * hx,
+        2.0 * hy
     );
     map.draw_text(
         &legend,

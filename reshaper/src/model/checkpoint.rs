@@ -31,6 +31,10 @@ pub struct CheckpointInfo {
     pub dataset_seed: u64,
     /// The generator version of that dataset.
     pub generator_version: String,
+    /// The frame the dataset's geometry was in (checkpoints from before the metric frame were
+    /// trained in the table frame).
+    #[serde(default)]
+    pub frame: crate::frame::FrameScale,
     /// The optimizer step these weights are from.
     pub step: usize,
     /// Validation generation MSE of these weights (model frame).

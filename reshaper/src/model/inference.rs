@@ -8,8 +8,10 @@ use std::time::Instant;
 use candle_core::{Device, Tensor};
 use serde::{Deserialize, Serialize};
 
+use super::target_gate::TargetGate;
 use super::{Checkpoint, ModelError, ModelInput, ReshapeModel};
 use crate::frame::{PlanarFrame, Point2};
+use crate::refine::{RefineParams, Refinement, edge_clearance, refine};
 use crate::scene::Scene;
 use crate::text::{BertEncoder, TextEncoder, TextError, TextFeatureConfig, TextFeaturizer};
 use crate::trajectory::Trajectory;
@@ -53,6 +55,14 @@ pub enum ReshapeError {
     /// Loading or running the model failed.
     #[error(transparent)]
     Model(Box<ModelError>),
+    /// The operator picked an object index the scene does not have.
+    #[error("object {index} does not exist: the scene has {count} objects")]
+    NoSuchObject {
+        /// The index given.
+        index: usize,
+        /// Objects in the scene.
+        count: usize,
+    },
     /// The single-threaded inference pool could not be created.
     #[error("cannot create the inference thread pool: {0}")]
     ThreadPool(String),
@@ -90,6 +100,28 @@ pub struct ObjectSimilarity {
     pub similarity: f32,
 }
 
+/// A command that names an object the scene does not have.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct UnknownTarget {
+    /// The words the command seems to name the object with ("kettle"), when they can be told.
+    pub named: Option<String>,
+    /// The most similar object of the scene, which the command is not taken to be about.
+    pub closest: TargetObject,
+    /// The similarity a label needs to be taken as the named object.
+    pub threshold: f32,
+}
+
+impl UnknownTarget {
+    /// The operator's sentence: "no 'kettle' in this scene; closest: wine bottle (0.19)".
+    pub fn message(&self) -> String {
+        let named = self.named.as_deref().map_or_else(|| "object the command names".to_string(), |n| format!("'{n}'"));
+        format!(
+            "no {named} in this scene; closest: {} ({:.2}, needs {:.2}); pick the object to mean",
+            self.closest.label, self.closest.similarity, self.threshold
+        )
+    }
+}
+
 /// Milliseconds per stage of one reshape.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct StageTimings {
@@ -97,6 +129,9 @@ pub struct StageTimings {
     pub encode: f64,
     /// The model: encoder and autoregressive decoding.
     pub decode: f64,
+    /// The refinement that keeps the safety clearance.
+    #[serde(default)]
+    pub refine: f64,
     /// Everything, mapping and resampling included.
     pub total: f64,
 }
@@ -109,8 +144,19 @@ pub struct ReshapeOutput {
     /// The reshaped trajectory: world frame, original heights by arc length, start and goal
     /// exactly the original's, waypoints spaced like the original's.
     pub reshaped: Trajectory,
-    /// The most similar object.
+    /// The most similar object (the one a distance command is about).
     pub target: TargetObject,
+    /// Whether the command names an object (distance commands) rather than a direction; always
+    /// true for checkpoints without a target gate.
+    pub names_object: bool,
+    /// Set when the command names an object that is not in the scene: the proposal must not be
+    /// sent until the operator says which object was meant.
+    pub unknown_target: Option<UnknownTarget>,
+    /// What the refinement after the model did to keep the safety clearance.
+    pub refinement: Refinement,
+    /// Set when the safety margin kept the proposal from doing what the model asked about the
+    /// target: says so in words.
+    pub effect_limited: Option<String>,
     /// Every object's similarity, in scene order.
     pub similarities: Vec<ObjectSimilarity>,
     /// Stage timings.
@@ -125,7 +171,9 @@ pub struct ReshapeOutput {
 /// A loaded reshaping model with its text encoder, running single-threaded.
 pub struct Reshaper {
     checkpoint: Checkpoint,
+    gate: Option<TargetGate>,
     featurizer: TextFeaturizer,
+    refine: RefineParams,
     pool: rayon::ThreadPool,
 }
 
@@ -147,7 +195,14 @@ impl Reshaper {
             .num_threads(1)
             .build()
             .map_err(|e| ReshapeError::ThreadPool(e.to_string()))?;
-        Ok(Reshaper { featurizer: TextFeaturizer::new(encoder, features), checkpoint, pool })
+        let gate = TargetGate::load(dir)?;
+        Ok(Reshaper {
+            featurizer: TextFeaturizer::new(encoder, features),
+            checkpoint,
+            gate,
+            refine: RefineParams::default(),
+            pool,
+        })
     }
 
     /// Loads the checkpoint in `dir` with all-MiniLM-L6-v2 from the default model store
@@ -163,13 +218,49 @@ impl Reshaper {
         &self.checkpoint
     }
 
+    /// Embeds `scene`'s labels and runs the model once, so that the operator's first command is
+    /// as fast as the ones after it (labels are cached; the first run also pages in the weights).
+    pub fn warm_up(&self, scene: &Scene) -> Result<(), ReshapeError> {
+        let table = &scene.table;
+        let z = 0.5 * (table.min_height + table.max_height);
+        let diagonal = Trajectory::new(vec![[table.min[0], table.min[1], z], [table.max[0], table.max[1], z]]);
+        self.reshape(scene, &diagonal.resample(9), "warm up").map(|_| ())
+    }
+
+    /// The checkpoint's target gate, if one was fitted.
+    pub fn gate(&self) -> Option<&TargetGate> {
+        self.gate.as_ref()
+    }
+
+    /// Reshapes like [`reshape`](Self::reshape) but about the object at `target` (scene index),
+    /// whatever the command's words are most similar to: the operator's answer when the named
+    /// object is not in the scene.
+    pub fn reshape_about(
+        &self,
+        scene: &Scene,
+        trajectory: &Trajectory,
+        command: &str,
+        target: usize,
+    ) -> Result<ReshapeOutput, ReshapeError> {
+        if target >= scene.objects.len() {
+            return Err(ReshapeError::NoSuchObject { index: target, count: scene.objects.len() });
+        }
+        self.pool.install(|| self.reshape_here(scene, trajectory, command, Some(target)))
+    }
+
     /// Reshapes `trajectory` in `scene` by `command`: maps into the model frame, runs the
     /// model, maps back keeping the original heights and resamples to the original spacing.
     pub fn reshape(&self, scene: &Scene, trajectory: &Trajectory, command: &str) -> Result<ReshapeOutput, ReshapeError> {
-        self.pool.install(|| self.reshape_here(scene, trajectory, command))
+        self.pool.install(|| self.reshape_here(scene, trajectory, command, None))
     }
 
-    fn reshape_here(&self, scene: &Scene, trajectory: &Trajectory, command: &str) -> Result<ReshapeOutput, ReshapeError> {
+    fn reshape_here(
+        &self,
+        scene: &Scene,
+        trajectory: &Trajectory,
+        command: &str,
+        chosen_target: Option<usize>,
+    ) -> Result<ReshapeOutput, ReshapeError> {
         let started = Instant::now();
         let config = &self.checkpoint.info.model;
         if trajectory.len() < 2 {
@@ -181,7 +272,7 @@ impl Reshaper {
         if scene.objects.len() > config.max_objects {
             return Err(ReshapeError::TooManyObjects { count: scene.objects.len(), max: config.max_objects });
         }
-        let frame = PlanarFrame::for_scene(scene);
+        let frame = PlanarFrame::for_scene_scaled(scene, self.checkpoint.info.frame);
         let model_original = frame.trajectory_to_model(trajectory);
         let original_length = polyline_length(&model_original);
         if original_length < 1e-9 {
@@ -189,7 +280,10 @@ impl Reshaper {
         }
 
         let labels: Vec<&str> = scene.objects.iter().map(|o| o.label.as_str()).collect();
-        let features = self.featurizer.features(command, &labels)?;
+        let mut features = self.featurizer.features(command, &labels)?;
+        if let Some(chosen) = chosen_target {
+            point_features_at(&mut features, chosen);
+        }
         let encoded = Instant::now();
 
         let resampled = super::samples::resample_points(&model_original, config.waypoints);
@@ -210,8 +304,25 @@ impl Reshaper {
         let count = ((trajectory.len() - 1) as f64 * polyline_length(&points) / original_length).round() as usize + 1;
         let planar = Trajectory::new(points.iter().map(|p| [p[0], p[1], 0.0]).collect()).resample_smooth(count.max(2));
         let smooth: Vec<Point2> = planar.waypoints().iter().map(|p| [p[0], p[1]]).collect();
-        let reshaped = frame.trajectory_to_world(&smooth, trajectory);
+        let modelled = frame.trajectory_to_world(&smooth, trajectory);
+        let (reshaped, refinement) = refine(scene, &modelled, &self.refine);
+        let refined = Instant::now();
 
+        let target = TargetObject {
+            label: labels[features.target_index].to_string(),
+            index: features.target_index,
+            similarity: features.target_similarity,
+        };
+        let verdict = self.gate.as_ref().map(|g| g.judge(&features.command_embedding, features.target_similarity));
+        let names_object = chosen_target.is_some() || verdict.is_none_or(|v| v.names_object >= 0.5);
+        let unknown_target = (chosen_target.is_none() && verdict.is_some_and(|v| v.object_missing)).then(|| UnknownTarget {
+            named: named_object_phrase(command),
+            closest: target.clone(),
+            threshold: self.gate.as_ref().map_or(0.0, |g| g.similarity_threshold),
+        });
+        let effect_limited = (names_object && refinement.pushed_from.contains(&target.label))
+            .then(|| self.limited_effect(scene, trajectory, &modelled, &reshaped, target.index))
+            .flatten();
         let similarities = labels
             .iter()
             .zip(&features.similarity)
@@ -221,17 +332,79 @@ impl Reshaper {
         Ok(ReshapeOutput {
             original: trajectory.clone(),
             reshaped,
-            target: TargetObject {
-                label: labels[features.target_index].to_string(),
-                index: features.target_index,
-                similarity: features.target_similarity,
-            },
+            target,
+            names_object,
+            unknown_target,
+            refinement,
+            effect_limited,
             similarities,
-            timing_ms: StageTimings { encode: ms(started, encoded), decode: ms(encoded, decoded), total: ms(started, Instant::now()) },
+            timing_ms: StageTimings {
+                encode: ms(started, encoded),
+                decode: ms(encoded, decoded),
+                refine: ms(decoded, refined),
+                total: ms(started, Instant::now()),
+            },
             goal_correction_m: goal_miss / frame.scale(),
             command_truncated: features.command_truncated,
         })
     }
+}
+
+impl Reshaper {
+    /// The sentence saying that the margin undid the model's move towards the target, when it
+    /// undid most of it (the command asked for closer than the margin allows).
+    fn limited_effect(
+        &self,
+        scene: &Scene,
+        original: &Trajectory,
+        modelled: &Trajectory,
+        refined: &Trajectory,
+        target: usize,
+    ) -> Option<String> {
+        let object = &scene.objects[target];
+        let margin = self.refine.clearance_margin;
+        let before = edge_clearance(original.waypoints(), object, margin);
+        let asked = edge_clearance(modelled.waypoints(), object, margin);
+        let kept = edge_clearance(refined.waypoints(), object, margin);
+        let asked_change = before - asked;
+        let kept_change = before - kept;
+        (asked_change > 0.01 && kept_change < 0.5 * asked_change).then(|| {
+            format!(
+                "the {:.0} cm safety margin keeps the path from passing as close to '{}' as asked: it passes {:.1} cm \
+                 from its edge (was {:.1} cm; the model asked for {:.1} cm)",
+                margin * 100.0,
+                object.label,
+                kept * 100.0,
+                before * 100.0,
+                asked.max(0.0) * 100.0
+            )
+        })
+    }
+}
+
+/// Makes the object at `chosen` the command's target: its similarity becomes the best one by
+/// the same lead the best label had over the rest, so the model reads it as the named object.
+fn point_features_at(features: &mut crate::text::TextFeatures, chosen: usize) {
+    let best = features.target_similarity;
+    let lead = 0.3f32;
+    features.similarity[chosen] = (best.max(features.similarity[chosen]) + lead).min(1.0);
+    features.target_index = chosen;
+    features.target_similarity = features.similarity[chosen];
+}
+
+/// The words after the command's last article ("the kettle" → "kettle"), up to a word that
+/// ends an object phrase; `None` when the command has none.
+fn named_object_phrase(command: &str) -> Option<String> {
+    const ARTICLES: [&str; 6] = ["the", "a", "an", "that", "this", "my"];
+    const ENDS: [&str; 12] = ["please", "a", "by", "much", "more", "thanks", "now", "slightly", "it", "so", "and", "then"];
+    let words: Vec<String> = command
+        .split(|c: char| c.is_whitespace() || matches!(c, ',' | '.' | '!' | '?' | ';' | ':'))
+        .filter(|w| !w.is_empty())
+        .map(|w| w.to_lowercase())
+        .collect();
+    let start = words.iter().rposition(|w| ARTICLES.contains(&w.as_str()))? + 1;
+    let phrase: Vec<&str> = words[start..].iter().map(String::as_str).take_while(|w| !ENDS.contains(w)).collect();
+    (!phrase.is_empty()).then(|| phrase.join(" "))
 }
 
 /// Runs `model` on one sample given as flat arrays; returns the path, (waypoints × 2).

@@ -14,6 +14,7 @@ mod network;
 mod optim;
 mod plot;
 mod samples;
+mod target_gate;
 mod train;
 
 pub use augment::Augmentation;
@@ -21,7 +22,8 @@ pub use checkpoint::{CONFIG_FILE, Checkpoint, CheckpointInfo, WEIGHTS_FILE, read
 pub use config::{Architecture, FcnConfig, ModelConfig, TransformerConfig};
 pub use error::ModelError;
 pub use eval::{DEFAULT_MARGIN, EvalModel, ModelRow, PathMetrics, SplitReport, collides, evaluate_split, obeys};
-pub use inference::{ObjectSimilarity, ReshapeError, ReshapeOutput, Reshaper, StageTimings, TargetObject};
+pub use inference::{ObjectSimilarity, ReshapeError, ReshapeOutput, Reshaper, StageTimings, TargetObject, UnknownTarget};
+pub use target_gate::{GATE_FILE, GateCalibration, GateVerdict, TargetGate};
 pub use init::seeded_var_builder;
 pub use network::{FcnBaseline, ModelInput, ReshapeModel, ReshapeTransformer};
 pub use plot::draw_loss_curve;

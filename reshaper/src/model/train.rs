@@ -221,6 +221,8 @@ pub struct DataSource {
     pub generator_version: String,
     /// The text encoder identity of the features.
     pub text_encoder: String,
+    /// The frame the dataset's geometry is in; inference must map scenes the same way.
+    pub frame: crate::frame::FrameScale,
 }
 
 /// A training run writing into one directory.
@@ -471,6 +473,7 @@ impl Trainer {
             dataset: self.source.path.clone(),
             dataset_seed: self.source.seed,
             generator_version: self.source.generator_version.clone(),
+            frame: self.source.frame,
             step,
             validation_generation_mse: generation_mse,
             parameters,

@@ -24,9 +24,25 @@ pub struct Question {
     pub target: Option<Target>,
     /// The proposal's safety violations, one sentence each; empty when it may be sent.
     pub violations: Vec<String>,
+    /// Set when the command names an object the scene does not have: the sentence saying so.
+    pub unknown_target: Option<String>,
+    /// The scene objects the operator can pick (numbered from 1) when the object is unknown.
+    pub choices: Vec<String>,
+    /// Further notes on the proposal (the refinement, the margin's limit on the effect).
+    pub notes: Vec<String>,
     /// Whether the command can be edited (NL); the other interfaces offer send and reject only.
     pub editable: bool,
 }
+
+impl Question {
+    /// Whether the send key is offered: safe, and about an object the scene has.
+    fn sendable(&self) -> bool {
+        self.violations.is_empty() && self.unknown_target.is_none()
+    }
+}
+
+/// Most objects the popup numbers for picking (keys 1 to 9).
+const MAX_CHOICES: usize = 9;
 
 /// The confirmation popup.
 #[derive(Debug)]
@@ -59,7 +75,10 @@ impl ConfirmPopup {
     fn lines(&self, question: &Question) -> Vec<Line<'static>> {
         let key = |command| Span::styled(self.keys.keys_of(command), Style::new().fg(Color::Black).bg(Color::Gray));
         let mut answers = Vec::new();
-        if question.violations.is_empty() {
+        if let Some(unknown) = &question.unknown_target {
+            return self.pick_lines(question, unknown, key(KeyCommand::Reject));
+        }
+        if question.sendable() {
             answers.extend([key(KeyCommand::Send), Span::raw(format!(" {}  ", strings::KEY_SEND))]);
         }
         answers.extend([key(KeyCommand::Reject), Span::raw(format!(" {}  ", strings::KEY_REJECT))]);
@@ -91,8 +110,24 @@ impl ConfirmPopup {
                 .iter()
                 .map(|violation| Line::styled(format!("✗ {violation}"), Style::new().fg(Color::Red))),
         );
+        lines.extend(question.notes.iter().map(|note| Line::styled(format!("· {note}"), Style::new().fg(Color::Cyan))));
         lines.push(Line::from(answers));
         lines
+    }
+
+    /// The lines asking which object the command meant: the reason, one numbered key per object.
+    fn pick_lines(&self, question: &Question, unknown: &str, reject_key: Span<'static>) -> Vec<Line<'static>> {
+        let mut choices = vec![Span::raw(format!("{} ", strings::CONFIRM_PICK))];
+        for (index, label) in question.choices.iter().take(MAX_CHOICES).enumerate() {
+            choices.push(Span::styled(format!("{}", index + 1), Style::new().fg(Color::Black).bg(Color::Gray)));
+            choices.push(Span::raw(format!(" {label}  ")));
+        }
+        vec![
+            Line::styled(format!("\"{}\"", question.command), Style::new().add_modifier(Modifier::BOLD)),
+            Line::styled(format!("? {unknown}"), Style::new().fg(Color::Yellow)),
+            Line::from(choices),
+            Line::from(vec![reject_key, Span::raw(format!(" {}", strings::KEY_REJECT))]),
+        ]
     }
 
     /// Where the popup goes: centred at the bottom of `over`, as tall as its wrapped text.
@@ -114,7 +149,11 @@ impl ConfirmPopup {
         let Some(question) = &self.question else { return };
         let lines = self.lines(question);
         let area = Self::area(&lines, over);
-        let border = if question.violations.is_empty() { Color::Magenta } else { Color::Red };
+        let border = match (question.unknown_target.is_some(), question.violations.is_empty()) {
+            (true, _) => Color::Yellow,
+            (false, true) => Color::Magenta,
+            (false, false) => Color::Red,
+        };
         let block =
             Block::bordered().title(format!(" {} ", strings::CONFIRM_TITLE)).border_style(Style::new().fg(border));
         frame.render_widget(Clear, area);
@@ -123,6 +162,13 @@ impl ConfirmPopup {
 
     /// The operator's answer to a key; every key is taken while the popup is open.
     pub fn handle_key(&mut self, key: &KeyEvent) -> Option<Action> {
+        if let Some(question) = self.question.as_ref().filter(|question| question.unknown_target.is_some()) {
+            if let crossterm::event::KeyCode::Char(digit @ '1'..='9') = key.code {
+                let index = usize::from(digit as u8 - b'1');
+                return (index < question.choices.len().min(MAX_CHOICES)).then_some(Action::PickTarget(index));
+            }
+            return self.keys.matches(KeyCommand::Reject, key).then_some(Action::Reject);
+        }
         if self.keys.matches(KeyCommand::Send, key) {
             Some(Action::Confirm)
         } else if self.keys.matches(KeyCommand::Reject, key) {
@@ -146,6 +192,9 @@ mod tests {
             command: "closer to the glasses".into(),
             target: None,
             violations: violations.iter().map(ToString::to_string).collect(),
+            unknown_target: None,
+            choices: Vec::new(),
+            notes: Vec::new(),
             editable: true,
         }
     }
