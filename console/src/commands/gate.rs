@@ -8,6 +8,7 @@ use anyhow::Context;
 use clap::Args;
 use reshaper::data::{Dataset, Split};
 use reshaper::model::{Checkpoint, GATE_FILE, ModelSamples, TargetGate, load_split};
+use reshaper::text::{TextEncoder, TextFeatureConfig, TextFeaturizer};
 
 use super::train::text_encoder;
 
@@ -34,22 +35,56 @@ pub fn run(args: GateArgs) -> anyhow::Result<()> {
     let config = &checkpoint.info.model;
     let train = load_split(&dataset, &args.data, Split::Train, encoder.clone(), config).context("preparing the train split")?;
     let validation =
-        load_split(&dataset, &args.data, Split::Validation, encoder, config).context("preparing the validation split")?;
-    fit_and_save(&train, &validation, &[&args.checkpoint])
+        load_split(&dataset, &args.data, Split::Validation, encoder.clone(), config).context("preparing the validation split")?;
+    let short = short_form_similarities(&dataset, encoder, config.max_objects)?;
+    fit_and_save(&train, &validation, &short, &[&args.checkpoint])
 }
 
-/// Fits the gate on `train` (probe) and `validation` (threshold), prints how well it separates
-/// the validation split, and writes it into every directory of `dirs`.
-pub fn fit_and_save(train: &ModelSamples, validation: &ModelSamples, dirs: &[&Path]) -> anyhow::Result<()> {
-    let gate = TargetGate::fit(train, validation);
+/// Most validation commands rewritten to a short form of their target's label.
+const SHORT_FORM_SAMPLES: usize = 800;
+
+/// The target similarity of validation distance commands whose multi-word target label is
+/// named by its last word only ("cocktail shaker" → "shaker"), the way operators shorten names.
+pub fn short_form_similarities(
+    dataset: &Dataset,
+    encoder: std::sync::Arc<dyn TextEncoder>,
+    max_objects: usize,
+) -> anyhow::Result<Vec<f32>> {
+    let featurizer = TextFeaturizer::new(encoder, TextFeatureConfig { max_objects, ..TextFeatureConfig::default() });
+    let mut similarities = Vec::new();
+    for record in dataset.split(Split::Validation).records.iter() {
+        let (Some(target), Some(label)) = (record.target, record.target_label.as_deref()) else { continue };
+        let Some((_, head)) = label.rsplit_once(' ') else { continue };
+        if !record.text.contains(label) || similarities.len() >= SHORT_FORM_SAMPLES {
+            continue;
+        }
+        let labels: Vec<&str> = record.labels.iter().map(String::as_str).collect();
+        let features = featurizer.features(&record.text.replace(label, head), &labels)?;
+        similarities.push(features.similarity[target]);
+    }
+    Ok(similarities)
+}
+
+/// Fits the gate on `train` (probe), `validation` and the `short_forms` similarities
+/// (threshold), prints how well it separates the validation split, and writes it into every
+/// directory of `dirs`.
+pub fn fit_and_save(
+    train: &ModelSamples,
+    validation: &ModelSamples,
+    short_forms: &[f32],
+    dirs: &[&Path],
+) -> anyhow::Result<()> {
+    let gate = TargetGate::fit(train, validation, short_forms);
     let c = &gate.calibration;
     println!(
         "target gate: threshold {:.3}; on validation: names-an-object {:.1} % right, present targets flagged {:.1} % \
-         ({}), absent targets flagged {:.1} % ({})",
+         ({}), short names flagged {:.1} % ({}), absent targets flagged {:.1} % ({})",
         gate.similarity_threshold,
         c.probe_accuracy * 100.0,
         c.present_flagged * 100.0,
         c.present,
+        c.short_forms_flagged * 100.0,
+        c.short_forms,
         c.absent_flagged * 100.0,
         c.absent
     );

@@ -276,7 +276,8 @@ pub fn run(args: TrainArgs) -> anyhow::Result<()> {
     if let Some(release) = &args.release {
         Checkpoint::export_f16(&summary.dir, release).with_context(|| format!("writing the release checkpoint to {}", release.display()))?;
         println!("release checkpoint (f16): {}", release.display());
-        super::gate::fit_and_save(&train, &validation, &[&summary.dir, release])?;
+        let short = super::gate::short_form_similarities(&dataset, encoder.clone(), dataset.manifest.config.scene.max_objects)?;
+        super::gate::fit_and_save(&train, &validation, &short, &[&summary.dir, release])?;
     }
     Ok(())
 }

@@ -4,7 +4,10 @@
 //!
 //! Both are fitted after training: the probe on the train split's commands, the threshold on the
 //! validation split (held out from the probe), where each distance command is also scored
-//! against its scene with the target's label removed — an object that is not there.
+//! against its scene with the target's label removed — an object that is not there. Operators
+//! often name an object by a shorter form of its label ("the shaker" for "cocktail shaker"), so
+//! the caller may add the similarities of such short forms to the present targets the threshold
+//! must not flag.
 
 use std::path::Path;
 
@@ -38,6 +41,12 @@ pub struct GateCalibration {
     pub absent_flagged: f64,
     /// Share of calibration commands whose "names an object" was predicted right.
     pub probe_accuracy: f64,
+    /// Calibration commands naming their target by a short form of its label.
+    #[serde(default)]
+    pub short_forms: usize,
+    /// Of those, the share flagged as absent (false alarms).
+    #[serde(default)]
+    pub short_forms_flagged: f64,
 }
 
 /// A fitted gate, stored beside a checkpoint.
@@ -88,8 +97,9 @@ impl TargetGate {
     }
 
     /// Fits the probe on `train` and the threshold on `calibration` (both model samples of a
-    /// dataset split, with text features).
-    pub fn fit(train: &ModelSamples, calibration: &ModelSamples) -> TargetGate {
+    /// dataset split, with text features) together with `short_forms`: the target similarities
+    /// of calibration commands that name their target by a shorter form of its label.
+    pub fn fit(train: &ModelSamples, calibration: &ModelSamples, short_forms: &[f32]) -> TargetGate {
         let embedding_dim = train.text_dim - train.max_objects;
         let (weights, bias) = fit_probe(train, embedding_dim);
         let mut gate = TargetGate {
@@ -102,19 +112,25 @@ impl TargetGate {
                 absent: 0,
                 absent_flagged: 0.0,
                 probe_accuracy: 0.0,
+                short_forms: 0,
+                short_forms_flagged: 0.0,
             },
         };
         let scored = score_split(calibration, embedding_dim);
-        let mut present: Vec<f32> = scored.iter().filter_map(|s| s.present).collect();
+        let mut present: Vec<f32> = scored.iter().filter_map(|s| s.present).chain(short_forms.iter().copied()).collect();
         present.sort_by(f32::total_cmp);
         let index = ((present.len() as f64 * FALSE_ALARM_BUDGET).floor() as usize).min(present.len().saturating_sub(1));
         gate.similarity_threshold = present.get(index).copied().unwrap_or(0.0);
         gate.calibration = gate.measure(&scored, calibration, embedding_dim);
+        gate.calibration.short_forms = short_forms.len();
+        gate.calibration.short_forms_flagged = share(
+            short_forms.iter().filter(|&&s| s < gate.similarity_threshold).count(),
+            short_forms.len(),
+        );
         gate
     }
 
     fn measure(&self, scored: &[ScoredSample], samples: &ModelSamples, embedding_dim: usize) -> GateCalibration {
-        let share = |hits: usize, of: usize| if of == 0 { 0.0 } else { hits as f64 / of as f64 };
         let mut counts = [0usize; 5];
         for (i, sample) in scored.iter().enumerate() {
             let embedding = &samples.text[i * samples.text_dim..i * samples.text_dim + embedding_dim];
@@ -135,8 +151,14 @@ impl TargetGate {
             absent: counts[2],
             absent_flagged: share(counts[3], counts[2]),
             probe_accuracy: share(counts[4], scored.len()),
+            short_forms: 0,
+            short_forms_flagged: 0.0,
         }
     }
+}
+
+fn share(hits: usize, of: usize) -> f64 {
+    if of == 0 { 0.0 } else { hits as f64 / of as f64 }
 }
 
 /// One calibration sample: whether it names an object, its target's similarity, and the best
