@@ -72,7 +72,7 @@ struct CommandsFile {
 }
 
 /// A command checked against its scene, ready to run.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct EvalCommand {
     /// Its position in the commands file, from 1.
     pub number: usize,
@@ -187,18 +187,9 @@ fn flags_unknown_object(output: &ReshapeOutput) -> bool {
 /// The outcome of one command.
 #[derive(Debug, Clone, Serialize)]
 pub struct CommandResult {
-    /// Its position in the commands file, from 1.
-    pub number: usize,
-    /// The scene file stem.
-    pub scene: String,
-    /// The command.
-    pub text: String,
-    /// What it asks for.
-    pub class: CommandClass,
-    /// The object meant (or the absent object's name).
-    pub target: Option<String>,
-    /// Whether the named object is not in the scene.
-    pub absent: bool,
+    /// The command as the file gave it.
+    #[serde(flatten)]
+    pub command: EvalCommand,
     /// The object the reshaper took the command to be about.
     pub picked: String,
     /// The geometry verdict; `None` for absent-object commands.
@@ -321,12 +312,7 @@ fn assess(command: &EvalCommand, loaded: &LoadedScene, proposal: &CheckedProposa
     let flagged_unknown = flags_unknown_object(reshape);
     let success = if command.absent { flagged_unknown } else { verdict.is_some_and(|v| v.semantic_ok) };
     CommandResult {
-        number: command.number,
-        scene: command.scene.clone(),
-        text: command.text.clone(),
-        class: command.class,
-        target: command.target.clone(),
-        absent: command.absent,
+        command: command.clone(),
         picked: reshape.target.label.clone(),
         verdict,
         endpoints_ok: endpoints_kept(&loaded.original, &reshape.reshaped),
@@ -449,8 +435,8 @@ fn row(name: &str, results: &[&CommandResult]) -> ClassRow {
     let n = results.len();
     let count = |keep: &dyn Fn(&CommandResult) -> bool| results.iter().filter(|r| keep(r)).count();
     let effects: Vec<f64> = results.iter().filter_map(|r| r.verdict.map(|v| 100.0 * v.effect_m)).collect();
-    let distance: Vec<&&CommandResult> = results.iter().filter(|r| r.class.has_target() && !r.absent).collect();
-    let target_ok = distance.iter().filter(|r| r.target.as_deref() == Some(r.picked.as_str())).count();
+    let distance: Vec<&&CommandResult> = results.iter().filter(|r| r.command.class.has_target() && !r.command.absent).collect();
+    let target_ok = distance.iter().filter(|r| r.command.target.as_deref() == Some(r.picked.as_str())).count();
     ClassRow {
         class: name.to_string(),
         count: n,
@@ -466,12 +452,12 @@ fn row(name: &str, results: &[&CommandResult]) -> ClassRow {
 
 /// Summarises every command's outcome into the table.
 pub fn summarise(scenes: usize, results: Vec<CommandResult>) -> SceneEvalReport {
-    let present: Vec<&CommandResult> = results.iter().filter(|r| !r.absent).collect();
-    let absent: Vec<&CommandResult> = results.iter().filter(|r| r.absent).collect();
+    let present: Vec<&CommandResult> = results.iter().filter(|r| !r.command.absent).collect();
+    let absent: Vec<&CommandResult> = results.iter().filter(|r| r.command.absent).collect();
     let rows = CommandClass::ALL
         .iter()
         .map(|class| {
-            let of_class: Vec<&CommandResult> = present.iter().copied().filter(|r| r.class == *class).collect();
+            let of_class: Vec<&CommandResult> = present.iter().copied().filter(|r| r.command.class == *class).collect();
             row(class.name(), &of_class)
         })
         .collect();
