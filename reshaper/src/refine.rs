@@ -11,6 +11,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::data::closest_on_segment;
 use crate::scene::{CLEARANCE_MARGIN_M, Object, Scene, Table};
 use crate::trajectory::{Point3, Trajectory};
 
@@ -153,7 +154,7 @@ pub fn edge_clearance(path: &[Point3], object: &Object, margin: f64) -> f64 {
     let ceiling = object.height + margin;
     path.windows(2)
         .filter(|pair| pair[0][2].min(pair[1][2]) <= ceiling)
-        .map(|pair| segment_distance(&pair[0], &pair[1], &object.position).0)
+        .map(|pair| segment_distance(&pair[0], &pair[1], &object.position))
         .fold(f64::INFINITY, f64::min)
         - object.radius
 }
@@ -198,7 +199,7 @@ fn path_is_clear(points: &[Point3], keepouts: &[Keepout], slack_allowance: f64) 
         points
             .windows(2)
             .filter(|pair| pair[0][2].min(pair[1][2]) <= keepout.ceiling)
-            .all(|pair| segment_distance(&pair[0], &pair[1], &keepout.centre).0 >= keepout.required - slack_allowance)
+            .all(|pair| segment_distance(&pair[0], &pair[1], &keepout.centre) >= keepout.required - slack_allowance)
     })
 }
 
@@ -284,14 +285,10 @@ fn sparse_enough(dense: &Trajectory, wanted: usize, keepouts: &[Keepout], slack_
     dense.clone()
 }
 
-/// Distance from `c` to segment `ab` in the plane, and the segment parameter of the closest point.
-fn segment_distance(a: &Point3, b: &Point3, c: &[f64; 2]) -> (f64, f64) {
-    let ab = [b[0] - a[0], b[1] - a[1]];
-    let ac = [c[0] - a[0], c[1] - a[1]];
-    let length_sq = ab[0] * ab[0] + ab[1] * ab[1];
-    let t = if length_sq > 0.0 { ((ab[0] * ac[0] + ab[1] * ac[1]) / length_sq).clamp(0.0, 1.0) } else { 0.0 };
-    let closest = [a[0] + t * ab[0], a[1] + t * ab[1]];
-    ((c[0] - closest[0]).hypot(c[1] - closest[1]), t)
+/// Planar distance from `c` to the segment `a`–`b`.
+fn segment_distance(a: &Point3, b: &Point3, c: &[f64; 2]) -> f64 {
+    let closest = closest_on_segment(&[a[0], a[1]], &[b[0], b[1]], c);
+    (c[0] - closest[0]).hypot(c[1] - closest[1])
 }
 
 fn planar(a: &Point3, b: &Point3) -> f64 {

@@ -123,15 +123,19 @@ pub fn min_clearance_to(path: &[Point2], object: &PlanarObject) -> f64 {
 
 /// The smallest signed distance from the segment `a`–`b` to `object`'s edge (exact).
 pub fn segment_clearance(a: &Point2, b: &Point2, object: &PlanarObject) -> f64 {
+    object.signed_distance(&closest_on_segment(a, b, &object.centre))
+}
+
+/// The point of segment `a`–`b` closest to `p` (`a` when the segment has no length).
+pub fn closest_on_segment(a: &Point2, b: &Point2, p: &Point2) -> Point2 {
     let d = [b[0] - a[0], b[1] - a[1]];
     let length2 = d[0] * d[0] + d[1] * d[1];
     let t = if length2 > 0.0 {
-        (((object.centre[0] - a[0]) * d[0] + (object.centre[1] - a[1]) * d[1]) / length2)
-            .clamp(0.0, 1.0)
+        (((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1]) / length2).clamp(0.0, 1.0)
     } else {
         0.0
     };
-    object.signed_distance(&[a[0] + t * d[0], a[1] + t * d[1]])
+    [a[0] + t * d[0], a[1] + t * d[1]]
 }
 
 /// The smallest signed distance from any point of the polyline `path` (along its segments, not

@@ -54,7 +54,7 @@ pub use generate::{
     safe, satisfies,
 };
 pub use geometry::{
-    Bounds, MAP_HALF_SIZE, PlanarObject, PlanarScene, centroid, distance2, mean_displacement,
+    Bounds, MAP_HALF_SIZE, PlanarObject, PlanarScene, centroid, closest_on_segment, distance2, mean_displacement,
     min_clearance_to, min_dense_clearance_to, resample_polyline, resample_spline,
     segment_clearance,
 };
