@@ -209,6 +209,7 @@ fn a_tiny_model_trains_on_generated_data_and_its_loss_falls() {
         patience: 0,
         validation_generation_samples: 8,
         augmentation: Augmentation::standard(),
+        init_from: None,
     };
     let dir = tempfile::tempdir().unwrap();
     let source = DataSource {
@@ -218,7 +219,7 @@ fn a_tiny_model_trains_on_generated_data_and_its_loss_falls() {
         text_encoder: encoder.identity().into(),
         frame: reshaper::FrameScale::Table,
     };
-    let trainer = Trainer::new(config, train_config, source, dir.path()).unwrap();
+    let trainer = Trainer::new(config, train_config.clone(), source.clone(), dir.path()).unwrap();
     let mut log = LossLog(Vec::new());
     let summary = trainer.run(&train, &validation, false, &mut log).unwrap();
     assert_eq!(summary.steps, 80);
@@ -227,6 +228,31 @@ fn a_tiny_model_trains_on_generated_data_and_its_loss_falls() {
     let trained = reshaper::model::Checkpoint::load(dir.path()).unwrap();
     let (before, after) = (teacher_forced_mse(&initial, &train), teacher_forced_mse(&trained.model, &train));
     assert!(after < 0.8 * before, "training MSE fell from {before:.3e} to {after:.3e} only");
+
+    // A fine-tune starts from the trained weights, not from its own seed.
+    let fine_tune = TrainConfig {
+        seed: 2,
+        learning_rate: 1e-9,
+        finetune_learning_rate: 1e-9,
+        steps: 1,
+        finetune_steps: 0,
+        warmup_steps: 0,
+        eval_every: 1,
+        init_from: Some(dir.path().display().to_string()),
+        ..train_config.clone()
+    };
+    let tuned_dir = tempfile::tempdir().unwrap();
+    let tuner = Trainer::new(trained.info.model.clone(), fine_tune.clone(), source.clone(), tuned_dir.path()).unwrap();
+    let tuned = tuner.run(&train, &validation, false, &mut LossLog(Vec::new())).unwrap();
+    let (started, expected) = (tuned.history[0].validation_mse, f64::from(teacher_forced_mse(&trained.model, &validation)));
+    assert!((started - expected).abs() <= 1e-3 * expected, "the fine-tune started at {started:.4e}, not {expected:.4e}");
+    let empty = tempfile::tempdir().unwrap();
+    let missing = TrainConfig { init_from: Some(empty.path().display().to_string()), ..fine_tune };
+    let refused = Trainer::new(trained.info.model.clone(), missing, source, tempfile::tempdir().unwrap().path())
+        .unwrap()
+        .run(&train, &validation, false, &mut LossLog(Vec::new()))
+        .unwrap_err();
+    assert!(refused.to_string().contains("model.safetensors"), "{refused}");
 }
 
 /// all-MiniLM-L6-v2: `SAYSHAPE_MINILM_DIR` when set, else the model store's copy.

@@ -121,6 +121,10 @@ pub struct TrainArgs {
     /// meaning, and no scaled path comes closer to an object than the safety margin).
     #[arg(long, conflicts_with = "no_augmentation")]
     pub no_scaling: bool,
+    /// Start from the weights of this checkpoint directory (same model flags) instead of a seeded
+    /// initialisation: a fine-tune, e.g. of the release checkpoint on a new dataset.
+    #[arg(long, value_name = "DIR")]
+    pub init_from: Option<PathBuf>,
     /// Continue the run in `--out` from its last snapshot.
     #[arg(long)]
     pub resume: bool,
@@ -181,6 +185,7 @@ impl TrainArgs {
             eval_every: self.eval_every,
             patience: self.patience,
             validation_generation_samples: self.validation_samples,
+            init_from: self.init_from.as_ref().map(|dir| dir.display().to_string()),
             augmentation: if self.no_augmentation {
                 Augmentation { rotate: false, mirror: false, min_scale: 1.0, max_scale: 1.0 }
             } else if self.no_scaling {

@@ -71,6 +71,10 @@ pub struct TrainConfig {
     pub validation_generation_samples: usize,
     /// The augmented stage's transforms.
     pub augmentation: Augmentation,
+    /// A checkpoint directory (same model configuration) whose weights the run starts from
+    /// instead of the seeded initialisation: a fine-tune.
+    #[serde(default)]
+    pub init_from: Option<String>,
 }
 
 impl TrainConfig {
@@ -330,6 +334,9 @@ impl Trainer {
         let varmap = VarMap::new();
         let vb = seeded_var_builder(&varmap, self.config.seed, &device);
         let model = ReshapeModel::new(&self.model_config, vb)?;
+        if let Some(dir) = &self.config.init_from {
+            load_initial_weights(&varmap, Path::new(dir))?;
+        }
         let parameters = parameter_count(&varmap);
         let mut optimizer = AdamW::new(&varmap, self.config.weight_decay)?;
         let total_steps = self.config.steps + self.config.finetune_steps;
@@ -515,4 +522,22 @@ impl Trainer {
 fn write_pretty_json<T: Serialize>(path: &Path, value: &T) -> Result<(), ModelError> {
     let text = serde_json::to_string_pretty(value).map_err(ModelError::checkpoint(path))?;
     std::fs::write(path, text + "\n").map_err(ModelError::checkpoint(path))
+}
+
+/// Sets every variable of `varmap` to the weights of the checkpoint in `dir` (any float dtype),
+/// refusing a checkpoint whose model configuration or variables differ.
+fn load_initial_weights(varmap: &VarMap, dir: &Path) -> Result<(), ModelError> {
+    let path = dir.join(WEIGHTS_FILE);
+    let tensors = candle_core::safetensors::load(&path, &Device::Cpu).map_err(ModelError::checkpoint(&path))?;
+    let data = varmap.data().lock().map_err(|_| ModelError::Checkpoint {
+        path: path.clone(),
+        reason: "the variable map lock is poisoned".into(),
+    })?;
+    for (name, var) in data.iter() {
+        let mismatch = |reason: String| ModelError::Checkpoint { path: path.clone(), reason };
+        let tensor = tensors.get(name).ok_or_else(|| mismatch(format!("it has no variable '{name}'")))?;
+        let converted = tensor.to_dtype(DType::F32).map_err(ModelError::checkpoint(&path))?;
+        var.set(&converted).map_err(|e| mismatch(format!("variable '{name}': {e}")))?;
+    }
+    Ok(())
 }
