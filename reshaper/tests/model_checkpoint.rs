@@ -112,13 +112,15 @@ fn direction_commands_name_no_object_and_distance_commands_do() {
 #[test]
 fn the_operator_can_say_which_object_a_command_is_about() {
     let (scene, original) = demo_with_planned_route();
-    let bottle = scene.objects.iter().position(|o| o.label == "wine bottle").unwrap();
-    let output = reshaper().reshape_about(&scene, &original, "keep away from the kettle", bottle).unwrap();
-    assert_eq!(output.target.label, "wine bottle");
+    // The glasses are the object the route passes closest to (the bottle is 17 cm away, where
+    // "keep away" asks for nothing).
+    let glasses = scene.objects.iter().position(|o| o.label == "crystal glasses").unwrap();
+    let output = reshaper().reshape_about(&scene, &original, "keep away from the kettle", glasses).unwrap();
+    assert_eq!(output.target.label, "crystal glasses");
     assert!(output.unknown_target.is_none());
-    let before = clearance(&scene, &original, "wine bottle");
-    let after = clearance(&scene, &output.reshaped, "wine bottle");
-    assert!(after > before + 0.005, "clearance to the bottle went from {before:.3} m to {after:.3} m");
+    let before = clearance(&scene, &original, "crystal glasses");
+    let after = clearance(&scene, &output.reshaped, "crystal glasses");
+    assert!(after > before + 0.005, "clearance to the glasses went from {before:.3} m to {after:.3} m");
     assert!(reshaper().reshape_about(&scene, &original, "avoid it", 7).is_err());
 }
 
