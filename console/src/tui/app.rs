@@ -450,9 +450,7 @@ impl App {
             return None;
         }
         let command = self.take_pending()?;
-        self.next_request += 1;
-        let id = RequestId(self.next_request);
-        self.session.reshape = ReshapeState::Running { id, command: command.clone() };
+        let id = self.await_answer(command.clone());
         self.set_status(&format!("{} '{}'", strings::STATUS_TARGET_PICKED, self.session.scene.objects[index].label));
         Some(self.reshape_request(id, command, Some(index)))
     }
@@ -467,10 +465,15 @@ impl App {
         }
         self.session.status = None;
         self.session.study.iterations += 1;
+        Some(self.await_answer(command))
+    }
+
+    /// A new request id, with the session waiting for its answer about `command`.
+    fn await_answer(&mut self, command: String) -> RequestId {
         self.next_request += 1;
         let id = RequestId(self.next_request);
         self.session.reshape = ReshapeState::Running { id, command };
-        Some(id)
+        id
     }
 
     /// Asks the path service for the proposal of a manual input, like a submitted command.

@@ -92,8 +92,19 @@ impl TargetGate {
 
     /// Judges a command from its sentence embedding and its best label similarity.
     pub fn judge(&self, embedding: &[f32], best_similarity: f32) -> GateVerdict {
-        let names_object = sigmoid(dot(&self.weights, embedding) + self.bias);
-        GateVerdict { names_object, object_missing: names_object >= 0.5 && best_similarity < self.similarity_threshold }
+        let names_object = self.names_object(embedding);
+        GateVerdict { names_object, object_missing: self.missing(names_object, best_similarity) }
+    }
+
+    /// The probe's probability that a command with this sentence embedding names an object.
+    fn names_object(&self, embedding: &[f32]) -> f32 {
+        sigmoid(dot(&self.weights, embedding) + self.bias)
+    }
+
+    /// Whether a command named an object (probability `names_object`) that no label with
+    /// `best_similarity` matches.
+    fn missing(&self, names_object: f32, best_similarity: f32) -> bool {
+        names_object >= 0.5 && best_similarity < self.similarity_threshold
     }
 
     /// Fits the probe on `train` and the threshold on `calibration` (both model samples of a
@@ -134,15 +145,15 @@ impl TargetGate {
         let mut counts = [0usize; 5];
         for (i, sample) in scored.iter().enumerate() {
             let embedding = &samples.text[i * samples.text_dim..i * samples.text_dim + embedding_dim];
-            let names = self.judge(embedding, 1.0).names_object >= 0.5;
-            counts[4] += usize::from(names == sample.names_object);
+            let names_object = self.names_object(embedding);
+            counts[4] += usize::from((names_object >= 0.5) == sample.names_object);
             if let Some(similarity) = sample.present {
                 counts[0] += 1;
-                counts[1] += usize::from(self.judge(embedding, similarity).object_missing);
+                counts[1] += usize::from(self.missing(names_object, similarity));
             }
             if let Some(similarity) = sample.absent {
                 counts[2] += 1;
-                counts[3] += usize::from(self.judge(embedding, similarity).object_missing);
+                counts[3] += usize::from(self.missing(names_object, similarity));
             }
         }
         GateCalibration {
