@@ -3,6 +3,7 @@
 //! the same interfaces. Nothing here knows about language.
 
 pub mod config;
+mod error;
 pub mod isolation;
 pub mod kinematics;
 mod link;
@@ -13,10 +14,10 @@ mod sim_panda;
 pub mod timing;
 
 pub use config::{ConfigError, NetworkScope, RosConfig};
+pub use error::LinkError;
 pub use kinematics::{IkError, IkSettings, JointVector, PandaKinematics};
 pub use link::{
-    Canceller, Execution, ExecutionEvent, JointStateSample, LinkError, LinkTimeouts, Outcome,
-    Progress, RobotLink, RosLink,
+    Canceller, Execution, ExecutionEvent, JointStateSample, LinkTimeouts, Outcome, Progress, RobotLink, RosLink,
 };
 pub use messages::TrajectoryErrorCode;
 pub use safety::{Obstacle, PlanError, ProposalToCheck, SafetyEnvelope, Violation, Workspace, plan_cartesian_path};

@@ -12,7 +12,7 @@ use ros2_client::{
 
 use crate::config::{BASE_FRAME, RosConfig};
 use crate::kinematics::{JOINT_COUNT, JointVector};
-use crate::link::LinkError;
+use crate::error::LinkError;
 use crate::messages;
 use crate::timing::{JointTrajectory, TrajectoryPoint};
 

@@ -23,7 +23,7 @@ use crate::config::{JOINT_STATES_TOPIC, RosConfig};
 use crate::kinematics::{
     JOINT_COUNT, JOINT_POSITION_MAX, JOINT_POSITION_MIN, JOINT_VELOCITY_MAX, JointVector, PandaKinematics, READY_POSE,
 };
-use crate::link::LinkError;
+use crate::error::LinkError;
 use crate::messages::{
     self, FollowJointTrajectoryFeedback, FollowJointTrajectoryGoal, FollowJointTrajectoryResult, TrajectoryErrorCode,
 };
