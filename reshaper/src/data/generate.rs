@@ -17,12 +17,12 @@ use serde::{Deserialize, Serialize};
 use super::DataError;
 use super::astar::GridPlanner;
 use super::chomp::{Chomp, ChompParams, SemanticGoal};
-use super::dataset::{Split, SplitFractions};
 use super::geometry::{
     Bounds, PlanarObject, PlanarScene, centroid, distance2, mean_displacement,
     min_dense_clearance_to, resample_polyline,
 };
 use super::language::{CommandClass, Intensity, LabelGenerator, Phrase, Phrasing};
+use super::split::{Split, SplitFractions};
 use super::vocabulary::Vocabulary;
 use crate::frame::{FrameScale, METRES_PER_MODEL_UNIT, Point2};
 use crate::scene::CLEARANCE_MARGIN_M;

@@ -37,6 +37,7 @@ mod geometry;
 mod heldout_phrasing;
 mod language;
 mod plot;
+mod split;
 mod vocabulary;
 
 use std::path::Path;
@@ -46,8 +47,8 @@ pub use astar::{
 };
 pub use chomp::{Chomp, ChompError, ChompOutcome, ChompParams, SemanticGoal, SemanticWeights};
 pub use dataset::{
-    Dataset, EffectSize, FORMAT, GENERATOR_VERSION, Manifest, SampleRecord, Split, SplitData,
-    SplitFractions, SplitSummary, SplitTensors, effect_sizes,
+    Dataset, EffectSize, FORMAT, GENERATOR_VERSION, Manifest, SampleRecord, SplitData, SplitSummary, SplitTensors,
+    effect_sizes,
 };
 pub use generate::{
     Generator, GeneratorConfig, Rejections, Sample, SceneParams, SceneSamples, StageTimes, draw_scene, effect,
@@ -65,6 +66,7 @@ pub use language::{
 };
 pub use vocabulary::{IMAGENET_CLASS_NAMES, Vocabulary, VocabularyError};
 pub use plot::{draw_contact_sheet, draw_sample};
+pub use split::{Split, SplitFractions};
 
 /// What went wrong making, writing, reading or drawing a dataset.
 #[derive(Debug, thiserror::Error)]

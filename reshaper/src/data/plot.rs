@@ -7,7 +7,8 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::DataError;
-use super::dataset::{Split, SplitData};
+use super::dataset::SplitData;
+use super::split::Split;
 
 /// Pixels of one panel's side.
 const PANEL: u32 = 360;
