@@ -8,7 +8,7 @@ use candle_core::{DType, Device, Tensor};
 use candle_nn::{VarBuilder, VarMap};
 use serde::{Deserialize, Serialize};
 
-use super::train::TrainConfig;
+use super::train_config::TrainConfig;
 use super::{ModelConfig, ModelError, ReshapeModel};
 
 /// The weights file of a checkpoint directory.

@@ -7,6 +7,7 @@ mod checkpoint;
 mod config;
 mod error;
 mod eval;
+mod history;
 mod inference;
 mod init;
 mod layers;
@@ -16,6 +17,7 @@ mod plot;
 mod samples;
 mod target_gate;
 mod train;
+mod train_config;
 
 pub use augment::Augmentation;
 pub use checkpoint::{CONFIG_FILE, Checkpoint, CheckpointInfo, WEIGHTS_FILE, read_info, save_weights, write_info};
@@ -28,7 +30,8 @@ pub use init::seeded_var_builder;
 pub use network::{FcnBaseline, ModelInput, ReshapeModel, ReshapeTransformer};
 pub use plot::draw_loss_curve;
 pub use samples::{ModelSamples, cached_text_features, load_split, precompute_text_features};
+pub use history::HistoryPoint;
 pub use train::{
-    DataSource, HistoryPoint, LOSS_PLOT_FILE, Stage, StepReport, TrainConfig, TrainObserver, TrainSummary, Trainer,
-    generate_all, parameter_count,
+    DataSource, LOSS_PLOT_FILE, StepReport, TrainObserver, TrainSummary, Trainer, generate_all, parameter_count,
 };
+pub use train_config::{Stage, TrainConfig};

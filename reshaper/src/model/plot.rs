@@ -5,7 +5,7 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use super::ModelError;
-use super::train::HistoryPoint;
+use super::history::HistoryPoint;
 
 /// A plotted quantity: its legend, colour and value at a validation.
 type Series = (&'static str, RGBColor, fn(&HistoryPoint) -> f64);
