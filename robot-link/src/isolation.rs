@@ -1,6 +1,10 @@
 //! Keeps DDS traffic of tests on this machine: a test that starts DDS participants calls
 //! [`private_network`] first.
 //!
+//! For tests only, so behind the `test-support` feature: a crate whose tests use it turns the
+//! feature on in its dev-dependencies
+//! (`robot-link = { workspace = true, features = ["test-support"] }`).
+//!
 //! ```no_run
 //! #[test]
 //! fn talks_dds() {

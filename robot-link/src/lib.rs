@@ -4,6 +4,7 @@
 
 pub mod config;
 mod error;
+#[cfg(feature = "test-support")]
 pub mod isolation;
 pub mod kinematics;
 mod link;

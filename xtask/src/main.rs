@@ -132,7 +132,9 @@ fn test(args: &[OsString]) -> Result<(), String> {
     run(cargo().args(["build", "--workspace", "--tests", "--bins"]))?;
     run(cargo().args(["run", "--quiet", "--package", "sayshape", "--bin", "sayshape", "--", "models", "fetch"]))?;
     // Every test that starts DDS participants re-runs itself in its own private network
-    // namespace (`robot_link::isolation`), so no packet leaves the machine and no two tests'
-    // participants meet. One namespace around the whole suite would let them meet.
+    // namespace (`robot_link::isolation`, behind robot-link's `test-support` feature, which the
+    // dev-dependencies of every crate whose tests use it turn on), so no packet leaves the
+    // machine and no two tests' participants meet. One namespace around the whole suite would
+    // let them meet.
     run(cargo().args(["test", "--workspace", "--offline"]).args(args))
 }
