@@ -254,11 +254,11 @@ fn project(points: &mut [Point3], keepouts: &[Keepout], table: &Table, params: &
             points[i][1] = keepout.centre[1] + direction[1] * keepout.required;
         }
         let inset = params.table_inset;
-        for axis in 0..2 {
-            let (low, high) = (table.min[axis] + inset, table.max[axis] - inset);
-            let clamped = points[i][axis].clamp(low, high);
-            worst = worst.max((clamped - points[i][axis]).abs());
-            points[i][axis] = clamped;
+        // x and y only: the table's corners have two coordinates.
+        for ((value, min), max) in points[i].iter_mut().zip(table.min).zip(table.max) {
+            let clamped = value.clamp(min + inset, max - inset);
+            worst = worst.max((clamped - *value).abs());
+            *value = clamped;
         }
     }
     worst

@@ -463,6 +463,7 @@ impl Generator {
             }
             times.labels += clock.elapsed();
             let original = resample_polyline(&dense, config.waypoints);
+            let drawn_scene = DrawnScene { scene: &scene, dense: &dense, original: &original, split };
             let mut samples = Vec::with_capacity(wanted);
             let mut rejected_commands = 0;
             let mut rejections = Rejections::default();
@@ -471,7 +472,7 @@ impl Generator {
             let mut intensity = *Intensity::ALL.choose(&mut rng).expect("intensities exist");
             while samples.len() < wanted && rejected_commands < COMMAND_ATTEMPTS * wanted {
                 let drawn =
-                    self.command(&mut rng, &scene, &dense, &original, split, intensity, &mut times);
+                    self.command(&mut rng, &drawn_scene, intensity, &mut times);
                 if drawn.is_ok() {
                     intensity = *Intensity::ALL.choose(&mut rng).expect("intensities exist");
                 }
@@ -516,18 +517,16 @@ impl Generator {
         (scene.path_clearance(&dense) <= self.config.scene.near_distance).then_some((scene, dense))
     }
 
-    /// One command at `intensity` in `scene` (class and target drawn here), or why the drawn
-    /// command cannot be satisfied.
+    /// One command at `intensity` in the drawn scene (class and target drawn here), or why the
+    /// drawn command cannot be satisfied.
     fn command(
         &self,
         rng: &mut ChaCha8Rng,
-        scene: &PlanarScene,
-        dense: &[Point2],
-        original: &[Point2],
-        split: Split,
+        drawn: &DrawnScene<'_>,
         intensity: Intensity,
         times: &mut StageTimes,
     ) -> Result<Sample, Rejection> {
+        let DrawnScene { scene, dense, original, split } = *drawn;
         let config = &self.config;
         let clock = Instant::now();
         let class = if rng.random_bool(config.direction_share) {
@@ -636,6 +635,19 @@ impl Generator {
             phrase,
         })
     }
+}
+
+/// A scene being filled with commands: what every command drawn in it shares.
+#[derive(Clone, Copy)]
+struct DrawnScene<'a> {
+    /// The scene, objects labelled.
+    scene: &'a PlanarScene,
+    /// Its dense A* path.
+    dense: &'a [Point2],
+    /// The dense path resampled to the waypoints of a sample.
+    original: &'a [Point2],
+    /// The split the scene is in.
+    split: Split,
 }
 
 /// The intensities whose reshapes must bracket `intensity`'s: itself and its neighbours.
@@ -814,7 +826,7 @@ mod tests {
             .map(|h| 2.0 * h * METRES_PER_MODEL_UNIT)
             .collect();
         let (low, high) = sides.iter().fold((f64::MAX, f64::MIN), |(a, b), &s| (a.min(s), b.max(s)));
-        assert!(low >= 0.4 - 1e-9 && low < 0.45 && high <= 1.2 + 1e-9 && high > 1.15, "{low} {high}");
+        assert!((0.4 - 1e-9..0.45).contains(&low) && high <= 1.2 + 1e-9 && high > 1.15, "{low} {high}");
         let table = GeneratorConfig::table();
         assert_eq!(table.frame, FrameScale::Table);
         let scene = draw_scene(&mut rng, &table.scene).unwrap();
