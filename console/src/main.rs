@@ -4,15 +4,15 @@
 
 mod cli;
 mod commands;
-mod journal;
-mod manual;
+mod core;
+mod logs;
 mod pipeline;
-mod recording;
 mod script;
 mod services;
-mod session;
+mod strings;
 mod study;
 mod tui;
+mod wiring;
 
 use clap::Parser;
 

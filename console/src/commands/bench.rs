@@ -3,7 +3,6 @@
 //! speech latency per clip against bare whisper with the full 30 s window (goal ≤ 0.4 s for 3 s).
 
 use std::path::PathBuf;
-use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use anyhow::Context;
@@ -12,15 +11,15 @@ use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 use serde::Serialize;
 
-use crate::pipeline::original_trajectory;
-use crate::session::Interface;
-use crate::tui::action::ActionQueue;
-use crate::tui::app::App;
+use crate::core::boundary::Services;
+use crate::core::queue::ActionQueue;
+use crate::core::state::StudyLabels;
+use crate::logs::session::Interface;
 use crate::tui::bench::frame_times;
-use crate::tui::boundary::Services;
+use crate::tui::event_loop;
 use crate::tui::keys::KeyConfig;
-use crate::tui::runtime;
-use crate::tui::session::StudyLabels;
+use crate::tui::screen::Screen;
+use crate::wiring::ConsoleBuilder;
 
 /// Clock ticks per second of the times in `/proc/self/stat` (USER_HZ, 100 on Linux).
 const USER_HZ: f64 = 100.0;
@@ -108,16 +107,15 @@ fn speech_latency(args: SpeechBenchArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn demo_app() -> anyhow::Result<App> {
-    let scene = reshaper::Scene::demo();
-    let original = original_trajectory(&scene)?;
+/// The demo scene's console, as `sayshape console` would show it, without services.
+fn demo_screen() -> anyhow::Result<Screen> {
     let labels = StudyLabels { participant: "bench".into(), interface: Interface::Nl, first_trial: 1 };
-    Ok(App::new(Arc::new(scene), original, labels, KeyConfig::default(), Instant::now()))
+    Ok(Screen::new(ConsoleBuilder::load(None, labels)?.app(), KeyConfig::default()))
 }
 
-fn frame_stats(app: &App, width: u16, height: u16, frames: usize) -> anyhow::Result<FrameStats> {
+fn frame_stats(screen: &Screen, width: u16, height: u16, frames: usize) -> anyhow::Result<FrameStats> {
     let mut times: Vec<f64> =
-        frame_times(app, width, height, frames)?.iter().map(|time| time.as_secs_f64() * 1000.0).collect();
+        frame_times(screen, width, height, frames)?.iter().map(|time| time.as_secs_f64() * 1000.0).collect();
     times.sort_by(f64::total_cmp);
     let at = |fraction: f64| times[((times.len() - 1) as f64 * fraction).round() as usize];
     Ok(FrameStats { width, height, frames, median_ms: at(0.5), p95_ms: at(0.95), max_ms: at(1.0) })
@@ -136,7 +134,7 @@ fn process_cpu_time() -> anyhow::Result<Duration> {
     Ok(Duration::from_secs_f64((ticks(11)? + ticks(12)?) / USER_HZ))
 }
 
-fn idle_cpu_percent(app: &mut App, seconds: f64) -> anyhow::Result<f64> {
+fn idle_cpu_percent(screen: &mut Screen, seconds: f64) -> anyhow::Result<f64> {
     let runtime = tokio::runtime::Builder::new_current_thread().enable_all().build().context("starting tokio")?;
     let Ok(mut terminal) = Terminal::new(TestBackend::new(160, 48));
     let mut queue = ActionQueue::new();
@@ -146,7 +144,7 @@ fn idle_cpu_percent(app: &mut App, seconds: f64) -> anyhow::Result<f64> {
     let started = Instant::now();
     runtime.block_on(async {
         let mut unobserved = ();
-        let idle = runtime::run(&mut terminal, app, events, &mut queue, &mut services, &mut unobserved);
+        let idle = event_loop::run(&mut terminal, screen, events, &mut queue, &mut services, &mut unobserved);
         // The loop never ends by itself while idle: the timeout is the measurement window.
         let _ = tokio::time::timeout(Duration::from_secs_f64(seconds), idle).await;
     });
@@ -162,10 +160,9 @@ fn console(args: ConsoleBenchArgs) -> anyhow::Result<()> {
         "--idle-seconds must be at least 1, not {}",
         args.idle_seconds
     );
-    let mut app = demo_app()?;
-    let frame_render =
-        vec![frame_stats(&app, 80, 24, args.frames)?, frame_stats(&app, 160, 48, args.frames)?];
-    let idle_cpu_percent = idle_cpu_percent(&mut app, args.idle_seconds)?;
+    let mut screen = demo_screen()?;
+    let frame_render = vec![frame_stats(&screen, 80, 24, args.frames)?, frame_stats(&screen, 160, 48, args.frames)?];
+    let idle_cpu_percent = idle_cpu_percent(&mut screen, args.idle_seconds)?;
     let report = ConsoleBench {
         frame_render,
         frame_goal_ms: 5.0,

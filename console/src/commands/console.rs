@@ -3,23 +3,17 @@
 //! recording.
 
 use std::path::PathBuf;
-use std::sync::Arc;
-use std::time::Instant;
 
-use anyhow::Context;
-
-use crate::journal::Journal;
-use crate::pipeline::{ModelChoice, load_scene, original_trajectory};
-use crate::recording::LiveViewer;
-use crate::services::{HandRecorder, LinkRobot, ManualPaths, MicrophoneSpeech, ModelReshaper, RobotArgs};
-use crate::session::{Interface, SessionInfo};
-use crate::tui::action::ActionQueue;
-use crate::tui::app::App;
-use crate::tui::boundary::{ReshapeService, Services};
+use crate::core::state::StudyLabels;
+use crate::logs::rerun::LiveViewer;
+use crate::logs::session::Interface;
+use crate::pipeline::ModelChoice;
+use crate::services::RobotArgs;
+use crate::tui::event_loop;
 use crate::tui::keys::KeyConfig;
-use crate::tui::runtime;
-use crate::tui::session::StudyLabels;
-use crate::tui::tui::Tui;
+use crate::tui::screen::Screen;
+use crate::tui::terminal::Tui;
+use crate::wiring::{AudioInput, Console, ConsoleBuilder, LogOptions, ServiceOptions};
 
 /// The participant recorded when none is given.
 pub const DEFAULT_PARTICIPANT: &str = "operator";
@@ -102,52 +96,19 @@ impl Default for ConsoleArgs {
 pub fn run(args: ConsoleArgs) -> anyhow::Result<()> {
     let interface = args.interface;
     let live = args.recording.live_viewer()?;
-    let scene = load_scene(args.scene.as_deref())?;
-    let original = original_trajectory(&scene)?;
-    crate::tui::tui::ensure_terminal()?;
-    let nl = interface == Interface::Nl;
-    if nl {
-        args.models.prepare()?;
-    }
-    let mut journal = Journal::create(
-        &args.recording.sessions,
-        SessionInfo {
-            participant: args.participant.clone(),
-            interface,
-            first_trial: args.trial,
-            scene: scene.name.clone(),
-        },
-        &scene,
-        &original,
-        &live,
-    )?;
-    let runtime =
-        tokio::runtime::Builder::new_multi_thread().enable_all().build().context("cannot start the async runtime")?;
-    let mut queue = ActionQueue::new();
-    let robot = {
-        let _entered = runtime.enter();
-        LinkRobot::start(&args.robot, &scene, &original, queue.sender())?
-    };
-    let guide = {
-        let _entered = runtime.enter();
-        HandRecorder::new(robot.hand(), robot.joint_states())
-    };
-    let mut services = Services {
-        reshaper: nl.then(|| {
-            Box::new(ModelReshaper::start(args.models.clone(), Some(robot.joint_states()), Arc::new(scene.clone()))) as Box<dyn ReshapeService>
-        }),
-        paths: Some(Box::new(ManualPaths::start(Some(robot.joint_states())))),
-        guide: Some(Box::new(guide)),
-        speech: Some(Box::new(MicrophoneSpeech::start(args.whisper_model.clone(), &scene))),
-        robot: Some(Box::new(robot)),
-    };
     let labels = StudyLabels { participant: args.participant, interface, first_trial: args.trial };
-    let mut app = App::new(Arc::new(scene), original, labels, KeyConfig::default(), Instant::now());
+    let builder = ConsoleBuilder::load(args.scene.as_deref(), labels)?;
+    crate::tui::terminal::ensure_terminal()?;
+    let services =
+        ServiceOptions { models: args.models, robot: args.robot, whisper_model: args.whisper_model, audio: AudioInput::Microphone };
+    let Console { runtime, app, mut queue, mut services, mut journal, .. } =
+        builder.build(services, &LogOptions { dir: args.recording.sessions, live })?;
+    let mut screen = Screen::new(app, KeyConfig::default());
     let result = {
         let mut tui = Tui::enter(interface == Interface::Draw)?;
         runtime.block_on(async {
             let events = crossterm::event::EventStream::new();
-            runtime::run(tui.terminal(), &mut app, events, &mut queue, &mut services, &mut journal).await
+            event_loop::run(tui.terminal(), &mut screen, events, &mut queue, &mut services, &mut journal).await
         })
     };
     let log = journal.log_path();

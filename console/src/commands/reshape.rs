@@ -3,12 +3,14 @@
 use std::io::Write;
 use std::path::PathBuf;
 
+use anyhow::Context;
 use clap::Args;
+use reshaper::model::ReshapeOutput;
 use reshaper::{Scene, Trajectory};
 use serde::Serialize;
 
 use crate::pipeline::{
-    CheckedProposal, ModelChoice, SafetyChecker, load_scene, object_index, original_trajectory, propose,
+    ModelChoice, Proposal, SafetyChecker, load_scene, object_index, original_trajectory, propose,
 };
 
 /// Arguments of `sayshape reshape`.
@@ -91,11 +93,12 @@ pub fn run(args: ReshapeArgs) -> anyhow::Result<()> {
     let checker = SafetyChecker::for_scene(&scene);
     let target = args.target.as_deref().map(|label| object_index(&scene, label)).transpose()?;
     let proposal = propose(&reshaper, &checker, &scene, &original, &args.command, target, None)?;
+    let reshape = proposal.model.as_deref().context("the model gave no report of its reshape")?;
     let mut out = std::io::stdout().lock();
     let written = if args.json {
-        writeln!(out, "{}", serde_json::to_string_pretty(&to_json(&scene, &args.command, &proposal))?)
+        writeln!(out, "{}", serde_json::to_string_pretty(&to_json(&scene, &args.command, &proposal, reshape))?)
     } else {
-        print_report(&mut out, &scene, &args.command, &proposal)
+        print_report(&mut out, &scene, &args.command, &proposal, reshape)
     };
     match written {
         // A reader that stops early (`| head`) is not an error.
@@ -120,8 +123,12 @@ fn clearances<'a>(scene: &'a Scene, original: &Trajectory, reshaped: &Trajectory
         .collect()
 }
 
-fn to_json<'a>(scene: &'a Scene, command: &'a str, proposal: &'a CheckedProposal) -> ReshapeJson<'a> {
-    let reshape = &proposal.reshape;
+fn to_json<'a>(
+    scene: &'a Scene,
+    command: &'a str,
+    proposal: &'a Proposal,
+    reshape: &'a ReshapeOutput,
+) -> ReshapeJson<'a> {
     ReshapeJson {
         scene: &scene.name,
         command,
@@ -137,7 +144,7 @@ fn to_json<'a>(scene: &'a Scene, command: &'a str, proposal: &'a CheckedProposal
             message: unknown.message(),
         }),
         sendable: proposal.sendable(),
-        notes: proposal.notes(),
+        notes: proposal.notes.clone(),
         refinement: &reshape.refinement,
         similarities: reshape
             .similarities
@@ -154,8 +161,13 @@ fn to_json<'a>(scene: &'a Scene, command: &'a str, proposal: &'a CheckedProposal
     }
 }
 
-fn print_report(out: &mut impl Write, scene: &Scene, command: &str, proposal: &CheckedProposal) -> std::io::Result<()> {
-    let reshape = &proposal.reshape;
+fn print_report(
+    out: &mut impl Write,
+    scene: &Scene,
+    command: &str,
+    proposal: &Proposal,
+    reshape: &ReshapeOutput,
+) -> std::io::Result<()> {
     writeln!(out, "scene    {}", scene.name)?;
     writeln!(out, "command  \"{command}\"{}", if reshape.command_truncated { " (truncated)" } else { "" })?;
     if reshape.names_object {
@@ -185,7 +197,7 @@ fn print_report(out: &mut impl Write, scene: &Scene, command: &str, proposal: &C
     if let Some(unknown) = &reshape.unknown_target {
         writeln!(out, "unknown  {} (rerun with --target LABEL)", unknown.message())?;
     }
-    for note in proposal.notes() {
+    for note in &proposal.notes {
         writeln!(out, "note     {note}")?;
     }
     if !proposal.sendable() {

@@ -8,10 +8,11 @@ use anyhow::Context;
 
 use crate::commands::console::DEFAULT_SESSIONS;
 use crate::pipeline::ModelChoice;
-use crate::recording::LiveViewer;
-use crate::script::{self, ScriptSetup};
+use crate::logs::rerun::LiveViewer;
+use crate::logs::session::read_session;
+use crate::script;
 use crate::services::RobotArgs;
-use crate::session::read_session;
+use crate::wiring::{AudioInput, LogOptions, ServiceOptions};
 use crate::study::StudyTable;
 
 /// Arguments of `sayshape run`.
@@ -35,14 +36,15 @@ pub struct RunArgs {
 
 /// Runs `sayshape run`.
 pub fn run(args: RunArgs) -> anyhow::Result<()> {
-    let setup = ScriptSetup {
+    let services = ServiceOptions {
         models: args.models,
-        robot: &args.robot,
+        robot: args.robot,
         whisper_model: args.whisper_model,
-        out: &args.out,
-        live: LiveViewer::Off,
+        audio: AudioInput::WavFiles,
     };
-    let report = script::run(&args.script, setup).with_context(|| format!("script {}", args.script.display()))?;
+    let logs = LogOptions { dir: args.out, live: LiveViewer::Off };
+    let report =
+        script::run(&args.script, services, &logs).with_context(|| format!("script {}", args.script.display()))?;
     let session = read_session(&report.log).context("reading the session log back")?;
     let table = StudyTable::from_sessions(std::slice::from_ref(&session));
     println!("session log: {}", report.log.display());

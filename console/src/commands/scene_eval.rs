@@ -22,11 +22,10 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, anyhow, bail};
 use reshaper::data::CommandClass;
-use reshaper::model::ReshapeOutput;
 use reshaper::{Object, Point3, Scene, Trajectory, View};
 use serde::{Deserialize, Serialize};
 
-use crate::pipeline::{CheckedProposal, ModelChoice, SafetyChecker, load_scene, original_trajectory, propose};
+use crate::pipeline::{ModelChoice, Proposal, SafetyChecker, load_scene, original_trajectory, propose};
 
 /// How much a command must change the path, metres: clearance to the target for distance
 /// commands, centroid displacement for direction commands.
@@ -179,11 +178,6 @@ pub fn judge(goal: Goal<'_>, objects: &[Object], original: &Trajectory, reshaped
     }
 }
 
-/// Whether the reshaper flagged the command's object as not in the scene.
-fn flags_unknown_object(output: &ReshapeOutput) -> bool {
-    output.unknown_target.is_some()
-}
-
 /// The outcome of one command.
 #[derive(Debug, Clone, Serialize)]
 pub struct CommandResult {
@@ -299,8 +293,7 @@ fn prepare(dir: &Path, commands: &Path) -> anyhow::Result<(BTreeMap<String, Load
 }
 
 /// Judges one checked proposal for `command`.
-fn assess(command: &EvalCommand, loaded: &LoadedScene, proposal: &CheckedProposal) -> CommandResult {
-    let reshape = &proposal.reshape;
+fn assess(command: &EvalCommand, loaded: &LoadedScene, proposal: &Proposal) -> CommandResult {
     let scene = &loaded.scene;
     let goal = match (command.class, command.absent) {
         (_, true) => None,
@@ -308,20 +301,20 @@ fn assess(command: &EvalCommand, loaded: &LoadedScene, proposal: &CheckedProposa
         (CommandClass::Further, false) => command.target.as_deref().and_then(|t| scene.object(t)).map(Goal::Further),
         (class, false) => world_direction(class, &scene.view).map(Goal::Direction),
     };
-    let verdict = goal.map(|goal| judge(goal, &scene.objects, &loaded.original, &reshape.reshaped));
-    let flagged_unknown = flags_unknown_object(reshape);
+    let verdict = goal.map(|goal| judge(goal, &scene.objects, &loaded.original, &proposal.reshaped));
+    let flagged_unknown = proposal.unknown_target.is_some();
     let success = if command.absent { flagged_unknown } else { verdict.is_some_and(|v| v.semantic_ok) };
     CommandResult {
         command: command.clone(),
-        picked: reshape.target.label.clone(),
+        picked: proposal.model.as_ref().map(|model| model.target.label.clone()).unwrap_or_default(),
         verdict,
-        endpoints_ok: endpoints_kept(&loaded.original, &reshape.reshaped),
-        entered_disc: enters_disc(&reshape.reshaped, &scene.objects),
+        endpoints_ok: endpoints_kept(&loaded.original, &proposal.reshaped),
+        entered_disc: enters_disc(&proposal.reshaped, &scene.objects),
         safe: proposal.safety.is_ok(),
         violations: proposal.safety.messages(),
         flagged_unknown,
         success,
-        latency_ms: reshape.timing_ms.total,
+        latency_ms: proposal.timing.total,
     }
 }
 

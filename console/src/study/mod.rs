@@ -27,7 +27,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use crate::session::{Event, Interface, SessionFile, SessionLogError, TrialMark, read_session};
+use crate::logs::session::{Event, Interface, SessionFile, SessionLogError, TrialMark, read_session};
 
 /// What went wrong loading a study.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -281,7 +281,8 @@ impl StudyTable {
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
-    use crate::session::{Record, TimingMs};
+    use crate::logs::session::Record;
+    use crate::pipeline::proposal::total_only;
 
     /// A session log built by hand: `(t_ms, trial, event)` per record after the `session_start`.
     pub(crate) fn session(
@@ -320,7 +321,7 @@ pub(crate) mod tests {
             reshaped: vec![[0.3, -0.2, 0.2], [0.4, 0.1, 0.2], [0.5, 0.2, 0.2]],
             target: Some("crystal glasses".into()),
             similarity: Some(0.9),
-            timing: TimingMs::default(),
+            timing: total_only(0.0),
             unknown_target: None,
             notes: Vec::new(),
         }
@@ -460,9 +461,9 @@ pub(crate) mod tests {
     #[test]
     fn a_garbled_log_fails_the_load_or_is_skipped_and_reported() {
         let dir = tempfile::tempdir().unwrap();
-        let good = crate::session::SessionLog::create(
+        let good = crate::logs::session::SessionLog::create(
             dir.path(),
-            crate::session::SessionInfo {
+            crate::logs::session::SessionInfo {
                 participant: "P01".into(),
                 interface: Interface::Nl,
                 first_trial: 1,

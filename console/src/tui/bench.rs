@@ -5,7 +5,7 @@ use std::time::{Duration, Instant};
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 
-use super::app::App;
+use super::screen::Screen;
 
 /// Why the benchmark could not run.
 #[derive(Debug, thiserror::Error)]
@@ -20,11 +20,11 @@ pub enum BenchError {
     },
 }
 
-/// Draws `app` `frames` times on an in-memory `width` × `height` terminal and returns each
+/// Draws `screen` `frames` times on an in-memory `width` × `height` terminal and returns each
 /// frame's time (layout, widgets and the diff against the previous frame).
 ///
 /// Every frame is drawn in full: the buffers are cleared first, as after a resize.
-pub fn frame_times(app: &App, width: u16, height: u16, frames: usize) -> Result<Vec<Duration>, BenchError> {
+pub fn frame_times(screen: &Screen, width: u16, height: u16, frames: usize) -> Result<Vec<Duration>, BenchError> {
     if width == 0 || height == 0 {
         return Err(BenchError::EmptyTerminal { width, height });
     }
@@ -33,7 +33,7 @@ pub fn frame_times(app: &App, width: u16, height: u16, frames: usize) -> Result<
     for _ in 0..frames {
         let Ok(()) = terminal.clear();
         let start = Instant::now();
-        let Ok(_) = terminal.draw(|frame| app.draw(frame));
+        let Ok(_) = terminal.draw(|frame| screen.draw(frame));
         times.push(start.elapsed());
     }
     Ok(times)

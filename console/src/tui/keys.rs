@@ -4,7 +4,7 @@ use std::fmt;
 
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 
-use super::strings;
+use crate::strings;
 
 /// Something the operator can do with a key.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -1,24 +1,20 @@
-//! The operator console's terminal UI.
+//! The operator console's terminal UI: only the terminal, over the console's core
+//! ([`crate::core`]).
 //!
-//! - [`app`] owns the [`session`] state and the components, and turns actions into effects;
-//! - [`action`] is every action and effect, and the one internal queue;
-//! - [`boundary`] is what the reshaper, speech and robot services implement and send back;
-//! - [`tui`] owns the terminal; [`runtime`] is the event loop;
-//! - [`components`] and [`popups`] draw and handle keys; [`keys`] is the key table; [`strings`]
-//!   holds every user-facing string;
+//! - [`screen`] owns the components and draws the app's state, turning keys and the mouse into
+//!   actions;
+//! - [`terminal`] owns the terminal (raw mode, alternate screen, restore on panic);
+//!   [`event_loop`] runs it;
+//! - [`components`] and [`popups`] draw and handle keys; [`keys`] is the key table;
 //! - [`bench`] measures frame render time.
 
-pub mod action;
-pub mod app;
 pub mod bench;
-pub mod boundary;
 pub mod components;
+pub mod event_loop;
 pub mod keys;
 pub mod popups;
-pub mod runtime;
-pub mod session;
-pub mod strings;
-pub mod tui;
+pub mod screen;
+pub mod terminal;
 
 #[cfg(test)]
 mod tests;

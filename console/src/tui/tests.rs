@@ -7,34 +7,57 @@ use crossterm::event::{Event, KeyCode, KeyEvent, KeyModifiers, MouseButton, Mous
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 use ratatui::style::Color;
+use reshaper::model::ObjectSimilarity;
 use reshaper::{Scene, Trajectory};
+use robot_link::Violation;
 
-use super::action::{Action, ActionQueue, ActionSender, Effect, TrialResult};
-use super::app::App;
 use super::bench;
-use super::boundary::{
-    Correction, CostWeights, ExecuteRequest, ExecutionId, HandMove, HandReport, LinkState, ManualInput, Outcome,
-    PlanRequest, Proposal, ReshapeRequest, ReshapeService, ReshapeTiming, RobotFeedback, RobotService, SafetyResult,
-    Services, Similarity, Target, Transcript,
-};
 use super::components::plot::{EXECUTED_COLOUR, ORIGINAL_COLOUR, PROPOSAL_COLOUR};
+use super::event_loop;
 use super::keys::KeyConfig;
-use super::runtime;
-use super::session::{ReshapeState, SpeechState, StudyLabels};
-use super::strings;
-use crate::session::Interface;
+use super::screen::Screen;
+use crate::core::action::{Action, Effect, TrialResult};
+use crate::core::app::App;
+use crate::core::boundary::{ReshapeService, RobotService, Services};
+use crate::core::driver::{self, Reducer};
+use crate::core::messages::{
+    Correction, ExecuteRequest, ExecutionId, HandMove, HandReport, LinkState, Outcome, PlanRequest, ReshapeRequest,
+    RobotFeedback, Transcript,
+};
+use crate::core::queue::{ActionQueue, ActionSender};
+use crate::core::state::{ReshapeState, SpeechState, StudyLabels};
+use crate::logs::session::Interface;
+use crate::pipeline::interface_paths::{CostWeights, ManualInput};
+use crate::pipeline::proposal::total_only;
+use crate::pipeline::safety::PathPlace;
+use crate::pipeline::{Proposal, SafetyReport, SafetyViolation, Target};
+use crate::strings;
 
-const VIOLATIONS: [&str; 2] = [
-    "path passes 0.004 m from the centre of 'crystal glasses' between waypoints 4 and 5 of 9, at (0.390, -0.050, 0.250) m; needs at least 0.070 m",
-    "the path leaves the height band at waypoint 6 of 9, at (0.400, 0.100, 0.640) m; allowed z 0.050..0.600 m",
-];
+/// Two violations, as the safety check reports them (their sentences are on the snapshots).
+fn violations() -> Vec<SafetyViolation> {
+    vec![
+        SafetyViolation {
+            what: Violation::TooCloseToObject {
+                object: "crystal glasses".into(),
+                distance: 0.004,
+                required: 0.07,
+                closest_index: 17,
+            },
+            place: Some(PathPlace { waypoint: 4, at_waypoint: false, waypoints: 9, position: [0.39, -0.05, 0.25] }),
+        },
+        SafetyViolation {
+            what: Violation::OutsideHeightBand { count: 1, first_index: 30, z: 0.64, min: 0.05, max: 0.6 },
+            place: Some(PathPlace { waypoint: 6, at_waypoint: true, waypoints: 9, position: [0.4, 0.1, 0.64] }),
+        },
+    ]
+}
 
 fn demo_path() -> Trajectory {
     Scene::demo().trajectory().expect("the demo gives waypoints").clone()
 }
 
 /// A hand-made proposal: the demo path with its middle bent 7 cm towards the robot.
-fn proposal_from(original: &Trajectory, violations: &[&str]) -> Proposal {
+fn proposal_from(original: &Trajectory, violations: &[SafetyViolation]) -> Proposal {
     let last = original.len() - 1;
     let reshaped = original
         .waypoints()
@@ -42,7 +65,7 @@ fn proposal_from(original: &Trajectory, violations: &[&str]) -> Proposal {
         .enumerate()
         .map(|(index, p)| if index == 0 || index == last { *p } else { [p[0] - 0.07, p[1], p[2]] })
         .collect();
-    let similarity = |label: &str, score| Similarity { label: label.to_string(), score };
+    let similarity = |label: &str, similarity| ObjectSimilarity { label: label.to_string(), similarity };
     Proposal {
         original: original.clone(),
         reshaped: Trajectory::new(reshaped),
@@ -52,14 +75,11 @@ fn proposal_from(original: &Trajectory, violations: &[&str]) -> Proposal {
             similarity("crystal glasses", 0.93),
             similarity("cellphone", 0.12),
         ],
-        safety: SafetyResult { violations: violations.iter().map(ToString::to_string).collect() },
-        timing: ReshapeTiming {
-            encode: Duration::from_millis(4),
-            decode: Duration::from_millis(19),
-            total: Duration::from_millis(24),
-        },
+        safety: SafetyReport { violations: violations.to_vec(), ..SafetyReport::default() },
+        timing: reshaper::model::StageTimings { encode: 4.0, decode: 19.0, refine: 0.0, total: 24.0 },
         unknown_target: None,
         notes: Vec::new(),
+        model: None,
     }
 }
 
@@ -67,19 +87,19 @@ fn labels() -> StudyLabels {
     StudyLabels { participant: "P07".into(), interface: Interface::Nl, first_trial: 1 }
 }
 
-fn app_for(interface: Interface, keys: KeyConfig) -> App {
+fn app_for(interface: Interface, keys: KeyConfig) -> Screen {
     let scene = Scene::demo();
     let original = demo_path();
-    App::new(Arc::new(scene), original, StudyLabels { interface, ..labels() }, keys, Instant::now())
+    Screen::new(App::new(Arc::new(scene), original, StudyLabels { interface, ..labels() }, Instant::now()), keys)
 }
 
-fn demo_app(keys: KeyConfig) -> App {
+fn demo_app(keys: KeyConfig) -> Screen {
     app_for(Interface::Nl, keys)
 }
 
 /// Drives an app with keys and actions, keeping every effect it asked for.
 struct Harness {
-    app: App,
+    app: Screen,
     effects: Vec<Effect>,
 }
 
@@ -128,7 +148,7 @@ impl Harness {
     }
 
     fn apply(&mut self, action: Action) {
-        if let Some(effect) = self.app.update(action) {
+        if let Some(effect) = self.app.update(action).effect {
             self.effects.push(effect);
         }
     }
@@ -144,10 +164,10 @@ impl Harness {
     }
 
     /// Submits `command` and answers it with a proposal made from the request's original.
-    fn propose(&mut self, command: &str, violations: &[&str]) -> Proposal {
+    fn propose(&mut self, command: &str, violations: &[SafetyViolation]) -> Proposal {
         let request = self.submit(command);
         let proposal = proposal_from(&request.original, violations);
-        self.apply(Action::ProposalReady(request.id, proposal.clone()));
+        self.apply(Action::ProposalReady(request.id, Box::new(proposal.clone())));
         proposal
     }
 
@@ -166,7 +186,7 @@ impl Harness {
     }
 
     fn original(&self) -> Trajectory {
-        self.app.session().history.current().trajectory.clone()
+        self.app.state().history.current().trajectory.clone()
     }
 
     fn terminal(&self, width: u16, height: u16) -> Terminal<TestBackend> {
@@ -206,7 +226,7 @@ fn snapshot_proposal_with_the_confirm_popup() {
 #[test]
 fn snapshot_proposal_with_safety_violations() {
     let mut harness = Harness::new();
-    harness.propose("get much closer to the glasses", &VIOLATIONS);
+    harness.propose("get much closer to the glasses", &violations());
     insta::assert_snapshot!("violations_80x24", harness.screen(80, 24));
     insta::assert_snapshot!("violations_160x48", harness.screen(160, 48));
 }
@@ -263,10 +283,10 @@ fn snapshot_prog_proposal_with_its_sub_millisecond_latency() {
     let proposal = Proposal {
         target: Some(Target { label: "wine bottle".into(), similarity: None }),
         similarities: Vec::new(),
-        timing: ReshapeTiming { encode: Duration::ZERO, decode: Duration::ZERO, total: Duration::from_micros(300) },
+        timing: total_only(0.3),
         ..proposal_from(&request.original, &[])
     };
-    harness.apply(Action::ProposalReady(request.id, proposal));
+    harness.apply(Action::ProposalReady(request.id, Box::new(proposal)));
     let screen = harness.screen(160, 48);
     assert!(screen.contains(&format!("latency  {}", strings::LATENCY_UNDER_1_MS)), "{screen}");
     insta::assert_snapshot!("prog_proposal_160x48", screen);
@@ -289,9 +309,9 @@ fn prog_keys_set_the_weights_and_enter_asks_for_the_optimised_path() {
     let expected = CostWeights { target: 1, distance: 0.25, back: 0.25, ..CostWeights::default() };
     assert_eq!(request.input, ManualInput::Weights(expected));
     assert_eq!(request.original, demo_path());
-    assert_eq!(harness.app.session().study.iterations, 1);
+    assert_eq!(harness.app.state().study.iterations, 1);
     let proposal = proposal_from(&request.original, &[]);
-    harness.apply(Action::ProposalReady(request.id, proposal.clone()));
+    harness.apply(Action::ProposalReady(request.id, Box::new(proposal.clone())));
     assert!(harness.app.is_confirming());
     harness.press(KeyCode::Char('e'));
     assert!(harness.app.is_confirming(), "a Prog proposal has no command to edit");
@@ -324,21 +344,21 @@ fn a_mouse_stroke_on_the_plot_becomes_a_drawn_proposal_on_release() {
     let mut harness = Harness::for_interface(Interface::Draw);
     harness.screen(80, 24);
     harness.mouse(MouseEventKind::Down(MouseButton::Left), 0, 0);
-    assert_eq!(harness.app.session().status.as_deref(), Some(strings::STATUS_DRAW_OFF_TABLE));
+    assert_eq!(harness.app.status_text().as_deref(), Some(strings::STATUS_DRAW_OFF_TABLE));
     let drawn = draw_stroke(&mut harness);
     assert!(harness.effects.is_empty(), "nothing is asked before the release");
     harness.mouse(MouseEventKind::Up(MouseButton::Left), 9, 10);
     let request = harness.last_plan();
     let ManualInput::Drawn(stroke) = &request.input else { panic!("{:?}", request.input) };
     assert_eq!(stroke.len(), drawn);
-    let table = harness.app.session().scene.table;
+    let table = harness.app.state().scene.table;
     assert!(
         stroke
             .iter()
             .all(|p| p[0] >= table.min[0] && p[0] <= table.max[0] && p[1] >= table.min[1] && p[1] <= table.max[1])
     );
     assert!(stroke[drawn - 1][1] > stroke[0][1] + 0.3, "dragging left on the plot goes to the operator's left (+y)");
-    harness.apply(Action::ProposalReady(request.id, proposal_from(&request.original, &VIOLATIONS)));
+    harness.apply(Action::ProposalReady(request.id, Box::new(proposal_from(&request.original, &violations()))));
     harness.press(KeyCode::Enter);
     assert!(harness.executions().is_empty(), "an unsafe drawing is never sent");
     harness.press(KeyCode::Esc);
@@ -360,7 +380,7 @@ fn snapshot_kinesthetic_while_recording() {
 fn the_recording_status_names_the_key_that_stops_it() {
     let mut harness = Harness::for_interface(Interface::Kinesthetic);
     harness.press(KeyCode::Char(' '));
-    let status = harness.app.session().status.clone().unwrap_or_default();
+    let status = harness.app.status_text().unwrap_or_default();
     assert_eq!(status, format!("{} Space", strings::STATUS_RECORDING));
     assert!(harness.screen(80, 24).contains(&status), "the status fits an 80-column screen");
 }
@@ -380,19 +400,19 @@ fn hand_keys_push_the_arm_and_the_recording_becomes_a_guided_proposal() {
     harness.press(KeyCode::PageUp);
     assert_eq!(harness.effects.last(), Some(&Effect::PushHand(HandMove::By([0.0, 0.0, 0.02]))));
     harness.apply(Action::HandSettled(HandReport { position: start, blocked: None }));
-    assert_eq!(harness.app.session().guide.hand, Some(start));
+    assert_eq!(harness.app.state().guide.hand, Some(start));
 
     harness.press(KeyCode::Char(' '));
     assert_eq!(harness.effects.last(), Some(&Effect::StartRecording));
     harness.ctrl('s');
-    assert_eq!(harness.app.session().status.as_deref(), Some(strings::STATUS_STOP_RECORDING_FIRST));
+    assert_eq!(harness.app.status_text().as_deref(), Some(strings::STATUS_STOP_RECORDING_FIRST));
     harness.press(KeyCode::Char(' '));
     assert_eq!(harness.effects.last(), Some(&Effect::StopRecording));
     let recorded = demo_path().waypoints().to_vec();
     harness.apply(Action::Recorded(recorded.clone()));
     let request = harness.last_plan();
     assert_eq!(request.input, ManualInput::Guided(recorded));
-    harness.apply(Action::ProposalReady(request.id, proposal_from(&request.original, &[])));
+    harness.apply(Action::ProposalReady(request.id, Box::new(proposal_from(&request.original, &[]))));
     assert!(harness.screen(80, 24).contains("guided path (9 samples)"));
     harness.press(KeyCode::Char('n'));
     assert!(harness.executions().is_empty());
@@ -459,8 +479,8 @@ fn rejecting_leaves_the_original_unchanged() {
     harness.press(KeyCode::Char('n'));
     assert!(harness.executions().is_empty());
     assert_eq!(harness.original(), demo_path());
-    assert_eq!(harness.app.session().reshape, ReshapeState::Idle);
-    assert_eq!(harness.app.session().status.as_deref(), Some(strings::STATUS_REJECTED));
+    assert_eq!(harness.app.state().reshape, ReshapeState::Idle);
+    assert_eq!(harness.app.status_text().as_deref(), Some(strings::STATUS_REJECTED));
     let next = harness.submit("go closer to the bottle");
     assert_eq!(next.original, demo_path(), "the next command reshapes the same original");
 }
@@ -490,13 +510,13 @@ fn edit_puts_the_command_back_in_the_command_line() {
 #[test]
 fn a_proposal_with_safety_violations_cannot_be_sent() {
     let mut harness = Harness::new();
-    harness.propose("get much closer to the glasses", &VIOLATIONS);
+    harness.propose("get much closer to the glasses", &violations());
     harness.press(KeyCode::Enter);
     harness.apply(Action::Confirm);
     assert!(harness.executions().is_empty());
     assert!(harness.app.is_confirming(), "the operator must still reject or edit");
     assert_eq!(harness.original(), demo_path());
-    let status = harness.app.session().status.clone().unwrap_or_default();
+    let status = harness.app.status_text().unwrap_or_default();
     assert!(status.starts_with("2 "), "the status counts the violations: {status}");
 }
 
@@ -523,7 +543,7 @@ fn undo_and_redo_restore_the_original_the_next_command_reshapes() {
     harness.ctrl('z');
     assert_eq!(harness.original(), demo_path());
     harness.ctrl('z');
-    assert_eq!(harness.app.session().status.as_deref(), Some(strings::STATUS_NOTHING_TO_UNDO));
+    assert_eq!(harness.app.status_text().as_deref(), Some(strings::STATUS_NOTHING_TO_UNDO));
     assert_eq!(harness.submit("closer to the bottle").original, demo_path());
     harness.press(KeyCode::Char('n'));
 
@@ -540,7 +560,7 @@ fn undo_is_refused_while_the_robot_moves() {
     harness.press(KeyCode::Enter);
     harness.ctrl('z');
     assert_eq!(harness.original(), first.reshaped);
-    assert_eq!(harness.app.session().status.as_deref(), Some(strings::STATUS_ROBOT_BUSY));
+    assert_eq!(harness.app.status_text().as_deref(), Some(strings::STATUS_ROBOT_BUSY));
 }
 
 #[test]
@@ -548,9 +568,9 @@ fn an_answer_to_a_superseded_command_is_dropped() {
     let mut harness = Harness::new();
     let old = harness.submit("closer to the bottle");
     let new = harness.submit("away from the phone");
-    harness.apply(Action::ProposalReady(old.id, proposal_from(&old.original, &[])));
+    harness.apply(Action::ProposalReady(old.id, Box::new(proposal_from(&old.original, &[]))));
     assert!(!harness.app.is_confirming(), "the late answer is not offered");
-    harness.apply(Action::ProposalReady(new.id, proposal_from(&new.original, &[])));
+    harness.apply(Action::ProposalReady(new.id, Box::new(proposal_from(&new.original, &[]))));
     assert!(harness.app.is_confirming());
 }
 
@@ -563,7 +583,7 @@ fn undo_drops_an_answer_computed_for_the_old_original() {
     harness.apply(Action::Outcome(sent.id, Outcome::Succeeded { duration: Duration::from_secs(3) }));
     let in_flight = harness.submit("a bit more");
     harness.ctrl('z');
-    harness.apply(Action::ProposalReady(in_flight.id, proposal_from(&in_flight.original, &[])));
+    harness.apply(Action::ProposalReady(in_flight.id, Box::new(proposal_from(&in_flight.original, &[]))));
     assert!(!harness.app.is_confirming());
 }
 
@@ -580,7 +600,7 @@ fn after_a_successful_execution_the_status_names_the_trial_keys() {
         strings::KEY_MARK_SUCCESS,
         strings::KEY_MARK_FAILURE
     );
-    assert_eq!(harness.app.session().status.as_deref(), Some(expected.as_str()));
+    assert_eq!(harness.app.status_text().as_deref(), Some(expected.as_str()));
     assert!(harness.screen(80, 24).contains(&expected), "the status fits an 80-column screen");
 }
 
@@ -604,10 +624,10 @@ fn esc_cancels_the_running_execution_and_the_outcome_is_shown() {
     harness.press(KeyCode::Esc);
     assert_eq!(harness.effects.last(), Some(&Effect::CancelExecution(sent.id)));
     harness.apply(Action::Outcome(ExecutionId(sent.id.0 + 7), Outcome::Succeeded { duration: Duration::ZERO }));
-    assert!(harness.app.session().robot.running.is_some(), "another execution's outcome is ignored");
+    assert!(harness.app.state().robot.running.is_some(), "another execution's outcome is ignored");
     harness.apply(Action::Outcome(sent.id, Outcome::Cancelled));
-    assert_eq!(harness.app.session().robot.running, None);
-    assert_eq!(harness.app.session().robot.last_outcome, Some(Outcome::Cancelled));
+    assert_eq!(harness.app.state().robot.running, None);
+    assert_eq!(harness.app.state().robot.last_outcome, Some(Outcome::Cancelled));
     harness.press(KeyCode::Esc);
     assert_eq!(harness.effects.iter().filter(|e| matches!(e, Effect::CancelExecution(_))).count(), 1);
 }
@@ -629,7 +649,7 @@ fn feedback_builds_the_executed_path_and_progress() {
         progress: 0.9,
         tool_position: Some([0.0; 3]),
     }));
-    let robot = &harness.app.session().robot;
+    let robot = &harness.app.state().robot;
     assert_eq!(robot.executed, vec![start]);
     assert_eq!(robot.running.as_ref().map(|r| r.progress), Some(0.5));
 }
@@ -643,10 +663,10 @@ fn the_robot_panel_shows_the_link_state_and_names_a_refusal() {
     harness.propose("stay further away from the glasses", &[]);
     harness.press(KeyCode::Enter);
     let sent = harness.last_execution();
-    let refusal = "the robot is no longer where the preview assumed".to_string();
-    harness.apply(Action::Outcome(sent.id, Outcome::Refused { violations: vec![refusal.clone()] }));
+    let refusal = SafetyViolation { what: Violation::RobotStateUnknown, place: None };
+    harness.apply(Action::Outcome(sent.id, Outcome::Refused { violations: vec![refusal] }));
     let screen = harness.screen(160, 48);
-    assert!(screen.contains(&format!("{}: the robot is no longer", strings::OUTCOME_REFUSED)), "{screen}");
+    assert!(screen.contains(&format!("{}: the robot's joint state", strings::OUTCOME_REFUSED)), "{screen}");
 }
 
 #[test]
@@ -658,7 +678,7 @@ fn confirming_while_the_robot_moves_is_refused() {
     harness.press(KeyCode::Enter);
     assert_eq!(harness.executions().len(), 1);
     assert!(harness.app.is_confirming());
-    assert_eq!(harness.app.session().status.as_deref(), Some(strings::STATUS_ROBOT_BUSY));
+    assert_eq!(harness.app.status_text().as_deref(), Some(strings::STATUS_ROBOT_BUSY));
 }
 
 #[test]
@@ -680,18 +700,18 @@ fn marking_a_trial_records_it_and_starts_the_next_from_the_scene_path() {
     let sent = harness.last_execution();
     harness.apply(Action::Outcome(sent.id, Outcome::Succeeded { duration: Duration::from_secs(3) }));
     harness.submit("a bit more");
-    let started = harness.app.session().study.trial_started;
+    let started = harness.app.state().study.trial_started;
     harness.apply(Action::Tick(started + Duration::from_secs(65)));
     assert!(harness.screen(160, 48).contains("iterations 2 · 1:05"));
     harness.ctrl('f');
-    let study = &harness.app.session().study;
+    let study = &harness.app.state().study;
     assert_eq!(study.finished.len(), 1);
     assert_eq!(study.finished[0].result, TrialResult::Failure);
     assert_eq!(study.finished[0].iterations, 2);
     assert_eq!(study.finished[0].elapsed, Duration::from_secs(65));
     assert_eq!((study.trial, study.iterations, study.elapsed()), (2, 0, Duration::ZERO));
     assert_eq!(harness.original(), demo_path());
-    assert_eq!(harness.app.session().reshape, ReshapeState::Idle, "the old trial's command is dropped");
+    assert_eq!(harness.app.state().reshape, ReshapeState::Idle, "the old trial's command is dropped");
 }
 
 #[test]
@@ -699,7 +719,7 @@ fn push_to_talk_listens_then_transcribes_into_the_command_line() {
     let mut harness = Harness::new();
     harness.ctrl('t');
     assert_eq!(harness.effects.last(), Some(&Effect::StartListening));
-    assert_eq!(harness.app.session().speech, SpeechState::Listening);
+    assert_eq!(harness.app.state().speech, SpeechState::Listening);
     harness.ctrl('t');
     assert_eq!(harness.effects.last(), Some(&Effect::StopListening));
     harness.ctrl('t');
@@ -708,6 +728,7 @@ fn push_to_talk_listens_then_transcribes_into_the_command_line() {
         text: "stay away from the wine bottle".into(),
         heard: "stay away from the wind model".into(),
         corrections: vec![Correction { heard: "wind model".into(), corrected: "wine bottle".into() }],
+        source: "microphone".into(),
     }));
     assert_eq!(harness.app.command_text(), "stay away from the wine bottle");
     let screen = harness.screen(160, 48);
@@ -753,7 +774,7 @@ fn the_console_redraws_at_the_new_size_after_a_resize() {
 #[test]
 fn tiny_terminals_render_without_panicking() {
     let mut harness = Harness::new();
-    harness.propose("get much closer to the glasses", &VIOLATIONS);
+    harness.propose("get much closer to the glasses", &violations());
     for (width, height) in [(1, 1), (2, 3), (10, 4), (20, 8), (39, 12), (80, 5)] {
         harness.screen(width, height);
     }
@@ -775,7 +796,7 @@ fn the_help_bar_follows_the_key_table() {
         "main-screen keys are hidden in the popup"
     );
     harness.press(KeyCode::Char('n'));
-    harness.propose("get much closer to the glasses", &VIOLATIONS);
+    harness.propose("get much closer to the glasses", &violations());
     assert!(!harness.screen(160, 48).contains(&send), "a blocked proposal offers no send key");
 }
 
@@ -787,7 +808,7 @@ struct InstantReshaper(Arc<Mutex<Vec<ReshapeRequest>>>);
 impl ReshapeService for InstantReshaper {
     fn reshape(&mut self, request: ReshapeRequest, reply: ActionSender) {
         let proposal = proposal_from(&request.original, &[]);
-        reply.send(Action::ProposalReady(request.id, proposal));
+        reply.send(Action::ProposalReady(request.id, Box::new(proposal)));
         self.0.lock().unwrap().push(request);
     }
 }
@@ -824,7 +845,7 @@ async fn the_event_loop_carries_a_confirmed_command_to_the_robot() {
     let mut app = demo_app(KeyConfig::default());
     let mut queue = ActionQueue::new();
     let Ok(mut terminal) = Terminal::new(TestBackend::new(80, 24));
-    runtime::run(&mut terminal, &mut app, events, &mut queue, &mut services, &mut ()).await.unwrap();
+    event_loop::run(&mut terminal, &mut app, events, &mut queue, &mut services, &mut ()).await.unwrap();
 
     let reshapes = reshapes.lock().unwrap();
     assert_eq!(reshapes.len(), 1);
@@ -832,7 +853,7 @@ async fn the_event_loop_carries_a_confirmed_command_to_the_robot() {
     let executions = executions.lock().unwrap();
     assert_eq!(executions.len(), 1, "the second Enter confirmed the proposal");
     assert_eq!(executions[0].trajectory, proposal_from(&demo_path(), &[]).reshaped);
-    assert!(matches!(app.session().robot.last_outcome, Some(Outcome::Succeeded { .. })));
+    assert!(matches!(app.state().robot.last_outcome, Some(Outcome::Succeeded { .. })));
     assert!(terminal.backend().to_string().contains(strings::OUTCOME_SUCCEEDED));
 }
 
@@ -846,7 +867,7 @@ async fn the_event_loop_stops_on_the_quit_key() {
     let Ok(mut terminal) = Terminal::new(TestBackend::new(80, 24));
     let mut services = Services::default();
     let mut observer = ();
-    let run = runtime::run(&mut terminal, &mut app, Box::pin(events), &mut queue, &mut services, &mut observer);
+    let run = event_loop::run(&mut terminal, &mut app, Box::pin(events), &mut queue, &mut services, &mut observer);
     tokio::time::timeout(Duration::from_secs(10), run).await.expect("the loop ends").unwrap();
     assert!(app.should_quit());
 }
@@ -859,8 +880,8 @@ fn without_services_the_console_says_what_is_missing() {
     let sender = queue.sender();
     sender.send(Action::Submit("closer to the bottle".into()));
     sender.send(Action::Talk);
-    runtime::drain(&mut app, &mut queue, &mut services, &mut ()).unwrap();
-    let session = app.session();
+    driver::drain(&mut app, &mut queue, &mut services, &mut ()).unwrap();
+    let session = app.state();
     assert!(matches!(&session.reshape, ReshapeState::Failed { reason, .. } if reason == strings::NO_RESHAPER));
     assert_eq!(session.speech, SpeechState::Failed(strings::NO_SPEECH.into()));
 }
@@ -871,14 +892,14 @@ fn without_a_robot_a_confirmed_path_fails_with_the_reason() {
     let mut queue = ActionQueue::new();
     let mut reshaper_requests = Vec::new();
     let sender = queue.sender();
-    if let Some(Effect::Reshape(request)) = app.update(Action::Submit("closer to the bottle".into())) {
+    if let Some(Effect::Reshape(request)) = app.update(Action::Submit("closer to the bottle".into())).effect {
         reshaper_requests.push(request);
     }
     let request = reshaper_requests.pop().expect("the submit asked for a reshape");
-    sender.send(Action::ProposalReady(request.id, proposal_from(&request.original, &[])));
+    sender.send(Action::ProposalReady(request.id, Box::new(proposal_from(&request.original, &[]))));
     sender.send(Action::Confirm);
-    runtime::drain(&mut app, &mut queue, &mut Services::default(), &mut ()).unwrap();
-    let robot = &app.session().robot;
+    driver::drain(&mut app, &mut queue, &mut Services::default(), &mut ()).unwrap();
+    let robot = &app.state().robot;
     assert_eq!(robot.running, None);
     assert_eq!(robot.last_outcome, Some(Outcome::Failed { reason: strings::NO_ROBOT.into() }));
 }
@@ -912,7 +933,7 @@ fn a_proposal_about_a_missing_object_cannot_be_sent_until_the_operator_picks_one
         unknown_target: Some(unknown.to_string()),
         ..proposal_from(&request.original, &[])
     };
-    harness.apply(Action::ProposalReady(request.id, proposal));
+    harness.apply(Action::ProposalReady(request.id, Box::new(proposal)));
     let screen = harness.screen(160, 48);
     assert!(screen.contains("no 'kettle' in this scene"), "{screen}");
     assert!(screen.contains(strings::CONFIRM_PICK) && screen.contains("2 crystal glasses"), "{screen}");
@@ -927,7 +948,7 @@ fn a_proposal_about_a_missing_object_cannot_be_sent_until_the_operator_picks_one
     };
     assert_eq!((again.command.as_str(), again.target), ("keep away from the kettle", Some(1)));
     assert_ne!(again.id, request.id);
-    harness.apply(Action::ProposalReady(again.id, proposal_from(&again.original, &[])));
+    harness.apply(Action::ProposalReady(again.id, Box::new(proposal_from(&again.original, &[]))));
     harness.press(KeyCode::Enter);
     assert_eq!(harness.executions().len(), 1, "the picked proposal can be sent");
 }

@@ -10,10 +10,10 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Paragraph};
 
 use super::{Component, with_status};
-use crate::tui::action::Action;
+use crate::core::action::Action;
 use crate::tui::keys::{KeyCommand, KeyConfig};
-use crate::tui::session::{Session, SpeechState};
-use crate::tui::strings;
+use crate::core::state::{ConsoleState, SpeechState};
+use crate::strings;
 
 /// The command line.
 #[derive(Debug)]
@@ -133,12 +133,12 @@ impl CommandLine {
 }
 
 impl Component for CommandLine {
-    fn draw(&self, frame: &mut Frame, area: Rect, session: &Session) {
+    fn draw(&self, frame: &mut Frame, area: Rect, state: &ConsoleState) {
         let mut block = Block::bordered().title(format!(" {} ", strings::COMMAND_TITLE));
-        if let Some(speech) = Self::speech_line(&session.speech) {
+        if let Some(speech) = Self::speech_line(&state.speech) {
             block = block.title(speech);
         }
-        block = with_status(block, session);
+        block = with_status(block, state, &self.keys);
         let inner = block.inner(area);
         let prompt_width = strings::COMMAND_PROMPT.chars().count();
         let room = usize::from(inner.width).saturating_sub(prompt_width + 1);

@@ -10,10 +10,10 @@ use ratatui::text::Line;
 use ratatui::widgets::{Block, Paragraph};
 
 use super::{Component, with_status};
-use crate::tui::action::Action;
+use crate::core::action::Action;
 use crate::tui::keys::{KeyCommand, KeyConfig};
-use crate::tui::session::Session;
-use crate::tui::strings;
+use crate::core::state::ConsoleState;
+use crate::strings;
 
 /// The Draw panel.
 #[derive(Debug)]
@@ -29,8 +29,8 @@ impl DrawPanel {
 }
 
 impl Component for DrawPanel {
-    fn draw(&self, frame: &mut Frame, area: Rect, session: &Session) {
-        let draw = &session.draw;
+    fn draw(&self, frame: &mut Frame, area: Rect, state: &ConsoleState) {
+        let draw = &state.draw;
         let line = if draw.drawing {
             Line::styled(
                 format!("{} {} points", strings::DRAW_DRAWING, draw.stroke.len()),
@@ -41,7 +41,7 @@ impl Component for DrawPanel {
         } else {
             Line::from(format!("{}: {} points · {}", strings::DRAW_STROKE, draw.stroke.len(), strings::DRAW_HINT))
         };
-        let block = with_status(Block::bordered().title(format!(" {} ", strings::DRAW_TITLE)), session);
+        let block = with_status(Block::bordered().title(format!(" {} ", strings::DRAW_TITLE)), state, &self.keys);
         frame.render_widget(Paragraph::new(line).block(block), area);
     }
 

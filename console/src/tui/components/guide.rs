@@ -11,11 +11,11 @@ use ratatui::widgets::{Block, Paragraph};
 use reshaper::{Point3, View};
 
 use super::{Component, with_status};
-use crate::tui::action::Action;
-use crate::tui::boundary::HandMove;
+use crate::core::action::Action;
+use crate::core::messages::HandMove;
 use crate::tui::keys::{KeyCommand, KeyConfig};
-use crate::tui::session::Session;
-use crate::tui::strings;
+use crate::core::state::ConsoleState;
+use crate::strings;
 
 /// How far one key press pushes the hand (m).
 pub const HAND_STEP_M: f64 = 0.02;
@@ -54,8 +54,8 @@ impl GuidePanel {
 }
 
 impl Component for GuidePanel {
-    fn draw(&self, frame: &mut Frame, area: Rect, session: &Session) {
-        let guide = &session.guide;
+    fn draw(&self, frame: &mut Frame, area: Rect, state: &ConsoleState) {
+        let guide = &state.guide;
         let mut spans = Vec::new();
         if guide.recording {
             spans.push(Span::styled(
@@ -70,7 +70,7 @@ impl Component for GuidePanel {
         if !guide.recording {
             spans.push(Span::styled(strings::GUIDE_HINT, Style::new().fg(Color::DarkGray)));
         }
-        let block = with_status(Block::bordered().title(format!(" {} ", strings::GUIDE_TITLE)), session);
+        let block = with_status(Block::bordered().title(format!(" {} ", strings::GUIDE_TITLE)), state, &self.keys);
         frame.render_widget(Paragraph::new(Line::from(spans)).block(block), area);
     }
 

@@ -9,9 +9,9 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Wrap};
 
 use super::Component;
-use crate::session::Interface;
+use crate::logs::session::Interface;
 use crate::tui::keys::{KeyCommand, KeyConfig, KeyContext};
-use crate::tui::session::Session;
+use crate::core::state::ConsoleState;
 
 /// Keeps a key and its description together when the help bar wraps.
 const NBSP: &str = "\u{a0}";
@@ -29,11 +29,11 @@ impl HelpBar {
     }
 
     /// The key contexts that apply now: the popup's, or the interface's and the shared ones.
-    fn contexts(session: &Session) -> [KeyContext; 2] {
-        if session.pending().is_some() {
+    fn contexts(state: &ConsoleState) -> [KeyContext; 2] {
+        if state.pending().is_some() {
             return [KeyContext::Confirm, KeyContext::Confirm];
         }
-        let interface = match session.study.interface {
+        let interface = match state.study.interface {
             Interface::Nl => KeyContext::Nl,
             Interface::Prog => KeyContext::Prog,
             Interface::Draw => KeyContext::Draw,
@@ -44,12 +44,12 @@ impl HelpBar {
 
     /// Key and description of each command that can be used now, each kept on one line by
     /// non-breaking spaces.
-    fn spans(&self, session: &Session) -> Vec<Span<'static>> {
+    fn spans(&self, state: &ConsoleState) -> Vec<Span<'static>> {
         let key_style = Style::new().fg(Color::Black).bg(Color::Gray).add_modifier(Modifier::BOLD);
-        let sending_blocked = session.pending().is_some_and(|proposal| !proposal.safety.is_ok());
-        let editable = session.study.interface == Interface::Nl;
+        let sending_blocked = state.pending().is_some_and(|proposal| !proposal.safety.is_ok());
+        let editable = state.study.interface == Interface::Nl;
         self.keys
-            .help(&Self::contexts(session))
+            .help(&Self::contexts(state))
             .into_iter()
             .filter(|(command, _)| !(sending_blocked && *command == KeyCommand::Send))
             .filter(|(command, _)| editable || *command != KeyCommand::Edit)
@@ -63,16 +63,16 @@ impl HelpBar {
     }
 
     /// How many rows the help needs at `width` columns (at least one).
-    pub fn rows_needed(&self, session: &Session, width: u16) -> u16 {
-        let total: usize = self.spans(session).iter().map(Span::width).sum();
+    pub fn rows_needed(&self, state: &ConsoleState, width: u16) -> u16 {
+        let total: usize = self.spans(state).iter().map(Span::width).sum();
         let width = usize::from(width.max(1));
         u16::try_from(total.div_ceil(width).max(1)).unwrap_or(u16::MAX)
     }
 }
 
 impl Component for HelpBar {
-    fn draw(&self, frame: &mut Frame, area: Rect, session: &Session) {
-        let paragraph = Paragraph::new(Line::from(self.spans(session))).wrap(Wrap { trim: true });
+    fn draw(&self, frame: &mut Frame, area: Rect, state: &ConsoleState) {
+        let paragraph = Paragraph::new(Line::from(self.spans(state))).wrap(Wrap { trim: true });
         frame.render_widget(paragraph, area);
     }
 }

@@ -10,10 +10,10 @@ use ratatui::text::Line;
 use ratatui::widgets::{Block, Paragraph};
 
 use super::Component;
-use crate::tui::action::Action;
+use crate::core::action::Action;
 use crate::tui::keys::{KeyCommand, KeyConfig};
-use crate::tui::session::Session;
-use crate::tui::strings;
+use crate::core::state::ConsoleState;
+use crate::strings;
 
 /// The history panel.
 #[derive(Debug)]
@@ -38,8 +38,8 @@ fn fit(text: String, width: usize) -> String {
 }
 
 impl Component for HistoryPanel {
-    fn draw(&self, frame: &mut Frame, area: Rect, session: &Session) {
-        let history = &session.history;
+    fn draw(&self, frame: &mut Frame, area: Rect, state: &ConsoleState) {
+        let history = &state.history;
         let current = history.current_index();
         let block = Block::bordered().title(format!(" {} ", strings::HISTORY_TITLE));
         let width = usize::from(block.inner(area).width);

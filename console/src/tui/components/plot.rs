@@ -14,9 +14,9 @@ use ratatui::widgets::canvas::{Canvas, Circle, Context, Line as Segment};
 use reshaper::{Point3, Scene, View};
 
 use super::Component;
-use crate::session::Interface;
-use crate::tui::session::Session;
-use crate::tui::strings;
+use crate::logs::session::Interface;
+use crate::core::state::ConsoleState;
+use crate::strings;
 
 /// Colour of the table outline.
 pub const TABLE_COLOUR: Color = Color::Gray;
@@ -170,43 +170,46 @@ fn legend_entry(name: &'static str, colour: Color) -> [Span<'static>; 2] {
     [Span::styled(" ━━ ", Style::new().fg(colour)), Span::raw(name)]
 }
 
+/// The plot's frame: the scene's name on top, the legend of the paths' colours at the bottom.
+fn plot_block(scene_name: &str) -> Block<'static> {
+    let legend: Vec<Span> = [
+        legend_entry(strings::LEGEND_ORIGINAL, ORIGINAL_COLOUR),
+        legend_entry(strings::LEGEND_PROPOSAL, PROPOSAL_COLOUR),
+        legend_entry(strings::LEGEND_EXECUTED, EXECUTED_COLOUR),
+    ]
+    .into_iter()
+    .flatten()
+    .chain([Span::raw(" ")])
+    .collect();
+    Block::bordered().title(format!(" {}: {scene_name} ", strings::PLOT_TITLE)).title_bottom(Line::from(legend))
+}
+
 impl Component for ScenePlot {
-    fn draw(&self, frame: &mut Frame, area: Rect, session: &Session) {
-        let scene = &session.scene;
-        let legend: Vec<Span> = [
-            legend_entry(strings::LEGEND_ORIGINAL, ORIGINAL_COLOUR),
-            legend_entry(strings::LEGEND_PROPOSAL, PROPOSAL_COLOUR),
-            legend_entry(strings::LEGEND_EXECUTED, EXECUTED_COLOUR),
-        ]
-        .into_iter()
-        .flatten()
-        .chain([Span::raw(" ")])
-        .collect();
-        let block = Block::bordered()
-            .title(format!(" {}: {} ", strings::PLOT_TITLE, scene.name))
-            .title_bottom(Line::from(legend));
+    fn draw(&self, frame: &mut Frame, area: Rect, state: &ConsoleState) {
+        let scene = &state.scene;
+        let block = plot_block(&scene.name);
         let PlotGeometry { projection, corners, margin, x_bounds, y_bounds, inner } = PlotGeometry::new(scene, area);
         let cell_width = (x_bounds[1] - x_bounds[0]) / f64::from(inner.width.max(1));
         let table_x = [
             corners.iter().map(|c| c.0).fold(f64::INFINITY, f64::min),
             corners.iter().map(|c| c.0).fold(f64::NEG_INFINITY, f64::max),
         ];
-        let original = match session.pending() {
+        let original = match state.pending() {
             Some(proposal) => &proposal.original,
-            None => &session.history.current().trajectory,
+            None => &state.history.current().trajectory,
         };
-        let proposal = session.pending().map(|p| &p.reshaped);
-        let executed = &session.robot.executed;
-        let operator: Vec<Point3> = match session.study.interface {
-            Interface::Draw => session.draw.stroke.iter().map(|p| [p[0], p[1], 0.0]).collect(),
-            Interface::Kinesthetic => session.guide.live.clone(),
+        let proposal = state.pending().map(|p| &p.reshaped);
+        let executed = &state.robot.executed;
+        let operator: Vec<Point3> = match state.study.interface {
+            Interface::Draw => state.draw.stroke.iter().map(|p| [p[0], p[1], 0.0]).collect(),
+            Interface::Kinesthetic => state.guide.live.clone(),
             Interface::Nl | Interface::Prog => Vec::new(),
         };
-        let hand = match session.study.interface {
-            Interface::Kinesthetic => session.guide.hand,
+        let hand = match state.study.interface {
+            Interface::Kinesthetic => state.guide.hand,
             _ => None,
         };
-        let ends = match session.study.interface {
+        let ends = match state.study.interface {
             Interface::Draw | Interface::Kinesthetic => original.start().zip(original.goal()),
             Interface::Nl | Interface::Prog => None,
         };

@@ -10,10 +10,10 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Paragraph};
 
 use super::{Component, with_status};
-use crate::tui::action::Action;
+use crate::core::action::Action;
 use crate::tui::keys::{KeyCommand, KeyConfig};
-use crate::tui::session::{ProgField, Session};
-use crate::tui::strings;
+use crate::core::state::{ProgField, ConsoleState};
+use crate::strings;
 
 /// The weights panel.
 #[derive(Debug)]
@@ -39,10 +39,10 @@ fn field(label: &str, value: String, selected: bool) -> [Span<'static>; 3] {
 }
 
 impl Component for ProgPanel {
-    fn draw(&self, frame: &mut Frame, area: Rect, session: &Session) {
-        let prog = &session.prog;
+    fn draw(&self, frame: &mut Frame, area: Rect, state: &ConsoleState) {
+        let prog = &state.prog;
         let weights = &prog.weights;
-        let target = session.scene.objects.get(weights.target).map_or("-", |object| object.label.as_str());
+        let target = state.scene.objects.get(weights.target).map_or("-", |object| object.label.as_str());
         let sense = if weights.distance > 0.0 {
             strings::PROG_FURTHER
         } else if weights.distance < 0.0 {
@@ -66,7 +66,7 @@ impl Component for ProgPanel {
             .zip(weights.directions())
             .flat_map(|((label, which), value)| field(label, format!("{value:+.2}"), prog.field == which))
             .collect();
-        let block = with_status(Block::bordered().title(format!(" {} ", strings::PROG_TITLE)), session);
+        let block = with_status(Block::bordered().title(format!(" {} ", strings::PROG_TITLE)), state, &self.keys);
         frame.render_widget(Paragraph::new(vec![Line::from(first), Line::from(second)]).block(block), area);
     }
 

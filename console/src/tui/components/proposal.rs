@@ -1,8 +1,6 @@
 //! The proposal panel: the command, its target object and similarity, the latency, and the
 //! safety result with each violation named.
 
-use std::time::Duration;
-
 use ratatui::Frame;
 use ratatui::layout::Rect;
 use ratatui::style::{Color, Modifier, Style};
@@ -10,17 +8,17 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Paragraph, Wrap};
 
 use super::Component;
-use crate::session::Interface;
-use crate::tui::boundary::Proposal;
-use crate::tui::session::{ReshapeState, Session};
-use crate::tui::strings;
+use crate::logs::session::Interface;
+use crate::core::state::{ConsoleState, ReshapeState};
+use crate::pipeline::Proposal;
+use crate::strings;
 
 /// The proposal panel.
 #[derive(Debug, Default)]
 pub struct ProposalPanel;
 
-fn milliseconds(duration: Duration) -> String {
-    format!("{:.0}", duration.as_secs_f64() * 1000.0)
+fn milliseconds(ms: f64) -> String {
+    format!("{ms:.0}")
 }
 
 fn label(text: &'static str) -> Span<'static> {
@@ -44,13 +42,15 @@ fn proposal_lines(command: &str, proposal: &Proposal) -> Vec<Line<'static>> {
     };
     lines.push(Line::from(vec![label(strings::PROPOSAL_SAFETY), verdict]));
     lines.extend(
-        violations.iter().map(|violation| Line::styled(format!("  ✗ {violation}"), Style::new().fg(Color::Red))),
+        violations
+            .iter()
+            .map(|violation| Line::styled(format!("  ✗ {}", violation.message()), Style::new().fg(Color::Red))),
     );
     lines.push(Line::from(vec![
         label(strings::PROPOSAL_LATENCY),
-        Span::raw(if timing.total < Duration::from_millis(1) {
+        Span::raw(if timing.total < 1.0 {
             strings::LATENCY_UNDER_1_MS.to_string()
-        } else if timing.encode.is_zero() && timing.decode.is_zero() {
+        } else if timing.encode == 0.0 && timing.decode == 0.0 {
             format!("{} ms", milliseconds(timing.total))
         } else {
             format!(
@@ -65,7 +65,7 @@ fn proposal_lines(command: &str, proposal: &Proposal) -> Vec<Line<'static>> {
         .similarities
         .iter()
         // No-break spaces inside an entry, so a narrow panel wraps between objects, not inside one.
-        .map(|similarity| format!("{}\u{a0}{:.2}", similarity.label.replace(' ', "\u{a0}"), similarity.score))
+        .map(|similarity| format!("{}\u{a0}{:.2}", similarity.label.replace(' ', "\u{a0}"), similarity.similarity))
         .collect();
     if !others.is_empty() {
         lines.push(Line::from(vec![label(strings::PROPOSAL_SIMILARITIES), Span::raw(others.join(" · "))]));
@@ -74,10 +74,10 @@ fn proposal_lines(command: &str, proposal: &Proposal) -> Vec<Line<'static>> {
 }
 
 impl Component for ProposalPanel {
-    fn draw(&self, frame: &mut Frame, area: Rect, session: &Session) {
-        let lines = match &session.reshape {
+    fn draw(&self, frame: &mut Frame, area: Rect, state: &ConsoleState) {
+        let lines = match &state.reshape {
             ReshapeState::Idle => {
-                let idle = match session.study.interface {
+                let idle = match state.study.interface {
                     Interface::Nl => strings::PROPOSAL_IDLE,
                     Interface::Prog => strings::PROPOSAL_IDLE_PROG,
                     Interface::Draw => strings::PROPOSAL_IDLE_DRAW,

@@ -10,11 +10,11 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Gauge, Paragraph, Wrap};
 
 use super::Component;
-use crate::tui::action::Action;
-use crate::tui::boundary::{LinkState, Outcome};
+use crate::core::action::Action;
+use crate::core::messages::{LinkState, Outcome};
 use crate::tui::keys::{KeyCommand, KeyConfig};
-use crate::tui::session::Session;
-use crate::tui::strings;
+use crate::core::state::ConsoleState;
+use crate::strings;
 
 /// The robot panel.
 #[derive(Debug)]
@@ -48,7 +48,11 @@ fn outcome_span(outcome: &Outcome) -> Span<'static> {
             Span::styled(format!("{}: {reason}", strings::OUTCOME_FAILED), Style::new().fg(Color::Red))
         }
         Outcome::Refused { violations } => Span::styled(
-            format!("{}: {}", strings::OUTCOME_REFUSED, violations.join("; ")),
+            format!(
+                "{}: {}",
+                strings::OUTCOME_REFUSED,
+                violations.iter().map(|violation| violation.message()).collect::<Vec<_>>().join("; ")
+            ),
             Style::new().fg(Color::Red),
         ),
     }
@@ -59,8 +63,8 @@ fn label(text: &'static str) -> Span<'static> {
 }
 
 impl Component for RobotPanel {
-    fn draw(&self, frame: &mut Frame, area: Rect, session: &Session) {
-        let robot = &session.robot;
+    fn draw(&self, frame: &mut Frame, area: Rect, state: &ConsoleState) {
+        let robot = &state.robot;
         let block = Block::bordered().title(format!(" {} ", strings::ROBOT_TITLE));
         let inner = block.inner(area);
         frame.render_widget(block, area);

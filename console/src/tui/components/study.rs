@@ -10,10 +10,10 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Paragraph};
 
 use super::Component;
-use crate::tui::action::{Action, TrialResult};
+use crate::core::action::{Action, TrialResult};
 use crate::tui::keys::{KeyCommand, KeyConfig};
-use crate::tui::session::Session;
-use crate::tui::strings;
+use crate::core::state::ConsoleState;
+use crate::strings;
 
 /// The study panel.
 #[derive(Debug)]
@@ -42,8 +42,8 @@ fn result_span(result: TrialResult) -> Span<'static> {
 }
 
 impl Component for StudyPanel {
-    fn draw(&self, frame: &mut Frame, area: Rect, session: &Session) {
-        let study = &session.study;
+    fn draw(&self, frame: &mut Frame, area: Rect, state: &ConsoleState) {
+        let study = &state.study;
         let mut lines = vec![
             Line::from(format!(
                 "{} · {} · {} {}",

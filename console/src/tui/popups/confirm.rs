@@ -1,5 +1,6 @@
-//! The confirmation popup: send, reject, or edit the command. It owns only the question and turns
-//! the operator's key into the answer; the app decides what the answer does.
+//! The confirmation popup: send, reject, or edit the command. It is open while a proposal waits
+//! for the operator; it asks the question that proposal raises and turns the operator's key into
+//! the answer; the app decides what the answer does.
 
 use std::sync::Arc;
 
@@ -10,10 +11,12 @@ use ratatui::style::{Color, Modifier, Style};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Clear, Paragraph, Wrap};
 
-use crate::tui::action::Action;
-use crate::tui::boundary::Target;
+use crate::core::action::Action;
+use crate::core::state::{ConsoleState, ReshapeState};
+use crate::logs::session::Interface;
+use crate::pipeline::Target;
 use crate::tui::keys::{KeyCommand, KeyConfig};
-use crate::tui::strings;
+use crate::strings;
 
 /// What the popup asks about.
 #[derive(Debug, Clone, PartialEq)]
@@ -35,6 +38,24 @@ pub struct Question {
 }
 
 impl Question {
+    /// The question the pending proposal of `state` raises; `None` when nothing is pending.
+    pub fn about(state: &ConsoleState) -> Option<Question> {
+        let ReshapeState::Proposed { command, proposal } = &state.reshape else { return None };
+        let choices = match proposal.unknown_target {
+            Some(_) => state.scene.objects.iter().map(|object| object.label.clone()).collect(),
+            None => Vec::new(),
+        };
+        Some(Question {
+            command: command.clone(),
+            target: proposal.target.clone(),
+            violations: proposal.safety.messages(),
+            unknown_target: proposal.unknown_target.clone(),
+            choices,
+            notes: proposal.notes.clone(),
+            editable: state.study.interface == Interface::Nl,
+        })
+    }
+
     /// Whether the send key is offered: safe, and about an object the scene has.
     fn sendable(&self) -> bool {
         self.violations.is_empty() && self.unknown_target.is_none()
@@ -48,28 +69,12 @@ const MAX_CHOICES: usize = 9;
 #[derive(Debug)]
 pub struct ConfirmPopup {
     keys: Arc<KeyConfig>,
-    question: Option<Question>,
 }
 
 impl ConfirmPopup {
-    /// A closed popup using the key table's send, reject and edit keys.
+    /// The popup, using the key table's send, reject and edit keys.
     pub fn new(keys: Arc<KeyConfig>) -> ConfirmPopup {
-        ConfirmPopup { keys, question: None }
-    }
-
-    /// Opens the popup with a question.
-    pub fn ask(&mut self, question: Question) {
-        self.question = Some(question);
-    }
-
-    /// Closes the popup.
-    pub fn close(&mut self) {
-        self.question = None;
-    }
-
-    /// Whether the popup is open.
-    pub fn is_open(&self) -> bool {
-        self.question.is_some()
+        ConfirmPopup { keys }
     }
 
     fn lines(&self, question: &Question) -> Vec<Line<'static>> {
@@ -144,10 +149,10 @@ impl ConfirmPopup {
         }
     }
 
-    /// Draws the popup over the bottom of `over` when it is open.
-    pub fn draw(&self, frame: &mut Frame, over: Rect) {
-        let Some(question) = &self.question else { return };
-        let lines = self.lines(question);
+    /// Draws the popup over the bottom of `over` while a proposal of `state` is pending.
+    pub fn draw(&self, frame: &mut Frame, over: Rect, state: &ConsoleState) {
+        let Some(question) = Question::about(state) else { return };
+        let lines = self.lines(&question);
         let area = Self::area(&lines, over);
         let border = match (question.unknown_target.is_some(), question.violations.is_empty()) {
             (true, _) => Color::Yellow,
@@ -161,8 +166,9 @@ impl ConfirmPopup {
     }
 
     /// The operator's answer to a key; every key is taken while the popup is open.
-    pub fn handle_key(&mut self, key: &KeyEvent) -> Option<Action> {
-        if let Some(question) = self.question.as_ref().filter(|question| question.unknown_target.is_some()) {
+    pub fn handle_key(&mut self, key: &KeyEvent, state: &ConsoleState) -> Option<Action> {
+        let question = Question::about(state)?;
+        if question.unknown_target.is_some() {
             if let crossterm::event::KeyCode::Char(digit @ '1'..='9') = key.code {
                 let index = usize::from(digit as u8 - b'1');
                 return (index < question.choices.len().min(MAX_CHOICES)).then_some(Action::PickTarget(index));
@@ -173,9 +179,7 @@ impl ConfirmPopup {
             Some(Action::Confirm)
         } else if self.keys.matches(KeyCommand::Reject, key) {
             Some(Action::Reject)
-        } else if self.question.as_ref().is_some_and(|question| question.editable)
-            && self.keys.matches(KeyCommand::Edit, key)
-        {
+        } else if question.editable && self.keys.matches(KeyCommand::Edit, key) {
             Some(Action::EditCommand)
         } else {
             None

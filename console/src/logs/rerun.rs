@@ -34,7 +34,7 @@ use rerun::{
 };
 use reshaper::{Scene, Trajectory};
 
-use crate::session::{CommandInput, Event, ExecutionResult, Record, TrialMark, Waypoint};
+use crate::logs::session::{CommandInput, Event, ExecutionResult, Record, TrialMark, Waypoint};
 
 /// Entity path of the scene's table outline.
 pub const TABLE_ENTITY: &str = "world/table";
@@ -193,24 +193,7 @@ impl Recorder {
                 }
                 self.text(TRANSCRIPTS_ENTITY, TextLogLevel::INFO, text)
             }
-            Event::Proposal { iteration, command, original, reshaped, target, similarity, timing, unknown_target, notes } => {
-                self.iteration += 1;
-                self.stream.set_time_sequence("iteration", self.iteration);
-                self.log(ORIGINAL_ENTITY, &path_strip(original, "original", ORIGINAL_COLOR))?;
-                let label = match (target, similarity) {
-                    (Some(target), Some(similarity)) => format!("#{iteration}: {command} → {target} ({similarity:.2})"),
-                    (Some(target), None) => format!("#{iteration}: {command} → {target}"),
-                    (None, _) => format!("#{iteration}: {command}"),
-                };
-                self.log(PROPOSAL_ENTITY, &path_strip(reshaped, &label, PROPOSAL_COLOR))?;
-                self.log(ENCODE_LATENCY_ENTITY, &Scalars::single(timing.encode_ms))?;
-                self.log(DECODE_LATENCY_ENTITY, &Scalars::single(timing.decode_ms))?;
-                self.log(TOTAL_LATENCY_ENTITY, &Scalars::single(timing.total_ms))?;
-                for note in unknown_target.iter().chain(notes) {
-                    self.text(OPERATOR_ENTITY, TextLogLevel::INFO, format!("#{iteration}: {note}"))?;
-                }
-                Ok(())
-            }
+            Event::Proposal { .. } => self.record_proposal(&record.event),
             Event::Safety { ok: true, .. } => self.text(SAFETY_ENTITY, TextLogLevel::INFO, "safe".to_owned()),
             Event::Safety { ok: false, violations } => {
                 self.text(SAFETY_ENTITY, TextLogLevel::WARN, format!("unsafe: {}", violations.join("; ")))
@@ -231,28 +214,7 @@ impl Recorder {
                 TextLogLevel::INFO,
                 format!("sent #{iteration} ({waypoints} waypoints) to the robot"),
             ),
-            Event::Outcome { result, executed } => {
-                if !executed.is_empty() {
-                    self.log(EXECUTED_ENTITY, &path_strip(executed, "executed", EXECUTED_COLOR))?;
-                }
-                match result {
-                    ExecutionResult::Succeeded { duration_ms } => {
-                        self.log(EXECUTION_DURATION_ENTITY, &Scalars::single(*duration_ms as f64 / 1000.0))?;
-                        self.text(
-                            ROBOT_ENTITY,
-                            TextLogLevel::INFO,
-                            format!("succeeded in {:.1} s", *duration_ms as f64 / 1000.0),
-                        )
-                    }
-                    ExecutionResult::Failed { reason } => {
-                        self.text(ROBOT_ENTITY, TextLogLevel::ERROR, format!("failed: {reason}"))
-                    }
-                    ExecutionResult::Cancelled => self.text(ROBOT_ENTITY, TextLogLevel::WARN, "cancelled".to_owned()),
-                    ExecutionResult::Refused { violations } => {
-                        self.text(ROBOT_ENTITY, TextLogLevel::WARN, format!("refused: {}", violations.join("; ")))
-                    }
-                }
-            }
+            Event::Outcome { result, executed } => self.record_outcome(result, executed),
             Event::TrialMarked { result } => {
                 let mark = match result {
                     TrialMark::Success => "a success",
@@ -261,6 +223,56 @@ impl Recorder {
                 self.text(STUDY_ENTITY, TextLogLevel::INFO, format!("trial {} marked {mark}", record.trial))
             }
             Event::SessionEnd => self.text(STUDY_ENTITY, TextLogLevel::INFO, "session ended".to_owned()),
+        }
+    }
+
+    /// Logs a proposal: its original and reshaped paths on the proposal's iteration, its
+    /// latencies, and what the operator was told about it.
+    fn record_proposal(&mut self, event: &Event) -> Result<(), RecordingError> {
+        let Event::Proposal { iteration, command, original, reshaped, target, similarity, timing, unknown_target, notes } =
+            event
+        else {
+            return Ok(());
+        };
+        self.iteration += 1;
+        self.stream.set_time_sequence("iteration", self.iteration);
+        self.log(ORIGINAL_ENTITY, &path_strip(original, "original", ORIGINAL_COLOR))?;
+        let label = match (target, similarity) {
+            (Some(target), Some(similarity)) => format!("#{iteration}: {command} → {target} ({similarity:.2})"),
+            (Some(target), None) => format!("#{iteration}: {command} → {target}"),
+            (None, _) => format!("#{iteration}: {command}"),
+        };
+        self.log(PROPOSAL_ENTITY, &path_strip(reshaped, &label, PROPOSAL_COLOR))?;
+        self.log(ENCODE_LATENCY_ENTITY, &Scalars::single(timing.encode))?;
+        self.log(DECODE_LATENCY_ENTITY, &Scalars::single(timing.decode))?;
+        self.log(TOTAL_LATENCY_ENTITY, &Scalars::single(timing.total))?;
+        for note in unknown_target.iter().chain(notes) {
+            self.text(OPERATOR_ENTITY, TextLogLevel::INFO, format!("#{iteration}: {note}"))?;
+        }
+        Ok(())
+    }
+
+    /// Logs how an execution ended, with the path the robot reported.
+    fn record_outcome(&mut self, result: &ExecutionResult, executed: &[Waypoint]) -> Result<(), RecordingError> {
+        if !executed.is_empty() {
+            self.log(EXECUTED_ENTITY, &path_strip(executed, "executed", EXECUTED_COLOR))?;
+        }
+        match result {
+            ExecutionResult::Succeeded { duration_ms } => {
+                self.log(EXECUTION_DURATION_ENTITY, &Scalars::single(*duration_ms as f64 / 1000.0))?;
+                self.text(
+                    ROBOT_ENTITY,
+                    TextLogLevel::INFO,
+                    format!("succeeded in {:.1} s", *duration_ms as f64 / 1000.0),
+                )
+            }
+            ExecutionResult::Failed { reason } => {
+                self.text(ROBOT_ENTITY, TextLogLevel::ERROR, format!("failed: {reason}"))
+            }
+            ExecutionResult::Cancelled => self.text(ROBOT_ENTITY, TextLogLevel::WARN, "cancelled".to_owned()),
+            ExecutionResult::Refused { violations } => {
+                self.text(ROBOT_ENTITY, TextLogLevel::WARN, format!("refused: {}", violations.join("; ")))
+            }
         }
     }
 
@@ -363,7 +375,9 @@ mod tests {
     use std::process::Command;
 
     use super::*;
-    use crate::session::{Interface, NameCorrection, TimingMs};
+    use reshaper::model::StageTimings;
+
+    use crate::logs::session::{Interface, NameCorrection};
 
     /// The stock `rerun` CLI on `PATH`, or a panic saying how to install it.
     fn rerun_cli() -> PathBuf {
@@ -427,7 +441,7 @@ mod tests {
                     reshaped: reshaped.clone(),
                     target: Some("crystal glasses".into()),
                     similarity: Some(0.93),
-                    timing: TimingMs { encode_ms: 11.0, decode_ms: 25.0, total_ms: 38.5 },
+                    timing: StageTimings { encode: 11.0, decode: 25.0, refine: 0.0, total: 38.5 },
                     unknown_target: None,
                     notes: Vec::new(),
                 },

@@ -30,7 +30,7 @@ mod reader;
 mod writer;
 
 pub use event::{
-    CommandInput, Event, ExecutionResult, Interface, NameCorrection, Record, TimingMs, TrialMark, Waypoint,
+    CommandInput, Event, ExecutionResult, Interface, NameCorrection, Record, TrialMark, Waypoint,
 };
 pub use reader::{SessionFile, TruncatedTail, read_session};
 pub use writer::{SessionInfo, SessionLog};

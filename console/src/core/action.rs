@@ -1,16 +1,16 @@
-//! Everything that can happen in the console ([`Action`]), everything the console asks of the
-//! outside world ([`Effect`]), and the one internal queue that carries actions to the app.
+//! Everything that can happen in the console ([`Action`]) and everything the console asks of the
+//! outside world ([`Effect`]).
 
 use std::time::Instant;
 
-use tokio::sync::mpsc;
-
 use reshaper::Point3;
 
-use super::boundary::{
-    CostWeights, ExecuteRequest, ExecutionId, HandMove, HandReport, LinkState, Outcome, PlanRequest, Proposal,
-    RequestId, ReshapeRequest, RobotFeedback, Transcript,
+use super::messages::{
+    ExecuteRequest, ExecutionId, HandMove, HandReport, LinkState, Outcome, PlanRequest, RequestId, ReshapeRequest,
+    RobotFeedback, Transcript,
 };
+use crate::pipeline::Proposal;
+use crate::pipeline::interface_paths::CostWeights;
 
 /// How a study trial ended, as marked by the coordinator.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -40,6 +40,8 @@ pub enum Action {
     ProgOptimise,
     /// Draw: the mouse went down on the table at `[x, y]` (metres): a new stroke starts.
     DrawStart([f64; 2]),
+    /// Draw: the mouse went down outside the table.
+    DrawMissed,
     /// Draw: the mouse was dragged to `[x, y]`.
     DrawTo([f64; 2]),
     /// Draw: the mouse was released; the stroke becomes a proposal.
@@ -82,7 +84,7 @@ pub enum Action {
     /// The clock moved on (drives the study timer).
     Tick(Instant),
     /// The reshaper answered request `RequestId`.
-    ProposalReady(RequestId, Proposal),
+    ProposalReady(RequestId, Box<Proposal>),
     /// The reshaper could not answer request `RequestId`; the reason is for the operator.
     ReshapeFailed(RequestId, String),
     /// Speech recognition produced a command.
@@ -118,50 +120,4 @@ pub enum Effect {
     StartListening,
     /// Stop capture and transcribe.
     StopListening,
-}
-
-/// The sending end of the action queue; cheap to clone, usable from any thread or task.
-#[derive(Debug, Clone)]
-pub struct ActionSender(mpsc::UnboundedSender<Action>);
-
-impl ActionSender {
-    /// Queues an action for the app. Returns false when the console has already closed.
-    pub fn send(&self, action: Action) -> bool {
-        self.0.send(action).is_ok()
-    }
-}
-
-/// The console's one internal event queue.
-pub struct ActionQueue {
-    sender: ActionSender,
-    receiver: mpsc::UnboundedReceiver<Action>,
-}
-
-impl ActionQueue {
-    /// An empty queue.
-    pub fn new() -> ActionQueue {
-        let (sender, receiver) = mpsc::unbounded_channel();
-        ActionQueue { sender: ActionSender(sender), receiver }
-    }
-
-    /// A sender for services, tasks and tests.
-    pub fn sender(&self) -> ActionSender {
-        self.sender.clone()
-    }
-
-    /// Waits for the next action.
-    pub async fn next(&mut self) -> Option<Action> {
-        self.receiver.recv().await
-    }
-
-    /// The next action if one is waiting, without waiting.
-    pub fn try_next(&mut self) -> Option<Action> {
-        self.receiver.try_recv().ok()
-    }
-}
-
-impl Default for ActionQueue {
-    fn default() -> Self {
-        ActionQueue::new()
-    }
 }

@@ -3,6 +3,7 @@
 use std::fmt;
 use std::str::FromStr;
 
+use reshaper::model::StageTimings;
 use serde::{Deserialize, Serialize};
 
 /// A waypoint as logged: `[x, y, z]`, metres, world frame (`panda_link0`).
@@ -133,8 +134,9 @@ pub enum Event {
         /// The command's similarity to `target` (1 = identical); NL only.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         similarity: Option<f64>,
-        /// Reshape latency.
-        timing: TimingMs,
+        /// Reshape latency per stage.
+        #[serde(with = "timing_fields")]
+        timing: StageTimings,
         /// Set when the command named an object the scene does not have (the sentence saying so).
         #[serde(default, skip_serializing_if = "Option::is_none")]
         unknown_target: Option<String>,
@@ -242,15 +244,36 @@ pub struct NameCorrection {
     pub corrected: String,
 }
 
-/// Reshape latency per stage, milliseconds.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-pub struct TimingMs {
-    /// Text encoding.
-    pub encode_ms: f64,
-    /// Decoding the new waypoints.
-    pub decode_ms: f64,
-    /// The whole reshape.
-    pub total_ms: f64,
+/// The log's form of [`StageTimings`]: the same milliseconds, named `encode_ms`, `decode_ms`,
+/// `refine_ms` and `total_ms` in the JSON line (`refine_ms` is absent from logs written before
+/// the refinement existed and reads as 0).
+mod timing_fields {
+    use reshaper::model::StageTimings;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    #[derive(Serialize, Deserialize)]
+    struct Fields {
+        encode_ms: f64,
+        decode_ms: f64,
+        #[serde(default)]
+        refine_ms: f64,
+        total_ms: f64,
+    }
+
+    pub fn serialize<S: Serializer>(timing: &StageTimings, serializer: S) -> Result<S::Ok, S::Error> {
+        Fields { encode_ms: timing.encode, decode_ms: timing.decode, refine_ms: timing.refine, total_ms: timing.total }
+            .serialize(serializer)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(deserializer: D) -> Result<StageTimings, D::Error> {
+        let fields = Fields::deserialize(deserializer)?;
+        Ok(StageTimings {
+            encode: fields.encode_ms,
+            decode: fields.decode_ms,
+            refine: fields.refine_ms,
+            total: fields.total_ms,
+        })
+    }
 }
 
 /// How an execution on the robot ended.
@@ -329,7 +352,7 @@ mod tests {
                 reshaped: vec![[0.3, -0.2, 0.2], [0.45, 0.0, 0.22], [0.5, 0.2, 0.25]],
                 target: Some("crystal glasses".into()),
                 similarity: Some(0.875),
-                timing: TimingMs { encode_ms: 12.5, decode_ms: 30.0, total_ms: 44.25 },
+                timing: StageTimings { encode: 12.5, decode: 30.0, refine: 0.0, total: 44.25 },
                 unknown_target: None,
                 notes: Vec::new(),
             },
@@ -340,7 +363,7 @@ mod tests {
                 reshaped: vec![[0.3, -0.2, 0.2], [0.5, 0.2, 0.25]],
                 target: None,
                 similarity: None,
-                timing: TimingMs { encode_ms: 0.0, decode_ms: 0.0, total_ms: 3.5 },
+                timing: StageTimings { encode: 0.0, decode: 0.0, refine: 0.0, total: 3.5 },
                 unknown_target: None,
                 notes: Vec::new(),
             },

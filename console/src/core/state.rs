@@ -1,5 +1,5 @@
 //! The console's state: the scene, the accepted paths, the pending proposal, the robot and the
-//! study. The app changes it in response to actions; components only read it to draw.
+//! study. The app's reducers change it in response to actions; the screen only reads it to draw.
 
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -7,8 +7,10 @@ use std::time::{Duration, Instant};
 use reshaper::{Point3, Scene, Trajectory};
 
 use super::action::TrialResult;
-use super::boundary::{CostWeights, ExecutionId, LinkState, Outcome, Proposal, RequestId, Transcript};
-use crate::session::Interface;
+use super::messages::{ExecutionId, LinkState, Outcome, RequestId, Transcript};
+use crate::logs::session::Interface;
+use crate::pipeline::Proposal;
+use crate::pipeline::interface_paths::CostWeights;
 
 /// How much one key press changes a Prog weight.
 pub const WEIGHT_STEP: f64 = 0.25;
@@ -277,9 +279,20 @@ pub struct StudyLabels {
     pub first_trial: u32,
 }
 
+/// The one-line message about the last thing that happened.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Status {
+    /// A message, as it is shown.
+    Said(String),
+    /// The execution succeeded and the trial can be marked (the screen names the marking keys).
+    Executed,
+    /// Joint states are being recorded (the screen names the key that stops it).
+    Recording,
+}
+
 /// Everything the console shows.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Session {
+pub struct ConsoleState {
     /// The scene.
     pub scene: Arc<Scene>,
     /// The scene's own path, where every trial starts.
@@ -301,13 +314,13 @@ pub struct Session {
     /// The Kinesthetic interface's hand and recording.
     pub guide: GuideState,
     /// A one-line message about the last thing that happened.
-    pub status: Option<String>,
+    pub status: Option<Status>,
 }
 
-impl Session {
+impl ConsoleState {
     /// A session at the start of its first trial.
-    pub fn new(scene: Arc<Scene>, scene_path: Trajectory, labels: StudyLabels, now: Instant) -> Session {
-        Session {
+    pub fn new(scene: Arc<Scene>, scene_path: Trajectory, labels: StudyLabels, now: Instant) -> ConsoleState {
+        ConsoleState {
             history: PathHistory::new(scene_path.clone()),
             scene,
             scene_path,
@@ -333,6 +346,11 @@ impl Session {
             guide: GuideState::default(),
             status: None,
         }
+    }
+
+    /// Shows `text` on the status line.
+    pub fn say(&mut self, text: impl Into<String>) {
+        self.status = Some(Status::Said(text.into()));
     }
 
     /// The pending proposal, when one waits for the operator.

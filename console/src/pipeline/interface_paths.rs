@@ -12,7 +12,58 @@ use reshaper::data::{Chomp, ChompError, ChompParams, SemanticWeights, planar_sce
 use reshaper::frame::PlanarFrame;
 use reshaper::{Point3, Scene, Trajectory};
 
-use crate::tui::boundary::CostWeights;
+/// The Prog interface's hand-set cost weights for the optimiser (CHOMP).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CostWeights {
+    /// The scene object the distance weight is about (index in scene order).
+    pub target: usize,
+    /// Positive keeps the path further from the target, negative brings it closer.
+    pub distance: f64,
+    /// Pull towards the operator's left.
+    pub left: f64,
+    /// Pull towards the operator's right.
+    pub right: f64,
+    /// Pull towards the operator's front (away from them).
+    pub front: f64,
+    /// Pull towards the operator's back.
+    pub back: f64,
+}
+
+impl CostWeights {
+    /// The direction weights in the optimiser's order: left, right, front, back.
+    pub fn directions(&self) -> [f64; 4] {
+        [self.left, self.right, self.front, self.back]
+    }
+
+    /// What the weights ask for, in words, with the target named from `scene`
+    /// ("weights: further 1.00 from crystal glasses, left 0.50").
+    pub fn describe(&self, scene: &Scene) -> String {
+        let mut parts = Vec::new();
+        let target = scene.objects.get(self.target).map_or("?", |object| object.label.as_str());
+        if self.distance > 0.0 {
+            parts.push(format!("further {:.2} from {target}", self.distance));
+        } else if self.distance < 0.0 {
+            parts.push(format!("closer {:.2} to {target}", -self.distance));
+        }
+        for (name, value) in ["left", "right", "front", "back"].iter().zip(self.directions()) {
+            if value != 0.0 {
+                parts.push(format!("{name} {value:.2}"));
+            }
+        }
+        if parts.is_empty() { "weights: none".to_string() } else { format!("weights: {}", parts.join(", ")) }
+    }
+}
+
+/// What the operator gave instead of a command, for the interfaces other than NL.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ManualInput {
+    /// Prog: optimise the original under these weights.
+    Weights(CostWeights),
+    /// Draw: a path drawn on the plot, table coordinates `[x, y]` in metres, in drawing order.
+    Drawn(Vec<[f64; 2]>),
+    /// Kinesthetic: flange positions recorded from `/joint_states` while the arm was guided.
+    Guided(Vec<Point3>),
+}
 
 /// Waypoints of a drawn or guided path after smoothing.
 pub const MANUAL_WAYPOINTS: usize = 40;

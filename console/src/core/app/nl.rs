@@ -1,0 +1,113 @@
+//! The NL interface: typed and spoken commands, editing a command, and naming the object meant
+//! when the command's was not in the scene.
+
+use super::{App, Update};
+use crate::core::action::Effect;
+use crate::core::messages::{RequestId, ReshapeRequest, Transcript};
+use crate::core::state::SpeechState;
+use crate::logs::session::{CommandInput, Event, NameCorrection};
+use crate::strings;
+
+impl App {
+    pub(super) fn submit(&mut self, command: String) -> Update {
+        let command = command.trim().to_string();
+        if command.is_empty() {
+            self.state.say(strings::STATUS_EMPTY_COMMAND);
+            return Update::default();
+        }
+        let Some(id) = self.start_request(command.clone()) else { return Update::default() };
+        let spoken = self.spoken.take().is_some_and(|spoken| spoken == command);
+        let update = Update::effect(Some(self.reshape_request(id, command.clone(), None)));
+        if spoken {
+            // Already logged as an audio command and its transcript.
+            update
+        } else {
+            update.logged(Event::Command { input: CommandInput::Typed { text: command } })
+        }
+    }
+
+    fn reshape_request(&self, id: RequestId, command: String, target: Option<usize>) -> Effect {
+        Effect::Reshape(ReshapeRequest {
+            id,
+            original: self.state.history.current().trajectory.clone(),
+            command,
+            target,
+        })
+    }
+
+    pub(super) fn heard(&mut self, transcript: Transcript) -> Update {
+        let log = vec![
+            Event::Command { input: CommandInput::Audio { file: transcript.source.clone() } },
+            Event::Transcript {
+                heard: transcript.heard.clone(),
+                corrected: transcript.text.clone(),
+                corrections: transcript
+                    .corrections
+                    .iter()
+                    .map(|correction| NameCorrection {
+                        heard: correction.heard.clone(),
+                        corrected: correction.corrected.clone(),
+                    })
+                    .collect(),
+            },
+        ];
+        self.spoken = Some(transcript.text.trim().to_string());
+        let command_line = Some(transcript.text.clone());
+        self.state.speech = SpeechState::Heard(transcript);
+        Update { log, command_line, ..Update::default() }
+    }
+
+    pub(super) fn speech_failed(&mut self, reason: String) -> Update {
+        self.state.speech = SpeechState::Failed(reason);
+        Update::default()
+    }
+
+    pub(super) fn talk(&mut self) -> Option<Effect> {
+        match self.state.speech {
+            SpeechState::Listening => {
+                self.state.speech = SpeechState::Transcribing;
+                Some(Effect::StopListening)
+            }
+            SpeechState::Transcribing => {
+                self.state.say(strings::STATUS_STILL_TRANSCRIBING);
+                None
+            }
+            _ => {
+                self.state.speech = SpeechState::Listening;
+                Some(Effect::StartListening)
+            }
+        }
+    }
+
+    pub(super) fn edit_command(&mut self) -> Update {
+        if self.state.study.interface != crate::logs::session::Interface::Nl {
+            return Update::default();
+        }
+        let iteration = self.iteration();
+        match self.take_pending() {
+            Some(command) => {
+                self.state.say(strings::STATUS_EDIT);
+                Update { command_line: Some(command), ..Update::default() }.logged(Event::Reject { iteration })
+            }
+            None => Update::default(),
+        }
+    }
+
+    /// The operator's answer to "no such object": the same command again, about scene object
+    /// `index`, as part of the same iteration.
+    pub(super) fn pick_target(&mut self, index: usize) -> Update {
+        let asks = self.state.pending().is_some_and(|proposal| proposal.unknown_target.is_some());
+        let Some(object) = self.state.scene.objects.get(index).map(|object| object.label.clone()) else {
+            return Update::default();
+        };
+        if !asks {
+            return Update::default();
+        }
+        let Some(command) = self.take_pending() else { return Update::default() };
+        let iteration = self.iteration();
+        let id = self.await_answer(command.clone());
+        self.state.say(format!("{} '{object}'", strings::STATUS_TARGET_PICKED));
+        Update::effect(Some(self.reshape_request(id, command, Some(index))))
+            .logged(Event::TargetPicked { iteration, object })
+    }
+}

@@ -1,0 +1,394 @@
+//! Playing a script: each step becomes the actions the keys would produce, applied to the
+//! console's app with the real services, the session log and the Rerun recording; the player
+//! then waits for the answers the step needs and checks what the step expects.
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use super::{MarkExpectation, OutcomeExpectation, SafetyExpectation, Script, ScriptReport, Step, StepFailed};
+use crate::core::action::{Action, TrialResult};
+use crate::core::app::App;
+use crate::core::boundary::Services;
+use crate::core::driver;
+use crate::core::messages::{HandMove, LinkState, Outcome};
+use crate::core::queue::ActionQueue;
+use crate::core::state::{ReshapeState, SpeechState, StudyLabels};
+use crate::logs::Journal;
+use crate::pipeline::interface_paths::CostWeights;
+use crate::services::WavQueue;
+use crate::wiring::{AudioInput, Console, ConsoleBuilder, LogOptions, ServiceOptions};
+
+/// How long a reshape may take (the first one loads the model).
+const RESHAPE_TIMEOUT: Duration = Duration::from_secs(300);
+/// How long a transcription may take (the first one loads the whisper model).
+const SPEECH_TIMEOUT: Duration = Duration::from_secs(300);
+/// How long the robot link may take to connect.
+const CONNECT_TIMEOUT: Duration = Duration::from_secs(60);
+/// How long an execution may take.
+const EXECUTION_TIMEOUT: Duration = Duration::from_secs(600);
+/// How long the guiding hand may take for one push, and the recorder to hand its path back.
+const HAND_TIMEOUT: Duration = Duration::from_secs(120);
+/// How close the guiding hand must bring the flange to a point (m).
+const HAND_TOLERANCE_M: f64 = 0.005;
+
+/// Runs the script at `path` to its end with `services` (audio always from the script's WAV
+/// files), logging as `logs` says. The session log and the recording are closed even when a
+/// step fails; the error then names the step.
+pub fn run(path: &Path, services: ServiceOptions, logs: &LogOptions) -> anyhow::Result<ScriptReport> {
+    let script = Script::load(path)?;
+    let base = path.parent().unwrap_or(Path::new("."));
+    let scene = script.scene.as_ref().map(|scene| base.join(scene));
+    let labels = StudyLabels {
+        participant: script.participant.clone(),
+        interface: script.interface,
+        first_trial: script.first_trial,
+    };
+    let services = ServiceOptions { audio: AudioInput::WavFiles, ..services };
+    let Console { runtime, app, queue, services, mut journal, wavs } =
+        ConsoleBuilder::load(scene.as_deref(), labels)?.build(services, logs)?;
+    let report = ScriptReport { log: journal.log_path(), recording: journal.recording_path() };
+    let Some(wavs) = wavs else { anyhow::bail!("the script's speech service takes no WAV files") };
+    let mut player = Player { app, queue, services, journal: &mut journal, wavs, base: base.to_owned() };
+    let played = runtime.block_on(async {
+        for (index, step) in script.steps.iter().enumerate() {
+            player.play(index + 1, step).await?;
+        }
+        anyhow::Ok(())
+    });
+    drop(player);
+    let finished = journal.finish();
+    played?;
+    finished?;
+    Ok(report)
+}
+
+/// Plays steps into the app.
+struct Player<'a> {
+    app: App,
+    queue: ActionQueue,
+    services: Services,
+    journal: &'a mut Journal,
+    wavs: WavQueue,
+    base: PathBuf,
+}
+
+/// The step being played, for naming it when it fails.
+#[derive(Clone, Copy)]
+struct Playing {
+    step: usize,
+    name: &'static str,
+}
+
+impl Playing {
+    fn failed(self, expected: impl Into<String>, seen: impl Into<String>) -> anyhow::Error {
+        StepFailed { step: self.step, name: self.name, expected: expected.into(), seen: seen.into() }.into()
+    }
+}
+
+impl Player<'_> {
+    fn apply(&mut self, action: Action) -> anyhow::Result<()> {
+        let reply = self.queue.sender();
+        driver::apply(&mut self.app, action, &mut self.services, &reply, &mut *self.journal)?;
+        Ok(())
+    }
+
+    /// Applies the services' answers until `done` holds, or fails after `limit`.
+    async fn wait(
+        &mut self,
+        playing: Playing,
+        expected: &str,
+        limit: Duration,
+        done: impl Fn(&App) -> bool,
+    ) -> anyhow::Result<()> {
+        let deadline = tokio::time::Instant::now() + limit;
+        while !done(&self.app) {
+            let action = self.next_answer(playing, expected, deadline, limit).await?;
+            self.apply(action)?;
+        }
+        self.apply(Action::Tick(Instant::now()))
+    }
+
+    /// Applies the services' answers until one satisfies `wanted`, and returns it (applied).
+    async fn wait_for_action(
+        &mut self,
+        playing: Playing,
+        expected: &str,
+        limit: Duration,
+        wanted: impl Fn(&Action) -> bool,
+    ) -> anyhow::Result<Action> {
+        let deadline = tokio::time::Instant::now() + limit;
+        loop {
+            let action = self.next_answer(playing, expected, deadline, limit).await?;
+            let found = wanted(&action).then(|| action.clone());
+            self.apply(action)?;
+            if let Some(found) = found {
+                return Ok(found);
+            }
+        }
+    }
+
+    /// The next answer from the services, or the step's failure once `deadline` passes.
+    async fn next_answer(
+        &mut self,
+        playing: Playing,
+        expected: &str,
+        deadline: tokio::time::Instant,
+        limit: Duration,
+    ) -> anyhow::Result<Action> {
+        match tokio::time::timeout_at(deadline, self.queue.next()).await {
+            Ok(Some(action)) => Ok(action),
+            Ok(None) => Err(playing.failed(expected, "the console's queue closed")),
+            Err(_) => Err(playing.failed(expected, format!("nothing happened for {} s", limit.as_secs()))),
+        }
+    }
+
+    fn status(&self) -> String {
+        match &self.app.state().status {
+            Some(crate::core::state::Status::Said(status)) => format!("the console said '{status}'"),
+            Some(other) => format!("the console showed {other:?}"),
+            None => "the console said nothing".to_string(),
+        }
+    }
+
+    async fn wait_for_proposal(&mut self, playing: Playing) -> anyhow::Result<()> {
+        self.wait(playing, "a proposal", RESHAPE_TIMEOUT, |app| {
+            !matches!(app.state().reshape, ReshapeState::Running { .. })
+        })
+        .await?;
+        match &self.app.state().reshape {
+            ReshapeState::Proposed { .. } => Ok(()),
+            ReshapeState::Failed { reason, .. } => {
+                Err(playing.failed("a proposal", format!("the reshaper failed: {reason}")))
+            }
+            _ => Err(playing.failed("a proposal", self.status())),
+        }
+    }
+
+    async fn play(&mut self, step: usize, todo: &Step) -> anyhow::Result<()> {
+        let playing = Playing { step, name: todo.name() };
+        self.apply(Action::Tick(Instant::now()))?;
+        match todo {
+            Step::Type { text } => {
+                self.apply(Action::Submit(text.clone()))?;
+                self.wait_for_proposal(playing).await
+            }
+            Step::Speak { file } => self.speak(playing, file).await,
+            Step::SetWeights { target, distance, left, right, front, back } => {
+                let target = self.object(playing, target.as_deref(), "a scene object named")?.unwrap_or(0);
+                let (distance, left, right, front, back) = (*distance, *left, *right, *front, *back);
+                self.apply(Action::SetWeights(CostWeights { target, distance, left, right, front, back }))?;
+                self.apply(Action::ProgOptimise)?;
+                self.wait_for_proposal(playing).await
+            }
+            Step::Draw { points } => self.draw(playing, points).await,
+            Step::Guide { points } => self.guide(playing, points).await,
+            Step::ExpectTarget { object } => self.expect_target(playing, object),
+            Step::PickTarget { object } => self.pick_target(playing, object).await,
+            Step::ExpectSafety { result } => self.expect_safety(playing, *result),
+            Step::Confirm => self.confirm(playing).await,
+            Step::Reject => {
+                if self.app.state().pending().is_none() {
+                    return Err(playing.failed("a proposal to reject", "no proposal is pending"));
+                }
+                self.apply(Action::Reject)
+            }
+            Step::Undo | Step::Redo => {
+                let before = self.app.state().history.current_index();
+                self.apply(if *todo == Step::Undo { Action::Undo } else { Action::Redo })?;
+                if self.app.state().history.current_index() == before {
+                    return Err(playing.failed(format!("an accepted path to {}", playing.name), self.status()));
+                }
+                Ok(())
+            }
+            Step::WaitOutcome { expect } => self.wait_outcome(playing, *expect).await,
+            Step::Mark { result } => self.mark(playing, *result),
+        }
+    }
+
+    /// The index of the scene object labelled `label` (`None` when no label is given).
+    fn object(&self, playing: Playing, label: Option<&str>, expected: &str) -> anyhow::Result<Option<usize>> {
+        let Some(label) = label else { return Ok(None) };
+        let objects = &self.app.state().scene.objects;
+        match objects.iter().position(|object| object.label == label) {
+            Some(index) => Ok(Some(index)),
+            None => {
+                let known: Vec<&str> = objects.iter().map(|object| object.label.as_str()).collect();
+                Err(playing.failed(format!("{expected} '{label}'"), format!("the scene has {}", known.join(", "))))
+            }
+        }
+    }
+
+    async fn speak(&mut self, playing: Playing, file: &Path) -> anyhow::Result<()> {
+        self.wavs.queue(self.base.join(file));
+        self.apply(Action::Talk)?;
+        self.apply(Action::Talk)?;
+        self.wait(playing, "a transcript", SPEECH_TIMEOUT, |app| app.state().speech != SpeechState::Transcribing)
+            .await?;
+        let command = match &self.app.state().speech {
+            SpeechState::Heard(transcript) => transcript.text.clone(),
+            SpeechState::Failed(reason) => return Err(playing.failed("a transcript", format!("speech failed: {reason}"))),
+            other => return Err(playing.failed("a transcript", format!("speech is {other:?}"))),
+        };
+        self.apply(Action::Submit(command))?;
+        self.wait_for_proposal(playing).await
+    }
+
+    async fn draw(&mut self, playing: Playing, points: &[[f64; 2]]) -> anyhow::Result<()> {
+        let Some((first, rest)) = points.split_first() else {
+            return Err(playing.failed("a stroke", "the step has no points"));
+        };
+        self.apply(Action::DrawStart(*first))?;
+        for point in rest {
+            self.apply(Action::DrawTo(*point))?;
+        }
+        self.apply(Action::DrawEnd)?;
+        self.wait_for_proposal(playing).await
+    }
+
+    async fn guide(&mut self, playing: Playing, points: &[[f64; 3]]) -> anyhow::Result<()> {
+        let Some((first, rest)) = points.split_first() else {
+            return Err(playing.failed("a guided path", "the step has no points"));
+        };
+        self.push_hand(playing, *first).await?;
+        self.apply(Action::ToggleRecording)?;
+        if !self.app.state().guide.recording {
+            return Err(playing.failed("the recording started", self.status()));
+        }
+        for point in rest {
+            self.push_hand(playing, *point).await?;
+        }
+        self.apply(Action::ToggleRecording)?;
+        let answer = self
+            .wait_for_action(playing, "the recorded path", HAND_TIMEOUT, |action| {
+                matches!(action, Action::Recorded(_) | Action::GuideFailed(_))
+            })
+            .await?;
+        if let Action::GuideFailed(reason) = answer {
+            return Err(playing.failed("the recorded path", reason));
+        }
+        self.wait_for_proposal(playing).await
+    }
+
+    /// Pushes the hand to `point` and waits until it holds the flange there.
+    async fn push_hand(&mut self, playing: Playing, point: [f64; 3]) -> anyhow::Result<()> {
+        let expected = format!("the hand at ({:.3}, {:.3}, {:.3})", point[0], point[1], point[2]);
+        self.apply(Action::PushHand(HandMove::To(point)))?;
+        let answer = self
+            .wait_for_action(playing, &expected, HAND_TIMEOUT, |action| {
+                matches!(action, Action::HandSettled(_) | Action::GuideFailed(_))
+            })
+            .await?;
+        match answer {
+            Action::HandSettled(report) => match report.blocked {
+                Some(reason) => {
+                    Err(playing.failed(expected, format!("the arm stopped at {:.3?}: {reason}", report.position)))
+                }
+                None if reshaper::trajectory::distance(&report.position, &point) > HAND_TOLERANCE_M => {
+                    Err(playing.failed(expected, format!("the hand holds the flange at {:.3?}", report.position)))
+                }
+                None => Ok(()),
+            },
+            Action::GuideFailed(reason) => Err(playing.failed(expected, reason)),
+            _ => Err(playing.failed(expected, self.status())),
+        }
+    }
+
+    fn expect_target(&self, playing: Playing, object: &str) -> anyhow::Result<()> {
+        let expected = format!("target '{object}'");
+        let Some(proposal) = self.app.state().pending() else {
+            return Err(playing.failed(expected, "no proposal is pending"));
+        };
+        match &proposal.target {
+            Some(target) if target.label == object => Ok(()),
+            Some(target) => Err(playing.failed(
+                expected,
+                match target.similarity {
+                    Some(similarity) => format!("the proposal is about '{}' (similarity {similarity:.2})", target.label),
+                    None => format!("the proposal is about '{}'", target.label),
+                },
+            )),
+            None => Err(playing.failed(expected, "the proposal is about no object")),
+        }
+    }
+
+    async fn pick_target(&mut self, playing: Playing, object: &str) -> anyhow::Result<()> {
+        let expected = format!("a proposal asking which object is meant, answered with '{object}'");
+        let Some(index) = self.app.state().scene.objects.iter().position(|o| o.label == object) else {
+            return Err(playing.failed(expected, format!("the scene has no object '{object}'")));
+        };
+        match self.app.state().pending() {
+            Some(proposal) if proposal.unknown_target.is_some() => {}
+            Some(_) => return Err(playing.failed(expected, "the proposal's object is in the scene")),
+            None => return Err(playing.failed(expected, "no proposal is pending")),
+        }
+        self.apply(Action::PickTarget(index))?;
+        self.wait_for_proposal(playing).await
+    }
+
+    fn expect_safety(&self, playing: Playing, result: SafetyExpectation) -> anyhow::Result<()> {
+        let expected = match result {
+            SafetyExpectation::Ok => "safety ok",
+            SafetyExpectation::Violation => "a safety violation",
+        };
+        match self.app.state().pending() {
+            Some(proposal) if proposal.safety.is_ok() == (result == SafetyExpectation::Ok) => Ok(()),
+            Some(proposal) if proposal.safety.is_ok() => Err(playing.failed(expected, "the safety check passed")),
+            Some(proposal) => Err(playing
+                .failed(expected, format!("the safety check found: {}", proposal.safety.messages().join("; ")))),
+            None => Err(playing.failed(expected, "no proposal is pending")),
+        }
+    }
+
+    async fn confirm(&mut self, playing: Playing) -> anyhow::Result<()> {
+        let connected = "a connected robot";
+        self.wait(playing, connected, CONNECT_TIMEOUT, |app| app.state().robot.link != LinkState::Connecting)
+            .await?;
+        if self.app.state().robot.link == LinkState::Disconnected {
+            return Err(playing.failed(connected, "the robot link is disconnected"));
+        }
+        self.apply(Action::Confirm)?;
+        let robot = &self.app.state().robot;
+        if robot.running.is_some() || robot.last_outcome.is_some() {
+            Ok(())
+        } else {
+            Err(playing.failed("the proposal sent to the robot", self.status()))
+        }
+    }
+
+    async fn wait_outcome(&mut self, playing: Playing, expect: OutcomeExpectation) -> anyhow::Result<()> {
+        let ended = "the execution's end";
+        self.wait(playing, ended, EXECUTION_TIMEOUT, |app| app.state().robot.running.is_none()).await?;
+        let outcome = self.app.state().robot.last_outcome.clone();
+        let matches = matches!(
+            (&outcome, expect),
+            (Some(Outcome::Succeeded { .. }), OutcomeExpectation::Succeeded)
+                | (Some(Outcome::Cancelled), OutcomeExpectation::Cancelled)
+                | (Some(Outcome::Failed { .. }), OutcomeExpectation::Failed)
+                | (Some(Outcome::Refused { .. }), OutcomeExpectation::Refused)
+        );
+        if matches {
+            return Ok(());
+        }
+        let seen = match outcome {
+            Some(Outcome::Refused { violations }) => format!(
+                "the execution ended Refused: {}",
+                violations.iter().map(|violation| violation.message()).collect::<Vec<_>>().join("; ")
+            ),
+            Some(outcome) => format!("the execution ended {outcome:?}"),
+            None => "no execution ran".to_string(),
+        };
+        Err(playing.failed(format!("the outcome {expect:?}").to_lowercase(), seen))
+    }
+
+    fn mark(&mut self, playing: Playing, result: MarkExpectation) -> anyhow::Result<()> {
+        let before = self.app.state().study.finished.len();
+        self.apply(Action::MarkTrial(match result {
+            MarkExpectation::Success => TrialResult::Success,
+            MarkExpectation::Failure => TrialResult::Failure,
+        }))?;
+        if self.app.state().study.finished.len() == before {
+            return Err(playing.failed("the trial marked", self.status()));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,207 @@
+//! The screen: the app's state drawn as panels, and keys and the mouse turned into actions. It
+//! owns the components and the terminal-only state (the command line's text, where the plot was
+//! drawn); everything else is the app's.
+
+use std::cell::Cell;
+use std::sync::Arc;
+
+use crossterm::event::{KeyEvent, KeyEventKind, MouseButton, MouseEvent, MouseEventKind};
+use ratatui::Frame;
+use ratatui::layout::{Constraint, Layout, Rect};
+
+use super::components::Component;
+use super::components::command_line::CommandLine;
+use super::components::drawing::DrawPanel;
+use super::components::guide::GuidePanel;
+use super::components::help_bar::HelpBar;
+use super::components::history::HistoryPanel;
+use super::components::plot;
+use super::components::plot::ScenePlot;
+use super::components::prog::ProgPanel;
+use super::components::proposal::ProposalPanel;
+use super::components::robot::RobotPanel;
+use super::components::study::StudyPanel;
+use super::keys::{KeyCommand, KeyConfig};
+use super::popups::confirm::ConfirmPopup;
+use crate::core::action::Action;
+use crate::core::app::{App, Update};
+use crate::core::driver::Reducer;
+use crate::logs::session::Interface;
+
+/// The operator console on a terminal: the app and the panels that show it.
+pub struct Screen {
+    app: App,
+    keys: Arc<KeyConfig>,
+    plot: ScenePlot,
+    command_line: CommandLine,
+    prog: ProgPanel,
+    drawing: DrawPanel,
+    guide: GuidePanel,
+    proposal: ProposalPanel,
+    history: HistoryPanel,
+    robot: RobotPanel,
+    study: StudyPanel,
+    help: HelpBar,
+    confirm: ConfirmPopup,
+    /// Where the plot was last drawn, for mapping the mouse onto the table.
+    plot_area: Cell<Rect>,
+}
+
+/// Where each part of the screen goes.
+struct Areas {
+    main: Rect,
+    plot: Rect,
+    proposal: Rect,
+    robot: Rect,
+    study: Rect,
+    history: Rect,
+    command: Rect,
+    help: Rect,
+}
+
+impl Screen {
+    /// The screen of `app`, with the key bindings of `keys`.
+    pub fn new(app: App, keys: KeyConfig) -> Screen {
+        let keys = Arc::new(keys);
+        let state = app.state();
+        let start = state.scene_path.start().unwrap_or_default();
+        Screen {
+            guide: GuidePanel::new(keys.clone(), state.scene.view, start),
+            plot: ScenePlot,
+            command_line: CommandLine::new(keys.clone()),
+            prog: ProgPanel::new(keys.clone()),
+            drawing: DrawPanel::new(keys.clone()),
+            proposal: ProposalPanel,
+            history: HistoryPanel::new(keys.clone()),
+            robot: RobotPanel::new(keys.clone()),
+            study: StudyPanel::new(keys.clone()),
+            help: HelpBar::new(keys.clone()),
+            confirm: ConfirmPopup::new(keys.clone()),
+            plot_area: Cell::new(Rect::default()),
+            keys,
+            app,
+        }
+    }
+
+    /// What the console shows.
+    #[cfg(test)]
+    pub fn state(&self) -> &crate::core::state::ConsoleState {
+        self.app.state()
+    }
+
+    /// The text in the command line.
+    #[cfg(test)]
+    pub fn command_text(&self) -> String {
+        self.command_line.text()
+    }
+
+    /// Whether the confirmation popup is open (a proposal waits for the operator).
+    #[cfg(test)]
+    pub fn is_confirming(&self) -> bool {
+        self.state().pending().is_some()
+    }
+
+    /// Whether the operator asked to leave.
+    pub fn should_quit(&self) -> bool {
+        self.app.should_quit()
+    }
+
+    /// The status line's text, with the keys it mentions named from the key table.
+    #[cfg(test)]
+    pub fn status_text(&self) -> Option<String> {
+        super::components::status_text(self.state(), &self.keys)
+    }
+
+    /// The action a key press stands for, if any. The popup takes every key while it is open.
+    pub fn handle_key(&mut self, key: KeyEvent) -> Option<Action> {
+        if key.kind == KeyEventKind::Release {
+            return None;
+        }
+        if self.keys.matches(KeyCommand::Quit, &key) {
+            return Some(Action::Quit);
+        }
+        let state = self.app.state();
+        if state.pending().is_some() {
+            return self.confirm.handle_key(&key, state);
+        }
+        let input: &mut dyn Component = match state.study.interface {
+            Interface::Nl => &mut self.command_line,
+            Interface::Prog => &mut self.prog,
+            Interface::Draw => &mut self.drawing,
+            Interface::Kinesthetic => &mut self.guide,
+        };
+        self.robot
+            .handle_key(&key)
+            .or_else(|| self.history.handle_key(&key))
+            .or_else(|| self.study.handle_key(&key))
+            .or_else(|| input.handle_key(&key))
+    }
+
+    /// The action a mouse event stands for: in the Draw interface, pressing, dragging and
+    /// releasing the left button on the plot draw a stroke on the table.
+    pub fn handle_mouse(&mut self, mouse: MouseEvent) -> Option<Action> {
+        let state = self.app.state();
+        if state.study.interface != Interface::Draw || state.pending().is_some() {
+            return None;
+        }
+        let point = plot::cell_to_table(&state.scene, self.plot_area.get(), mouse.column, mouse.row);
+        match mouse.kind {
+            MouseEventKind::Down(MouseButton::Left) => Some(point.map_or(Action::DrawMissed, Action::DrawStart)),
+            MouseEventKind::Drag(MouseButton::Left) if state.draw.drawing => point.map(Action::DrawTo),
+            MouseEventKind::Up(MouseButton::Left) if state.draw.drawing => Some(Action::DrawEnd),
+            _ => None,
+        }
+    }
+
+    /// Draws the whole screen.
+    pub fn draw(&self, frame: &mut Frame) {
+        let areas = self.layout(frame.area());
+        let state = self.app.state();
+        self.plot.draw(frame, areas.plot, state);
+        self.proposal.draw(frame, areas.proposal, state);
+        self.robot.draw(frame, areas.robot, state);
+        self.study.draw(frame, areas.study, state);
+        self.history.draw(frame, areas.history, state);
+        self.plot_area.set(areas.plot);
+        let input: &dyn Component = match state.study.interface {
+            Interface::Nl => &self.command_line,
+            Interface::Prog => &self.prog,
+            Interface::Draw => &self.drawing,
+            Interface::Kinesthetic => &self.guide,
+        };
+        input.draw(frame, areas.command, state);
+        self.help.draw(frame, areas.help, state);
+        self.confirm.draw(frame, areas.main, state);
+    }
+
+    fn layout(&self, area: Rect) -> Areas {
+        let state = self.app.state();
+        let help_rows = self.help.rows_needed(state, area.width).min(3);
+        let input_rows = if state.study.interface == Interface::Prog { 4 } else { 3 };
+        let [main, command, help] =
+            Layout::vertical([Constraint::Fill(1), Constraint::Length(input_rows), Constraint::Length(help_rows)])
+                .areas(area);
+        let plot_share = if area.width >= 120 { 60 } else { 50 };
+        let [plot, side] = Layout::horizontal([Constraint::Percentage(plot_share), Constraint::Fill(1)]).areas(main);
+        let (panel, history) = if main.height >= 30 { (5, 8) } else { (4, 4) };
+        let [proposal, robot, study, history] = Layout::vertical([
+            Constraint::Fill(1),
+            Constraint::Length(panel),
+            Constraint::Length(panel),
+            Constraint::Length(history),
+        ])
+        .areas(side);
+        Areas { main, plot, proposal, robot, study, history, command, help }
+    }
+}
+
+impl Reducer for Screen {
+    /// Applies `action` to the app, and puts the text it gives back into the command line.
+    fn update(&mut self, action: Action) -> Update {
+        let mut update = self.app.update(action);
+        if let Some(text) = update.command_line.take() {
+            self.command_line.set_text(&text);
+        }
+        update
+    }
+}
