@@ -44,24 +44,17 @@ impl Manifest {
     /// Reads the manifest at `path`; a missing file is an empty manifest.
     pub fn load(path: &Path) -> Result<Manifest, StoreError> {
         match fs::read_to_string(path) {
-            Ok(text) => serde_json::from_str(&text).map_err(|error| StoreError::BadManifest {
-                path: path.to_owned(),
-                reason: error.to_string(),
-            }),
+            Ok(text) => serde_json::from_str(&text)
+                .map_err(|error| StoreError::BadManifest { path: path.to_owned(), reason: error.to_string() }),
             Err(error) if error.kind() == std::io::ErrorKind::NotFound => Ok(Manifest::default()),
-            Err(error) => Err(StoreError::BadManifest {
-                path: path.to_owned(),
-                reason: error.to_string(),
-            }),
+            Err(error) => Err(StoreError::BadManifest { path: path.to_owned(), reason: error.to_string() }),
         }
     }
 
     /// Writes the manifest atomically (temporary file, then rename).
     pub fn save(&self, path: &Path) -> Result<(), StoreError> {
-        let text = serde_json::to_string_pretty(self).map_err(|error| StoreError::BadManifest {
-            path: path.to_owned(),
-            reason: error.to_string(),
-        })?;
+        let text = serde_json::to_string_pretty(self)
+            .map_err(|error| StoreError::BadManifest { path: path.to_owned(), reason: error.to_string() })?;
         let partial = path.with_extension("json.partial");
         fs::write(&partial, text).map_err(|e| StoreError::from_io(&partial, e))?;
         fs::rename(&partial, path).map_err(|e| StoreError::from_io(path, e))

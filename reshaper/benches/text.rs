@@ -12,16 +12,8 @@ use criterion::{Criterion, criterion_group};
 use reshaper::text::{BertEncoder, TextEncoder, TextFeatureConfig, TextFeaturizer};
 
 const COMMAND: &str = "stay a bit further away from the crystal glasses";
-const LABELS: [&str; 8] = [
-    "crystal glasses",
-    "wine bottle",
-    "cellphone",
-    "laptop",
-    "teapot",
-    "tiger shark",
-    "umbrella",
-    "computer keyboard",
-];
+const LABELS: [&str; 8] =
+    ["crystal glasses", "wine bottle", "cellphone", "laptop", "teapot", "tiger shark", "umbrella", "computer keyboard"];
 
 fn minilm_dir() -> PathBuf {
     if let Some(dir) = std::env::var_os("SAYSHAPE_MINILM_DIR") {
@@ -36,16 +28,13 @@ fn text_benches(criterion: &mut Criterion) {
     let dir = minilm_dir();
     let encoder = Arc::new(BertEncoder::from_dir(&dir).expect("MiniLM loads"));
 
-    criterion.bench_function("minilm/one_command", |bench| {
-        bench.iter(|| encoder.embed(black_box(&[COMMAND])).unwrap())
-    });
+    criterion
+        .bench_function("minilm/one_command", |bench| bench.iter(|| encoder.embed(black_box(&[COMMAND])).unwrap()));
     let two_threads = BertEncoder::from_dir(&dir).and_then(|encoder| encoder.with_threads(2)).expect("MiniLM loads");
     criterion.bench_function("minilm/one_command_two_threads", |bench| {
         bench.iter(|| two_threads.embed(black_box(&[COMMAND])).unwrap())
     });
-    criterion.bench_function("minilm/eight_labels", |bench| {
-        bench.iter(|| encoder.embed(black_box(&LABELS)).unwrap())
-    });
+    criterion.bench_function("minilm/eight_labels", |bench| bench.iter(|| encoder.embed(black_box(&LABELS)).unwrap()));
 
     let featurizer = TextFeaturizer::new(encoder.clone(), TextFeatureConfig::default());
     featurizer.features(COMMAND, &LABELS).unwrap();
@@ -60,9 +49,7 @@ fn text_benches(criterion: &mut Criterion) {
 
     let mut group = criterion.benchmark_group("minilm/load");
     group.sample_size(10);
-    group.bench_function("from_dir", |bench| {
-        bench.iter(|| BertEncoder::from_dir(black_box(&dir)).unwrap())
-    });
+    group.bench_function("from_dir", |bench| bench.iter(|| BertEncoder::from_dir(black_box(&dir)).unwrap()));
     group.finish();
 }
 

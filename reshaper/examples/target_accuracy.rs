@@ -15,8 +15,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let featurizer = TextFeaturizer::new(encoder, TextFeatureConfig::default());
     for split in [Split::Test, Split::Novel] {
         let records = &dataset.split(split).records;
-        let labels: Vec<Vec<&str>> =
-            records.iter().map(|r| r.labels.iter().map(String::as_str).collect()).collect();
+        let labels: Vec<Vec<&str>> = records.iter().map(|r| r.labels.iter().map(String::as_str).collect()).collect();
         let cases = records.iter().zip(&labels).filter_map(|(record, labels)| {
             record.target.map(|target| TargetCase { command: &record.text, labels, target })
         });

@@ -65,13 +65,7 @@ impl PlanarFrame {
             FrameScale::Table => 1.0 / extent_x.max(extent_y),
             FrameScale::Metric => 1.0 / METRES_PER_MODEL_UNIT,
         };
-        PlanarFrame {
-            scale,
-            axis_x,
-            axis_y,
-            origin_world: scene.table.centre(),
-            origin_model: [0.0, 0.0],
-        }
+        PlanarFrame { scale, axis_x, axis_y, origin_world: scene.table.centre(), origin_model: [0.0, 0.0] }
     }
 
     /// The paper's fine-tune frame: `start` maps to [`FIXED_START`] and `goal` to [`FIXED_GOAL`]

@@ -103,13 +103,8 @@ struct Keepout {
 /// count when that suffices to keep the clearance between waypoints, more otherwise.
 pub fn refine(scene: &Scene, path: &Trajectory, params: &RefineParams) -> (Trajectory, Refinement) {
     let keepouts: Vec<Keepout> = scene.objects.iter().map(|object| keepout(object, params)).collect();
-    let mut refinement = Refinement {
-        moved_max_m: 0.0,
-        moved_mean_m: 0.0,
-        iterations: 0,
-        pushed_from: Vec::new(),
-        unresolved: None,
-    };
+    let mut refinement =
+        Refinement { moved_max_m: 0.0, moved_mean_m: 0.0, iterations: 0, pushed_from: Vec::new(), unresolved: None };
     let (Some(start), Some(goal)) = (path.start(), path.goal()) else { return (path.clone(), refinement) };
     if let Some(reason) = blocked_endpoint(&start, &goal, &keepouts, params) {
         refinement.unresolved = Some(reason);
@@ -230,7 +225,13 @@ fn smooth_displacement(points: &mut [Point3], reference: &[Point3]) {
 
 /// Moves every interior point out of every keep-out disc below its ceiling and onto the table;
 /// returns the deepest violation found (m) and marks the objects that pushed.
-fn project(points: &mut [Point3], keepouts: &[Keepout], table: &Table, params: &RefineParams, pushed: &mut [bool]) -> f64 {
+fn project(
+    points: &mut [Point3],
+    keepouts: &[Keepout],
+    table: &Table,
+    params: &RefineParams,
+    pushed: &mut [bool],
+) -> f64 {
     let last = points.len() - 1;
     let mut worst: f64 = 0.0;
     for i in 1..last {

@@ -313,10 +313,8 @@ impl Scene {
     /// Reads and validates a scene file.
     pub fn load(path: impl AsRef<Path>) -> Result<Scene, SceneError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|error| SceneError::Read {
-            path: path.display().to_string(),
-            reason: error.to_string(),
-        })?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|error| SceneError::Read { path: path.display().to_string(), reason: error.to_string() })?;
         Scene::from_toml(&text)
     }
 
@@ -450,12 +448,9 @@ impl Scene {
             numbers.push((format!("objects[{i}].height"), o.height));
         }
         let named_points: Vec<(String, Point3)> = match &self.route {
-            Route::Waypoints(t) => t
-                .waypoints()
-                .iter()
-                .enumerate()
-                .map(|(i, p)| (format!("trajectory.waypoints[{i}]"), *p))
-                .collect(),
+            Route::Waypoints(t) => {
+                t.waypoints().iter().enumerate().map(|(i, p)| (format!("trajectory.waypoints[{i}]"), *p)).collect()
+            }
             Route::StartGoal { start, goal } => {
                 vec![("trajectory.start".into(), *start), ("trajectory.goal".into(), *goal)]
             }

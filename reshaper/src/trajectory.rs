@@ -95,11 +95,7 @@ impl Trajectory {
         let mut dense = Vec::with_capacity((p.len() - 1) * SAMPLES_PER_SEGMENT + 1);
         for segment in 0..p.len() - 1 {
             let p0 = if segment == 0 { reflect(&p[1], &p[0]) } else { p[segment - 1] };
-            let p3 = if segment + 2 < p.len() {
-                p[segment + 2]
-            } else {
-                reflect(&p[segment], &p[segment + 1])
-            };
+            let p3 = if segment + 2 < p.len() { p[segment + 2] } else { reflect(&p[segment], &p[segment + 1]) };
             for step in 0..SAMPLES_PER_SEGMENT {
                 let u = step as f64 / SAMPLES_PER_SEGMENT as f64;
                 dense.push(catmull_rom(&p0, &p[segment], &p[segment + 1], &p3, u));
@@ -223,11 +219,7 @@ mod tests {
         let smooth = l_shape().resample_smooth(101);
         assert_eq!(smooth.start(), Some([0.0, 0.0, 0.1]));
         assert_eq!(smooth.goal(), Some([1.0, 1.0, 0.3]));
-        let closest = smooth
-            .waypoints()
-            .iter()
-            .map(|p| distance(p, &[1.0, 0.0, 0.1]))
-            .fold(f64::INFINITY, f64::min);
+        let closest = smooth.waypoints().iter().map(|p| distance(p, &[1.0, 0.0, 0.1])).fold(f64::INFINITY, f64::min);
         assert!(closest < 0.02, "the spline passes the corner waypoint, got {closest}");
         assert!(smooth.max_turn_angle() < l_shape().max_turn_angle());
     }

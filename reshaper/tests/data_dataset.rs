@@ -5,54 +5,33 @@ use std::collections::{BTreeSet, HashSet};
 use reshaper::data::{CommandClass, DataError, Dataset, GeneratorConfig, Split};
 
 fn config(seed: u64) -> GeneratorConfig {
-    GeneratorConfig {
-        samples: 120,
-        seed,
-        ..GeneratorConfig::default()
-    }
+    GeneratorConfig { samples: 120, seed, ..GeneratorConfig::default() }
 }
 
 fn generate_with_threads(config: GeneratorConfig, threads: usize) -> Dataset {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .unwrap();
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
     pool.install(|| Dataset::generate(config, &|_| {}).unwrap().0)
 }
 
 fn files(dir: &std::path::Path) -> Vec<(String, Vec<u8>)> {
-    let mut names: Vec<_> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .collect();
+    let mut names: Vec<_> = std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().path()).collect();
     names.sort();
     names
         .into_iter()
-        .map(|p| {
-            (
-                p.file_name().unwrap().to_string_lossy().into_owned(),
-                std::fs::read(&p).unwrap(),
-            )
-        })
+        .map(|p| (p.file_name().unwrap().to_string_lossy().into_owned(), std::fs::read(&p).unwrap()))
         .collect()
 }
 
 #[test]
 fn the_same_seed_gives_byte_identical_files_whatever_the_thread_count() {
     let (one, two) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
-    generate_with_threads(config(5), 1)
-        .write(one.path())
-        .unwrap();
-    generate_with_threads(config(5), 2)
-        .write(two.path())
-        .unwrap();
+    generate_with_threads(config(5), 1).write(one.path()).unwrap();
+    generate_with_threads(config(5), 2).write(two.path()).unwrap();
     let (a, b) = (files(one.path()), files(two.path()));
     assert_eq!(a.len(), 11, "manifest plus two files per split");
     assert_eq!(a, b);
     let other = tempfile::tempdir().unwrap();
-    generate_with_threads(config(6), 2)
-        .write(other.path())
-        .unwrap();
+    generate_with_threads(config(6), 2).write(other.path()).unwrap();
     assert_ne!(files(other.path()), a, "another seed gives other data");
 }
 
@@ -76,43 +55,20 @@ fn a_written_dataset_loads_back_unchanged() {
         assert_eq!(train.target[i], record.target.map_or(-1, |t| t as i64));
         assert_eq!(train.sample_objects(i).len(), record.labels.len());
         if let Some(t) = record.target {
-            assert_eq!(
-                record.target_label.as_deref(),
-                Some(record.labels[t].as_str())
-            );
-            assert!(
-                record.text.contains(record.labels[t].as_str()),
-                "{}",
-                record.text
-            );
+            assert_eq!(record.target_label.as_deref(), Some(record.labels[t].as_str()));
+            assert!(record.text.contains(record.labels[t].as_str()), "{}", record.text);
         }
     }
 }
 
 #[test]
 fn splits_share_no_scene_and_the_novel_split_shares_no_object_name() {
-    let dataset = generate_with_threads(
-        GeneratorConfig {
-            samples: 400,
-            ..config(2)
-        },
-        2,
-    );
-    let scenes = |split: Split| {
-        dataset
-            .split(split)
-            .records
-            .iter()
-            .map(|r| r.scene)
-            .collect::<BTreeSet<_>>()
-    };
+    let dataset = generate_with_threads(GeneratorConfig { samples: 400, ..config(2) }, 2);
+    let scenes = |split: Split| dataset.split(split).records.iter().map(|r| r.scene).collect::<BTreeSet<_>>();
     for (i, a) in Split::ALL.iter().enumerate() {
         assert!(!dataset.split(*a).is_empty(), "{a} is empty");
         for b in &Split::ALL[i + 1..] {
-            assert!(
-                scenes(*a).is_disjoint(&scenes(*b)),
-                "{a} and {b} share a scene"
-            );
+            assert!(scenes(*a).is_disjoint(&scenes(*b)), "{a} and {b} share a scene");
         }
     }
     let seen: HashSet<&String> = [Split::Train, Split::Validation, Split::Test]
@@ -120,79 +76,36 @@ fn splits_share_no_scene_and_the_novel_split_shares_no_object_name() {
         .flat_map(|s| dataset.split(*s).records.iter().flat_map(|r| &r.labels))
         .collect();
     let novel = dataset.split(Split::Novel);
-    assert!(
-        novel
-            .records
-            .iter()
-            .flat_map(|r| &r.labels)
-            .all(|l| !seen.contains(l))
-    );
-    let novel_templates: HashSet<&String> = dataset
-        .manifest
-        .templates
-        .iter()
-        .filter(|(_, novel)| **novel)
-        .map(|(id, _)| id)
-        .collect();
+    assert!(novel.records.iter().flat_map(|r| &r.labels).all(|l| !seen.contains(l)));
+    let novel_templates: HashSet<&String> =
+        dataset.manifest.templates.iter().filter(|(_, novel)| **novel).map(|(id, _)| id).collect();
     for split in [Split::Train, Split::Validation, Split::Test] {
         assert!(
-            dataset
-                .split(split)
-                .records
-                .iter()
-                .all(|r| !r.novel_phrasing && !novel_templates.contains(&r.template))
+            dataset.split(split).records.iter().all(|r| !r.novel_phrasing && !novel_templates.contains(&r.template))
         );
     }
     assert!(novel.records.iter().any(|r| r.novel_phrasing));
     let phrasing = dataset.split(Split::Phrasing);
-    assert!(
-        phrasing
-            .records
-            .iter()
-            .all(|r| r.novel_phrasing && novel_templates.contains(&r.template))
-    );
+    assert!(phrasing.records.iter().all(|r| r.novel_phrasing && novel_templates.contains(&r.template)));
     let novel_names: HashSet<&String> = novel.records.iter().flat_map(|r| &r.labels).collect();
-    assert!(
-        phrasing
-            .records
-            .iter()
-            .flat_map(|r| &r.labels)
-            .all(|l| !novel_names.contains(l))
-    );
-    assert!(
-        dataset.manifest.per_class.values().all(|&count| count > 0),
-        "{:?}",
-        dataset.manifest.per_class
-    );
+    assert!(phrasing.records.iter().flat_map(|r| &r.labels).all(|l| !novel_names.contains(l)));
+    assert!(dataset.manifest.per_class.values().all(|&count| count > 0), "{:?}", dataset.manifest.per_class);
 }
 
 #[test]
 fn loading_a_missing_directory_names_the_file() {
     let error = Dataset::load("/nonexistent/dataset").unwrap_err();
     assert!(matches!(error, DataError::Io { .. }));
-    assert!(
-        error
-            .to_string()
-            .contains("/nonexistent/dataset/manifest.json"),
-        "{error}"
-    );
+    assert!(error.to_string().contains("/nonexistent/dataset/manifest.json"), "{error}");
 }
 
 #[test]
 fn loading_another_format_is_rejected() {
-    let dataset = generate_with_threads(
-        GeneratorConfig {
-            samples: 10,
-            ..config(1)
-        },
-        1,
-    );
+    let dataset = generate_with_threads(GeneratorConfig { samples: 10, ..config(1) }, 1);
     let dir = tempfile::tempdir().unwrap();
     dataset.write(dir.path()).unwrap();
     let path = dir.path().join("manifest.json");
-    let text = std::fs::read_to_string(&path)
-        .unwrap()
-        .replace("sayshape-synthetic/1", "other/9");
+    let text = std::fs::read_to_string(&path).unwrap().replace("sayshape-synthetic/1", "other/9");
     std::fs::write(&path, text).unwrap();
     let error = Dataset::load(dir.path()).unwrap_err();
     assert!(error.to_string().contains("other/9"), "{error}");
@@ -200,13 +113,7 @@ fn loading_another_format_is_rejected() {
 
 #[test]
 fn a_sample_and_a_contact_sheet_are_drawn_as_png() {
-    let dataset = generate_with_threads(
-        GeneratorConfig {
-            samples: 40,
-            ..config(3)
-        },
-        2,
-    );
+    let dataset = generate_with_threads(GeneratorConfig { samples: 40, ..config(3) }, 2);
     let dir = tempfile::tempdir().unwrap();
     let train = dataset.split(Split::Train);
     let single = dir.path().join("one.png");
@@ -216,8 +123,6 @@ fn a_sample_and_a_contact_sheet_are_drawn_as_png() {
     for file in [single, sheet] {
         assert_eq!(&std::fs::read(&file).unwrap()[..4], b"\x89PNG");
     }
-    let error =
-        reshaper::data::draw_sample(train, Split::Train, train.len(), dir.path().join("x.png"))
-            .unwrap_err();
+    let error = reshaper::data::draw_sample(train, Split::Train, train.len(), dir.path().join("x.png")).unwrap_err();
     assert!(error.to_string().contains("has"), "{error}");
 }

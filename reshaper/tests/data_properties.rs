@@ -2,24 +2,16 @@
 
 use proptest::prelude::*;
 use reshaper::data::{
-    Chomp, CommandClass, Generator, GeneratorConfig, Intensity, PlanarScene, Sample, SemanticGoal,
-    centroid, effect, mean_displacement, min_clearance_to, min_dense_clearance_to,
-    resample_polyline,
+    Chomp, CommandClass, Generator, GeneratorConfig, Intensity, PlanarScene, Sample, SemanticGoal, centroid, effect,
+    mean_displacement, min_clearance_to, min_dense_clearance_to, resample_polyline,
 };
 
 fn generator(seed: u64) -> Generator {
-    Generator::new(GeneratorConfig {
-        samples: 15,
-        seed,
-        ..GeneratorConfig::default()
-    })
-    .unwrap()
+    Generator::new(GeneratorConfig { samples: 15, seed, ..GeneratorConfig::default() }).unwrap()
 }
 
 fn samples(generator: &Generator) -> Vec<Sample> {
-    (0..generator.config().scene_count())
-        .flat_map(|scene| generator.scene(scene).unwrap().0.samples)
-        .collect()
+    (0..generator.config().scene_count()).flat_map(|scene| generator.scene(scene).unwrap().0.samples).collect()
 }
 
 fn planar_scene(sample: &Sample) -> PlanarScene {
@@ -111,16 +103,9 @@ fn closer_commands_never_enter_their_target_even_at_full_strength() {
         let scene = planar_scene(&sample);
         let dense = config.planner.plan(&scene, config.chomp.points).unwrap();
         for target in 0..scene.objects.len() {
-            let goal = SemanticGoal {
-                class: CommandClass::Closer,
-                target: Some(target),
-                intensity: 1.5,
-            };
+            let goal = SemanticGoal { class: CommandClass::Closer, target: Some(target), intensity: 1.5 };
             let outcome = chomp.optimise(&scene, &dense, &goal).unwrap();
-            assert!(
-                scene.path_clearance(&outcome.path) > 0.0,
-                "closer to {target} entered an object"
-            );
+            assert!(scene.path_clearance(&outcome.path) > 0.0, "closer to {target} entered an object");
             tried += 1;
         }
     }

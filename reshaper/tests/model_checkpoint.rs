@@ -39,7 +39,8 @@ fn further_command_increases_clearance_to_the_glasses_on_the_demo_scene() {
     let (scene, original) = demo_with_planned_route();
     let output = reshaper().reshape(&scene, &original, "stay further away from the glasses").unwrap();
     assert_eq!(output.target.label, "crystal glasses");
-    let (before, after) = (clearance(&scene, &original, "crystal glasses"), clearance(&scene, &output.reshaped, "crystal glasses"));
+    let (before, after) =
+        (clearance(&scene, &original, "crystal glasses"), clearance(&scene, &output.reshaped, "crystal glasses"));
     assert!(after > before + 0.005, "clearance to the glasses went from {before:.3} m to {after:.3} m");
 }
 
@@ -48,7 +49,8 @@ fn closer_command_decreases_clearance_to_the_glasses_without_touching_them() {
     let (scene, original) = demo_with_planned_route();
     let output = reshaper().reshape(&scene, &original, "get closer to the glasses").unwrap();
     assert_eq!(output.target.label, "crystal glasses");
-    let (before, after) = (clearance(&scene, &original, "crystal glasses"), clearance(&scene, &output.reshaped, "crystal glasses"));
+    let (before, after) =
+        (clearance(&scene, &original, "crystal glasses"), clearance(&scene, &output.reshaped, "crystal glasses"));
     assert!(after < before - 0.005, "clearance to the glasses went from {before:.3} m to {after:.3} m");
     assert!(after > 0.0, "the path touches the glasses (clearance {after:.3} m)");
 }
@@ -63,7 +65,12 @@ fn reshaping_keeps_start_goal_and_heights_and_reports_every_object() {
     for (a, b) in start.iter().zip(&original_start).chain(goal.iter().zip(&original_goal)) {
         assert!((a - b).abs() < 1e-9, "an end point moved: {a} vs {b}");
     }
-    let heights = |t: &Trajectory| t.waypoints().iter().map(|p| p[2]).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), z| (lo.min(z), hi.max(z)));
+    let heights = |t: &Trajectory| {
+        t.waypoints()
+            .iter()
+            .map(|p| p[2])
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), z| (lo.min(z), hi.max(z)))
+    };
     let (low, high) = heights(&original);
     for z in output.reshaped.waypoints().iter().map(|p| p[2]) {
         assert!(z >= low - 1e-9 && z <= high + 1e-9, "height {z} is outside the original's [{low}, {high}]");
@@ -103,7 +110,8 @@ fn an_object_the_scene_does_not_have_is_named_and_not_taken_for_the_closest_one(
 #[test]
 fn direction_commands_name_no_object_and_distance_commands_do() {
     let (scene, original) = demo_with_planned_route();
-    for (command, names) in [("move to the left", false), ("go more to the back", false), ("avoid the cellphone", true)] {
+    for (command, names) in [("move to the left", false), ("go more to the back", false), ("avoid the cellphone", true)]
+    {
         let output = reshaper().reshape(&scene, &original, command).unwrap();
         assert_eq!(output.names_object, names, "'{command}'");
     }

@@ -44,7 +44,8 @@ fn tiny_fcn() -> ModelConfig {
 fn random_input(batch: usize, device: &Device) -> (ModelInput, Tensor) {
     let original = (Tensor::rand(-0.5f32, 0.5, (batch, WAYPOINTS, 2), device).unwrap()).clone();
     let target = (&original + Tensor::randn(0f32, 0.05, (batch, WAYPOINTS, 2), device).unwrap()).unwrap();
-    let mask: Vec<f32> = (0..batch).flat_map(|_| (0..OBJECTS).map(|i| if i + 1 < OBJECTS { 1.0 } else { 0.0 })).collect();
+    let mask: Vec<f32> =
+        (0..batch).flat_map(|_| (0..OBJECTS).map(|i| if i + 1 < OBJECTS { 1.0 } else { 0.0 })).collect();
     let input = ModelInput {
         original,
         objects: Tensor::rand(-0.4f32, 0.4, (batch, OBJECTS, 3), device).unwrap(),
@@ -96,7 +97,8 @@ fn kv_cached_decoding_equals_full_redecoding() {
         let device = Device::Cpu;
         let varmap = VarMap::new();
         let config = tiny_transformer(layer_norm);
-        let ReshapeModel::Transformer(model) = ReshapeModel::new(&config, seeded_var_builder(&varmap, 3, &device)).unwrap()
+        let ReshapeModel::Transformer(model) =
+            ReshapeModel::new(&config, seeded_var_builder(&varmap, 3, &device)).unwrap()
         else {
             unreachable!("a transformer config builds a transformer")
         };
@@ -244,8 +246,12 @@ fn a_tiny_model_trains_on_generated_data_and_its_loss_falls() {
     let tuned_dir = tempfile::tempdir().unwrap();
     let tuner = Trainer::new(trained.info.model.clone(), fine_tune.clone(), source.clone(), tuned_dir.path()).unwrap();
     let tuned = tuner.run(&train, &validation, false, &mut LossLog(Vec::new())).unwrap();
-    let (started, expected) = (tuned.history[0].validation_mse, f64::from(teacher_forced_mse(&trained.model, &validation)));
-    assert!((started - expected).abs() <= 1e-3 * expected, "the fine-tune started at {started:.4e}, not {expected:.4e}");
+    let (started, expected) =
+        (tuned.history[0].validation_mse, f64::from(teacher_forced_mse(&trained.model, &validation)));
+    assert!(
+        (started - expected).abs() <= 1e-3 * expected,
+        "the fine-tune started at {started:.4e}, not {expected:.4e}"
+    );
     let empty = tempfile::tempdir().unwrap();
     let missing = TrainConfig { init_from: Some(empty.path().display().to_string()), ..fine_tune };
     let refused = Trainer::new(trained.info.model.clone(), missing, source, tempfile::tempdir().unwrap().path())

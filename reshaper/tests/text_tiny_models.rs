@@ -5,16 +5,12 @@ use std::path::Path;
 
 use candle_core::{DType, Device, IndexOp, Module, Tensor};
 use candle_nn::{VarBuilder, VarMap};
-use candle_transformers::models::clip::text_model::{
-    Activation, ClipTextConfig, ClipTextTransformer,
-};
+use candle_transformers::models::clip::text_model::{Activation, ClipTextConfig, ClipTextTransformer};
 use candle_transformers::models::{bert, distilbert};
 use reshaper::text::{BertEncoder, ClipTextEncoder, TextEncoder, TextError};
 use serde_json::{Value, json};
 
-const WORDS: [&str; 8] = [
-    "go", "to", "the", "left", "glass", "bottle", "phone", "away",
-];
+const WORDS: [&str; 8] = ["go", "to", "the", "left", "glass", "bottle", "phone", "away"];
 
 fn write_json(path: &Path, value: &Value) {
     std::fs::write(path, serde_json::to_string_pretty(value).unwrap()).unwrap();
@@ -23,11 +19,7 @@ fn write_json(path: &Path, value: &Value) {
 /// A WordPiece tokenizer: [PAD] 0, [UNK] 1, [CLS] 2, [SEP] 3, then [`WORDS`].
 fn write_wordpiece_tokenizer(dir: &Path) {
     let mut vocab = serde_json::Map::new();
-    for (id, token) in ["[PAD]", "[UNK]", "[CLS]", "[SEP]"]
-        .iter()
-        .chain(&WORDS)
-        .enumerate()
-    {
+    for (id, token) in ["[PAD]", "[UNK]", "[CLS]", "[SEP]"].iter().chain(&WORDS).enumerate() {
         vocab.insert(token.to_string(), json!(id));
     }
     write_json(
@@ -108,11 +100,7 @@ fn write_tiny_bert(dir: &Path) -> bert::BertModel {
     write_wordpiece_tokenizer(dir);
     let config: bert::Config = serde_json::from_value(config_json).unwrap();
     let varmap = VarMap::new();
-    let model = bert::BertModel::load(
-        VarBuilder::from_varmap(&varmap, DType::F32, &Device::Cpu),
-        &config,
-    )
-    .unwrap();
+    let model = bert::BertModel::load(VarBuilder::from_varmap(&varmap, DType::F32, &Device::Cpu), &config).unwrap();
     varmap.save(dir.join("model.safetensors")).unwrap();
     model
 }
@@ -128,11 +116,7 @@ fn write_tiny_distilbert(dir: &Path) {
     write_wordpiece_tokenizer(dir);
     let config: distilbert::Config = serde_json::from_value(config_json).unwrap();
     let varmap = VarMap::new();
-    distilbert::DistilBertModel::load(
-        VarBuilder::from_varmap(&varmap, DType::F32, &Device::Cpu),
-        &config,
-    )
-    .unwrap();
+    distilbert::DistilBertModel::load(VarBuilder::from_varmap(&varmap, DType::F32, &Device::Cpu), &config).unwrap();
     varmap.save(dir.join("model.safetensors")).unwrap();
 }
 
@@ -185,14 +169,9 @@ fn assert_close(got: &[f32], want: &[f32], what: &str) {
 /// A text embedded alone and next to a longer one (so padded) gives the same row.
 fn assert_padding_does_not_change_embeddings(encoder: &dyn TextEncoder) {
     let alone = encoder.embed(&["go left"]).unwrap();
-    let padded = encoder
-        .embed(&["go left", "go away to the left glass"])
-        .unwrap();
+    let padded = encoder.embed(&["go left", "go away to the left glass"]).unwrap();
     assert_close(padded.row(0), alone.row(0), "padded row");
-    assert!(
-        padded.row(0) != padded.row(1),
-        "different texts, different embeddings"
-    );
+    assert!(padded.row(0) != padded.row(1), "different texts, different embeddings");
 }
 
 #[test]
@@ -201,18 +180,12 @@ fn tiny_bert_matches_mean_pooled_model_output() {
     let model = write_tiny_bert(dir.path());
     let encoder = BertEncoder::from_dir(dir.path()).unwrap();
     assert_eq!(encoder.dim(), 16);
-    assert_eq!(
-        encoder.max_tokens(),
-        10,
-        "capped by max_position_embeddings"
-    );
+    assert_eq!(encoder.max_tokens(), 10, "capped by max_position_embeddings");
     assert!(encoder.identity().starts_with("bert:"));
 
     // [CLS] go to the glass [SEP]
     let ids = Tensor::new(&[[2u32, 4, 5, 6, 8, 3]], &Device::Cpu).unwrap();
-    let hidden = model
-        .forward(&ids, &ids.zeros_like().unwrap(), None)
-        .unwrap();
+    let hidden = model.forward(&ids, &ids.zeros_like().unwrap(), None).unwrap();
     let expected = unit(hidden.mean(1).unwrap().i(0).unwrap().to_vec1().unwrap());
     let embeddings = encoder.embed(&["Go to the GLASS"]).unwrap();
     assert_close(embeddings.row(0), &expected, "mean-pooled BERT output");
@@ -230,19 +203,10 @@ fn tiny_bert_reports_truncation_and_unknown_words() {
     let dir = tempfile::tempdir().unwrap();
     write_tiny_bert(dir.path());
     let encoder = BertEncoder::from_dir(dir.path()).unwrap();
-    let embeddings = encoder
-        .embed(&[
-            "go to the left glass go to the left glass",
-            "go to the teapot",
-        ])
-        .unwrap();
+    let embeddings = encoder.embed(&["go to the left glass go to the left glass", "go to the teapot"]).unwrap();
     assert!(embeddings.truncated(0), "12 tokens > 10");
     assert!(!embeddings.truncated(1));
-    assert_eq!(
-        embeddings.unknown_tokens(1),
-        1,
-        "teapot is not in the vocabulary"
-    );
+    assert_eq!(embeddings.unknown_tokens(1), 1, "teapot is not in the vocabulary");
 }
 
 #[test]
@@ -257,15 +221,9 @@ fn tiny_bert_honours_cls_pooling_config() {
     );
     let encoder = BertEncoder::from_dir(dir.path()).unwrap();
     let ids = Tensor::new(&[[2u32, 4, 7, 3]], &Device::Cpu).unwrap();
-    let hidden = model
-        .forward(&ids, &ids.zeros_like().unwrap(), None)
-        .unwrap();
+    let hidden = model.forward(&ids, &ids.zeros_like().unwrap(), None).unwrap();
     let expected = unit(hidden.i((0, 0)).unwrap().to_vec1().unwrap());
-    assert_close(
-        encoder.embed(&["go left"]).unwrap().row(0),
-        &expected,
-        "[CLS] vector",
-    );
+    assert_close(encoder.embed(&["go left"]).unwrap().row(0), &expected, "[CLS] vector");
 }
 
 #[test]
@@ -278,10 +236,7 @@ fn pooling_config_with_two_modes_is_rejected() {
         &json!({"pooling_mode_cls_token": true, "pooling_mode_mean_tokens": true}),
     );
     let error = BertEncoder::from_dir(dir.path()).err().unwrap();
-    assert!(
-        matches!(error, TextError::UnsupportedPooling { modes: 2, .. }),
-        "{error}"
-    );
+    assert!(matches!(error, TextError::UnsupportedPooling { modes: 2, .. }), "{error}");
 }
 
 #[test]
@@ -302,9 +257,7 @@ fn unsupported_model_type_is_named_in_the_error() {
     config["model_type"] = json!("roberta");
     write_json(&dir.path().join("config.json"), &config);
     let error = BertEncoder::from_dir(dir.path()).err().unwrap();
-    assert!(
-        matches!(&error, TextError::UnsupportedModel { model_type, .. } if model_type == "roberta")
-    );
+    assert!(matches!(&error, TextError::UnsupportedModel { model_type, .. } if model_type == "roberta"));
     assert!(error.to_string().contains("roberta"));
 }
 
@@ -331,20 +284,8 @@ fn tiny_clip_matches_projected_end_of_text_state() {
     // <|startoftext|> go to the phone <|endoftext|>; candle's own pooling picks the highest id.
     let ids = Tensor::new(&[[9u32, 1, 2, 3, 7, 10]], &Device::Cpu).unwrap();
     let pooled = tower.forward(&ids).unwrap();
-    let expected = unit(
-        projection
-            .forward(&pooled)
-            .unwrap()
-            .i(0)
-            .unwrap()
-            .to_vec1()
-            .unwrap(),
-    );
-    assert_close(
-        encoder.embed(&["go to the phone"]).unwrap().row(0),
-        &expected,
-        "CLIP text",
-    );
+    let expected = unit(projection.forward(&pooled).unwrap().i(0).unwrap().to_vec1().unwrap());
+    assert_close(encoder.embed(&["go to the phone"]).unwrap().row(0), &expected, "CLIP text");
 }
 
 #[test]
@@ -359,9 +300,7 @@ fn tiny_clip_cuts_text_at_its_context_length() {
     let dir = tempfile::tempdir().unwrap();
     write_tiny_clip(dir.path());
     let encoder = ClipTextEncoder::from_dir(dir.path()).unwrap();
-    let embeddings = encoder
-        .embed(&["go to the left go to the left glass", "go"])
-        .unwrap();
+    let embeddings = encoder.embed(&["go to the left go to the left glass", "go"]).unwrap();
     assert!(embeddings.truncated(0), "11 tokens > 8");
     assert!(!embeddings.truncated(1));
     let norm: f32 = embeddings.row(0).iter().map(|x| x * x).sum::<f32>().sqrt();

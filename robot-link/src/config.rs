@@ -93,11 +93,7 @@ impl RosConfig {
         let domain_id = match variable("ROS_DOMAIN_ID").map(|v| v.trim().to_owned()) {
             None => 0,
             Some(text) if text.is_empty() => 0,
-            Some(text) => text
-                .parse::<u16>()
-                .ok()
-                .filter(|id| *id <= 232)
-                .ok_or(ConfigError::DomainId(text))?,
+            Some(text) => text.parse::<u16>().ok().filter(|id| *id <= 232).ok_or(ConfigError::DomainId(text))?,
         };
         Ok(Self { domain_id, network: NetworkScope::from_environment(variable)?, ..Self::default() })
     }

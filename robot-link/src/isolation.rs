@@ -88,8 +88,7 @@ pub fn private_network() -> Option<PrivateNetwork> {
 }
 
 /// Loopback up, multicast on, multicast routed to it.
-const LOOPBACK_SETUP: &str =
-    "ip link set lo up && ip link set lo multicast on && ip route replace 224.0.0.0/4 dev lo";
+const LOOPBACK_SETUP: &str = "ip link set lo up && ip link set lo multicast on && ip route replace 224.0.0.0/4 dev lo";
 
 #[cfg(test)]
 mod tests {

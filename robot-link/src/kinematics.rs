@@ -13,11 +13,9 @@ pub const JOINT_COUNT: usize = 7;
 pub type JointVector = [f64; JOINT_COUNT];
 
 /// Lower joint position limits (rad), from Franka's documentation.
-pub const JOINT_POSITION_MIN: JointVector =
-    [-2.8973, -1.7628, -2.8973, -3.0718, -2.8973, -0.0175, -2.8973];
+pub const JOINT_POSITION_MIN: JointVector = [-2.8973, -1.7628, -2.8973, -3.0718, -2.8973, -0.0175, -2.8973];
 /// Upper joint position limits (rad), from Franka's documentation.
-pub const JOINT_POSITION_MAX: JointVector =
-    [2.8973, 1.7628, 2.8973, -0.0698, 2.8973, 3.7525, 2.8973];
+pub const JOINT_POSITION_MAX: JointVector = [2.8973, 1.7628, 2.8973, -0.0698, 2.8973, 3.7525, 2.8973];
 /// Joint velocity limits (rad/s).
 pub const JOINT_VELOCITY_MAX: JointVector = [2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61];
 /// MoveIt's conservative joint acceleration limits (rad/s²).
@@ -159,12 +157,7 @@ impl PandaKinematics {
     /// Joint positions that put the flange at `target`, starting the search at `seed`.
     ///
     /// `index` only labels the error.
-    pub fn inverse(
-        &self,
-        target: &Isometry3<f64>,
-        seed: &JointVector,
-        index: usize,
-    ) -> Result<JointVector, IkError> {
+    pub fn inverse(&self, target: &Isometry3<f64>, seed: &JointVector, index: usize) -> Result<JointVector, IkError> {
         let settings = &self.settings;
         let mut joints = clamp_to_limits(seed);
         let mut best = (f64::INFINITY, joints, 0.0, 0.0);
@@ -172,15 +165,12 @@ impl PandaKinematics {
             let current = self.forward(&joints);
             let position_error = target.translation.vector - current.translation.vector;
             let orientation_error = (target.rotation * current.rotation.inverse()).scaled_axis();
-            let (position_norm, orientation_norm) =
-                (position_error.norm(), orientation_error.norm());
+            let (position_norm, orientation_norm) = (position_error.norm(), orientation_error.norm());
             let score = position_norm + 0.1 * orientation_norm;
             if score < best.0 {
                 best = (score, joints, position_norm, orientation_norm);
             }
-            if position_norm < settings.position_tolerance
-                && orientation_norm < settings.orientation_tolerance
-            {
+            if position_norm < settings.position_tolerance && orientation_norm < settings.orientation_tolerance {
                 return Ok(joints);
             }
             let mut error = Matrix6x1::<f64>::zeros();
@@ -189,8 +179,7 @@ impl PandaKinematics {
             let jacobian = self.jacobian(&joints);
             // Damping fades out near the solution so that convergence ends quadratically.
             let damping = settings.damping * (score / 0.01).min(1.0);
-            let system: Matrix6<f64> =
-                jacobian * jacobian.transpose() + Matrix6::identity() * damping * damping;
+            let system: Matrix6<f64> = jacobian * jacobian.transpose() + Matrix6::identity() * damping * damping;
             let Some(solved) = system.cholesky().map(|c| c.solve(&error)) else {
                 break;
             };
@@ -322,9 +311,8 @@ mod tests {
         for column in 0..JOINT_COUNT {
             let mut moved = joints;
             moved[column] += h;
-            let delta = (kinematics.forward(&moved).translation.vector
-                - kinematics.forward(&joints).translation.vector)
-                / h;
+            let delta =
+                (kinematics.forward(&moved).translation.vector - kinematics.forward(&joints).translation.vector) / h;
             let analytic = jacobian.fixed_view::<3, 1>(0, column);
             assert!((delta - analytic).norm() < 1e-5, "column {column}: {delta:?} vs {analytic:?}");
         }
@@ -333,8 +321,7 @@ mod tests {
     #[test]
     fn unreachable_target_reports_position_residual() {
         let kinematics = PandaKinematics::default();
-        let target =
-            Isometry3::from_parts(Translation3::new(1.5, 0.0, 0.3), PandaKinematics::gripper_down());
+        let target = Isometry3::from_parts(Translation3::new(1.5, 0.0, 0.3), PandaKinematics::gripper_down());
         match kinematics.inverse(&target, &READY_POSE, 4) {
             Err(IkError::Unreachable { index: 4, position_error_mm, .. }) => {
                 assert!(position_error_mm > 100.0, "residual {position_error_mm} mm")

@@ -7,16 +7,15 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use futures::StreamExt;
-use ros2_client::{Node, Publisher, ServiceMapping, Subscription, action::ActionClient};
 use ros2_client::action_msgs::GoalStatusEnum;
+use ros2_client::{Node, Publisher, ServiceMapping, Subscription, action::ActionClient};
 use tokio::sync::{mpsc, watch};
 
 use crate::config::{JOINT_STATES_TOPIC, ORIGINAL_PATH_TOPIC, RESHAPED_PATH_TOPIC, RosConfig};
 use crate::error::LinkError;
 use crate::kinematics::{JointVector, PandaKinematics};
 use crate::messages::{
-    self, FollowJointTrajectoryFeedback, FollowJointTrajectoryGoal, FollowJointTrajectoryResult,
-    TrajectoryErrorCode,
+    self, FollowJointTrajectoryFeedback, FollowJointTrajectoryGoal, FollowJointTrajectoryResult, TrajectoryErrorCode,
 };
 use crate::ros;
 use crate::timing::JointTrajectory;
@@ -168,8 +167,15 @@ impl Default for LinkTimeouts {
 }
 
 enum Request {
-    Execute { trajectory: JointTrajectory, events: mpsc::UnboundedSender<ExecutionEvent>, cancel: watch::Receiver<bool> },
-    Preview { original: Vec<[f64; 3]>, reshaped: Vec<[f64; 3]> },
+    Execute {
+        trajectory: JointTrajectory,
+        events: mpsc::UnboundedSender<ExecutionEvent>,
+        cancel: watch::Receiver<bool>,
+    },
+    Preview {
+        original: Vec<[f64; 3]>,
+        reshaped: Vec<[f64; 3]>,
+    },
 }
 
 /// The ROS 2 implementation of [`RobotLink`].
@@ -303,11 +309,17 @@ impl LinkThread {
             )
             .map_err(dds)?;
         let joint_topic = node
-            .create_topic(&ros::name(&config.namespace, JOINT_STATES_TOPIC)?, ros::joint_state_type(), &ros::topic_qos())
+            .create_topic(
+                &ros::name(&config.namespace, JOINT_STATES_TOPIC)?,
+                ros::joint_state_type(),
+                &ros::topic_qos(),
+            )
             .map_err(dds)?;
         let subscription = node.create_subscription(&joint_topic, None).map_err(dds)?;
         let mut preview = |topic: &str| -> Result<Publisher<messages::Path>, LinkError> {
-            let topic = node.create_topic(&ros::name(&config.namespace, topic)?, ros::path_type(), &ros::preview_qos()).map_err(dds)?;
+            let topic = node
+                .create_topic(&ros::name(&config.namespace, topic)?, ros::path_type(), &ros::preview_qos())
+                .map_err(dds)?;
             node.create_publisher(&topic, None).map_err(dds)
         };
         let original_path = preview(ORIGINAL_PATH_TOPIC)?;

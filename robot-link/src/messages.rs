@@ -17,13 +17,8 @@ pub struct Time {
 impl Time {
     /// Wall-clock time now.
     pub fn now() -> Self {
-        let since_epoch = std::time::SystemTime::now()
-            .duration_since(std::time::UNIX_EPOCH)
-            .unwrap_or_default();
-        Self {
-            sec: i32::try_from(since_epoch.as_secs()).unwrap_or(i32::MAX),
-            nanosec: since_epoch.subsec_nanos(),
-        }
+        let since_epoch = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).unwrap_or_default();
+        Self { sec: i32::try_from(since_epoch.as_secs()).unwrap_or(i32::MAX), nanosec: since_epoch.subsec_nanos() }
     }
 }
 

@@ -11,8 +11,8 @@ use ros2_client::{
 };
 
 use crate::config::{BASE_FRAME, RosConfig};
-use crate::kinematics::{JOINT_COUNT, JointVector};
 use crate::error::LinkError;
+use crate::kinematics::{JOINT_COUNT, JointVector};
 use crate::messages;
 use crate::timing::{JointTrajectory, TrajectoryPoint};
 
@@ -44,8 +44,8 @@ pub(crate) fn create_node(config: &RosConfig, node_name: &str) -> Result<Node, L
         builder = builder.with_only_networks(networks);
     }
     let participant = builder.build().map_err(|error| LinkError::Dds(format!("{error:?}")))?;
-    let context = Context::from_domain_participant(participant)
-        .map_err(|error| LinkError::Dds(format!("{error:?}")))?;
+    let context =
+        Context::from_domain_participant(participant).map_err(|error| LinkError::Dds(format!("{error:?}")))?;
     let node_name = NodeName::new(&config.namespace, node_name).map_err(|error| LinkError::InvalidName {
         name: format!("{}/{node_name}", config.namespace),
         reason: format!("{error:?}"),
@@ -62,21 +62,15 @@ pub(crate) fn topic_qos() -> QosProfile {
 
 /// Latched preview QoS: reliable, transient local, keep last 1 (late RViz users see the path).
 pub(crate) fn preview_qos() -> QosProfile {
-    QosProfile::publisher_default()
-        .durability(Durability::TransientLocal)
-        .history(History::KeepLast { depth: 1 })
+    QosProfile::publisher_default().durability(Durability::TransientLocal).history(History::KeepLast { depth: 1 })
 }
 
 fn service_qos() -> QosProfile {
-    QosProfile::publisher_default()
-        .durability(Durability::Volatile)
-        .history(History::KeepLast { depth: 10 })
+    QosProfile::publisher_default().durability(Durability::Volatile).history(History::KeepLast { depth: 10 })
 }
 
 fn status_qos() -> QosProfile {
-    QosProfile::publisher_default()
-        .durability(Durability::TransientLocal)
-        .history(History::KeepLast { depth: 1 })
+    QosProfile::publisher_default().durability(Durability::TransientLocal).history(History::KeepLast { depth: 1 })
 }
 
 pub(crate) fn action_client_qos() -> ActionClientQosPolicies {
@@ -157,7 +151,11 @@ pub(crate) fn trajectory_message(trajectory: &JointTrajectory, joint_names: &[St
 }
 
 /// A trajectory point message holding only positions (for feedback).
-pub(crate) fn point_message(positions: &JointVector, velocities: &JointVector, time: f64) -> messages::JointTrajectoryPoint {
+pub(crate) fn point_message(
+    positions: &JointVector,
+    velocities: &JointVector,
+    time: f64,
+) -> messages::JointTrajectoryPoint {
     messages::JointTrajectoryPoint {
         positions: positions.to_vec(),
         velocities: velocities.to_vec(),

@@ -7,8 +7,8 @@
 use nalgebra::UnitQuaternion;
 
 use crate::kinematics::{
-    CARTESIAN_SPEED_MAX, IkError, JOINT_ACCELERATION_MAX, JOINT_COUNT, JOINT_POSITION_MAX,
-    JOINT_POSITION_MIN, JOINT_VELOCITY_MAX, JointVector, PandaKinematics,
+    CARTESIAN_SPEED_MAX, IkError, JOINT_ACCELERATION_MAX, JOINT_COUNT, JOINT_POSITION_MAX, JOINT_POSITION_MIN,
+    JOINT_VELOCITY_MAX, JointVector, PandaKinematics,
 };
 use crate::timing::{JointTrajectory, TimeParameterisation, TimingError};
 
@@ -277,9 +277,8 @@ impl SafetyEnvelope {
     fn check_workspace(&self, path: &[[f64; 3]], violations: &mut Vec<Violation>) {
         let area = &self.workspace;
         let inside = |value: f64, range: [f64; 2]| value >= range[0] && value <= range[1];
-        let off_table: Vec<usize> = (0..path.len())
-            .filter(|&i| !(inside(path[i][0], area.x) && inside(path[i][1], area.y)))
-            .collect();
+        let off_table: Vec<usize> =
+            (0..path.len()).filter(|&i| !(inside(path[i][0], area.x) && inside(path[i][1], area.y))).collect();
         if let Some(&first_index) = off_table.first() {
             violations.push(Violation::OutsideTableArea {
                 count: off_table.len(),
@@ -328,9 +327,7 @@ impl SafetyEnvelope {
             return;
         };
         if let Some(joint) = (0..JOINT_COUNT)
-            .max_by(|&a, &b| {
-                (first.positions[a] - robot[a]).abs().total_cmp(&(first.positions[b] - robot[b]).abs())
-            })
+            .max_by(|&a, &b| (first.positions[a] - robot[a]).abs().total_cmp(&(first.positions[b] - robot[b]).abs()))
             .filter(|&j| (first.positions[j] - robot[j]).abs() > self.stale_tolerance)
         {
             violations.push(Violation::RobotMoved {
@@ -362,9 +359,11 @@ fn check_trajectory_limits(trajectory: &JointTrajectory, violations: &mut Vec<Vi
                 .map(|p| (value(p), p.time_from_start))
                 .max_by(|a, b| a.0.abs().total_cmp(&b.0.abs()))
         };
-        if let Some(point) = trajectory.points.iter().find(|p| {
-            p.positions[j] < JOINT_POSITION_MIN[j] || p.positions[j] > JOINT_POSITION_MAX[j]
-        }) {
+        if let Some(point) = trajectory
+            .points
+            .iter()
+            .find(|p| p.positions[j] < JOINT_POSITION_MIN[j] || p.positions[j] > JOINT_POSITION_MAX[j])
+        {
             violations.push(Violation::JointLimit {
                 joint: j + 1,
                 value: point.positions[j],

@@ -20,10 +20,10 @@ use ros2_client::{Publisher, ServiceMapping};
 use tokio::sync::{mpsc, oneshot, watch};
 
 use crate::config::{JOINT_STATES_TOPIC, RosConfig};
+use crate::error::LinkError;
 use crate::kinematics::{
     JOINT_COUNT, JOINT_POSITION_MAX, JOINT_POSITION_MIN, JOINT_VELOCITY_MAX, JointVector, PandaKinematics, READY_POSE,
 };
-use crate::error::LinkError;
 use crate::messages::{
     self, FollowJointTrajectoryFeedback, FollowJointTrajectoryGoal, FollowJointTrajectoryResult, TrajectoryErrorCode,
 };

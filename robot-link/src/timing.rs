@@ -7,8 +7,7 @@
 //! margin), then sampled at a fixed period into [`JointTrajectory`] points.
 
 use crate::kinematics::{
-    CARTESIAN_SPEED_MAX, JOINT_ACCELERATION_MAX, JOINT_COUNT, JOINT_VELOCITY_MAX, JointVector,
-    PandaKinematics,
+    CARTESIAN_SPEED_MAX, JOINT_ACCELERATION_MAX, JOINT_COUNT, JOINT_VELOCITY_MAX, JointVector, PandaKinematics,
 };
 
 /// One timed state of a joint trajectory.
@@ -74,16 +73,10 @@ impl JointTrajectory {
 }
 
 /// Position, velocity and acceleration at `t` of the quintic through two (p, v, a) states.
-fn quintic_hermite(
-    (p0, v0, a0): (f64, f64, f64),
-    (p1, v1, a1): (f64, f64, f64),
-    span: f64,
-    t: f64,
-) -> (f64, f64, f64) {
+fn quintic_hermite((p0, v0, a0): (f64, f64, f64), (p1, v1, a1): (f64, f64, f64), span: f64, t: f64) -> (f64, f64, f64) {
     let (t2, t3) = (span * span, span * span * span);
     let c3 = (20.0 * (p1 - p0) - (8.0 * v1 + 12.0 * v0) * span - (3.0 * a0 - a1) * t2) / (2.0 * t3);
-    let c4 = (30.0 * (p0 - p1) + (14.0 * v1 + 16.0 * v0) * span + (3.0 * a0 - 2.0 * a1) * t2)
-        / (2.0 * t3 * span);
+    let c4 = (30.0 * (p0 - p1) + (14.0 * v1 + 16.0 * v0) * span + (3.0 * a0 - 2.0 * a1) * t2) / (2.0 * t3 * span);
     let c5 = (12.0 * (p1 - p0) - 6.0 * (v1 + v0) * span - (a0 - a1) * t2) / (2.0 * t3 * t2);
     let c2 = a0 / 2.0;
     let position = p0 + t * (v0 + t * (c2 + t * (c3 + t * (c4 + t * c5))));
@@ -134,11 +127,7 @@ const CHECK_SAMPLES: usize = 1000;
 impl TimeParameterisation {
     /// Timed trajectory from `start` (the robot's current joints, at rest) through `waypoints`,
     /// ending at rest with zero acceleration at the last waypoint.
-    pub fn parameterise(
-        &self,
-        start: &JointVector,
-        waypoints: &[JointVector],
-    ) -> Result<JointTrajectory, TimingError> {
+    pub fn parameterise(&self, start: &JointVector, waypoints: &[JointVector]) -> Result<JointTrajectory, TimingError> {
         if !(self.speed_scale > 0.0 && self.speed_scale <= 1.0) {
             return Err(TimingError::InvalidSpeedScale(self.speed_scale));
         }
@@ -154,9 +143,12 @@ impl TimeParameterisation {
         let (duration, ramp) = RAMP_FRACTIONS
             .iter()
             .map(|&ramp| (spline.minimum_duration(&kinematics, &Profile::new(ramp), margin), ramp))
-            .fold((f64::INFINITY, RAMP_FRACTIONS[0]), |best, candidate| {
-                if candidate.0 < best.0 { candidate } else { best }
-            });
+            .fold(
+                (f64::INFINITY, RAMP_FRACTIONS[0]),
+                |best, candidate| {
+                    if candidate.0 < best.0 { candidate } else { best }
+                },
+            );
         let duration = duration / self.speed_scale;
         let profile = Profile::new(ramp);
         let steps = (duration / self.sample_period).ceil().max(1.0) as usize;
@@ -185,7 +177,11 @@ impl Profile {
     fn at(&self, tau: f64) -> (f64, f64, f64) {
         let (rho, v) = (self.ramp, self.cruise);
         let ramp_up = |x: f64| {
-            (v * rho * (x.powi(3) - x.powi(4) / 2.0), v * (3.0 * x * x - 2.0 * x.powi(3)), v / rho * 6.0 * x * (1.0 - x))
+            (
+                v * rho * (x.powi(3) - x.powi(4) / 2.0),
+                v * (3.0 * x * x - 2.0 * x.powi(3)),
+                v / rho * 6.0 * x * (1.0 - x),
+            )
         };
         let tau = tau.clamp(0.0, 1.0);
         if tau < rho {
@@ -244,8 +240,7 @@ impl PathSpline {
         let mut ddq = [0.0; JOINT_COUNT];
         for j in 0..JOINT_COUNT {
             q[j] = a * y0[j] + b * y1[j] + ((a.powi(3) - a) * m0[j] + (b.powi(3) - b) * m1[j]) * h * h / 6.0;
-            dq[j] = (y1[j] - y0[j]) / h - (3.0 * a * a - 1.0) / 6.0 * h * m0[j]
-                + (3.0 * b * b - 1.0) / 6.0 * h * m1[j];
+            dq[j] = (y1[j] - y0[j]) / h - (3.0 * a * a - 1.0) / 6.0 * h * m0[j] + (3.0 * b * b - 1.0) / 6.0 * h * m1[j];
             ddq[j] = a * m0[j] + b * m1[j];
         }
         (q, dq, ddq)
@@ -377,9 +372,12 @@ mod tests {
         let peak = trajectory
             .points
             .iter()
-            .flat_map(|p| (0..JOINT_COUNT).map(move |j| {
-                (p.velocities[j].abs() / JOINT_VELOCITY_MAX[j]).max(p.accelerations[j].abs() / JOINT_ACCELERATION_MAX[j])
-            }))
+            .flat_map(|p| {
+                (0..JOINT_COUNT).map(move |j| {
+                    (p.velocities[j].abs() / JOINT_VELOCITY_MAX[j])
+                        .max(p.accelerations[j].abs() / JOINT_ACCELERATION_MAX[j])
+                })
+            })
             .fold(0.0, f64::max);
         assert!(peak > 0.8, "peak limit use {peak}");
     }
@@ -387,9 +385,8 @@ mod tests {
     #[test]
     fn half_speed_scale_doubles_the_duration() {
         let full = TimeParameterisation::default().parameterise(&READY_POSE, &path()).unwrap();
-        let half = TimeParameterisation { speed_scale: 0.5, ..Default::default() }
-            .parameterise(&READY_POSE, &path())
-            .unwrap();
+        let half =
+            TimeParameterisation { speed_scale: 0.5, ..Default::default() }.parameterise(&READY_POSE, &path()).unwrap();
         assert!((half.duration() - 2.0 * full.duration()).abs() < 1e-9);
     }
 

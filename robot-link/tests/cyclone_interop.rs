@@ -51,9 +51,11 @@ fn cyclone_dds_peer_decodes_joint_states_and_path_previews() {
     let decoded: serde_json::Value = serde_json::from_str(stdout.trim()).expect("peer prints JSON");
 
     let joint_state = &decoded["joint_state"];
-    let names: Vec<&str> = joint_state["name"].as_array().expect("names").iter().map(|n| n.as_str().expect("name")).collect();
+    let names: Vec<&str> =
+        joint_state["name"].as_array().expect("names").iter().map(|n| n.as_str().expect("name")).collect();
     assert_eq!(names, (1..=7).map(|i| format!("panda_joint{i}")).collect::<Vec<_>>());
-    let positions: Vec<f64> = joint_state["position"].as_array().expect("positions").iter().map(|p| p.as_f64().expect("f64")).collect();
+    let positions: Vec<f64> =
+        joint_state["position"].as_array().expect("positions").iter().map(|p| p.as_f64().expect("f64")).collect();
     assert_eq!(positions, READY_POSE.to_vec());
     assert_eq!(joint_state["velocity"].as_array().map(Vec::len), Some(7));
     assert!(joint_state["stamp_sec"].as_i64().expect("stamp") > 1_600_000_000, "stamp is wall time");

@@ -6,9 +6,9 @@ use std::time::{Duration, Instant};
 
 use robot_link::kinematics::READY_POSE;
 use robot_link::{
-    ExecutionEvent, JointTrajectory, JointVector, LinkError, LinkTimeouts, Outcome, PandaKinematics,
-    RobotLink, RosConfig, RosLink, SimPanda, SimPandaConfig, TimeParameterisation, TrajectoryErrorCode,
-    isolation, plan_cartesian_path,
+    ExecutionEvent, JointTrajectory, JointVector, LinkError, LinkTimeouts, Outcome, PandaKinematics, RobotLink,
+    RosConfig, RosLink, SimPanda, SimPandaConfig, TimeParameterisation, TrajectoryErrorCode, isolation,
+    plan_cartesian_path,
 };
 
 /// Time for the two participants to discover each other and the first joint state to arrive.
@@ -28,9 +28,7 @@ fn runtime() -> tokio::runtime::Runtime {
 
 /// A straight line across the table at constant height, 50 waypoints, planned from `start`.
 fn line_across_table(start: &JointVector) -> (Vec<[f64; 3]>, JointTrajectory) {
-    let path: Vec<[f64; 3]> = (0..50)
-        .map(|i| [0.45, -0.25 + 0.5 * i as f64 / 49.0, 0.25])
-        .collect();
+    let path: Vec<[f64; 3]> = (0..50).map(|i| [0.45, -0.25 + 0.5 * i as f64 / 49.0, 0.25]).collect();
     let trajectory = plan_cartesian_path(
         &PandaKinematics::default(),
         &TimeParameterisation::default(),

@@ -30,11 +30,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let defaults = TranscriberOptions::default();
     let windowed = TranscriberOptions { window: defaults.window, ..plain.clone() };
-    configurations.push(("default window + command prompt".into(), TranscriberOptions { command_prompt: true, ..windowed.clone() }));
-    configurations.push(("default window + scene prompt".into(), TranscriberOptions { scene_prompt: true, ..windowed.clone() }));
-    configurations.push(("default window + snapping".into(), TranscriberOptions { snap_to_scene: true, ..windowed.clone() }));
-    configurations.push(("default window + verb correction".into(), TranscriberOptions { correct_verbs: true, ..windowed.clone() }));
-    configurations.push(("defaults, no temperature fallback".into(), TranscriberOptions { temperature_fallback: false, ..defaults.clone() }));
+    configurations.push((
+        "default window + command prompt".into(),
+        TranscriberOptions { command_prompt: true, ..windowed.clone() },
+    ));
+    configurations
+        .push(("default window + scene prompt".into(), TranscriberOptions { scene_prompt: true, ..windowed.clone() }));
+    configurations
+        .push(("default window + snapping".into(), TranscriberOptions { snap_to_scene: true, ..windowed.clone() }));
+    configurations.push((
+        "default window + verb correction".into(),
+        TranscriberOptions { correct_verbs: true, ..windowed.clone() },
+    ));
+    configurations.push((
+        "defaults, no temperature fallback".into(),
+        TranscriberOptions { temperature_fallback: false, ..defaults.clone() },
+    ));
     for beam_size in [2, 3, 5] {
         configurations.push((
             format!("defaults, beam search {beam_size}"),
@@ -53,8 +64,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             evaluation.mean_timing_ms
         );
         if show_clips {
-            for clip in evaluation.clips.iter().filter(|clip| clip.word_errors > 0 || clip.found_target != clip.expected_target) {
-                println!("    {}: {:?} heard {:?} → {:?} ({:?})", clip.file.display(), clip.reference, clip.heard, clip.text, clip.found_target);
+            for clip in
+                evaluation.clips.iter().filter(|clip| clip.word_errors > 0 || clip.found_target != clip.expected_target)
+            {
+                println!(
+                    "    {}: {:?} heard {:?} → {:?} ({:?})",
+                    clip.file.display(),
+                    clip.reference,
+                    clip.heard,
+                    clip.text,
+                    clip.found_target
+                );
             }
         }
     }

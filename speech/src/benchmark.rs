@@ -65,11 +65,7 @@ fn summarise(latencies_ms: &[f64], audio_seconds: f64) -> LatencySummary {
     let mut sorted = latencies_ms.to_vec();
     sorted.sort_by(f64::total_cmp);
     let quantile = |fraction: f64| {
-        if sorted.is_empty() {
-            0.0
-        } else {
-            sorted[((sorted.len() - 1) as f64 * fraction).round() as usize]
-        }
+        if sorted.is_empty() { 0.0 } else { sorted[((sorted.len() - 1) as f64 * fraction).round() as usize] }
     };
     let total: f64 = sorted.iter().sum();
     LatencySummary {

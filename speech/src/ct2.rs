@@ -64,10 +64,7 @@ impl Cursor<'_> {
     fn take(&mut self, count: usize, what: &str) -> Result<std::ops::Range<usize>, SpeechError> {
         let end = self.position.checked_add(count).filter(|&end| end <= self.bytes.len());
         let Some(end) = end else {
-            return Err(invalid(
-                self.path,
-                format!("file ends at byte {} while reading {what}", self.bytes.len()),
-            ));
+            return Err(invalid(self.path, format!("file ends at byte {} while reading {what}", self.bytes.len())));
         };
         let range = self.position..end;
         self.position = end;
@@ -101,8 +98,7 @@ impl Cursor<'_> {
         let range = self.take(length, what)?;
         let raw = &self.bytes[range];
         let raw = raw.strip_suffix(&[0]).unwrap_or(raw);
-        String::from_utf8(raw.to_vec())
-            .map_err(|_| invalid(self.path, format!("{what} is not UTF-8")))
+        String::from_utf8(raw.to_vec()).map_err(|_| invalid(self.path, format!("{what} is not UTF-8")))
     }
 }
 
@@ -130,8 +126,7 @@ impl Ct2Model {
         }
         let _revision = cursor.i32("spec revision")?;
         let count = cursor.i32("variable count")?;
-        let count = usize::try_from(count)
-            .map_err(|_| invalid(path, format!("negative variable count {count}")))?;
+        let count = usize::try_from(count).map_err(|_| invalid(path, format!("negative variable count {count}")))?;
         let mut variables = HashMap::with_capacity(count);
         for _ in 0..count {
             let name = cursor.string("variable name")?;
@@ -146,10 +141,7 @@ impl Ct2Model {
             let byte_count = cursor.u32(&name)? as usize;
             let elements: usize = dims.iter().product();
             if elements * dtype.size() != byte_count {
-                return Err(invalid(
-                    path,
-                    format!("{name} has {byte_count} bytes for shape {dims:?} of {dtype:?}"),
-                ));
+                return Err(invalid(path, format!("{name} has {byte_count} bytes for shape {dims:?} of {dtype:?}")));
             }
             let data = cursor.take(byte_count, &name)?;
             variables.insert(name, Ct2Variable { dims, dtype, data });
@@ -167,9 +159,7 @@ impl Ct2Model {
 
     /// The variable `name`, or an error naming it.
     pub fn variable(&self, name: &str) -> Result<&Ct2Variable, SpeechError> {
-        self.variables
-            .get(name)
-            .ok_or_else(|| invalid(&self.path, format!("variable {name} is missing")))
+        self.variables.get(name).ok_or_else(|| invalid(&self.path, format!("variable {name} is missing")))
     }
 
     /// Whether a variable called `name` exists.
@@ -189,9 +179,7 @@ impl Ct2Model {
         let value = match (variable.dtype, bytes.len()) {
             (Ct2Dtype::I8, 1) => i64::from(bytes[0] as i8),
             (Ct2Dtype::I16, 2) => i64::from(i16::from_le_bytes([bytes[0], bytes[1]])),
-            (Ct2Dtype::I32, 4) => {
-                i64::from(i32::from_le_bytes([bytes[0], bytes[1], bytes[2], bytes[3]]))
-            }
+            (Ct2Dtype::I32, 4) => i64::from(i32::from_le_bytes([bytes[0], bytes[1], bytes[2], bytes[3]])),
             _ => {
                 return Err(invalid(
                     &self.path,

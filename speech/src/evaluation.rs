@@ -5,9 +5,9 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use crate::SpeechError;
 use crate::scene::{edit_distance, words};
 use crate::transcriber::{Transcriber, TranscriberOptions};
-use crate::SpeechError;
 
 /// A scene of the recordings set: its name and object labels.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
@@ -57,20 +57,25 @@ impl RecordingSet {
     pub fn load(directory: &Path) -> Result<Self, SpeechError> {
         let path = directory.join("manifest.toml");
         let text = std::fs::read_to_string(&path).map_err(|source| SpeechError::io(&path, source))?;
-        let mut set: RecordingSet =
-            toml::from_str(&text).map_err(|error| SpeechError::Manifest { path: path.clone(), detail: error.to_string() })?;
+        let mut set: RecordingSet = toml::from_str(&text)
+            .map_err(|error| SpeechError::Manifest { path: path.clone(), detail: error.to_string() })?;
         set.directory = directory.to_path_buf();
         for clip in &set.clips {
-            let scene = set.scenes.iter().find(|scene| scene.name == clip.scene).ok_or_else(|| SpeechError::Manifest {
-                path: path.clone(),
-                detail: format!("clip {} names unknown scene {:?}", clip.file.display(), clip.scene),
-            })?;
+            let scene =
+                set.scenes.iter().find(|scene| scene.name == clip.scene).ok_or_else(|| SpeechError::Manifest {
+                    path: path.clone(),
+                    detail: format!("clip {} names unknown scene {:?}", clip.file.display(), clip.scene),
+                })?;
             if let Some(target) = &clip.target
                 && !scene.objects.contains(target)
             {
                 return Err(SpeechError::Manifest {
                     path: path.clone(),
-                    detail: format!("clip {} targets {target:?}, not an object of {:?}", clip.file.display(), scene.name),
+                    detail: format!(
+                        "clip {} targets {target:?}, not an object of {:?}",
+                        clip.file.display(),
+                        scene.name
+                    ),
                 });
             }
         }

@@ -171,9 +171,7 @@ pub fn inspect_ggml(path: &Path) -> Result<GgmlHeader, SpeechError> {
     let invalid = |detail: String| SpeechError::InvalidGgml { path: path.to_path_buf(), detail };
     let read_i32 = |reader: &mut std::io::BufReader<std::fs::File>, what: &str| -> Result<i32, SpeechError> {
         let mut buffer = [0u8; 4];
-        reader
-            .read_exact(&mut buffer)
-            .map_err(|_| invalid(format!("the file ends inside the {what}")))?;
+        reader.read_exact(&mut buffer).map_err(|_| invalid(format!("the file ends inside the {what}")))?;
         Ok(i32::from_le_bytes(buffer))
     };
     let mut fields = [0i32; 11];
@@ -221,11 +219,7 @@ pub fn inspect_ggml(path: &Path) -> Result<GgmlHeader, SpeechError> {
 
 fn skip(reader: &mut impl Read, count: u64) -> std::io::Result<()> {
     let copied = std::io::copy(&mut reader.take(count), &mut std::io::sink())?;
-    if copied == count {
-        Ok(())
-    } else {
-        Err(std::io::ErrorKind::UnexpectedEof.into())
-    }
+    if copied == count { Ok(()) } else { Err(std::io::ErrorKind::UnexpectedEof.into()) }
 }
 
 /// GPT-2's byte-to-character table, reversed: maps each printable stand-in character of a
@@ -260,20 +254,16 @@ fn read_vocabulary(path: &Path) -> Result<Vec<Vec<u8>>, SpeechError> {
         if token.starts_with("<|") && token.ends_with("|>") {
             return Ok(tokens);
         }
-        let bytes = token
-            .chars()
-            .map(|character| table.get(&character).copied())
-            .collect::<Option<Vec<u8>>>()
-            .ok_or_else(|| SpeechError::InvalidCt2 {
-                path: path.to_path_buf(),
-                detail: format!("line {} ({token:?}) is not a byte-level BPE token", line_number + 1),
-            })?;
+        let bytes =
+            token.chars().map(|character| table.get(&character).copied()).collect::<Option<Vec<u8>>>().ok_or_else(
+                || SpeechError::InvalidCt2 {
+                    path: path.to_path_buf(),
+                    detail: format!("line {} ({token:?}) is not a byte-level BPE token", line_number + 1),
+                },
+            )?;
         tokens.push(bytes);
     }
-    Err(SpeechError::InvalidCt2 {
-        path: path.to_path_buf(),
-        detail: "no <|endoftext|> token found".into(),
-    })
+    Err(SpeechError::InvalidCt2 { path: path.to_path_buf(), detail: "no <|endoftext|> token found".into() })
 }
 
 /// How a GGML tensor is stored.
@@ -310,13 +300,7 @@ impl TensorPlan {
 }
 
 /// Plans a linear layer `ggml` from CTranslate2 `ct2` (rows `rows`, or all), with or without bias.
-fn linear(
-    plan: &mut Vec<TensorPlan>,
-    ggml: &str,
-    ct2: &str,
-    rows: Option<std::ops::Range<usize>>,
-    with_bias: bool,
-) {
+fn linear(plan: &mut Vec<TensorPlan>, ggml: &str, ct2: &str, rows: Option<std::ops::Range<usize>>, with_bias: bool) {
     let mut weight = TensorPlan::new(format!("{ggml}.weight"), format!("{ct2}/weight"), Storage::Matrix);
     let mut bias = TensorPlan::new(format!("{ggml}.bias"), format!("{ct2}/bias"), Storage::Vector);
     if let Some(rows) = rows {
@@ -367,14 +351,14 @@ fn self_attention(plan: &mut Vec<TensorPlan>, ggml: &str, ct2: &str, state: usiz
 fn tensor_plan(encoder_layers: usize, decoder_layers: usize, state: usize) -> Vec<TensorPlan> {
     let mut plan = Vec::new();
     for conv in ["conv1", "conv2"] {
-        plan.push(TensorPlan::new(format!("encoder.{conv}.weight"), format!("encoder/{conv}/weight"), Storage::Convolution));
+        plan.push(TensorPlan::new(
+            format!("encoder.{conv}.weight"),
+            format!("encoder/{conv}/weight"),
+            Storage::Convolution,
+        ));
         plan.push(TensorPlan::new(format!("encoder.{conv}.bias"), format!("encoder/{conv}/bias"), Storage::ConvBias));
     }
-    plan.push(TensorPlan::new(
-        "encoder.positional_embedding",
-        "encoder/position_encodings/encodings",
-        Storage::Vector,
-    ));
+    plan.push(TensorPlan::new("encoder.positional_embedding", "encoder/position_encodings/encodings", Storage::Vector));
     for layer in 0..encoder_layers {
         let ggml = format!("encoder.blocks.{layer}");
         let ct2 = format!("encoder/layer_{layer}");
@@ -384,11 +368,7 @@ fn tensor_plan(encoder_layers: usize, decoder_layers: usize, state: usize) -> Ve
     layer_norm(&mut plan, "encoder.ln_post", "encoder/layer_norm");
 
     plan.push(TensorPlan::new("decoder.token_embedding.weight", "decoder/embeddings/weight", Storage::Matrix));
-    plan.push(TensorPlan::new(
-        "decoder.positional_embedding",
-        "decoder/position_encodings/encodings",
-        Storage::Vector,
-    ));
+    plan.push(TensorPlan::new("decoder.positional_embedding", "decoder/position_encodings/encodings", Storage::Vector));
     for layer in 0..decoder_layers {
         let ggml = format!("decoder.blocks.{layer}");
         let ct2 = format!("decoder/layer_{layer}");
@@ -515,7 +495,11 @@ pub fn convert_ct2_to_ggml(model_dir: &Path, output: &Path, format: MatrixFormat
     let audio_positions = model.variable("encoder/position_encodings/encodings")?;
     let text_positions = model.variable("decoder/position_encodings/encodings")?;
     let conv1 = model.variable("encoder/conv1/weight")?;
-    if embedding.dims.len() != 2 || audio_positions.dims.len() != 2 || text_positions.dims.len() != 2 || conv1.dims.len() != 3 {
+    if embedding.dims.len() != 2
+        || audio_positions.dims.len() != 2
+        || text_positions.dims.len() != 2
+        || conv1.dims.len() != 3
+    {
         return Err(invalid("embedding, positional or conv1 tensors have unexpected ranks".into()));
     }
     let state = audio_positions.dims[1];

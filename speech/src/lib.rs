@@ -26,8 +26,9 @@ pub use audio::{WHISPER_SAMPLE_RATE, load_wav, to_whisper_format, trim_silence};
 pub use error::SpeechError;
 pub use ggml::{GGML_MAGIC, GgmlHeader, MatrixFormat, convert_ct2_to_ggml, inspect_ggml};
 pub use mel::slaney_mel_filters;
-pub use store::{TINY_EN_GGML, ensure_tiny_en_ggml};
 pub use microphone::{Microphone, Recording, input_device_names};
+pub use store::{TINY_EN_GGML, ensure_tiny_en_ggml};
 pub use transcriber::{
-    COMMAND_VERB_LABEL, Correction, Decoding, EncoderWindow, MAX_SPEECH_SECONDS, Transcriber, TranscriberOptions, Transcript,
+    COMMAND_VERB_LABEL, Correction, Decoding, EncoderWindow, MAX_SPEECH_SECONDS, Transcriber, TranscriberOptions,
+    Transcript,
 };

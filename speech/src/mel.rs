@@ -11,11 +11,7 @@ fn hz_to_mel(hz: f64) -> f64 {
     let min_log_hz = 1000.0;
     let min_log_mel = min_log_hz / f_sp;
     let log_step = 6.4f64.ln() / 27.0;
-    if hz >= min_log_hz {
-        min_log_mel + (hz / min_log_hz).ln() / log_step
-    } else {
-        hz / f_sp
-    }
+    if hz >= min_log_hz { min_log_mel + (hz / min_log_hz).ln() / log_step } else { hz / f_sp }
 }
 
 /// Mel on the Slaney scale back to hertz.
@@ -24,11 +20,7 @@ fn mel_to_hz(mel: f64) -> f64 {
     let min_log_hz = 1000.0;
     let min_log_mel = min_log_hz / f_sp;
     let log_step = 6.4f64.ln() / 27.0;
-    if mel >= min_log_mel {
-        min_log_hz * (log_step * (mel - min_log_mel)).exp()
-    } else {
-        f_sp * mel
-    }
+    if mel >= min_log_mel { min_log_hz * (log_step * (mel - min_log_mel)).exp() } else { f_sp * mel }
 }
 
 /// `numpy.linspace(start, stop, num)`, endpoint included.

@@ -4,11 +4,11 @@
 /// Words of robot-motion commands: verbs, directions, intensities and speeds. They go into the
 /// initial prompt, and they are never taken for (part of) an object name.
 pub const COMMAND_WORDS: &[&str] = &[
-    "move", "go", "stay", "keep", "pass", "fly", "slow", "speed", "get", "come", "stop", "turn",
-    "closer", "close", "further", "farther", "away", "near", "nearer", "around", "over", "under",
-    "above", "below", "left", "right", "up", "down", "higher", "lower", "high", "low", "toward",
-    "towards", "back", "forward", "behind", "faster", "slower", "fast", "slow", "quickly", "slowly",
-    "bit", "little", "lot", "much", "more", "less", "slightly", "far", "safe", "distance", "very",
+    "move", "go", "stay", "keep", "pass", "fly", "slow", "speed", "get", "come", "stop", "turn", "closer", "close",
+    "further", "farther", "away", "near", "nearer", "around", "over", "under", "above", "below", "left", "right", "up",
+    "down", "higher", "lower", "high", "low", "toward", "towards", "back", "forward", "behind", "faster", "slower",
+    "fast", "slow", "quickly", "slowly", "bit", "little", "lot", "much", "more", "less", "slightly", "far", "safe",
+    "distance", "very",
 ];
 
 /// Verbs a command starts with: the command grammar is imperative.
@@ -17,9 +17,9 @@ pub const COMMAND_VERBS: &[&str] =
 
 /// Function words that never start, end or belong to an object phrase.
 const FUNCTION_WORDS: &[&str] = &[
-    "the", "a", "an", "to", "of", "from", "at", "on", "in", "into", "onto", "with", "and", "or",
-    "it", "its", "this", "that", "please", "when", "while", "then", "is", "be", "you", "your",
-    "me", "my", "by", "for", "as", "so", "too", "now", "there", "here", "out", "off", "side",
+    "the", "a", "an", "to", "of", "from", "at", "on", "in", "into", "onto", "with", "and", "or", "it", "its", "this",
+    "that", "please", "when", "while", "then", "is", "be", "you", "your", "me", "my", "by", "for", "as", "so", "too",
+    "now", "there", "here", "out", "off", "side",
 ];
 
 /// The initial prompt for whisper: an example of the command style with its vocabulary and, when
@@ -91,9 +91,7 @@ pub const SNAP_THRESHOLD: f32 = 0.45;
 pub fn find_object(text: &str, labels: &[String], fuzzy: bool) -> Option<ObjectMatch> {
     let positions = word_positions(text);
     let words: Vec<&String> = positions.iter().map(|(word, _)| word).collect();
-    let content = |word: &String| {
-        !COMMAND_WORDS.contains(&word.as_str()) && !FUNCTION_WORDS.contains(&word.as_str())
-    };
+    let content = |word: &String| !COMMAND_WORDS.contains(&word.as_str()) && !FUNCTION_WORDS.contains(&word.as_str());
     let mut best: Option<ObjectMatch> = None;
     for start in 0..words.len() {
         for end in start + 1..=(start + 3).min(words.len()) {
@@ -113,8 +111,7 @@ pub fn find_object(text: &str, labels: &[String], fuzzy: bool) -> Option<ObjectM
                     let better = match &best {
                         None => true,
                         Some(current) => {
-                            score > current.score
-                                || (score == current.score && span.len() > current.span.len())
+                            score > current.score || (score == current.score && span.len() > current.span.len())
                         }
                     };
                     if better {
@@ -293,14 +290,13 @@ pub fn find_misheard_verbs(text: &str) -> Vec<VerbMatch> {
     let positions = word_positions(text);
     let mut found = Vec::new();
     for (index, (word, span)) in positions.iter().enumerate() {
-        let starts_sentence = index == 0
-            || text[positions[index - 1].1.end..span.start].contains(['.', '!', '?']);
+        let starts_sentence = index == 0 || text[positions[index - 1].1.end..span.start].contains(['.', '!', '?']);
         if !starts_sentence {
             continue;
         }
-        let next = positions.get(index + 1).filter(|(_, next_span)| {
-            !text[span.end..next_span.start].contains(['.', '!', '?'])
-        });
+        let next = positions
+            .get(index + 1)
+            .filter(|(_, next_span)| !text[span.end..next_span.start].contains(['.', '!', '?']));
         let is_verb = |word: &str| COMMAND_VERBS.contains(&word);
         if is_verb(word) || next.is_some_and(|(next_word, _)| is_verb(next_word)) {
             continue;

@@ -5,10 +5,10 @@ use std::time::Instant;
 
 use whisper_rs::{FullParams, SamplingStrategy, WhisperContext, WhisperContextParameters, WhisperState};
 
+use crate::SpeechError;
 use crate::audio::{WHISPER_SAMPLE_RATE, trim_silence};
 use crate::ggml::{GgmlHeader, inspect_ggml};
 use crate::scene::{apply_replacements, capitalise, find_misheard_verbs, find_object, initial_prompt};
-use crate::SpeechError;
 
 /// Longest speech accepted, in seconds: one whisper window. Longer speech is refused, not split:
 /// a spoken command is a sentence, and a long recording is almost always a mistake.
@@ -287,9 +287,7 @@ impl Transcriber {
         // A fresh state per command: whisper.cpp seeds the sampler of the temperature fallback
         // once per state, so a reused state makes a command's text depend on the ones before it.
         let mut state = new_state(&self.context)?;
-        state
-            .full(params, speech)
-            .map_err(|error| SpeechError::Whisper { detail: error.to_string() })?;
+        state.full(params, speech).map_err(|error| SpeechError::Whisper { detail: error.to_string() })?;
         let mut text = String::new();
         for segment in state.as_iter() {
             let piece = segment.to_str_lossy().map_err(|error| SpeechError::Whisper { detail: error.to_string() })?;
@@ -362,7 +360,10 @@ mod repetition_tests {
 
     #[test]
     fn repeated_sentences_and_cut_off_repeats_are_dropped() {
-        assert_eq!(collapse_repetitions(" Go to the left. Go to the left. Go to the left. Go to the"), "Go to the left.");
+        assert_eq!(
+            collapse_repetitions(" Go to the left. Go to the left. Go to the left. Go to the"),
+            "Go to the left."
+        );
         assert_eq!(
             collapse_repetitions("Stay far away from the glasses. Stay far away from the"),
             "Stay far away from the glasses."

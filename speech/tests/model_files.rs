@@ -37,7 +37,13 @@ fn f16_and_q8_0_conversions_load_and_hear_the_same_command() {
     let labels = ["wine bottle".to_string(), "crystal glasses".to_string(), "cellphone".to_string()];
     let heard: Vec<String> = [&f16_path, &q8_path]
         .into_iter()
-        .map(|path| Transcriber::load(path, TranscriberOptions::default()).unwrap().transcribe_file(&clip, &labels).unwrap().text)
+        .map(|path| {
+            Transcriber::load(path, TranscriberOptions::default())
+                .unwrap()
+                .transcribe_file(&clip, &labels)
+                .unwrap()
+                .text
+        })
         .collect();
     assert_eq!(heard[0], heard[1]);
     assert!(heard[0].to_lowercase().contains("glasses"), "{heard:?}");
@@ -75,7 +81,9 @@ fn missing_model_file_is_reported_as_not_found() {
 #[test]
 fn file_that_is_not_ggml_is_reported_before_whisper_sees_it() {
     let dir = tempfile::tempdir().unwrap();
-    for (name, content) in [("model.bin", &b"\x06\x00\x00\x00\x0c\x00WhisperSpec"[..]), ("empty.ggml", b""), ("tiny", b"ab")] {
+    for (name, content) in
+        [("model.bin", &b"\x06\x00\x00\x00\x0c\x00WhisperSpec"[..]), ("empty.ggml", b""), ("tiny", b"ab")]
+    {
         let path = dir.path().join(name);
         std::fs::write(&path, content).unwrap();
         let error = Transcriber::load(&path, TranscriberOptions::default()).unwrap_err();

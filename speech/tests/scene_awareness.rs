@@ -32,7 +32,10 @@ fn misheard_object_snaps_to_the_nearest_label_only_when_fuzzy() {
     let scene = bartender();
     assert_eq!(find_object("move closer to the model", &scene, false), None);
     let found = find_object("Move closer to the model.", &scene, true).unwrap();
-    assert_eq!((found.label.as_str(), found.heard.as_str(), found.corrected.as_str()), ("wine bottle", "model", "bottle"));
+    assert_eq!(
+        (found.label.as_str(), found.heard.as_str(), found.corrected.as_str()),
+        ("wine bottle", "model", "bottle")
+    );
     assert_eq!(apply_correction("Move closer to the model.", &found), "Move closer to the bottle.");
 
     let found = find_object("stay away from the crystal glasss", &scene, true).unwrap();
@@ -107,7 +110,16 @@ fn a_sentence_starting_with_a_near_miss_of_a_verb_gets_the_verb() {
 
 #[test]
 fn sentences_that_start_with_a_verb_or_no_near_verb_keep_their_first_word() {
-    for text in ["Go to the left.", "Slowly, move left.", "Please go higher.", "Left.", "Up a bit.", "Higher.", "A bit more to the right.", "We'll closer to the model."] {
+    for text in [
+        "Go to the left.",
+        "Slowly, move left.",
+        "Please go higher.",
+        "Left.",
+        "Up a bit.",
+        "Higher.",
+        "A bit more to the right.",
+        "We'll closer to the model.",
+    ] {
         assert_eq!(find_misheard_verbs(text), Vec::new(), "{text:?}");
     }
 }
@@ -118,7 +130,9 @@ fn replacements_apply_together_and_a_label_spelled_apart_takes_the_label_spellin
     let found = find_object(text, &bartender(), true).unwrap();
     assert_eq!((found.heard.as_str(), found.corrected.as_str()), ("cell phone", "cellphone"));
     let verb = &find_misheard_verbs(text)[0];
-    let corrected =
-        apply_replacements(text, &[(found.span.clone(), found.corrected.as_str()), (verb.span.clone(), verb.corrected.as_str())]);
+    let corrected = apply_replacements(
+        text,
+        &[(found.span.clone(), found.corrected.as_str()), (verb.span.clone(), verb.corrected.as_str())],
+    );
     assert_eq!(corrected, "pass close to the cellphone.");
 }

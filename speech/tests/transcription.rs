@@ -35,7 +35,9 @@ fn recordings_set_meets_the_accuracy_goal_with_scene_awareness() {
         .clips
         .iter()
         .filter(|clip| clip.word_errors > 0 || clip.found_target != clip.expected_target)
-        .map(|clip| format!("{}: {:?} → {:?} ({:?})", clip.file.display(), clip.reference, clip.text, clip.found_target))
+        .map(|clip| {
+            format!("{}: {:?} → {:?} ({:?})", clip.file.display(), clip.reference, clip.text, clip.found_target)
+        })
         .collect();
     assert!(evaluation.word_error_rate <= 0.10, "WER {:.3}; misses: {misses:#?}", evaluation.word_error_rate);
     assert!(evaluation.target_accuracy >= 0.95, "targets {:.3}; misses: {misses:#?}", evaluation.target_accuracy);
@@ -48,7 +50,12 @@ fn resampled_stereo_copy_of_a_recording_transcribes_like_the_original() {
     let original = load_wav(&set.path(clip)).unwrap();
     let dir = tempfile::tempdir().unwrap();
     let copy = dir.path().join("stereo_44k.wav");
-    let spec = hound::WavSpec { channels: 2, sample_rate: 44_100, bits_per_sample: 24, sample_format: hound::SampleFormat::Int };
+    let spec = hound::WavSpec {
+        channels: 2,
+        sample_rate: 44_100,
+        bits_per_sample: 24,
+        sample_format: hound::SampleFormat::Int,
+    };
     let mut writer = hound::WavWriter::create(&copy, spec).unwrap();
     // Linear interpolation to 44.1 kHz, the same signal on both channels.
     let count = original.len() * 44_100 / 16_000;

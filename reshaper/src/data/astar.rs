@@ -57,9 +57,7 @@ pub enum PlanError {
         bounds: Bounds,
     },
     /// Every grid route is blocked.
-    #[error(
-        "no collision-free path from the start to the goal on a {resolution} grid with margin {margin}"
-    )]
+    #[error("no collision-free path from the start to the goal on a {resolution} grid with margin {margin}")]
     NoPath {
         /// The grid's cell size.
         resolution: f64,
@@ -81,11 +79,7 @@ pub struct GridPlanner {
 
 impl Default for GridPlanner {
     fn default() -> Self {
-        GridPlanner {
-            resolution: 0.02,
-            margin: 0.05,
-            smoothing_points: 96,
-        }
+        GridPlanner { resolution: 0.02, margin: 0.05, smoothing_points: 96 }
     }
 }
 
@@ -101,11 +95,7 @@ impl Eq for OpenEntry {}
 impl Ord for OpenEntry {
     /// Reversed for the max-heap: smallest estimate first, then largest cost, then smallest cell.
     fn cmp(&self, other: &Self) -> Ordering {
-        other
-            .estimate
-            .total_cmp(&self.estimate)
-            .then(self.cost.total_cmp(&other.cost))
-            .then(other.cell.cmp(&self.cell))
+        other.estimate.total_cmp(&self.estimate).then(self.cost.total_cmp(&other.cost)).then(other.cell.cmp(&self.cell))
     }
 }
 
@@ -126,11 +116,7 @@ impl GridPlanner {
             });
         }
         if !(self.margin >= 0.0 && self.margin < 0.5) {
-            return Err(PlanError::BadParameter {
-                name: "margin",
-                value: self.margin,
-                expected: "0 <= margin < 0.5",
-            });
+            return Err(PlanError::BadParameter { name: "margin", value: self.margin, expected: "0 <= margin < 0.5" });
         }
         if self.smoothing_points < 3 {
             return Err(PlanError::BadParameter {
@@ -147,26 +133,13 @@ impl GridPlanner {
     pub fn plan(&self, scene: &PlanarScene, waypoints: usize) -> Result<Vec<Point2>, PlanError> {
         self.validate()?;
         if waypoints < 2 {
-            return Err(PlanError::BadParameter {
-                name: "waypoints",
-                value: waypoints as f64,
-                expected: "at least 2",
-            });
+            return Err(PlanError::BadParameter { name: "waypoints", value: waypoints as f64, expected: "at least 2" });
         }
         for (which, point) in [("start", scene.start), ("goal", scene.goal)] {
             if !scene.bounds.contains(&point) {
-                return Err(PlanError::EndpointOutsideMap {
-                    which,
-                    x: point[0],
-                    y: point[1],
-                    bounds: scene.bounds,
-                });
+                return Err(PlanError::EndpointOutsideMap { which, x: point[0], y: point[1], bounds: scene.bounds });
             }
-            if let Some(object) = scene
-                .objects
-                .iter()
-                .find(|o| o.signed_distance(&point) < 0.0)
-            {
+            if let Some(object) = scene.objects.iter().find(|o| o.signed_distance(&point) < 0.0) {
                 return Err(PlanError::EndpointInsideObject {
                     which,
                     x: point[0],
@@ -177,14 +150,8 @@ impl GridPlanner {
         }
         let corners = self.shortcut(scene, &self.grid_path(scene)?);
         let smooth = resample_spline(&corners, self.smoothing_points);
-        let keeps_half_margin = smooth
-            .iter()
-            .all(|p| self.is_free(scene, p, self.margin / 2.0));
-        let dense = if keeps_half_margin {
-            smooth
-        } else {
-            resample_polyline(&corners, self.smoothing_points)
-        };
+        let keeps_half_margin = smooth.iter().all(|p| self.is_free(scene, p, self.margin / 2.0));
+        let dense = if keeps_half_margin { smooth } else { resample_polyline(&corners, self.smoothing_points) };
         Ok(resample_polyline(&dense, waypoints))
     }
 
@@ -198,9 +165,7 @@ impl GridPlanner {
         if clearance >= margin {
             return true;
         }
-        let near_end = |end: &Point2| {
-            super::geometry::distance2(point, end) <= self.margin + 1.5 * self.resolution
-        };
+        let near_end = |end: &Point2| super::geometry::distance2(point, end) <= self.margin + 1.5 * self.resolution;
         clearance >= 0.0 && (near_end(&scene.start) || near_end(&scene.goal))
     }
 
@@ -216,38 +181,25 @@ impl GridPlanner {
             ]
         };
         let cell_of = |p: &Point2| -> usize {
-            let column =
-                (((p[0] - bounds.min[0]) / self.resolution).floor().max(0.0) as usize).min(side - 1);
-            let row =
-                (((p[1] - bounds.min[1]) / self.resolution).floor().max(0.0) as usize).min(rows - 1);
+            let column = (((p[0] - bounds.min[0]) / self.resolution).floor().max(0.0) as usize).min(side - 1);
+            let row = (((p[1] - bounds.min[1]) / self.resolution).floor().max(0.0) as usize).min(rows - 1);
             row * side + column
         };
         let (start, goal) = (cell_of(&scene.start), cell_of(&scene.goal));
-        let mut free: Vec<bool> = (0..side * rows)
-            .map(|cell| self.is_free(scene, &centre(cell), self.margin))
-            .collect();
+        let mut free: Vec<bool> =
+            (0..side * rows).map(|cell| self.is_free(scene, &centre(cell), self.margin)).collect();
         free[start] = true;
         free[goal] = true;
         let heuristic = |cell: usize| {
-            let (dx, dy) = (
-                (cell % side).abs_diff(goal % side) as f64,
-                (cell / side).abs_diff(goal / side) as f64,
-            );
+            let (dx, dy) = ((cell % side).abs_diff(goal % side) as f64, (cell / side).abs_diff(goal / side) as f64);
             (dx.max(dy) + (std::f64::consts::SQRT_2 - 1.0) * dx.min(dy)) * self.resolution
         };
         let mut cost = vec![f64::INFINITY; side * rows];
         let mut parent = vec![usize::MAX; side * rows];
         let mut open = BinaryHeap::new();
         cost[start] = 0.0;
-        open.push(OpenEntry {
-            estimate: heuristic(start),
-            cost: 0.0,
-            cell: start,
-        });
-        while let Some(OpenEntry {
-            cost: so_far, cell, ..
-        }) = open.pop()
-        {
+        open.push(OpenEntry { estimate: heuristic(start), cost: 0.0, cell: start });
+        while let Some(OpenEntry { cost: so_far, cell, .. }) = open.pop() {
             if cell == goal {
                 break;
             }
@@ -255,50 +207,29 @@ impl GridPlanner {
                 continue;
             }
             let (column, row) = ((cell % side) as isize, (cell / side) as isize);
-            for (dx, dy) in [
-                (1, 0),
-                (-1, 0),
-                (0, 1),
-                (0, -1),
-                (1, 1),
-                (1, -1),
-                (-1, 1),
-                (-1, -1),
-            ] {
+            for (dx, dy) in [(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-1, -1)] {
                 let (c, r) = (column + dx, row + dy);
                 if c < 0 || r < 0 || c >= side as isize || r >= rows as isize {
                     continue;
                 }
                 let next = r as usize * side + c as usize;
                 let diagonal = dx != 0 && dy != 0;
-                let corner_free = !diagonal
-                    || (free[row as usize * side + c as usize]
-                        && free[r as usize * side + column as usize]);
+                let corner_free =
+                    !diagonal || (free[row as usize * side + c as usize] && free[r as usize * side + column as usize]);
                 if !free[next] || !corner_free {
                     continue;
                 }
-                let step = if diagonal {
-                    std::f64::consts::SQRT_2
-                } else {
-                    1.0
-                } * self.resolution;
+                let step = if diagonal { std::f64::consts::SQRT_2 } else { 1.0 } * self.resolution;
                 let candidate = so_far + step;
                 if candidate < cost[next] {
                     cost[next] = candidate;
                     parent[next] = cell;
-                    open.push(OpenEntry {
-                        estimate: candidate + heuristic(next),
-                        cost: candidate,
-                        cell: next,
-                    });
+                    open.push(OpenEntry { estimate: candidate + heuristic(next), cost: candidate, cell: next });
                 }
             }
         }
         if !cost[goal].is_finite() {
-            return Err(PlanError::NoPath {
-                resolution: self.resolution,
-                margin: self.margin,
-            });
+            return Err(PlanError::NoPath { resolution: self.resolution, margin: self.margin });
         }
         let mut cells = vec![goal];
         while let Some(&last) = cells.last() {
@@ -338,11 +269,7 @@ impl GridPlanner {
         let steps = (length / (self.resolution / 4.0)).ceil().max(1.0) as usize;
         (0..=steps).all(|i| {
             let t = i as f64 / steps as f64;
-            self.is_free(
-                scene,
-                &[a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t],
-                self.margin,
-            )
+            self.is_free(scene, &[a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t], self.margin)
         })
     }
 }
@@ -372,12 +299,7 @@ pub fn planar_scene_scaled(scene: &Scene, scale: FrameScale) -> (PlanarScene, Pl
         max: [corner_a[0].max(corner_b[0]), corner_a[1].max(corner_b[1])],
     };
     let (start, goal) = route_ends(scene);
-    let planar = PlanarScene {
-        objects,
-        bounds,
-        start: frame.to_model(&start),
-        goal: frame.to_model(&goal),
-    };
+    let planar = PlanarScene { objects, bounds, start: frame.to_model(&start), goal: frame.to_model(&goal) };
     (planar, frame)
 }
 
@@ -413,11 +335,7 @@ mod tests {
 
     fn one_disc() -> PlanarScene {
         PlanarScene {
-            objects: vec![PlanarObject {
-                label: "vase".into(),
-                centre: [0.0, 0.0],
-                radius: 0.1,
-            }],
+            objects: vec![PlanarObject { label: "vase".into(), centre: [0.0, 0.0], radius: 0.1 }],
             bounds: Bounds::MAP,
             start: [-0.4, 0.0],
             goal: [0.4, 0.0],
@@ -433,10 +351,7 @@ mod tests {
         assert_eq!(path[19], [0.4, 0.0]);
         let clearance = one_disc().path_clearance(&path);
         assert!(clearance >= planner.margin / 2.0, "clearance {clearance}");
-        assert!(
-            clearance < 0.1,
-            "the detour hugs the disc, clearance {clearance}"
-        );
+        assert!(clearance < 0.1, "the detour hugs the disc, clearance {clearance}");
     }
 
     #[test]
@@ -451,11 +366,7 @@ mod tests {
     fn a_wall_of_objects_gives_no_path() {
         let mut scene = one_disc();
         scene.objects = (0..6)
-            .map(|i| PlanarObject {
-                label: format!("o{i}"),
-                centre: [0.0, -0.5 + 0.2 * i as f64],
-                radius: 0.12,
-            })
+            .map(|i| PlanarObject { label: format!("o{i}"), centre: [0.0, -0.5 + 0.2 * i as f64], radius: 0.12 })
             .collect();
         let error = GridPlanner::default().plan(&scene, 10).unwrap_err();
         assert!(matches!(error, PlanError::NoPath { .. }), "{error}");
@@ -463,30 +374,20 @@ mod tests {
 
     #[test]
     fn a_bad_resolution_names_the_value() {
-        let planner = GridPlanner {
-            resolution: 0.0,
-            ..GridPlanner::default()
-        };
+        let planner = GridPlanner { resolution: 0.0, ..GridPlanner::default() };
         let error = planner.plan(&one_disc(), 10).unwrap_err();
         assert!(error.to_string().contains("resolution = 0"), "{error}");
     }
 
     #[test]
     fn the_workbench_route_is_planned_in_world_coordinates() {
-        let scene = Scene::load(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../scenes/workbench.toml"
-        ))
-        .unwrap();
+        let scene = Scene::load(concat!(env!("CARGO_MANIFEST_DIR"), "/../scenes/workbench.toml")).unwrap();
         let route = plan_route(&scene).unwrap();
         assert_eq!(route.len(), DEFAULT_ROUTE_WAYPOINTS);
         assert_eq!(route.start(), Some([0.5, -0.32, 0.2]));
         assert_eq!(route.goal(), Some([0.5, 0.32, 0.2]));
         for point in route.waypoints() {
-            assert!(
-                scene.objects.iter().all(|o| o.clearance(point) > 0.0),
-                "{point:?} collides"
-            );
+            assert!(scene.objects.iter().all(|o| o.clearance(point) > 0.0), "{point:?} collides");
             assert!(scene.table.contains(point[0], point[1]));
             assert!((point[2] - 0.2).abs() < 1e-12);
         }

@@ -123,12 +123,8 @@ pub struct SemanticWeights {
 
 impl SemanticWeights {
     /// The direction classes `directions` weights, in its order.
-    pub const DIRECTIONS: [CommandClass; 4] = [
-        CommandClass::Left,
-        CommandClass::Right,
-        CommandClass::Front,
-        CommandClass::Back,
-    ];
+    pub const DIRECTIONS: [CommandClass; 4] =
+        [CommandClass::Left, CommandClass::Right, CommandClass::Front, CommandClass::Back];
 }
 
 /// What the semantic terms of one optimisation are: one command's goal or hand-set weights.
@@ -165,9 +161,7 @@ pub enum ChompError {
         objects: usize,
     },
     /// Hand-set weights with a distance weight but no valid target.
-    #[error(
-        "a distance weight of {distance} needs a target object index below {objects}, got {target:?}"
-    )]
+    #[error("a distance weight of {distance} needs a target object index below {objects}, got {target:?}")]
     BadWeightsTarget {
         /// The distance weight given.
         distance: f64,
@@ -220,11 +214,7 @@ impl Chomp {
         ];
         for (name, value) in positive {
             if !(value > 0.0 && value.is_finite()) {
-                return Err(ChompError::BadParameter {
-                    name,
-                    value,
-                    expected: "positive and finite",
-                });
+                return Err(ChompError::BadParameter { name, value, expected: "positive and finite" });
             }
         }
         for (name, value) in [
@@ -233,19 +223,11 @@ impl Chomp {
             ("direction_weight", params.direction_weight),
         ] {
             if !(value >= 0.0 && value.is_finite()) {
-                return Err(ChompError::BadParameter {
-                    name,
-                    value,
-                    expected: "non-negative and finite",
-                });
+                return Err(ChompError::BadParameter { name, value, expected: "non-negative and finite" });
             }
         }
         if params.step_size > 1.0 {
-            return Err(ChompError::BadParameter {
-                name: "step_size",
-                value: params.step_size,
-                expected: "at most 1",
-            });
+            return Err(ChompError::BadParameter { name: "step_size", value: params.step_size, expected: "at most 1" });
         }
         if !(3..=1000).contains(&params.points) {
             return Err(ChompError::BadParameter {
@@ -255,11 +237,7 @@ impl Chomp {
             });
         }
         if params.max_iterations == 0 {
-            return Err(ChompError::BadParameter {
-                name: "max_iterations",
-                value: 0.0,
-                expected: "at least 1",
-            });
+            return Err(ChompError::BadParameter { name: "max_iterations", value: 0.0, expected: "at least 1" });
         }
         let n = params.points - 2;
         let mut metric_inverse = vec![0.0; n * n];
@@ -269,10 +247,7 @@ impl Chomp {
                 metric_inverse[i * n + j] = a * ((n + 1) as f64 - b) / (n + 1) as f64;
             }
         }
-        Ok(Chomp {
-            params,
-            metric_inverse,
-        })
+        Ok(Chomp { params, metric_inverse })
     }
 
     /// The parameters.
@@ -315,12 +290,8 @@ impl Chomp {
         if initial.len() < 2 {
             return Err(ChompError::TooShort(initial.len()));
         }
-        let named = std::iter::once(("distance", weights.distance)).chain(
-            SemanticWeights::DIRECTIONS
-                .iter()
-                .map(|class| class.name())
-                .zip(weights.directions),
-        );
+        let named = std::iter::once(("distance", weights.distance))
+            .chain(SemanticWeights::DIRECTIONS.iter().map(|class| class.name()).zip(weights.directions));
         for (name, value) in named {
             if !value.is_finite() {
                 return Err(ChompError::BadWeight { name, value });
@@ -359,15 +330,7 @@ impl Chomp {
         let mut converged = false;
         while iterations < p.max_iterations {
             iterations += 1;
-            self.gradient(
-                scene,
-                &original,
-                &path,
-                semantics,
-                target,
-                dt,
-                &mut gradient,
-            );
+            self.gradient(scene, &original, &path, semantics, target, dt, &mut gradient);
             // step = α H⁻¹ g, H = (λs / dt) A.
             let scale = p.step_size * dt / p.smoothness_weight;
             let mut largest: f64 = 0.0;
@@ -380,11 +343,7 @@ impl Chomp {
                 step[i] = [scale * s[0], scale * s[1]];
                 largest = largest.max(step[i][0].hypot(step[i][1]));
             }
-            let shrink = if largest > p.max_step {
-                p.max_step / largest
-            } else {
-                1.0
-            };
+            let shrink = if largest > p.max_step { p.max_step / largest } else { 1.0 };
             for (point, s) in path[1..=n].iter_mut().zip(&step) {
                 point[0] -= shrink * s[0];
                 point[1] -= shrink * s[1];
@@ -394,12 +353,7 @@ impl Chomp {
                 break;
             }
         }
-        Ok(ChompOutcome {
-            path,
-            original,
-            iterations,
-            converged,
-        })
+        Ok(ChompOutcome { path, original, iterations, converged })
     }
 
     /// The gradient of the whole cost at the interior waypoints of `path`.
@@ -421,16 +375,12 @@ impl Chomp {
             let (previous, here, next) = (delta(t - 1), delta(t), delta(t + 1));
             // Smoothness: (λs / dt) (A δ)_t.
             let smooth = p.smoothness_weight / dt;
-            let mut total = [
-                smooth * (2.0 * here[0] - previous[0] - next[0]),
-                smooth * (2.0 * here[1] - previous[1] - next[1]),
-            ];
+            let mut total =
+                [smooth * (2.0 * here[0] - previous[0] - next[0]), smooth * (2.0 * here[1] - previous[1] - next[1])];
             // Obstacles: |x'| [(I − x̂'x̂'ᵀ) ∇c − c κ] dt.
             let x = path[t];
-            let velocity = [
-                (path[t + 1][0] - path[t - 1][0]) / (2.0 * dt),
-                (path[t + 1][1] - path[t - 1][1]) / (2.0 * dt),
-            ];
+            let velocity =
+                [(path[t + 1][0] - path[t - 1][0]) / (2.0 * dt), (path[t + 1][1] - path[t - 1][1]) / (2.0 * dt)];
             let speed = velocity[0].hypot(velocity[1]);
             if p.obstacle_weight > 0.0 && speed > 1e-12 {
                 let (cost, grad) = self.obstacle_cost(scene, &x);
@@ -453,20 +403,12 @@ impl Chomp {
             // Semantic terms.
             match semantics {
                 Semantics::Goal(goal) => {
-                    let semantic_weight = goal.intensity
-                        * if goal.class.has_target() {
-                            p.distance_weight
-                        } else {
-                            p.direction_weight
-                        };
+                    let semantic_weight =
+                        goal.intensity * if goal.class.has_target() { p.distance_weight } else { p.direction_weight };
                     let semantic = match (target, goal.class.direction()) {
                         // Further: descending pushes away; closer: descending pulls in.
                         (Some(index), _) => {
-                            let sign = if goal.class == CommandClass::Further {
-                                -1.0
-                            } else {
-                                1.0
-                            };
+                            let sign = if goal.class == CommandClass::Further { -1.0 } else { 1.0 };
                             self.distance_gradient(scene, index, &x, sign)
                         }
                         (None, Some(u)) => [-u[0], -u[1]],
@@ -483,8 +425,7 @@ impl Chomp {
                         total[0] += weight * semantic[0] * dt;
                         total[1] += weight * semantic[1] * dt;
                     }
-                    for (class, value) in SemanticWeights::DIRECTIONS.iter().zip(weights.directions)
-                    {
+                    for (class, value) in SemanticWeights::DIRECTIONS.iter().zip(weights.directions) {
                         let u = class.direction().unwrap_or([0.0, 0.0]);
                         let weight = value * p.direction_weight;
                         total[0] += weight * -u[0] * dt;
@@ -498,13 +439,7 @@ impl Chomp {
 
     /// The closer / further term's gradient at `x` for object `index`, times `sign` (−1 for
     /// further, 1 for closer): zero beyond `distance_radius` of the object's edge.
-    fn distance_gradient(
-        &self,
-        scene: &PlanarScene,
-        index: usize,
-        x: &Point2,
-        sign: f64,
-    ) -> Point2 {
+    fn distance_gradient(&self, scene: &PlanarScene, index: usize, x: &Point2, sign: f64) -> Point2 {
         let p = &self.params;
         let object = &scene.objects[index];
         let away = [x[0] - object.centre[0], x[1] - object.centre[1]];
@@ -516,10 +451,7 @@ impl Chomp {
                 // Closer fades out between 2 × closer_stop and closer_stop from the edge.
                 magnitude *= ((edge - p.closer_stop) / p.closer_stop).clamp(0.0, 1.0);
             }
-            [
-                sign * magnitude * away[0] / length,
-                sign * magnitude * away[1] / length,
-            ]
+            [sign * magnitude * away[0] / length, sign * magnitude * away[1] / length]
         } else {
             [0.0, 0.0]
         }
@@ -537,10 +469,7 @@ impl Chomp {
             let (c, slope) = if distance < 0.0 {
                 (-distance + epsilon / 2.0, -1.0)
             } else {
-                (
-                    (distance - epsilon).powi(2) / (2.0 * epsilon),
-                    (distance - epsilon) / epsilon,
-                )
+                ((distance - epsilon).powi(2) / (2.0 * epsilon), (distance - epsilon) / epsilon)
             };
             cost += c;
             grad[0] += slope * normal[0];
@@ -548,10 +477,7 @@ impl Chomp {
         };
         for object in &scene.objects {
             let length = distance2(x, &object.centre).max(1e-12);
-            let normal = [
-                (x[0] - object.centre[0]) / length,
-                (x[1] - object.centre[1]) / length,
-            ];
+            let normal = [(x[0] - object.centre[0]) / length, (x[1] - object.centre[1]) / length];
             add(length - object.radius, normal);
         }
         let b = &scene.bounds;
@@ -570,11 +496,7 @@ mod tests {
 
     fn scene() -> PlanarScene {
         PlanarScene {
-            objects: vec![PlanarObject {
-                label: "jug".into(),
-                centre: [0.0, 0.12],
-                radius: 0.07,
-            }],
+            objects: vec![PlanarObject { label: "jug".into(), centre: [0.0, 0.12], radius: 0.07 }],
             bounds: Bounds::MAP,
             start: [-0.4, 0.0],
             goal: [0.4, 0.0],
@@ -582,18 +504,12 @@ mod tests {
     }
 
     fn line() -> Vec<Point2> {
-        (0..40)
-            .map(|i| [-0.4 + 0.8 * i as f64 / 39.0, 0.0])
-            .collect()
+        (0..40).map(|i| [-0.4 + 0.8 * i as f64 / 39.0, 0.0]).collect()
     }
 
     #[test]
     fn the_metric_inverse_inverts_the_finite_difference_metric() {
-        let chomp = Chomp::new(ChompParams {
-            points: 7,
-            ..ChompParams::default()
-        })
-        .unwrap();
+        let chomp = Chomp::new(ChompParams { points: 7, ..ChompParams::default() }).unwrap();
         let n: usize = 5;
         for i in 0..n {
             for j in 0..n {
@@ -617,11 +533,7 @@ mod tests {
     #[test]
     fn without_a_push_the_original_is_kept() {
         let chomp = Chomp::new(ChompParams::default()).unwrap();
-        let goal = SemanticGoal {
-            class: CommandClass::Left,
-            target: None,
-            intensity: 0.0,
-        };
+        let goal = SemanticGoal { class: CommandClass::Left, target: None, intensity: 0.0 };
         let outcome = chomp.optimise(&scene(), &line(), &goal).unwrap();
         assert!(outcome.converged);
         assert_eq!(outcome.path, outcome.original);
@@ -633,18 +545,11 @@ mod tests {
         let jug = &scene().objects[0];
         let before = min_clearance_to(&line(), jug);
         for (class, sign) in [(CommandClass::Further, 1.0), (CommandClass::Closer, -1.0)] {
-            let goal = SemanticGoal {
-                class,
-                target: Some(0),
-                intensity: 1.5,
-            };
+            let goal = SemanticGoal { class, target: Some(0), intensity: 1.5 };
             let outcome = chomp.optimise(&scene(), &line(), &goal).unwrap();
             assert!(outcome.converged, "{class} did not converge");
             let after = min_clearance_to(&outcome.path, jug);
-            assert!(
-                sign * (after - before) > 0.01,
-                "{class}: {before} -> {after}"
-            );
+            assert!(sign * (after - before) > 0.01, "{class}: {before} -> {after}");
             assert!(after > 0.0);
             assert_eq!(outcome.path[0], [-0.4, 0.0]);
             assert_eq!(outcome.path[39], [0.4, 0.0]);
@@ -654,11 +559,7 @@ mod tests {
     #[test]
     fn a_direction_moves_the_centroid_that_way() {
         let chomp = Chomp::new(ChompParams::default()).unwrap();
-        let goal = SemanticGoal {
-            class: CommandClass::Back,
-            target: None,
-            intensity: 1.0,
-        };
+        let goal = SemanticGoal { class: CommandClass::Back, target: None, intensity: 1.0 };
         let outcome = chomp.optimise(&scene(), &line(), &goal).unwrap();
         assert!(centroid(&outcome.path)[1] < -0.02);
     }
@@ -666,11 +567,7 @@ mod tests {
     #[test]
     fn a_closer_goal_without_target_is_an_error() {
         let chomp = Chomp::new(ChompParams::default()).unwrap();
-        let goal = SemanticGoal {
-            class: CommandClass::Closer,
-            target: Some(3),
-            intensity: 1.0,
-        };
+        let goal = SemanticGoal { class: CommandClass::Closer, target: Some(3), intensity: 1.0 };
         let error = chomp.optimise(&scene(), &line(), &goal).unwrap_err();
         assert!(error.to_string().contains("Some(3)"), "{error}");
     }
@@ -678,35 +575,15 @@ mod tests {
     #[test]
     fn weights_of_one_class_give_that_command_s_path() {
         let chomp = Chomp::new(ChompParams::default()).unwrap();
-        let further = SemanticGoal {
-            class: CommandClass::Further,
-            target: Some(0),
-            intensity: 1.0,
-        };
+        let further = SemanticGoal { class: CommandClass::Further, target: Some(0), intensity: 1.0 };
         let by_goal = chomp.optimise(&scene(), &line(), &further).unwrap();
-        let weights = SemanticWeights {
-            target: Some(0),
-            distance: 1.0,
-            directions: [0.0; 4],
-        };
-        let by_weights = chomp
-            .optimise_weighted(&scene(), &line(), &weights)
-            .unwrap();
+        let weights = SemanticWeights { target: Some(0), distance: 1.0, directions: [0.0; 4] };
+        let by_weights = chomp.optimise_weighted(&scene(), &line(), &weights).unwrap();
         assert_eq!(by_goal.path, by_weights.path);
-        let back = SemanticGoal {
-            class: CommandClass::Back,
-            target: None,
-            intensity: 0.7,
-        };
+        let back = SemanticGoal { class: CommandClass::Back, target: None, intensity: 0.7 };
         let by_goal = chomp.optimise(&scene(), &line(), &back).unwrap();
-        let weights = SemanticWeights {
-            target: None,
-            distance: 0.0,
-            directions: [0.0, 0.0, 0.0, 0.7],
-        };
-        let by_weights = chomp
-            .optimise_weighted(&scene(), &line(), &weights)
-            .unwrap();
+        let weights = SemanticWeights { target: None, distance: 0.0, directions: [0.0, 0.0, 0.0, 0.7] };
+        let by_weights = chomp.optimise_weighted(&scene(), &line(), &weights).unwrap();
         for (a, b) in by_goal.path.iter().zip(&by_weights.path) {
             assert!((a[0] - b[0]).abs() < 1e-12 && (a[1] - b[1]).abs() < 1e-12);
         }
@@ -716,14 +593,8 @@ mod tests {
     fn combined_weights_move_the_path_both_ways_at_once() {
         let chomp = Chomp::new(ChompParams::default()).unwrap();
         let jug = &scene().objects[0];
-        let weights = SemanticWeights {
-            target: Some(0),
-            distance: 1.5,
-            directions: [0.0, 0.0, 0.0, 1.0],
-        };
-        let outcome = chomp
-            .optimise_weighted(&scene(), &line(), &weights)
-            .unwrap();
+        let weights = SemanticWeights { target: Some(0), distance: 1.5, directions: [0.0, 0.0, 0.0, 1.0] };
+        let outcome = chomp.optimise_weighted(&scene(), &line(), &weights).unwrap();
         assert!(outcome.converged);
         assert!(min_clearance_to(&outcome.path, jug) > min_clearance_to(&line(), jug) + 0.01);
         assert!(centroid(&outcome.path)[1] < -0.02);
@@ -734,35 +605,17 @@ mod tests {
     #[test]
     fn a_distance_weight_without_a_target_is_an_error_naming_it() {
         let chomp = Chomp::new(ChompParams::default()).unwrap();
-        let weights = SemanticWeights {
-            target: None,
-            distance: -1.0,
-            directions: [0.0; 4],
-        };
-        let error = chomp
-            .optimise_weighted(&scene(), &line(), &weights)
-            .unwrap_err();
-        assert!(
-            error.to_string().contains("distance weight of -1"),
-            "{error}"
-        );
-        let weights = SemanticWeights {
-            directions: [f64::NAN, 0.0, 0.0, 0.0],
-            ..SemanticWeights::default()
-        };
-        let error = chomp
-            .optimise_weighted(&scene(), &line(), &weights)
-            .unwrap_err();
+        let weights = SemanticWeights { target: None, distance: -1.0, directions: [0.0; 4] };
+        let error = chomp.optimise_weighted(&scene(), &line(), &weights).unwrap_err();
+        assert!(error.to_string().contains("distance weight of -1"), "{error}");
+        let weights = SemanticWeights { directions: [f64::NAN, 0.0, 0.0, 0.0], ..SemanticWeights::default() };
+        let error = chomp.optimise_weighted(&scene(), &line(), &weights).unwrap_err();
         assert!(error.to_string().contains("left = NaN"), "{error}");
     }
 
     #[test]
     fn a_zero_clearance_is_rejected_by_name() {
-        let error = Chomp::new(ChompParams {
-            clearance: 0.0,
-            ..ChompParams::default()
-        })
-        .unwrap_err();
+        let error = Chomp::new(ChompParams { clearance: 0.0, ..ChompParams::default() }).unwrap_err();
         assert!(error.to_string().contains("clearance = 0"), "{error}");
     }
 }

@@ -7,9 +7,7 @@ use candle_core::{DType, Device, Tensor};
 use serde::{Deserialize, Serialize};
 
 use super::DataError;
-use super::generate::{
-    Generator, GeneratorConfig, Rejections, Sample, SceneSamples, StageTimes, effect,
-};
+use super::generate::{Generator, GeneratorConfig, Rejections, Sample, SceneSamples, StageTimes, effect};
 use super::geometry::{Bounds, PlanarObject};
 use super::language::{CommandClass, Intensity, LabelGenerator, TemplateCounts, template_counts};
 use super::split::Split;
@@ -19,8 +17,7 @@ use crate::frame::{FrameScale, METRES_PER_MODEL_UNIT};
 pub const FORMAT: &str = "sayshape-synthetic/1";
 
 /// The generator's version: the crate version and the generator algorithm's revision.
-pub const GENERATOR_VERSION: &str =
-    concat!("reshaper ", env!("CARGO_PKG_VERSION"), ", data generator 2");
+pub const GENERATOR_VERSION: &str = concat!("reshaper ", env!("CARGO_PKG_VERSION"), ", data generator 2");
 
 /// One sample's text and metadata: a line of `<split>.jsonl`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -115,26 +112,18 @@ impl SplitData {
     }
 
     fn push(&mut self, sample: &Sample) {
-        let flat = |path: &[[f64; 2]]| {
-            path.iter()
-                .flat_map(|p| [p[0] as f32, p[1] as f32])
-                .collect::<Vec<_>>()
-        };
+        let flat = |path: &[[f64; 2]]| path.iter().flat_map(|p| [p[0] as f32, p[1] as f32]).collect::<Vec<_>>();
         self.original.extend(flat(&sample.original));
         self.reshaped.extend(flat(&sample.reshaped));
         for slot in 0..self.max_objects {
             match sample.objects.get(slot) {
-                Some(o) => {
-                    self.objects
-                        .extend([o.centre[0] as f32, o.centre[1] as f32, o.radius as f32])
-                }
+                Some(o) => self.objects.extend([o.centre[0] as f32, o.centre[1] as f32, o.radius as f32]),
                 None => self.objects.extend([0.0; 3]),
             }
         }
         self.object_count.push(sample.objects.len() as u32);
         let b = &sample.bounds;
-        self.bounds
-            .extend([b.min[0], b.min[1], b.max[0], b.max[1]].map(|v| v as f32));
+        self.bounds.extend([b.min[0], b.min[1], b.max[0], b.max[1]].map(|v| v as f32));
         self.target.push(sample.target.map_or(-1, |t| t as i64));
         self.class.push(sample.class.index());
         self.intensity.push(sample.intensity.weight() as f32);
@@ -174,10 +163,7 @@ impl SplitData {
 
     fn path(&self, data: &[f32], index: usize) -> Vec<[f64; 2]> {
         let row = 2 * self.waypoints;
-        data[index * row..(index + 1) * row]
-            .chunks_exact(2)
-            .map(|p| [p[0] as f64, p[1] as f64])
-            .collect()
+        data[index * row..(index + 1) * row].chunks_exact(2).map(|p| [p[0] as f64, p[1] as f64]).collect()
     }
 
     /// Sample `index`'s real objects as `(x, y, radius)`.
@@ -193,10 +179,7 @@ impl SplitData {
     /// Sample `index`'s table bounds.
     pub fn sample_bounds(&self, index: usize) -> Bounds {
         let b = &self.bounds[4 * index..4 * index + 4];
-        Bounds {
-            min: [b[0] as f64, b[1] as f64],
-            max: [b[2] as f64, b[3] as f64],
-        }
+        Bounds { min: [b[0] as f64, b[1] as f64], max: [b[2] as f64, b[3] as f64] }
     }
 
     /// Sample `index`'s objects as planar discs with their labels.
@@ -216,9 +199,7 @@ impl SplitData {
     pub fn object_mask(&self) -> Vec<f32> {
         self.object_count
             .iter()
-            .flat_map(|&count| {
-                (0..self.max_objects).map(move |slot| if slot < count as usize { 1.0 } else { 0.0 })
-            })
+            .flat_map(|&count| (0..self.max_objects).map(move |slot| if slot < count as usize { 1.0 } else { 0.0 }))
             .collect()
     }
 
@@ -240,10 +221,7 @@ impl SplitData {
 
     /// Samples per command class name.
     pub fn class_counts(&self) -> BTreeMap<String, usize> {
-        let mut counts: BTreeMap<String, usize> = CommandClass::ALL
-            .iter()
-            .map(|c| (c.name().to_string(), 0))
-            .collect();
+        let mut counts: BTreeMap<String, usize> = CommandClass::ALL.iter().map(|c| (c.name().to_string(), 0)).collect();
         for record in &self.records {
             *counts.entry(record.class.name().to_string()).or_default() += 1;
         }
@@ -323,10 +301,7 @@ pub struct EffectSize {
 /// closer, or how far the waypoints' centroid moves along the direction. Model units become
 /// metres by [`METRES_PER_MODEL_UNIT`]: exact for the metric frame; for the table frame it is
 /// the size on a 0.6 m table.
-pub fn effect_sizes<'a>(
-    splits: impl IntoIterator<Item = &'a SplitData>,
-    frame: FrameScale,
-) -> Vec<EffectSize> {
+pub fn effect_sizes<'a>(splits: impl IntoIterator<Item = &'a SplitData>, frame: FrameScale) -> Vec<EffectSize> {
     let metres = match frame {
         FrameScale::Metric | FrameScale::Table => METRES_PER_MODEL_UNIT,
     };
@@ -334,18 +309,9 @@ pub fn effect_sizes<'a>(
     for data in splits {
         for (i, record) in data.records.iter().enumerate() {
             let objects = data.sample_planar_objects(i);
-            let change = effect(
-                &objects,
-                &data.original_path(i),
-                &data.reshaped_path(i),
-                record.class,
-                record.target,
-            );
+            let change = effect(&objects, &data.original_path(i), &data.reshaped_path(i), record.class, record.target);
             if let Some(change) = change {
-                cells
-                    .entry((record.class, record.intensity))
-                    .or_default()
-                    .push(change * metres);
+                cells.entry((record.class, record.intensity)).or_default().push(change * metres);
             }
         }
     }
@@ -357,11 +323,7 @@ pub fn effect_sizes<'a>(
             };
             values.sort_by(f64::total_cmp);
             let n = values.len();
-            let median = if n % 2 == 1 {
-                values[n / 2]
-            } else {
-                (values[n / 2 - 1] + values[n / 2]) / 2.0
-            };
+            let median = if n % 2 == 1 { values[n / 2] } else { (values[n / 2 - 1] + values[n / 2]) / 2.0 };
             sizes.push(EffectSize {
                 class,
                 intensity,
@@ -397,15 +359,8 @@ impl Dataset {
 
     fn assemble(generator: &Generator, scenes: &[SceneSamples]) -> Dataset {
         let config = *generator.config();
-        let mut splits: BTreeMap<Split, SplitData> = Split::ALL
-            .iter()
-            .map(|&s| {
-                (
-                    s,
-                    SplitData::empty(config.waypoints, config.scene.max_objects),
-                )
-            })
-            .collect();
+        let mut splits: BTreeMap<Split, SplitData> =
+            Split::ALL.iter().map(|&s| (s, SplitData::empty(config.waypoints, config.scene.max_objects))).collect();
         let mut scene_counts: BTreeMap<Split, usize> = BTreeMap::new();
         for scene in scenes {
             *scene_counts.entry(scene.split).or_default() += 1;
@@ -420,14 +375,10 @@ impl Dataset {
                 for (class, count) in &class_counts {
                     *per_class.entry(class.clone()).or_default() += count;
                 }
-                let mut per_intensity: BTreeMap<String, usize> = Intensity::ALL
-                    .iter()
-                    .map(|i| (i.name().to_string(), 0))
-                    .collect();
+                let mut per_intensity: BTreeMap<String, usize> =
+                    Intensity::ALL.iter().map(|i| (i.name().to_string(), 0)).collect();
                 for record in &data.records {
-                    *per_intensity
-                        .entry(record.intensity.name().to_string())
-                        .or_default() += 1;
+                    *per_intensity.entry(record.intensity.name().to_string()).or_default() += 1;
                 }
                 let summary = SplitSummary {
                     samples: data.len(),
@@ -454,11 +405,7 @@ impl Dataset {
             }),
             train_classes: vocabulary.train_classes.len(),
             novel_classes: vocabulary.novel_classes.len(),
-            templates: LabelGenerator
-                .templates()
-                .into_iter()
-                .map(|(id, novel)| (id.to_string(), novel))
-                .collect(),
+            templates: LabelGenerator.templates().into_iter().map(|(id, novel)| (id.to_string(), novel)).collect(),
             template_counts: Some(template_counts()),
             effects: effect_sizes(splits.values(), config.frame),
         };
@@ -475,15 +422,12 @@ impl Dataset {
     pub fn write(&self, dir: impl AsRef<Path>) -> Result<(), DataError> {
         let dir = dir.as_ref();
         std::fs::create_dir_all(dir).map_err(|e| DataError::io(dir, e))?;
-        let manifest =
-            serde_json::to_string_pretty(&self.manifest).expect("a manifest always serialises");
+        let manifest = serde_json::to_string_pretty(&self.manifest).expect("a manifest always serialises");
         let path = dir.join("manifest.json");
         std::fs::write(&path, manifest + "\n").map_err(|e| DataError::io(&path, e))?;
         for (split, data) in &self.splits {
             let path = dir.join(format!("{split}.safetensors"));
-            let tensors = data
-                .tensors(&Device::Cpu)
-                .map_err(|e| DataError::format(&path, e))?;
+            let tensors = data.tensors(&Device::Cpu).map_err(|e| DataError::format(&path, e))?;
             let named: std::collections::HashMap<&str, Tensor> = [
                 ("original", tensors.original),
                 ("reshaped", tensors.reshaped),
@@ -496,8 +440,7 @@ impl Dataset {
             ]
             .into_iter()
             .collect();
-            candle_core::safetensors::save(&named, &path)
-                .map_err(|e| DataError::format(&path, e))?;
+            candle_core::safetensors::save(&named, &path).map_err(|e| DataError::format(&path, e))?;
             let mut lines = String::new();
             for record in &data.records {
                 lines.push_str(&serde_json::to_string(record).expect("a record always serialises"));
@@ -514,16 +457,11 @@ impl Dataset {
         let dir = dir.as_ref();
         let path = dir.join("manifest.json");
         let text = std::fs::read_to_string(&path).map_err(|e| DataError::io(&path, e))?;
-        let manifest: Manifest =
-            serde_json::from_str(&text).map_err(|e| DataError::format(&path, e))?;
+        let manifest: Manifest = serde_json::from_str(&text).map_err(|e| DataError::format(&path, e))?;
         if manifest.format != FORMAT {
-            return Err(DataError::format(
-                &path,
-                format!("format is {:?}, expected {FORMAT:?}", manifest.format),
-            ));
+            return Err(DataError::format(&path, format!("format is {:?}, expected {FORMAT:?}", manifest.format)));
         }
-        let (waypoints, max_objects) =
-            (manifest.config.waypoints, manifest.config.scene.max_objects);
+        let (waypoints, max_objects) = (manifest.config.waypoints, manifest.config.scene.max_objects);
         let mut splits = BTreeMap::new();
         for split in Split::ALL {
             if !manifest.splits.contains_key(&split) {
@@ -543,12 +481,10 @@ impl Dataset {
                 .collect::<Result<Vec<_>, _>>()?;
             let n = records.len();
             let path = dir.join(format!("{split}.safetensors"));
-            let tensors = candle_core::safetensors::load(&path, &Device::Cpu)
-                .map_err(|e| DataError::format(&path, e))?;
+            let tensors =
+                candle_core::safetensors::load(&path, &Device::Cpu).map_err(|e| DataError::format(&path, e))?;
             let array = |name: &str, dtype: DType, shape: &[usize]| -> Result<Tensor, DataError> {
-                let tensor = tensors
-                    .get(name)
-                    .ok_or_else(|| DataError::format(&path, format!("no array {name:?}")))?;
+                let tensor = tensors.get(name).ok_or_else(|| DataError::format(&path, format!("no array {name:?}")))?;
                 if tensor.dtype() != dtype || tensor.dims() != shape {
                     return Err(DataError::format(
                         &path,
@@ -559,9 +495,7 @@ impl Dataset {
                         ),
                     ));
                 }
-                tensor
-                    .flatten_all()
-                    .map_err(|e| DataError::format(&path, e))
+                tensor.flatten_all().map_err(|e| DataError::format(&path, e))
             };
             let f32s = |t: Tensor| t.to_vec1::<f32>().map_err(|e| DataError::format(&path, e));
             let u32s = |t: Tensor| t.to_vec1::<u32>().map_err(|e| DataError::format(&path, e));
@@ -577,26 +511,15 @@ impl Dataset {
                 } else {
                     // Generator 1: every table filled the model's unit square.
                     let b = Bounds::MAP;
-                    [b.min[0], b.min[1], b.max[0], b.max[1]]
-                        .map(|v| v as f32)
-                        .repeat(n)
+                    [b.min[0], b.min[1], b.max[0], b.max[1]].map(|v| v as f32).repeat(n)
                 },
-                target: array("target", DType::I64, &[n])?
-                    .to_vec1::<i64>()
-                    .map_err(|e| DataError::format(&path, e))?,
+                target: array("target", DType::I64, &[n])?.to_vec1::<i64>().map_err(|e| DataError::format(&path, e))?,
                 class: u32s(array("class", DType::U32, &[n])?)?,
                 intensity: f32s(array("intensity", DType::F32, &[n])?)?,
                 records,
             };
-            if let Some(bad) = data
-                .object_count
-                .iter()
-                .position(|&c| c as usize > max_objects)
-            {
-                return Err(DataError::format(
-                    &path,
-                    format!("sample {bad} has more than {max_objects} objects"),
-                ));
+            if let Some(bad) = data.object_count.iter().position(|&c| c as usize > max_objects) {
+                return Err(DataError::format(&path, format!("sample {bad} has more than {max_objects} objects")));
             }
             splits.insert(split, data);
         }

@@ -18,8 +18,8 @@ use super::DataError;
 use super::astar::GridPlanner;
 use super::chomp::{Chomp, ChompParams, SemanticGoal};
 use super::geometry::{
-    Bounds, PlanarObject, PlanarScene, centroid, distance2, mean_displacement,
-    min_dense_clearance_to, resample_polyline,
+    Bounds, PlanarObject, PlanarScene, centroid, distance2, mean_displacement, min_dense_clearance_to,
+    resample_polyline,
 };
 use super::language::{CommandClass, Intensity, LabelGenerator, Phrase, Phrasing};
 use super::split::{Split, SplitFractions};
@@ -197,11 +197,7 @@ impl GeneratorConfig {
     /// Checks every parameter, naming the first bad one.
     pub fn validate(&self) -> Result<(), DataError> {
         let bad = |name: &'static str, value: f64, expected: &'static str| {
-            Err(DataError::BadParameter {
-                name,
-                value,
-                expected,
-            })
+            Err(DataError::BadParameter { name, value, expected })
         };
         let s = &self.scene;
         if self.samples == 0 {
@@ -220,21 +216,13 @@ impl GeneratorConfig {
             return bad("effect_margin", self.effect_margin, "0 <= margin < 0.2");
         }
         if s.min_objects == 0 || s.min_objects > s.max_objects {
-            return bad(
-                "scene.min_objects",
-                s.min_objects as f64,
-                "1 <= min_objects <= max_objects",
-            );
+            return bad("scene.min_objects", s.min_objects as f64, "1 <= min_objects <= max_objects");
         }
         if s.max_objects > 16 {
             return bad("scene.max_objects", s.max_objects as f64, "at most 16");
         }
         if !(s.min_radius > 0.0 && s.min_radius <= s.max_radius && s.max_radius <= 0.2) {
-            return bad(
-                "scene.min_radius",
-                s.min_radius,
-                "0 < min_radius <= max_radius <= 0.2",
-            );
+            return bad("scene.min_radius", s.min_radius, "0 < min_radius <= max_radius <= 0.2");
         }
         for (name, value) in [
             ("scene.min_gap", s.min_gap),
@@ -248,13 +236,8 @@ impl GeneratorConfig {
         if !(s.endpoint_inset > 0.0 && s.endpoint_inset < 0.25) {
             return bad("scene.endpoint_inset", s.endpoint_inset, "0 < inset < 0.25");
         }
-        if !(s.table_side[0] >= 0.5 && s.table_side[0] <= s.table_side[1] && s.table_side[1] <= 4.0)
-        {
-            return bad(
-                "scene.table_side",
-                s.table_side[0],
-                "0.5 <= smallest side <= largest side <= 4",
-            );
+        if !(s.table_side[0] >= 0.5 && s.table_side[0] <= s.table_side[1] && s.table_side[1] <= 4.0) {
+            return bad("scene.table_side", s.table_side[0], "0.5 <= smallest side <= largest side <= 4");
         }
         if !(0.0..0.5).contains(&self.safety_clearance) {
             return bad("safety_clearance", self.safety_clearance, "0 <= clearance < 0.5");
@@ -438,9 +421,7 @@ impl Generator {
     /// The samples of scene `index` (the last scene holds the remainder).
     pub fn scene(&self, index: usize) -> Result<(SceneSamples, StageTimes), DataError> {
         let config = &self.config;
-        let wanted = config
-            .samples_per_scene
-            .min(config.samples - index * config.samples_per_scene);
+        let wanted = config.samples_per_scene.min(config.samples - index * config.samples_per_scene);
         let split = config.splits.split_of(index);
         let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
         rng.set_stream(index as u64);
@@ -455,9 +436,7 @@ impl Generator {
                 continue;
             };
             let clock = Instant::now();
-            let labels =
-                self.vocabulary
-                    .draw_labels(&mut rng, scene.objects.len(), split == Split::Novel);
+            let labels = self.vocabulary.draw_labels(&mut rng, scene.objects.len(), split == Split::Novel);
             for (object, label) in scene.objects.iter_mut().zip(labels) {
                 object.label = label;
             }
@@ -471,16 +450,12 @@ impl Generator {
             // intensities stay balanced whichever of them are harder to satisfy.
             let mut intensity = *Intensity::ALL.choose(&mut rng).expect("intensities exist");
             while samples.len() < wanted && rejected_commands < COMMAND_ATTEMPTS * wanted {
-                let drawn =
-                    self.command(&mut rng, &drawn_scene, intensity, &mut times);
+                let drawn = self.command(&mut rng, &drawn_scene, intensity, &mut times);
                 if drawn.is_ok() {
                     intensity = *Intensity::ALL.choose(&mut rng).expect("intensities exist");
                 }
                 match drawn {
-                    Ok(sample) => samples.push(Sample {
-                        scene: index,
-                        ..sample
-                    }),
+                    Ok(sample) => samples.push(Sample { scene: index, ..sample }),
                     Err(reason) => {
                         rejected_commands += 1;
                         rejections.count(reason);
@@ -488,32 +463,19 @@ impl Generator {
                 }
             }
             if samples.len() == wanted {
-                let scene = SceneSamples {
-                    scene: index,
-                    split,
-                    samples,
-                    rejected_scenes,
-                    rejected_commands,
-                    rejections,
-                };
+                let scene =
+                    SceneSamples { scene: index, split, samples, rejected_scenes, rejected_commands, rejections };
                 return Ok((scene, times));
             }
             rejected_scenes += 1;
         }
-        Err(DataError::Exhausted {
-            scene: index,
-            attempts: SCENE_ATTEMPTS,
-        })
+        Err(DataError::Exhausted { scene: index, attempts: SCENE_ATTEMPTS })
     }
 
     /// A random scene and its dense A* path, or `None` when it is unusable.
     fn draw_planned_scene(&self, rng: &mut ChaCha8Rng) -> Option<(PlanarScene, Vec<Point2>)> {
         let scene = draw_scene(rng, &self.config.scene)?;
-        let dense = self
-            .config
-            .planner
-            .plan(&scene, self.config.chomp.points)
-            .ok()?;
+        let dense = self.config.planner.plan(&scene, self.config.chomp.points).ok()?;
         (scene.path_clearance(&dense) <= self.config.scene.near_distance).then_some((scene, dense))
     }
 
@@ -538,8 +500,7 @@ impl Generator {
                 .copied()
                 .filter(|c| {
                     let u = c.direction().unwrap_or([0.0, 0.0]);
-                    (((g[0] - s[0]) * u[0] + (g[1] - s[1]) * u[1]) / length).abs()
-                        <= MAX_DIRECTION_ALIGNMENT
+                    (((g[0] - s[0]) * u[0] + (g[1] - s[1]) * u[1]) / length).abs() <= MAX_DIRECTION_ALIGNMENT
                 })
                 .collect();
             *across.choose(rng).ok_or(Rejection::NoTarget)?
@@ -567,14 +528,10 @@ impl Generator {
         };
         let object_name = target.map_or("", |i| scene.objects[i].label.as_str());
         let phrase = match split {
-            Split::Phrasing => {
-                self.labels
-                    .phrase_in(rng, Phrasing::HeldOut, class, intensity, object_name)
-            }
+            Split::Phrasing => self.labels.phrase_in(rng, Phrasing::HeldOut, class, intensity, object_name),
             Split::Novel => self.labels.phrase(rng, class, intensity, object_name, true),
             Split::Train | Split::Validation | Split::Test => {
-                self.labels
-                    .phrase_in(rng, Phrasing::Training, class, intensity, object_name)
+                self.labels.phrase_in(rng, Phrasing::Training, class, intensity, object_name)
             }
         };
         times.labels += clock.elapsed();
@@ -583,15 +540,8 @@ impl Generator {
         let mut displacements = Vec::with_capacity(3);
         let mut chosen = None;
         for &level in neighbours(intensity) {
-            let goal = SemanticGoal {
-                class,
-                target,
-                intensity: level.weight(),
-            };
-            let outcome = self
-                .chomp
-                .optimise(scene, dense, &goal)
-                .map_err(|_| Rejection::NotConverged)?;
+            let goal = SemanticGoal { class, target, intensity: level.weight() };
+            let outcome = self.chomp.optimise(scene, dense, &goal).map_err(|_| Rejection::NotConverged)?;
             if !outcome.converged {
                 times.chomp += clock.elapsed();
                 return Err(Rejection::NotConverged);
@@ -605,14 +555,7 @@ impl Generator {
         let reshaped = resample_polyline(&outcome.path, config.waypoints);
         let verdict = if !displacements.windows(2).all(|w| w[0] < w[1]) {
             Err(Rejection::NotOrdered)
-        } else if !satisfies(
-            scene,
-            original,
-            &reshaped,
-            class,
-            target,
-            config.effect_margin,
-        ) {
+        } else if !satisfies(scene, original, &reshaped, class, target, config.effect_margin) {
             Err(Rejection::TooSmall)
         } else if !(safe(scene, &outcome.path, config.safety_clearance)
             && safe(scene, &reshaped, config.safety_clearance))
@@ -663,11 +606,7 @@ fn neighbours(intensity: Intensity) -> &'static [Intensity] {
 /// `clearance` from every object's edge (outside every object when `clearance` is 0).
 pub fn safe(scene: &PlanarScene, path: &[Point2], clearance: f64) -> bool {
     let clear = scene.dense_path_clearance(path);
-    (if clearance > 0.0 {
-        clear >= clearance
-    } else {
-        clear > 0.0
-    }) && path.iter().all(|p| scene.bounds.contains(p))
+    (if clearance > 0.0 { clear >= clearance } else { clear > 0.0 }) && path.iter().all(|p| scene.bounds.contains(p))
 }
 
 /// How far `reshaped` does what `class` asks of `original` (model units): how much the smallest
@@ -682,12 +621,12 @@ pub fn effect(
     target: Option<usize>,
 ) -> Option<f64> {
     match (class, target.and_then(|i| objects.get(i))) {
-        (CommandClass::Further, Some(object)) => Some(
-            min_dense_clearance_to(reshaped, object) - min_dense_clearance_to(original, object),
-        ),
-        (CommandClass::Closer, Some(object)) => Some(
-            min_dense_clearance_to(original, object) - min_dense_clearance_to(reshaped, object),
-        ),
+        (CommandClass::Further, Some(object)) => {
+            Some(min_dense_clearance_to(reshaped, object) - min_dense_clearance_to(original, object))
+        }
+        (CommandClass::Closer, Some(object)) => {
+            Some(min_dense_clearance_to(original, object) - min_dense_clearance_to(reshaped, object))
+        }
         (CommandClass::Closer | CommandClass::Further, None) => None,
         (direction, _) => {
             let u = direction.direction().unwrap_or([0.0, 0.0]);
@@ -715,11 +654,7 @@ pub fn satisfies(
 pub fn draw_scene(rng: &mut impl Rng, params: &SceneParams) -> Option<PlanarScene> {
     let [low, high] = params.table_side;
     let mut side = || {
-        if high > low {
-            rng.random_range(low..=high)
-        } else {
-            low
-        }
+        if high > low { rng.random_range(low..=high) } else { low }
     };
     let half = [side() / 2.0, side() / 2.0];
     let bounds = Bounds::centred(half[0], half[1]);
@@ -739,37 +674,19 @@ pub fn draw_scene(rng: &mut impl Rng, params: &SceneParams) -> Option<PlanarScen
     };
     let count = rng.random_range(params.min_objects..=params.max_objects);
     let mut objects: Vec<PlanarObject> = Vec::with_capacity(count);
-    let limit = [
-        half[0] - params.max_radius - 0.02,
-        half[1] - params.max_radius - 0.02,
-    ];
+    let limit = [half[0] - params.max_radius - 0.02, half[1] - params.max_radius - 0.02];
     for _ in 0..count {
         let placed = (0..PLACEMENT_ATTEMPTS).find_map(|_| {
             let radius = rng.random_range(params.min_radius..=params.max_radius);
-            let centre = [
-                rng.random_range(-limit[0]..=limit[0]),
-                rng.random_range(-limit[1]..=limit[1]),
-            ];
-            let apart = objects
-                .iter()
-                .all(|o| distance2(&o.centre, &centre) >= o.radius + radius + params.min_gap);
-            let clear_of_ends = [start, goal]
-                .iter()
-                .all(|end| distance2(end, &centre) >= radius + params.endpoint_clearance);
-            (apart && clear_of_ends).then(|| PlanarObject {
-                label: String::new(),
-                centre,
-                radius,
-            })
+            let centre = [rng.random_range(-limit[0]..=limit[0]), rng.random_range(-limit[1]..=limit[1])];
+            let apart = objects.iter().all(|o| distance2(&o.centre, &centre) >= o.radius + radius + params.min_gap);
+            let clear_of_ends =
+                [start, goal].iter().all(|end| distance2(end, &centre) >= radius + params.endpoint_clearance);
+            (apart && clear_of_ends).then(|| PlanarObject { label: String::new(), centre, radius })
         });
         objects.push(placed?);
     }
-    Some(PlanarScene {
-        objects,
-        bounds,
-        start,
-        goal,
-    })
+    Some(PlanarScene { objects, bounds, start, goal })
 }
 
 #[cfg(test)]
@@ -788,9 +705,7 @@ mod tests {
             for (i, a) in scene.objects.iter().enumerate() {
                 assert!((params.min_radius..=params.max_radius).contains(&a.radius));
                 for b in &scene.objects[i + 1..] {
-                    assert!(
-                        distance2(&a.centre, &b.centre) >= a.radius + b.radius + params.min_gap
-                    );
+                    assert!(distance2(&a.centre, &b.centre) >= a.radius + b.radius + params.min_gap);
                 }
             }
             let across = (scene.start[0] * scene.goal[0]).min(scene.start[1] * scene.goal[1]);
@@ -835,12 +750,7 @@ mod tests {
 
     #[test]
     fn a_metric_scene_plans_keeps_the_clearance_and_uses_its_own_table() {
-        let generator = Generator::new(GeneratorConfig {
-            samples: 25,
-            seed: 3,
-            ..GeneratorConfig::default()
-        })
-        .unwrap();
+        let generator = Generator::new(GeneratorConfig { samples: 25, seed: 3, ..GeneratorConfig::default() }).unwrap();
         let config = generator.config();
         let mut tables = Vec::new();
         for index in 0..config.scene_count() {
@@ -855,8 +765,7 @@ mod tests {
                 assert!(safe(&planar, &sample.reshaped, config.safety_clearance));
                 assert!(planar.dense_path_clearance(&sample.reshaped) >= config.safety_clearance);
                 assert!(
-                    effect(&sample.objects, &sample.original, &sample.reshaped, sample.class, sample.target)
-                        .unwrap()
+                    effect(&sample.objects, &sample.original, &sample.reshaped, sample.class, sample.target).unwrap()
                         >= config.effect_margin
                 );
             }
@@ -867,23 +776,14 @@ mod tests {
 
     #[test]
     fn a_zero_sample_config_is_rejected_by_name() {
-        let error = GeneratorConfig {
-            samples: 0,
-            ..GeneratorConfig::default()
-        }
-        .validate()
-        .unwrap_err();
+        let error = GeneratorConfig { samples: 0, ..GeneratorConfig::default() }.validate().unwrap_err();
         assert!(error.to_string().contains("samples"), "{error}");
     }
 
     #[test]
     fn a_scene_is_the_same_however_often_it_is_generated() {
-        let generator = Generator::new(GeneratorConfig {
-            samples: 20,
-            seed: 11,
-            ..GeneratorConfig::default()
-        })
-        .unwrap();
+        let generator =
+            Generator::new(GeneratorConfig { samples: 20, seed: 11, ..GeneratorConfig::default() }).unwrap();
         let (first, _) = generator.scene(2).unwrap();
         let (second, _) = generator.scene(2).unwrap();
         assert_eq!(first, second);

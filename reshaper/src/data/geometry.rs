@@ -36,33 +36,21 @@ pub struct Bounds {
 
 impl Bounds {
     /// The whole model map, [-0.5, 0.5]².
-    pub const MAP: Bounds = Bounds {
-        min: [-MAP_HALF_SIZE; 2],
-        max: [MAP_HALF_SIZE; 2],
-    };
+    pub const MAP: Bounds = Bounds { min: [-MAP_HALF_SIZE; 2], max: [MAP_HALF_SIZE; 2] };
 
     /// Signed distance from `point` to the nearest edge (negative outside).
     pub fn signed_distance(&self, point: &Point2) -> f64 {
-        (point[0] - self.min[0])
-            .min(self.max[0] - point[0])
-            .min(point[1] - self.min[1])
-            .min(self.max[1] - point[1])
+        (point[0] - self.min[0]).min(self.max[0] - point[0]).min(point[1] - self.min[1]).min(self.max[1] - point[1])
     }
 
     /// Centred bounds with the given half extents.
     pub fn centred(half_x: f64, half_y: f64) -> Bounds {
-        Bounds {
-            min: [-half_x, -half_y],
-            max: [half_x, half_y],
-        }
+        Bounds { min: [-half_x, -half_y], max: [half_x, half_y] }
     }
 
     /// Half the extent along x and along y.
     pub fn half_extents(&self) -> [f64; 2] {
-        [
-            (self.max[0] - self.min[0]) / 2.0,
-            (self.max[1] - self.min[1]) / 2.0,
-        ]
+        [(self.max[0] - self.min[0]) / 2.0, (self.max[1] - self.min[1]) / 2.0]
     }
 
     /// Whether `point` lies inside or on the edge.
@@ -87,25 +75,17 @@ pub struct PlanarScene {
 impl PlanarScene {
     /// The smallest signed distance from `point` to any object (infinite without objects).
     pub fn clearance(&self, point: &Point2) -> f64 {
-        self.objects
-            .iter()
-            .map(|o| o.signed_distance(point))
-            .fold(f64::INFINITY, f64::min)
+        self.objects.iter().map(|o| o.signed_distance(point)).fold(f64::INFINITY, f64::min)
     }
 
     /// The smallest clearance of the polyline `path`, along its segments, to any object.
     pub fn dense_path_clearance(&self, path: &[Point2]) -> f64 {
-        self.objects
-            .iter()
-            .map(|o| min_dense_clearance_to(path, o))
-            .fold(f64::INFINITY, f64::min)
+        self.objects.iter().map(|o| min_dense_clearance_to(path, o)).fold(f64::INFINITY, f64::min)
     }
 
     /// The smallest clearance of any point of `path` to any object.
     pub fn path_clearance(&self, path: &[Point2]) -> f64 {
-        path.iter()
-            .map(|p| self.clearance(p))
-            .fold(f64::INFINITY, f64::min)
+        path.iter().map(|p| self.clearance(p)).fold(f64::INFINITY, f64::min)
     }
 }
 
@@ -116,9 +96,7 @@ pub fn distance2(a: &Point2, b: &Point2) -> f64 {
 
 /// The smallest signed distance from any point of `path` to `object`'s edge.
 pub fn min_clearance_to(path: &[Point2], object: &PlanarObject) -> f64 {
-    path.iter()
-        .map(|p| object.signed_distance(p))
-        .fold(f64::INFINITY, f64::min)
+    path.iter().map(|p| object.signed_distance(p)).fold(f64::INFINITY, f64::min)
 }
 
 /// The smallest signed distance from the segment `a`–`b` to `object`'s edge (exact).
@@ -130,11 +108,7 @@ pub fn segment_clearance(a: &Point2, b: &Point2, object: &PlanarObject) -> f64 {
 pub fn closest_on_segment(a: &Point2, b: &Point2, p: &Point2) -> Point2 {
     let d = [b[0] - a[0], b[1] - a[1]];
     let length2 = d[0] * d[0] + d[1] * d[1];
-    let t = if length2 > 0.0 {
-        (((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1]) / length2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
+    let t = if length2 > 0.0 { (((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1]) / length2).clamp(0.0, 1.0) } else { 0.0 };
     [a[0] + t * d[0], a[1] + t * d[1]]
 }
 
@@ -144,10 +118,7 @@ pub fn min_dense_clearance_to(path: &[Point2], object: &PlanarObject) -> f64 {
     match path {
         [] => f64::INFINITY,
         [only] => object.signed_distance(only),
-        _ => path
-            .windows(2)
-            .map(|w| segment_clearance(&w[0], &w[1], object))
-            .fold(f64::INFINITY, f64::min),
+        _ => path.windows(2).map(|w| segment_clearance(&w[0], &w[1], object)).fold(f64::INFINITY, f64::min),
     }
 }
 
@@ -156,9 +127,7 @@ pub fn centroid(path: &[Point2]) -> Point2 {
     if path.is_empty() {
         return [0.0, 0.0];
     }
-    let sum = path
-        .iter()
-        .fold([0.0, 0.0], |s, p| [s[0] + p[0], s[1] + p[1]]);
+    let sum = path.iter().fold([0.0, 0.0], |s, p| [s[0] + p[0], s[1] + p[1]]);
     [sum[0] / path.len() as f64, sum[1] / path.len() as f64]
 }
 
@@ -181,9 +150,11 @@ pub fn resample_spline(path: &[Point2], n: usize) -> Vec<Point2> {
 }
 
 /// Applies a world-trajectory operation to a planar path (at height 0).
-fn through_trajectory(path: &[Point2], operation: impl Fn(&crate::trajectory::Trajectory) -> crate::trajectory::Trajectory) -> Vec<Point2> {
-    let trajectory =
-        crate::trajectory::Trajectory::new(path.iter().map(|p| [p[0], p[1], 0.0]).collect());
+fn through_trajectory(
+    path: &[Point2],
+    operation: impl Fn(&crate::trajectory::Trajectory) -> crate::trajectory::Trajectory,
+) -> Vec<Point2> {
+    let trajectory = crate::trajectory::Trajectory::new(path.iter().map(|p| [p[0], p[1], 0.0]).collect());
     operation(&trajectory).waypoints().iter().map(|p| [p[0], p[1]]).collect()
 }
 
@@ -193,11 +164,7 @@ mod tests {
 
     #[test]
     fn signed_distance_is_negative_inside_a_disc() {
-        let cup = PlanarObject {
-            label: "cup".into(),
-            centre: [0.1, 0.0],
-            radius: 0.05,
-        };
+        let cup = PlanarObject { label: "cup".into(), centre: [0.1, 0.0], radius: 0.05 };
         assert!((cup.signed_distance(&[0.1, 0.02]) + 0.03).abs() < 1e-12);
         assert!((cup.signed_distance(&[0.3, 0.0]) - 0.15).abs() < 1e-12);
     }
@@ -210,11 +177,7 @@ mod tests {
 
     #[test]
     fn dense_clearance_sees_a_segment_cutting_a_disc_between_waypoints() {
-        let cup = PlanarObject {
-            label: "cup".into(),
-            centre: [0.0, 0.0],
-            radius: 0.05,
-        };
+        let cup = PlanarObject { label: "cup".into(), centre: [0.0, 0.0], radius: 0.05 };
         let path = [[-0.2, 0.01], [0.2, 0.01]];
         assert!(min_clearance_to(&path, &cup) > 0.1);
         assert!((min_dense_clearance_to(&path, &cup) + 0.04).abs() < 1e-12);

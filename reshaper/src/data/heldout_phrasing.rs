@@ -3,29 +3,69 @@
 //! `phrasing` split says every command with it (over training object names); the `novel` split
 //! says about half of its commands with it (over novel object names).
 
-use super::language::{Classes, Frame, Grammar, GrammarSpec, Intensity, Politeness, SlotWords, frame};
 use super::language::CommandClass;
+use super::language::{Classes, Frame, Grammar, GrammarSpec, Intensity, Politeness, SlotWords, frame};
 
 use Classes::{Closer as C, Directions as D, Further as F, Only};
 use Politeness::{Full, Light, SuffixOnly};
 
 /// Held-out verbs and verb phrases: none occurs in the training grammar.
 pub const HELD_OUT_VERBS: &[&str] = &[
-    "sidle", "edge", "inch", "creep", "scoot", "slide", "swerve", "cosy up to", "snuggle up to",
-    "close in on", "crowd", "shadow", "shun", "dodge", "sidestep", "skirt around", "quit",
-    "crowding", "shadowing", "shunning", "dodging", "sidestepping",
+    "sidle",
+    "edge",
+    "inch",
+    "creep",
+    "scoot",
+    "slide",
+    "swerve",
+    "cosy up to",
+    "snuggle up to",
+    "close in on",
+    "crowd",
+    "shadow",
+    "shun",
+    "dodge",
+    "sidestep",
+    "skirt around",
+    "quit",
+    "crowding",
+    "shadowing",
+    "shunning",
+    "dodging",
+    "sidestepping",
 ];
 
 /// Held-out intensity words (a bit and much): none occurs in the training grammar.
 pub const HELD_OUT_INTENSITY_WORDS: &[&str] = &[
-    "somewhat", "a smidge", "a hair", "mildly", "way", "loads", "heaps", "considerably",
-    "by a mile", "massively", "miles", "by miles",
+    "somewhat",
+    "a smidge",
+    "a hair",
+    "mildly",
+    "way",
+    "loads",
+    "heaps",
+    "considerably",
+    "by a mile",
+    "massively",
+    "miles",
+    "by miles",
 ];
 
 /// Held-out direction words and politeness forms: none occurs in the training grammar.
 pub const HELD_OUT_OTHER_WORDS: &[&str] = &[
-    "leftward", "leftwards", "rightward", "rightwards", "ahead", "onward", "rearward",
-    "rearwards", "rear", "kindly", "if you could", "cheers", "if you don't mind",
+    "leftward",
+    "leftwards",
+    "rightward",
+    "rightwards",
+    "ahead",
+    "onward",
+    "rearward",
+    "rearwards",
+    "rear",
+    "kindly",
+    "if you could",
+    "cheers",
+    "if you don't mind",
 ];
 
 const HCMP: SlotWords = &[
@@ -62,20 +102,55 @@ const HADV: SlotWords = &[
 ];
 
 const HELD_OUT_FRAMES: &[Frame] = &[
-    frame("heldout/closer/sidle", C, "(sidle|edge|inch|creep|scoot|slide) {hcmp} (closer to|nearer to|nearer) the {obj}", Full),
+    frame(
+        "heldout/closer/sidle",
+        C,
+        "(sidle|edge|inch|creep|scoot|slide) {hcmp} (closer to|nearer to|nearer) the {obj}",
+        Full,
+    ),
     frame("heldout/closer/cosy", C, "(cosy up to|snuggle up to|close in on|crowd|shadow) the {obj} {htrail}", Full),
     frame("heldout/closer/quit", C, "quit (shunning|dodging|sidestepping) the {obj}", Light),
     frame("heldout/closer/object-first", C, "the {obj}, (sidle|inch|creep) {hcmp} closer to it", SuffixOnly),
-    frame("heldout/further/sidle", F, "(sidle|edge|inch|creep|scoot|slide) {hcmp} (further|farther) away from the {obj}", Full),
+    frame(
+        "heldout/further/sidle",
+        F,
+        "(sidle|edge|inch|creep|scoot|slide) {hcmp} (further|farther) away from the {obj}",
+        Full,
+    ),
     frame("heldout/further/shun", F, "(shun|dodge|sidestep|skirt around|swerve around) the {obj} {htrail}", Full),
     frame("heldout/further/quit", F, "quit (crowding|shadowing) the {obj}", Light),
     frame("heldout/further/dont-crowd", F, "(don't|do not) (crowd|shadow) the {obj}", Light),
     frame("heldout/further/object-first", F, "the {obj}, (shun|dodge|sidestep) it {htrail}", SuffixOnly),
-    frame("heldout/direction/scoot", D, "(scoot|slide|edge|inch|creep|swerve|sidle) {hadv} (to the|on over to the) {dir}", Full),
-    frame("heldout/direction/leftward", Only(CommandClass::Left), "(scoot|slide|edge|inch|creep|swerve) {hadv} (leftward|leftwards)", Full),
-    frame("heldout/direction/rightward", Only(CommandClass::Right), "(scoot|slide|edge|inch|creep|swerve) {hadv} (rightward|rightwards)", Full),
-    frame("heldout/direction/ahead", Only(CommandClass::Front), "(scoot|slide|edge|inch|creep) {hadv} (ahead|onward)", Full),
-    frame("heldout/direction/rearward", Only(CommandClass::Back), "(scoot|slide|edge|inch|creep) {hadv} (rearward|rearwards|to the rear|towards the rear)", Full),
+    frame(
+        "heldout/direction/scoot",
+        D,
+        "(scoot|slide|edge|inch|creep|swerve|sidle) {hadv} (to the|on over to the) {dir}",
+        Full,
+    ),
+    frame(
+        "heldout/direction/leftward",
+        Only(CommandClass::Left),
+        "(scoot|slide|edge|inch|creep|swerve) {hadv} (leftward|leftwards)",
+        Full,
+    ),
+    frame(
+        "heldout/direction/rightward",
+        Only(CommandClass::Right),
+        "(scoot|slide|edge|inch|creep|swerve) {hadv} (rightward|rightwards)",
+        Full,
+    ),
+    frame(
+        "heldout/direction/ahead",
+        Only(CommandClass::Front),
+        "(scoot|slide|edge|inch|creep) {hadv} (ahead|onward)",
+        Full,
+    ),
+    frame(
+        "heldout/direction/rearward",
+        Only(CommandClass::Back),
+        "(scoot|slide|edge|inch|creep) {hadv} (rearward|rearwards|to the rear|towards the rear)",
+        Full,
+    ),
 ];
 
 static HELD_OUT_SPEC: GrammarSpec = GrammarSpec {
@@ -105,10 +180,9 @@ mod tests {
         let mut texts = Vec::new();
         for pattern in &grammar.patterns {
             let (name, fills): (&str, Vec<&str>) = match pattern.slot {
-                Some(slot) => (
-                    grammar.spec.slots[slot].0,
-                    grammar.spec.slots[slot].1.iter().map(|(_, w)| *w).collect(),
-                ),
+                Some(slot) => {
+                    (grammar.spec.slots[slot].0, grammar.spec.slots[slot].1.iter().map(|(_, w)| *w).collect())
+                }
                 None => ("", vec![""]),
             };
             for fill in fills {
@@ -123,25 +197,15 @@ mod tests {
         for suffix in spec.suffixes {
             texts.push(format!(" {} ", suffix.replace(',', " ")));
         }
-        texts
-            .into_iter()
-            .map(|t| format!(" {} ", t.split_whitespace().collect::<Vec<_>>().join(" ")))
-            .collect()
+        texts.into_iter().map(|t| format!(" {} ", t.split_whitespace().collect::<Vec<_>>().join(" "))).collect()
     }
 
     #[test]
     fn no_held_out_verb_word_or_pattern_occurs_in_the_training_grammar() {
         let texts = training_texts();
-        for word in HELD_OUT_VERBS
-            .iter()
-            .chain(HELD_OUT_INTENSITY_WORDS)
-            .chain(HELD_OUT_OTHER_WORDS)
-        {
+        for word in HELD_OUT_VERBS.iter().chain(HELD_OUT_INTENSITY_WORDS).chain(HELD_OUT_OTHER_WORDS) {
             let needle = format!(" {word} ");
-            assert!(
-                texts.iter().all(|t| !t.contains(&needle)),
-                "{word:?} occurs in the training grammar"
-            );
+            assert!(texts.iter().all(|t| !t.contains(&needle)), "{word:?} occurs in the training grammar");
         }
         let training: std::collections::HashSet<&str> =
             training_grammar().patterns.iter().map(|p| p.text.as_str()).collect();
@@ -151,10 +215,7 @@ mod tests {
             // Every held-out pattern says at least one held-out verb or word.
             let text = format!(" {} ", pattern.text.replace(',', ""));
             assert!(
-                HELD_OUT_VERBS
-                    .iter()
-                    .chain(HELD_OUT_OTHER_WORDS)
-                    .any(|w| text.contains(&format!(" {w} "))),
+                HELD_OUT_VERBS.iter().chain(HELD_OUT_OTHER_WORDS).any(|w| text.contains(&format!(" {w} "))),
                 "{} says no held-out word",
                 pattern.text
             );

@@ -55,10 +55,7 @@ impl CommandClass {
 
     /// The class's index in [`CommandClass::ALL`] (the dataset's `class` array).
     pub fn index(self) -> u32 {
-        CommandClass::ALL
-            .iter()
-            .position(|c| *c == self)
-            .unwrap_or(0) as u32
+        CommandClass::ALL.iter().position(|c| *c == self).unwrap_or(0) as u32
     }
 
     /// The class with this index.
@@ -193,19 +190,8 @@ pub(super) struct Frame {
     pub(super) fixed: Option<Intensity>,
 }
 
-pub(super) const fn frame(
-    id: &'static str,
-    classes: Classes,
-    pattern: &'static str,
-    politeness: Politeness,
-) -> Frame {
-    Frame {
-        id,
-        classes,
-        pattern,
-        politeness,
-        fixed: None,
-    }
+pub(super) const fn frame(id: &'static str, classes: Classes, pattern: &'static str, politeness: Politeness) -> Frame {
+    Frame { id, classes, pattern, politeness, fixed: None }
 }
 
 /// An intensity slot's words: (intensity, words).
@@ -256,10 +242,7 @@ pub(super) fn expand(pattern: &str) -> Vec<String> {
         if let Some(inner) = rest.strip_prefix('(') {
             let close = inner.find(')').expect("an alternation group is closed");
             let options: Vec<&str> = inner[..close].split('|').collect();
-            forms = forms
-                .iter()
-                .flat_map(|form| options.iter().map(move |o| format!("{form}{o}")))
-                .collect();
+            forms = forms.iter().flat_map(|form| options.iter().map(move |o| format!("{form}{o}"))).collect();
             rest = &inner[close + 1..];
         } else {
             let next = rest.find('(').unwrap_or(rest.len());
@@ -274,10 +257,7 @@ pub(super) fn expand(pattern: &str) -> Vec<String> {
 
 /// Single spaces, no space before a comma, trimmed.
 pub(super) fn tidy(text: &str) -> String {
-    text.split_whitespace()
-        .collect::<Vec<_>>()
-        .join(" ")
-        .replace(" ,", ",")
+    text.split_whitespace().collect::<Vec<_>>().join(" ").replace(" ,", ",")
 }
 
 impl Grammar {
@@ -287,25 +267,13 @@ impl Grammar {
         for (index, frame) in spec.frames.iter().enumerate() {
             let mut mine = Vec::new();
             for (k, text) in expand(frame.pattern).into_iter().enumerate() {
-                let slot = spec
-                    .slots
-                    .iter()
-                    .position(|(name, _)| text.contains(&format!("{{{name}}}")));
+                let slot = spec.slots.iter().position(|(name, _)| text.contains(&format!("{{{name}}}")));
                 mine.push(patterns.len());
-                patterns.push(Pattern {
-                    id: format!("{}#{k}", frame.id),
-                    frame: index,
-                    text,
-                    slot,
-                });
+                patterns.push(Pattern { id: format!("{}#{k}", frame.id), frame: index, text, slot });
             }
             by_frame.push(mine);
         }
-        Grammar {
-            spec,
-            patterns,
-            by_frame,
-        }
+        Grammar { spec, patterns, by_frame }
     }
 
     /// Whether `frame` can say `intensity`.
@@ -350,51 +318,28 @@ impl Grammar {
 
     /// Distinct surface patterns without politeness forms.
     pub(super) fn pattern_count(&self) -> usize {
-        self.patterns
-            .iter()
-            .map(|p| p.text.as_str())
-            .collect::<std::collections::HashSet<_>>()
-            .len()
+        self.patterns.iter().map(|p| p.text.as_str()).collect::<std::collections::HashSet<_>>().len()
     }
 
     /// Distinct surface patterns counting every politeness form as its own pattern.
     pub(super) fn polite_pattern_count(&self) -> usize {
-        self.patterns
-            .iter()
-            .map(|p| self.politeness_forms(p).len())
-            .sum()
+        self.patterns.iter().map(|p| self.politeness_forms(p).len()).sum()
     }
 
     /// A sentence for `class` at `intensity` about `object`: a frame that can say both uniformly,
     /// one of its patterns uniformly, the plain form 60 % of the time and otherwise a random
     /// politeness form.
-    pub(super) fn phrase(
-        &self,
-        rng: &mut impl Rng,
-        class: CommandClass,
-        intensity: Intensity,
-        object: &str,
-    ) -> Phrase {
+    pub(super) fn phrase(&self, rng: &mut impl Rng, class: CommandClass, intensity: Intensity, object: &str) -> Phrase {
         let frames: Vec<usize> = (0..self.spec.frames.len())
             .filter(|&f| self.spec.frames[f].classes.says(class) && self.frame_says(f, intensity))
             .collect();
-        let frame = *frames
-            .choose(rng)
-            .expect("every class and intensity has a frame");
-        let pattern = &self.patterns[*self.by_frame[frame]
-            .choose(rng)
-            .expect("a frame has patterns")];
+        let frame = *frames.choose(rng).expect("every class and intensity has a frame");
+        let pattern = &self.patterns[*self.by_frame[frame].choose(rng).expect("a frame has patterns")];
         let word = match pattern.slot {
             Some(slot) => {
-                let options: Vec<&str> = self.spec.slots[slot]
-                    .1
-                    .iter()
-                    .filter(|(i, _)| *i == intensity)
-                    .map(|(_, w)| *w)
-                    .collect();
-                *options
-                    .choose(rng)
-                    .expect("every slot has words for every intensity")
+                let options: Vec<&str> =
+                    self.spec.slots[slot].1.iter().filter(|(i, _)| *i == intensity).map(|(_, w)| *w).collect();
+                *options.choose(rng).expect("every slot has words for every intensity")
             }
             None => "",
         };
@@ -402,9 +347,7 @@ impl Grammar {
         if let Some(slot) = pattern.slot {
             text = text.replace(&format!("{{{}}}", self.spec.slots[slot].0), word);
         }
-        let text = text
-            .replace("{obj}", object)
-            .replace("{dir}", class.name());
+        let text = text.replace("{obj}", object).replace("{dir}", class.name());
         let mut text = tidy(&text);
         if !rng.random_bool(0.6) {
             let forms = self.politeness_forms(pattern);
@@ -417,11 +360,7 @@ impl Grammar {
                 text = tidy(&format!("{prefix} {text}{suffix}"));
             }
         }
-        Phrase {
-            text,
-            template: pattern.id.clone(),
-            novel_phrasing: self.spec.held_out,
-        }
+        Phrase { text, template: pattern.id.clone(), novel_phrasing: self.spec.held_out }
     }
 }
 
@@ -593,9 +532,24 @@ const TURN: SlotWords = &[
 
 const TRAINING_FRAMES: &[Frame] = &[
     // Closer.
-    frame("closer/comparative", C, "(stay|pass|go|move|drive|walk|get|come|keep|run) {cmp} (closer to|nearer to|nearer) the {obj}", Full),
-    frame("closer/distance", C, "(keep|maintain) a {art} (smaller|shorter|tighter) (distance|gap) from the {obj}", Full),
-    frame("closer/hug", C, "(hug|skim|shave|brush past|brush by|pass close by|cut close to|tuck in by) the {obj} {trail}", Full),
+    frame(
+        "closer/comparative",
+        C,
+        "(stay|pass|go|move|drive|walk|get|come|keep|run) {cmp} (closer to|nearer to|nearer) the {obj}",
+        Full,
+    ),
+    frame(
+        "closer/distance",
+        C,
+        "(keep|maintain) a {art} (smaller|shorter|tighter) (distance|gap) from the {obj}",
+        Full,
+    ),
+    frame(
+        "closer/hug",
+        C,
+        "(hug|skim|shave|brush past|brush by|pass close by|cut close to|tuck in by) the {obj} {trail}",
+        Full,
+    ),
     frame("closer/approach", C, "approach the {obj} {cmp} (more closely|closer)", Full),
     frame("closer/less-room", C, "(leave|give) the {obj} {less} (room|space|clearance|berth)", Full),
     frame("closer/tighter", C, "(swing|pass|curve|cut|go) {cmp} (tighter|closer) (around|past) the {obj}", Full),
@@ -610,20 +564,43 @@ const TRAINING_FRAMES: &[Frame] = &[
     frame("closer/stop-avoiding", C, "stop (avoiding|keeping away from|shying away from) the {obj}", Light),
     frame("closer/too-far", C, "you are too far (from|away from) the {obj}", SuffixOnly),
     // Further.
-    frame("further/comparative", F, "(stay|pass|go|move|drive|walk|get|keep|run) {cmp} (further away from|farther away from|further from|farther from) the {obj}", Full),
+    frame(
+        "further/comparative",
+        F,
+        "(stay|pass|go|move|drive|walk|get|keep|run) {cmp} (further away from|farther away from|further from|farther from) the {obj}",
+        Full,
+    ),
     frame("further/distance", F, "(keep|maintain) a {art} (bigger|larger|wider) (distance|gap) from the {obj}", Full),
     frame("further/berth", F, "give the {obj} a {art} wider berth", Full),
     frame("further/steer-clear", F, "(steer|keep|stay) clear of the {obj} {trail}", Full),
-    frame("further/away", F, "(avoid|stay away from|keep away from|back off from|get away from|keep off) the {obj} {trail}", Full),
+    frame(
+        "further/away",
+        F,
+        "(avoid|stay away from|keep away from|back off from|get away from|keep off) the {obj} {trail}",
+        Full,
+    ),
     frame("further/more-room", F, "(give|leave) the {obj} {more} (room|space|clearance|berth)", Full),
     frame("further/keep-more", F, "keep {more} (space|distance|room) from the {obj}", Full),
     frame("further/wider", F, "(swing|pass|curve|go|arc) {cmp} wider (around|of|past) the {obj}", Full),
     frame("further/pull-away", F, "(pull|ease|move|back) {cmp} away from the {obj}", Full),
     frame("further/bare", F, "{cmp} (further|farther) (away from|from) the {obj}", SuffixOnly),
-    frame("further/object-first", F, "the {obj}, (stay|keep|move|get) {cmp} (further|farther) away from it", SuffixOnly),
-    frame("further/object-first-avoid", F, "the {obj}, (avoid|steer clear of|stay away from|keep away from) it {trail}", SuffixOnly),
+    frame(
+        "further/object-first",
+        F,
+        "the {obj}, (stay|keep|move|get) {cmp} (further|farther) away from it",
+        SuffixOnly,
+    ),
+    frame(
+        "further/object-first-avoid",
+        F,
+        "the {obj}, (avoid|steer clear of|stay away from|keep away from) it {trail}",
+        SuffixOnly,
+    ),
     frame("further/dont-get-close", F, "(don't|do not) (get|go|come) (so close to|too close to|near) the {obj}", Light),
-    fixed(frame("further/anywhere-near", F, "(don't|do not) (come|get|go) anywhere near the {obj}", Light), Intensity::Much),
+    fixed(
+        frame("further/anywhere-near", F, "(don't|do not) (come|get|go) anywhere near the {obj}", Light),
+        Intensity::Much,
+    ),
     frame("further/not-so-close", F, "not (so|that|this) close to the {obj}", SuffixOnly),
     frame("further/stop-hugging", F, "stop (hugging|brushing past|skimming|cutting so close to) the {obj}", Light),
     frame("further/dont-hug", F, "(don't|do not) (hug|brush past) the {obj}", Light),
@@ -634,16 +611,41 @@ const TRAINING_FRAMES: &[Frame] = &[
     frame("direction/paper-bare", D, "{dir}", SuffixOnly),
     frame("direction/bare-trailing", D, "{dir} {trail}", SuffixOnly),
     frame("direction/more-to", D, "{more} to the {dir}", SuffixOnly),
-    frame("direction/move", D, "(move|go|shift|drift|swing|bear|veer|head|pass|ease) {adv} (to the|towards the|toward the|over to the) {dir}", Full),
-    frame("direction/shift-path", D, "(shift|nudge|move|push|swing) the (path|route) {adv} (to the|towards the) {dir}", Full),
+    frame(
+        "direction/move",
+        D,
+        "(move|go|shift|drift|swing|bear|veer|head|pass|ease) {adv} (to the|towards the|toward the|over to the) {dir}",
+        Full,
+    ),
+    frame(
+        "direction/shift-path",
+        D,
+        "(shift|nudge|move|push|swing) the (path|route) {adv} (to the|towards the) {dir}",
+        Full,
+    ),
     frame("direction/keep-side", D, "(keep to|stay on) the {dir} side", Full),
     frame("direction/keep-more", D, "(keep|stay) {more} to the {dir} (side|)", Full),
     frame("direction/favour", D, "(favour|favor|prefer|hug) the {dir} (side|) {trail}", Full),
     frame("direction/should", D, "the (path|route) should (go|be|run) {more} to the {dir}", SuffixOnly),
     frame("direction/turn", LR, "(bear|veer|turn|swing|keep|go) {turn} {dir}", Full),
-    frame("direction/forward", Classes::Only(CommandClass::Front), "(move|go|shift|drift|head|push|ease|nudge) {adv} (forward|forwards|toward the front|towards the front)", Full),
-    frame("direction/further-forward", Classes::Only(CommandClass::Front), "(stay|keep|go|move) {cmp} further forward", Full),
-    frame("direction/backward", Classes::Only(CommandClass::Back), "(move|go|shift|drift|pull|ease|nudge) {adv} (back|backward|backwards|toward the back|towards the back)", Full),
+    frame(
+        "direction/forward",
+        Classes::Only(CommandClass::Front),
+        "(move|go|shift|drift|head|push|ease|nudge) {adv} (forward|forwards|toward the front|towards the front)",
+        Full,
+    ),
+    frame(
+        "direction/further-forward",
+        Classes::Only(CommandClass::Front),
+        "(stay|keep|go|move) {cmp} further forward",
+        Full,
+    ),
+    frame(
+        "direction/backward",
+        Classes::Only(CommandClass::Back),
+        "(move|go|shift|drift|pull|ease|nudge) {adv} (back|backward|backwards|toward the back|towards the back)",
+        Full,
+    ),
     frame("direction/further-back", Classes::Only(CommandClass::Back), "(stay|keep|go|move) {cmp} further back", Full),
 ];
 
@@ -658,12 +660,7 @@ static TRAINING_SPEC: GrammarSpec = GrammarSpec {
         ("adv", ADV),
         ("turn", TURN),
     ],
-    verb_prefixes: &[
-        ("could you", false),
-        ("can you", false),
-        ("could you please", false),
-        ("would you mind", true),
-    ],
+    verb_prefixes: &[("could you", false), ("can you", false), ("could you please", false), ("would you mind", true)],
     light_prefixes: &["please"],
     suffixes: &[", please", " please", ", thanks", " thanks", ", thank you"],
     held_out: false,
@@ -746,11 +743,7 @@ impl LabelGenerator {
         object: &str,
         allow_novel: bool,
     ) -> Phrase {
-        let phrasing = if allow_novel && rng.random_bool(0.5) {
-            Phrasing::HeldOut
-        } else {
-            Phrasing::Training
-        };
+        let phrasing = if allow_novel && rng.random_bool(0.5) { Phrasing::HeldOut } else { Phrasing::Training };
         self.phrase_in(rng, phrasing, class, intensity, object)
     }
 
@@ -838,8 +831,7 @@ mod tests {
         for _ in 0..3000 {
             let class = *CommandClass::ALL.choose(&mut rng).unwrap();
             let intensity = *Intensity::ALL.choose(&mut rng).unwrap();
-            let phrase =
-                LabelGenerator.phrase_in(&mut rng, Phrasing::HeldOut, class, intensity, "teapot");
+            let phrase = LabelGenerator.phrase_in(&mut rng, Phrasing::HeldOut, class, intensity, "teapot");
             assert!(phrase.novel_phrasing && phrase.template.starts_with("heldout/"));
             check_phrase(&phrase.text, class);
         }
@@ -851,9 +843,7 @@ mod tests {
         for _ in 0..5000 {
             let class = *CommandClass::ALL.choose(&mut rng).unwrap();
             let intensity = *Intensity::ALL.choose(&mut rng).unwrap();
-            let text = LabelGenerator
-                .phrase(&mut rng, class, intensity, "cup", true)
-                .text;
+            let text = LabelGenerator.phrase(&mut rng, class, intensity, "cup", true).text;
             assert!(
                 !text.contains("a a ")
                     && !text.contains("more more")
@@ -871,13 +861,36 @@ mod tests {
     fn intensity_words_match_the_intensity() {
         let mut rng = ChaCha8Rng::seed_from_u64(9);
         let soft = [
-            "a bit", "a little", "slightly", "a tad", "marginally", "gently", "somewhat",
-            "a smidge", "a hair", "mildly",
+            "a bit",
+            "a little",
+            "slightly",
+            "a tad",
+            "marginally",
+            "gently",
+            "somewhat",
+            "a smidge",
+            "a hair",
+            "mildly",
         ];
         let strong = [
-            "much", "a lot", "far ", "far,", "lots", "a good deal", "plenty", "by a wide margin",
-            "well", "hard", "sharply", "anywhere near", "way", "loads", "heaps", "considerably",
-            "mile", "massively",
+            "much",
+            "a lot",
+            "far ",
+            "far,",
+            "lots",
+            "a good deal",
+            "plenty",
+            "by a wide margin",
+            "well",
+            "hard",
+            "sharply",
+            "anywhere near",
+            "way",
+            "loads",
+            "heaps",
+            "considerably",
+            "mile",
+            "massively",
         ];
         for _ in 0..3000 {
             let class = *CommandClass::ALL.choose(&mut rng).unwrap();
@@ -898,17 +911,12 @@ mod tests {
         assert!(counts.training_patterns_with_politeness > counts.training_patterns);
         for grammar in [training_grammar(), held_out_grammar()] {
             assert_eq!(grammar.pattern_count(), grammar.patterns.len(), "a duplicate pattern");
-            let ids: std::collections::HashSet<&str> =
-                grammar.patterns.iter().map(|p| p.id.as_str()).collect();
+            let ids: std::collections::HashSet<&str> = grammar.patterns.iter().map(|p| p.id.as_str()).collect();
             assert_eq!(ids.len(), grammar.patterns.len());
             for pattern in &grammar.patterns {
                 let frame = &grammar.spec.frames[pattern.frame];
-                let slots = grammar
-                    .spec
-                    .slots
-                    .iter()
-                    .filter(|(name, _)| pattern.text.contains(&format!("{{{name}}}")))
-                    .count();
+                let slots =
+                    grammar.spec.slots.iter().filter(|(name, _)| pattern.text.contains(&format!("{{{name}}}"))).count();
                 assert!(slots <= 1, "{}", pattern.text);
                 let has_obj = pattern.text.contains("{obj}");
                 let has_dir = pattern.text.contains("{dir}");
@@ -926,10 +934,8 @@ mod tests {
             for class in CommandClass::ALL {
                 for intensity in Intensity::ALL {
                     assert!(
-                        (0..grammar.spec.frames.len()).any(|f| grammar.spec.frames[f]
-                            .classes
-                            .says(class)
-                            && grammar.frame_says(f, intensity)),
+                        (0..grammar.spec.frames.len())
+                            .any(|f| grammar.spec.frames[f].classes.says(class) && grammar.frame_says(f, intensity)),
                         "no frame for {class} {intensity:?}"
                     );
                 }

@@ -42,31 +42,27 @@ mod vocabulary;
 
 use std::path::Path;
 
-pub use astar::{
-    DEFAULT_ROUTE_WAYPOINTS, GridPlanner, PlanError, plan_route, planar_scene, planar_scene_scaled,
-};
+pub use astar::{DEFAULT_ROUTE_WAYPOINTS, GridPlanner, PlanError, plan_route, planar_scene, planar_scene_scaled};
 pub use chomp::{Chomp, ChompError, ChompOutcome, ChompParams, SemanticGoal, SemanticWeights};
 pub use dataset::{
     Dataset, EffectSize, FORMAT, GENERATOR_VERSION, Manifest, SampleRecord, SplitData, SplitSummary, SplitTensors,
     effect_sizes,
 };
 pub use generate::{
-    Generator, GeneratorConfig, Rejections, Sample, SceneParams, SceneSamples, StageTimes, draw_scene, effect,
-    safe, satisfies,
+    Generator, GeneratorConfig, Rejections, Sample, SceneParams, SceneSamples, StageTimes, draw_scene, effect, safe,
+    satisfies,
 };
 pub use geometry::{
     Bounds, MAP_HALF_SIZE, PlanarObject, PlanarScene, centroid, closest_on_segment, distance2, mean_displacement,
-    min_clearance_to, min_dense_clearance_to, resample_polyline, resample_spline,
-    segment_clearance,
+    min_clearance_to, min_dense_clearance_to, resample_polyline, resample_spline, segment_clearance,
 };
 pub use heldout_phrasing::{HELD_OUT_INTENSITY_WORDS, HELD_OUT_OTHER_WORDS, HELD_OUT_VERBS};
 pub use language::{
-    CommandClass, Intensity, LabelGenerator, Phrase, Phrasing, TemplateCounts, template_counts,
-    training_template_count,
+    CommandClass, Intensity, LabelGenerator, Phrase, Phrasing, TemplateCounts, template_counts, training_template_count,
 };
-pub use vocabulary::{IMAGENET_CLASS_NAMES, Vocabulary, VocabularyError};
 pub use plot::{draw_contact_sheet, draw_sample};
 pub use split::{Split, SplitFractions};
+pub use vocabulary::{IMAGENET_CLASS_NAMES, Vocabulary, VocabularyError};
 
 /// What went wrong making, writing, reading or drawing a dataset.
 #[derive(Debug, thiserror::Error)]
@@ -136,16 +132,10 @@ pub enum DataError {
 
 impl DataError {
     fn io(path: &Path, error: impl std::fmt::Display) -> DataError {
-        DataError::Io {
-            path: path.display().to_string(),
-            reason: error.to_string(),
-        }
+        DataError::Io { path: path.display().to_string(), reason: error.to_string() }
     }
 
     fn format(path: &Path, error: impl std::fmt::Display) -> DataError {
-        DataError::Format {
-            path: path.display().to_string(),
-            reason: error.to_string(),
-        }
+        DataError::Format { path: path.display().to_string(), reason: error.to_string() }
     }
 }

@@ -23,12 +23,7 @@ const OBJECT: RGBColor = RGBColor(150, 150, 150);
 const TARGET: RGBColor = RGBColor(240, 170, 40);
 
 /// Draws sample `index` of `data` (the `split` split) into the PNG file `path`.
-pub fn draw_sample(
-    data: &SplitData,
-    split: Split,
-    index: usize,
-    path: impl AsRef<Path>,
-) -> Result<(), DataError> {
+pub fn draw_sample(data: &SplitData, split: Split, index: usize, path: impl AsRef<Path>) -> Result<(), DataError> {
     draw_contact_sheet(data, split, &[index], 1, path)
 }
 
@@ -42,18 +37,12 @@ pub fn draw_contact_sheet(
 ) -> Result<(), DataError> {
     let path = path.as_ref();
     if let Some(&index) = indices.iter().find(|&&i| i >= data.len()) {
-        return Err(DataError::NoSuchSample {
-            split,
-            index,
-            len: data.len(),
-        });
+        return Err(DataError::NoSuchSample { split, index, len: data.len() });
     }
     let columns = columns.clamp(1, indices.len().max(1));
     let rows = indices.len().div_ceil(columns).max(1);
-    let plot_error = |e: &dyn std::fmt::Display| DataError::Plot {
-        path: path.display().to_string(),
-        reason: e.to_string(),
-    };
+    let plot_error =
+        |e: &dyn std::fmt::Display| DataError::Plot { path: path.display().to_string(), reason: e.to_string() };
     let size = (PANEL * columns as u32, (PANEL + CAPTION) * rows as u32);
     let root = BitMapBackend::new(path, size).into_drawing_area();
     root.fill(&WHITE).map_err(|e| plot_error(&e))?;
@@ -74,75 +63,42 @@ fn draw_panel<DB: DrawingBackend>(
     let (top, map) = area.split_vertically(CAPTION);
     let caption = wrap(&format!("\"{}\"", record.text), CAPTION_WIDTH);
     for (line, text) in caption.iter().take(2).enumerate() {
-        top.draw_text(
-            text,
-            &("sans-serif", 15).into_font().color(&BLACK),
-            (8, 4 + 17 * line as i32),
-        )?;
+        top.draw_text(text, &("sans-serif", 15).into_font().color(&BLACK), (8, 4 + 17 * line as i32))?;
     }
     // A square view around the sample's own table (tables differ in size in the metric frame).
     let table = data.sample_bounds(index);
-    let centre = [
-        (table.min[0] + table.max[0]) / 2.0,
-        (table.min[1] + table.max[1]) / 2.0,
-    ];
+    let centre = [(table.min[0] + table.max[0]) / 2.0, (table.min[1] + table.max[1]) / 2.0];
     let [hx, hy] = table.half_extents();
     let half = hx.max(hy) * 1.02;
-    let mut chart = ChartBuilder::on(&map).margin(8).build_cartesian_2d(
-        centre[0] - half..centre[0] + half,
-        centre[1] - half..centre[1] + half,
-    )?;
+    let mut chart = ChartBuilder::on(&map)
+        .margin(8)
+        .build_cartesian_2d(centre[0] - half..centre[0] + half, centre[1] - half..centre[1] + half)?;
     chart.draw_series(std::iter::once(Rectangle::new(
         [(table.min[0], table.min[1]), (table.max[0], table.max[1])],
         BLACK.stroke_width(1),
     )))?;
     for (slot, [x, y, radius]) in data.sample_objects(index).into_iter().enumerate() {
-        let colour = if record.target == Some(slot) {
-            TARGET
-        } else {
-            OBJECT
-        };
+        let colour = if record.target == Some(slot) { TARGET } else { OBJECT };
         let outline: Vec<(f64, f64)> = (0..48)
             .map(|k| {
                 let angle = std::f64::consts::TAU * k as f64 / 48.0;
                 (x + radius * angle.cos(), y + radius * angle.sin())
             })
             .collect();
-        chart.draw_series(std::iter::once(Polygon::new(
-            outline,
-            colour.mix(0.55).filled(),
-        )))?;
+        chart.draw_series(std::iter::once(Polygon::new(outline, colour.mix(0.55).filled())))?;
         let label = record.labels.get(slot).map_or("?", String::as_str);
-        let style = ("sans-serif", 12)
-            .into_font()
-            .color(&BLACK)
-            .pos(Pos::new(HPos::Center, VPos::Center));
+        let style = ("sans-serif", 12).into_font().color(&BLACK).pos(Pos::new(HPos::Center, VPos::Center));
         chart.draw_series(std::iter::once(Text::new(label.to_string(), (x, y), style)))?;
     }
-    for (path, colour) in [
-        (data.original_path(index), ORIGINAL),
-        (data.reshaped_path(index), RESHAPED),
-    ] {
+    for (path, colour) in [(data.original_path(index), ORIGINAL), (data.reshaped_path(index), RESHAPED)] {
         let points: Vec<(f64, f64)> = path.iter().map(|p| (p[0], p[1])).collect();
         chart.draw_series(LineSeries::new(points.clone(), colour.stroke_width(2)))?;
-        chart.draw_series(
-            points
-                .into_iter()
-                .map(|p| Circle::new(p, 2, colour.filled())),
-        )?;
+        chart.draw_series(points.into_iter().map(|p| Circle::new(p, 2, colour.filled())))?;
     }
     let ends = data.original_path(index);
     if let (Some(start), Some(goal)) = (ends.first(), ends.last()) {
-        chart.draw_series(std::iter::once(Circle::new(
-            (start[0], start[1]),
-            5,
-            BLACK.filled(),
-        )))?;
-        chart.draw_series(std::iter::once(TriangleMarker::new(
-            (goal[0], goal[1]),
-            7,
-            BLACK.filled(),
-        )))?;
+        chart.draw_series(std::iter::once(Circle::new((start[0], start[1]), 5, BLACK.filled())))?;
+        chart.draw_series(std::iter::once(TriangleMarker::new((goal[0], goal[1]), 7, BLACK.filled())))?;
     }
     let legend = format!(
         "{} / {} · scene {} · {:.2} × {:.2} units",
@@ -182,13 +138,6 @@ mod tests {
     #[test]
     fn long_captions_wrap_at_word_boundaries() {
         let lines = wrap("keep a much bigger distance from the great white shark", 20);
-        assert_eq!(
-            lines,
-            vec![
-                "keep a much bigger",
-                "distance from the",
-                "great white shark"
-            ]
-        );
+        assert_eq!(lines, vec!["keep a much bigger", "distance from the", "great white shark"]);
     }
 }

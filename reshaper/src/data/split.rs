@@ -25,13 +25,7 @@ pub enum Split {
 
 impl Split {
     /// Every split, in file order.
-    pub const ALL: [Split; 5] = [
-        Split::Train,
-        Split::Validation,
-        Split::Test,
-        Split::Novel,
-        Split::Phrasing,
-    ];
+    pub const ALL: [Split; 5] = [Split::Train, Split::Validation, Split::Test, Split::Novel, Split::Phrasing];
 
     /// The lower-case name, also the file stem ("validation").
     pub fn name(self) -> &'static str {
@@ -55,10 +49,7 @@ impl std::str::FromStr for Split {
     type Err = DataError;
 
     fn from_str(text: &str) -> Result<Split, DataError> {
-        Split::ALL
-            .into_iter()
-            .find(|s| s.name() == text)
-            .ok_or_else(|| DataError::UnknownSplit(text.to_string()))
+        Split::ALL.into_iter().find(|s| s.name() == text).ok_or_else(|| DataError::UnknownSplit(text.to_string()))
     }
 }
 
@@ -78,12 +69,7 @@ pub struct SplitFractions {
 
 impl Default for SplitFractions {
     fn default() -> Self {
-        SplitFractions {
-            validation: 0.1,
-            test: 0.1,
-            novel: 0.1,
-            phrasing: 0.1,
-        }
+        SplitFractions { validation: 0.1, test: 0.1, novel: 0.1, phrasing: 0.1 }
     }
 }
 
@@ -97,11 +83,7 @@ impl SplitFractions {
             ("splits.phrasing", self.phrasing),
         ] {
             if !(0.0..1.0).contains(&value) {
-                return Err(DataError::BadParameter {
-                    name,
-                    value,
-                    expected: "0 <= share < 1",
-                });
+                return Err(DataError::BadParameter { name, value, expected: "0 <= share < 1" });
             }
         }
         let held_out = self.validation + self.test + self.novel + self.phrasing;

@@ -46,53 +46,28 @@ impl Vocabulary {
             if line.trim().is_empty() {
                 continue;
             }
-            let malformed = || VocabularyError::Malformed {
-                line: number + 1,
-                text: line.to_string(),
-            };
+            let malformed = || VocabularyError::Malformed { line: number + 1, text: line.to_string() };
             let (id, names) = line.split_once('\t').ok_or_else(malformed)?;
             let id: u32 = id.trim().parse().map_err(|_| malformed())?;
-            let names: Vec<String> = names
-                .split('|')
-                .map(str::trim)
-                .filter(|n| !n.is_empty())
-                .map(String::from)
-                .collect();
+            let names: Vec<String> =
+                names.split('|').map(str::trim).filter(|n| !n.is_empty()).map(String::from).collect();
             if names.is_empty() {
                 return Err(malformed());
             }
-            if id % 10 == 7 {
-                novel.push(names)
-            } else {
-                train_classes.push(names)
-            }
+            if id % 10 == 7 { novel.push(names) } else { train_classes.push(names) }
         }
-        let train_names: std::collections::HashSet<&String> =
-            train_classes.iter().flatten().collect();
+        let train_names: std::collections::HashSet<&String> = train_classes.iter().flatten().collect();
         let novel_classes = novel
             .iter()
-            .map(|names| {
-                names
-                    .iter()
-                    .filter(|n| !train_names.contains(n))
-                    .cloned()
-                    .collect::<Vec<_>>()
-            })
+            .map(|names| names.iter().filter(|n| !train_names.contains(n)).cloned().collect::<Vec<_>>())
             .filter(|names| !names.is_empty())
             .collect();
-        Ok(Vocabulary {
-            train_classes,
-            novel_classes,
-        })
+        Ok(Vocabulary { train_classes, novel_classes })
     }
 
     /// `count` distinct object names from distinct classes of the chosen part.
     pub fn draw_labels(&self, rng: &mut impl Rng, count: usize, novel: bool) -> Vec<String> {
-        let classes = if novel {
-            &self.novel_classes
-        } else {
-            &self.train_classes
-        };
+        let classes = if novel { &self.novel_classes } else { &self.train_classes };
         let mut labels: Vec<String> = Vec::with_capacity(count);
         let chosen = rand::seq::index::sample(rng, classes.len(), count.min(classes.len()));
         for class in chosen.iter() {
@@ -121,15 +96,8 @@ mod tests {
         let vocabulary = Vocabulary::imagenet();
         assert_eq!(vocabulary.train_classes.len(), 900);
         assert!(vocabulary.novel_classes.len() > 90);
-        let train: std::collections::HashSet<&String> =
-            vocabulary.train_classes.iter().flatten().collect();
-        assert!(
-            vocabulary
-                .novel_classes
-                .iter()
-                .flatten()
-                .all(|n| !train.contains(n))
-        );
+        let train: std::collections::HashSet<&String> = vocabulary.train_classes.iter().flatten().collect();
+        assert!(vocabulary.novel_classes.iter().flatten().all(|n| !train.contains(n)));
     }
 
     #[test]

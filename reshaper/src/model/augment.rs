@@ -34,7 +34,11 @@ impl Augmentation {
 
     /// The linear map (row-major 2 × 2) drawn for one sample of `class`.
     fn draw(&self, class: CommandClass, rng: &mut impl Rng) -> [f64; 4] {
-        let scale = if self.max_scale > self.min_scale { rng.random_range(self.min_scale..self.max_scale) } else { self.min_scale };
+        let scale = if self.max_scale > self.min_scale {
+            rng.random_range(self.min_scale..self.max_scale)
+        } else {
+            self.min_scale
+        };
         let flip = if self.mirror && rng.random_bool(0.5) { -1.0 } else { 1.0 };
         match class {
             CommandClass::Closer | CommandClass::Further => {

@@ -95,10 +95,8 @@ impl Checkpoint {
             .collect::<candle_core::Result<HashMap<_, _>>>()
             .map_err(ModelError::checkpoint(&path))?;
         let vb = VarBuilder::from_tensors(tensors, DType::F32, &Device::Cpu);
-        let model = ReshapeModel::new(&info.model, vb).map_err(|e| ModelError::Checkpoint {
-            path: path.clone(),
-            reason: e.to_string(),
-        })?;
+        let model = ReshapeModel::new(&info.model, vb)
+            .map_err(|e| ModelError::Checkpoint { path: path.clone(), reason: e.to_string() })?;
         Ok(Checkpoint { model, info, dir: dir.to_path_buf() })
     }
 

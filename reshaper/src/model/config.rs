@@ -90,9 +90,8 @@ impl ModelConfig {
 
     /// Checks that the sizes can build a model, naming the first bad value.
     pub fn validate(&self) -> Result<(), ModelError> {
-        let bad = |field: &'static str, value: usize, rule: &'static str| {
-            Err(ModelError::BadConfig { field, value, rule })
-        };
+        let bad =
+            |field: &'static str, value: usize, rule: &'static str| Err(ModelError::BadConfig { field, value, rule });
         if self.waypoints < 3 {
             return bad("waypoints", self.waypoints, "at least 3");
         }
@@ -148,14 +147,15 @@ impl ModelConfig {
                 let tokens = m + n;
                 let memory = tokens + t.text_tokens as u64;
                 let steps = n - 1;
-                let embed = 2 * (tokens + 2 * steps) * 2 * d + 2 * m * 3 * d + 2 * text_dim * d * (t.text_tokens + usize::from(t.text_context)) as u64;
-                let block = |count: u64, context: u64| 2 * count * (4 * d * d + 2 * d * ff) + 2 * 2 * count * context * d;
+                let embed = 2 * (tokens + 2 * steps) * 2 * d
+                    + 2 * m * 3 * d
+                    + 2 * text_dim * d * (t.text_tokens + usize::from(t.text_context)) as u64;
+                let block =
+                    |count: u64, context: u64| 2 * count * (4 * d * d + 2 * d * ff) + 2 * 2 * count * context * d;
                 let encoder = t.encoder_layers as u64 * block(tokens, tokens);
                 // Each decoding step: self-attention over the prefix (mean length steps/2 + 1),
                 // cross-attention over the memory, whose keys and values are projected once.
-                let per_step = 2 * (6 * d * d + 2 * d * ff)
-                    + 2 * 2 * (steps / 2 + 1) * d
-                    + 2 * 2 * memory * d;
+                let per_step = 2 * (6 * d * d + 2 * d * ff) + 2 * 2 * (steps / 2 + 1) * d + 2 * 2 * memory * d;
                 let cross_kv = 2 * memory * 2 * d * d;
                 let decoder = t.decoder_layers as u64 * (steps * per_step + cross_kv);
                 let head = steps * 2 * (d * d + 2 * d);

@@ -86,7 +86,12 @@ pub struct EvalModel<'a> {
 }
 
 /// Evaluates `models` on `samples` (one split) next to the naive copy and the reference paths.
-pub fn evaluate_split(split: &str, samples: &ModelSamples, models: &[EvalModel<'_>], margin: f64) -> Result<SplitReport, ModelError> {
+pub fn evaluate_split(
+    split: &str,
+    samples: &ModelSamples,
+    models: &[EvalModel<'_>],
+    margin: f64,
+) -> Result<SplitReport, ModelError> {
     if samples.is_empty() {
         return Err(ModelError::EmptySplit { split: split.into() });
     }
@@ -124,7 +129,13 @@ fn row(
     ModelRow {
         name: name.into(),
         parameters,
-        teacher_forced_mse: if name == "naive" { naive_mse } else if parameters.is_some() { teacher_forced_mse } else { generation_mse },
+        teacher_forced_mse: if name == "naive" {
+            naive_mse
+        } else if parameters.is_some() {
+            teacher_forced_mse
+        } else {
+            generation_mse
+        },
         generation_mse,
         ratio_to_naive: generation_mse / naive_mse.max(f64::MIN_POSITIVE),
         overall: metrics(paths, samples, &all, margin),
@@ -133,7 +144,13 @@ fn row(
 }
 
 /// Whether the change from `original` to `path` obeys a command of `class` by `margin`.
-pub fn obeys(class: CommandClass, target: Option<&PlanarObject>, original: &[Point2], path: &[Point2], margin: f64) -> bool {
+pub fn obeys(
+    class: CommandClass,
+    target: Option<&PlanarObject>,
+    original: &[Point2],
+    path: &[Point2],
+    margin: f64,
+) -> bool {
     match (class.direction(), target) {
         (Some(direction), _) => {
             let (before, after) = (centroid(original), centroid(path));
@@ -191,7 +208,15 @@ fn metrics(paths: &[f32], samples: &ModelSamples, indices: &[usize], margin: f64
         m.max_deviation += path.iter().zip(&original).map(|(p, o)| distance(p, o)).fold(0.0, f64::max);
     }
     let n = indices.len().max(1) as f64;
-    for value in [&mut m.mse, &mut m.semantic_success, &mut m.start_error, &mut m.goal_error, &mut m.collision_rate, &mut m.roughness, &mut m.max_deviation] {
+    for value in [
+        &mut m.mse,
+        &mut m.semantic_success,
+        &mut m.start_error,
+        &mut m.goal_error,
+        &mut m.collision_rate,
+        &mut m.roughness,
+        &mut m.max_deviation,
+    ] {
         *value /= n;
     }
     m

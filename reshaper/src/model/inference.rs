@@ -250,7 +250,12 @@ impl Reshaper {
 
     /// Reshapes `trajectory` in `scene` by `command`: maps into the model frame, runs the
     /// model, maps back keeping the original heights and resamples to the original spacing.
-    pub fn reshape(&self, scene: &Scene, trajectory: &Trajectory, command: &str) -> Result<ReshapeOutput, ReshapeError> {
+    pub fn reshape(
+        &self,
+        scene: &Scene,
+        trajectory: &Trajectory,
+        command: &str,
+    ) -> Result<ReshapeOutput, ReshapeError> {
         self.pool.install(|| self.reshape_here(scene, trajectory, command, None))
     }
 
@@ -291,11 +296,23 @@ impl Reshaper {
         let mut mask = vec![0f32; config.max_objects];
         for (slot, object) in scene.objects.iter().enumerate() {
             let centre = frame.to_model(&[object.position[0], object.position[1], 0.0]);
-            objects[3 * slot..3 * slot + 3].copy_from_slice(&[centre[0] as f32, centre[1] as f32, frame.length_to_model(object.radius) as f32]);
+            objects[3 * slot..3 * slot + 3].copy_from_slice(&[
+                centre[0] as f32,
+                centre[1] as f32,
+                frame.length_to_model(object.radius) as f32,
+            ]);
             mask[slot] = 1.0;
         }
         let path: Vec<f32> = resampled.iter().flat_map(|p| [p[0] as f32, p[1] as f32]).collect();
-        let generated = run_model(&self.checkpoint.model, config.waypoints, config.max_objects, path, objects, mask, features.model_input())?;
+        let generated = run_model(
+            &self.checkpoint.model,
+            config.waypoints,
+            config.max_objects,
+            path,
+            objects,
+            mask,
+            features.model_input(),
+        )?;
         let decoded = Instant::now();
 
         let mut points: Vec<Point2> = generated.chunks_exact(2).map(|p| [p[0] as f64, p[1] as f64]).collect();
@@ -315,11 +332,12 @@ impl Reshaper {
         };
         let verdict = self.gate.as_ref().map(|g| g.judge(&features.command_embedding, features.target_similarity));
         let names_object = chosen_target.is_some() || verdict.is_none_or(|v| v.names_object >= 0.5);
-        let unknown_target = (chosen_target.is_none() && verdict.is_some_and(|v| v.object_missing)).then(|| UnknownTarget {
-            named: named_object_phrase(command),
-            closest: target.clone(),
-            threshold: self.gate.as_ref().map_or(0.0, |g| g.similarity_threshold),
-        });
+        let unknown_target =
+            (chosen_target.is_none() && verdict.is_some_and(|v| v.object_missing)).then(|| UnknownTarget {
+                named: named_object_phrase(command),
+                closest: target.clone(),
+                threshold: self.gate.as_ref().map_or(0.0, |g| g.similarity_threshold),
+            });
         let effect_limited = (names_object && refinement.pushed_from.contains(&target.label))
             .then(|| self.limited_effect(scene, trajectory, &modelled, &reshaped, target.index))
             .flatten();
@@ -396,7 +414,8 @@ fn point_features_at(features: &mut crate::text::TextFeatures, chosen: usize) {
 /// ends an object phrase; `None` when the command has none.
 fn named_object_phrase(command: &str) -> Option<String> {
     const ARTICLES: [&str; 6] = ["the", "a", "an", "that", "this", "my"];
-    const ENDS: [&str; 12] = ["please", "a", "by", "much", "more", "thanks", "now", "slightly", "it", "so", "and", "then"];
+    const ENDS: [&str; 12] =
+        ["please", "a", "by", "much", "more", "thanks", "now", "slightly", "it", "so", "and", "then"];
     let words: Vec<String> = command
         .split(|c: char| c.is_whitespace() || matches!(c, ',' | '.' | '!' | '?' | ';' | ':'))
         .filter(|w| !w.is_empty())

@@ -52,7 +52,8 @@ pub(crate) fn standard_normal(rng: &mut impl Rng) -> f64 {
 
 impl SimpleBackend for SeededBackend {
     fn get(&self, shape: Shape, name: &str, init: Init, dtype: DType, device: &Device) -> Result<Tensor> {
-        let mut data = self.varmap.data().lock().map_err(|_| candle_core::Error::Msg("variable map lock poisoned".into()))?;
+        let mut data =
+            self.varmap.data().lock().map_err(|_| candle_core::Error::Msg("variable map lock poisoned".into()))?;
         if let Some(var) = data.get(name) {
             if var.shape() != &shape {
                 candle_core::bail!("shape mismatch on {name}: {shape:?} <> {:?}", var.shape());
@@ -67,7 +68,8 @@ impl SimpleBackend for SeededBackend {
     }
 
     fn get_unchecked(&self, name: &str, dtype: DType, _device: &Device) -> Result<Tensor> {
-        let data = self.varmap.data().lock().map_err(|_| candle_core::Error::Msg("variable map lock poisoned".into()))?;
+        let data =
+            self.varmap.data().lock().map_err(|_| candle_core::Error::Msg("variable map lock poisoned".into()))?;
         match data.get(name) {
             Some(var) => var.as_tensor().to_dtype(dtype),
             None => candle_core::bail!("no variable named {name}"),

@@ -212,7 +212,12 @@ impl DecoderBlock {
             self_norm: MaybeNorm::new(shape.layer_norm, shape.d_model, vb.pp("self_norm"))?,
             self_attention: Attention::new(shape.d_model, shape.heads, shape.residual_stdev, vb.pp("self_attention"))?,
             cross_norm: MaybeNorm::new(shape.layer_norm, shape.d_model, vb.pp("cross_norm"))?,
-            cross_attention: Attention::new(shape.d_model, shape.heads, shape.residual_stdev, vb.pp("cross_attention"))?,
+            cross_attention: Attention::new(
+                shape.d_model,
+                shape.heads,
+                shape.residual_stdev,
+                vb.pp("cross_attention"),
+            )?,
             ff_norm: MaybeNorm::new(shape.layer_norm, shape.d_model, vb.pp("ff_norm"))?,
             ff: FeedForward::new(shape.d_model, shape.ff_dim, shape.residual_stdev, vb.pp("ff"))?,
         })

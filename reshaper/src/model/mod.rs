@@ -24,13 +24,15 @@ pub use checkpoint::{CONFIG_FILE, Checkpoint, CheckpointInfo, WEIGHTS_FILE, read
 pub use config::{Architecture, FcnConfig, ModelConfig, TransformerConfig};
 pub use error::ModelError;
 pub use eval::{DEFAULT_MARGIN, EvalModel, ModelRow, PathMetrics, SplitReport, collides, evaluate_split, obeys};
-pub use inference::{ObjectSimilarity, ReshapeError, ReshapeOutput, Reshaper, StageTimings, TargetObject, UnknownTarget};
-pub use target_gate::{GATE_FILE, GateCalibration, GateVerdict, TargetGate};
+pub use history::HistoryPoint;
+pub use inference::{
+    ObjectSimilarity, ReshapeError, ReshapeOutput, Reshaper, StageTimings, TargetObject, UnknownTarget,
+};
 pub use init::seeded_var_builder;
 pub use network::{FcnBaseline, ModelInput, ReshapeModel, ReshapeTransformer};
 pub use plot::draw_loss_curve;
 pub use samples::{ModelSamples, cached_text_features, load_split, precompute_text_features};
-pub use history::HistoryPoint;
+pub use target_gate::{GATE_FILE, GateCalibration, GateVerdict, TargetGate};
 pub use train::{
     DataSource, LOSS_PLOT_FILE, StepReport, TrainObserver, TrainSummary, Trainer, generate_all, parameter_count,
 };

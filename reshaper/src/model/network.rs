@@ -4,9 +4,9 @@
 use candle_core::{D, DType, Device, Result, Tensor};
 use candle_nn::{Init, Linear, Module, VarBuilder};
 
+use super::ModelError;
 use super::config::{Architecture, FcnConfig, ModelConfig, TransformerConfig};
 use super::layers::{BlockShape, DecoderBlock, EncoderBlock, KeyValues, MaybeNorm, lecun, linear};
-use super::ModelError;
 
 /// A batch of model inputs in the model's planar frame.
 #[derive(Debug, Clone)]
@@ -152,9 +152,8 @@ fn additive_key_mask(keep: &Tensor) -> Result<Tensor> {
 
 /// The causal mask of `len` positions: 0 on and below the diagonal, -1e9 above. (1, 1, len, len)
 fn causal_mask(len: usize, device: &Device) -> Result<Tensor> {
-    let values: Vec<f32> = (0..len)
-        .flat_map(|row| (0..len).map(move |col| if col > row { -1e9 } else { 0.0 }))
-        .collect();
+    let values: Vec<f32> =
+        (0..len).flat_map(|row| (0..len).map(move |col| if col > row { -1e9 } else { 0.0 })).collect();
     Tensor::from_vec(values, (1, 1, len, len), device)
 }
 
@@ -162,7 +161,8 @@ impl ReshapeTransformer {
     fn new(config: &ModelConfig, t: &TransformerConfig, vb: VarBuilder) -> Result<Self> {
         let d = t.d_model;
         let residual_stdev = lecun(d) / ((2 * (t.encoder_layers + t.decoder_layers)) as f64).sqrt();
-        let shape = BlockShape { d_model: d, ff_dim: t.ff_dim, heads: t.heads, layer_norm: t.layer_norm, residual_stdev };
+        let shape =
+            BlockShape { d_model: d, ff_dim: t.ff_dim, heads: t.heads, layer_norm: t.layer_norm, residual_stdev };
         let embedding = Init::Randn { mean: 0.0, stdev: 0.5 };
         let encoder = (0..t.encoder_layers)
             .map(|i| EncoderBlock::new(shape, vb.pp(format!("encoder.{i}"))))
@@ -208,21 +208,24 @@ impl ReshapeTransformer {
     fn encode(&self, input: &ModelInput) -> Result<Memory> {
         let (batch, _, _) = input.original.dims3()?;
         let similarity = input.text.narrow(1, self.embedding_dim, self.max_objects)?;
-        let masked = (similarity.clone() / self.similarity_temperature)?
-            .broadcast_add(&((&input.object_mask - 1.0)? * 1e4)?)?;
+        let masked =
+            (similarity.clone() / self.similarity_temperature)?.broadcast_add(&((&input.object_mask - 1.0)? * 1e4)?)?;
         let target_weight = candle_nn::ops::softmax(&masked, D::Minus1)?;
         let radius = input.objects.narrow(2, 2, 1)?;
         let object_features = Tensor::cat(&[radius, similarity.unsqueeze(2)?, target_weight.unsqueeze(2)?], 2)?;
         let object_positions = input.objects.narrow(2, 0, 2)?.contiguous()?;
         let objects = (self.point_embedding.forward(&object_positions)?
             + self.object_embedding.forward(&object_features)?)?
-            .broadcast_add(&self.token_type(TokenType::Object)?)?;
+        .broadcast_add(&self.token_type(TokenType::Object)?)?;
         let waypoints = self
             .point_embedding
             .forward(&input.original)?
             .broadcast_add(&self.token_type(TokenType::Waypoint)?)?
             .broadcast_add(&self.encoder_positions.unsqueeze(0)?)?;
-        let keep = Tensor::cat(&[&input.object_mask, &Tensor::ones((batch, self.waypoints), DType::F32, input.original.device())?], 1)?;
+        let keep = Tensor::cat(
+            &[&input.object_mask, &Tensor::ones((batch, self.waypoints), DType::F32, input.original.device())?],
+            1,
+        )?;
         let mask = additive_key_mask(&keep)?;
         let context = match &self.text_context {
             Some(map) => map.forward(&input.text)?.unsqueeze(1)?,
@@ -239,7 +242,8 @@ impl ReshapeTransformer {
             .reshape((batch, self.text_tokens, self.d_model))?
             .broadcast_add(&self.token_type(TokenType::Text)?)?;
         let memory = Tensor::cat(&[encoded, text], 1)?;
-        let keep = Tensor::cat(&[keep, Tensor::ones((batch, self.text_tokens), DType::F32, input.original.device())?], 1)?;
+        let keep =
+            Tensor::cat(&[keep, Tensor::ones((batch, self.text_tokens), DType::F32, input.original.device())?], 1)?;
         Ok(Memory {
             context,
             key_values: self.decoder.iter().map(|block| block.memory_key_values(&memory)).collect::<Result<_>>()?,
@@ -269,7 +273,13 @@ impl ReshapeTransformer {
 
     /// Runs the decoder over `tokens` at positions `offset..`, with per-block caches.
     /// -> (batch, len, d_model)
-    fn decode(&self, tokens: Tensor, memory: &Memory, caches: &mut [Option<KeyValues>], causal: Option<&Tensor>) -> Result<Tensor> {
+    fn decode(
+        &self,
+        tokens: Tensor,
+        memory: &Memory,
+        caches: &mut [Option<KeyValues>],
+        causal: Option<&Tensor>,
+    ) -> Result<Tensor> {
         let mut xs = tokens;
         for ((block, cache), memory_kv) in self.decoder.iter().zip(caches.iter_mut()).zip(&memory.key_values) {
             let (out, kv) = block.forward(&xs, cache.as_ref(), causal, memory_kv, &memory.mask)?;
@@ -289,7 +299,12 @@ impl ReshapeTransformer {
         let previous = Tensor::cat(&[&start, &target.narrow(1, 1, steps - 1)?], 1)?;
         let causal = causal_mask(steps, previous.device())?;
         let mut caches = vec![None; self.decoder.len()];
-        let states = self.decode(self.decoder_tokens(&previous, &input.original, 0, &memory)?, &memory, &mut caches, Some(&causal))?;
+        let states = self.decode(
+            self.decoder_tokens(&previous, &input.original, 0, &memory)?,
+            &memory,
+            &mut caches,
+            Some(&causal),
+        )?;
         let predicted = (input.original.narrow(1, 1, steps)? + self.head(&states)?)?;
         Tensor::cat(&[&start, &predicted], 1)
     }
@@ -302,7 +317,12 @@ impl ReshapeTransformer {
         let mut previous = input.original.narrow(1, 0, 1)?;
         let mut path = vec![previous.clone()];
         for step in 0..self.waypoints - 1 {
-            let states = self.decode(self.decoder_tokens(&previous, &input.original, step, &memory)?, &memory, &mut caches, None)?;
+            let states = self.decode(
+                self.decoder_tokens(&previous, &input.original, step, &memory)?,
+                &memory,
+                &mut caches,
+                None,
+            )?;
             previous = (input.original.narrow(1, step + 1, 1)? + self.head(&states)?)?;
             path.push(previous.clone());
         }
@@ -318,7 +338,12 @@ impl ReshapeTransformer {
             let prefix = Tensor::cat(&path, 1)?;
             let causal = causal_mask(step + 1, prefix.device())?;
             let mut caches = vec![None; self.decoder.len()];
-            let states = self.decode(self.decoder_tokens(&prefix, &input.original, 0, &memory)?, &memory, &mut caches, Some(&causal))?;
+            let states = self.decode(
+                self.decoder_tokens(&prefix, &input.original, 0, &memory)?,
+                &memory,
+                &mut caches,
+                Some(&causal),
+            )?;
             let last = states.narrow(1, step, 1)?;
             path.push((input.original.narrow(1, step + 1, 1)? + self.head(&last)?)?);
         }
@@ -350,7 +375,8 @@ impl FcnBaseline {
     /// -> (batch, waypoints, 2)
     pub fn forward(&self, input: &ModelInput) -> Result<Tensor> {
         let (batch, _, _) = input.original.dims3()?;
-        let flat = Tensor::cat(&[input.text.clone(), input.objects.flatten_from(1)?, input.original.flatten_from(1)?], 1)?;
+        let flat =
+            Tensor::cat(&[input.text.clone(), input.objects.flatten_from(1)?, input.original.flatten_from(1)?], 1)?;
         let mut xs = flat;
         for (index, layer) in self.layers.iter().enumerate() {
             xs = layer.forward(&xs)?;

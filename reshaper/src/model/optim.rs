@@ -81,7 +81,8 @@ impl AdamW {
             tensors.insert(format!("first.{name}"), self.first[index].clone());
             tensors.insert(format!("second.{name}"), self.second[index].clone());
         }
-        let step = Tensor::new(&[self.step as u32], &Device::Cpu).map_err(ModelError::tensor("saving the optimizer step"))?;
+        let step =
+            Tensor::new(&[self.step as u32], &Device::Cpu).map_err(ModelError::tensor("saving the optimizer step"))?;
         tensors.insert("step".into(), step);
         candle_core::safetensors::save(&tensors, path).map_err(ModelError::checkpoint(path))
     }
@@ -90,10 +91,10 @@ impl AdamW {
     pub(crate) fn load(&mut self, path: &Path) -> Result<(), ModelError> {
         let tensors = candle_core::safetensors::load(path, &Device::Cpu).map_err(ModelError::checkpoint(path))?;
         let get = |name: &str| {
-            tensors.get(name).cloned().ok_or_else(|| ModelError::Checkpoint {
-                path: path.to_path_buf(),
-                reason: format!("no tensor {name}"),
-            })
+            tensors
+                .get(name)
+                .cloned()
+                .ok_or_else(|| ModelError::Checkpoint { path: path.to_path_buf(), reason: format!("no tensor {name}") })
         };
         for (index, name) in self.names.iter().enumerate() {
             self.first[index] = get(&format!("first.{name}"))?;

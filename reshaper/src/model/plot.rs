@@ -20,7 +20,8 @@ pub fn draw_loss_curve(history: &[HistoryPoint], path: &Path) -> Result<(), Mode
         ("validation MSE (teacher forced)", RGBColor(90, 160, 60), |p| p.validation_mse),
         ("validation MSE (generation)", RGBColor(150, 60, 170), |p| p.validation_generation_mse),
     ];
-    let values = history.iter().flat_map(|p| series.iter().map(move |(_, _, f)| f(p))).filter(|v| *v > 0.0 && v.is_finite());
+    let values =
+        history.iter().flat_map(|p| series.iter().map(move |(_, _, f)| f(p))).filter(|v| *v > 0.0 && v.is_finite());
     let (low, high) = values.fold((f64::INFINITY, 0.0f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
     let (low, high) = if low.is_finite() { (low * 0.8, high * 1.25) } else { (1e-6, 1.0) };
     let last_step = history.last().map_or(1, |p| p.step).max(1);

@@ -87,7 +87,8 @@ pub fn cached_text_features(
         "first_text": split.records.first().map(|r| r.text.clone()),
         "last_text": split.records.last().map(|r| r.text.clone()),
     });
-    let stored_key = std::fs::read_to_string(&key_path).ok().and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok());
+    let stored_key =
+        std::fs::read_to_string(&key_path).ok().and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok());
     if stored_key.as_ref() == Some(&key)
         && let Ok(tensors) = candle_core::safetensors::load(path, &Device::Cpu)
         && let Some(features) = tensors.get("text")

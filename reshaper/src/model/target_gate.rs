@@ -128,16 +128,15 @@ impl TargetGate {
             },
         };
         let scored = score_split(calibration, embedding_dim);
-        let mut present: Vec<f32> = scored.iter().filter_map(|s| s.present).chain(short_forms.iter().copied()).collect();
+        let mut present: Vec<f32> =
+            scored.iter().filter_map(|s| s.present).chain(short_forms.iter().copied()).collect();
         present.sort_by(f32::total_cmp);
         let index = ((present.len() as f64 * FALSE_ALARM_BUDGET).floor() as usize).min(present.len().saturating_sub(1));
         gate.similarity_threshold = present.get(index).copied().unwrap_or(0.0);
         gate.calibration = gate.measure(&scored, calibration, embedding_dim);
         gate.calibration.short_forms = short_forms.len();
-        gate.calibration.short_forms_flagged = share(
-            short_forms.iter().filter(|&&s| s < gate.similarity_threshold).count(),
-            short_forms.len(),
-        );
+        gate.calibration.short_forms_flagged =
+            share(short_forms.iter().filter(|&&s| s < gate.similarity_threshold).count(), short_forms.len());
         gate
     }
 

@@ -114,7 +114,11 @@ const HISTORY_FILE: &str = "history.json";
 pub const LOSS_PLOT_FILE: &str = "loss.png";
 
 /// Mean Huber loss and MSE of `model` on `samples`, teacher forced, in batches.
-pub(crate) fn teacher_forced_losses(model: &ReshapeModel, samples: &ModelSamples, huber_delta: f64) -> Result<(f64, f64), ModelError> {
+pub(crate) fn teacher_forced_losses(
+    model: &ReshapeModel,
+    samples: &ModelSamples,
+    huber_delta: f64,
+) -> Result<(f64, f64), ModelError> {
     let mut huber = 0.0;
     let mut mse = 0.0;
     for start in (0..samples.len()).step_by(EVAL_BATCH) {
@@ -172,7 +176,12 @@ pub fn parameter_count(varmap: &VarMap) -> usize {
 
 impl Trainer {
     /// A run of `config` for a `model_config` network into `dir` (created if needed).
-    pub fn new(model_config: ModelConfig, config: TrainConfig, source: DataSource, dir: impl Into<PathBuf>) -> Result<Trainer, ModelError> {
+    pub fn new(
+        model_config: ModelConfig,
+        config: TrainConfig,
+        source: DataSource,
+        dir: impl Into<PathBuf>,
+    ) -> Result<Trainer, ModelError> {
         model_config.validate()?;
         config.validate()?;
         Ok(Trainer { model_config, config, source, dir: dir.into() })
@@ -238,9 +247,17 @@ impl Trainer {
             loss_sum += loss;
             mse_sum += mse;
             since_validation += 1;
-            observer.on_step(&StepReport { step: state.step, total_steps, stage: state.stage, loss, mse, learning_rate });
+            observer.on_step(&StepReport {
+                step: state.step,
+                total_steps,
+                stage: state.stage,
+                loss,
+                mse,
+                learning_rate,
+            });
             if state.step.is_multiple_of(self.config.eval_every) || state.step == total_steps {
-                let (validation_loss, validation_mse) = teacher_forced_losses(&model, validation, self.config.huber_delta)?;
+                let (validation_loss, validation_mse) =
+                    teacher_forced_losses(&model, validation, self.config.huber_delta)?;
                 let generated = generate_all(&model, &validation_generation)?;
                 let generation_mse = mean_squared(&generated, &validation_generation.reshaped);
                 let point = HistoryPoint {
@@ -302,24 +319,21 @@ impl Trainer {
         state: &RunState,
         learning_rate: f64,
     ) -> Result<(f64, f64), ModelError> {
-        let mut rng = ChaCha8Rng::seed_from_u64(self.config.seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ state.step as u64);
+        let mut rng =
+            ChaCha8Rng::seed_from_u64(self.config.seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ state.step as u64);
         let indices: Vec<usize> = (0..self.config.batch_size).map(|_| rng.random_range(0..train.len())).collect();
         let mut batch = train.select(&indices);
         if state.stage == Stage::Augmented {
             self.config.augmentation.apply(&mut batch, &mut rng);
         }
         let (input, target) = batch.to_tensors(&Device::Cpu)?;
-        let weights: Vec<f32> = batch
-            .class
-            .iter()
-            .map(|c| if c.has_target() { self.config.distance_weight as f32 } else { 1.0 })
-            .collect();
+        let weights: Vec<f32> =
+            batch.class.iter().map(|c| if c.has_target() { self.config.distance_weight as f32 } else { 1.0 }).collect();
         let noise: Vec<f32> = (0..batch.reshaped.len())
             .map(|_| (self.config.decoder_input_noise * standard_normal(&mut rng)) as f32)
             .collect();
-        let self_fed: Vec<f32> = (0..batch.len())
-            .map(|_| if rng.random_bool(self.config.self_feed) { 1.0 } else { 0.0 })
-            .collect();
+        let self_fed: Vec<f32> =
+            (0..batch.len()).map(|_| if rng.random_bool(self.config.self_feed) { 1.0 } else { 0.0 }).collect();
         let mut step = || -> candle_core::Result<(f64, f64)> {
             let mut decoder_input = target.clone();
             if self_fed.iter().any(|&fed| fed > 0.0) {
@@ -374,7 +388,8 @@ impl Trainer {
         if stored.model != self.model_config || stored.train != self.config {
             return Err(ModelError::Checkpoint {
                 path: config_path,
-                reason: "the run was started with a different model or training configuration; use a new directory".into(),
+                reason: "the run was started with a different model or training configuration; use a new directory"
+                    .into(),
             });
         }
         let snapshot = self.dir.join(SNAPSHOT_FILE);

@@ -60,7 +60,9 @@ pub struct TrainConfig {
 impl TrainConfig {
     /// Checks the settings, naming the first bad one.
     pub fn validate(&self) -> Result<(), ModelError> {
-        let bad = |field: &'static str, value: String, rule: &'static str| Err(ModelError::BadTrainSetting { field, value, rule });
+        let bad = |field: &'static str, value: String, rule: &'static str| {
+            Err(ModelError::BadTrainSetting { field, value, rule })
+        };
         if self.batch_size == 0 {
             return bad("batch_size", "0".into(), "at least 1");
         }

@@ -43,35 +43,20 @@ struct Entry {
 impl EmbeddingCache {
     /// A cache holding at most `capacity` embeddings (at least one).
     pub fn new(capacity: usize) -> Self {
-        Self {
-            capacity: capacity.max(1),
-            state: Mutex::new(CacheState::default()),
-        }
+        Self { capacity: capacity.max(1), state: Mutex::new(CacheState::default()) }
     }
 
     /// Embeds `texts` with `encoder`, encoding only the texts not cached yet (in one batch).
-    pub fn embed(
-        &self,
-        encoder: &dyn TextEncoder,
-        texts: &[&str],
-    ) -> Result<Embeddings, TextError> {
+    pub fn embed(&self, encoder: &dyn TextEncoder, texts: &[&str]) -> Result<Embeddings, TextError> {
         let identity = encoder.identity();
         let mut missing: Vec<&str> = {
             let state = self.lock();
             let cached = state.by_model.get(identity);
-            texts
-                .iter()
-                .copied()
-                .filter(|text| cached.is_none_or(|cached| !cached.contains_key(*text)))
-                .collect()
+            texts.iter().copied().filter(|text| cached.is_none_or(|cached| !cached.contains_key(*text))).collect()
         };
         missing.sort_unstable();
         missing.dedup();
-        let encoded = if missing.is_empty() {
-            None
-        } else {
-            Some(encoder.embed(&missing)?)
-        };
+        let encoded = if missing.is_empty() { None } else { Some(encoder.embed(&missing)?) };
 
         let mut state = self.lock();
         let state = &mut *state;
@@ -108,11 +93,7 @@ impl EmbeddingCache {
     /// Hit and miss counts and the current number of entries.
     pub fn stats(&self) -> CacheStats {
         let state = self.lock();
-        CacheStats {
-            hits: state.hits,
-            misses: state.misses,
-            entries: state.entries,
-        }
+        CacheStats { hits: state.hits, misses: state.misses, entries: state.entries }
     }
 
     fn lock(&self) -> std::sync::MutexGuard<'_, CacheState> {
@@ -128,11 +109,7 @@ impl CacheState {
             let oldest = self
                 .by_model
                 .iter()
-                .flat_map(|(model, texts)| {
-                    texts
-                        .iter()
-                        .map(move |(text, entry)| (entry.last_used, model, text))
-                })
+                .flat_map(|(model, texts)| texts.iter().map(move |(text, entry)| (entry.last_used, model, text)))
                 .min_by_key(|&(last_used, _, _)| last_used)
                 .map(|(_, model, text)| (model.clone(), text.clone()));
             let Some((model, text)) = oldest else { return };

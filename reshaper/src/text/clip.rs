@@ -4,9 +4,7 @@ use std::path::Path;
 
 use candle_core::{Device, Tensor};
 use candle_nn::{Linear, Module};
-use candle_transformers::models::clip::text_model::{
-    Activation, ClipTextConfig, ClipTextTransformer,
-};
+use candle_transformers::models::clip::text_model::{Activation, ClipTextConfig, ClipTextTransformer};
 use serde::Deserialize;
 
 use super::bert::{normalise, parse_json, read_to_string, required_file};
@@ -77,10 +75,7 @@ impl ClipTextEncoder {
         let weights_path = required_file(dir, "model.safetensors")?;
         let tokenizer_path = required_file(dir, "tokenizer.json")?;
         let file: ClipConfigFile = parse_json(&config_path, &read_to_string(&config_path)?)?;
-        let unsupported = |model_type: String| TextError::UnsupportedModel {
-            path: config_path.clone(),
-            model_type,
-        };
+        let unsupported = |model_type: String| TextError::UnsupportedModel { path: config_path.clone(), model_type };
         let text = match file.model_type.as_deref() {
             Some("clip") => file.text_config.unwrap_or_default(),
             Some("clip_text_model") => file.top_level,
@@ -88,10 +83,7 @@ impl ClipTextEncoder {
         };
         let projection_dim = file.projection_dim.unwrap_or(text.hidden_size);
         if text.hidden_act != "quick_gelu" {
-            return Err(unsupported(format!(
-                "clip with hidden_act {}",
-                text.hidden_act
-            )));
+            return Err(unsupported(format!("clip with hidden_act {}", text.hidden_act)));
         }
         let config = ClipTextConfig {
             vocab_size: text.vocab_size,
@@ -104,21 +96,16 @@ impl ClipTextEncoder {
             num_attention_heads: text.num_attention_heads,
             projection_dim,
         };
-        let tokenizer = BatchTokenizer::load(
-            &tokenizer_path,
-            text.max_position_embeddings,
-            text.pad_token_id,
-        )?;
+        let tokenizer = BatchTokenizer::load(&tokenizer_path, text.max_position_embeddings, text.pad_token_id)?;
 
         let device = Device::Cpu;
         let weights = load_weights(&weights_path, &device)?;
         let vb = weights.var_builder;
         let load_context = format!("loading {}", weights_path.display());
-        let transformer = ClipTextTransformer::new(vb.pp("text_model"), &config)
-            .map_err(TextError::model(load_context.clone()))?;
-        let projection =
-            candle_nn::linear_no_bias(text.hidden_size, projection_dim, vb.pp("text_projection"))
-                .map_err(TextError::model(load_context))?;
+        let transformer =
+            ClipTextTransformer::new(vb.pp("text_model"), &config).map_err(TextError::model(load_context.clone()))?;
+        let projection = candle_nn::linear_no_bias(text.hidden_size, projection_dim, vb.pp("text_projection"))
+            .map_err(TextError::model(load_context))?;
         let canonical = dir.canonicalize().unwrap_or_else(|_| dir.to_path_buf());
         Ok(Self {
             transformer,
@@ -148,9 +135,7 @@ impl ClipTextEncoder {
             .collect();
         let end_positions = Tensor::from_slice(&end_positions, batch.rows, &self.device)?;
         let hidden_size = hidden.dim(2)?;
-        let ends = hidden
-            .reshape((batch.rows * batch.width, hidden_size))?
-            .index_select(&end_positions, 0)?;
+        let ends = hidden.reshape((batch.rows * batch.width, hidden_size))?.index_select(&end_positions, 0)?;
         self.projection.forward(&ends)
     }
 }

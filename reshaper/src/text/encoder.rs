@@ -38,22 +38,12 @@ impl Embeddings {
                 found: values.len(),
             });
         }
-        Ok(Self {
-            dim,
-            values,
-            truncated,
-            unknown_tokens,
-        })
+        Ok(Self { dim, values, truncated, unknown_tokens })
     }
 
     /// An empty batch of the given width.
     pub(crate) fn empty(dim: usize) -> Self {
-        Self {
-            dim,
-            values: Vec::new(),
-            truncated: Vec::new(),
-            unknown_tokens: Vec::new(),
-        }
+        Self { dim, values: Vec::new(), truncated: Vec::new(), unknown_tokens: Vec::new() }
     }
 
     /// Number of rows (texts).
@@ -129,9 +119,5 @@ pub fn cosine(a: &[f32], b: &[f32]) -> f32 {
     let dot: f32 = a.iter().zip(b).map(|(x, y)| x * y).sum();
     let norm_a = a.iter().map(|x| x * x).sum::<f32>().sqrt();
     let norm_b = b.iter().map(|x| x * x).sum::<f32>().sqrt();
-    if norm_a == 0.0 || norm_b == 0.0 {
-        0.0
-    } else {
-        dot / (norm_a * norm_b)
-    }
+    if norm_a == 0.0 || norm_b == 0.0 { 0.0 } else { dot / (norm_a * norm_b) }
 }

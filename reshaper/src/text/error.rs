@@ -33,9 +33,7 @@ pub enum TextError {
         source: serde_json::Error,
     },
     /// The configuration names a model family this module cannot run.
-    #[error(
-        "unsupported model type {model_type:?} in {path} (supported: bert, distilbert, clip_text_model, clip)"
-    )]
+    #[error("unsupported model type {model_type:?} in {path} (supported: bert, distilbert, clip_text_model, clip)")]
     UnsupportedModel {
         /// The configuration file.
         path: PathBuf,

@@ -23,10 +23,7 @@ pub struct TextFeatureConfig {
 
 impl Default for TextFeatureConfig {
     fn default() -> Self {
-        Self {
-            max_objects: 8,
-            similarity_fill: DEFAULT_SIMILARITY_FILL,
-        }
+        Self { max_objects: 8, similarity_fill: DEFAULT_SIMILARITY_FILL }
     }
 }
 
@@ -74,12 +71,7 @@ impl TextFeaturizer {
     /// A featurizer whose sentence encoder also scores labels, with a cache of
     /// [`DEFAULT_CACHE_CAPACITY`] embeddings.
     pub fn new(sentence_encoder: Arc<dyn TextEncoder>, config: TextFeatureConfig) -> Self {
-        Self {
-            sentence_encoder,
-            label_encoder: None,
-            cache: EmbeddingCache::new(DEFAULT_CACHE_CAPACITY),
-            config,
-        }
+        Self { sentence_encoder, label_encoder: None, cache: EmbeddingCache::new(DEFAULT_CACHE_CAPACITY), config }
     }
 
     /// Scores command-to-label similarity with `label_encoder` instead of the sentence encoder.
@@ -115,15 +107,10 @@ impl TextFeaturizer {
     /// `max_objects`.
     pub fn features(&self, command: &str, labels: &[&str]) -> Result<TextFeatures, TextError> {
         if labels.len() > self.config.max_objects {
-            return Err(TextError::TooManyObjects {
-                count: labels.len(),
-                max: self.config.max_objects,
-            });
+            return Err(TextError::TooManyObjects { count: labels.len(), max: self.config.max_objects });
         }
         let similarity_to_labels = self.similarities(command, labels)?;
-        let command_embedding = self
-            .cache
-            .embed(self.sentence_encoder.as_ref(), &[command])?;
+        let command_embedding = self.cache.embed(self.sentence_encoder.as_ref(), &[command])?;
         let (target_index, target_similarity) = argmax(&similarity_to_labels);
         let mut similarity = similarity_to_labels;
         let mut object_mask = vec![true; similarity.len()];
@@ -153,30 +140,24 @@ impl TextFeaturizer {
         if let Some(index) = labels.iter().position(|label| label.trim().is_empty()) {
             return Err(TextError::EmptyLabel { index });
         }
-        let encoder = self
-            .label_encoder
-            .as_deref()
-            .unwrap_or(self.sentence_encoder.as_ref());
+        let encoder = self.label_encoder.as_deref().unwrap_or(self.sentence_encoder.as_ref());
         let mut texts = Vec::with_capacity(labels.len() + 1);
         texts.push(command);
         texts.extend_from_slice(labels);
         let embeddings = self.cache.embed(encoder, &texts)?;
         let command_row = embeddings.row(0);
-        Ok((1..embeddings.len())
-            .map(|row| cosine(command_row, embeddings.row(row)))
-            .collect())
+        Ok((1..embeddings.len()).map(|row| cosine(command_row, embeddings.row(row))).collect())
     }
 }
 
 /// Index and value of the largest element (the first on a tie); `values` is non-empty.
 fn argmax(values: &[f32]) -> (usize, f32) {
-    values
-        .iter()
-        .copied()
-        .enumerate()
-        .fold((0, f32::NEG_INFINITY), |best, (index, value)| {
+    values.iter().copied().enumerate().fold(
+        (0, f32::NEG_INFINITY),
+        |best, (index, value)| {
             if value > best.1 { (index, value) } else { best }
-        })
+        },
+    )
 }
 
 /// Reads a command given as raw bytes (a terminal, a file, a socket). Invalid UTF-8 is
@@ -185,10 +166,7 @@ fn argmax(values: &[f32]) -> (usize, f32) {
 pub fn command_from_bytes(bytes: &[u8]) -> Result<&str, TextError> {
     std::str::from_utf8(bytes).map_err(|error| {
         let offset = error.valid_up_to();
-        TextError::NotUtf8 {
-            offset,
-            byte: bytes[offset],
-        }
+        TextError::NotUtf8 { offset, byte: bytes[offset] }
     })
 }
 
@@ -215,11 +193,7 @@ pub struct TargetAccuracy {
 impl TargetAccuracy {
     /// `correct / total` (0 when there were no cases).
     pub fn fraction(&self) -> f64 {
-        if self.total == 0 {
-            0.0
-        } else {
-            self.correct as f64 / self.total as f64
-        }
+        if self.total == 0 { 0.0 } else { self.correct as f64 / self.total as f64 }
     }
 }
 

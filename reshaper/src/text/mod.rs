@@ -26,6 +26,6 @@ pub use clip::ClipTextEncoder;
 pub use encoder::{Embeddings, TextEncoder, cosine};
 pub use error::TextError;
 pub use features::{
-    DEFAULT_CACHE_CAPACITY, DEFAULT_SIMILARITY_FILL, TargetAccuracy, TargetCase, TextFeatureConfig,
-    TextFeatures, TextFeaturizer, command_from_bytes, target_accuracy,
+    DEFAULT_CACHE_CAPACITY, DEFAULT_SIMILARITY_FILL, TargetAccuracy, TargetCase, TextFeatureConfig, TextFeatures,
+    TextFeaturizer, command_from_bytes, target_accuracy,
 };

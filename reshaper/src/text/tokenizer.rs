@@ -5,8 +5,8 @@ use std::path::Path;
 
 use tokenizers::models::ModelWrapper;
 use tokenizers::{
-    PaddingDirection, PaddingParams, PaddingStrategy, Tokenizer, TruncationDirection,
-    TruncationParams, TruncationStrategy,
+    PaddingDirection, PaddingParams, PaddingStrategy, Tokenizer, TruncationDirection, TruncationParams,
+    TruncationStrategy,
 };
 
 use super::TextError;
@@ -40,23 +40,13 @@ impl BatchTokenizer {
     /// Loads `path`, replacing its padding with "pad to the longest" (keeping its pad token, or
     /// using `fallback_pad_id` when it has none) and its truncation with `max_tokens`.
     pub fn load(path: &Path, max_tokens: usize, fallback_pad_id: u32) -> Result<Self, TextError> {
-        let tokenizer_error = |message: String| TextError::Tokenizer {
-            path: path.to_path_buf(),
-            message,
-        };
-        let mut tokenizer =
-            Tokenizer::from_file(path).map_err(|error| tokenizer_error(error.to_string()))?;
+        let tokenizer_error = |message: String| TextError::Tokenizer { path: path.to_path_buf(), message };
+        let mut tokenizer = Tokenizer::from_file(path).map_err(|error| tokenizer_error(error.to_string()))?;
         let (pad_id, pad_type_id, pad_token) = match tokenizer.get_padding() {
-            Some(padding) => (
-                padding.pad_id,
-                padding.pad_type_id,
-                padding.pad_token.clone(),
-            ),
+            Some(padding) => (padding.pad_id, padding.pad_type_id, padding.pad_token.clone()),
             None => {
                 let token = tokenizer.id_to_token(fallback_pad_id).ok_or_else(|| {
-                    tokenizer_error(format!(
-                        "pad token id {fallback_pad_id} is not in the vocabulary"
-                    ))
+                    tokenizer_error(format!("pad token id {fallback_pad_id} is not in the vocabulary"))
                 })?;
                 (fallback_pad_id, 0, token)
             }
@@ -84,11 +74,7 @@ impl BatchTokenizer {
             ModelWrapper::Unigram(_) => None,
         };
         let unknown_id = unknown_token.and_then(|token| tokenizer.token_to_id(&token));
-        Ok(Self {
-            tokenizer,
-            unknown_id,
-            max_tokens,
-        })
+        Ok(Self { tokenizer, unknown_id, max_tokens })
     }
 
     /// The maximum number of tokens per text, special tokens included.
@@ -98,16 +84,10 @@ impl BatchTokenizer {
 
     /// Tokenizes `texts` (with special tokens) into one right-padded batch.
     pub fn encode(&self, texts: &[&str]) -> Result<TokenBatch, TextError> {
-        let encodings = self
-            .tokenizer
-            .encode_batch(texts.to_vec(), true)
-            .map_err(|error| TextError::Tokenize {
-                text: texts
-                    .first()
-                    .map(|text| text.to_string())
-                    .unwrap_or_default(),
-                message: error.to_string(),
-            })?;
+        let encodings = self.tokenizer.encode_batch(texts.to_vec(), true).map_err(|error| TextError::Tokenize {
+            text: texts.first().map(|text| text.to_string()).unwrap_or_default(),
+            message: error.to_string(),
+        })?;
         let rows = encodings.len();
         let width = encodings.first().map_or(0, |encoding| encoding.len());
         let mut batch = TokenBatch {

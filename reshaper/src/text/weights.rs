@@ -25,10 +25,7 @@ pub(crate) struct Weights {
 /// Stored column-major, the transpose is contiguous and the weights are used in place. The
 /// values and shapes are unchanged. Embedding tables (looked up by row) stay row-major.
 pub(crate) fn load_weights(path: &Path, device: &Device) -> Result<Weights, TextError> {
-    let bytes = std::fs::read(path).map_err(|source| TextError::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let bytes = std::fs::read(path).map_err(|source| TextError::Read { path: path.to_path_buf(), source })?;
     let context = format!("loading {}", path.display());
     let tensors = candle_core::safetensors::load_buffer(&bytes, device)
         .and_then(|tensors| {
@@ -36,21 +33,13 @@ pub(crate) fn load_weights(path: &Path, device: &Device) -> Result<Weights, Text
                 .into_iter()
                 .map(|(name, tensor)| {
                     let tensor = tensor.to_dtype(DType::F32)?;
-                    let is_linear_weight = tensor.rank() == 2
-                        && name.ends_with(".weight")
-                        && !name.contains("embedding");
-                    let tensor = if is_linear_weight {
-                        tensor.t()?.contiguous()?.t()?
-                    } else {
-                        tensor
-                    };
+                    let is_linear_weight =
+                        tensor.rank() == 2 && name.ends_with(".weight") && !name.contains("embedding");
+                    let tensor = if is_linear_weight { tensor.t()?.contiguous()?.t()? } else { tensor };
                     Ok((name, tensor))
                 })
                 .collect::<candle_core::Result<HashMap<String, Tensor>>>()
         })
         .map_err(TextError::model(context))?;
-    Ok(Weights {
-        var_builder: VarBuilder::from_tensors(tensors, DType::F32, device),
-        file_len: bytes.len() as u64,
-    })
+    Ok(Weights { var_builder: VarBuilder::from_tensors(tensors, DType::F32, device), file_len: bytes.len() as u64 })
 }

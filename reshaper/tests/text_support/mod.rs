@@ -24,8 +24,7 @@ pub struct ReferenceSimilarity {
 
 /// Reads the reference fixture.
 pub fn reference() -> Reference {
-    let path =
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/minilm_reference.json");
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/minilm_reference.json");
     let text = std::fs::read_to_string(&path).expect("the fixture is committed");
     serde_json::from_str(&text).expect("the fixture is valid JSON")
 }
@@ -37,9 +36,7 @@ pub fn minilm_dir() -> PathBuf {
         return PathBuf::from(dir);
     }
     let store = model_store::ModelStore::open_default().expect("the model store opens");
-    store
-        .ensure(&model_store::MINILM_L6_V2)
-        .expect("the model store provides all-MiniLM-L6-v2")
+    store.ensure(&model_store::MINILM_L6_V2).expect("the model store provides all-MiniLM-L6-v2")
 }
 
 /// One MiniLM encoder shared by the tests of a binary.
@@ -50,16 +47,8 @@ pub fn minilm() -> &'static BertEncoder {
 
 /// Cosine of an f32 embedding and an f64 reference.
 pub fn cosine_to_reference(embedding: &[f32], reference: &[f64]) -> f64 {
-    let dot: f64 = embedding
-        .iter()
-        .zip(reference)
-        .map(|(&a, &b)| a as f64 * b)
-        .sum();
-    let norm_a = embedding
-        .iter()
-        .map(|&a| (a as f64).powi(2))
-        .sum::<f64>()
-        .sqrt();
+    let dot: f64 = embedding.iter().zip(reference).map(|(&a, &b)| a as f64 * b).sum();
+    let norm_a = embedding.iter().map(|&a| (a as f64).powi(2)).sum::<f64>().sqrt();
     let norm_b = reference.iter().map(|b| b.powi(2)).sum::<f64>().sqrt();
     dot / (norm_a * norm_b)
 }
