@@ -1,9 +1,10 @@
 //! `cargo xtask`: the project's two set-up commands (the cargo-xtask pattern).
 //!
 //! - `cargo xtask demo`: installs what is missing, then runs the sayshape console on the demo scene.
-//! - `cargo xtask test`: installs what is missing, fetches the pinned models, then runs the whole
-//!   test suite; every test that starts DDS participants isolates itself in a private network
-//!   namespace, so no test packet can leave the machine.
+//! - `cargo xtask test`: checks the formatting, installs what is missing, lints with clippy,
+//!   fetches the pinned models, then runs the whole test suite; every test that starts DDS
+//!   participants isolates itself in a private network namespace, so no test packet can leave the
+//!   machine.
 //!
 //! Both are idempotent: on a machine that already has everything they only check and go on.
 
@@ -23,6 +24,10 @@ const APT_PACKAGES: &[&str] = &[
     "iproute2",
 ];
 
+/// The rustup components the checks of `cargo xtask test` need, each with the cargo subcommand
+/// that runs it.
+const RUST_COMPONENTS: &[(&str, &str)] = &[("rustfmt", "fmt"), ("clippy", "clippy")];
+
 /// Python packages the tests drive: an independent DDS peer and the stock Rerun CLI.
 const PIP_TEST_PACKAGES: &[(&str, &str)] =
     &[("cyclonedds==11.0.1", "import cyclonedds"), ("rerun-sdk==0.36.3", "import rerun")];
@@ -40,7 +45,7 @@ fn main() -> ExitCode {
                 "usage: cargo xtask <task>\n\n\
                  tasks:\n  \
                  demo [ARGS]  install what is missing, then run `sayshape [ARGS]` (the console on the demo scene)\n  \
-                 test [ARGS]  install what is missing and fetch the models, then run the whole test suite\n  \
+                 test [ARGS]  check formatting, install what is missing, run clippy and fetch the models, then run the whole test suite\n  \
                  setup        only install what is missing (apt packages)"
             );
             return ExitCode::from(2);
@@ -70,6 +75,12 @@ fn run(command: &mut Command) -> Result<(), String> {
     let shown = format!("{command:?}");
     let status = command.status().map_err(|e| format!("cannot start {shown}: {e}"))?;
     if status.success() { Ok(()) } else { Err(format!("{shown} failed ({status})")) }
+}
+
+/// Runs one check of `cargo xtask test`; a failure names the check and how to fix it.
+fn check(name: &str, command: &mut Command, fix: &str) -> Result<(), String> {
+    eprintln!("xtask: {name}");
+    run(command).map_err(|error| format!("{name} failed: {error}; {fix}"))
 }
 
 fn succeeds(command: &mut Command) -> bool {
@@ -122,14 +133,44 @@ fn setup(with_test_packages: bool) -> Result<(), String> {
     Ok(())
 }
 
+/// Adds the rustup components the checks need that are missing (rustfmt, clippy), or says which
+/// to install where there is no rustup.
+fn ensure_rust_components() -> Result<(), String> {
+    let missing: Vec<&str> = RUST_COMPONENTS
+        .iter()
+        .filter(|(_, subcommand)| !succeeds(cargo().args([subcommand, "--version"])))
+        .map(|(component, _)| *component)
+        .collect();
+    if missing.is_empty() {
+        return Ok(());
+    }
+    if !succeeds(Command::new("rustup").arg("--version")) {
+        return Err(format!(
+            "missing Rust components: {}; install them with your Rust toolchain (rustup: `rustup component add {}`)",
+            missing.join(" "),
+            missing.join(" ")
+        ));
+    }
+    eprintln!("xtask: installing Rust components: {}", missing.join(" "));
+    run(Command::new("rustup").args(["component", "add"]).args(&missing).current_dir(root()))
+}
+
 fn demo(args: &[OsString]) -> Result<(), String> {
     setup(false)?;
     run(cargo().args(["run", "--quiet", "--package", "sayshape", "--bin", "sayshape", "--"]).args(args))
 }
 
 fn test(args: &[OsString]) -> Result<(), String> {
+    ensure_rust_components()?;
+    check("format check", cargo().args(["fmt", "--all", "--check"]), "run `cargo fmt --all` and commit the result")?;
     setup(true)?;
     run(cargo().args(["build", "--workspace", "--tests", "--bins"]))?;
+    // After the build, which fetched every dependency, so it runs offline like the tests.
+    check(
+        "clippy",
+        cargo().args(["clippy", "--workspace", "--all-targets", "--offline", "--", "-D", "warnings"]),
+        "fix the warnings above",
+    )?;
     run(cargo().args(["run", "--quiet", "--package", "sayshape", "--bin", "sayshape", "--", "models", "fetch"]))?;
     // Every test that starts DDS participants re-runs itself in its own private network
     // namespace (`robot_link::isolation`, behind robot-link's `test-support` feature, which the
