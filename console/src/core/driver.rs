@@ -8,7 +8,7 @@ use super::app::{App, Update};
 use super::boundary::{GuideService, Services};
 use super::messages::Outcome;
 use super::queue::{ActionQueue, ActionSender};
-use crate::logs::session::Event;
+use crate::logs::LogSink;
 use crate::strings;
 
 /// Why the event loop stopped early.
@@ -23,19 +23,6 @@ pub enum LoopError {
     /// The session log or the recording failed to record an event.
     #[error("cannot record the session: {0:#}")]
     Log(anyhow::Error),
-}
-
-/// Where the log events of each update go: the session log and the Rerun recording.
-pub trait LogSink {
-    /// Records `update`'s events, in order; `next_trial` (after a mark) opens the next trial.
-    fn record(&mut self, log: Vec<Event>, next_trial: Option<u32>) -> anyhow::Result<()>;
-}
-
-/// Recording nothing: the loop without a session log (benchmarks and tests).
-impl LogSink for () {
-    fn record(&mut self, _log: Vec<Event>, _next_trial: Option<u32>) -> anyhow::Result<()> {
-        Ok(())
-    }
 }
 
 /// Something that applies actions: the app itself, or the terminal screen around it.

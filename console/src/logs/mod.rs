@@ -16,7 +16,19 @@ use reshaper::{Scene, Trajectory};
 
 use self::rerun::{LiveViewer, Recorder};
 use self::session::{Event, Record, SessionInfo, SessionLog};
-use crate::core::driver::LogSink;
+
+/// Where the log events of each update go: the session log and the Rerun recording.
+pub trait LogSink {
+    /// Records `update`'s events, in order; `next_trial` (after a mark) opens the next trial.
+    fn record(&mut self, log: Vec<Event>, next_trial: Option<u32>) -> anyhow::Result<()>;
+}
+
+/// Recording nothing: the loop without a session log (benchmarks and tests).
+impl LogSink for () {
+    fn record(&mut self, _log: Vec<Event>, _next_trial: Option<u32>) -> anyhow::Result<()> {
+        Ok(())
+    }
+}
 
 /// The session log and the Rerun recording of one session, fed by the app's updates.
 pub struct Journal {

@@ -12,7 +12,8 @@ use ratatui::backend::Backend;
 use super::screen::Screen;
 use crate::core::action::Action;
 use crate::core::boundary::Services;
-use crate::core::driver::{LogSink, LoopError, apply, drain};
+use crate::core::driver::{LoopError, apply, drain};
+use crate::logs::LogSink;
 use crate::core::queue::ActionQueue;
 
 /// How often the clock ticks (the study timer shows seconds).

@@ -17,4 +17,6 @@ pub mod screen;
 pub mod terminal;
 
 #[cfg(test)]
+mod loop_tests;
+#[cfg(test)]
 mod tests;
