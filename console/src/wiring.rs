@@ -17,7 +17,9 @@ use crate::logs::Journal;
 use crate::logs::rerun::LiveViewer;
 use crate::logs::session::{Interface, SessionInfo};
 use crate::pipeline::{ModelChoice, load_scene, original_trajectory};
-use crate::services::{HandRecorder, LinkRobot, ManualPaths, MicrophoneSpeech, ModelReshaper, RobotArgs, WavQueue, WavSpeech};
+use crate::services::{
+    HandRecorder, LinkRobot, ManualPaths, MicrophoneSpeech, ModelReshaper, RobotArgs, WavQueue, WavSpeech,
+};
 
 /// Where push-to-talk audio comes from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

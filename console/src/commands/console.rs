@@ -99,8 +99,12 @@ pub fn run(args: ConsoleArgs) -> anyhow::Result<()> {
     let labels = StudyLabels { participant: args.participant, interface, first_trial: args.trial };
     let builder = ConsoleBuilder::load(args.scene.as_deref(), labels)?;
     crate::tui::terminal::ensure_terminal()?;
-    let services =
-        ServiceOptions { models: args.models, robot: args.robot, whisper_model: args.whisper_model, audio: AudioInput::Microphone };
+    let services = ServiceOptions {
+        models: args.models,
+        robot: args.robot,
+        whisper_model: args.whisper_model,
+        audio: AudioInput::Microphone,
+    };
     let Console { runtime, app, mut queue, mut services, mut journal, .. } =
         builder.build(services, &LogOptions { dir: args.recording.sessions, live })?;
     let mut screen = Screen::new(app, KeyConfig::default());

@@ -94,19 +94,15 @@ fn generate(args: GenerateArgs) -> anyhow::Result<()> {
     config.scene.min_objects = config.scene.min_objects.min(args.max_objects.max(1));
     let bar = ProgressBar::new(args.samples as u64);
     bar.set_style(
-        ProgressStyle::with_template(
-            "{elapsed_precise} [{bar:30}] {pos}/{len} samples (eta {eta})",
-        )
-        .context("building the progress bar")?,
+        ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} samples (eta {eta})")
+            .context("building the progress bar")?,
     );
     let clock = Instant::now();
-    let (dataset, times) = Dataset::generate(config, &|samples| bar.inc(samples as u64))
-        .context("generating the synthetic dataset")?;
+    let (dataset, times) =
+        Dataset::generate(config, &|samples| bar.inc(samples as u64)).context("generating the synthetic dataset")?;
     bar.finish_and_clear();
     let elapsed = clock.elapsed();
-    dataset
-        .write(&args.out)
-        .with_context(|| format!("writing the dataset to {}", args.out.display()))?;
+    dataset.write(&args.out).with_context(|| format!("writing the dataset to {}", args.out.display()))?;
     let manifest = &dataset.manifest;
     println!(
         "wrote {} samples ({} scenes) to {} in {:.1} s",
@@ -116,30 +112,15 @@ fn generate(args: GenerateArgs) -> anyhow::Result<()> {
         elapsed.as_secs_f64()
     );
     for (split, summary) in &manifest.splits {
-        println!(
-            "  {split:<10} {:>6} samples {:>5} scenes  {:?}",
-            summary.samples, summary.scenes, summary.per_class
-        );
+        println!("  {split:<10} {:>6} samples {:>5} scenes  {:?}", summary.samples, summary.scenes, summary.per_class);
     }
     if args.stats {
         let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
         println!("stage times (CPU seconds summed over {threads} threads):");
-        println!(
-            "  A* (scenes + planning) {:>8.2} s",
-            times.astar.as_secs_f64()
-        );
-        println!(
-            "  CHOMP (+ checks)       {:>8.2} s",
-            times.chomp.as_secs_f64()
-        );
-        println!(
-            "  labels                 {:>8.2} s",
-            times.labels.as_secs_f64()
-        );
-        println!(
-            "  rejected scenes {}, rejected commands {}",
-            manifest.rejected_scenes, manifest.rejected_commands
-        );
+        println!("  A* (scenes + planning) {:>8.2} s", times.astar.as_secs_f64());
+        println!("  CHOMP (+ checks)       {:>8.2} s", times.chomp.as_secs_f64());
+        println!("  labels                 {:>8.2} s", times.labels.as_secs_f64());
+        println!("  rejected scenes {}, rejected commands {}", manifest.rejected_scenes, manifest.rejected_commands);
         println!("  per class {:?}", manifest.per_class);
     }
     Ok(())
@@ -147,18 +128,13 @@ fn generate(args: GenerateArgs) -> anyhow::Result<()> {
 
 fn show(args: ShowArgs) -> anyhow::Result<()> {
     let split: Split = args.split.parse()?;
-    let dataset = Dataset::load(&args.dir)
-        .with_context(|| format!("loading the dataset in {}", args.dir.display()))?;
+    let dataset = Dataset::load(&args.dir).with_context(|| format!("loading the dataset in {}", args.dir.display()))?;
     let data = dataset.split(split);
     if args.contact_sheet {
         let stride = args.stride.max(1);
         let indices: Vec<usize> = (0..16).map(|k| args.index + k * stride).collect();
         if indices[15] >= data.len() {
-            bail!(
-                "a contact sheet needs sample {} but the {split} split has {}",
-                indices[15],
-                data.len()
-            );
+            bail!("a contact sheet needs sample {} but the {split} split has {}", indices[15], data.len());
         }
         draw_contact_sheet(data, split, &indices, 4, &args.png)?;
     } else {
@@ -166,11 +142,7 @@ fn show(args: ShowArgs) -> anyhow::Result<()> {
     }
     println!(
         "drew {} of the {split} split to {}",
-        if args.contact_sheet {
-            "16 samples"
-        } else {
-            "1 sample"
-        },
+        if args.contact_sheet { "16 samples" } else { "1 sample" },
         args.png.display()
     );
     Ok(())

@@ -56,7 +56,8 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
     let data = args.data.as_ref().context("give --data DIR, or --scenes DIR with --commands FILE")?;
     let dataset = Dataset::load(data).with_context(|| format!("reading the dataset in {}", data.display()))?;
     let checkpoint_dir = models.checkpoint_dir();
-    let transformer = Checkpoint::load(&checkpoint_dir).with_context(|| format!("loading {}", checkpoint_dir.display()))?;
+    let transformer =
+        Checkpoint::load(&checkpoint_dir).with_context(|| format!("loading {}", checkpoint_dir.display()))?;
     let fcn = args
         .fcn
         .as_ref()
@@ -124,7 +125,9 @@ fn print_report(report: &SplitReport) {
         "\n## {} split: {} samples, MSE in the centred model frame, semantic margin {} model units\n",
         report.split, report.samples, report.margin
     );
-    println!("| model | params | teacher-forced MSE | generation MSE | × naive | semantic success | start err | goal err | collisions | roughness | max deviation |");
+    println!(
+        "| model | params | teacher-forced MSE | generation MSE | × naive | semantic success | start err | goal err | collisions | roughness | max deviation |"
+    );
     println!("|---|---|---|---|---|---|---|---|---|---|---|");
     for row in &report.rows {
         let m = &row.overall;

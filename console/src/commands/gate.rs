@@ -28,14 +28,16 @@ pub struct GateArgs {
 
 /// Runs `sayshape gate`.
 pub fn run(args: GateArgs) -> anyhow::Result<()> {
-    let dataset = Dataset::load(&args.data).with_context(|| format!("reading the dataset in {}", args.data.display()))?;
+    let dataset =
+        Dataset::load(&args.data).with_context(|| format!("reading the dataset in {}", args.data.display()))?;
     let checkpoint =
         Checkpoint::load(&args.checkpoint).with_context(|| format!("loading {}", args.checkpoint.display()))?;
     let encoder = text_encoder(args.text_model.as_deref())?;
     let config = &checkpoint.info.model;
-    let train = load_split(&dataset, &args.data, Split::Train, encoder.clone(), config).context("preparing the train split")?;
-    let validation =
-        load_split(&dataset, &args.data, Split::Validation, encoder.clone(), config).context("preparing the validation split")?;
+    let train =
+        load_split(&dataset, &args.data, Split::Train, encoder.clone(), config).context("preparing the train split")?;
+    let validation = load_split(&dataset, &args.data, Split::Validation, encoder.clone(), config)
+        .context("preparing the validation split")?;
     let short = short_form_similarities(&dataset, encoder, config.max_objects)?;
     fit_and_save(&train, &validation, &short, &[&args.checkpoint])
 }

@@ -3,16 +3,16 @@
 pub mod bench;
 pub mod console;
 pub mod data;
+pub mod eval;
+pub mod gate;
 pub mod models;
 pub mod reshape;
 pub mod run;
-pub mod train;
-pub mod eval;
-pub mod gate;
 pub mod scene_eval;
-pub mod transcribe;
-pub mod study;
 pub mod sim_panda;
+pub mod study;
+pub mod train;
+pub mod transcribe;
 
 use crate::cli::{Cli, Command};
 

@@ -9,9 +9,7 @@ use reshaper::model::ReshapeOutput;
 use reshaper::{Scene, Trajectory};
 use serde::Serialize;
 
-use crate::pipeline::{
-    ModelChoice, Proposal, SafetyChecker, load_scene, object_index, original_trajectory, propose,
-};
+use crate::pipeline::{ModelChoice, Proposal, SafetyChecker, load_scene, object_index, original_trajectory, propose};
 
 /// Arguments of `sayshape reshape`.
 #[derive(Debug, Args)]
@@ -110,8 +108,9 @@ pub fn run(args: ReshapeArgs) -> anyhow::Result<()> {
 /// The minimum clearance of `path` to each object's edge, followed along its segments (not only
 /// at the waypoints), in scene order.
 fn clearances<'a>(scene: &'a Scene, original: &Trajectory, reshaped: &Trajectory) -> Vec<ClearanceJson<'a>> {
-    let min_clearance =
-        |path: &Trajectory, object: &reshaper::Object| reshaper::refine::planar_edge_clearance(path.waypoints(), object);
+    let min_clearance = |path: &Trajectory, object: &reshaper::Object| {
+        reshaper::refine::planar_edge_clearance(path.waypoints(), object)
+    };
     scene
         .objects
         .iter()
@@ -173,7 +172,11 @@ fn print_report(
     if reshape.names_object {
         writeln!(out, "target   {} (similarity {:.2})", reshape.target.label, reshape.target.similarity)?;
     } else {
-        writeln!(out, "target   none: a direction command (most similar {}, {:.2})", reshape.target.label, reshape.target.similarity)?;
+        writeln!(
+            out,
+            "target   none: a direction command (most similar {}, {:.2})",
+            reshape.target.label, reshape.target.similarity
+        )?;
     }
     for similarity in &reshape.similarities {
         writeln!(out, "           {:<24} {:.2}", similarity.label, similarity.similarity)?;

@@ -7,13 +7,13 @@ use std::path::PathBuf;
 use anyhow::Context;
 
 use crate::commands::console::DEFAULT_SESSIONS;
-use crate::pipeline::ModelChoice;
 use crate::logs::rerun::LiveViewer;
 use crate::logs::session::read_session;
+use crate::pipeline::ModelChoice;
 use crate::script;
 use crate::services::RobotArgs;
-use crate::wiring::{AudioInput, LogOptions, ServiceOptions};
 use crate::study::StudyTable;
+use crate::wiring::{AudioInput, LogOptions, ServiceOptions};
 
 /// Arguments of `sayshape run`.
 #[derive(Debug, Clone, clap::Args)]

@@ -428,7 +428,8 @@ fn row(name: &str, results: &[&CommandResult]) -> ClassRow {
     let n = results.len();
     let count = |keep: &dyn Fn(&CommandResult) -> bool| results.iter().filter(|r| keep(r)).count();
     let effects: Vec<f64> = results.iter().filter_map(|r| r.verdict.map(|v| 100.0 * v.effect_m)).collect();
-    let distance: Vec<&&CommandResult> = results.iter().filter(|r| r.command.class.has_target() && !r.command.absent).collect();
+    let distance: Vec<&&CommandResult> =
+        results.iter().filter(|r| r.command.class.has_target() && !r.command.absent).collect();
     let target_ok = distance.iter().filter(|r| r.command.target.as_deref() == Some(r.picked.as_str())).count();
     ClassRow {
         class: name.to_string(),

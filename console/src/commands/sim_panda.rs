@@ -28,8 +28,8 @@ pub struct SimPandaArgs {
 
 /// Runs the simulated Panda until interrupted.
 pub fn run(args: SimPandaArgs) -> anyhow::Result<()> {
-    let mut ros = RosConfig::from_environment(|name| std::env::var(name).ok())
-        .context("reading the ROS 2 environment")?;
+    let mut ros =
+        RosConfig::from_environment(|name| std::env::var(name).ok()).context("reading the ROS 2 environment")?;
     if let Some(domain_id) = args.domain_id {
         ros.domain_id = domain_id;
     }

@@ -139,7 +139,9 @@ pub struct TrainArgs {
 /// The sentence encoder: a user directory, or all-MiniLM-L6-v2 from the model store.
 pub fn text_encoder(dir: Option<&Path>) -> anyhow::Result<Arc<dyn TextEncoder>> {
     let encoder = match dir {
-        Some(dir) => BertEncoder::from_dir(dir).with_context(|| format!("loading the text encoder in {}", dir.display()))?,
+        Some(dir) => {
+            BertEncoder::from_dir(dir).with_context(|| format!("loading the text encoder in {}", dir.display()))?
+        }
         None => {
             let store = model_store::ModelStore::open_default().context("opening the model store")?;
             BertEncoder::all_minilm_l6_v2(&store).context("loading all-MiniLM-L6-v2")?
@@ -212,7 +214,10 @@ impl TrainObserver for Progress {
             Stage::Augmented => "augmented",
             Stage::FineTune => "fine-tune",
         };
-        self.bar.set_message(format!("{stage} loss {:.2e} mse {:.2e} lr {:.1e}", report.loss, report.mse, report.learning_rate));
+        self.bar.set_message(format!(
+            "{stage} loss {:.2e} mse {:.2e} lr {:.1e}",
+            report.loss, report.mse, report.learning_rate
+        ));
     }
 
     fn on_validation(&mut self, point: &HistoryPoint, improved: bool) {
@@ -243,13 +248,15 @@ pub fn run(args: TrainArgs) -> anyhow::Result<()> {
         "{} already holds a training run; pass --resume to continue it, or choose another --out",
         args.out.display()
     );
-    let dataset = Dataset::load(&args.data).with_context(|| format!("reading the dataset in {}", args.data.display()))?;
+    let dataset =
+        Dataset::load(&args.data).with_context(|| format!("reading the dataset in {}", args.data.display()))?;
     let encoder = text_encoder(args.text_model.as_deref())?;
     let config = args.model_config(dataset.manifest.config.scene.max_objects, encoder.dim());
     eprintln!("computing or reading the text features of the train and validation splits");
-    let train = load_split(&dataset, &args.data, Split::Train, encoder.clone(), &config).context("preparing the train split")?;
-    let validation =
-        load_split(&dataset, &args.data, Split::Validation, encoder.clone(), &config).context("preparing the validation split")?;
+    let train = load_split(&dataset, &args.data, Split::Train, encoder.clone(), &config)
+        .context("preparing the train split")?;
+    let validation = load_split(&dataset, &args.data, Split::Validation, encoder.clone(), &config)
+        .context("preparing the validation split")?;
     let source = DataSource {
         path: args.data.display().to_string(),
         seed: dataset.manifest.config.seed,
@@ -279,9 +286,11 @@ pub fn run(args: TrainArgs) -> anyhow::Result<()> {
     );
     println!("checkpoint: {}; loss curve: {}", summary.dir.display(), summary.dir.join(LOSS_PLOT_FILE).display());
     if let Some(release) = &args.release {
-        Checkpoint::export_f16(&summary.dir, release).with_context(|| format!("writing the release checkpoint to {}", release.display()))?;
+        Checkpoint::export_f16(&summary.dir, release)
+            .with_context(|| format!("writing the release checkpoint to {}", release.display()))?;
         println!("release checkpoint (f16): {}", release.display());
-        let short = super::gate::short_form_similarities(&dataset, encoder.clone(), dataset.manifest.config.scene.max_objects)?;
+        let short =
+            super::gate::short_form_similarities(&dataset, encoder.clone(), dataset.manifest.config.scene.max_objects)?;
         super::gate::fit_and_save(&train, &validation, &short, &[&summary.dir, release])?;
     }
     Ok(())

@@ -229,8 +229,17 @@ impl Recorder {
     /// Logs a proposal: its original and reshaped paths on the proposal's iteration, its
     /// latencies, and what the operator was told about it.
     fn record_proposal(&mut self, event: &Event) -> Result<(), RecordingError> {
-        let Event::Proposal { iteration, command, original, reshaped, target, similarity, timing, unknown_target, notes } =
-            event
+        let Event::Proposal {
+            iteration,
+            command,
+            original,
+            reshaped,
+            target,
+            similarity,
+            timing,
+            unknown_target,
+            notes,
+        } = event
         else {
             return Ok(());
         };

@@ -26,9 +26,11 @@ pub use safety::{SafetyChecker, SafetyReport, SafetyViolation};
 
 /// The scene index of the object labelled `label`, or an error listing the labels.
 pub fn object_index(scene: &Scene, label: &str) -> anyhow::Result<usize> {
-    scene.objects.iter().position(|object| object.label == label).ok_or_else(|| {
-        anyhow::anyhow!("the scene has no object '{label}'; its objects: {}", scene.labels().join(", "))
-    })
+    scene
+        .objects
+        .iter()
+        .position(|object| object.label == label)
+        .ok_or_else(|| anyhow::anyhow!("the scene has no object '{label}'; its objects: {}", scene.labels().join(", ")))
 }
 
 /// The scene at `path`, or the built-in demo scene when no path is given.

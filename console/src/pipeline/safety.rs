@@ -63,7 +63,9 @@ impl SafetyViolation {
                 format!("the path leaves the height band {at}; allowed z {min:.3}..{max:.3} m")
             }
             Violation::TooCloseToObject { object, distance, required, .. } => {
-                format!("path passes {distance:.3} m from the centre of '{object}' {at}; needs at least {required:.3} m")
+                format!(
+                    "path passes {distance:.3} m from the centre of '{object}' {at}; needs at least {required:.3} m"
+                )
             }
             Violation::PlanningFailed(PlanError::Ik(IkError::Unreachable {
                 position_error_mm,
@@ -201,7 +203,12 @@ impl SafetyChecker {
     /// Plans `proposed` (followed at 2 cm steps) from the robot's joints and names every
     /// violation. The start and goal must stay those of `original`. Without a robot state the
     /// robot is assumed at rest at the path's start (and the report says so).
-    pub fn check(&self, original: &Trajectory, proposed: &Trajectory, robot_joints: Option<&JointVector>) -> SafetyReport {
+    pub fn check(
+        &self,
+        original: &Trajectory,
+        proposed: &Trajectory,
+        robot_joints: Option<&JointVector>,
+    ) -> SafetyReport {
         let dense = densify(proposed);
         let path = dense.waypoints();
         let start_joints = match robot_joints {

@@ -226,7 +226,9 @@ impl Player<'_> {
             .await?;
         let command = match &self.app.state().speech {
             SpeechState::Heard(transcript) => transcript.text.clone(),
-            SpeechState::Failed(reason) => return Err(playing.failed("a transcript", format!("speech failed: {reason}"))),
+            SpeechState::Failed(reason) => {
+                return Err(playing.failed("a transcript", format!("speech failed: {reason}")));
+            }
             other => return Err(playing.failed("a transcript", format!("speech is {other:?}"))),
         };
         self.apply(Action::Submit(command))?;
@@ -303,7 +305,9 @@ impl Player<'_> {
             Some(target) => Err(playing.failed(
                 expected,
                 match target.similarity {
-                    Some(similarity) => format!("the proposal is about '{}' (similarity {similarity:.2})", target.label),
+                    Some(similarity) => {
+                        format!("the proposal is about '{}' (similarity {similarity:.2})", target.label)
+                    }
                     None => format!("the proposal is about '{}'", target.label),
                 },
             )),
@@ -333,16 +337,17 @@ impl Player<'_> {
         match self.app.state().pending() {
             Some(proposal) if proposal.safety.is_ok() == (result == SafetyExpectation::Ok) => Ok(()),
             Some(proposal) if proposal.safety.is_ok() => Err(playing.failed(expected, "the safety check passed")),
-            Some(proposal) => Err(playing
-                .failed(expected, format!("the safety check found: {}", proposal.safety.messages().join("; ")))),
+            Some(proposal) => {
+                Err(playing
+                    .failed(expected, format!("the safety check found: {}", proposal.safety.messages().join("; "))))
+            }
             None => Err(playing.failed(expected, "no proposal is pending")),
         }
     }
 
     async fn confirm(&mut self, playing: Playing) -> anyhow::Result<()> {
         let connected = "a connected robot";
-        self.wait(playing, connected, CONNECT_TIMEOUT, |app| app.state().robot.link != LinkState::Connecting)
-            .await?;
+        self.wait(playing, connected, CONNECT_TIMEOUT, |app| app.state().robot.link != LinkState::Connecting).await?;
         if self.app.state().robot.link == LinkState::Disconnected {
             return Err(playing.failed(connected, "the robot link is disconnected"));
         }

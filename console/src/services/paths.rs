@@ -38,6 +38,7 @@ impl ManualPaths {
 impl PathService for ManualPaths {
     fn plan(&mut self, request: PlanRequest, reply: ActionSender) {
         let id = request.id;
-        self.worker.submit(request, reply, || Action::ReshapeFailed(id, "the path worker thread has stopped".to_string()));
+        self.worker
+            .submit(request, reply, || Action::ReshapeFailed(id, "the path worker thread has stopped".to_string()));
     }
 }

@@ -13,8 +13,8 @@ use super::screen::Screen;
 use crate::core::action::Action;
 use crate::core::boundary::Services;
 use crate::core::driver::{LoopError, apply, drain};
-use crate::logs::LogSink;
 use crate::core::queue::ActionQueue;
+use crate::logs::LogSink;
 
 /// How often the clock ticks (the study timer shows seconds).
 pub const TICK: Duration = Duration::from_secs(1);

@@ -138,4 +138,3 @@ fn the_frame_benchmark_refuses_an_empty_terminal() {
     let error = bench::frame_times(&screen, 0, 48, 5).unwrap_err();
     assert_eq!(error.to_string(), "cannot render on a 0×48 terminal: both sides must be at least 1");
 }
-

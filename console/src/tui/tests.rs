@@ -803,11 +803,8 @@ fn a_proposal_about_a_missing_object_cannot_be_sent_until_the_operator_picks_one
     let mut harness = Harness::new();
     let request = harness.submit("keep away from the kettle");
     let unknown = "no 'kettle' in this scene; closest: wine bottle (0.19, needs 0.35); pick the object to mean";
-    let proposal = Proposal {
-        target: None,
-        unknown_target: Some(unknown.to_string()),
-        ..proposal_from(&request.original, &[])
-    };
+    let proposal =
+        Proposal { target: None, unknown_target: Some(unknown.to_string()), ..proposal_from(&request.original, &[]) };
     harness.apply(Action::ProposalReady(request.id, Box::new(proposal)));
     let screen = harness.screen(160, 48);
     assert!(screen.contains("no 'kettle' in this scene"), "{screen}");

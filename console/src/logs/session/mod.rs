@@ -29,9 +29,7 @@ mod event;
 mod reader;
 mod writer;
 
-pub use event::{
-    CommandInput, Event, ExecutionResult, Interface, NameCorrection, Record, TrialMark, Waypoint,
-};
+pub use event::{CommandInput, Event, ExecutionResult, Interface, NameCorrection, Record, TrialMark, Waypoint};
 pub use reader::{SessionFile, TruncatedTail, read_session};
 pub use writer::{SessionInfo, SessionLog};
 

@@ -11,9 +11,9 @@ use ratatui::widgets::{Block, Paragraph};
 
 use super::{Component, with_status};
 use crate::core::action::Action;
-use crate::tui::keys::{KeyCommand, KeyConfig};
 use crate::core::state::{ConsoleState, SpeechState};
 use crate::strings;
+use crate::tui::keys::{KeyCommand, KeyConfig};
 
 /// The command line.
 #[derive(Debug)]

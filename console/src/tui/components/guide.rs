@@ -13,9 +13,9 @@ use reshaper::{Point3, View};
 use super::{Component, with_status};
 use crate::core::action::Action;
 use crate::core::messages::HandMove;
-use crate::tui::keys::{KeyCommand, KeyConfig};
 use crate::core::state::ConsoleState;
 use crate::strings;
+use crate::tui::keys::{KeyCommand, KeyConfig};
 
 /// How far one key press pushes the hand (m).
 pub const HAND_STEP_M: f64 = 0.02;

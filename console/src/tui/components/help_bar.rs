@@ -9,9 +9,9 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Wrap};
 
 use super::Component;
+use crate::core::state::ConsoleState;
 use crate::logs::session::Interface;
 use crate::tui::keys::{KeyCommand, KeyConfig, KeyContext};
-use crate::core::state::ConsoleState;
 
 /// Keeps a key and its description together when the help bar wraps.
 const NBSP: &str = "\u{a0}";

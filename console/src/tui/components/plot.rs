@@ -14,8 +14,8 @@ use ratatui::widgets::canvas::{Canvas, Circle, Context, Line as Segment};
 use reshaper::{Point3, Scene, View};
 
 use super::Component;
-use crate::logs::session::Interface;
 use crate::core::state::ConsoleState;
+use crate::logs::session::Interface;
 use crate::strings;
 
 /// Colour of the table outline.

@@ -8,8 +8,8 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Paragraph, Wrap};
 
 use super::Component;
-use crate::logs::session::Interface;
 use crate::core::state::{ConsoleState, ReshapeState};
+use crate::logs::session::Interface;
 use crate::pipeline::Proposal;
 use crate::strings;
 

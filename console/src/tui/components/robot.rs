@@ -12,9 +12,9 @@ use ratatui::widgets::{Block, Gauge, Paragraph, Wrap};
 use super::Component;
 use crate::core::action::Action;
 use crate::core::messages::{LinkState, Outcome};
-use crate::tui::keys::{KeyCommand, KeyConfig};
 use crate::core::state::ConsoleState;
 use crate::strings;
+use crate::tui::keys::{KeyCommand, KeyConfig};
 
 /// The robot panel.
 #[derive(Debug)]

@@ -11,9 +11,9 @@ use ratatui::widgets::{Block, Paragraph};
 
 use super::Component;
 use crate::core::action::{Action, TrialResult};
-use crate::tui::keys::{KeyCommand, KeyConfig};
 use crate::core::state::ConsoleState;
 use crate::strings;
+use crate::tui::keys::{KeyCommand, KeyConfig};
 
 /// The study panel.
 #[derive(Debug)]

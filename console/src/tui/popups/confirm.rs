@@ -15,8 +15,8 @@ use crate::core::action::Action;
 use crate::core::state::{ConsoleState, ReshapeState};
 use crate::logs::session::Interface;
 use crate::pipeline::Target;
-use crate::tui::keys::{KeyCommand, KeyConfig};
 use crate::strings;
+use crate::tui::keys::{KeyCommand, KeyConfig};
 
 /// What the popup asks about.
 #[derive(Debug, Clone, PartialEq)]
