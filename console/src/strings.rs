@@ -91,6 +91,8 @@ pub const ROBOT_LINK: &str = "link";
 pub const LINK_DISCONNECTED: &str = "not connected";
 /// Link state: connecting.
 pub const LINK_CONNECTING: &str = "connecting…";
+/// Robot panel: the controller was lost (the reason follows).
+pub const LINK_LOST: &str = "lost";
 /// The robot is idle.
 pub const ROBOT_IDLE: &str = "idle";
 /// Label of the last outcome.
@@ -142,6 +144,10 @@ pub const STATUS_BLOCKED: &str = "safety violation(s): this path cannot be sent"
 pub const STATUS_PICK_TARGET: &str = "the command's object is not in the scene: pick one (1-9) or reject";
 /// Status after the operator picked the object a command is about (the label follows).
 pub const STATUS_TARGET_PICKED: &str = "reshaping again about";
+/// Status when a trial is marked whose number is the largest there is.
+pub const STATUS_NO_NEXT_TRIAL: &str = "this trial number is the last one: start a new session to go on";
+/// Status after a confirm while the robot link is not connected.
+pub const STATUS_NOT_CONNECTED: &str = "the robot is not connected; nothing was sent";
 /// Status: the robot is moving.
 pub const STATUS_ROBOT_BUSY: &str = "the robot is still moving: wait, or press the stop key";
 /// Status: undone.

@@ -21,6 +21,9 @@ use crate::services::{
     HandRecorder, LinkRobot, ManualPaths, MicrophoneSpeech, ModelReshaper, RobotArgs, WavQueue, WavSpeech,
 };
 
+/// The largest first trial number a session may start from (trial numbers count up from it).
+pub const MAX_TRIAL: u32 = 1_000_000;
+
 /// Where push-to-talk audio comes from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum AudioInput {
@@ -76,8 +79,14 @@ pub struct ConsoleBuilder {
 }
 
 impl ConsoleBuilder {
-    /// A session on the scene file `scene` (the built-in demo when `None`) for `labels`.
+    /// A session on the scene file `scene` (the built-in demo when `None`) for `labels`; the
+    /// first trial's number must be between 1 and [`MAX_TRIAL`].
     pub fn load(scene: Option<&Path>, labels: StudyLabels) -> anyhow::Result<ConsoleBuilder> {
+        anyhow::ensure!(
+            (1..=MAX_TRIAL).contains(&labels.first_trial),
+            "the first trial's number must be between 1 and {MAX_TRIAL}, not {}",
+            labels.first_trial
+        );
         let scene = load_scene(scene)?;
         let original = original_trajectory(&scene)?;
         Ok(ConsoleBuilder { scene: Arc::new(scene), original, labels })

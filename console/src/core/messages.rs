@@ -98,15 +98,27 @@ pub struct Transcript {
 /// The state of the connection to the robot.
 #[derive(Debug, Clone, PartialEq)]
 pub enum LinkState {
-    /// No robot link is plugged in, or it was lost.
+    /// No robot link is plugged in.
     Disconnected,
-    /// The link is looking for the robot's action server.
+    /// The link is looking for the robot's controller.
     Connecting,
-    /// The robot is reachable.
+    /// The controller is reachable.
     Connected {
         /// What the console is talking to ("SimPanda", "panda @ domain 0").
         peer: String,
     },
+    /// The controller was never found or was lost; nothing can be sent until it is back.
+    Lost {
+        /// Why, for the operator ("nothing answered on domain 7 within 5.0 s").
+        reason: String,
+    },
+}
+
+impl LinkState {
+    /// Whether a confirmed path may be handed to the link.
+    pub fn is_connected(&self) -> bool {
+        matches!(self, LinkState::Connected { .. })
+    }
 }
 
 /// Progress of a running execution.

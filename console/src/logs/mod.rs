@@ -115,7 +115,9 @@ mod tests {
     use crate::core::app::App;
     use crate::core::boundary::{ReshapeService, RobotService, Services};
     use crate::core::driver;
-    use crate::core::messages::{ExecuteRequest, ExecutionId, Outcome, ReshapeRequest, RobotFeedback, Transcript};
+    use crate::core::messages::{
+        ExecuteRequest, ExecutionId, LinkState, Outcome, ReshapeRequest, RobotFeedback, Transcript,
+    };
     use crate::core::queue::{ActionQueue, ActionSender};
     use crate::core::state::StudyLabels;
     use crate::pipeline::proposal::total_only;
@@ -221,6 +223,7 @@ mod tests {
             &mut services,
             &mut journal,
             vec![
+                Action::LinkChanged(LinkState::Connected { peer: "SimPanda".into() }),
                 Action::Submit("stay away from the glasses".into()),
                 Action::Reject,
                 Action::TranscriptReady(Transcript {
@@ -308,7 +311,11 @@ mod tests {
             &mut app,
             &mut services,
             &mut journal,
-            vec![Action::Submit("closer to the glasses".into()), Action::Confirm],
+            vec![
+                Action::LinkChanged(LinkState::Connected { peer: "SimPanda".into() }),
+                Action::Submit("closer to the glasses".into()),
+                Action::Confirm,
+            ],
         );
         let log = journal.log_path();
         journal.finish().unwrap();

@@ -10,7 +10,7 @@ use crate::core::action::{Action, TrialResult};
 use crate::core::app::App;
 use crate::core::boundary::Services;
 use crate::core::driver;
-use crate::core::messages::{HandMove, LinkState, Outcome};
+use crate::core::messages::{ExecutionId, HandMove, LinkState, Outcome};
 use crate::core::queue::ActionQueue;
 use crate::core::state::{ReshapeState, SpeechState, StudyLabels};
 use crate::logs::Journal;
@@ -48,7 +48,7 @@ pub fn run(path: &Path, services: ServiceOptions, logs: &LogOptions) -> anyhow::
         ConsoleBuilder::load(scene.as_deref(), labels)?.build(services, logs)?;
     let report = ScriptReport { log: journal.log_path(), recording: journal.recording_path() };
     let Some(wavs) = wavs else { anyhow::bail!("the script's speech service takes no WAV files") };
-    let mut player = Player { app, queue, services, journal: &mut journal, wavs, base: base.to_owned() };
+    let mut player = Player { app, queue, services, journal: &mut journal, wavs, base: base.to_owned(), sent: None };
     let played = runtime.block_on(async {
         for (index, step) in script.steps.iter().enumerate() {
             player.play(index + 1, step).await?;
@@ -70,6 +70,8 @@ struct Player<'a> {
     journal: &'a mut Journal,
     wavs: WavQueue,
     base: PathBuf,
+    /// The execution the last confirm sent, until a `wait_outcome` waited for it.
+    sent: Option<ExecutionId>,
 }
 
 /// The step being played, for naming it when it fails.
@@ -150,7 +152,12 @@ impl Player<'_> {
         }
     }
 
+    /// Waits for the answer to the request the step's last action started; fails at once when
+    /// that action started none (a proposal was still waiting, a stroke too short …).
     async fn wait_for_proposal(&mut self, playing: Playing) -> anyhow::Result<()> {
+        if !matches!(self.app.state().reshape, ReshapeState::Running { .. }) {
+            return Err(playing.failed("a request for a proposal", format!("none was made: {}", self.status())));
+        }
         self.wait(playing, "a proposal", RESHAPE_TIMEOUT, |app| {
             !matches!(app.state().reshape, ReshapeState::Running { .. })
         })
@@ -164,9 +171,18 @@ impl Player<'_> {
         }
     }
 
+    /// Applies every answer that is already waiting (the link's `Connecting`, a late feedback),
+    /// so a step starts from what the console knows now.
+    fn catch_up(&mut self) -> anyhow::Result<()> {
+        while let Some(action) = self.queue.try_next() {
+            self.apply(action)?;
+        }
+        self.apply(Action::Tick(Instant::now()))
+    }
+
     async fn play(&mut self, step: usize, todo: &Step) -> anyhow::Result<()> {
         let playing = Playing { step, name: todo.name() };
-        self.apply(Action::Tick(Instant::now()))?;
+        self.catch_up()?;
         match todo {
             Step::Type { text } => {
                 self.apply(Action::Submit(text.clone()))?;
@@ -348,21 +364,31 @@ impl Player<'_> {
     async fn confirm(&mut self, playing: Playing) -> anyhow::Result<()> {
         let connected = "a connected robot";
         self.wait(playing, connected, CONNECT_TIMEOUT, |app| app.state().robot.link != LinkState::Connecting).await?;
-        if self.app.state().robot.link == LinkState::Disconnected {
-            return Err(playing.failed(connected, "the robot link is disconnected"));
+        match &self.app.state().robot.link {
+            LinkState::Disconnected => return Err(playing.failed(connected, "no robot link is plugged in")),
+            LinkState::Lost { reason } => {
+                return Err(playing.failed(connected, format!("the robot link is lost: {reason}")));
+            }
+            LinkState::Connecting | LinkState::Connected { .. } => {}
         }
+        let before = self.app.state().robot.running.as_ref().map(|running| running.id);
         self.apply(Action::Confirm)?;
-        let robot = &self.app.state().robot;
-        if robot.running.is_some() || robot.last_outcome.is_some() {
-            Ok(())
-        } else {
-            Err(playing.failed("the proposal sent to the robot", self.status()))
+        match &self.app.state().robot.running {
+            Some(running) if Some(running.id) != before => {
+                self.sent = Some(running.id);
+                Ok(())
+            }
+            _ => Err(playing.failed("the proposal sent to the robot", self.status())),
         }
     }
 
     async fn wait_outcome(&mut self, playing: Playing, expect: OutcomeExpectation) -> anyhow::Result<()> {
         let ended = "the execution's end";
-        self.wait(playing, ended, EXECUTION_TIMEOUT, |app| app.state().robot.running.is_none()).await?;
+        let Some(sent) = self.sent.take() else {
+            return Err(playing.failed(ended, "nothing was sent since the last wait_outcome"));
+        };
+        let running = |app: &App| app.state().robot.running.as_ref().is_some_and(|running| running.id == sent);
+        self.wait(playing, ended, EXECUTION_TIMEOUT, |app| !running(app)).await?;
         let outcome = self.app.state().robot.last_outcome.clone();
         let matches = matches!(
             (&outcome, expect),

@@ -15,7 +15,7 @@ use super::tests::{demo_app, demo_path, proposal_from};
 use crate::core::action::{Action, Effect};
 use crate::core::boundary::{ReshapeService, RobotService, Services};
 use crate::core::driver::{self, Reducer};
-use crate::core::messages::{ExecuteRequest, ExecutionId, Outcome, ReshapeRequest};
+use crate::core::messages::{ExecuteRequest, ExecutionId, LinkState, Outcome, ReshapeRequest};
 use crate::core::queue::{ActionQueue, ActionSender};
 use crate::core::state::{ReshapeState, SpeechState};
 use crate::strings;
@@ -62,6 +62,7 @@ async fn the_event_loop_carries_a_confirmed_command_to_the_robot() {
     let events = futures::stream::iter(key_events(&keys));
     let mut app = demo_app(KeyConfig::default());
     let mut queue = ActionQueue::new();
+    queue.sender().send(Action::LinkChanged(LinkState::Connected { peer: "SimPanda".into() }));
     let Ok(mut terminal) = Terminal::new(TestBackend::new(80, 24));
     event_loop::run(&mut terminal, &mut app, events, &mut queue, &mut services, &mut ()).await.unwrap();
 
@@ -110,6 +111,8 @@ fn without_a_robot_a_confirmed_path_fails_with_the_reason() {
     let mut queue = ActionQueue::new();
     let mut reshaper_requests = Vec::new();
     let sender = queue.sender();
+    // The link says connected, but no robot service answers behind it.
+    app.update(Action::LinkChanged(LinkState::Connected { peer: "SimPanda".into() }));
     if let Some(Effect::Reshape(request)) = app.update(Action::Submit("closer to the bottle".into())).effect {
         reshaper_requests.push(request);
     }

@@ -19,4 +19,6 @@ pub mod terminal;
 #[cfg(test)]
 mod loop_tests;
 #[cfg(test)]
+mod property_tests;
+#[cfg(test)]
 mod tests;

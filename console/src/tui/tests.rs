@@ -104,7 +104,15 @@ impl Harness {
         Harness::for_interface(Interface::Nl)
     }
 
+    /// A console on `interface` whose robot link is connected (to "SimPanda").
     fn for_interface(interface: Interface) -> Harness {
+        let mut harness = Harness::unplugged(interface);
+        harness.apply(Action::LinkChanged(LinkState::Connected { peer: "SimPanda".into() }));
+        harness
+    }
+
+    /// A console on `interface` without a robot link.
+    fn unplugged(interface: Interface) -> Harness {
         Harness { app: app_for(interface, KeyConfig::default()), effects: Vec::new() }
     }
 
@@ -652,17 +660,25 @@ fn feedback_builds_the_executed_path_and_progress() {
 
 #[test]
 fn the_robot_panel_shows_the_link_state_and_names_a_refusal() {
-    let mut harness = Harness::new();
+    let mut harness = Harness::unplugged(Interface::Nl);
     assert!(harness.screen(80, 24).contains(strings::LINK_DISCONNECTED));
     harness.apply(Action::LinkChanged(LinkState::Connecting));
     assert!(harness.screen(80, 24).contains(strings::LINK_CONNECTING));
     harness.propose("stay further away from the glasses", &[]);
+    harness.press(KeyCode::Enter);
+    assert!(harness.executions().is_empty(), "nothing is sent while the link connects");
+    assert_eq!(harness.app.status_text().as_deref(), Some(strings::STATUS_NOT_CONNECTED));
+    harness.apply(Action::LinkChanged(LinkState::Connected { peer: "SimPanda".into() }));
     harness.press(KeyCode::Enter);
     let sent = harness.last_execution();
     let refusal = SafetyViolation { what: Violation::RobotStateUnknown, place: None };
     harness.apply(Action::Outcome(sent.id, Outcome::Refused { violations: vec![refusal] }));
     let screen = harness.screen(160, 48);
     assert!(screen.contains(&format!("{}: the robot's joint state", strings::OUTCOME_REFUSED)), "{screen}");
+    let reason = "nothing answered on domain 7 within 5.0 s";
+    harness.apply(Action::LinkChanged(LinkState::Lost { reason: reason.into() }));
+    let screen = harness.screen(160, 48);
+    assert!(screen.contains(&format!("{}: {reason}", strings::LINK_LOST)), "{screen}");
 }
 
 #[test]

@@ -9,8 +9,9 @@ use crate::logs::session::{Event, ExecutionResult};
 use crate::strings;
 
 impl App {
-    /// Sends the pending proposal when it may be sent: about an object the scene has, safe, and
-    /// the robot idle. Its kept plan travels with it for the robot link's last check.
+    /// Sends the pending proposal when it may be sent: about an object the scene has, safe, the
+    /// robot idle and its link connected. Its kept plan travels with it for the robot link's last
+    /// check.
     pub(super) fn confirm(&mut self) -> Update {
         let Some(proposal) = self.state.pending() else { return Update::default() };
         if proposal.unknown_target.is_some() {
@@ -24,6 +25,10 @@ impl App {
         }
         let (trajectory, plan) = (proposal.reshaped.clone(), proposal.safety.plan.clone());
         if self.robot_busy() {
+            return Update::default();
+        }
+        if !self.state.robot.link.is_connected() {
+            self.state.say(strings::STATUS_NOT_CONNECTED);
             return Update::default();
         }
         let iteration = self.iteration();

@@ -17,6 +17,10 @@ impl App {
             self.state.say(strings::STATUS_STOP_RECORDING_FIRST);
             return Update::default();
         }
+        let Some(next_trial) = self.state.study.trial.checked_add(1) else {
+            self.state.say(strings::STATUS_NO_NEXT_TRIAL);
+            return Update::default();
+        };
         self.take_pending();
         let state = &mut self.state;
         let study = &mut state.study;
@@ -27,10 +31,9 @@ impl App {
             elapsed: study.elapsed(),
         });
         let marked = study.trial;
-        study.trial += 1;
+        study.trial = next_trial;
         study.iterations = 0;
         study.trial_started = study.now;
-        let next_trial = study.trial;
         state.history = PathHistory::new(state.scene_path.clone());
         state.reshape = ReshapeState::Idle;
         state.robot.executed.clear();

@@ -34,6 +34,9 @@ fn link_span(link: &LinkState) -> Span<'static> {
         LinkState::Disconnected => Span::styled(strings::LINK_DISCONNECTED, Style::new().fg(Color::Red)),
         LinkState::Connecting => Span::styled(strings::LINK_CONNECTING, Style::new().fg(Color::Yellow)),
         LinkState::Connected { peer } => Span::styled(peer.clone(), Style::new().fg(Color::Green)),
+        LinkState::Lost { reason } => {
+            Span::styled(format!("{}: {reason}", strings::LINK_LOST), Style::new().fg(Color::Red))
+        }
     }
 }
 
