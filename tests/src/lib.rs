@@ -91,6 +91,17 @@ fn rerun(args: &[&OsStr]) -> String {
     String::from_utf8_lossy(&output.stdout).into_owned()
 }
 
+/// Whether the stock Rerun CLI accepts the recording `rrd` (`rerun rrd verify`).
+pub fn recording_verifies(rrd: &Path) -> bool {
+    Command::new("rerun")
+        .args(["rrd".as_ref(), "verify".as_ref(), rrd.as_os_str()])
+        .env("CI", "1")
+        .output()
+        .expect("the stock Rerun CLI runs (python3 -m pip install rerun-sdk==0.36.3)")
+        .status
+        .success()
+}
+
 /// Checks the Rerun recording `rrd` with the stock CLI (`rerun rrd verify`) and that
 /// `rerun rrd print` lists every one of `entities`; panics naming the first one missing.
 pub fn assert_recording_holds(rrd: &Path, entities: &[&str]) {

@@ -27,7 +27,8 @@ fn csv_export_gives_the_papers_statistics_per_interface_and_participant() {
          interface,,draw,1,0,2,0,120\n\
          participant,P01,nl,2,2,1.5,100,81.2\n\
          participant,P01,draw,1,0,2,0,120\n\
-         participant,P02,nl,1,1,1,100,81\n"
+         participant,P02,nl,1,1,1,100,81\n\
+         unmarked,P02,nl,1,,,,\n"
     );
 }
 

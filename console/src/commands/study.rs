@@ -64,6 +64,13 @@ fn export(args: ExportArgs) -> anyhow::Result<()> {
     for error in &loaded.skipped {
         eprintln!("warning: skipped: {error}");
     }
+    for (duplicate, kept) in &loaded.duplicates {
+        eprintln!(
+            "warning: {} is a copy of {} (the same session id): the session is counted once",
+            duplicate.display(),
+            kept.display()
+        );
+    }
     for session in &loaded.sessions {
         if let Some(tail) = session.truncated_tail {
             eprintln!(
@@ -77,9 +84,10 @@ fn export(args: ExportArgs) -> anyhow::Result<()> {
     let table = StudyTable::from_sessions(&loaded.sessions);
     if table.is_empty() {
         bail!(
-            "no marked trial in the {} session log(s) read from {}: mark each trial a success or failure",
+            "no marked trial in the {} session log(s) read from {} ({} unmarked): mark each trial a success or failure",
             loaded.sessions.len(),
-            args.sessions.display()
+            args.sessions.display(),
+            table.unmarked_trials
         );
     }
     let text = match args.format {

@@ -6,6 +6,7 @@
 //! (violations, a busy robot) writes nothing, a confirm that sent the path writes `confirm` and
 //! `send`.
 
+pub mod repair;
 pub mod rerun;
 pub mod session;
 
@@ -38,7 +39,8 @@ pub struct Journal {
 }
 
 impl Journal {
-    /// Creates the session log in `dir` and the `.rrd` next to it (streamed live as `live` asks).
+    /// Creates the session log in `dir` and the `.rrd` next to it (streamed live as `live` asks),
+    /// after mending the recordings of sessions a crash cut short in `dir` (see [`repair`]).
     pub fn create(
         dir: &Path,
         info: SessionInfo,
@@ -46,6 +48,13 @@ impl Journal {
         scene_path: &Trajectory,
         live: &LiveViewer,
     ) -> anyhow::Result<Journal> {
+        for mended in repair::repair_crashed_sessions(dir).context("mending the recordings of crashed sessions")? {
+            eprintln!(
+                "note: {} was left without its end by a crash; mended ({} messages kept)",
+                mended.recording.display(),
+                mended.messages
+            );
+        }
         let log = SessionLog::create(dir, info).context("creating the session log")?;
         let recorder =
             Recorder::create(&log.recording_path(), scene, scene_path, live).context("creating the Rerun recording")?;

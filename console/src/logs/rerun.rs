@@ -169,7 +169,7 @@ impl Recorder {
         self.stream.set_duration_secs("session_time", record.t_ms as f64 / 1000.0);
         self.stream.set_time_sequence("trial", i64::from(record.trial));
         match &record.event {
-            Event::SessionStart { scene, tool_version } => self.text(
+            Event::SessionStart { scene, tool_version, .. } => self.text(
                 STUDY_ENTITY,
                 TextLogLevel::INFO,
                 format!(
@@ -427,7 +427,10 @@ mod tests {
         let mut reshaped = original.clone();
         reshaped[2][1] -= 0.05;
         vec![
-            record(0, Event::SessionStart { scene: "bartender".into(), tool_version: "0.1.0".into() }),
+            record(
+                0,
+                Event::SessionStart { scene: "bartender".into(), tool_version: "0.1.0".into(), session_id: None },
+            ),
             record(0, Event::TrialStart),
             record(1_000, Event::Command { input: CommandInput::Audio { file: "recordings/away.wav".into() } }),
             record(

@@ -16,7 +16,9 @@ const CSV_HEADER: &str =
 
 impl StudyTable {
     /// One CSV table: a row per interface (`scope` = `interface`, empty `participant`), then a row
-    /// per participant and interface (`scope` = `participant`). Numbers at full precision.
+    /// per participant and interface (`scope` = `participant`), then a row per participant and
+    /// interface with unmarked trials (`scope` = `unmarked`: `trials` counts them, the statistics
+    /// are empty). Numbers at full precision.
     pub fn to_csv(&self) -> String {
         let mut csv = format!("{CSV_HEADER}\n");
         for row in &self.interfaces {
@@ -24,6 +26,9 @@ impl StudyTable {
         }
         for row in &self.participants {
             csv_row(&mut csv, "participant", &row.participant, row.interface.id(), &row.stats);
+        }
+        for row in &self.unmarked {
+            let _ = writeln!(csv, "unmarked,{},{},{},,,,", csv_field(&row.participant), row.interface.id(), row.trials);
         }
         csv
     }
@@ -72,6 +77,19 @@ impl StudyTable {
                 markdown_stats(&row.stats)
             );
         }
+        if !self.unmarked.is_empty() {
+            md.push_str("\n## Unmarked trials (not counted)\n\n| Participant | Interface | Trials |\n|---|---|---|\n");
+            for row in &self.unmarked {
+                let numbers: Vec<String> = row.trial_numbers.iter().map(u32::to_string).collect();
+                let _ = writeln!(
+                    md,
+                    "| {} | {} | {} |",
+                    row.participant.replace('|', "\\|"),
+                    row.interface.display_name(),
+                    numbers.join(", ")
+                );
+            }
+        }
         let _ = writeln!(md, "\n[^definitions]: {DEFINITIONS}");
         md
     }
@@ -116,7 +134,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn csv_has_one_row_per_interface_then_per_participant() {
+    fn csv_has_one_row_per_interface_then_per_participant_then_per_unmarked_group() {
         let csv = StudyTable::from_sessions(&three_sessions()).to_csv();
         assert_eq!(
             csv,
@@ -125,7 +143,8 @@ mod tests {
              interface,,draw,1,1,1,100,50\n\
              participant,P01,nl,2,2,1.5,100,45\n\
              participant,P01,draw,1,1,1,100,50\n\
-             participant,P02,nl,1,0,3,0,120\n"
+             participant,P02,nl,1,0,3,0,120\n\
+             unmarked,P02,nl,1,,,,\n"
         );
     }
 

@@ -63,10 +63,27 @@ pub enum InvalidLogs {
 /// The session logs of a directory.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LoadedSessions {
-    /// The logs that were read, in file-name order.
+    /// The logs that were read, in file-name order, each session once.
     pub sessions: Vec<SessionFile>,
     /// The logs left out under [`InvalidLogs::Skip`], with the reason.
     pub skipped: Vec<SessionLogError>,
+    /// Logs of a session already read from another file: `(left out, the file kept)`.
+    pub duplicates: Vec<(PathBuf, PathBuf)>,
+}
+
+/// What identifies a session across copies of its log: its `session_id`, or for logs written
+/// before ids existed, its participant, interface and start time.
+pub fn session_key(session: &SessionFile) -> String {
+    let first = session.records.first();
+    match first.map(|record| &record.event) {
+        Some(Event::SessionStart { session_id: Some(id), .. }) => id.clone(),
+        _ => format!(
+            "{}|{}|{}",
+            session.participant,
+            session.interface.id(),
+            first.map_or("", |record| record.wall.as_str())
+        ),
+    }
 }
 
 /// Reads every `*.jsonl` file directly in `dir`.
@@ -84,10 +101,17 @@ pub fn load_sessions(dir: &Path, invalid: InvalidLogs) -> Result<LoadedSessions,
         return Err(StudyError::NoSessionLogs { dir: dir.display().to_string() });
     }
     paths.sort();
-    let mut loaded = LoadedSessions { sessions: Vec::new(), skipped: Vec::new() };
+    let mut loaded = LoadedSessions { sessions: Vec::new(), skipped: Vec::new(), duplicates: Vec::new() };
+    let mut seen: BTreeMap<String, PathBuf> = BTreeMap::new();
     for path in paths {
         match read_session(&path) {
-            Ok(session) => loaded.sessions.push(session),
+            Ok(session) => match seen.get(&session_key(&session)) {
+                Some(kept) => loaded.duplicates.push((session.path.clone(), kept.clone())),
+                None => {
+                    seen.insert(session_key(&session), session.path.clone());
+                    loaded.sessions.push(session);
+                }
+            },
             Err(error) if invalid == InvalidLogs::Skip => loaded.skipped.push(error),
             Err(error) => return Err(error.into()),
         }
@@ -119,8 +143,8 @@ pub struct TrialSummary {
 pub struct SessionTrials {
     /// The marked trials, by trial number.
     pub marked: Vec<TrialSummary>,
-    /// Trials without a mark.
-    pub unmarked: usize,
+    /// The numbers of the trials without a mark.
+    pub unmarked: Vec<u32>,
 }
 
 #[derive(Default)]
@@ -147,7 +171,7 @@ pub fn session_trials(session: &SessionFile) -> SessionTrials {
             _ => {}
         }
     }
-    let mut summary = SessionTrials { marked: Vec::new(), unmarked: 0 };
+    let mut summary = SessionTrials { marked: Vec::new(), unmarked: Vec::new() };
     for (trial, state) in trials {
         match state.mark {
             Some((mark, marked_ms, iterations)) => summary.marked.push(TrialSummary {
@@ -159,7 +183,7 @@ pub fn session_trials(session: &SessionFile) -> SessionTrials {
                 iterations,
                 time_s: marked_ms.saturating_sub(state.start_ms) as f64 / 1000.0,
             }),
-            None => summary.unmarked += 1,
+            None => summary.unmarked.push(trial),
         }
     }
     summary
@@ -222,6 +246,20 @@ pub struct ParticipantRow {
     pub stats: Stats,
 }
 
+/// Trials left without a mark (a session closed or crashed before the mark), per participant and
+/// interface: reported in every format, counted in no statistic.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct UnmarkedRow {
+    /// The participant.
+    pub participant: String,
+    /// The interface.
+    pub interface: Interface,
+    /// How many trials were left unmarked.
+    pub trials: usize,
+    /// Their trial numbers, in log order.
+    pub trial_numbers: Vec<u32>,
+}
+
 /// The study table: per interface (in the paper's order) and per participant.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct StudyTable {
@@ -229,6 +267,8 @@ pub struct StudyTable {
     pub sessions: usize,
     /// Trials without a mark, left out of every statistic.
     pub unmarked_trials: usize,
+    /// The unmarked trials, per participant and interface.
+    pub unmarked: Vec<UnmarkedRow>,
     /// One row per interface with marked trials: NL, Kinesthetic, Draw, Prog.
     pub interfaces: Vec<InterfaceRow>,
     /// One row per participant and interface, by participant id.
@@ -238,13 +278,25 @@ pub struct StudyTable {
 impl StudyTable {
     /// Aggregates `sessions` (definitions in the module docs).
     pub fn from_sessions(sessions: &[SessionFile]) -> StudyTable {
-        let mut unmarked_trials = 0;
+        let mut unmarked: BTreeMap<(String, Interface), Vec<u32>> = BTreeMap::new();
         let mut trials = Vec::new();
         for session in sessions {
             let summary = session_trials(session);
-            unmarked_trials += summary.unmarked;
+            if !summary.unmarked.is_empty() {
+                let key = (session.participant.clone(), session.interface);
+                unmarked.entry(key).or_default().extend(summary.unmarked);
+            }
             trials.extend(summary.marked);
         }
+        let unmarked: Vec<UnmarkedRow> = unmarked
+            .into_iter()
+            .map(|((participant, interface), numbers)| UnmarkedRow {
+                participant,
+                interface,
+                trials: numbers.len(),
+                trial_numbers: numbers,
+            })
+            .collect();
         let mut by_interface: BTreeMap<Interface, Vec<&TrialSummary>> = BTreeMap::new();
         let mut by_participant: BTreeMap<(&str, Interface), Vec<&TrialSummary>> = BTreeMap::new();
         for trial in &trials {
@@ -253,7 +305,8 @@ impl StudyTable {
         }
         StudyTable {
             sessions: sessions.len(),
-            unmarked_trials,
+            unmarked_trials: unmarked.iter().map(|row| row.trials).sum(),
+            unmarked,
             interfaces: by_interface
                 .into_iter()
                 .filter_map(|(interface, group)| Some(InterfaceRow { interface, stats: Stats::of(group)? }))
@@ -291,7 +344,8 @@ pub(crate) mod tests {
         interface: Interface,
         events: Vec<(u64, u32, Event)>,
     ) -> SessionFile {
-        let start = (0, 1, Event::SessionStart { scene: "bartender".into(), tool_version: "0.1.0".into() });
+        let start =
+            (0, 1, Event::SessionStart { scene: "bartender".into(), tool_version: "0.1.0".into(), session_id: None });
         let records = std::iter::once(start)
             .chain(events)
             .map(|(t_ms, trial, event)| Record {
@@ -482,5 +536,46 @@ pub(crate) mod tests {
         assert_eq!(loaded.sessions[0].path, good.path());
         assert_eq!(loaded.skipped.len(), 1);
         assert!(loaded.skipped[0].to_string().contains("garbled.jsonl"));
+    }
+
+    #[test]
+    fn a_log_given_twice_is_counted_once_and_named() {
+        let dir = tempfile::tempdir().unwrap();
+        let log = crate::logs::session::SessionLog::create(
+            dir.path(),
+            crate::logs::session::SessionInfo {
+                participant: "P01".into(),
+                interface: Interface::Nl,
+                first_trial: 1,
+                scene: "bartender".into(),
+            },
+        )
+        .unwrap();
+        let original = log.path().to_owned();
+        log.finish().unwrap();
+        let copy = dir.path().join("z_copy.jsonl");
+        std::fs::copy(&original, &copy).unwrap();
+        let loaded = load_sessions(dir.path(), InvalidLogs::Fail).unwrap();
+        assert_eq!(loaded.sessions.len(), 1);
+        assert_eq!(loaded.duplicates, vec![(copy, original)]);
+    }
+
+    #[test]
+    fn unmarked_trials_are_reported_per_participant_and_interface_in_every_format() {
+        let table = StudyTable::from_sessions(&three_sessions());
+        assert_eq!(
+            table.unmarked,
+            vec![UnmarkedRow {
+                participant: "P02".into(),
+                interface: Interface::Nl,
+                trials: 1,
+                trial_numbers: vec![2]
+            }]
+        );
+        assert!(table.to_csv().ends_with("unmarked,P02,nl,1,,,,\n"), "{}", table.to_csv());
+        assert!(table.to_markdown().contains("## Unmarked trials (not counted)"));
+        assert!(table.to_markdown().contains("| P02 | NL | 2 |"));
+        let json: serde_json::Value = serde_json::from_str(&table.to_json()).unwrap();
+        assert_eq!(json["unmarked"][0]["trial_numbers"][0], 2);
     }
 }

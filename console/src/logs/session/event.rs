@@ -101,6 +101,10 @@ pub enum Event {
         scene: String,
         /// The `sayshape` version that wrote the log.
         tool_version: String,
+        /// This session's id, unique to the session and kept by any copy of its log (so a study
+        /// export counts a log given twice once); absent in logs written before it existed.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        session_id: Option<String>,
     },
     /// A trial began; its number is the record's `trial`.
     TrialStart,
@@ -336,7 +340,7 @@ mod tests {
     #[test]
     fn every_event_kind_survives_a_json_round_trip() {
         let events = vec![
-            Event::SessionStart { scene: "bartender".into(), tool_version: "0.1.0".into() },
+            Event::SessionStart { scene: "bartender".into(), tool_version: "0.1.0".into(), session_id: None },
             Event::TrialStart,
             Event::Command { input: CommandInput::Typed { text: "go left of the bottle".into() } },
             Event::Command { input: CommandInput::Audio { file: "recordings/left.wav".into() } },

@@ -23,7 +23,8 @@ pub struct SessionInfo {
     pub scene: String,
 }
 
-/// An open session log: every [`append`](SessionLog::append) writes one whole JSON line.
+/// An open session log: every [`append`](SessionLog::append) writes one whole JSON line. The file
+/// is locked (an advisory, exclusive lock) while the log is open.
 ///
 /// Each line goes to the file in a single `write` call, so a crash of the console loses nothing
 /// that was appended. The file is also synced to disk after the session start, every outcome,
@@ -49,6 +50,13 @@ impl SessionLog {
             .map_err(|error| SessionLogError::Create { path: dir.display().to_string(), reason: error.to_string() })?;
         let stem = format!("{}_{}_{}", info.participant, info.interface, Utc::now().format("%Y%m%dT%H%M%SZ"));
         let (file, path) = create_unique(dir, &stem)?;
+        // Held while the session runs: the next session in this directory leaves a log it cannot
+        // lock alone, since its session is still live (see `logs::repair`).
+        file.try_lock().map_err(|error| SessionLogError::Create {
+            path: path.display().to_string(),
+            reason: format!("cannot lock the new log: {error}"),
+        })?;
+        let session_id = session_id(&path);
         let mut log = SessionLog {
             file,
             path,
@@ -57,7 +65,11 @@ impl SessionLog {
             interface: info.interface,
             trial: info.first_trial,
         };
-        log.write(Event::SessionStart { scene: info.scene, tool_version: env!("CARGO_PKG_VERSION").to_owned() })?;
+        log.write(Event::SessionStart {
+            scene: info.scene,
+            tool_version: env!("CARGO_PKG_VERSION").to_owned(),
+            session_id: Some(session_id),
+        })?;
         log.write(Event::TrialStart)?;
         Ok(log)
     }
@@ -126,6 +138,14 @@ impl SessionLog {
     fn write_error(&self, reason: String) -> SessionLogError {
         SessionLogError::Write { path: self.path.display().to_string(), reason }
     }
+}
+
+/// A new session's id: its log's file stem, this process and the clock's nanoseconds, so no two
+/// sessions share one (a copied log keeps it).
+fn session_id(path: &Path) -> String {
+    let stem = path.file_stem().map(|stem| stem.to_string_lossy().into_owned()).unwrap_or_default();
+    let nanos = SystemTime::now().duration_since(SystemTime::UNIX_EPOCH).map_or(0, |since| since.subsec_nanos());
+    format!("{stem}-{}-{nanos:09}", std::process::id())
 }
 
 /// The wall-clock time now, RFC 3339 in UTC with milliseconds.
