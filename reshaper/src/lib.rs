@@ -4,6 +4,7 @@
 
 pub mod data;
 pub mod frame;
+pub mod limits;
 pub mod model;
 pub mod refine;
 pub mod scene;

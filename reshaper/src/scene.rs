@@ -1,12 +1,15 @@
 //! Scenes: the table, the objects on it, the original route and the operator's view.
 //!
 //! A scene is a TOML file (format in the README). Loading validates it and names the first
-//! problem precisely; nothing invalid reaches the planner or the model.
+//! problem precisely; nothing invalid reaches the planner or the model. Every size a scene can
+//! give is bounded (the `MAX_*` constants below, listed in the README's "Input limits"), so no
+//! scene makes the planner, the model or the safety check work or allocate without bound.
 
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use crate::limits::{read_text, readable_number};
 use crate::trajectory::{Point3, Trajectory, planar_distance};
 
 /// The built-in demo: the paper's robot bartender.
@@ -16,6 +19,25 @@ pub const DEMO_SCENE_TOML: &str = include_str!("../../scenes/bartender.toml");
 /// object's top plus this margin. The one owner of the number: the safety envelope is built with
 /// it, the reshaper's refinement keeps it and the data generator never teaches less.
 pub const CLEARANCE_MARGIN_M: f64 = 0.02;
+
+/// The largest scene file (bytes) read: 1 MiB, a thousand times the shipped scenes.
+pub const MAX_SCENE_BYTES: u64 = 1 << 20;
+/// The largest magnitude (m) of every number in a scene (corners, heights, positions, radii,
+/// waypoints): 5 m from the robot base, where a Panda reaches about 0.85 m.
+pub const MAX_COORDINATE_M: f64 = 5.0;
+/// The longest table side (m): the planner's grid and the model frame scale with the table.
+pub const MAX_TABLE_SIDE_M: f64 = 3.0;
+/// The most objects a scene may hold.
+pub const MAX_OBJECTS: usize = 64;
+/// The most waypoints a scene's trajectory may give.
+pub const MAX_WAYPOINTS: usize = 1_000;
+/// The longest trajectory (m) a scene may give, followed along its waypoints: the safety check
+/// follows it at 2 cm steps.
+pub const MAX_ROUTE_LENGTH_M: f64 = 20.0;
+/// The longest scene name and object label (characters).
+pub const MAX_LABEL_CHARS: usize = 100;
+/// The longest scene description (characters).
+pub const MAX_DESCRIPTION_CHARS: usize = 1_000;
 
 /// The table area in the world frame (`panda_link0`), metres.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -185,6 +207,14 @@ pub enum SceneError {
         /// The operating system's reason.
         reason: String,
     },
+    /// The scene text is longer than [`MAX_SCENE_BYTES`].
+    #[error("the scene is {bytes} bytes long; scenes over {max} bytes are refused")]
+    TooLarge {
+        /// Its length in bytes.
+        bytes: usize,
+        /// The limit.
+        max: u64,
+    },
     /// The TOML is malformed, has an unknown key, or a value of the wrong type.
     #[error("invalid scene TOML: {0}")]
     Syntax(String),
@@ -196,9 +226,63 @@ pub enum SceneError {
         /// The value found.
         value: f64,
     },
+    /// A number is further than [`MAX_COORDINATE_M`] from zero.
+    #[error("{field} is {} m; scene numbers must lie within ±{max} m of the robot base", readable_number(.value))]
+    OutOfRange {
+        /// Where the number is.
+        field: String,
+        /// The value found.
+        value: f64,
+        /// The limit, [`MAX_COORDINATE_M`].
+        max: f64,
+    },
     /// The table's max corner is not beyond its min corner, or the height band is empty.
     #[error("the table is empty: {0}")]
     EmptyTable(String),
+    /// A table side is longer than [`MAX_TABLE_SIDE_M`].
+    #[error("the table is {size} m along {axis}; tables over {max} m a side are refused")]
+    TableTooLarge {
+        /// `x` or `y`.
+        axis: &'static str,
+        /// The side's length (m).
+        size: f64,
+        /// The limit, [`MAX_TABLE_SIDE_M`].
+        max: f64,
+    },
+    /// More objects than [`MAX_OBJECTS`].
+    #[error("the scene has {count} objects; scenes with over {max} are refused")]
+    TooManyObjects {
+        /// How many were given.
+        count: usize,
+        /// The limit.
+        max: usize,
+    },
+    /// More waypoints than [`MAX_WAYPOINTS`].
+    #[error("the trajectory has {count} waypoints; trajectories with over {max} are refused")]
+    TooManyWaypoints {
+        /// How many were given.
+        count: usize,
+        /// The limit.
+        max: usize,
+    },
+    /// A trajectory longer than [`MAX_ROUTE_LENGTH_M`].
+    #[error("the trajectory is {length:.1} m long; trajectories over {max} m are refused")]
+    RouteTooLong {
+        /// Its length along the waypoints (m).
+        length: f64,
+        /// The limit.
+        max: f64,
+    },
+    /// The name, a label or the description is too long.
+    #[error("{field} is {chars} characters long; at most {max} are allowed")]
+    TextTooLong {
+        /// Which text (`name`, `objects[2].label`, `description`).
+        field: String,
+        /// Its length in characters.
+        chars: usize,
+        /// The limit.
+        max: usize,
+    },
     /// An object has an empty label.
     #[error("object {index} has an empty label")]
     EmptyLabel {
@@ -310,16 +394,19 @@ impl Scene {
         Scene::from_toml(DEMO_SCENE_TOML).expect("the built-in demo scene is valid")
     }
 
-    /// Reads and validates a scene file.
+    /// Reads and validates a scene file: a regular file of at most [`MAX_SCENE_BYTES`].
     pub fn load(path: impl AsRef<Path>) -> Result<Scene, SceneError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path)
+        let text = read_text(path, MAX_SCENE_BYTES)
             .map_err(|error| SceneError::Read { path: path.display().to_string(), reason: error.to_string() })?;
         Scene::from_toml(&text)
     }
 
-    /// Parses and validates a scene from TOML text.
+    /// Parses and validates a scene from TOML text of at most [`MAX_SCENE_BYTES`].
     pub fn from_toml(text: &str) -> Result<Scene, SceneError> {
+        if text.len() as u64 > MAX_SCENE_BYTES {
+            return Err(SceneError::TooLarge { bytes: text.len(), max: MAX_SCENE_BYTES });
+        }
         let file: SceneFile = toml::from_str(text).map_err(|e| SceneError::Syntax(e.to_string()))?;
         let route = match (file.trajectory.waypoints, file.trajectory.start, file.trajectory.goal) {
             (Some(waypoints), None, None) => Route::Waypoints(Trajectory::new(waypoints)),
@@ -360,9 +447,47 @@ impl Scene {
         toml::to_string(&file).expect("a scene always serialises")
     }
 
-    /// Checks every rule of the scene format, returning the first violation.
+    /// Checks every rule of the scene format, returning the first violation. Counts and text
+    /// lengths come first, so nothing is computed per element of an oversized scene.
     pub fn validate(&self) -> Result<(), SceneError> {
-        self.check_finite()?;
+        self.check_sizes()?;
+        self.check_numbers()?;
+        self.check_table()?;
+        let (front, left) = (self.view.front.vector(), self.view.left.vector());
+        if front[0] * left[0] + front[1] * left[1] != 0.0 {
+            return Err(SceneError::BadView { front: self.view.front, left: self.view.left });
+        }
+        self.check_objects()?;
+        let points: Vec<Point3> = match &self.route {
+            Route::Waypoints(trajectory) => {
+                check_waypoints(trajectory)?;
+                trajectory.waypoints().to_vec()
+            }
+            Route::StartGoal { start, goal } => vec![*start, *goal],
+        };
+        self.check_free(&points)
+    }
+
+    /// The object and waypoint counts and the lengths of the texts.
+    fn check_sizes(&self) -> Result<(), SceneError> {
+        if self.objects.len() > MAX_OBJECTS {
+            return Err(SceneError::TooManyObjects { count: self.objects.len(), max: MAX_OBJECTS });
+        }
+        if let Route::Waypoints(trajectory) = &self.route
+            && trajectory.len() > MAX_WAYPOINTS
+        {
+            return Err(SceneError::TooManyWaypoints { count: trajectory.len(), max: MAX_WAYPOINTS });
+        }
+        check_text(|| "name".into(), &self.name, MAX_LABEL_CHARS)?;
+        check_text(|| "description".into(), &self.description, MAX_DESCRIPTION_CHARS)?;
+        for (index, object) in self.objects.iter().enumerate() {
+            check_text(|| format!("objects[{index}].label"), &object.label, MAX_LABEL_CHARS)?;
+        }
+        Ok(())
+    }
+
+    /// The table's extent and height band.
+    fn check_table(&self) -> Result<(), SceneError> {
         let t = &self.table;
         if t.max[0] <= t.min[0] || t.max[1] <= t.min[1] {
             return Err(SceneError::EmptyTable(format!("max {:?} must exceed min {:?}", t.max, t.min)));
@@ -373,10 +498,17 @@ impl Scene {
                 t.max_height, t.min_height
             )));
         }
-        let (front, left) = (self.view.front.vector(), self.view.left.vector());
-        if front[0] * left[0] + front[1] * left[1] != 0.0 {
-            return Err(SceneError::BadView { front: self.view.front, left: self.view.left });
+        for (axis, size) in ["x", "y"].into_iter().zip(t.size()) {
+            if size > MAX_TABLE_SIDE_M {
+                return Err(SceneError::TableTooLarge { axis, size, max: MAX_TABLE_SIDE_M });
+            }
         }
+        Ok(())
+    }
+
+    /// Labels, radii and positions of the objects.
+    fn check_objects(&self) -> Result<(), SceneError> {
+        let t = &self.table;
         for (index, object) in self.objects.iter().enumerate() {
             if object.label.trim().is_empty() {
                 return Err(SceneError::EmptyLabel { index });
@@ -400,19 +532,7 @@ impl Scene {
                 });
             }
         }
-        let points: Vec<Point3> = match &self.route {
-            Route::Waypoints(trajectory) => {
-                if trajectory.len() < 2 {
-                    return Err(SceneError::TooFewWaypoints { count: trajectory.len() });
-                }
-                if let Some(index) = trajectory.waypoints().windows(2).position(|w| w[0] == w[1]) {
-                    return Err(SceneError::RepeatedWaypoint { index });
-                }
-                trajectory.waypoints().to_vec()
-            }
-            Route::StartGoal { start, goal } => vec![*start, *goal],
-        };
-        self.check_free(&points)
+        Ok(())
     }
 
     /// Fails on the first point inside any object's disc.
@@ -432,7 +552,21 @@ impl Scene {
         Ok(())
     }
 
-    fn check_finite(&self) -> Result<(), SceneError> {
+    /// Every number is finite and within [`MAX_COORDINATE_M`] of zero.
+    fn check_numbers(&self) -> Result<(), SceneError> {
+        for (field, value) in self.numbers() {
+            if !value.is_finite() {
+                return Err(SceneError::NotFinite { field, value });
+            }
+            if value.abs() > MAX_COORDINATE_M {
+                return Err(SceneError::OutOfRange { field, value, max: MAX_COORDINATE_M });
+            }
+        }
+        Ok(())
+    }
+
+    /// Every number of the scene with the field it is in, in file order.
+    fn numbers(&self) -> Vec<(String, f64)> {
         let mut numbers: Vec<(String, f64)> = vec![
             ("table.min[0]".into(), self.table.min[0]),
             ("table.min[1]".into(), self.table.min[1]),
@@ -460,10 +594,7 @@ impl Scene {
                 numbers.push((format!("{name}[{axis}]"), *value));
             }
         }
-        match numbers.into_iter().find(|(_, value)| !value.is_finite()) {
-            Some((field, value)) => Err(SceneError::NotFinite { field, value }),
-            None => Ok(()),
-        }
+        numbers
     }
 
     /// The original trajectory, when the scene gives waypoints.
@@ -483,6 +614,27 @@ impl Scene {
     pub fn object(&self, label: &str) -> Option<&Object> {
         self.objects.iter().find(|o| o.label == label)
     }
+}
+
+/// At least 2 waypoints, no repeated neighbours, at most [`MAX_ROUTE_LENGTH_M`] long.
+fn check_waypoints(trajectory: &Trajectory) -> Result<(), SceneError> {
+    if trajectory.len() < 2 {
+        return Err(SceneError::TooFewWaypoints { count: trajectory.len() });
+    }
+    if let Some(index) = trajectory.waypoints().windows(2).position(|w| w[0] == w[1]) {
+        return Err(SceneError::RepeatedWaypoint { index });
+    }
+    let length = trajectory.arc_length();
+    if length > MAX_ROUTE_LENGTH_M {
+        return Err(SceneError::RouteTooLong { length, max: MAX_ROUTE_LENGTH_M });
+    }
+    Ok(())
+}
+
+/// Refuses `text` over `max` characters, naming its field.
+fn check_text(field: impl FnOnce() -> String, text: &str, max: usize) -> Result<(), SceneError> {
+    let chars = text.chars().count();
+    if chars > max { Err(SceneError::TextTooLong { field: field(), chars, max }) } else { Ok(()) }
 }
 
 #[cfg(test)]
@@ -605,5 +757,64 @@ waypoints = [[0.3, -0.3, 0.2], [0.5, -0.1, 0.2], [0.7, 0.3, 0.2]]
     fn non_positive_radius_and_empty_labels_are_rejected() {
         assert!(matches!(error_of(&GOOD.replace("radius = 0.05", "radius = 0.0")), SceneError::BadRadius { .. }));
         assert_eq!(error_of(&GOOD.replace("\"cup\"", "\" \"")), SceneError::EmptyLabel { index: 0 });
+    }
+
+    #[test]
+    fn a_device_is_refused_without_being_read() {
+        let error = Scene::load("/dev/zero").unwrap_err();
+        assert_eq!(error.to_string(), "cannot read scene file /dev/zero: it is a character device, not a regular file");
+    }
+
+    #[test]
+    fn scene_text_over_the_size_limit_is_refused() {
+        let text = format!("{GOOD}\n{}", "#".repeat(MAX_SCENE_BYTES as usize));
+        assert!(matches!(error_of(&text), SceneError::TooLarge { max: MAX_SCENE_BYTES, .. }));
+    }
+
+    #[test]
+    fn a_huge_coordinate_is_refused_naming_its_field_and_value() {
+        let error = error_of(&GOOD.replace("position = [0.5, 0.0]", "position = [1e308, 0.0]"));
+        assert_eq!(
+            error.to_string(),
+            "objects[0].position[0] is 1e308 m; scene numbers must lie within ±5 m of the robot base"
+        );
+    }
+
+    #[test]
+    fn a_table_over_the_side_limit_is_refused() {
+        let error = error_of(&GOOD.replace("max = [1.0, 0.5]", "max = [1.0, 3.5]"));
+        assert_eq!(error.to_string(), "the table is 4 m along y; tables over 3 m a side are refused");
+    }
+
+    #[test]
+    fn too_many_objects_or_waypoints_are_refused_with_the_count() {
+        let objects: String = (0..=MAX_OBJECTS)
+            .map(|i| format!("[[objects]]\nlabel = \"o{i}\"\nposition = [0.9, 0.4]\nradius = 0.001\n"))
+            .collect();
+        let error = error_of(&GOOD.replace("[trajectory]", &format!("{objects}[trajectory]")));
+        assert_eq!(error, SceneError::TooManyObjects { count: MAX_OBJECTS + 3, max: MAX_OBJECTS });
+        let waypoints: Vec<String> =
+            (0..=MAX_WAYPOINTS).map(|i| format!("[0.1, {}, 0.2]", -0.4 + 0.0008 * i as f64)).collect();
+        let text = GOOD.replace(
+            "waypoints = [[0.3, -0.3, 0.2], [0.5, -0.1, 0.2], [0.7, 0.3, 0.2]]",
+            &format!("waypoints = [{}]", waypoints.join(", ")),
+        );
+        assert_eq!(error_of(&text), SceneError::TooManyWaypoints { count: MAX_WAYPOINTS + 1, max: MAX_WAYPOINTS });
+    }
+
+    #[test]
+    fn a_trajectory_over_the_length_limit_is_refused() {
+        let zigzag: Vec<String> = (0..30).map(|i| format!("[{}, 0.45, 0.2]", 0.1 + 0.8 * f64::from(i % 2))).collect();
+        let text = GOOD.replace(
+            "waypoints = [[0.3, -0.3, 0.2], [0.5, -0.1, 0.2], [0.7, 0.3, 0.2]]",
+            &format!("waypoints = [{}]", zigzag.join(", ")),
+        );
+        assert!(matches!(error_of(&text), SceneError::RouteTooLong { max: MAX_ROUTE_LENGTH_M, .. }));
+    }
+
+    #[test]
+    fn a_label_over_the_text_limit_is_refused_naming_the_object() {
+        let error = error_of(&GOOD.replace("\"plate\"", &format!("\"{}\"", "p".repeat(MAX_LABEL_CHARS + 1))));
+        assert_eq!(error.to_string(), "objects[1].label is 101 characters long; at most 100 are allowed");
     }
 }

@@ -20,6 +20,18 @@ pub enum SpeechError {
     /// A WAV encoding this crate does not decode.
     #[error("{path} uses an unsupported WAV encoding: {detail}")]
     UnsupportedWav { path: PathBuf, detail: String },
+    /// A WAV file larger than [`MAX_WAV_BYTES`](crate::MAX_WAV_BYTES).
+    #[error("{path} is {bytes} bytes long; WAV files over {max} bytes are refused")]
+    WavTooLarge { path: PathBuf, bytes: u64, max: u64 },
+    /// A WAV file whose header announces more than [`MAX_WAV_SECONDS`](crate::MAX_WAV_SECONDS).
+    #[error(
+        "{path} lasts {seconds:.1} s; WAV files over {max_seconds} s are refused (a spoken command \
+         lasts a few seconds)"
+    )]
+    WavTooLong { path: PathBuf, seconds: f64, max_seconds: u32 },
+    /// A float WAV file with a NaN or infinite sample.
+    #[error("{path} holds a sample that is not a finite number (sample {index})")]
+    NonFiniteSample { path: PathBuf, index: usize },
     /// A well-formed WAV file with no samples in it.
     #[error("{path} holds no audio samples")]
     NoSamples { path: PathBuf },

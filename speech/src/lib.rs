@@ -22,7 +22,9 @@ pub mod scene;
 mod store;
 mod transcriber;
 
-pub use audio::{WHISPER_SAMPLE_RATE, load_wav, to_whisper_format, trim_silence};
+pub use audio::{
+    MAX_WAV_BYTES, MAX_WAV_SECONDS, WAV_SAMPLE_RATES, WHISPER_SAMPLE_RATE, load_wav, to_whisper_format, trim_silence,
+};
 pub use error::SpeechError;
 pub use ggml::{GGML_MAGIC, GgmlHeader, MatrixFormat, convert_ct2_to_ggml, inspect_ggml};
 pub use mel::slaney_mel_filters;

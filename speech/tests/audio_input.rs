@@ -2,7 +2,9 @@
 
 use std::path::Path;
 
-use speech::{SpeechError, WHISPER_SAMPLE_RATE, load_wav, to_whisper_format, trim_silence};
+use speech::{
+    MAX_WAV_BYTES, MAX_WAV_SECONDS, SpeechError, WHISPER_SAMPLE_RATE, load_wav, to_whisper_format, trim_silence,
+};
 
 fn write_wav(path: &Path, spec: hound::WavSpec, frames: &[Vec<f32>]) {
     let mut writer = hound::WavWriter::create(path, spec).unwrap();
@@ -153,4 +155,71 @@ fn noise_floor_is_trimmed_like_silence() {
 fn pure_silence_trims_to_nothing() {
     assert!(trim_silence(&vec![0.0; 48_000]).is_empty());
     assert!(trim_silence(&[]).is_empty());
+}
+
+#[test]
+fn a_rate_with_a_large_prime_factor_keeps_the_whole_length() {
+    // 383,999 Hz makes the resampler hold back a whole second; the flush used to stop early.
+    let tone = sine(440.0, 383_999, 0.1, 0.5);
+    assert_eq!(to_whisper_format(&tone, 383_999, 1).unwrap().len(), 1_600);
+}
+
+#[test]
+fn a_length_that_is_a_whole_number_of_chunks_resamples() {
+    // 384,000 samples are exactly 375 resampler chunks; the empty last chunk used to be an error.
+    let tone = sine(440.0, 384_000, 1.0, 0.5);
+    assert_eq!(to_whisper_format(&tone, 384_000, 1).unwrap().len(), 16_000);
+}
+
+#[test]
+fn a_device_is_refused_as_not_a_regular_file() {
+    let error = load_wav(Path::new("/dev/zero")).unwrap_err();
+    assert!(
+        error.to_string().ends_with("is not a WAV file: it is not a regular file (a device, pipe or socket)"),
+        "{error}"
+    );
+}
+
+#[test]
+fn a_header_announcing_more_than_the_longest_duration_is_refused_before_decoding() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("long.wav");
+    write_wav(&path, spec(16_000, 1, 16, hound::SampleFormat::Int), &vec![vec![0.1]; 16]);
+    let mut bytes = std::fs::read(&path).unwrap();
+    let announced = (MAX_WAV_SECONDS + 1) * 16_000 * 2;
+    bytes[40..44].copy_from_slice(&announced.to_le_bytes());
+    std::fs::write(&path, bytes).unwrap();
+    let error = load_wav(&path).unwrap_err();
+    assert!(matches!(error, SpeechError::WavTooLong { .. }), "{error:?}");
+    assert!(error.to_string().contains("lasts 61.0 s; WAV files over 60 s are refused"), "{error}");
+}
+
+#[test]
+fn a_sample_rate_outside_the_range_is_refused_naming_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("slow.wav");
+    write_wav(&path, spec(500, 1, 16, hound::SampleFormat::Int), &vec![vec![0.1]; 16]);
+    let error = load_wav(&path).unwrap_err();
+    assert!(error.to_string().contains("a sample rate of 500 Hz (rates from 1000 to 384000 Hz are read)"), "{error}");
+}
+
+#[test]
+fn a_nan_float_sample_is_refused_and_loud_ones_are_clipped() {
+    let dir = tempfile::tempdir().unwrap();
+    let float = spec(16_000, 1, 32, hound::SampleFormat::Float);
+    let nan = dir.path().join("nan.wav");
+    write_wav(&nan, float, &[vec![0.1], vec![f32::NAN], vec![0.1]]);
+    assert!(matches!(load_wav(&nan), Err(SpeechError::NonFiniteSample { index: 1, .. })));
+    let loud = dir.path().join("loud.wav");
+    write_wav(&loud, float, &[vec![0.5], vec![3e38], vec![-7.0]]);
+    assert_eq!(load_wav(&loud).unwrap(), vec![0.5, 1.0, -1.0]);
+}
+
+#[test]
+fn a_wav_file_over_the_size_limit_is_refused_before_it_is_read() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("huge.wav");
+    std::fs::File::create(&path).unwrap().set_len(MAX_WAV_BYTES + 1).unwrap();
+    let error = load_wav(&path).unwrap_err();
+    assert!(matches!(error, SpeechError::WavTooLarge { bytes, .. } if bytes == MAX_WAV_BYTES + 1), "{error:?}");
 }

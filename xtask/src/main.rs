@@ -5,8 +5,11 @@
 //!   fetches the pinned models, then runs the whole test suite; every test that starts DDS
 //!   participants isolates itself in a private network namespace, so no test packet can leave the
 //!   machine.
+//! - `cargo xtask fuzz [--minutes N] [PARSER...]`: runs each parser's fuzz harness (the same
+//!   tests `cargo test` runs briefly) for N minutes (default 10) and reports the cases run.
 //!
-//! Both are idempotent: on a machine that already has everything they only check and go on.
+//! Both set-up commands are idempotent: on a machine that already has everything they only check
+//! and go on.
 
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
@@ -28,6 +31,15 @@ const APT_PACKAGES: &[&str] = &[
 /// that runs it.
 const RUST_COMPONENTS: &[(&str, &str)] = &[("rustfmt", "fmt"), ("clippy", "clippy")];
 
+/// Each parser's fuzz harness: its name and the `cargo test` arguments that run only it.
+const FUZZ_HARNESSES: &[(&str, &[&str])] = &[
+    ("scene", &["-p", "reshaper", "--test", "fuzz_scene"]),
+    ("model-config", &["-p", "reshaper", "--test", "fuzz_model_config"]),
+    ("wav", &["-p", "speech", "--test", "fuzz_wav"]),
+    ("script", &["-p", "sayshape", "--bin", "sayshape", "--", "script::fuzz::"]),
+    ("session", &["-p", "sayshape", "--bin", "sayshape", "--", "logs::session::reader::fuzz::"]),
+];
+
 /// Python packages the tests drive: an independent DDS peer and the stock Rerun CLI.
 const PIP_TEST_PACKAGES: &[(&str, &str)] =
     &[("cyclonedds==11.0.1", "import cyclonedds"), ("rerun-sdk==0.36.3", "import rerun")];
@@ -40,13 +52,15 @@ fn main() -> ExitCode {
         Some("demo") => demo(&rest),
         Some("test") => test(&rest),
         Some("setup") => setup(false),
+        Some("fuzz") => fuzz(&rest),
         _ => {
             eprintln!(
                 "usage: cargo xtask <task>\n\n\
                  tasks:\n  \
                  demo [ARGS]  install what is missing, then run `sayshape [ARGS]` (the console on the demo scene)\n  \
                  test [ARGS]  check formatting, install what is missing, run clippy and fetch the models, then run the whole test suite\n  \
-                 setup        only install what is missing (apt packages)"
+                 setup        only install what is missing (apt packages)\n  \
+                 fuzz [--minutes N] [PARSER...]  fuzz each parser (scene, model-config, wav, script, session) for N minutes (default 10)"
             );
             return ExitCode::from(2);
         }
@@ -178,4 +192,69 @@ fn test(args: &[OsString]) -> Result<(), String> {
     // machine and no two tests' participants meet. One namespace around the whole suite would
     // let them meet.
     run(cargo().args(["test", "--workspace", "--offline"]).args(args))
+}
+
+/// `cargo xtask fuzz [--minutes N] [PARSER...]`: every named harness (all by default) for N
+/// minutes each, from a fresh seed; prints each harness's cases and where failing inputs went.
+fn fuzz(args: &[OsString]) -> Result<(), String> {
+    let (minutes, parsers) = fuzz_arguments(args)?;
+    let dir = root().join("target").join("fuzz");
+    std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let report = dir.join("report.txt");
+    let _ = std::fs::remove_file(&report);
+    let seed = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(1, |t| t.as_secs());
+    let mut failed = Vec::new();
+    for (name, test_args) in FUZZ_HARNESSES.iter().filter(|(name, _)| parsers.is_empty() || parsers.contains(name)) {
+        eprintln!("xtask: fuzzing the {name} parser for {minutes} min (seed {seed})");
+        let (cargo_args, filter) = match test_args.iter().position(|arg| *arg == "--") {
+            Some(at) => (&test_args[..at], &test_args[at + 1..]),
+            None => (*test_args, &[][..]),
+        };
+        let ran = run(cargo()
+            .args(["test", "--offline"])
+            .args(cargo_args)
+            .arg("--")
+            .args(filter)
+            .env("SAYSHAPE_FUZZ_SECONDS", format!("{}", (minutes * 60.0).round() as u64))
+            .env("SAYSHAPE_FUZZ_SEED", seed.to_string())
+            .env("SAYSHAPE_FUZZ_REPORT", &report)
+            .env("SAYSHAPE_FUZZ_FAILURES", dir.join("failures")));
+        if ran.is_err() {
+            failed.push(*name);
+        }
+    }
+    let lines = std::fs::read_to_string(&report).unwrap_or_default();
+    eprintln!("xtask: cases run per parser (also in {}):\n{lines}", report.display());
+    if failed.is_empty() {
+        Ok(())
+    } else {
+        Err(format!(
+            "the fuzzing of {} failed; the inputs are in {}",
+            failed.join(", "),
+            dir.join("failures").display()
+        ))
+    }
+}
+
+/// The minutes per harness and the harnesses named (none: all).
+fn fuzz_arguments(args: &[OsString]) -> Result<(f64, Vec<&'static str>), String> {
+    let mut minutes = 10.0;
+    let mut parsers = Vec::new();
+    let mut args = args.iter().map(|arg| arg.to_string_lossy());
+    while let Some(arg) = args.next() {
+        if arg == "--minutes" {
+            let value = args.next().ok_or("--minutes needs a number")?;
+            minutes = value
+                .parse()
+                .ok()
+                .filter(|m: &f64| *m > 0.0 && m.is_finite())
+                .ok_or_else(|| format!("--minutes {value}: give a positive number of minutes"))?;
+        } else if let Some((name, _)) = FUZZ_HARNESSES.iter().find(|(name, _)| *name == arg) {
+            parsers.push(*name);
+        } else {
+            let known: Vec<&str> = FUZZ_HARNESSES.iter().map(|(name, _)| *name).collect();
+            return Err(format!("unknown fuzz argument {arg}; parsers: {}", known.join(", ")));
+        }
+    }
+    Ok((minutes, parsers))
 }

@@ -17,7 +17,8 @@ pub struct ReshapeArgs {
     /// Scene file (TOML, see the README) [default: the built-in bartender demo].
     #[arg(long, value_name = "FILE")]
     pub scene: Option<PathBuf>,
-    /// The correction, e.g. "stay a bit further away from the glasses".
+    /// The correction, e.g. "stay a bit further away from the glasses" (at most 1,000
+    /// characters).
     #[arg(long, value_name = "TEXT")]
     pub command: String,
     /// The object (scene label) the command is about, when the command names one the scene
@@ -83,8 +84,10 @@ struct SafetyJson {
     assumed_robot_at_start: bool,
 }
 
-/// Runs `sayshape reshape`.
+/// Runs `sayshape reshape`; a command over
+/// [`MAX_COMMAND_CHARS`](reshaper::limits::MAX_COMMAND_CHARS) characters is refused first.
 pub fn run(args: ReshapeArgs) -> anyhow::Result<()> {
+    reshaper::limits::check_command(&args.command)?;
     let scene = load_scene(args.scene.as_deref())?;
     let original = original_trajectory(&scene)?;
     let reshaper = args.models.load()?;

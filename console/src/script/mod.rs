@@ -60,19 +60,34 @@
 //! ```
 //!
 //! `type` and `speak` need the nl interface, `set_weights` prog, `draw` draw and `guide`
-//! kinesthetic; a script that mixes them is refused when it is read. A step whose expectation is
-//! not met stops the script with a [`StepFailed`] naming the step number (from 1), what was
-//! expected and what was seen.
+//! kinesthetic; a script that mixes them is refused when it is read. So is a script over its
+//! bounds: more than [`MAX_SCRIPT_BYTES`] or [`MAX_SCRIPT_STEPS`], a `type` text over
+//! [`MAX_COMMAND_CHARS`](reshaper::limits::MAX_COMMAND_CHARS) characters, a stroke or guided path
+//! over [`MAX_STEP_POINTS`], a coordinate beyond ±[`MAX_COORDINATE_M`] m or a weight beyond
+//! ±[`WEIGHT_LIMIT`] (what the keys can set). A step whose expectation is not met stops the script
+//! with a [`StepFailed`] naming the step number (from 1), what was expected and what was seen.
 
+#[cfg(test)]
+mod fuzz;
 mod player;
 
 use std::path::{Path, PathBuf};
 
+use reshaper::limits::{CommandTooLong, check_command, read_text, readable_number};
+use reshaper::scene::MAX_COORDINATE_M;
 use serde::Deserialize;
 
+use crate::core::state::WEIGHT_LIMIT;
 use crate::logs::session::Interface;
 
 pub use player::run;
+
+/// The largest script file read (bytes): 256 KiB, a hundred times the committed scripts.
+pub const MAX_SCRIPT_BYTES: u64 = 256 << 10;
+/// The most steps a script may have.
+pub const MAX_SCRIPT_STEPS: usize = 1_000;
+/// The most points a `draw` or `guide` step may give.
+pub const MAX_STEP_POINTS: usize = 500;
 
 /// A headless script, as read from its TOML file.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -269,6 +284,56 @@ pub enum ScriptError {
         /// What the TOML parser said.
         reason: String,
     },
+    /// More steps than [`MAX_SCRIPT_STEPS`].
+    #[error("{path} has {count} steps; scripts with over {max} are refused")]
+    TooManySteps {
+        /// The script file.
+        path: String,
+        /// How many steps it has.
+        count: usize,
+        /// The limit.
+        max: usize,
+    },
+    /// A `type` step's text over the command limit.
+    #[error("{path}: step {step} (type): {too_long}")]
+    CommandTooLong {
+        /// The script file.
+        path: String,
+        /// The step's number, from 1.
+        step: usize,
+        /// The length and the limit.
+        too_long: CommandTooLong,
+    },
+    /// A `draw` or `guide` step with more than [`MAX_STEP_POINTS`] points.
+    #[error("{path}: step {step} ({name}) has {count} points; steps with over {max} are refused")]
+    TooManyPoints {
+        /// The script file.
+        path: String,
+        /// The step's number, from 1.
+        step: usize,
+        /// The step's name.
+        name: &'static str,
+        /// How many points it gives.
+        count: usize,
+        /// The limit.
+        max: usize,
+    },
+    /// A coordinate or weight that is not finite or beyond its limit.
+    #[error("{path}: step {step} ({name}) sets {field} to {}; it must be a number within ±{limit}", readable_number(.value))]
+    BadNumber {
+        /// The script file.
+        path: String,
+        /// The step's number, from 1.
+        step: usize,
+        /// The step's name.
+        name: &'static str,
+        /// The field (`left`, `points[3][0]`).
+        field: String,
+        /// The value given.
+        value: f64,
+        /// The largest magnitude allowed.
+        limit: f64,
+    },
     /// A step of another interface than the script's.
     #[error("{path}: step {step} ({name}) belongs to the {needs} interface, but the script tests {interface}")]
     WrongInterface {
@@ -300,24 +365,87 @@ pub struct StepFailed {
 }
 
 impl Script {
-    /// Reads the script at `path`.
+    /// Reads the script at `path` (a regular file of at most [`MAX_SCRIPT_BYTES`]) and checks its
+    /// steps against its interface and the bounds.
     pub fn load(path: &Path) -> Result<Script, ScriptError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|error| ScriptError::Read { path: path.display().to_string(), reason: error.to_string() })?;
+        let shown = path.display().to_string();
+        let text = read_text(path, MAX_SCRIPT_BYTES)
+            .map_err(|error| ScriptError::Read { path: shown.clone(), reason: error.to_string() })?;
         let script: Script = toml::from_str(&text)
-            .map_err(|error| ScriptError::Parse { path: path.display().to_string(), reason: error.to_string() })?;
+            .map_err(|error| ScriptError::Parse { path: shown.clone(), reason: error.to_string() })?;
+        if script.steps.len() > MAX_SCRIPT_STEPS {
+            return Err(ScriptError::TooManySteps { path: shown, count: script.steps.len(), max: MAX_SCRIPT_STEPS });
+        }
         for (index, step) in script.steps.iter().enumerate() {
             if let Some(needs) = step.interface().filter(|needs| *needs != script.interface) {
                 return Err(ScriptError::WrongInterface {
-                    path: path.display().to_string(),
+                    path: shown,
                     step: index + 1,
                     name: step.name(),
                     needs,
                     interface: script.interface,
                 });
             }
+            step.check_bounds().map_err(|bound| bound.at(&shown, index + 1, step.name()))?;
         }
         Ok(script)
+    }
+}
+
+/// What a step exceeds, before the script and step are named.
+enum StepBound {
+    Command(CommandTooLong),
+    Points(usize),
+    Number { field: String, value: f64, limit: f64 },
+}
+
+impl StepBound {
+    fn at(self, path: &str, step: usize, name: &'static str) -> ScriptError {
+        let path = path.to_string();
+        match self {
+            StepBound::Command(too_long) => ScriptError::CommandTooLong { path, step, too_long },
+            StepBound::Points(count) => ScriptError::TooManyPoints { path, step, name, count, max: MAX_STEP_POINTS },
+            StepBound::Number { field, value, limit } => {
+                ScriptError::BadNumber { path, step, name, field, value, limit }
+            }
+        }
+    }
+}
+
+impl Step {
+    /// The step's text, point count, coordinates and weights within their bounds.
+    fn check_bounds(&self) -> Result<(), StepBound> {
+        match self {
+            Step::Type { text } => check_command(text).map_err(StepBound::Command),
+            Step::SetWeights { distance, left, right, front, back, .. } => {
+                let weights =
+                    [("distance", distance), ("left", left), ("right", right), ("front", front), ("back", back)];
+                weights.into_iter().try_for_each(|(field, value)| check_number(|| field.into(), *value, WEIGHT_LIMIT))
+            }
+            Step::Draw { points } => check_points(points.iter().map(|p| p.as_slice()), points.len()),
+            Step::Guide { points } => check_points(points.iter().map(|p| p.as_slice()), points.len()),
+            _ => Ok(()),
+        }
+    }
+}
+
+fn check_points<'a>(points: impl Iterator<Item = &'a [f64]>, count: usize) -> Result<(), StepBound> {
+    if count > MAX_STEP_POINTS {
+        return Err(StepBound::Points(count));
+    }
+    for (index, point) in points.enumerate() {
+        for (axis, value) in point.iter().enumerate() {
+            check_number(|| format!("points[{index}][{axis}]"), *value, MAX_COORDINATE_M)?;
+        }
+    }
+    Ok(())
+}
+
+fn check_number(field: impl FnOnce() -> String, value: f64, limit: f64) -> Result<(), StepBound> {
+    if value.is_finite() && value.abs() <= limit {
+        Ok(())
+    } else {
+        Err(StepBound::Number { field: field(), value, limit })
     }
 }
 
@@ -482,5 +610,43 @@ mod tests {
             failed.to_string(),
             "step 4 (expect_target): expected target 'cellphone', but the proposal is about 'wine bottle' (similarity 0.81)"
         );
+    }
+
+    fn load_error(text: &str) -> String {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("bounds.toml");
+        std::fs::write(&path, text).unwrap();
+        Script::load(&path).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn a_script_over_its_bounds_is_refused_naming_the_step_and_the_value() {
+        let nl = "participant = \"P1\"\ninterface = \"nl\"\n";
+        let long = format!("{nl}[[step]]\ndo = \"type\"\ntext = \"{}\"\n", "a".repeat(1_001));
+        assert!(
+            load_error(&long).ends_with(
+                "step 1 (type): the command is 1001 characters long; commands over 1000 characters are refused"
+            ),
+            "{}",
+            load_error(&long)
+        );
+        let steps = format!("{nl}{}", "[[step]]\ndo = \"confirm\"\n".repeat(MAX_SCRIPT_STEPS + 1));
+        assert!(load_error(&steps).ends_with("has 1001 steps; scripts with over 1000 are refused"));
+        let prog = "participant = \"P1\"\ninterface = \"prog\"\n[[step]]\ndo = \"set_weights\"\nleft = 1e308\n";
+        assert!(load_error(prog).ends_with("step 1 (set_weights) sets left to 1e308; it must be a number within ±3"));
+        let points: Vec<String> = (0..=MAX_STEP_POINTS).map(|_| "[0.5, 0.1]".to_string()).collect();
+        let draw = format!(
+            "participant = \"P1\"\ninterface = \"draw\"\n[[step]]\ndo = \"draw\"\npoints = [{}]\n",
+            points.join(", ")
+        );
+        assert!(load_error(&draw).ends_with("step 1 (draw) has 501 points; steps with over 500 are refused"));
+        let nan = "participant = \"P1\"\ninterface = \"draw\"\n[[step]]\ndo = \"draw\"\npoints = [[0.5, nan]]\n";
+        assert!(load_error(nan).ends_with("sets points[0][1] to NaN; it must be a number within ±5"));
+    }
+
+    #[test]
+    fn a_device_is_refused_as_a_script() {
+        let error = Script::load(Path::new("/dev/zero")).unwrap_err().to_string();
+        assert_eq!(error, "cannot read the script /dev/zero: it is a character device, not a regular file");
     }
 }

@@ -19,6 +19,14 @@ use crate::trajectory::Trajectory;
 /// The number of waypoints [`plan_route`] returns.
 pub const DEFAULT_ROUTE_WAYPOINTS: usize = 20;
 
+/// The most grid cells the planner searches (a 500 × 500 grid): a scene's table is at most
+/// [`MAX_TABLE_SIDE_M`](crate::scene::MAX_TABLE_SIDE_M) a side, which needs 50 × 50 cells in the
+/// table frame and 250 × 250 in the metric frame at the generator's 1.2 cm cells.
+pub const MAX_GRID_CELLS: usize = 250_000;
+
+/// The most points the planner smooths or returns.
+pub const MAX_PLAN_POINTS: usize = 10_000;
+
 /// Why no path was planned.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PlanError {
@@ -55,6 +63,18 @@ pub enum PlanError {
         y: f64,
         /// The usable area.
         bounds: Bounds,
+    },
+    /// The map's bounds at the planner's resolution need more than [`MAX_GRID_CELLS`] cells.
+    #[error("the map needs a {columns} x {rows} grid at resolution {resolution}; grids over {max} cells are refused")]
+    GridTooLarge {
+        /// Columns needed (infinite for unbounded bounds).
+        columns: f64,
+        /// Rows needed.
+        rows: f64,
+        /// The grid's cell size.
+        resolution: f64,
+        /// The limit, [`MAX_GRID_CELLS`].
+        max: usize,
     },
     /// Every grid route is blocked.
     #[error("no collision-free path from the start to the goal on a {resolution} grid with margin {margin}")]
@@ -118,11 +138,11 @@ impl GridPlanner {
         if !(self.margin >= 0.0 && self.margin < 0.5) {
             return Err(PlanError::BadParameter { name: "margin", value: self.margin, expected: "0 <= margin < 0.5" });
         }
-        if self.smoothing_points < 3 {
+        if !(3..=MAX_PLAN_POINTS).contains(&self.smoothing_points) {
             return Err(PlanError::BadParameter {
                 name: "smoothing_points",
                 value: self.smoothing_points as f64,
-                expected: "at least 3",
+                expected: "3 <= smoothing_points <= 10000",
             });
         }
         Ok(())
@@ -132,8 +152,12 @@ impl GridPlanner {
     /// then resampled to `waypoints` points by arc length. Start and goal are kept exactly.
     pub fn plan(&self, scene: &PlanarScene, waypoints: usize) -> Result<Vec<Point2>, PlanError> {
         self.validate()?;
-        if waypoints < 2 {
-            return Err(PlanError::BadParameter { name: "waypoints", value: waypoints as f64, expected: "at least 2" });
+        if !(2..=MAX_PLAN_POINTS).contains(&waypoints) {
+            return Err(PlanError::BadParameter {
+                name: "waypoints",
+                value: waypoints as f64,
+                expected: "2 <= waypoints <= 10000",
+            });
         }
         for (which, point) in [("start", scene.start), ("goal", scene.goal)] {
             if !scene.bounds.contains(&point) {
@@ -169,11 +193,21 @@ impl GridPlanner {
         clearance >= 0.0 && (near_end(&scene.start) || near_end(&scene.goal))
     }
 
+    /// The grid's columns and rows over `bounds`, refusing more than [`MAX_GRID_CELLS`] cells.
+    fn grid_size(&self, bounds: &Bounds) -> Result<(usize, usize), PlanError> {
+        let columns = ((bounds.max[0] - bounds.min[0]) / self.resolution).ceil().max(1.0);
+        let rows = ((bounds.max[1] - bounds.min[1]) / self.resolution).ceil().max(1.0);
+        // Both are at least 1 (`max` drops a NaN), so the product is never NaN.
+        if columns * rows > MAX_GRID_CELLS as f64 {
+            return Err(PlanError::GridTooLarge { columns, rows, resolution: self.resolution, max: MAX_GRID_CELLS });
+        }
+        Ok((columns as usize, rows as usize))
+    }
+
     /// The A* cell sequence as points, with the exact start and goal at the ends.
     fn grid_path(&self, scene: &PlanarScene) -> Result<Vec<Point2>, PlanError> {
         let bounds = scene.bounds;
-        let side = (((bounds.max[0] - bounds.min[0]) / self.resolution).ceil() as usize).max(1);
-        let rows = (((bounds.max[1] - bounds.min[1]) / self.resolution).ceil() as usize).max(1);
+        let (side, rows) = self.grid_size(&bounds)?;
         let centre = |cell: usize| -> Point2 {
             [
                 bounds.min[0] + ((cell % side) as f64 + 0.5) * self.resolution,
@@ -370,6 +404,15 @@ mod tests {
             .collect();
         let error = GridPlanner::default().plan(&scene, 10).unwrap_err();
         assert!(matches!(error, PlanError::NoPath { .. }), "{error}");
+    }
+
+    #[test]
+    fn a_map_needing_too_many_cells_is_refused_before_allocating_them() {
+        let mut scene = one_disc();
+        scene.bounds = Bounds { min: [-1e6, -1e6], max: [1e6, 1e6] };
+        let error = GridPlanner::default().plan(&scene, 10).unwrap_err();
+        assert!(matches!(error, PlanError::GridTooLarge { max: MAX_GRID_CELLS, .. }), "{error}");
+        assert!(error.to_string().contains("grids over 250000 cells are refused"), "{error}");
     }
 
     #[test]

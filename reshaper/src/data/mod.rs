@@ -42,7 +42,10 @@ mod vocabulary;
 
 use std::path::Path;
 
-pub use astar::{DEFAULT_ROUTE_WAYPOINTS, GridPlanner, PlanError, plan_route, planar_scene, planar_scene_scaled};
+pub use astar::{
+    DEFAULT_ROUTE_WAYPOINTS, GridPlanner, MAX_GRID_CELLS, MAX_PLAN_POINTS, PlanError, plan_route, planar_scene,
+    planar_scene_scaled,
+};
 pub use chomp::{Chomp, ChompError, ChompOutcome, ChompParams, SemanticGoal, SemanticWeights};
 pub use dataset::{
     Dataset, EffectSize, FORMAT, GENERATOR_VERSION, Manifest, SampleRecord, SplitData, SplitSummary, SplitTensors,

@@ -15,6 +15,8 @@ use super::{ModelConfig, ModelError, ReshapeModel};
 pub const WEIGHTS_FILE: &str = "model.safetensors";
 /// The configuration file of a checkpoint directory.
 pub const CONFIG_FILE: &str = "config.json";
+/// The largest configuration file read (bytes): 256 KiB, two hundred times the release's.
+pub const MAX_CONFIG_BYTES: u64 = 256 << 10;
 
 /// Everything stored next to the weights.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -43,10 +45,10 @@ pub struct CheckpointInfo {
     pub parameters: usize,
 }
 
-/// The configuration of the checkpoint in `dir`.
+/// The configuration of the checkpoint in `dir` (a regular file of at most [`MAX_CONFIG_BYTES`]).
 pub fn read_info(dir: &Path) -> Result<CheckpointInfo, ModelError> {
     let path = dir.join(CONFIG_FILE);
-    let text = std::fs::read_to_string(&path).map_err(ModelError::checkpoint(&path))?;
+    let text = crate::limits::read_text(&path, MAX_CONFIG_BYTES).map_err(ModelError::checkpoint(&path))?;
     serde_json::from_str(&text).map_err(ModelError::checkpoint(&path))
 }
 

@@ -4,6 +4,15 @@ use serde::{Deserialize, Serialize};
 
 use super::ModelError;
 
+/// The largest width (`d_model`, `ff_dim`, `heads`, `embedding_dim`, an FCN hidden width) a
+/// configuration may give: 64 times the release model's, and small enough that no size or FLOP
+/// count computed from a configuration overflows.
+pub const MAX_CONFIG_WIDTH: usize = 16_384;
+/// The most waypoints, object slots or text tokens a configuration may give.
+pub const MAX_CONFIG_COUNT: usize = 1_024;
+/// The most encoder, decoder or FCN hidden layers a configuration may give.
+pub const MAX_CONFIG_LAYERS: usize = 128;
+
 /// Everything needed to rebuild a reshaping model's modules from its weights.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ModelConfig {
@@ -90,6 +99,7 @@ impl ModelConfig {
 
     /// Checks that the sizes can build a model, naming the first bad value.
     pub fn validate(&self) -> Result<(), ModelError> {
+        self.check_upper_bounds()?;
         let bad =
             |field: &'static str, value: usize, rule: &'static str| Err(ModelError::BadConfig { field, value, rule });
         if self.waypoints < 3 {
@@ -125,8 +135,37 @@ impl ModelConfig {
         Ok(())
     }
 
+    /// Refuses any size over [`MAX_CONFIG_WIDTH`], [`MAX_CONFIG_COUNT`] or [`MAX_CONFIG_LAYERS`].
+    fn check_upper_bounds(&self) -> Result<(), ModelError> {
+        let mut sizes = vec![
+            ("waypoints", self.waypoints, MAX_CONFIG_COUNT),
+            ("max_objects", self.max_objects, MAX_CONFIG_COUNT),
+            ("embedding_dim", self.embedding_dim, MAX_CONFIG_WIDTH),
+        ];
+        match &self.architecture {
+            Architecture::Transformer(t) => sizes.extend([
+                ("d_model", t.d_model, MAX_CONFIG_WIDTH),
+                ("ff_dim", t.ff_dim, MAX_CONFIG_WIDTH),
+                ("heads", t.heads, MAX_CONFIG_WIDTH),
+                ("encoder_layers", t.encoder_layers, MAX_CONFIG_LAYERS),
+                ("decoder_layers", t.decoder_layers, MAX_CONFIG_LAYERS),
+                ("text_tokens", t.text_tokens, MAX_CONFIG_COUNT),
+            ]),
+            Architecture::Fcn(f) => {
+                sizes.push(("hidden (layer count)", f.hidden.len(), MAX_CONFIG_LAYERS));
+                sizes.extend(f.hidden.iter().map(|&width| ("hidden", width, MAX_CONFIG_WIDTH)));
+            }
+        }
+        match sizes.into_iter().find(|&(_, value, max)| value > max) {
+            Some((field, value, max)) => Err(ModelError::ConfigTooLarge { field, value, max }),
+            None => Ok(()),
+        }
+    }
+
     /// Multiply-add FLOPs (2 per multiply-add) of one reshape of one path: the matrix products
-    /// of a KV-cached autoregressive decode for the transformer, one forward for the FCN.
+    /// of a KV-cached autoregressive decode for the transformer, one forward for the FCN. Call it on
+    /// a configuration that passes [`validate`](Self::validate): its bounds keep every product far
+    /// below `u64::MAX` (a loaded checkpoint's configuration always has).
     pub fn flops_per_reshape(&self) -> u64 {
         let n = self.waypoints as u64;
         let m = self.max_objects as u64;
@@ -162,5 +201,30 @@ impl ModelConfig {
                 embed + encoder + decoder + head
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn config(architecture: Architecture) -> ModelConfig {
+        ModelConfig { waypoints: 10, max_objects: 6, embedding_dim: 384, architecture }
+    }
+
+    #[test]
+    fn the_papers_sizes_validate() {
+        assert!(config(Architecture::Transformer(TransformerConfig::paper())).validate().is_ok());
+        assert!(config(Architecture::Fcn(FcnConfig::paper())).validate().is_ok());
+    }
+
+    #[test]
+    fn a_size_beyond_its_limit_is_refused_naming_the_field_before_any_product_overflows() {
+        let huge = TransformerConfig { d_model: usize::MAX, ..TransformerConfig::paper() };
+        let error = config(Architecture::Transformer(huge)).validate().unwrap_err();
+        assert!(matches!(error, ModelError::ConfigTooLarge { field: "d_model", max: MAX_CONFIG_WIDTH, .. }), "{error}");
+        let deep = FcnConfig { hidden: vec![8; MAX_CONFIG_LAYERS + 1] };
+        let error = config(Architecture::Fcn(deep)).validate().unwrap_err();
+        assert_eq!(error.to_string(), "model config field `hidden (layer count)` is 129; the largest accepted is 128");
     }
 }

@@ -17,6 +17,16 @@ pub enum ModelError {
         /// What it must be.
         rule: &'static str,
     },
+    /// A configuration size beyond what any model needs (and beyond which sizes overflow).
+    #[error("model config field `{field}` is {value}; the largest accepted is {max}")]
+    ConfigTooLarge {
+        /// The field.
+        field: &'static str,
+        /// Its value.
+        value: usize,
+        /// The limit.
+        max: usize,
+    },
     /// A tensor computation failed (shapes, dtypes, missing weights).
     #[error("{context}: {source}")]
     Tensor {

@@ -20,8 +20,12 @@ mod train;
 mod train_config;
 
 pub use augment::Augmentation;
-pub use checkpoint::{CONFIG_FILE, Checkpoint, CheckpointInfo, WEIGHTS_FILE, read_info, save_weights, write_info};
-pub use config::{Architecture, FcnConfig, ModelConfig, TransformerConfig};
+pub use checkpoint::{
+    CONFIG_FILE, Checkpoint, CheckpointInfo, MAX_CONFIG_BYTES, WEIGHTS_FILE, read_info, save_weights, write_info,
+};
+pub use config::{
+    Architecture, FcnConfig, MAX_CONFIG_COUNT, MAX_CONFIG_LAYERS, MAX_CONFIG_WIDTH, ModelConfig, TransformerConfig,
+};
 pub use error::ModelError;
 pub use eval::{DEFAULT_MARGIN, EvalModel, ModelRow, PathMetrics, SplitReport, collides, evaluate_split, obeys};
 pub use history::HistoryPoint;

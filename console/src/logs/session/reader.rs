@@ -1,9 +1,21 @@
 //! Reading a session log back, tolerating the half-written last line a crash can leave.
 
+#[cfg(test)]
+mod fuzz;
+
 use std::path::{Path, PathBuf};
+
+use reshaper::limits::read_bytes;
 
 use super::SessionLogError;
 use super::event::{Event, Interface, Record};
+
+/// The largest session log read (bytes): 64 MiB, thousands of proposals (the committed logs of
+/// three trials are 5 KB).
+pub const MAX_SESSION_BYTES: u64 = 64 << 20;
+/// The longest line of a session log (bytes): 1 MiB, ten times a proposal of two 1,000-waypoint
+/// paths.
+pub const MAX_LINE_BYTES: usize = 1 << 20;
 
 /// A session log read back.
 #[derive(Debug, Clone, PartialEq)]
@@ -33,13 +45,14 @@ pub struct TruncatedTail {
 
 /// Reads and checks the session log at `path`.
 ///
-/// Every line must be one JSON [`Record`], except that a last line without a final newline that
-/// does not parse is taken for a write cut short by a crash: it is ignored and reported in
-/// [`SessionFile::truncated_tail`]. The first record must be a `session_start`, and every record
-/// must name the same participant and interface.
+/// Every line must be one JSON [`Record`] of at most [`MAX_LINE_BYTES`], except that a last line
+/// without a final newline that does not parse is taken for a write cut short by a crash: it is
+/// ignored and reported in [`SessionFile::truncated_tail`]. The first record must be a
+/// `session_start`, and every record must name the same participant and interface. Only a regular
+/// file of at most [`MAX_SESSION_BYTES`] is read.
 pub fn read_session(path: &Path) -> Result<SessionFile, SessionLogError> {
     let shown = path.display().to_string();
-    let bytes = std::fs::read(path)
+    let bytes = read_bytes(path, MAX_SESSION_BYTES)
         .map_err(|error| SessionLogError::Read { path: shown.clone(), reason: error.to_string() })?;
     let mut records = Vec::new();
     let mut truncated_tail = None;
@@ -48,6 +61,11 @@ pub fn read_session(path: &Path) -> Result<SessionFile, SessionLogError> {
         let is_last = lines.peek().is_none();
         if is_last && line.is_empty() {
             break;
+        }
+        if line.len() > MAX_LINE_BYTES {
+            let reason =
+                format!("the line is {} bytes long; lines over {MAX_LINE_BYTES} bytes are refused", line.len());
+            return Err(SessionLogError::Parse { path: shown, line: index + 1, reason });
         }
         match serde_json::from_slice::<Record>(line) {
             Ok(record) => records.push(record),
@@ -85,4 +103,25 @@ pub fn read_session(path: &Path) -> Result<SessionFile, SessionLogError> {
         }
     }
     Ok(SessionFile { path: path.to_owned(), participant, interface, scene, records, truncated_tail })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_line_over_the_limit_is_refused_naming_its_number_before_it_is_parsed() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("long.jsonl");
+        let start = r#"{"t_ms":0,"wall":"2026-05-04T09:00:00.000Z","participant":"P1","interface":"nl","trial":1,"event":"session_start","scene":"s","tool_version":"0"}"#;
+        std::fs::write(&path, format!("{start}\n{}\n", "x".repeat(MAX_LINE_BYTES + 1))).unwrap();
+        let error = read_session(&path).unwrap_err().to_string();
+        assert!(error.contains("line 2") && error.contains("lines over 1048576 bytes are refused"), "{error}");
+    }
+
+    #[test]
+    fn a_device_is_refused_as_a_session_log() {
+        let error = read_session(Path::new("/dev/zero")).unwrap_err().to_string();
+        assert!(error.ends_with("it is a character device, not a regular file"), "{error}");
+    }
 }
