@@ -35,7 +35,8 @@ pub struct ExportArgs {
     /// Write to this file instead of standard output.
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
-    /// Leave out logs that cannot be read or parsed (each is named on standard error) instead of failing.
+    /// Leave out lines that are not valid records, and logs that cannot be read at all (each is
+    /// named on standard error, with how many lines were left out), instead of failing.
     #[arg(long)]
     pub skip_invalid: bool,
 }
@@ -72,6 +73,15 @@ fn export(args: ExportArgs) -> anyhow::Result<()> {
         );
     }
     for session in &loaded.sessions {
+        if let Some(first) = session.skipped_lines.first() {
+            eprintln!(
+                "warning: {}: skipped {} invalid line(s), the first line {}: {}",
+                session.path.display(),
+                session.skipped_lines.len(),
+                first.line,
+                first.reason
+            );
+        }
         if let Some(tail) = session.truncated_tail {
             eprintln!(
                 "warning: {}: line {} is cut off ({} bytes, a crash while writing?) and was ignored",

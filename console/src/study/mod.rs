@@ -27,7 +27,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use crate::logs::session::{Event, Interface, SessionFile, SessionLogError, TrialMark, read_session};
+use crate::logs::session::{BadLines, Event, Interface, SessionFile, SessionLogError, TrialMark, read_session_with};
 
 /// What went wrong loading a study.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -56,7 +56,9 @@ pub enum StudyError {
 pub enum InvalidLogs {
     /// Stop with an error naming the file.
     Fail,
-    /// Leave the file out and report it in [`LoadedSessions::skipped`].
+    /// Leave out each line that is not a valid record (reported in the file's
+    /// [`SessionFile::skipped_lines`]), and each file that cannot be read at all or does not start
+    /// with its `session_start` (reported in [`LoadedSessions::skipped`]).
     Skip,
 }
 
@@ -104,7 +106,8 @@ pub fn load_sessions(dir: &Path, invalid: InvalidLogs) -> Result<LoadedSessions,
     let mut loaded = LoadedSessions { sessions: Vec::new(), skipped: Vec::new(), duplicates: Vec::new() };
     let mut seen: BTreeMap<String, PathBuf> = BTreeMap::new();
     for path in paths {
-        match read_session(&path) {
+        let bad_lines = if invalid == InvalidLogs::Skip { BadLines::Skip } else { BadLines::Fail };
+        match read_session_with(&path, bad_lines) {
             Ok(session) => match seen.get(&session_key(&session)) {
                 Some(kept) => loaded.duplicates.push((session.path.clone(), kept.clone())),
                 None => {
@@ -364,6 +367,7 @@ pub(crate) mod tests {
             scene: "bartender".into(),
             records,
             truncated_tail: None,
+            skipped_lines: Vec::new(),
         }
     }
 
@@ -577,5 +581,33 @@ pub(crate) mod tests {
         assert!(table.to_markdown().contains("| P02 | NL | 2 |"));
         let json: serde_json::Value = serde_json::from_str(&table.to_json()).unwrap();
         assert_eq!(json["unmarked"][0]["trial_numbers"][0], 2);
+    }
+
+    #[test]
+    fn one_garbage_line_fails_the_log_or_is_skipped_alone_and_counted() {
+        let dir = tempfile::tempdir().unwrap();
+        let log = crate::logs::session::SessionLog::create(
+            dir.path(),
+            crate::logs::session::SessionInfo {
+                participant: "P01".into(),
+                interface: Interface::Nl,
+                first_trial: 1,
+                scene: "bartender".into(),
+            },
+        )
+        .unwrap();
+        let path = log.path().to_owned();
+        log.finish().unwrap();
+        let text = std::fs::read_to_string(&path).unwrap();
+        let (first, rest) = text.split_once('\n').unwrap();
+        std::fs::write(&path, format!("{first}\nnot json at all\n{rest}")).unwrap();
+
+        let error = load_sessions(dir.path(), InvalidLogs::Fail).unwrap_err().to_string();
+        assert!(error.contains("line 2"), "{error}");
+        let loaded = load_sessions(dir.path(), InvalidLogs::Skip).unwrap();
+        assert_eq!(loaded.sessions.len(), 1, "the log is kept");
+        assert_eq!(loaded.sessions[0].skipped_lines.len(), 1);
+        assert_eq!(loaded.sessions[0].skipped_lines[0].line, 2);
+        assert_eq!(loaded.sessions[0].records.len(), 3, "session_start, trial_start and session_end remain");
     }
 }

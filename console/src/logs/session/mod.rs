@@ -30,7 +30,7 @@ mod reader;
 mod writer;
 
 pub use event::{CommandInput, Event, ExecutionResult, Interface, NameCorrection, Record, TrialMark, Waypoint};
-pub use reader::{SessionFile, TruncatedTail, read_session};
+pub use reader::{BadLines, SessionFile, TruncatedTail, read_session, read_session_with};
 pub use writer::{SessionInfo, SessionLog};
 
 /// What went wrong writing or reading a session log.

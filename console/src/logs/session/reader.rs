@@ -32,6 +32,27 @@ pub struct SessionFile {
     pub records: Vec<Record>,
     /// A last line that was cut off (no final newline and not valid JSON), if any: it was ignored.
     pub truncated_tail: Option<TruncatedTail>,
+    /// Lines left out under [`BadLines::Skip`]: not a record, or a record of another participant
+    /// or interface.
+    pub skipped_lines: Vec<SkippedLine>,
+}
+
+/// What to do with a line that is not a valid record of the log.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BadLines {
+    /// Refuse the whole log, naming the line.
+    Fail,
+    /// Leave the line out and report it in [`SessionFile::skipped_lines`].
+    Skip,
+}
+
+/// A line left out of a log under [`BadLines::Skip`].
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct SkippedLine {
+    /// Its line number, from 1.
+    pub line: usize,
+    /// Why it was left out.
+    pub reason: String,
 }
 
 /// A last line that a crash cut off while it was being written.
@@ -43,7 +64,7 @@ pub struct TruncatedTail {
     pub bytes: usize,
 }
 
-/// Reads and checks the session log at `path`.
+/// Reads and checks the session log at `path`, refusing it at its first bad line.
 ///
 /// Every line must be one JSON [`Record`] of at most [`MAX_LINE_BYTES`], except that a last line
 /// without a final newline that does not parse is taken for a write cut short by a crash: it is
@@ -51,11 +72,24 @@ pub struct TruncatedTail {
 /// `session_start`, and every record must name the same participant and interface. Only a regular
 /// file of at most [`MAX_SESSION_BYTES`] is read.
 pub fn read_session(path: &Path) -> Result<SessionFile, SessionLogError> {
+    read_session_with(path, BadLines::Fail)
+}
+
+/// Reads the session log at `path` as [`read_session`] does, doing with each bad line what `bad`
+/// says; the log itself must still be readable and start with its `session_start`.
+pub fn read_session_with(path: &Path, bad: BadLines) -> Result<SessionFile, SessionLogError> {
     let shown = path.display().to_string();
     let bytes = read_bytes(path, MAX_SESSION_BYTES)
         .map_err(|error| SessionLogError::Read { path: shown.clone(), reason: error.to_string() })?;
     let mut records = Vec::new();
-    let mut truncated_tail = None;
+    let (mut truncated_tail, mut skipped_lines) = (None, Vec::new());
+    let mut refuse = |line: usize, reason: String| match bad {
+        BadLines::Fail => Err(SessionLogError::Parse { path: shown.clone(), line, reason }),
+        BadLines::Skip => {
+            skipped_lines.push(SkippedLine { line, reason });
+            Ok(())
+        }
+    };
     let mut lines = bytes.split(|&byte| byte == b'\n').enumerate().peekable();
     while let Some((index, line)) = lines.next() {
         let is_last = lines.peek().is_none();
@@ -63,46 +97,53 @@ pub fn read_session(path: &Path) -> Result<SessionFile, SessionLogError> {
             break;
         }
         if line.len() > MAX_LINE_BYTES {
-            let reason =
-                format!("the line is {} bytes long; lines over {MAX_LINE_BYTES} bytes are refused", line.len());
-            return Err(SessionLogError::Parse { path: shown, line: index + 1, reason });
+            refuse(
+                index + 1,
+                format!("the line is {} bytes long; lines over {MAX_LINE_BYTES} bytes are refused", line.len()),
+            )?;
+            continue;
         }
         match serde_json::from_slice::<Record>(line) {
-            Ok(record) => records.push(record),
+            Ok(record) => records.push((index + 1, record)),
             Err(_) if is_last => truncated_tail = Some(TruncatedTail { line: index + 1, bytes: line.len() }),
-            Err(error) => {
-                return Err(SessionLogError::Parse { path: shown, line: index + 1, reason: error.to_string() });
-            }
+            Err(error) => refuse(index + 1, error.to_string())?,
         }
     }
-    let Some(first) = records.first() else {
+    let Some((_, first)) = records.first() else {
         return Err(SessionLogError::Empty { path: shown });
     };
     let Event::SessionStart { scene, .. } = &first.event else {
         return Err(SessionLogError::MissingStart { path: shown, found: first.event.tag() });
     };
     let (participant, interface, scene) = (first.participant.clone(), first.interface, scene.clone());
-    for (index, record) in records.iter().enumerate() {
-        if record.participant != participant {
-            return Err(SessionLogError::Inconsistent {
-                path: shown,
-                line: index + 1,
-                field: "participant",
-                expected: participant,
-                found: record.participant.clone(),
-            });
-        }
-        if record.interface != interface {
-            return Err(SessionLogError::Inconsistent {
-                path: shown,
-                line: index + 1,
-                field: "interface",
-                expected: interface.to_string(),
-                found: record.interface.to_string(),
-            });
+    let mut kept = Vec::with_capacity(records.len());
+    for (line, record) in records {
+        let differs = if record.participant != participant {
+            Some(("participant", participant.clone(), record.participant.clone()))
+        } else if record.interface != interface {
+            Some(("interface", interface.to_string(), record.interface.to_string()))
+        } else {
+            None
+        };
+        match differs {
+            None => kept.push(record),
+            Some((field, expected, found)) if bad == BadLines::Skip => {
+                skipped_lines.push(SkippedLine { line, reason: format!("{field} is '{found}', not '{expected}'") });
+            }
+            Some((field, expected, found)) => {
+                return Err(SessionLogError::Inconsistent { path: shown, line, field, expected, found });
+            }
         }
     }
-    Ok(SessionFile { path: path.to_owned(), participant, interface, scene, records, truncated_tail })
+    Ok(SessionFile {
+        path: path.to_owned(),
+        participant,
+        interface,
+        scene,
+        records: kept,
+        truncated_tail,
+        skipped_lines,
+    })
 }
 
 #[cfg(test)]
