@@ -385,6 +385,17 @@ pub(crate) mod tests {
         }
     }
 
+    /// A new, empty session log of P01 on NL in `dir`.
+    fn new_log(dir: &Path) -> crate::logs::session::SessionLog {
+        let info = crate::logs::session::SessionInfo {
+            participant: "P01".into(),
+            interface: Interface::Nl,
+            first_trial: 1,
+            scene: "bartender".into(),
+        };
+        crate::logs::session::SessionLog::create(dir, info).unwrap()
+    }
+
     fn mark(result: TrialMark) -> Event {
         Event::TrialMarked { result }
     }
@@ -519,16 +530,7 @@ pub(crate) mod tests {
     #[test]
     fn a_garbled_log_fails_the_load_or_is_skipped_and_reported() {
         let dir = tempfile::tempdir().unwrap();
-        let good = crate::logs::session::SessionLog::create(
-            dir.path(),
-            crate::logs::session::SessionInfo {
-                participant: "P01".into(),
-                interface: Interface::Nl,
-                first_trial: 1,
-                scene: "bartender".into(),
-            },
-        )
-        .unwrap();
+        let good = new_log(dir.path());
         let garbled = dir.path().join("garbled.jsonl");
         std::fs::write(&garbled, "{\"t_ms\": oops\n{}\n").unwrap();
 
@@ -545,16 +547,7 @@ pub(crate) mod tests {
     #[test]
     fn a_log_given_twice_is_counted_once_and_named() {
         let dir = tempfile::tempdir().unwrap();
-        let log = crate::logs::session::SessionLog::create(
-            dir.path(),
-            crate::logs::session::SessionInfo {
-                participant: "P01".into(),
-                interface: Interface::Nl,
-                first_trial: 1,
-                scene: "bartender".into(),
-            },
-        )
-        .unwrap();
+        let log = new_log(dir.path());
         let original = log.path().to_owned();
         log.finish().unwrap();
         let copy = dir.path().join("z_copy.jsonl");
@@ -586,16 +579,7 @@ pub(crate) mod tests {
     #[test]
     fn one_garbage_line_fails_the_log_or_is_skipped_alone_and_counted() {
         let dir = tempfile::tempdir().unwrap();
-        let log = crate::logs::session::SessionLog::create(
-            dir.path(),
-            crate::logs::session::SessionInfo {
-                participant: "P01".into(),
-                interface: Interface::Nl,
-                first_trial: 1,
-                scene: "bartender".into(),
-            },
-        )
-        .unwrap();
+        let log = new_log(dir.path());
         let path = log.path().to_owned();
         log.finish().unwrap();
         let text = std::fs::read_to_string(&path).unwrap();
