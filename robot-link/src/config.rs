@@ -23,12 +23,20 @@ pub enum NetworkScope {
     Network,
 }
 
-/// A ROS 2 setting from the environment that cannot be honoured.
+/// The largest DDS domain id ROS 2 allows (the RTPS port mapping overflows above it).
+pub const MAX_DOMAIN_ID: u16 = 232;
+
+/// A ROS 2 setting that cannot be honoured.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ConfigError {
-    /// `ROS_DOMAIN_ID` is not a valid domain.
-    #[error("ROS_DOMAIN_ID '{0}' is not a domain id between 0 and 232")]
-    DomainId(String),
+    /// A domain id (from `ROS_DOMAIN_ID`, a flag or a configuration) is not a valid domain.
+    #[error("{given_as} '{value}' is not a ROS domain id: ROS 2 allows 0 to 232")]
+    DomainId {
+        /// Where the value came from: `ROS_DOMAIN_ID`, `--domain-id`, `RosConfig::domain_id`.
+        given_as: String,
+        /// The value as given.
+        value: String,
+    },
     /// `ROS_AUTOMATIC_DISCOVERY_RANGE` has a value this link does not support.
     #[error("ROS_AUTOMATIC_DISCOVERY_RANGE '{0}' is not supported; use LOCALHOST or SUBNET")]
     DiscoveryRange(String),
@@ -58,6 +66,15 @@ impl NetworkScope {
             Self::Network => None,
         }
     }
+}
+
+/// The domain id `text` (given as `given_as`, named in the error), checked against 0..=232.
+pub fn parse_domain_id(text: &str, given_as: &str) -> Result<u16, ConfigError> {
+    let text = text.trim();
+    text.parse::<u16>()
+        .ok()
+        .filter(|id| *id <= MAX_DOMAIN_ID)
+        .ok_or_else(|| ConfigError::DomainId { given_as: given_as.to_owned(), value: text.to_owned() })
 }
 
 /// Names and domain of the ROS 2 interfaces.
@@ -90,12 +107,26 @@ impl Default for RosConfig {
 impl RosConfig {
     /// Defaults with the domain and network scope taken from the ROS 2 environment variables.
     pub fn from_environment(variable: impl Fn(&str) -> Option<String>) -> Result<Self, ConfigError> {
-        let domain_id = match variable("ROS_DOMAIN_ID").map(|v| v.trim().to_owned()) {
-            None => 0,
-            Some(text) if text.is_empty() => 0,
-            Some(text) => text.parse::<u16>().ok().filter(|id| *id <= 232).ok_or(ConfigError::DomainId(text))?,
+        let domain_id = match variable("ROS_DOMAIN_ID") {
+            Some(text) if !text.trim().is_empty() => parse_domain_id(&text, "ROS_DOMAIN_ID")?,
+            _ => 0,
         };
         Ok(Self { domain_id, network: NetworkScope::from_environment(variable)?, ..Self::default() })
+    }
+
+    /// Checks what DDS would otherwise panic on: the domain id.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        parse_domain_id(&self.domain_id.to_string(), "RosConfig::domain_id").map(|_| ())
+    }
+
+    /// The namespace with a trailing slash, the prefix of every name in it (`/`, `/cell1/`).
+    pub fn namespace_prefix(&self) -> String {
+        if self.namespace.ends_with('/') { self.namespace.clone() } else { format!("{}/", self.namespace) }
+    }
+
+    /// The action's absolute name, e.g. `/panda_arm_controller/follow_joint_trajectory`.
+    pub fn absolute_action_name(&self) -> String {
+        format!("{}{}", self.namespace_prefix(), self.action_name())
     }
 
     /// The seven arm joint names, e.g. `panda_joint1` … `panda_joint7`.
@@ -145,10 +176,22 @@ mod tests {
     #[test]
     fn domain_id_comes_from_the_environment_and_is_checked() {
         assert_eq!(RosConfig::from_environment(environment(&[("ROS_DOMAIN_ID", "42")])).unwrap().domain_id, 42);
-        assert_eq!(
-            RosConfig::from_environment(environment(&[("ROS_DOMAIN_ID", "300")])),
-            Err(ConfigError::DomainId("300".into()))
-        );
+        let refused = RosConfig::from_environment(environment(&[("ROS_DOMAIN_ID", "300")])).unwrap_err();
+        assert_eq!(refused, ConfigError::DomainId { given_as: "ROS_DOMAIN_ID".into(), value: "300".into() });
+        assert_eq!(refused.to_string(), "ROS_DOMAIN_ID '300' is not a ROS domain id: ROS 2 allows 0 to 232");
+        assert!(RosConfig::from_environment(environment(&[("ROS_DOMAIN_ID", "-1")])).is_err());
+        assert_eq!(RosConfig::from_environment(environment(&[("ROS_DOMAIN_ID", " ")])).unwrap().domain_id, 0);
+    }
+
+    #[test]
+    fn every_way_of_giving_a_domain_id_is_checked_against_232() {
+        assert_eq!(parse_domain_id("232", "--domain-id"), Ok(232));
+        let flag = parse_domain_id("233", "--domain-id").unwrap_err();
+        assert!(flag.to_string().starts_with("--domain-id '233'"), "{flag}");
+        assert!(parse_domain_id("seven", "--domain-id").is_err());
+        let config = RosConfig { domain_id: 300, ..RosConfig::default() };
+        assert!(config.validate().unwrap_err().to_string().contains("'300'"));
+        assert_eq!(RosConfig::default().validate(), Ok(()));
     }
 
     #[test]
@@ -156,5 +199,8 @@ mod tests {
         let config = RosConfig { joint_prefix: "fr3_".into(), ..RosConfig::default() };
         assert_eq!(config.joint_names()[6], "fr3_joint7");
         assert_eq!(config.action_name(), "panda_arm_controller/follow_joint_trajectory");
+        assert_eq!(config.absolute_action_name(), "/panda_arm_controller/follow_joint_trajectory");
+        let cell = RosConfig { namespace: "/cell1".into(), ..RosConfig::default() };
+        assert_eq!(cell.absolute_action_name(), "/cell1/panda_arm_controller/follow_joint_trajectory");
     }
 }

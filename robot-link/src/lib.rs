@@ -14,13 +14,14 @@ pub mod safety;
 mod sim_panda;
 pub mod timing;
 
-pub use config::{ConfigError, NetworkScope, RosConfig};
+pub use config::{ConfigError, MAX_DOMAIN_ID, NetworkScope, RosConfig, parse_domain_id};
 pub use error::LinkError;
 pub use kinematics::{IkError, IkSettings, JointVector, PandaKinematics};
 pub use link::{
-    Canceller, Execution, ExecutionEvent, JointStateSample, LinkTimeouts, Outcome, Progress, RobotLink, RosLink,
+    Canceller, ControllerId, Execution, ExecutionEvent, JointStateSample, LinkPhase, LinkTimeouts, NotReady, Outcome,
+    Progress, REST_VELOCITY, RobotLink, RosLink, START_TOLERANCE,
 };
 pub use messages::TrajectoryErrorCode;
 pub use safety::{Obstacle, PlanError, ProposalToCheck, SafetyEnvelope, Violation, Workspace, plan_cartesian_path};
-pub use sim_panda::{HandGuide, HandPush, HandState, SimPanda, SimPandaConfig};
+pub use sim_panda::{GoalActivity, GoalEvent, HandGuide, HandPush, HandState, SimPanda, SimPandaConfig};
 pub use timing::{JointTrajectory, TimeParameterisation, TimingError, TrajectoryPoint};

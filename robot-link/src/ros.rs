@@ -9,6 +9,7 @@ use ros2_client::{
     action::{ActionClientQosPolicies, ActionServerQosPolicies},
     qos::{Durability, History},
 };
+use rustdds::DomainParticipant;
 
 use crate::config::{BASE_FRAME, RosConfig};
 use crate::error::LinkError;
@@ -37,22 +38,26 @@ pub(crate) fn name(namespace: &str, relative: &str) -> Result<Name, LinkError> {
     Name::parse(&full).map_err(|error| LinkError::InvalidName { name: full.clone(), reason: format!("{error:?}") })
 }
 
-/// A node on its own DDS participant, restricted to the configured network scope.
-pub(crate) fn create_node(config: &RosConfig, node_name: &str) -> Result<Node, LinkError> {
+/// A node on its own DDS participant (also returned, for what discovery knows), restricted to
+/// the configured network scope. The configuration is checked first: DDS panics on a domain id
+/// above 232.
+pub(crate) fn create_node(config: &RosConfig, node_name: &str) -> Result<(Node, DomainParticipant), LinkError> {
+    config.validate()?;
     let mut builder = rustdds::DomainParticipantBuilder::new(config.domain_id);
     if let Some(networks) = config.network.only_networks() {
         builder = builder.with_only_networks(networks);
     }
     let participant = builder.build().map_err(|error| LinkError::Dds(format!("{error:?}")))?;
     let context =
-        Context::from_domain_participant(participant).map_err(|error| LinkError::Dds(format!("{error:?}")))?;
+        Context::from_domain_participant(participant.clone()).map_err(|error| LinkError::Dds(format!("{error:?}")))?;
     let node_name = NodeName::new(&config.namespace, node_name).map_err(|error| LinkError::InvalidName {
         name: format!("{}/{node_name}", config.namespace),
         reason: format!("{error:?}"),
     })?;
-    context
+    let node = context
         .new_node(node_name, NodeOptions::new().enable_rosout(false))
-        .map_err(|error| LinkError::Dds(format!("{error:?}")))
+        .map_err(|error| LinkError::Dds(format!("{error:?}")))?;
+    Ok((node, participant))
 }
 
 /// ROS 2's default topic QoS: reliable, volatile, keep last 10.

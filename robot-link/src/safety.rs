@@ -10,6 +10,7 @@ use crate::kinematics::{
     CARTESIAN_SPEED_MAX, IkError, JOINT_ACCELERATION_MAX, JOINT_COUNT, JOINT_POSITION_MAX, JOINT_POSITION_MIN,
     JOINT_VELOCITY_MAX, JointVector, PandaKinematics,
 };
+use crate::link::NotReady;
 use crate::timing::{JointTrajectory, TimeParameterisation, TimingError};
 
 /// The allowed region for the flange: a table rectangle in the base frame plus a height band.
@@ -243,6 +244,9 @@ pub enum Violation {
     /// No joint state has been received, so staleness cannot be judged.
     #[error("the robot's joint state is unknown; cannot confirm the trajectory starts where the robot is")]
     RobotStateUnknown,
+    /// The robot link refused to send: not Idle, or the robot not at rest where the plan starts.
+    #[error("not sent: {0}")]
+    LinkNotReady(NotReady),
 }
 
 impl SafetyEnvelope {

@@ -10,14 +10,14 @@
 use std::cell::RefCell;
 use std::rc::Rc;
 use std::sync::{Arc, Mutex};
-use std::time::{Duration, Instant};
+use std::time::{Duration, Instant, SystemTime};
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use nalgebra::{Isometry3, Translation3};
-use ros2_client::action::{AsyncActionServer, ExecutingGoalHandle, GoalEndStatus};
+use ros2_client::action::{AsyncActionServer, ExecutingGoalHandle, GoalEndStatus, NewGoalHandle};
 use ros2_client::{Publisher, ServiceMapping};
-use tokio::sync::{mpsc, oneshot, watch};
+use tokio::sync::{broadcast, mpsc, oneshot, watch};
 
 use crate::config::{JOINT_STATES_TOPIC, RosConfig};
 use crate::error::LinkError;
@@ -63,12 +63,46 @@ impl Default for SimPandaConfig {
     }
 }
 
+/// What the simulated arm did with one goal.
+#[derive(Debug, Clone, PartialEq)]
+pub enum GoalActivity {
+    /// The goal was accepted and the arm started following it.
+    Executing {
+        /// Its planned duration (simulated s).
+        planned: f64,
+    },
+    /// The arm reached the goal's end.
+    Succeeded,
+    /// A cancel request stopped the arm; it holds position.
+    Cancelled,
+    /// The goal was refused (aborted at once, the arm never moved).
+    Refused {
+        /// The controller's detail text.
+        detail: String,
+    },
+}
+
+/// One moment of SimPanda's goal activity, for a log of what the arm was doing when.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GoalEvent {
+    /// The goal's id (32 hex digits).
+    pub goal: String,
+    /// What happened.
+    pub activity: GoalActivity,
+    /// When (wall clock).
+    pub at: SystemTime,
+}
+
+/// How many goal events a slow reader of [`SimPanda::goal_events`] may fall behind.
+const GOAL_EVENT_BACKLOG: usize = 64;
+
 /// A running simulated Panda. Dropping it (or [`SimPanda::kill`]) stops it at once, like a killed
 /// process: a goal in flight gets no result and `/joint_states` falls silent.
 #[derive(Debug)]
 pub struct SimPanda {
     joints: Arc<Mutex<JointVector>>,
     hand: HandGuide,
+    goal_events: broadcast::Sender<GoalEvent>,
     stop: Option<oneshot::Sender<()>>,
     thread: Option<std::thread::JoinHandle<()>>,
 }
@@ -88,8 +122,10 @@ impl SimPanda {
         let (orders, hand_orders) = mpsc::unbounded_channel();
         let (hand_state, hand_states) = watch::channel((0, HandState::Released));
         let hand = HandGuide { orders, state: hand_states, sent: Arc::new(AtomicU64::new(0)) };
+        let goal_events = broadcast::channel(GOAL_EVENT_BACKLOG).0;
+        let events = goal_events.clone();
         let thread = ros::spawn_ros_thread("sayshape-sim-panda", move |ready| async move {
-            match Simulation::set_up(config, shared, hand_orders, hand_state) {
+            match Simulation::set_up(config, shared, hand_orders, hand_state, events) {
                 Ok(simulation) => {
                     let _ = ready.send(Ok(()));
                     tokio::select! {
@@ -102,7 +138,12 @@ impl SimPanda {
                 }
             }
         })?;
-        Ok(Self { joints, hand, stop: Some(stop), thread: Some(thread) })
+        Ok(Self { joints, hand, goal_events, stop: Some(stop), thread: Some(thread) })
+    }
+
+    /// What the arm does with each goal from now on (accepted, ended and how), as it happens.
+    pub fn goal_events(&self) -> broadcast::Receiver<GoalEvent> {
+        self.goal_events.subscribe()
     }
 
     /// A hand on the arm: hand-guiding mode (see the module docs).
@@ -215,6 +256,7 @@ struct Simulation {
     shared: Arc<Mutex<JointVector>>,
     hand_orders: RefCell<Option<mpsc::UnboundedReceiver<(u64, HandPush)>>>,
     hand_state: watch::Sender<(u64, HandState)>,
+    goal_events: broadcast::Sender<GoalEvent>,
     kinematics: PandaKinematics,
     _node: ros2_client::Node,
     spinner: RefCell<Option<ros2_client::Spinner>>,
@@ -238,9 +280,10 @@ impl Simulation {
         shared: Arc<Mutex<JointVector>>,
         hand_orders: mpsc::UnboundedReceiver<(u64, HandPush)>,
         hand_state: watch::Sender<(u64, HandState)>,
+        goal_events: broadcast::Sender<GoalEvent>,
     ) -> Result<Rc<Self>, LinkError> {
         let dds = |error: ros2_client::CreateError| LinkError::Dds(format!("{error:?}"));
-        let mut node = ros::create_node(&config.ros, "sim_panda")?;
+        let (mut node, _) = ros::create_node(&config.ros, "sim_panda")?;
         let server = node
             .create_action_server(
                 ServiceMapping::Enhanced,
@@ -268,6 +311,7 @@ impl Simulation {
             shared,
             hand_orders: RefCell::new(Some(hand_orders)),
             hand_state,
+            goal_events,
             kinematics: PandaKinematics::default(),
             _node: node,
             spinner: RefCell::new(Some(spinner)),
@@ -317,18 +361,7 @@ impl Simulation {
                     } else {
                         self.hand_state.send_modify(|(_, hand)| *hand = HandState::Released);
                     }
-                    let Some(goal) = self.server.get_new_goal(handle.clone()) else { continue };
-                    let Ok(accepted) = self.server.accept_goal(handle).await else { continue };
-                    let Ok(executing) = self.server.start_executing_goal(accepted).await else { continue };
-                    let (status, result) = match self.validate(&goal) {
-                        Err(refusal) => (GoalEndStatus::Aborted, result(refusal.code, refusal.detail)),
-                        Ok(trajectory) => self.follow(&trajectory, executing.clone()).await,
-                    };
-                    let goal_id = executing.goal_id();
-                    let sent = tokio::time::timeout(Duration::from_secs(2), self.server.send_result_response(executing, status, result)).await;
-                    if !matches!(sent, Ok(Ok(()))) {
-                        tracing::warn!("sim panda: result for goal {goal_id:?} not delivered");
-                    }
+                    self.serve(handle).await;
                 }
                 cancel = self.server.receive_cancel_request() => {
                     // Nothing is executing: refuse the request.
@@ -338,6 +371,40 @@ impl Simulation {
                 }
             }
         }
+    }
+
+    /// Accepts a new goal, follows it (or refuses it) and sends its result.
+    async fn serve(&self, handle: NewGoalHandle<FollowJointTrajectoryGoal>) {
+        let Some(goal) = self.server.get_new_goal(handle.clone()) else { return };
+        let Ok(accepted) = self.server.accept_goal(handle).await else { return };
+        let Ok(executing) = self.server.start_executing_goal(accepted).await else { return };
+        let goal_id = executing.goal_id();
+        let (status, result) = match self.validate(&goal) {
+            Err(refusal) => {
+                self.tell(goal_id, GoalActivity::Refused { detail: refusal.detail.clone() });
+                (GoalEndStatus::Aborted, result(refusal.code, refusal.detail))
+            }
+            Ok(trajectory) => {
+                self.tell(goal_id, GoalActivity::Executing { planned: trajectory.duration() });
+                let ended = self.follow(&trajectory, executing.clone()).await;
+                let cancelled = ended.0 == GoalEndStatus::Canceled;
+                self.tell(goal_id, if cancelled { GoalActivity::Cancelled } else { GoalActivity::Succeeded });
+                ended
+            }
+        };
+        let sent =
+            tokio::time::timeout(Duration::from_secs(2), self.server.send_result_response(executing, status, result))
+                .await;
+        if !matches!(sent, Ok(Ok(()))) {
+            tracing::warn!("sim panda: result for goal {goal_id:?} not delivered");
+        }
+    }
+
+    /// Tells the readers of [`SimPanda::goal_events`] what the arm does with `goal` now.
+    fn tell(&self, goal: ros2_client::action::GoalId, activity: GoalActivity) {
+        let event = GoalEvent { goal: format!("{goal:?}"), activity, at: SystemTime::now() };
+        // Nobody listening is fine.
+        let _ = self.goal_events.send(event);
     }
 
     /// The flange position now.
@@ -586,7 +653,7 @@ mod tests {
         assert_eq!(hand.state(), HandState::Released);
         let kinematics = PandaKinematics::default();
         runtime.block_on(async {
-            link.wait_for_joint_state(Duration::from_secs(10)).await.unwrap();
+            link.wait_until_idle(Duration::from_secs(10)).await.unwrap();
             let target = [0.42, -0.42, 0.20];
             hand.push(HandPush::To(target)).unwrap();
             let settled = tokio::time::timeout(Duration::from_secs(30), hand.settled()).await.unwrap().unwrap();

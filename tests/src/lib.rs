@@ -1,8 +1,11 @@
 //! Helpers for the end-to-end tests in `tests/tests/`: they drive the built `sayshape` binary.
 
 use std::ffi::OsStr;
+use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::{Child, Command, Output, Stdio};
+use std::sync::{Arc, Mutex, PoisonError};
+use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 
 /// The workspace root.
 pub fn workspace_root() -> PathBuf {
@@ -114,4 +117,85 @@ pub fn assert_recording_holds(rrd: &Path, entities: &[&str]) {
             rrd.display()
         );
     }
+}
+
+/// `sayshape sim-panda` running as its own process (the controller of the fault tests), with the
+/// lines it prints collected as they come; killed (SIGKILL) when dropped.
+pub struct SimPandaProcess {
+    child: Child,
+    lines: Arc<Mutex<Vec<String>>>,
+}
+
+impl SimPandaProcess {
+    /// Starts `sayshape sim-panda` with `args` and waits until it serves. Call it inside a
+    /// private network (`robot_link::isolation::private_network`).
+    pub fn start(args: &[&str]) -> SimPandaProcess {
+        let mut child =
+            sayshape().arg("sim-panda").args(args).stderr(Stdio::piped()).spawn().expect("sayshape sim-panda starts");
+        let lines = Arc::new(Mutex::new(Vec::new()));
+        let stderr = child.stderr.take().expect("piped stderr");
+        let collected = Arc::clone(&lines);
+        std::thread::spawn(move || {
+            for line in BufReader::new(stderr).lines().map_while(Result::ok) {
+                collected.lock().unwrap_or_else(PoisonError::into_inner).push(line);
+            }
+        });
+        let process = SimPandaProcess { child, lines };
+        process.wait_for_line("serving", Duration::from_secs(30));
+        process
+    }
+
+    /// Every line printed so far.
+    pub fn lines(&self) -> Vec<String> {
+        self.lines.lock().unwrap_or_else(PoisonError::into_inner).clone()
+    }
+
+    /// Waits for a printed line containing `text`; panics with what was printed after `limit`.
+    pub fn wait_for_line(&self, text: &str, limit: Duration) -> String {
+        let deadline = Instant::now() + limit;
+        loop {
+            if let Some(line) = self.lines().into_iter().find(|line| line.contains(text)) {
+                return line;
+            }
+            assert!(Instant::now() < deadline, "sim-panda never printed '{text}': {:?}", self.lines());
+            std::thread::sleep(Duration::from_millis(10));
+        }
+    }
+
+    /// Sends `signal` (`-KILL`, `-STOP`) to the process.
+    pub fn signal(&self, signal: &str) {
+        let sent = Command::new("kill").args([signal, &self.child.id().to_string()]).status().expect("kill runs");
+        assert!(sent.success(), "kill {signal} failed");
+    }
+}
+
+impl Drop for SimPandaProcess {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// Milliseconds since the Unix epoch of a session log's `wall` time (`2026-05-04T11:00:35.050Z`,
+/// UTC, milliseconds), the format `sayshape sim-panda` prints too.
+pub fn wall_ms(wall: &str) -> i64 {
+    let number = |range: std::ops::Range<usize>| -> i64 {
+        wall.get(range).and_then(|text| text.parse().ok()).unwrap_or_else(|| panic!("not a wall time: {wall}"))
+    };
+    let (year, month, day) = (number(0..4), number(5..7), number(8..10));
+    // Days from the civil date (Howard Hinnant's algorithm).
+    let (y, m) = if month <= 2 { (year - 1, month + 9) } else { (year, month - 3) };
+    let era = y.div_euclid(400);
+    let year_of_era = y - era * 400;
+    let day_of_year = (153 * m + 2) / 5 + day - 1;
+    let day_of_era = year_of_era * 365 + year_of_era / 4 - year_of_era / 100 + day_of_year;
+    let days = era * 146_097 + day_of_era - 719_468;
+    let seconds = days * 86_400 + number(11..13) * 3600 + number(14..16) * 60 + number(17..19);
+    seconds * 1000 + number(20..23)
+}
+
+/// Milliseconds since the Unix epoch now.
+pub fn now_ms() -> i64 {
+    let since = SystemTime::now().duration_since(UNIX_EPOCH).expect("after 1970");
+    i64::try_from(since.as_millis()).expect("in range")
 }

@@ -1,13 +1,17 @@
-//! `sayshape sim-panda`: the simulated Panda as a stand-alone ROS 2 node, until Ctrl-C.
+//! `sayshape sim-panda`: the simulated Panda as a stand-alone ROS 2 node, until Ctrl-C. It
+//! prints one line per goal event (accepted, ended and how) with the wall-clock time, in the
+//! session log's format, so a run can be checked against what the arm was doing.
 
 use anyhow::Context;
-use robot_link::{NetworkScope, RosConfig, SimPanda, SimPandaConfig};
+use chrono::{DateTime, SecondsFormat, Utc};
+use robot_link::{GoalActivity, GoalEvent, NetworkScope, RosConfig, SimPanda, SimPandaConfig, parse_domain_id};
+use tokio::sync::broadcast;
 
 /// Arguments of `sayshape sim-panda`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct SimPandaArgs {
-    /// DDS domain; defaults to ROS_DOMAIN_ID or 0.
-    #[arg(long)]
+    /// DDS domain, 0 to 232; defaults to ROS_DOMAIN_ID or 0.
+    #[arg(long, value_parser = domain_id)]
     pub domain_id: Option<u16>,
     /// Node namespace of the action and topics.
     #[arg(long, default_value = "/")]
@@ -26,6 +30,11 @@ pub struct SimPandaArgs {
     pub ros_network: bool,
 }
 
+/// `--domain-id`, checked as ROS 2 allows (0..=232).
+fn domain_id(text: &str) -> Result<u16, robot_link::ConfigError> {
+    parse_domain_id(text, "--domain-id")
+}
+
 /// Runs the simulated Panda until interrupted.
 pub fn run(args: SimPandaArgs) -> anyhow::Result<()> {
     let mut ros =
@@ -40,10 +49,9 @@ pub fn run(args: SimPandaArgs) -> anyhow::Result<()> {
     ros.controller = args.controller;
     ros.joint_prefix = args.joint_prefix;
     let summary = format!(
-        "sim panda: serving {}{} and {}joint_states on ROS domain {} ({}); Ctrl-C stops",
-        if ros.namespace.ends_with('/') { ros.namespace.clone() } else { format!("{}/", ros.namespace) },
-        ros.action_name(),
-        if ros.namespace.ends_with('/') { ros.namespace.clone() } else { format!("{}/", ros.namespace) },
+        "sim panda: serving {} and {}joint_states on ROS domain {} ({}); Ctrl-C stops",
+        ros.absolute_action_name(),
+        ros.namespace_prefix(),
         ros.domain_id,
         match ros.network {
             NetworkScope::Localhost => "this machine only",
@@ -53,12 +61,62 @@ pub fn run(args: SimPandaArgs) -> anyhow::Result<()> {
     let sim = SimPanda::spawn(SimPandaConfig { ros, time_scale: args.time_scale, ..SimPandaConfig::default() })
         .context("starting the simulated Panda")?;
     eprintln!("{summary}");
+    let mut goals = sim.goal_events();
     tokio::runtime::Builder::new_current_thread()
         .enable_all()
         .build()
         .context("starting the signal handler")?
-        .block_on(tokio::signal::ctrl_c())
+        .block_on(async {
+            loop {
+                tokio::select! {
+                    stopped = tokio::signal::ctrl_c() => return stopped,
+                    event = goals.recv() => match event {
+                        Ok(event) => eprintln!("{}", goal_line(&event)),
+                        Err(broadcast::error::RecvError::Lagged(missed)) => {
+                            eprintln!("sim panda: {missed} goal events not shown");
+                        }
+                        Err(broadcast::error::RecvError::Closed) => return Ok(()),
+                    },
+                }
+            }
+        })
         .context("waiting for Ctrl-C")?;
     sim.kill();
     Ok(())
+}
+
+/// `sim panda: 2026-05-04T11:00:35.050Z goal 3f… executing (4.20 s planned)`.
+fn goal_line(event: &GoalEvent) -> String {
+    let at = DateTime::<Utc>::from(event.at).to_rfc3339_opts(SecondsFormat::Millis, true);
+    let what = match &event.activity {
+        GoalActivity::Executing { planned } => format!("executing ({planned:.2} s planned)"),
+        GoalActivity::Succeeded => "succeeded".to_owned(),
+        GoalActivity::Cancelled => "cancelled; holding position".to_owned(),
+        GoalActivity::Refused { detail } => format!("refused: {detail}"),
+    };
+    format!("sim panda: {at} goal {} {what}", event.goal)
+}
+
+#[cfg(test)]
+mod tests {
+    use std::time::{Duration, UNIX_EPOCH};
+
+    use super::*;
+
+    #[test]
+    fn a_goal_line_has_the_session_log_time_format() {
+        let at = UNIX_EPOCH + Duration::from_millis(1_777_892_435_050);
+        let event = GoalEvent { goal: "ab".repeat(16), activity: GoalActivity::Executing { planned: 4.2 }, at };
+        assert_eq!(
+            goal_line(&event),
+            format!("sim panda: 2026-05-04T11:00:35.050Z goal {} executing (4.20 s planned)", "ab".repeat(16))
+        );
+    }
+
+    #[test]
+    fn a_domain_id_above_232_is_refused_naming_the_flag() {
+        assert_eq!(domain_id("232"), Ok(232));
+        let refused = domain_id("300").unwrap_err().to_string();
+        assert_eq!(refused, "--domain-id '300' is not a ROS domain id: ROS 2 allows 0 to 232");
+    }
 }

@@ -1,14 +1,17 @@
 //! The robot behind the link (SimPanda in this process, or a real controller over ROS 2): every
-//! confirmed path is checked once more right before it is sent.
+//! confirmed path is checked once more right before it is sent, and the link's phase reaches the
+//! app as [`LinkState`]: Connecting while it looks for the controller, Connected while it follows
+//! one (Idle or executing), Lost with the cause when the controller is gone or was never found,
+//! Connected again once one is back.
 
 use std::collections::HashMap;
-use std::sync::{Arc, Mutex};
-use std::time::{Duration, Instant};
+use std::sync::{Arc, Mutex, PoisonError};
+use std::time::Instant;
 
 use reshaper::{Scene, Trajectory};
 use robot_link::{
-    Canceller, ExecutionEvent, HandGuide, LinkTimeouts, NetworkScope, PandaKinematics, RobotLink, RosConfig, RosLink,
-    SimPanda, SimPandaConfig, Violation,
+    Canceller, Execution, ExecutionEvent, HandGuide, LinkError, LinkPhase, LinkTimeouts, NetworkScope, NotReady,
+    PandaKinematics, RobotLink, RosConfig, RosLink, SimPanda, SimPandaConfig, Violation,
 };
 
 use super::JointStates;
@@ -18,13 +21,11 @@ use crate::core::messages::{ExecuteRequest, ExecutionId, LinkState, Outcome, Rob
 use crate::core::queue::ActionSender;
 use crate::pipeline::{SafetyChecker, SafetyReport, SafetyViolation};
 
-/// How long the console waits for the first joint state before it calls the robot unreachable.
-const CONNECT_TIMEOUT: Duration = Duration::from_secs(20);
-
 /// Which robot the console drives.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
 pub enum RobotChoice {
-    /// The simulated Panda, in this process, over DDS restricted to this machine.
+    /// The simulated Panda, in this process, over DDS restricted to this machine, in a namespace
+    /// of this session's own (`/sayshape_<pid>`), so that sessions on one machine never share one.
     #[default]
     Sim,
     /// A real controller over ROS 2 (`FollowJointTrajectory` + `/joint_states`).
@@ -63,7 +64,8 @@ pub enum RobotStartError {
     Link(#[from] robot_link::LinkError),
 }
 
-/// The robot behind the link: the safety check runs once more right before every send.
+/// The robot behind the link: the safety check runs once more right before every send, and the
+/// link's phase reaches the app as [`LinkState`].
 pub struct LinkRobot {
     link: Arc<RosLink>,
     /// SimPanda, when the robot is simulated (kept alive with the link).
@@ -72,6 +74,37 @@ pub struct LinkRobot {
     scene_path: Trajectory,
     runtime: tokio::runtime::Handle,
     running: Arc<Mutex<HashMap<ExecutionId, Canceller>>>,
+    reporter: Arc<LinkReporter>,
+}
+
+/// Tells the app the link's state, once per change, from whichever task sees it first; the lock
+/// keeps the order of what it sends.
+struct LinkReporter {
+    link: Arc<RosLink>,
+    peer: String,
+    last: Mutex<Option<LinkState>>,
+    reply: ActionSender,
+}
+
+impl LinkReporter {
+    /// Sends the link's state now, if the app does not have it yet.
+    fn report(&self) {
+        let state = match self.link.phase() {
+            LinkPhase::Connecting => LinkState::Connecting,
+            LinkPhase::Lost { cause } => LinkState::Lost { reason: cause.to_string() },
+            _ => LinkState::Connected { peer: self.peer.clone() },
+        };
+        let mut last = self.last.lock().unwrap_or_else(PoisonError::into_inner);
+        if last.as_ref() != Some(&state) {
+            self.reply.send(Action::LinkChanged(state.clone()));
+            *last = Some(state);
+        }
+    }
+}
+
+/// The namespace of this session's SimPanda.
+fn session_namespace() -> String {
+    format!("/sayshape_{}", std::process::id())
 }
 
 impl LinkRobot {
@@ -93,12 +126,13 @@ impl LinkRobot {
                     return Err(RobotStartError::TimeScale(args.sim_time_scale));
                 }
                 config.network = NetworkScope::Localhost;
+                config.namespace = session_namespace();
                 let sim = SimPanda::spawn(SimPandaConfig {
                     ros: config.clone(),
                     time_scale: args.sim_time_scale,
                     ..SimPandaConfig::default()
                 })?;
-                (Some(sim), "SimPanda (this machine)".to_string())
+                (Some(sim), format!("SimPanda (this machine, {})", config.namespace))
             }
             RobotChoice::Ros => {
                 if args.ros_network {
@@ -113,14 +147,17 @@ impl LinkRobot {
         };
         let link = Arc::new(RosLink::start(config, LinkTimeouts::default())?);
         let runtime = tokio::runtime::Handle::current();
-        reply.send(Action::LinkChanged(LinkState::Connecting));
-        let waiting = link.clone();
+        let reporter = Arc::new(LinkReporter { link: link.clone(), peer, last: Mutex::new(None), reply });
+        reporter.report();
+        let watching = reporter.clone();
+        let mut phases = link.phase_updates();
         runtime.spawn(async move {
-            let state = match waiting.wait_for_joint_state(CONNECT_TIMEOUT).await {
-                Ok(_) => LinkState::Connected { peer },
-                Err(_) => LinkState::Disconnected,
-            };
-            reply.send(Action::LinkChanged(state));
+            loop {
+                watching.report();
+                if phases.changed().await.is_err() {
+                    break;
+                }
+            }
         });
         Ok(LinkRobot {
             link,
@@ -129,6 +166,7 @@ impl LinkRobot {
             scene_path: scene_path.clone(),
             runtime,
             running: Arc::new(Mutex::new(HashMap::new())),
+            reporter,
         })
     }
 
@@ -163,8 +201,51 @@ impl LinkRobot {
     }
 }
 
+/// The outcome of a send the link refused: nothing moved.
+fn refused(refusal: NotReady) -> Outcome {
+    Outcome::Refused { violations: vec![SafetyViolation { what: Violation::LinkNotReady(refusal), place: None }] }
+}
+
+/// Passes one execution's feedback to the app, then its outcome, after the link's state (so the
+/// app never sees an outcome while the link it would send to is already lost).
+async fn follow(mut execution: Execution, id: ExecutionId, reply: ActionSender, reporter: Arc<LinkReporter>) {
+    let kinematics = PandaKinematics::default();
+    let started = Instant::now();
+    let mut outcome = Outcome::Failed { reason: "the robot link closed during the execution".to_string() };
+    while let Some(event) = execution.next_event().await {
+        match event {
+            ExecutionEvent::Progress(progress) => {
+                let fraction = if progress.duration > 0.0 { progress.time_from_start / progress.duration } else { 0.0 };
+                let tool = kinematics.forward(&progress.actual).translation.vector;
+                reply.send(Action::RobotFeedback(RobotFeedback {
+                    execution: id,
+                    progress: fraction,
+                    tool_position: Some([tool.x, tool.y, tool.z]),
+                }));
+            }
+            ExecutionEvent::Finished(result) => {
+                outcome = match result {
+                    Ok(robot_link::Outcome::Succeeded) => Outcome::Succeeded { duration: started.elapsed() },
+                    Ok(robot_link::Outcome::Cancelled) => Outcome::Cancelled,
+                    Ok(other) => Outcome::Failed { reason: other.to_string() },
+                    Err(LinkError::NotReady(refusal)) => refused(refusal),
+                    Err(error) => Outcome::Failed { reason: error.to_string() },
+                };
+                break;
+            }
+            ExecutionEvent::Accepted | ExecutionEvent::CancelRequested => {}
+        }
+    }
+    reporter.report();
+    reply.send(Action::Outcome(id, outcome));
+}
+
 impl RobotService for LinkRobot {
     fn execute(&mut self, request: ExecuteRequest, reply: ActionSender) {
+        if let Err(refusal) = self.link.phase().ready() {
+            reply.send(Action::Outcome(request.id, refused(refusal)));
+            return;
+        }
         let report = self.last_check(&request);
         let plan = match (report.is_ok(), report.plan) {
             (true, Some(plan)) => plan,
@@ -173,45 +254,18 @@ impl RobotService for LinkRobot {
                 return;
             }
         };
-        let mut execution = self.link.execute(plan);
-        self.running.lock().unwrap_or_else(|poisoned| poisoned.into_inner()).insert(request.id, execution.canceller());
-        let running = self.running.clone();
+        let execution = self.link.execute(plan);
         let id = request.id;
+        self.running.lock().unwrap_or_else(PoisonError::into_inner).insert(id, execution.canceller());
+        let (running, reporter) = (self.running.clone(), self.reporter.clone());
         self.runtime.spawn(async move {
-            let kinematics = PandaKinematics::default();
-            let started = Instant::now();
-            let mut outcome = Outcome::Failed { reason: "the robot link closed during the execution".to_string() };
-            while let Some(event) = execution.next_event().await {
-                match event {
-                    ExecutionEvent::Progress(progress) => {
-                        let fraction =
-                            if progress.duration > 0.0 { progress.time_from_start / progress.duration } else { 0.0 };
-                        let tool = kinematics.forward(&progress.actual).translation.vector;
-                        reply.send(Action::RobotFeedback(RobotFeedback {
-                            execution: id,
-                            progress: fraction,
-                            tool_position: Some([tool.x, tool.y, tool.z]),
-                        }));
-                    }
-                    ExecutionEvent::Finished(result) => {
-                        outcome = match result {
-                            Ok(robot_link::Outcome::Succeeded) => Outcome::Succeeded { duration: started.elapsed() },
-                            Ok(robot_link::Outcome::Cancelled) => Outcome::Cancelled,
-                            Ok(other) => Outcome::Failed { reason: other.to_string() },
-                            Err(error) => Outcome::Failed { reason: error.to_string() },
-                        };
-                        break;
-                    }
-                    ExecutionEvent::Accepted | ExecutionEvent::CancelRequested => {}
-                }
-            }
-            running.lock().unwrap_or_else(|poisoned| poisoned.into_inner()).remove(&id);
-            reply.send(Action::Outcome(id, outcome));
+            follow(execution, id, reply, reporter).await;
+            running.lock().unwrap_or_else(PoisonError::into_inner).remove(&id);
         });
     }
 
     fn cancel(&mut self, id: ExecutionId, _reply: ActionSender) {
-        if let Some(canceller) = self.running.lock().unwrap_or_else(|poisoned| poisoned.into_inner()).get(&id) {
+        if let Some(canceller) = self.running.lock().unwrap_or_else(PoisonError::into_inner).get(&id) {
             canceller.cancel();
         }
     }
@@ -231,11 +285,11 @@ mod tests {
         let SimRig { runtime, path, mut queue, mut robot } = sim_rig();
         runtime.block_on(async {
             let link = answers_until(&mut queue, |action| {
-                matches!(action, Action::LinkChanged(LinkState::Connected { .. } | LinkState::Disconnected))
+                matches!(action, Action::LinkChanged(LinkState::Connected { .. } | LinkState::Lost { .. }))
             })
             .await;
             assert!(
-                matches!(link.last(), Some(Action::LinkChanged(LinkState::Connected { .. }))),
+                matches!(link.last(), Some(Action::LinkChanged(LinkState::Connected { peer })) if peer.contains("/sayshape_")),
                 "{link:?}"
             );
 
@@ -272,6 +326,60 @@ mod tests {
             assert!(kept.is_ok(), "{:?}", kept.messages());
             assert_eq!(kept.plan, proposed.plan, "the confirmed plan is sent, not a new one");
         });
+    }
+
+    /// Waits for the link to be lost; the reason and how long it took from `since`.
+    async fn lost_after(queue: &mut ActionQueue, since: Instant) -> (String, std::time::Duration) {
+        let answers =
+            answers_until(queue, |action| matches!(action, Action::LinkChanged(LinkState::Lost { .. }))).await;
+        let Some(Action::LinkChanged(LinkState::Lost { reason })) = answers.last() else { panic!("{answers:?}") };
+        (reason.clone(), since.elapsed())
+    }
+
+    #[test]
+    fn a_dead_simulated_robot_is_reported_lost_with_the_cause_and_nothing_more_is_sent() {
+        let Some(_network) = isolation::private_network() else { return };
+        let SimRig { runtime, path, mut queue, mut robot } = sim_rig();
+        runtime.block_on(async {
+            answers_until(&mut queue, |action| matches!(action, Action::LinkChanged(LinkState::Connected { .. })))
+                .await;
+            let sim = robot.sim.take().expect("a simulated robot");
+            let killed = Instant::now();
+            tokio::task::spawn_blocking(move || sim.kill()).await.unwrap();
+            let (reason, after) = lost_after(&mut queue, killed).await;
+            eprintln!("measured: the console saw the dead SimPanda after {:.3} s", after.as_secs_f64());
+            assert!(reason.starts_with("lost contact with the controller"), "{reason}");
+            assert!(after < std::time::Duration::from_secs(2), "reported after {after:?}");
+            robot.execute(ExecuteRequest { id: ExecutionId(1), trajectory: path.clone(), plan: None }, queue.sender());
+            let answers = answers_until(&mut queue, |action| matches!(action, Action::Outcome(..))).await;
+            let Some(Action::Outcome(ExecutionId(1), Outcome::Refused { violations })) = answers.last() else {
+                panic!("{answers:?}")
+            };
+            assert!(matches!(
+                violations[..],
+                [SafetyViolation { what: Violation::LinkNotReady(NotReady::Lost(_)), .. }]
+            ));
+        });
+    }
+
+    #[test]
+    fn no_controller_is_reported_lost_with_its_cause_within_five_seconds() {
+        let Some(_network) = isolation::private_network() else { return };
+        let scene = Scene::demo();
+        let path = scene.trajectory().unwrap().clone();
+        let mut queue = ActionQueue::new();
+        let runtime = tokio::runtime::Builder::new_multi_thread().worker_threads(2).enable_all().build().unwrap();
+        let started = Instant::now();
+        let _robot = {
+            let _entered = runtime.enter();
+            let args = RobotArgs { robot: RobotChoice::Ros, ..sim_args() };
+            LinkRobot::start(&args, &scene, &path, queue.sender()).unwrap()
+        };
+        assert!(matches!(queue.try_next(), Some(Action::LinkChanged(LinkState::Connecting))), "connecting at once");
+        let (reason, after) = runtime.block_on(lost_after(&mut queue, started));
+        eprintln!("measured: no controller reported after {:.3} s", after.as_secs_f64());
+        assert!(reason.starts_with("nothing answered on domain") && reason.contains("within 5.0 s"), "{reason}");
+        assert!(after < std::time::Duration::from_secs(8), "reported after {after:?}");
     }
 
     #[test]
