@@ -85,16 +85,19 @@ fn a_garbled_log_fails_the_export_naming_file_and_line() {
 }
 
 #[test]
-fn skip_invalid_leaves_a_garbled_log_out_and_names_it() {
+fn skip_invalid_leaves_out_the_garbled_line_names_it_and_counts_the_rest_of_the_log() {
     let output = run_ok(
         sayshape()
             .args(["study", "export", "--format", "csv", "--skip-invalid", "--sessions"])
             .arg(fixture("sessions/garbled")),
     );
     let stderr = String::from_utf8(output.stderr).unwrap();
-    assert!(stderr.contains("warning: skipped:") && stderr.contains("P03_prog_20260504T120000Z.jsonl"), "{stderr}");
+    assert!(
+        stderr.contains("P03_prog_20260504T120000Z.jsonl: skipped 1 invalid line(s), the first line 4"),
+        "{stderr}"
+    );
     let csv = String::from_utf8(output.stdout).unwrap();
-    assert!(csv.contains("interface,,draw,1,0,2,0,120") && !csv.contains("prog"), "{csv}");
+    assert!(csv.contains("interface,,draw,1,0,2,0,120") && csv.contains("participant,P03,prog,1,0,2,0,120"), "{csv}");
 }
 
 #[test]
