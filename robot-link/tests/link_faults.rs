@@ -181,7 +181,7 @@ fn no_controller_on_the_domain_is_reported_with_its_cause_within_five_seconds() 
         eprintln!("measured: no controller reported after {:.3} s", reported_after.as_secs_f64());
         assert_eq!(
             cause.to_string(),
-            "nothing answered on domain 7 within 5.0 s: is the controller (or `sayshape sim-panda`) running?"
+            "nothing answered on domain 7 within 4.5 s: is the controller (or `sayshape sim-panda`) running?"
         );
         assert!(reported_after < Duration::from_secs(8), "reported after {reported_after:?}");
         let refused = link.execute(wave(1.0)).outcome().await;

@@ -191,7 +191,7 @@ fn no_controller_is_reported_with_its_cause_within_five_seconds() {
     assert!(!output.status.success(), "{stderr}");
     assert!(
         stderr.contains(
-            "nothing answered on domain 7 within 5.0 s: is the controller (or `sayshape sim-panda`) running?"
+            "nothing answered on domain 7 within 4.5 s: is the controller (or `sayshape sim-panda`) running?"
         ),
         "{stderr}"
     );

@@ -109,7 +109,7 @@ pub enum LinkState {
     },
     /// The controller was never found or was lost; nothing can be sent until it is back.
     Lost {
-        /// Why, for the operator ("nothing answered on domain 7 within 5.0 s").
+        /// Why, for the operator ("nothing answered on domain 7 within 4.5 s").
         reason: String,
     },
 }

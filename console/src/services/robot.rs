@@ -378,7 +378,7 @@ mod tests {
         assert!(matches!(queue.try_next(), Some(Action::LinkChanged(LinkState::Connecting))), "connecting at once");
         let (reason, after) = runtime.block_on(lost_after(&mut queue, started));
         eprintln!("measured: no controller reported after {:.3} s", after.as_secs_f64());
-        assert!(reason.starts_with("nothing answered on domain") && reason.contains("within 5.0 s"), "{reason}");
+        assert!(reason.starts_with("nothing answered on domain") && reason.contains("within 4.5 s"), "{reason}");
         assert!(after < std::time::Duration::from_secs(8), "reported after {after:?}");
     }
 

@@ -675,7 +675,7 @@ fn the_robot_panel_shows_the_link_state_and_names_a_refusal() {
     harness.apply(Action::Outcome(sent.id, Outcome::Refused { violations: vec![refusal] }));
     let screen = harness.screen(160, 48);
     assert!(screen.contains(&format!("{}: the robot's joint state", strings::OUTCOME_REFUSED)), "{screen}");
-    let reason = "nothing answered on domain 7 within 5.0 s";
+    let reason = "nothing answered on domain 7 within 4.5 s";
     harness.apply(Action::LinkChanged(LinkState::Lost { reason: reason.into() }));
     let screen = harness.screen(160, 48);
     assert!(screen.contains(&format!("{}: {reason}", strings::LINK_LOST)), "{screen}");

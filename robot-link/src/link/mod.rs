@@ -187,7 +187,7 @@ pub struct LinkTimeouts {
 impl Default for LinkTimeouts {
     fn default() -> Self {
         Self {
-            connect: Duration::from_secs(5),
+            connect: Duration::from_millis(4500),
             server: Duration::from_secs(2),
             liveness: Duration::from_millis(500),
             result_grace: Duration::from_secs(5),
