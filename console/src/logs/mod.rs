@@ -116,7 +116,6 @@ mod tests {
     use reshaper::Scene;
 
     use reshaper::model::ObjectSimilarity;
-    use robot_link::Violation;
 
     use super::session::{CommandInput, Interface, read_session};
     use super::*;
@@ -130,6 +129,7 @@ mod tests {
     use crate::core::queue::{ActionQueue, ActionSender};
     use crate::core::state::StudyLabels;
     use crate::pipeline::proposal::total_only;
+    use crate::pipeline::safety::too_close_to_the_glasses;
     use crate::pipeline::{Proposal, SafetyReport, SafetyViolation, Target};
     use crate::services::speech::MICROPHONE_SOURCE;
 
@@ -203,6 +203,15 @@ mod tests {
         (scene, journal)
     }
 
+    /// The bending reshaper (its proposals reporting `violations`) and the instant robot.
+    fn bending_and_instant(violations: Vec<SafetyViolation>) -> Services {
+        Services {
+            reshaper: Some(Box::new(BendingReshaper { violations })),
+            robot: Some(Box::new(InstantRobot)),
+            ..Services::default()
+        }
+    }
+
     /// Applies `actions` one by one, each followed by the services' answers.
     fn play(app: &mut App, services: &mut Services, journal: &mut Journal, actions: Vec<Action>) {
         let mut queue = ActionQueue::new();
@@ -221,11 +230,7 @@ mod tests {
     fn the_operator_loop_is_logged_step_by_step_and_the_next_trial_opens_with_its_first_event() {
         let dir = tempfile::tempdir().unwrap();
         let (scene, mut journal) = demo_journal(dir.path());
-        let mut services = Services {
-            reshaper: Some(Box::new(BendingReshaper { violations: Vec::new() })),
-            robot: Some(Box::new(InstantRobot)),
-            ..Services::default()
-        };
+        let mut services = bending_and_instant(Vec::new());
         let mut app = app(&scene);
         play(
             &mut app,
@@ -300,21 +305,7 @@ mod tests {
     fn a_confirm_the_app_refuses_writes_nothing() {
         let dir = tempfile::tempdir().unwrap();
         let (scene, mut journal) = demo_journal(dir.path());
-        let mut services = Services {
-            reshaper: Some(Box::new(BendingReshaper {
-                violations: vec![SafetyViolation {
-                    what: Violation::TooCloseToObject {
-                        object: "crystal glasses".into(),
-                        distance: 0.01,
-                        required: 0.07,
-                        closest_index: 3,
-                    },
-                    place: None,
-                }],
-            })),
-            robot: Some(Box::new(InstantRobot)),
-            ..Services::default()
-        };
+        let mut services = bending_and_instant(vec![too_close_to_the_glasses()]);
         let mut app = app(&scene);
         play(
             &mut app,

@@ -275,6 +275,18 @@ fn densify(proposed: &Trajectory) -> Trajectory {
     proposed.resample(steps.max(proposed.len().saturating_sub(1)) + 1)
 }
 
+/// A clearance violation at no particular place, for tests that only need a proposal blocked.
+#[cfg(test)]
+pub(crate) fn too_close_to_the_glasses() -> SafetyViolation {
+    let what = Violation::TooCloseToObject {
+        object: "crystal glasses".into(),
+        distance: 0.01,
+        required: 0.07,
+        closest_index: 3,
+    };
+    SafetyViolation { what, place: None }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -14,7 +14,7 @@ use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
 use reshaper::Scene;
-use robot_link::{JointTrajectory, Violation};
+use robot_link::JointTrajectory;
 
 use super::keys::KeyConfig;
 use super::screen::Screen;
@@ -25,7 +25,8 @@ use crate::core::driver::Reducer;
 use crate::core::messages::{ExecutionId, LinkState, Outcome, RequestId, RobotFeedback, Transcript};
 use crate::core::state::{ReshapeState, StudyLabels};
 use crate::logs::session::Interface;
-use crate::pipeline::{Proposal, SafetyChecker, SafetyViolation};
+use crate::pipeline::safety::too_close_to_the_glasses;
+use crate::pipeline::{Proposal, SafetyChecker};
 
 /// Sessions generated when `SAYSHAPE_FUZZ_CASES` is not set.
 const DEFAULT_CASES: u32 = 2_000;
@@ -119,18 +120,6 @@ fn demo_plan() -> Option<JointTrajectory> {
     PLAN.get_or_init(|| SafetyChecker::for_scene(&Scene::demo()).check(&demo_path(), &demo_path(), None).plan).clone()
 }
 
-fn unsafe_violation() -> SafetyViolation {
-    SafetyViolation {
-        what: Violation::TooCloseToObject {
-            object: "crystal glasses".into(),
-            distance: 0.01,
-            required: 0.07,
-            closest_index: 3,
-        },
-        place: None,
-    }
-}
-
 /// A session being played, with what it sent.
 struct Session {
     screen: Screen,
@@ -164,7 +153,7 @@ impl Session {
             Step::Answer { current, safe, unknown, planned } => {
                 let mut proposal = proposal_from(&state.history.current().trajectory, &[]);
                 if !safe {
-                    proposal.safety.violations.push(unsafe_violation());
+                    proposal.safety.violations.push(too_close_to_the_glasses());
                 }
                 proposal.unknown_target = unknown.then(|| "no 'kettle' in this scene".to_string());
                 proposal.safety.plan = if *planned { demo_plan() } else { None };
@@ -190,7 +179,7 @@ impl Session {
                     0 => Outcome::Succeeded { duration: Duration::from_secs(2) },
                     1 => Outcome::Cancelled,
                     2 => Outcome::Failed { reason: "the controller aborted the goal".into() },
-                    _ => Outcome::Refused { violations: vec![unsafe_violation()] },
+                    _ => Outcome::Refused { violations: vec![too_close_to_the_glasses()] },
                 },
             ),
         })
