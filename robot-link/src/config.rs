@@ -3,6 +3,7 @@
 use std::net::{IpAddr, Ipv4Addr};
 
 use crate::kinematics::JOINT_COUNT;
+use crate::profile::{RobotProfile, Tolerances};
 
 /// Topic of the joint states (relative to the namespace).
 pub const JOINT_STATES_TOPIC: &str = "joint_states";
@@ -10,6 +11,9 @@ pub const JOINT_STATES_TOPIC: &str = "joint_states";
 pub const ORIGINAL_PATH_TOPIC: &str = "sayshape/original_path";
 /// Topic of the reshaped path preview (relative to the namespace).
 pub const RESHAPED_PATH_TOPIC: &str = "sayshape/reshaped_path";
+/// Topic of the planned joint trajectory (`moveit_msgs/DisplayTrajectory`, relative to the
+/// namespace), where MoveIt publishes its plans for RViz.
+pub const DISPLAY_TRAJECTORY_TOPIC: &str = "display_planned_path";
 /// Frame of the previews: the robot base.
 pub const BASE_FRAME: &str = "panda_link0";
 
@@ -40,6 +44,67 @@ pub enum ConfigError {
     /// `ROS_AUTOMATIC_DISCOVERY_RANGE` has a value this link does not support.
     #[error("ROS_AUTOMATIC_DISCOVERY_RANGE '{0}' is not supported; use LOCALHOST or SUBNET")]
     DiscoveryRange(String),
+    /// A ROS 2 middleware (from `RMW_IMPLEMENTATION` or `--rmw`) whose service mapping this link
+    /// does not speak.
+    #[error(
+        "{given_as} '{value}' is not supported: use rmw_fastrtps_cpp (the ROS 2 default) or rmw_cyclonedds_cpp, whichever the cell's controller runs"
+    )]
+    Rmw {
+        /// Where the value came from: `RMW_IMPLEMENTATION` or `--rmw`.
+        given_as: String,
+        /// The value as given.
+        value: String,
+    },
+}
+
+/// The ROS 2 middleware the cell's controller runs. Topics interoperate across middlewares, but
+/// services and actions do not: each one matches a reply to its request its own way, so the
+/// link must use the controller's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Rmw {
+    /// `rmw_fastrtps_cpp`, the ROS 2 default: the reply names its request in an inline QoS
+    /// parameter (the RTPS sample identity); no header in the payload.
+    #[default]
+    FastRtps,
+    /// `rmw_cyclonedds_cpp` (MoveIt's recommendation): every request and reply payload starts
+    /// with a header `{ uint64 client id; int64 sequence number }` that the server copies back.
+    CycloneDds,
+}
+
+impl Rmw {
+    /// Every middleware this link speaks, by its `RMW_IMPLEMENTATION` name.
+    pub const SUPPORTED: [Rmw; 2] = [Rmw::FastRtps, Rmw::CycloneDds];
+
+    /// The `RMW_IMPLEMENTATION` name, e.g. `rmw_cyclonedds_cpp`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::FastRtps => "rmw_fastrtps_cpp",
+            Self::CycloneDds => "rmw_cyclonedds_cpp",
+        }
+    }
+
+    /// The middleware named `text` (given as `given_as`, named in the error).
+    pub fn parse(text: &str, given_as: &str) -> Result<Self, ConfigError> {
+        let text = text.trim();
+        Self::SUPPORTED
+            .into_iter()
+            .find(|rmw| rmw.name() == text)
+            .ok_or_else(|| ConfigError::Rmw { given_as: given_as.to_owned(), value: text.to_owned() })
+    }
+
+    /// ros2-client's mapping of services onto DDS for this middleware.
+    pub(crate) fn service_mapping(self) -> ros2_client::ServiceMapping {
+        match self {
+            Self::FastRtps => ros2_client::ServiceMapping::Enhanced,
+            Self::CycloneDds => ros2_client::ServiceMapping::Cyclone,
+        }
+    }
+}
+
+impl std::fmt::Display for Rmw {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
 }
 
 impl NetworkScope {
@@ -90,6 +155,10 @@ pub struct RosConfig {
     pub joint_prefix: String,
     /// Where DDS may talk.
     pub network: NetworkScope,
+    /// The controller's middleware (`RMW_IMPLEMENTATION`): how services and actions are mapped.
+    pub rmw: Rmw,
+    /// The tolerances sent with every goal (see [`crate::RobotProfile::tolerances`]).
+    pub tolerances: Tolerances,
 }
 
 impl Default for RosConfig {
@@ -97,21 +166,29 @@ impl Default for RosConfig {
         Self {
             domain_id: 0,
             namespace: "/".into(),
-            controller: "panda_arm_controller".into(),
-            joint_prefix: "panda_".into(),
+            controller: RobotProfile::Panda.controller().into(),
+            joint_prefix: RobotProfile::Panda.joint_prefix().into(),
             network: NetworkScope::Localhost,
+            rmw: Rmw::default(),
+            tolerances: RobotProfile::Panda.tolerances(),
         }
     }
 }
 
 impl RosConfig {
-    /// Defaults with the domain and network scope taken from the ROS 2 environment variables.
+    /// Defaults with the domain, the network scope and the middleware taken from the ROS 2
+    /// environment variables (`ROS_DOMAIN_ID`, `ROS_AUTOMATIC_DISCOVERY_RANGE`,
+    /// `RMW_IMPLEMENTATION`).
     pub fn from_environment(variable: impl Fn(&str) -> Option<String>) -> Result<Self, ConfigError> {
         let domain_id = match variable("ROS_DOMAIN_ID") {
             Some(text) if !text.trim().is_empty() => parse_domain_id(&text, "ROS_DOMAIN_ID")?,
             _ => 0,
         };
-        Ok(Self { domain_id, network: NetworkScope::from_environment(variable)?, ..Self::default() })
+        let rmw = match variable("RMW_IMPLEMENTATION") {
+            Some(text) if !text.trim().is_empty() => Rmw::parse(&text, "RMW_IMPLEMENTATION")?,
+            _ => Rmw::default(),
+        };
+        Ok(Self { domain_id, network: NetworkScope::from_environment(&variable)?, rmw, ..Self::default() })
     }
 
     /// Checks what DDS would otherwise panic on: the domain id.
@@ -121,7 +198,11 @@ impl RosConfig {
 
     /// The namespace with a trailing slash, the prefix of every name in it (`/`, `/cell1/`).
     pub fn namespace_prefix(&self) -> String {
-        if self.namespace.ends_with('/') { self.namespace.clone() } else { format!("{}/", self.namespace) }
+        if self.namespace.ends_with('/') {
+            self.namespace.clone()
+        } else {
+            format!("{}/", self.namespace)
+        }
     }
 
     /// The action's absolute name, e.g. `/panda_arm_controller/follow_joint_trajectory`.
@@ -192,6 +273,19 @@ mod tests {
         let config = RosConfig { domain_id: 300, ..RosConfig::default() };
         assert!(config.validate().unwrap_err().to_string().contains("'300'"));
         assert_eq!(RosConfig::default().validate(), Ok(()));
+    }
+
+    #[test]
+    fn the_middleware_comes_from_rmw_implementation_and_others_are_refused_by_name() {
+        assert_eq!(RosConfig::from_environment(environment(&[])).unwrap().rmw, Rmw::FastRtps);
+        let cyclone = environment(&[("RMW_IMPLEMENTATION", "rmw_cyclonedds_cpp")]);
+        assert_eq!(RosConfig::from_environment(cyclone).unwrap().rmw, Rmw::CycloneDds);
+        let zenoh = RosConfig::from_environment(environment(&[("RMW_IMPLEMENTATION", "rmw_zenoh_cpp")])).unwrap_err();
+        let message = zenoh.to_string();
+        assert!(message.starts_with("RMW_IMPLEMENTATION 'rmw_zenoh_cpp' is not supported"), "{message}");
+        assert!(message.contains("rmw_fastrtps_cpp") && message.contains("rmw_cyclonedds_cpp"), "{message}");
+        assert_eq!(Rmw::parse(" rmw_fastrtps_cpp ", "--rmw"), Ok(Rmw::FastRtps));
+        assert!(Rmw::parse("cyclonedds", "--rmw").unwrap_err().to_string().starts_with("--rmw 'cyclonedds'"));
     }
 
     #[test]

@@ -3,7 +3,7 @@
 
 use std::time::Duration;
 
-use crate::config::ConfigError;
+use crate::config::{ConfigError, Rmw};
 use crate::link::NotReady;
 
 /// Why the link could not do what was asked.
@@ -84,10 +84,11 @@ pub enum LinkError {
         /// How long it was silent.
         silent_for: Duration,
     },
-    /// The controller did not answer a goal request.
+    /// The controller was discovered but did not answer a goal request.
     #[error(
-        "no action server for '{action}' answered the goal within {:.1} s on ROS domain {domain}",
-        waited.as_secs_f64()
+        "the controller serving '{action}' on ROS domain {domain} was discovered but did not answer the goal within {:.1} s; this side maps services as {rmw} (RMW_IMPLEMENTATION={rmw}), and a controller on another middleware never answers: set RMW_IMPLEMENTATION or --rmw to the one the cell runs ({})",
+        waited.as_secs_f64(),
+        Rmw::SUPPORTED.map(Rmw::name).join(" or ")
     )]
     NoActionServer {
         /// The action's full name.
@@ -96,6 +97,8 @@ pub enum LinkError {
         waited: Duration,
         /// The DDS domain.
         domain: u16,
+        /// The middleware whose service mapping this side used.
+        rmw: Rmw,
     },
     /// The controller stayed alive but sent no result long after the planned end.
     #[error("no result {:.1} s after the trajectory's planned end", waited.as_secs_f64())]

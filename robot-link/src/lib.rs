@@ -9,19 +9,21 @@ pub mod isolation;
 pub mod kinematics;
 mod link;
 pub mod messages;
+mod profile;
 mod ros;
 pub mod safety;
 mod sim_panda;
 pub mod timing;
 
-pub use config::{ConfigError, MAX_DOMAIN_ID, NetworkScope, RosConfig, parse_domain_id};
+pub use config::{ConfigError, MAX_DOMAIN_ID, NetworkScope, Rmw, RosConfig, parse_domain_id};
 pub use error::LinkError;
 pub use kinematics::{IkError, IkSettings, JointVector, PandaKinematics};
 pub use link::{
     Canceller, ControllerId, Execution, ExecutionEvent, JointStateSample, LinkPhase, LinkTimeouts, NotReady, Outcome,
-    Progress, REST_VELOCITY, RobotLink, RosLink, START_TOLERANCE,
+    Preview, Progress, REST_VELOCITY, RobotLink, RosLink, START_TOLERANCE,
 };
 pub use messages::TrajectoryErrorCode;
+pub use profile::{RobotProfile, Tolerances, UnknownProfile};
 pub use safety::{Obstacle, PlanError, ProposalToCheck, SafetyEnvelope, Violation, Workspace, plan_cartesian_path};
 pub use sim_panda::{GoalActivity, GoalEvent, HandGuide, HandPush, HandState, SimPanda, SimPandaConfig};
 pub use timing::{JointTrajectory, TimeParameterisation, TimingError, TrajectoryPoint};

@@ -284,8 +284,91 @@ pub struct FollowJointTrajectoryFeedback {
     pub multi_dof_error: MultiDofJointTrajectoryPoint,
 }
 
+/// `geometry_msgs/msg/Wrench`.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Wrench {
+    /// Force (N).
+    pub force: Vector3,
+    /// Torque (Nm).
+    pub torque: Vector3,
+}
+
+/// `sensor_msgs/msg/MultiDOFJointState`.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct MultiDofJointState {
+    /// Stamp and frame.
+    pub header: Header,
+    /// Joint names.
+    pub joint_names: Vec<String>,
+    /// Poses.
+    pub transforms: Vec<Transform>,
+    /// Velocities.
+    pub twist: Vec<Twist>,
+    /// Efforts.
+    pub wrench: Vec<Wrench>,
+}
+
+/// An element of `moveit_msgs/RobotState.attached_collision_objects`. sayshape attaches no
+/// objects to the arm, so the type has no values: the sequence is always empty and encodes as
+/// its length alone, which is all a reader of any MoveIt version decodes then.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum NoAttachedObject {}
+
+/// `moveit_msgs/msg/RobotState`.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct RobotState {
+    /// The arm's joints.
+    pub joint_state: JointState,
+    /// Unused multi-DOF joints.
+    pub multi_dof_joint_state: MultiDofJointState,
+    /// Objects attached to the arm (none).
+    pub attached_collision_objects: Vec<NoAttachedObject>,
+    /// Whether this state is a difference to the current one.
+    pub is_diff: bool,
+}
+
+/// `moveit_msgs/msg/RobotTrajectory`.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct RobotTrajectory {
+    /// The joint trajectory.
+    pub joint_trajectory: JointTrajectory,
+    /// Unused multi-DOF part.
+    pub multi_dof_joint_trajectory: MultiDofJointTrajectory,
+}
+
+/// `moveit_msgs/msg/DisplayTrajectory`, what RViz's trajectory display shows.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct DisplayTrajectory {
+    /// The robot model's name (`panda`, `fr3`).
+    pub model_id: String,
+    /// The trajectories, played one after the other.
+    pub trajectory: Vec<RobotTrajectory>,
+    /// The state the first trajectory starts from.
+    pub trajectory_start: RobotState,
+}
+
+/// What the link reads of a `FollowJointTrajectory` feedback: the fields up to `error`, which
+/// every control_msgs version lays out alike. control_msgs 6.3 and later append `int32 index`
+/// after `error` and `int32 multi_dof_index` at the end; CDR is positional and trailing bytes
+/// are left unread, so decoding only this part reads the feedback of 4.x, 5.x and 6.3+ alike.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct FollowJointTrajectoryFeedbackPrefix {
+    /// Stamp and frame.
+    pub header: Header,
+    /// Joint names of the three points.
+    pub joint_names: Vec<String>,
+    /// Commanded state.
+    pub desired: JointTrajectoryPoint,
+    /// Measured state.
+    pub actual: JointTrajectoryPoint,
+    /// desired − actual.
+    pub error: JointTrajectoryPoint,
+}
+
+impl ros2_client::Message for FollowJointTrajectoryFeedbackPrefix {}
 impl ros2_client::Message for JointState {}
 impl ros2_client::Message for Path {}
+impl ros2_client::Message for DisplayTrajectory {}
 impl ros2_client::Message for FollowJointTrajectoryGoal {}
 impl ros2_client::Message for FollowJointTrajectoryResult {}
 impl ros2_client::Message for FollowJointTrajectoryFeedback {}

@@ -5,15 +5,15 @@ use std::future::Future;
 use std::time::Duration;
 
 use ros2_client::{
-    ActionTypeName, Context, MessageTypeName, Name, Node, NodeName, NodeOptions, QosProfile,
     action::{ActionClientQosPolicies, ActionServerQosPolicies},
     qos::{Durability, History},
+    ActionTypeName, Context, MessageTypeName, Name, Node, NodeName, NodeOptions, QosProfile,
 };
 use rustdds::DomainParticipant;
 
-use crate::config::{BASE_FRAME, RosConfig};
+use crate::config::{RosConfig, BASE_FRAME};
 use crate::error::LinkError;
-use crate::kinematics::{JOINT_COUNT, JointVector};
+use crate::kinematics::{JointVector, JOINT_COUNT};
 use crate::messages;
 use crate::timing::{JointTrajectory, TrajectoryPoint};
 
@@ -155,6 +155,25 @@ pub(crate) fn trajectory_message(trajectory: &JointTrajectory, joint_names: &[St
     }
 }
 
+/// The goal for `trajectory`: its joint trajectory with `config`'s joint names, and the
+/// profile's path and goal tolerances for every joint.
+pub(crate) fn goal_message(trajectory: &JointTrajectory, config: &RosConfig) -> messages::FollowJointTrajectoryGoal {
+    let names = config.joint_names();
+    let tolerance = |position: f64| -> Vec<messages::JointTolerance> {
+        names
+            .iter()
+            .map(|name| messages::JointTolerance { name: name.clone(), position, ..Default::default() })
+            .collect()
+    };
+    messages::FollowJointTrajectoryGoal {
+        trajectory: trajectory_message(trajectory, &names),
+        path_tolerance: tolerance(config.tolerances.path_position),
+        goal_tolerance: tolerance(config.tolerances.goal_position),
+        goal_time_tolerance: messages::Duration::from_secs_f64(config.tolerances.goal_time),
+        ..messages::FollowJointTrajectoryGoal::default()
+    }
+}
+
 /// A trajectory point message holding only positions (for feedback).
 pub(crate) fn point_message(
     positions: &JointVector,
@@ -178,6 +197,35 @@ pub(crate) fn reorder(names: &[String], message_names: &[String], values: &[f64]
         *slot = *values.get(index)?;
     }
     Some(out)
+}
+
+pub(crate) fn display_trajectory_type() -> MessageTypeName {
+    MessageTypeName::new("moveit_msgs", "DisplayTrajectory")
+}
+
+/// A `moveit_msgs/DisplayTrajectory` of `plan` for the robot model `model_id`, starting where the
+/// plan starts (its first point); `None` for a plan without points.
+pub(crate) fn display_trajectory_message(
+    plan: &JointTrajectory,
+    joint_names: &[String],
+    model_id: &str,
+) -> Option<messages::DisplayTrajectory> {
+    let start = plan.points.first()?;
+    let joint_state = messages::JointState {
+        header: messages::Header { stamp: messages::Time::now(), frame_id: BASE_FRAME.into() },
+        name: joint_names.to_vec(),
+        position: start.positions.to_vec(),
+        velocity: start.velocities.to_vec(),
+        effort: Vec::new(),
+    };
+    Some(messages::DisplayTrajectory {
+        model_id: model_id.to_owned(),
+        trajectory: vec![messages::RobotTrajectory {
+            joint_trajectory: trajectory_message(plan, joint_names),
+            ..messages::RobotTrajectory::default()
+        }],
+        trajectory_start: messages::RobotState { joint_state, ..messages::RobotState::default() },
+    })
 }
 
 /// A `nav_msgs/Path` in the base frame, each pose held at `orientation`.

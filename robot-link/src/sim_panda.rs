@@ -16,13 +16,13 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use nalgebra::{Isometry3, Translation3};
 use ros2_client::action::{AsyncActionServer, ExecutingGoalHandle, GoalEndStatus, NewGoalHandle};
-use ros2_client::{Publisher, ServiceMapping};
+use ros2_client::Publisher;
 use tokio::sync::{broadcast, mpsc, oneshot, watch};
 
-use crate::config::{JOINT_STATES_TOPIC, RosConfig};
+use crate::config::{RosConfig, JOINT_STATES_TOPIC};
 use crate::error::LinkError;
 use crate::kinematics::{
-    JOINT_COUNT, JOINT_POSITION_MAX, JOINT_POSITION_MIN, JOINT_VELOCITY_MAX, JointVector, PandaKinematics, READY_POSE,
+    JointVector, PandaKinematics, JOINT_COUNT, JOINT_POSITION_MAX, JOINT_POSITION_MIN, JOINT_VELOCITY_MAX, READY_POSE,
 };
 use crate::messages::{
     self, FollowJointTrajectoryFeedback, FollowJointTrajectoryGoal, FollowJointTrajectoryResult, TrajectoryErrorCode,
@@ -286,7 +286,7 @@ impl Simulation {
         let (mut node, _) = ros::create_node(&config.ros, "sim_panda")?;
         let server = node
             .create_action_server(
-                ServiceMapping::Enhanced,
+                config.ros.rmw.service_mapping(),
                 &ros::name(&config.ros.namespace, &config.ros.action_name())?,
                 &ros::follow_joint_trajectory_type(),
                 ros::action_server_qos(),

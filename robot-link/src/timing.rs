@@ -7,7 +7,7 @@
 //! margin), then sampled at a fixed period into [`JointTrajectory`] points.
 
 use crate::kinematics::{
-    CARTESIAN_SPEED_MAX, JOINT_ACCELERATION_MAX, JOINT_COUNT, JOINT_VELOCITY_MAX, JointVector, PandaKinematics,
+    JointVector, PandaKinematics, CARTESIAN_SPEED_MAX, JOINT_ACCELERATION_MAX, JOINT_COUNT, JOINT_VELOCITY_MAX,
 };
 
 /// One timed state of a joint trajectory.
@@ -146,7 +146,11 @@ impl TimeParameterisation {
             .fold(
                 (f64::INFINITY, RAMP_FRACTIONS[0]),
                 |best, candidate| {
-                    if candidate.0 < best.0 { candidate } else { best }
+                    if candidate.0 < best.0 {
+                        candidate
+                    } else {
+                        best
+                    }
                 },
             );
         let duration = duration / self.speed_scale;

@@ -7,10 +7,16 @@ use std::process::{Command, Stdio};
 use std::time::Duration;
 
 use robot_link::kinematics::READY_POSE;
-use robot_link::{LinkTimeouts, PandaKinematics, RobotLink, RosConfig, RosLink, SimPanda, SimPandaConfig, isolation};
+use robot_link::{
+    isolation, LinkTimeouts, PandaKinematics, Preview, RobotLink, RosConfig, RosLink, SimPanda, SimPandaConfig,
+};
 
 const ORIGINAL: [[f64; 3]; 3] = [[0.40, -0.20, 0.30], [0.45, 0.0, 0.30], [0.40, 0.20, 0.30]];
 const RESHAPED: [[f64; 3]; 4] = [[0.40, -0.20, 0.30], [0.50, -0.05, 0.28], [0.50, 0.05, 0.28], [0.40, 0.20, 0.30]];
+
+fn preview() -> Preview {
+    Preview { original: ORIGINAL.to_vec(), reshaped: RESHAPED.to_vec(), plan: None }
+}
 
 fn points(value: &serde_json::Value) -> Vec<[f64; 3]> {
     value["points"]
@@ -35,7 +41,7 @@ fn cyclone_dds_peer_decodes_joint_states_and_path_previews() {
         .expect("python3 runs (install cyclonedds: python3 -m pip install cyclonedds==11.0.1)");
     // Previews are latched, but keep republishing until the peer has them, in case it matched late.
     let output = loop {
-        link.publish_preview(&ORIGINAL, &RESHAPED).expect("preview queued");
+        link.publish_preview(preview()).expect("preview queued");
         std::thread::sleep(Duration::from_millis(200));
         if peer.try_wait().expect("peer status").is_some() {
             break peer.wait_with_output().expect("peer output");

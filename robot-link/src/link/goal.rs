@@ -16,10 +16,10 @@ use ros2_client::service::CallServiceError;
 use tokio::sync::{mpsc, watch};
 
 use super::monitor::ended;
-use super::phase::{ControllerId, Ending, LinkPhase, at_rest};
+use super::phase::{at_rest, ControllerId, Ending, LinkPhase};
 use super::{Endpoints, ExecutionEvent, JointStateSample, Outcome};
 use crate::error::LinkError;
-use crate::messages::{FollowJointTrajectoryGoal, FollowJointTrajectoryResult, TrajectoryErrorCode};
+use crate::messages::{FollowJointTrajectoryResult, TrajectoryErrorCode};
 use crate::ros;
 use crate::timing::JointTrajectory;
 
@@ -115,10 +115,7 @@ impl Goal<'_> {
     /// Sends the goal; whether the controller accepted it.
     async fn send(&self, trajectory: &JointTrajectory, phase: &mut watch::Receiver<LinkPhase>) -> Result<bool, Unsent> {
         let config = &self.link.config;
-        let goal = FollowJointTrajectoryGoal {
-            trajectory: ros::trajectory_message(trajectory, &config.joint_names()),
-            ..FollowJointTrajectoryGoal::default()
-        };
+        let goal = ros::goal_message(trajectory, config);
         let client = self.link.action.goal_client();
         let request = client
             .async_send_request(SendGoalRequest { goal_id: self.id, goal })
@@ -133,6 +130,7 @@ impl Goal<'_> {
                     action: config.absolute_action_name(),
                     waited: server,
                     domain: config.domain_id,
+                    rmw: config.rmw,
                 })),
             },
             cause = lost(phase) => Err(Unsent::Lost(cause)),

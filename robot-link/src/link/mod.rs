@@ -18,17 +18,20 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use futures::StreamExt;
-use ros2_client::{Node, Publisher, ServiceMapping, Subscription, action::ActionClient};
+use ros2_client::{action::ActionClient, Node, Publisher, Subscription};
 use rustdds::GUID;
 use tokio::sync::{mpsc, watch};
 
 pub use phase::{ControllerId, LinkPhase, NotReady, REST_VELOCITY, START_TOLERANCE};
 
-use crate::config::{JOINT_STATES_TOPIC, ORIGINAL_PATH_TOPIC, RESHAPED_PATH_TOPIC, RosConfig};
+use crate::config::{
+    RosConfig, DISPLAY_TRAJECTORY_TOPIC, JOINT_STATES_TOPIC, ORIGINAL_PATH_TOPIC, RESHAPED_PATH_TOPIC,
+};
 use crate::error::LinkError;
 use crate::kinematics::{JointVector, PandaKinematics};
 use crate::messages::{
-    self, FollowJointTrajectoryFeedback, FollowJointTrajectoryGoal, FollowJointTrajectoryResult, TrajectoryErrorCode,
+    self, FollowJointTrajectoryFeedbackPrefix, FollowJointTrajectoryGoal, FollowJointTrajectoryResult,
+    TrajectoryErrorCode,
 };
 use crate::ros;
 use crate::timing::JointTrajectory;
@@ -149,6 +152,19 @@ pub struct JointStateSample {
     pub received: Instant,
 }
 
+/// What the operator is shown for one proposal, published for RViz-style viewers before anything
+/// is sent: the original and the reshaped path (`nav_msgs/Path`, transient local) and the
+/// planned joint trajectory (`moveit_msgs/DisplayTrajectory` on `display_planned_path`).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Preview {
+    /// The original tool path (m, base frame).
+    pub original: Vec<[f64; 3]>,
+    /// The reshaped tool path (m, base frame).
+    pub reshaped: Vec<[f64; 3]>,
+    /// The joint trajectory planned for the reshaped path, when planning succeeded.
+    pub plan: Option<JointTrajectory>,
+}
+
 /// A robot that executes joint trajectories.
 pub trait RobotLink: Send + Sync {
     /// Starts executing `trajectory`; progress and the outcome arrive on the returned handle.
@@ -160,8 +176,8 @@ pub trait RobotLink: Send + Sync {
     fn joint_state_updates(&self) -> watch::Receiver<Option<JointStateSample>>;
     /// A receiver of the link's phase.
     fn phase_updates(&self) -> watch::Receiver<LinkPhase>;
-    /// Publishes the original and the reshaped path for RViz-style viewers.
-    fn publish_preview(&self, original: &[[f64; 3]], reshaped: &[[f64; 3]]) -> Result<(), LinkError>;
+    /// Publishes `preview` for RViz-style viewers, ahead of any execution asked for later.
+    fn publish_preview(&self, preview: Preview) -> Result<(), LinkError>;
 }
 
 /// Timeouts of the ROS 2 link.
@@ -203,17 +219,22 @@ enum Request {
         events: mpsc::UnboundedSender<ExecutionEvent>,
         cancel: watch::Receiver<bool>,
     },
-    Preview {
-        original: Vec<[f64; 3]>,
-        reshaped: Vec<[f64; 3]>,
-    },
+    Preview(Preview),
 }
 
 impl std::fmt::Debug for Request {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Self::Execute { trajectory, .. } => write!(f, "Execute({} points)", trajectory.points.len()),
-            Self::Preview { original, reshaped } => write!(f, "Preview({}, {})", original.len(), reshaped.len()),
+            Self::Preview(preview) => {
+                write!(
+                    f,
+                    "Preview({}, {}, plan: {})",
+                    preview.original.len(),
+                    preview.reshaped.len(),
+                    preview.plan.is_some()
+                )
+            }
         }
     }
 }
@@ -229,7 +250,7 @@ pub struct RosLink {
 }
 
 type FollowJointTrajectoryClient =
-    ActionClient<FollowJointTrajectoryGoal, FollowJointTrajectoryResult, FollowJointTrajectoryFeedback>;
+    ActionClient<FollowJointTrajectoryGoal, FollowJointTrajectoryResult, FollowJointTrajectoryFeedbackPrefix>;
 
 /// What the link's thread owns.
 struct Endpoints {
@@ -237,6 +258,7 @@ struct Endpoints {
     action: FollowJointTrajectoryClient,
     original_path: Publisher<messages::Path>,
     reshaped_path: Publisher<messages::Path>,
+    planned_path: Publisher<messages::DisplayTrajectory>,
     config: RosConfig,
     monitor: Monitor,
 }
@@ -326,10 +348,8 @@ impl RobotLink for RosLink {
         self.phase.clone()
     }
 
-    fn publish_preview(&self, original: &[[f64; 3]], reshaped: &[[f64; 3]]) -> Result<(), LinkError> {
-        self.requests
-            .send(Request::Preview { original: original.to_vec(), reshaped: reshaped.to_vec() })
-            .map_err(|_| LinkError::LinkClosed)
+    fn publish_preview(&self, preview: Preview) -> Result<(), LinkError> {
+        self.requests.send(Request::Preview(preview)).map_err(|_| LinkError::LinkClosed)
     }
 }
 
@@ -345,7 +365,7 @@ fn set_up(
     let dds = |error: ros2_client::CreateError| LinkError::Dds(format!("{error:?}"));
     let action = node
         .create_action_client(
-            ServiceMapping::Enhanced,
+            config.rmw.service_mapping(),
             &ros::name(&config.namespace, &config.action_name())?,
             &ros::follow_joint_trajectory_type(),
             ros::action_client_qos(),
@@ -355,18 +375,19 @@ fn set_up(
         .create_topic(&ros::name(&config.namespace, JOINT_STATES_TOPIC)?, ros::joint_state_type(), &ros::topic_qos())
         .map_err(dds)?;
     let subscription = node.create_subscription(&joint_topic, None).map_err(dds)?;
-    let mut preview = |topic: &str| -> Result<Publisher<messages::Path>, LinkError> {
-        let topic = node
-            .create_topic(&ros::name(&config.namespace, topic)?, ros::path_type(), &ros::preview_qos())
-            .map_err(dds)?;
-        node.create_publisher(&topic, None).map_err(dds)
+    let preview = |topic: &str, kind: ros2_client::MessageTypeName| -> Result<rustdds::Topic, LinkError> {
+        node.create_topic(&ros::name(&config.namespace, topic)?, kind, &ros::preview_qos()).map_err(dds)
     };
-    let original_path = preview(ORIGINAL_PATH_TOPIC)?;
-    let reshaped_path = preview(RESHAPED_PATH_TOPIC)?;
+    let original_topic = preview(ORIGINAL_PATH_TOPIC, ros::path_type())?;
+    let reshaped_topic = preview(RESHAPED_PATH_TOPIC, ros::path_type())?;
+    let planned_topic = preview(DISPLAY_TRAJECTORY_TOPIC, ros::display_trajectory_type())?;
+    let original_path = node.create_publisher(&original_topic, None).map_err(dds)?;
+    let reshaped_path = node.create_publisher(&reshaped_topic, None).map_err(dds)?;
+    let planned_path = node.create_publisher(&planned_topic, None).map_err(dds)?;
     let spinner = node.spinner().map_err(dds)?;
     let monitor =
         Monitor::new(Discovery::new(participant, &config), timeouts, config.joint_names(), phase, joint_state);
-    let endpoints = Endpoints { node, action, original_path, reshaped_path, config, monitor };
+    let endpoints = Endpoints { node, action, original_path, reshaped_path, planned_path, config, monitor };
     Ok((Rc::new(endpoints), subscription, spinner))
 }
 
@@ -397,17 +418,28 @@ async fn run(
                     let _ = events.send(ExecutionEvent::Finished(result));
                 });
             }
-            Request::Preview { original, reshaped } => {
-                let orientation = PandaKinematics::gripper_down();
-                for (publisher, path) in [(&endpoints.original_path, original), (&endpoints.reshaped_path, reshaped)] {
-                    if let Err(error) = publisher.publish(ros::path_message(&path, &orientation)) {
-                        tracing::warn!("path preview not published: {error:?}");
-                    }
-                }
-            }
+            Request::Preview(preview) => publish(&endpoints, preview),
         }
     }
     endpoints.node.stop_spinner();
+}
+
+/// Publishes both paths, then the plan (when there is one).
+fn publish(endpoints: &Endpoints, preview: Preview) {
+    let orientation = PandaKinematics::gripper_down();
+    for (publisher, path) in
+        [(&endpoints.original_path, preview.original), (&endpoints.reshaped_path, preview.reshaped)]
+    {
+        if let Err(error) = publisher.publish(ros::path_message(&path, &orientation)) {
+            tracing::warn!("path preview not published: {error:?}");
+        }
+    }
+    let config = &endpoints.config;
+    let model = config.joint_prefix.trim_end_matches('_');
+    let display = preview.plan.and_then(|plan| ros::display_trajectory_message(&plan, &config.joint_names(), model));
+    if let Some(Err(error)) = display.map(|message| endpoints.planned_path.publish(message)) {
+        tracing::warn!("planned trajectory preview not published: {error:?}");
+    }
 }
 
 /// Books every joint state, goal status and feedback message against its writer's participant.

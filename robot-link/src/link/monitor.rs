@@ -14,11 +14,11 @@ use ros2_client::action_msgs::GoalStatus;
 use tokio::sync::{mpsc, watch};
 
 use super::discovery::Discovery;
-use super::phase::{ControllerId, LinkPhase, Machine, NotReady, check_robot};
+use super::phase::{check_robot, ControllerId, LinkPhase, Machine, NotReady};
 use super::{ExecutionEvent, JointStateSample, LinkTimeouts, Progress};
 use crate::error::LinkError;
 use crate::kinematics::JointVector;
-use crate::messages::FollowJointTrajectoryFeedback;
+use crate::messages::FollowJointTrajectoryFeedbackPrefix;
 use crate::ros;
 
 /// Where the feedback of the goal in flight goes.
@@ -129,7 +129,12 @@ impl Monitor {
     }
 
     /// Feedback from `writer`'s participant, passed on when it is about the goal in flight.
-    pub(super) fn heard_feedback(&self, writer: ControllerId, goal: GoalId, feedback: FollowJointTrajectoryFeedback) {
+    pub(super) fn heard_feedback(
+        &self,
+        writer: ControllerId,
+        goal: GoalId,
+        feedback: FollowJointTrajectoryFeedbackPrefix,
+    ) {
         self.heard.borrow_mut().insert(writer, Instant::now());
         let sink = self.feedback.borrow();
         let Some(sink) = sink.as_ref().filter(|sink| sink.goal == goal) else { return };
