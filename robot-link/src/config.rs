@@ -198,11 +198,7 @@ impl RosConfig {
 
     /// The namespace with a trailing slash, the prefix of every name in it (`/`, `/cell1/`).
     pub fn namespace_prefix(&self) -> String {
-        if self.namespace.ends_with('/') {
-            self.namespace.clone()
-        } else {
-            format!("{}/", self.namespace)
-        }
+        if self.namespace.ends_with('/') { self.namespace.clone() } else { format!("{}/", self.namespace) }
     }
 
     /// The action's absolute name, e.g. `/panda_arm_controller/follow_joint_trajectory`.

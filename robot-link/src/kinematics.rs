@@ -270,13 +270,11 @@ pub fn clamp_to_limits(joints: &JointVector) -> JointVector {
 
 /// The joint (0-based) with the largest absolute difference, and that difference.
 pub fn largest_difference(a: &JointVector, b: &JointVector) -> (usize, f64) {
-    a.iter().zip(b.iter()).map(|(x, y)| (x - y).abs()).enumerate().fold((0, 0.0), |best, (i, d)| {
-        if d > best.1 {
-            (i, d)
-        } else {
-            best
-        }
-    })
+    a.iter()
+        .zip(b.iter())
+        .map(|(x, y)| (x - y).abs())
+        .enumerate()
+        .fold((0, 0.0), |best, (i, d)| if d > best.1 { (i, d) } else { best })
 }
 
 #[cfg(test)]

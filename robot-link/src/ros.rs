@@ -5,15 +5,15 @@ use std::future::Future;
 use std::time::Duration;
 
 use ros2_client::{
+    ActionTypeName, Context, MessageTypeName, Name, Node, NodeName, NodeOptions, QosProfile,
     action::{ActionClientQosPolicies, ActionServerQosPolicies},
     qos::{Durability, History},
-    ActionTypeName, Context, MessageTypeName, Name, Node, NodeName, NodeOptions, QosProfile,
 };
 use rustdds::DomainParticipant;
 
-use crate::config::{RosConfig, BASE_FRAME};
+use crate::config::{BASE_FRAME, RosConfig};
 use crate::error::LinkError;
-use crate::kinematics::{JointVector, JOINT_COUNT};
+use crate::kinematics::{JOINT_COUNT, JointVector};
 use crate::messages;
 use crate::timing::{JointTrajectory, TrajectoryPoint};
 

@@ -15,14 +15,14 @@ use std::time::{Duration, Instant, SystemTime};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use nalgebra::{Isometry3, Translation3};
-use ros2_client::action::{AsyncActionServer, ExecutingGoalHandle, GoalEndStatus, NewGoalHandle};
 use ros2_client::Publisher;
+use ros2_client::action::{AsyncActionServer, ExecutingGoalHandle, GoalEndStatus, NewGoalHandle};
 use tokio::sync::{broadcast, mpsc, oneshot, watch};
 
-use crate::config::{RosConfig, JOINT_STATES_TOPIC};
+use crate::config::{JOINT_STATES_TOPIC, RosConfig};
 use crate::error::LinkError;
 use crate::kinematics::{
-    JointVector, PandaKinematics, JOINT_COUNT, JOINT_POSITION_MAX, JOINT_POSITION_MIN, JOINT_VELOCITY_MAX, READY_POSE,
+    JOINT_COUNT, JOINT_POSITION_MAX, JOINT_POSITION_MIN, JOINT_VELOCITY_MAX, JointVector, PandaKinematics, READY_POSE,
 };
 use crate::messages::{
     self, FollowJointTrajectoryFeedback, FollowJointTrajectoryGoal, FollowJointTrajectoryResult, TrajectoryErrorCode,

@@ -7,7 +7,7 @@
 //! margin), then sampled at a fixed period into [`JointTrajectory`] points.
 
 use crate::kinematics::{
-    JointVector, PandaKinematics, CARTESIAN_SPEED_MAX, JOINT_ACCELERATION_MAX, JOINT_COUNT, JOINT_VELOCITY_MAX,
+    CARTESIAN_SPEED_MAX, JOINT_ACCELERATION_MAX, JOINT_COUNT, JOINT_VELOCITY_MAX, JointVector, PandaKinematics,
 };
 
 /// One timed state of a joint trajectory.
@@ -146,11 +146,7 @@ impl TimeParameterisation {
             .fold(
                 (f64::INFINITY, RAMP_FRACTIONS[0]),
                 |best, candidate| {
-                    if candidate.0 < best.0 {
-                        candidate
-                    } else {
-                        best
-                    }
+                    if candidate.0 < best.0 { candidate } else { best }
                 },
             );
         let duration = duration / self.speed_scale;

@@ -8,7 +8,7 @@ use std::time::Duration;
 
 use robot_link::kinematics::READY_POSE;
 use robot_link::{
-    isolation, LinkTimeouts, PandaKinematics, Preview, RobotLink, RosConfig, RosLink, SimPanda, SimPandaConfig,
+    LinkTimeouts, PandaKinematics, Preview, RobotLink, RosConfig, RosLink, SimPanda, SimPandaConfig, isolation,
 };
 
 const ORIGINAL: [[f64; 3]; 3] = [[0.40, -0.20, 0.30], [0.45, 0.0, 0.30], [0.40, 0.20, 0.30]];

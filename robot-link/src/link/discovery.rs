@@ -9,7 +9,7 @@ use std::time::Duration;
 use rustdds::{DomainParticipant, RTPSEntity};
 
 use super::phase::ControllerId;
-use crate::config::{RosConfig, JOINT_STATES_TOPIC};
+use crate::config::{JOINT_STATES_TOPIC, RosConfig};
 use crate::error::LinkError;
 
 /// The services a goal needs; an action server has a request reader and a reply writer for each.

@@ -16,7 +16,7 @@ use ros2_client::service::CallServiceError;
 use tokio::sync::{mpsc, watch};
 
 use super::monitor::ended;
-use super::phase::{at_rest, ControllerId, Ending, LinkPhase};
+use super::phase::{ControllerId, Ending, LinkPhase, at_rest};
 use super::{Endpoints, ExecutionEvent, JointStateSample, Outcome};
 use crate::error::LinkError;
 use crate::messages::{FollowJointTrajectoryResult, TrajectoryErrorCode};

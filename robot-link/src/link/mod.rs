@@ -18,14 +18,14 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use futures::StreamExt;
-use ros2_client::{action::ActionClient, Node, Publisher, Subscription};
+use ros2_client::{Node, Publisher, Subscription, action::ActionClient};
 use rustdds::GUID;
 use tokio::sync::{mpsc, watch};
 
 pub use phase::{ControllerId, LinkPhase, NotReady, REST_VELOCITY, START_TOLERANCE};
 
 use crate::config::{
-    RosConfig, DISPLAY_TRAJECTORY_TOPIC, JOINT_STATES_TOPIC, ORIGINAL_PATH_TOPIC, RESHAPED_PATH_TOPIC,
+    DISPLAY_TRAJECTORY_TOPIC, JOINT_STATES_TOPIC, ORIGINAL_PATH_TOPIC, RESHAPED_PATH_TOPIC, RosConfig,
 };
 use crate::error::LinkError;
 use crate::kinematics::{JointVector, PandaKinematics};

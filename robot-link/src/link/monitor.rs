@@ -14,7 +14,7 @@ use ros2_client::action_msgs::GoalStatus;
 use tokio::sync::{mpsc, watch};
 
 use super::discovery::Discovery;
-use super::phase::{check_robot, ControllerId, LinkPhase, Machine, NotReady};
+use super::phase::{ControllerId, LinkPhase, Machine, NotReady, check_robot};
 use super::{ExecutionEvent, JointStateSample, LinkTimeouts, Progress};
 use crate::error::LinkError;
 use crate::kinematics::JointVector;
