@@ -20,16 +20,43 @@ fn export(format: &str) -> (String, String) {
 #[test]
 fn csv_export_gives_the_papers_statistics_per_interface_and_participant() {
     let (csv, _) = export("csv");
+    let means: Vec<String> = csv.lines().map(|line| line.split(',').take(8).collect::<Vec<_>>().join(",")).collect();
     assert_eq!(
-        csv,
+        means.join("\n"),
         "scope,participant,interface,trials,successes,average_iterations,success_rate_percent,average_time_s\n\
          interface,,nl,3,3,1.3333333333333333,100,81.13333333333334\n\
          interface,,draw,1,0,2,0,120\n\
          participant,P01,nl,2,2,1.5,100,81.2\n\
          participant,P01,draw,1,0,2,0,120\n\
          participant,P02,nl,1,1,1,100,81\n\
-         unmarked,P02,nl,1,,,,\n"
+         unmarked,P02,nl,1,,,,"
     );
+}
+
+#[test]
+fn csv_export_spreads_each_interface_across_participants() {
+    let (csv, _) = export("csv");
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let nl: Vec<&str> = csv.lines().nth(1).unwrap().split(',').collect();
+    let column = |name: &str| nl[header.iter().position(|field| *field == name).unwrap()].parse::<f64>().unwrap();
+    // P01 averaged 1.5 iterations on NL, P02 1: SD 0.354, median 1.25.
+    assert!((column("iterations_sd") - 0.5 / 2f64.sqrt()).abs() < 1e-12);
+    assert_eq!(column("iterations_median"), 1.25);
+    assert!((column("iterations_ci95_high") - (1.25 + 12.706 * 0.25)).abs() < 1e-9);
+}
+
+#[test]
+fn per_trial_csv_has_one_row_per_marked_trial() {
+    let output = run_ok(
+        sayshape()
+            .args(["study", "export", "--format", "csv", "--per-trial", "--sessions"])
+            .arg(fixture("sessions/bartender")),
+    );
+    let csv = String::from_utf8(output.stdout).unwrap();
+    let rows: Vec<&str> = csv.lines().collect();
+    assert_eq!(rows[0], "participant,interface,trial,iterations,time_s,success");
+    assert_eq!(rows.len(), 5, "four marked trials: {csv}");
+    assert!(rows.contains(&"P01,draw,1,2,120,0"), "{csv}");
 }
 
 #[test]

@@ -1,6 +1,7 @@
 //! `sayshape bench console|speech`, as JSON on standard output: the console's speed targets — the
 //! time to render one frame (goal ≤ 5 ms) and the CPU the idle event loop uses (goal < 2 %) — and
-//! speech latency per clip against bare whisper with the full 30 s window (goal ≤ 0.4 s for 3 s).
+//! speech latency per clip against bare whisper with the full 30 s window (goal ≤ 0.4 s for 3 s);
+//! and the study export and figures of 1,000 synthetic session logs (goal ≤ 2 s).
 
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -40,6 +41,33 @@ pub enum BenchCommand {
     /// Transcription latency and real-time factor per clip of a recordings set, against bare
     /// whisper-rs with the full 30 s window on the same clips in the same run.
     Speech(SpeechBenchArgs),
+    /// Export (CSV, per-trial CSV, JSON, Markdown) and figures of synthetic session logs, against
+    /// only reading the same files in the same run.
+    Study(StudyBenchArgs),
+}
+
+/// Arguments of `sayshape bench study`.
+#[derive(Debug, Args)]
+pub struct StudyBenchArgs {
+    /// Synthetic session logs to generate (four per participant, three trials each).
+    #[arg(long, default_value_t = 1_000)]
+    pub logs: usize,
+    /// Runs; the median counts.
+    #[arg(long, default_value_t = 3)]
+    pub repeats: usize,
+}
+
+/// The JSON report of `sayshape bench study`, seconds (median of the runs).
+#[derive(Debug, Serialize)]
+struct StudyBench {
+    logs: usize,
+    log_bytes: u64,
+    baseline_read_files_s: f64,
+    load_s: f64,
+    export_s: f64,
+    plot_s: f64,
+    total_s: f64,
+    goal_total_s: f64,
 }
 
 /// Arguments of `sayshape bench speech`.
@@ -93,7 +121,53 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     match args.command {
         BenchCommand::Console(args) => console(args),
         BenchCommand::Speech(args) => speech_latency(args),
+        BenchCommand::Study(args) => study(args),
     }
+}
+
+fn study(args: StudyBenchArgs) -> anyhow::Result<()> {
+    anyhow::ensure!(args.logs > 0 && args.repeats > 0, "--logs and --repeats must be at least 1");
+    let dir = tempfile::tempdir().context("creating a temporary directory")?;
+    let log_bytes = crate::study::synthetic::write_logs(dir.path(), args.logs, 3, 1).context("writing the logs")?;
+    let figures = dir.path().join("figures");
+    let mut runs: Vec<[f64; 4]> = Vec::new();
+    for _ in 0..args.repeats {
+        let started = Instant::now();
+        for entry in std::fs::read_dir(dir.path())? {
+            let path = entry?.path();
+            if path.is_file() {
+                std::hint::black_box(std::fs::read(&path)?);
+            }
+        }
+        let read = started.elapsed().as_secs_f64();
+        let started = Instant::now();
+        let loaded = crate::study::load_sessions(dir.path(), crate::study::InvalidLogs::Fail)?;
+        let load = started.elapsed().as_secs_f64();
+        let started = Instant::now();
+        let table = crate::study::StudyTable::from_sessions(&loaded.sessions);
+        std::hint::black_box([table.to_csv(), table.to_trials_csv(), table.to_json(), table.to_markdown()]);
+        let export = started.elapsed().as_secs_f64();
+        let started = Instant::now();
+        crate::study::plot::write_figures(&table, &figures)?;
+        runs.push([read, load, export, started.elapsed().as_secs_f64()]);
+    }
+    let median = |column: usize| {
+        let mut values: Vec<f64> = runs.iter().map(|run| run[column]).collect();
+        values.sort_by(f64::total_cmp);
+        values[values.len() / 2]
+    };
+    let report = StudyBench {
+        logs: args.logs,
+        log_bytes,
+        baseline_read_files_s: median(0),
+        load_s: median(1),
+        export_s: median(2),
+        plot_s: median(3),
+        total_s: median(1) + median(2) + median(3),
+        goal_total_s: 2.0,
+    };
+    println!("{}", serde_json::to_string_pretty(&report)?);
+    Ok(())
 }
 
 fn speech_latency(args: SpeechBenchArgs) -> anyhow::Result<()> {

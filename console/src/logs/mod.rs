@@ -81,9 +81,10 @@ impl Journal {
     }
 
     /// Writes `event`, opening the trial after a mark first (so a session that ends right after
-    /// its last mark has no empty trial).
+    /// its last mark has no empty trial); ratings belong to the trial just marked and open none.
     fn write(&mut self, event: Event) -> anyhow::Result<()> {
-        if let Some(trial) = self.next_trial.take() {
+        let opens_trial = !matches!(event, Event::Ratings { .. });
+        if let Some(trial) = self.next_trial.take_if(|_| opens_trial) {
             let record = self.log.start_trial(trial).context("writing the session log")?;
             self.record_in_rerun(&record)?;
         }

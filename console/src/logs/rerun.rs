@@ -222,6 +222,11 @@ impl Recorder {
                 };
                 self.text(STUDY_ENTITY, TextLogLevel::INFO, format!("trial {} marked {mark}", record.trial))
             }
+            Event::Ratings { answers, scale_max, .. } => {
+                let answers: Vec<String> =
+                    answers.iter().map(|answer| format!("{} {}/{scale_max}", answer.item, answer.value)).collect();
+                self.text(STUDY_ENTITY, TextLogLevel::INFO, format!("rated: {}", answers.join(", ")))
+            }
             Event::SessionEnd => self.text(STUDY_ENTITY, TextLogLevel::INFO, "session ended".to_owned()),
         }
     }

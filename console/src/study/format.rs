@@ -1,34 +1,92 @@
-//! The study table as CSV (for pandas or R), JSON and Markdown.
+//! The study table as CSV (for pandas or R) and JSON.
 
 use std::fmt::Write;
 
-use super::{Stats, StudyTable};
+use super::{Stats, StudyTable, TrialSummary};
+use crate::logs::session::TrialMark;
 
 /// The definitions of the statistics, as printed under the Markdown tables.
 pub const DEFINITIONS: &str = "A trial is the records of one session log with the same trial number, from its first \
 record to its last `trial_marked` record, which decides its result; unmarked trials are not counted. \
 Iterations: proposals up to and including the last confirmed one (all proposals when none was confirmed). \
 Time: from the trial's start to its mark, in seconds. Per group: average iterations and average time are \
-means over its marked trials; success rate % is 100 × successes / trials.";
+means over its marked trials; success rate % is 100 × successes / trials. Spread (SD: sample standard deviation; \
+median; 95 % CI: mean ± t(0.975, n − 1) × SD / √n) is across participants in the per-interface tables (each \
+participant's mean counts once, so n is the number of participants) and across trials in the per-participant \
+tables. Ratings: each participant's mean answer per item on each interface, spread across participants; the 0–100 \
+form maps the scale's lowest answer to 0 and its highest to 100.";
 
 const CSV_HEADER: &str =
     "scope,participant,interface,trials,successes,average_iterations,success_rate_percent,average_time_s";
+/// The spread columns, after the means, for each of iterations, time and success.
+const SPREAD_COLUMNS: [&str; 4] = ["sd", "median", "ci95_low", "ci95_high"];
+/// The statistics whose spread the CSV gives, in column order.
+const SPREAD_OF: [&str; 3] = ["iterations", "time_s", "success_percent"];
+/// The per-trial CSV's columns before the ratings.
+const TRIAL_HEADER: &str = "participant,interface,trial,iterations,time_s,success";
 
 impl StudyTable {
     /// One CSV table: a row per interface (`scope` = `interface`, empty `participant`), then a row
     /// per participant and interface (`scope` = `participant`), then a row per participant and
     /// interface with unmarked trials (`scope` = `unmarked`: `trials` counts them, the statistics
     /// are empty). Numbers at full precision.
+    ///
+    /// After the means come the spread columns (`iterations_sd`, `iterations_median`,
+    /// `iterations_ci95_low`, `iterations_ci95_high`, then the same for `time_s` and
+    /// `success_percent`), then per questionnaire item `<item>_mean`, `<item>_sd`, `<item>_ci95_low`,
+    /// `<item>_ci95_high` and `<item>_100` (the mean in the 0–100 form), filled on interface rows.
     pub fn to_csv(&self) -> String {
-        let mut csv = format!("{CSV_HEADER}\n");
+        let mut csv = String::from(CSV_HEADER);
+        for statistic in SPREAD_OF {
+            for column in SPREAD_COLUMNS {
+                let _ = write!(csv, ",{statistic}_{column}");
+            }
+        }
+        for item in &self.rating_items {
+            let _ = write!(csv, ",{item}_mean,{item}_sd,{item}_ci95_low,{item}_ci95_high,{item}_100");
+        }
+        csv.push('\n');
+        let empty_ratings = ",".repeat(5 * self.rating_items.len());
         for row in &self.interfaces {
             csv_row(&mut csv, "interface", "", row.interface.id(), &row.stats);
+            for item in &self.rating_items {
+                match self.ratings.iter().find(|rating| rating.interface == row.interface && rating.item == *item) {
+                    Some(r) => {
+                        let (score, percent) = (&r.score, &r.score_100.mean);
+                        let _ = write!(
+                            csv,
+                            ",{},{},{},{},{percent}",
+                            score.mean, score.sd, score.ci95_low, score.ci95_high
+                        );
+                    }
+                    None => csv.push_str(",,,,,"),
+                }
+            }
+            csv.push('\n');
         }
         for row in &self.participants {
             csv_row(&mut csv, "participant", &row.participant, row.interface.id(), &row.stats);
+            let _ = writeln!(csv, "{empty_ratings}");
         }
         for row in &self.unmarked {
-            let _ = writeln!(csv, "unmarked,{},{},{},,,,", csv_field(&row.participant), row.interface.id(), row.trials);
+            let empty_spread = ",".repeat(SPREAD_OF.len() * SPREAD_COLUMNS.len());
+            let (participant, interface) = (csv_field(&row.participant), row.interface.id());
+            let _ = writeln!(csv, "unmarked,{participant},{interface},{},,,,{empty_spread}{empty_ratings}", row.trials);
+        }
+        csv
+    }
+
+    /// One CSV row per marked trial, in log order, for pandas or R: participant, interface,
+    /// trial, iterations, time (s), success (1 or 0), then one column per questionnaire item with
+    /// the trial's own answer, else its block's (empty when the block was not rated).
+    pub fn to_trials_csv(&self) -> String {
+        let mut csv = String::from(TRIAL_HEADER);
+        for item in &self.rating_items {
+            let _ = write!(csv, ",{item}");
+        }
+        csv.push('\n');
+        for trial in &self.trials {
+            trial_row(&mut csv, trial, &self.rating_items);
         }
         csv
     }
@@ -40,74 +98,31 @@ impl StudyTable {
         json.push('\n');
         json
     }
+}
 
-    /// A report: the per-interface table as in the paper, the per-participant table, and a
-    /// footnote with the definitions.
-    pub fn to_markdown(&self) -> String {
-        let mut md = String::from("# Study results\n\n");
-        let trials = self.marked_trials();
-        let _ = write!(
-            md,
-            "{} session log{}, {trials} marked trial{}",
-            self.sessions,
-            plural(self.sessions),
-            plural(trials)
-        );
-        if self.unmarked_trials > 0 {
-            let _ =
-                write!(md, " ({} unmarked trial{} not counted)", self.unmarked_trials, plural(self.unmarked_trials));
+fn trial_row(csv: &mut String, trial: &TrialSummary, items: &[String]) {
+    let success = u8::from(trial.mark == TrialMark::Success);
+    let _ = write!(
+        csv,
+        "{},{},{},{},{},{success}",
+        csv_field(&trial.participant),
+        trial.interface.id(),
+        trial.trial,
+        trial.iterations,
+        trial.time_s
+    );
+    for item in items {
+        csv.push(',');
+        if let Some(value) = trial.ratings.as_ref().and_then(|set| set.value(item)) {
+            let _ = write!(csv, "{value}");
         }
-        md.push_str(".[^definitions]\n\n## Per interface\n\n");
-        md.push_str(
-            "| Interface | Trials | Avg. iterations | Success rate % | Avg. time (s) |\n|---|---:|---:|---:|---:|\n",
-        );
-        for row in &self.interfaces {
-            let _ = writeln!(md, "| {} | {} |", row.interface.display_name(), markdown_stats(&row.stats));
-        }
-        md.push_str("\n## Per participant\n\n");
-        md.push_str(
-            "| Participant | Interface | Trials | Avg. iterations | Success rate % | Avg. time (s) |\n|---|---|---:|---:|---:|---:|\n",
-        );
-        for row in &self.participants {
-            let _ = writeln!(
-                md,
-                "| {} | {} | {} |",
-                row.participant.replace('|', "\\|"),
-                row.interface.display_name(),
-                markdown_stats(&row.stats)
-            );
-        }
-        if !self.unmarked.is_empty() {
-            md.push_str("\n## Unmarked trials (not counted)\n\n| Participant | Interface | Trials |\n|---|---|---|\n");
-            for row in &self.unmarked {
-                let numbers: Vec<String> = row.trial_numbers.iter().map(u32::to_string).collect();
-                let _ = writeln!(
-                    md,
-                    "| {} | {} | {} |",
-                    row.participant.replace('|', "\\|"),
-                    row.interface.display_name(),
-                    numbers.join(", ")
-                );
-            }
-        }
-        let _ = writeln!(md, "\n[^definitions]: {DEFINITIONS}");
-        md
     }
+    csv.push('\n');
 }
 
-fn plural(count: usize) -> &'static str {
-    if count == 1 { "" } else { "s" }
-}
-
-fn markdown_stats(stats: &Stats) -> String {
-    format!(
-        "{} | {:.2} | {:.2} | {:.1}",
-        stats.trials, stats.average_iterations, stats.success_rate_percent, stats.average_time_s
-    )
-}
-
+/// The means of `stats` and their spread, without the line's end.
 fn csv_row(csv: &mut String, scope: &str, participant: &str, interface: &str, stats: &Stats) {
-    let _ = writeln!(
+    let _ = write!(
         csv,
         "{scope},{},{interface},{},{},{},{},{}",
         csv_field(participant),
@@ -117,6 +132,9 @@ fn csv_row(csv: &mut String, scope: &str, participant: &str, interface: &str, st
         stats.success_rate_percent,
         stats.average_time_s
     );
+    for spread in [&stats.iterations, &stats.time_s, &stats.success_percent] {
+        let _ = write!(csv, ",{},{},{},{}", spread.sd, spread.median, spread.ci95_low, spread.ci95_high);
+    }
 }
 
 /// A CSV field, quoted (RFC 4180) when it holds a comma, a quote or a line break.
@@ -134,17 +152,32 @@ mod tests {
     use super::*;
 
     #[test]
-    fn csv_has_one_row_per_interface_then_per_participant_then_per_unmarked_group() {
+    fn csv_has_one_row_per_interface_then_per_participant_then_per_unmarked_group_with_the_spread() {
         let csv = StudyTable::from_sessions(&three_sessions()).to_csv();
         assert_eq!(
             csv,
-            "scope,participant,interface,trials,successes,average_iterations,success_rate_percent,average_time_s\n\
-             interface,,nl,3,2,2,66.66666666666667,70\n\
-             interface,,draw,1,1,1,100,50\n\
-             participant,P01,nl,2,2,1.5,100,45\n\
-             participant,P01,draw,1,1,1,100,50\n\
-             participant,P02,nl,1,0,3,0,120\n\
-             unmarked,P02,nl,1,,,,\n"
+            "scope,participant,interface,trials,successes,average_iterations,success_rate_percent,average_time_s,\
+             iterations_sd,iterations_median,iterations_ci95_low,iterations_ci95_high,\
+             time_s_sd,time_s_median,time_s_ci95_low,time_s_ci95_high,\
+             success_percent_sd,success_percent_median,success_percent_ci95_low,success_percent_ci95_high\n\
+             interface,,nl,3,2,2,66.66666666666667,70,1.0606601717798212,2.25,-7.279499999999999,11.779499999999999,\
+             53.033008588991066,82.5,-393.975,558.975,70.71067811865476,50,-585.3,685.3\n\
+             interface,,draw,1,1,1,100,50,0,1,1,1,0,50,50,50,0,100,100,100\n\
+             participant,P01,nl,2,2,1.5,100,45,0.7071067811865476,1.5,-4.853,7.853,\
+             21.213203435596427,45,-145.58999999999997,235.58999999999997,0,100,100,100\n\
+             participant,P01,draw,1,1,1,100,50,0,1,1,1,0,50,50,50,0,100,100,100\n\
+             participant,P02,nl,1,0,3,0,120,0,3,3,3,0,120,120,120,0,0,0,0\n\
+             unmarked,P02,nl,1,,,,,,,,,,,,,,,,\n"
+        );
+    }
+
+    #[test]
+    fn the_per_trial_csv_has_one_row_per_trial_with_its_ratings() {
+        let csv = StudyTable::from_sessions(&super::super::tests::rated_sessions()).to_trials_csv();
+        assert_eq!(
+            csv,
+            "participant,interface,trial,iterations,time_s,success,satisfied,easy\n\
+             P01,nl,1,1,2,1,5,4\nP01,nl,2,1,1,1,5,4\nP02,nl,1,1,2,1,3,2\nP02,nl,2,1,1,1,4,4\n"
         );
     }
 

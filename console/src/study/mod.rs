@@ -21,13 +21,25 @@
 //! crash mid-write) is never an error and is reported in [`SessionFile::truncated_tail`].
 
 mod format;
+mod markdown;
+pub mod plan;
+pub mod plot;
+pub mod questionnaire;
+mod ratings;
+pub mod spread;
+pub mod synthetic;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use crate::logs::session::{BadLines, Event, Interface, SessionFile, SessionLogError, TrialMark, read_session_with};
+pub use ratings::{MissingBlock, RatingRow, RatingSet};
+use spread::Spread;
+
+use crate::logs::session::{
+    BadLines, Event, Interface, RatingScope, SessionFile, SessionLogError, TrialMark, read_session_with,
+};
 
 /// What went wrong loading a study.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -139,6 +151,8 @@ pub struct TrialSummary {
     pub iterations: u32,
     /// From the trial's start to its mark, seconds.
     pub time_s: f64,
+    /// The answers to the questionnaire asked after this trial, if one was.
+    pub ratings: Option<RatingSet>,
 }
 
 /// The trials of one session: the marked ones, summarised, and how many were left unmarked.
@@ -148,6 +162,8 @@ pub struct SessionTrials {
     pub marked: Vec<TrialSummary>,
     /// The numbers of the trials without a mark.
     pub unmarked: Vec<u32>,
+    /// The answers to the questionnaire asked after the block (the last one, if asked twice).
+    pub block_ratings: Option<RatingSet>,
 }
 
 #[derive(Default)]
@@ -156,12 +172,22 @@ struct TrialState {
     proposals: u32,
     accepted: u32,
     mark: Option<(TrialMark, u64, u32)>,
+    ratings: Option<RatingSet>,
 }
 
 /// Summarises the trials of one session log (definitions in the module docs).
 pub fn session_trials(session: &SessionFile) -> SessionTrials {
     let mut trials: BTreeMap<u32, TrialState> = BTreeMap::new();
+    let mut block_ratings = None;
     for record in &session.records {
+        if let Event::Ratings { scope, scale_min, scale_max, answers } = &record.event {
+            let set = RatingSet { scale: [*scale_min, *scale_max], answers: answers.clone() };
+            match scope {
+                RatingScope::Block => block_ratings = Some(set),
+                RatingScope::Trial => trials.entry(record.trial).or_default().ratings = Some(set),
+            }
+            continue;
+        }
         let state =
             trials.entry(record.trial).or_insert_with(|| TrialState { start_ms: record.t_ms, ..TrialState::default() });
         match &record.event {
@@ -174,7 +200,7 @@ pub fn session_trials(session: &SessionFile) -> SessionTrials {
             _ => {}
         }
     }
-    let mut summary = SessionTrials { marked: Vec::new(), unmarked: Vec::new() };
+    let mut summary = SessionTrials { marked: Vec::new(), unmarked: Vec::new(), block_ratings };
     for (trial, state) in trials {
         match state.mark {
             Some((mark, marked_ms, iterations)) => summary.marked.push(TrialSummary {
@@ -185,6 +211,7 @@ pub fn session_trials(session: &SessionFile) -> SessionTrials {
                 mark,
                 iterations,
                 time_s: marked_ms.saturating_sub(state.start_ms) as f64 / 1000.0,
+                ratings: state.ratings,
             }),
             None => summary.unmarked.push(trial),
         }
@@ -205,24 +232,47 @@ pub struct Stats {
     pub success_rate_percent: f64,
     /// Mean time per trial, seconds.
     pub average_time_s: f64,
+    /// The spread of iterations: across participants (each one's mean) in a per-interface row,
+    /// across trials in a per-participant row.
+    pub iterations: Spread,
+    /// The spread of the time, seconds, across participants or trials as for `iterations`.
+    pub time_s: Spread,
+    /// The spread of the success rate %, across participants (each one's rate) or trials (0 or
+    /// 100 each) as for `iterations`.
+    pub success_percent: Spread,
 }
 
 impl Stats {
-    /// The statistics of `trials`; `None` when there are none.
+    /// The statistics of `trials`, spread across the trials; `None` when there are none.
     pub fn of<'a>(trials: impl IntoIterator<Item = &'a TrialSummary>) -> Option<Stats> {
-        let (mut count, mut successes, mut iterations, mut time_s) = (0usize, 0usize, 0u64, 0.0);
-        for trial in trials {
-            count += 1;
-            successes += usize::from(trial.mark == TrialMark::Success);
-            iterations += u64::from(trial.iterations);
-            time_s += trial.time_s;
-        }
-        (count > 0).then(|| Stats {
+        let trials: Vec<&TrialSummary> = trials.into_iter().collect();
+        let values = |value: fn(&TrialSummary) -> f64| Spread::of(&trials.iter().map(|t| value(t)).collect::<Vec<_>>());
+        let iterations = values(|trial| f64::from(trial.iterations))?;
+        let time_s = values(|trial| trial.time_s)?;
+        let success_percent = values(|trial| if trial.mark == TrialMark::Success { 100.0 } else { 0.0 })?;
+        let count = trials.len();
+        let successes = trials.iter().filter(|trial| trial.mark == TrialMark::Success).count();
+        Some(Stats {
             trials: count,
             successes,
-            average_iterations: iterations as f64 / count as f64,
+            average_iterations: iterations.mean,
             success_rate_percent: 100.0 * successes as f64 / count as f64,
-            average_time_s: time_s / count as f64,
+            average_time_s: time_s.mean,
+            iterations,
+            time_s,
+            success_percent,
+        })
+    }
+
+    /// The statistics of `trials` with the spread taken across `participants` (their rows on
+    /// the same interface): each participant counts once however many trials they did.
+    fn across<'a>(trials: &[&TrialSummary], participants: impl Iterator<Item = &'a Stats> + Clone) -> Option<Stats> {
+        let spread = |value: fn(&Stats) -> f64| Spread::of(&participants.clone().map(value).collect::<Vec<_>>());
+        Some(Stats {
+            iterations: spread(|stats| stats.average_iterations)?,
+            time_s: spread(|stats| stats.average_time_s)?,
+            success_percent: spread(|stats| stats.success_rate_percent)?,
+            ..Stats::of(trials.iter().copied())?
         })
     }
 }
@@ -276,6 +326,16 @@ pub struct StudyTable {
     pub interfaces: Vec<InterfaceRow>,
     /// One row per participant and interface, by participant id.
     pub participants: Vec<ParticipantRow>,
+    /// The questionnaire's answers per interface and item, spread across participants.
+    pub ratings: Vec<RatingRow>,
+    /// The planned blocks without all their marked trials (see [`StudyTable::with_plan`]).
+    pub missing: Vec<MissingBlock>,
+    /// The questionnaire items answered, in the order first seen: the per-trial CSV's columns.
+    #[serde(skip)]
+    pub rating_items: Vec<String>,
+    /// Every marked trial, in log order, with its ratings (the trial's own, else its block's).
+    #[serde(skip)]
+    pub trials: Vec<TrialSummary>,
 }
 
 impl StudyTable {
@@ -283,8 +343,11 @@ impl StudyTable {
     pub fn from_sessions(sessions: &[SessionFile]) -> StudyTable {
         let mut unmarked: BTreeMap<(String, Interface), Vec<u32>> = BTreeMap::new();
         let mut trials = Vec::new();
+        let mut session_ratings = Vec::new();
         for session in sessions {
-            let summary = session_trials(session);
+            let mut summary = session_trials(session);
+            session_ratings.push((session.participant.clone(), session.interface, summary.rating_sets()));
+            summary.attach_block_ratings();
             if !summary.unmarked.is_empty() {
                 let key = (session.participant.clone(), session.interface);
                 unmarked.entry(key).or_default().extend(summary.unmarked);
@@ -306,20 +369,29 @@ impl StudyTable {
             by_interface.entry(trial.interface).or_default().push(trial);
             by_participant.entry((trial.participant.as_str(), trial.interface)).or_default().push(trial);
         }
+        let participants: Vec<ParticipantRow> = by_participant
+            .into_iter()
+            .filter_map(|((participant, interface), group)| {
+                Some(ParticipantRow { participant: participant.to_owned(), interface, stats: Stats::of(group)? })
+            })
+            .collect();
+        let interfaces = by_interface
+            .into_iter()
+            .filter_map(|(interface, group)| {
+                let rows = participants.iter().filter(|row| row.interface == interface).map(|row| &row.stats);
+                Some(InterfaceRow { interface, stats: Stats::across(&group, rows)? })
+            })
+            .collect();
         StudyTable {
             sessions: sessions.len(),
             unmarked_trials: unmarked.iter().map(|row| row.trials).sum(),
             unmarked,
-            interfaces: by_interface
-                .into_iter()
-                .filter_map(|(interface, group)| Some(InterfaceRow { interface, stats: Stats::of(group)? }))
-                .collect(),
-            participants: by_participant
-                .into_iter()
-                .filter_map(|((participant, interface), group)| {
-                    Some(ParticipantRow { participant: participant.to_owned(), interface, stats: Stats::of(group)? })
-                })
-                .collect(),
+            interfaces,
+            ratings: ratings::rating_rows(&session_ratings),
+            participants,
+            missing: Vec::new(),
+            rating_items: ratings::item_ids(&session_ratings),
+            trials,
         }
     }
 
@@ -337,7 +409,7 @@ impl StudyTable {
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
-    use crate::logs::session::Record;
+    use crate::logs::session::{RatingAnswer, Record};
     use crate::pipeline::proposal::total_only;
 
     /// A session log built by hand: `(t_ms, trial, event)` per record after the `session_start`.
@@ -457,8 +529,32 @@ pub(crate) mod tests {
         ]
     }
 
-    fn stats(trials: usize, successes: usize, iterations: f64, rate: f64, time_s: f64) -> Stats {
-        Stats { trials, successes, average_iterations: iterations, success_rate_percent: rate, average_time_s: time_s }
+    /// P01 and P02 on NL: P01 rates the block, P02 each of its two trials.
+    pub(crate) fn rated_sessions() -> Vec<SessionFile> {
+        let rated = |scope, satisfied, easy| Event::Ratings {
+            scope,
+            scale_min: 1,
+            scale_max: 5,
+            answers: vec![
+                RatingAnswer { item: "satisfied".into(), value: satisfied },
+                RatingAnswer { item: "easy".into(), value: easy },
+            ],
+        };
+        let trial = |t0: u64, trial: u32| vec![(t0, trial, proposal(1)), (t0 + 1_000, trial, mark(TrialMark::Success))];
+        let p01 = [trial(1_000, 1), trial(5_000, 2), vec![(9_000, 2, rated(RatingScope::Block, 5, 4))]].concat();
+        let p02 = [
+            trial(1_000, 1),
+            vec![(2_500, 1, rated(RatingScope::Trial, 3, 2))],
+            trial(5_000, 2),
+            vec![(6_500, 2, rated(RatingScope::Trial, 4, 4))],
+        ]
+        .concat();
+        vec![session("a.jsonl", "P01", Interface::Nl, p01), session("b.jsonl", "P02", Interface::Nl, p02)]
+    }
+
+    /// The means of `stats`: trials, successes, iterations, success rate, time.
+    fn means(stats: &Stats) -> (usize, usize, f64, f64, f64) {
+        (stats.trials, stats.successes, stats.average_iterations, stats.success_rate_percent, stats.average_time_s)
     }
 
     #[test]
@@ -481,26 +577,38 @@ pub(crate) mod tests {
         assert!((nl.average_iterations - 2.0).abs() < 1e-12);
         assert!((nl.success_rate_percent - 200.0 / 3.0).abs() < 1e-9);
         assert!((nl.average_time_s - 70.0).abs() < 1e-12);
-        assert_eq!(
-            table.interfaces[1],
-            InterfaceRow { interface: Interface::Draw, stats: stats(1, 1, 1.0, 100.0, 50.0) }
-        );
+        assert_eq!(table.interfaces[1].interface, Interface::Draw);
+        assert_eq!(means(&table.interfaces[1].stats), (1, 1, 1.0, 100.0, 50.0));
         assert_eq!(table.marked_trials(), 4);
     }
 
     #[test]
     fn per_participant_rows_split_each_participant_by_interface() {
         let table = StudyTable::from_sessions(&three_sessions());
-        let rows: Vec<(&str, Interface, &Stats)> =
-            table.participants.iter().map(|row| (row.participant.as_str(), row.interface, &row.stats)).collect();
+        let rows: Vec<(&str, Interface, _)> =
+            table.participants.iter().map(|row| (row.participant.as_str(), row.interface, means(&row.stats))).collect();
         assert_eq!(
             rows,
             [
-                ("P01", Interface::Nl, &stats(2, 2, 1.5, 100.0, 45.0)),
-                ("P01", Interface::Draw, &stats(1, 1, 1.0, 100.0, 50.0)),
-                ("P02", Interface::Nl, &stats(1, 0, 3.0, 0.0, 120.0)),
+                ("P01", Interface::Nl, (2, 2, 1.5, 100.0, 45.0)),
+                ("P01", Interface::Draw, (1, 1, 1.0, 100.0, 50.0)),
+                ("P02", Interface::Nl, (1, 0, 3.0, 0.0, 120.0)),
             ]
         );
+    }
+
+    #[test]
+    fn interface_rows_spread_across_participants_and_participant_rows_across_trials() {
+        let table = StudyTable::from_sessions(&three_sessions());
+        let nl = &table.interfaces[0].stats;
+        // P01 averaged 1.5 iterations in 45 s (100 %), P02 3 in 120 s (0 %).
+        assert_eq!((nl.iterations.n, nl.iterations.mean, nl.iterations.median), (2, 2.25, 2.25));
+        assert!((nl.iterations.sd - 1.5 / 2f64.sqrt()).abs() < 1e-12);
+        let half = 12.706 * nl.time_s.sd / 2f64.sqrt();
+        assert!((nl.time_s.ci95_high - (82.5 + half)).abs() < 1e-9);
+        assert_eq!(nl.success_percent.mean, 50.0);
+        let p01 = &table.participants[0].stats;
+        assert_eq!((p01.iterations.n, p01.iterations.sd, p01.time_s.median), (2, 2f64.sqrt() / 2.0, 45.0));
     }
 
     #[test]
@@ -569,7 +677,7 @@ pub(crate) mod tests {
                 trial_numbers: vec![2]
             }]
         );
-        assert!(table.to_csv().ends_with("unmarked,P02,nl,1,,,,\n"), "{}", table.to_csv());
+        assert!(table.to_csv().ends_with(&format!("unmarked,P02,nl,1,,,,{}\n", ",".repeat(12))), "{}", table.to_csv());
         assert!(table.to_markdown().contains("## Unmarked trials (not counted)"));
         assert!(table.to_markdown().contains("| P02 | NL | 2 |"));
         let json: serde_json::Value = serde_json::from_str(&table.to_json()).unwrap();

@@ -196,6 +196,18 @@ pub enum Event {
         /// The mark.
         result: TrialMark,
     },
+    /// The participant answered the questionnaire: after a block (the session's interface) or
+    /// after the trial the record names. Logs written before questionnaires existed have none.
+    Ratings {
+        /// What was rated: the block or the record's trial.
+        scope: RatingScope,
+        /// The lowest answer of the scale.
+        scale_min: u8,
+        /// The highest answer of the scale.
+        scale_max: u8,
+        /// One answer per questionnaire item, in the questionnaire's order.
+        answers: Vec<RatingAnswer>,
+    },
     /// The last record of a log closed normally.
     SessionEnd,
 }
@@ -218,6 +230,7 @@ impl Event {
             Event::Send { .. } => "send",
             Event::Outcome { .. } => "outcome",
             Event::TrialMarked { .. } => "trial_marked",
+            Event::Ratings { .. } => "ratings",
             Event::SessionEnd => "session_end",
         }
     }
@@ -301,6 +314,25 @@ pub enum ExecutionResult {
         /// Every violation found.
         violations: Vec<String>,
     },
+}
+
+/// What a questionnaire's answers are about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RatingScope {
+    /// The whole block: every trial of the session's interface.
+    Block,
+    /// The one trial the record names.
+    Trial,
+}
+
+/// One questionnaire answer.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct RatingAnswer {
+    /// The item's id ("satisfied").
+    pub item: String,
+    /// The answer, on the questionnaire's scale.
+    pub value: u8,
 }
 
 /// The coordinator's mark on a trial.
@@ -387,6 +419,12 @@ mod tests {
                 executed: vec![],
             },
             Event::TrialMarked { result: TrialMark::Failure },
+            Event::Ratings {
+                scope: RatingScope::Block,
+                scale_min: 1,
+                scale_max: 5,
+                answers: vec![RatingAnswer { item: "satisfied".into(), value: 4 }],
+            },
             Event::SessionEnd,
         ];
         for event in events {

@@ -29,7 +29,10 @@ mod event;
 mod reader;
 mod writer;
 
-pub use event::{CommandInput, Event, ExecutionResult, Interface, NameCorrection, Record, TrialMark, Waypoint};
+pub use event::{
+    CommandInput, Event, ExecutionResult, Interface, NameCorrection, RatingAnswer, RatingScope, Record, TrialMark,
+    Waypoint,
+};
 pub use reader::{BadLines, SessionFile, TruncatedTail, read_session, read_session_with};
 pub use writer::{SessionInfo, SessionLog};
 
