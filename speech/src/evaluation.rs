@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::SpeechError;
-use crate::scene::{edit_distance, words};
+use crate::scene::{COMMAND_WORDS, DIRECTION_WORDS, edit_distance, words};
 use crate::transcriber::{Transcriber, TranscriberOptions};
 
 /// A scene of the recordings set: its name and object labels.
@@ -33,8 +33,14 @@ pub struct Clip {
     pub voice: String,
     /// Speaking rate.
     pub words_per_minute: u32,
-    /// Noise mixed in at 20 dB SNR: "none", "pink" or "white".
+    /// Noise mixed in: "none", "pink", "white", "brown" or "hum" (a fan/motor-like buzz).
     pub noise: String,
+    /// Signal-to-noise ratio of the noise in dB (the tuning set's 20 dB when not given).
+    pub snr_db: Option<f32>,
+    /// The file's sample rate in Hz (16 kHz when not given).
+    pub sample_rate: Option<u32>,
+    /// The file's channel count (1 when not given).
+    pub channels: Option<u16>,
 }
 
 /// The recordings set: scenes and clips, with the directory the clips are in.
@@ -118,8 +124,27 @@ pub struct ClipOutcome {
     pub expected_target: Option<String>,
     /// Target found in the transcript.
     pub found_target: Option<String>,
+    /// The transcript's confidence (0 when nothing was heard).
+    pub confidence: f32,
+    /// Whether the console would ask the operator to confirm it (always when nothing was heard).
+    pub needs_confirmation: bool,
+    /// Whether the transcript is a wrong command ([`is_wrong_command`]).
+    pub wrong_command: bool,
     /// Transcription time in milliseconds.
     pub timing_ms: f64,
+}
+
+/// Whether a transcript means another command than `reference`: its target differs, or its
+/// command words (verbs, directions, intensities, speeds: [`COMMAND_WORDS`] and
+/// [`DIRECTION_WORDS`]) differ from the reference's, in order. Errors in other words ("the", "a",
+/// "of") leave the command intact.
+pub fn is_wrong_command(reference: &str, transcript: &str, expected: Option<&str>, found: Option<&str>) -> bool {
+    let command_words = |text: &str| -> Vec<String> {
+        let meaningful =
+            |word: &String| COMMAND_WORDS.contains(&word.as_str()) || DIRECTION_WORDS.contains(&word.as_str());
+        words(&text.replace('-', " ")).into_iter().filter(meaningful).collect()
+    };
+    expected != found || command_words(reference) != command_words(transcript)
 }
 
 /// Accuracy of one transcriber configuration on the recordings set.
@@ -131,6 +156,19 @@ pub struct Evaluation {
     pub word_error_rate: f64,
     /// Fraction of clips whose target (or absence of one) was recovered.
     pub target_accuracy: f64,
+    /// Clips naming a target, and those of them whose target was recovered.
+    pub targets_named: usize,
+    /// Of [`Evaluation::targets_named`], how many came out with the right target.
+    pub targets_recovered: usize,
+    /// Clips without a target (direction and speed commands) that were given one.
+    pub untargeted_given_a_target: usize,
+    /// Clips whose transcript is a wrong command ([`is_wrong_command`]).
+    pub wrong_commands: usize,
+    /// Wrong commands confident enough to be reshaped without the operator's confirmation (the
+    /// goal is none).
+    pub confident_wrong_commands: usize,
+    /// Clips the operator would be asked to confirm.
+    pub confirmations_asked: usize,
     /// Mean transcription time per clip in milliseconds.
     pub mean_timing_ms: f64,
     /// Per-clip outcomes.
@@ -148,32 +186,70 @@ pub fn evaluate(
     let mut clips = Vec::with_capacity(set.clips.len());
     for clip in &set.clips {
         let samples = crate::audio::load_wav(&set.path(clip))?;
-        let (text, heard, found_target, timing_ms) = match transcriber.transcribe(&samples, set.labels(&clip.scene)) {
-            Ok(transcript) => (transcript.text, transcript.heard, transcript.target, transcript.timing_ms),
-            Err(SpeechError::NoSpeech) => (String::new(), String::new(), None, 0.0),
+        let transcript = match transcriber.transcribe(&samples, set.labels(&clip.scene)) {
+            Ok(transcript) => Some(transcript),
+            Err(SpeechError::NoSpeech) => None,
             Err(other) => return Err(other),
         };
-        let (word_errors, _) = word_errors(&clip.text, &text);
-        clips.push(ClipOutcome {
-            file: clip.file.clone(),
-            reference: clip.text.clone(),
-            text,
-            heard,
-            word_errors,
-            expected_target: clip.target.clone(),
-            found_target,
-            timing_ms,
-        });
+        clips.push(outcome(clip, transcript));
     }
     let total_words: usize = set.clips.iter().map(|clip| words(&clip.text).len()).sum();
     let total_errors: usize = clips.iter().map(|clip| clip.word_errors).sum();
     let correct_targets = clips.iter().filter(|clip| clip.found_target == clip.expected_target).count();
     let count = clips.len().max(1) as f64;
+    let named: Vec<&ClipOutcome> = clips.iter().filter(|clip| clip.expected_target.is_some()).collect();
+    let count_where = |keep: fn(&ClipOutcome) -> bool| clips.iter().filter(|clip| keep(clip)).count();
     Ok(Evaluation {
         options,
         word_error_rate: total_errors as f64 / total_words.max(1) as f64,
         target_accuracy: correct_targets as f64 / count,
+        targets_named: named.len(),
+        targets_recovered: named.iter().filter(|clip| clip.found_target == clip.expected_target).count(),
+        untargeted_given_a_target: count_where(|clip| clip.expected_target.is_none() && clip.found_target.is_some()),
+        wrong_commands: count_where(|clip| clip.wrong_command),
+        confident_wrong_commands: count_where(|clip| clip.wrong_command && !clip.needs_confirmation),
+        confirmations_asked: count_where(|clip| clip.needs_confirmation),
         mean_timing_ms: clips.iter().map(|clip| clip.timing_ms).sum::<f64>() / count,
         clips,
     })
+}
+
+/// The outcome of `clip` transcribed as `transcript` (`None`: nothing was heard, every word an
+/// error, and the console would ask again).
+fn outcome(clip: &Clip, transcript: Option<crate::Transcript>) -> ClipOutcome {
+    let (text, heard, found_target, confidence, needs_confirmation, timing_ms) = match transcript {
+        Some(transcript) => (
+            transcript.text,
+            transcript.heard,
+            transcript.target,
+            transcript.confidence,
+            transcript.needs_confirmation,
+            transcript.timing_ms,
+        ),
+        None => (String::new(), String::new(), None, 0.0, true, 0.0),
+    };
+    let (word_errors, _) = word_errors(&clip.text, &text);
+    let wrong_command = is_wrong_command(&clip.text, &text, clip.target.as_deref(), found_target.as_deref());
+    ClipOutcome {
+        file: clip.file.clone(),
+        reference: clip.text.clone(),
+        text,
+        heard,
+        word_errors,
+        expected_target: clip.target.clone(),
+        found_target,
+        confidence,
+        needs_confirmation,
+        wrong_command,
+        timing_ms,
+    }
+}
+
+/// The confirmation threshold `clips` call for: just above the most confident wrong command's
+/// confidence (so every wrong command asks), or 0 when none is wrong. Run it on the tuning set
+/// only; the held-out set measures the result.
+pub fn calibrate_threshold(clips: &[ClipOutcome]) -> f32 {
+    let most_confident_wrong =
+        clips.iter().filter(|clip| clip.wrong_command).map(|clip| clip.confidence).reduce(f32::max);
+    most_confident_wrong.map_or(0.0, f32::next_up)
 }

@@ -12,7 +12,9 @@
 
 mod audio;
 pub mod benchmark;
+mod confidence;
 mod ct2;
+pub mod endpoint;
 mod error;
 pub mod evaluation;
 mod ggml;
@@ -25,6 +27,7 @@ mod transcriber;
 pub use audio::{
     MAX_WAV_BYTES, MAX_WAV_SECONDS, WAV_SAMPLE_RATES, WHISPER_SAMPLE_RATE, load_wav, to_whisper_format, trim_silence,
 };
+pub use confidence::{CONFIDENCE_THRESHOLD, WordConfidence};
 pub use error::SpeechError;
 pub use ggml::{GGML_MAGIC, GgmlHeader, MatrixFormat, convert_ct2_to_ggml, inspect_ggml};
 pub use mel::slaney_mel_filters;

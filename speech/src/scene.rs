@@ -49,7 +49,7 @@ pub fn words(text: &str) -> Vec<String> {
 }
 
 /// The words of `text` (as [`words`]) with their byte ranges in `text`.
-fn word_positions(text: &str) -> Vec<(String, std::ops::Range<usize>)> {
+pub(crate) fn word_positions(text: &str) -> Vec<(String, std::ops::Range<usize>)> {
     let mut positions = Vec::new();
     let mut start = None;
     for (index, character) in text.char_indices().chain([(text.len(), ' ')]) {
@@ -84,16 +84,87 @@ pub struct ObjectMatch {
 /// Least similarity for snapping a misheard phrase to a label.
 pub const SNAP_THRESHOLD: f32 = 0.45;
 
-/// Finds the object of the scene the transcript `text` refers to. With `fuzzy` off only exact
-/// mentions count (the whole label, its last words, or the end of a compound: "phone" for
-/// "cellphone"); with it on, the closest phrase by spelling and sound is taken when its similarity
-/// reaches [`SNAP_THRESHOLD`].
+/// Words after which an object phrase may follow (with a determiner between or not): "from the
+/// glasses", "near the phone", "to the left of the mug".
+pub const OBJECT_SLOT_WORDS: &[&str] = &[
+    "from", "to", "near", "nearer", "past", "around", "round", "of", "towards", "toward", "by", "beside", "over",
+    "under", "above", "below", "behind", "at", "into", "onto", "on", "about", "across", "beyond", "between", "with",
+];
+
+/// Determiners that may stand between an object slot word and the object phrase.
+const DETERMINERS: &[&str] = &["the", "a", "an", "that", "this", "those", "these"];
+
+/// Words that name a direction of motion; "left" in "to the left of the mug" names a side of an
+/// object instead (it is followed by "of").
+pub const DIRECTION_WORDS: &[&str] =
+    &["left", "right", "front", "back", "forward", "forwards", "backward", "backwards", "up", "down"];
+
+/// Where an object phrase starting at word `start` of `words` stands: after an object slot word
+/// ("from the X", "near X"), after a determiner only ("avoid the X"), or neither ("Board a
+/// little …").
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Slot {
+    Object,
+    Determined,
+    None,
+}
+
+fn slot_before(words: &[&String], start: usize) -> Slot {
+    let mut index = start;
+    let mut determined = false;
+    while index > 0 && DETERMINERS.contains(&words[index - 1].as_str()) {
+        determined = true;
+        index -= 1;
+    }
+    match index.checked_sub(1).map(|before| words[before].as_str()) {
+        Some(before) if OBJECT_SLOT_WORDS.contains(&before) => Slot::Object,
+        _ if determined => Slot::Determined,
+        _ => Slot::None,
+    }
+}
+
+/// Words that relate the path to an object: how close, how far, around or past it.
+pub const DISTANCE_WORDS: &[&str] =
+    &["closer", "close", "nearer", "near", "further", "farther", "far", "away", "distance", "around", "past", "from"];
+
+/// Whether `words` are about an object: they say how close to it, how far from it, around or past
+/// it ([`DISTANCE_WORDS`]), or name one of its sides ("to the left of").
+pub fn relates_to_an_object(words: &[&String]) -> bool {
+    words.iter().enumerate().any(|(index, word)| {
+        DISTANCE_WORDS.contains(&word.as_str())
+            || (DIRECTION_WORDS.contains(&word.as_str())
+                && words.get(index + 1).is_some_and(|next| next.as_str() == "of"))
+    })
+}
+
+/// Whether `words` move the path in a direction ("go a bit to the left", "drift towards the
+/// back") rather than relative to an object's side ("to the left of the mug").
+pub fn names_a_direction(words: &[&String]) -> bool {
+    words.iter().enumerate().any(|(index, word)| {
+        DIRECTION_WORDS.contains(&word.as_str()) && words.get(index + 1).is_none_or(|next| next.as_str() != "of")
+    })
+}
+
+/// Finds the object of the scene the transcript `text` refers to. Only a phrase in an object slot
+/// counts: an exact mention (the whole label, its last words, or the end of a compound: "phone"
+/// for "cellphone") after a determiner or an [`OBJECT_SLOT_WORDS`] word, a misheard one (with
+/// `fuzzy` on, the closest phrase by spelling and sound whose similarity reaches
+/// [`SNAP_THRESHOLD`]) only right after an object slot word, in a command that
+/// [`relates_to_an_object`], and never in one that [`names_a_direction`]: snapping must not turn
+/// a direction command ("drift towards the back" heard as "… towards the mag") into one about an
+/// object.
 pub fn find_object(text: &str, labels: &[String], fuzzy: bool) -> Option<ObjectMatch> {
     let positions = word_positions(text);
     let words: Vec<&String> = positions.iter().map(|(word, _)| word).collect();
     let content = |word: &String| !COMMAND_WORDS.contains(&word.as_str()) && !FUNCTION_WORDS.contains(&word.as_str());
+    let fuzzy = fuzzy && relates_to_an_object(&words) && !names_a_direction(&words);
     let mut best: Option<ObjectMatch> = None;
     for start in 0..words.len() {
+        let slot = slot_before(&words, start);
+        if slot == Slot::None {
+            continue;
+        }
+        let fuzzy_here = fuzzy && slot == Slot::Object;
         for end in start + 1..=(start + 3).min(words.len()) {
             if !words[start..end].iter().all(|word| content(word)) {
                 break;
@@ -105,7 +176,7 @@ pub fn find_object(text: &str, labels: &[String], fuzzy: bool) -> Option<ObjectM
                     let score = similarity(&heard, &alias);
                     let exact = score >= 1.0 || is_compound_end(&heard, label);
                     let score = if exact { 1.0 } else { score };
-                    if !exact && (!fuzzy || score < SNAP_THRESHOLD) {
+                    if !exact && (!fuzzy_here || score < SNAP_THRESHOLD) {
                         continue;
                     }
                     let better = match &best {

@@ -7,6 +7,9 @@ use whisper_rs::{FullParams, SamplingStrategy, WhisperContext, WhisperContextPar
 
 use crate::SpeechError;
 use crate::audio::{WHISPER_SAMPLE_RATE, trim_silence};
+use crate::confidence::{
+    CONFIDENCE_THRESHOLD, DecodedToken, WordConfidence, transcript_confidence, word_confidences, word_probabilities,
+};
 use crate::ggml::{GgmlHeader, inspect_ggml};
 use crate::scene::{apply_replacements, capitalise, find_misheard_verbs, find_object, initial_prompt};
 
@@ -86,6 +89,9 @@ pub struct TranscriberOptions {
     pub correct_verbs: bool,
     /// CPU threads for whisper.
     pub threads: usize,
+    /// Transcripts less confident than this ask the operator to confirm
+    /// ([`Transcript::needs_confirmation`]).
+    pub confirm_below: f32,
 }
 
 impl Default for TranscriberOptions {
@@ -99,6 +105,7 @@ impl Default for TranscriberOptions {
             snap_to_scene: true,
             correct_verbs: true,
             threads: std::thread::available_parallelism().map(usize::from).unwrap_or(1),
+            confirm_below: CONFIDENCE_THRESHOLD,
         }
     }
 }
@@ -130,6 +137,8 @@ pub struct Correction {
     /// What the corrected words name: the scene label, or [`COMMAND_VERB_LABEL`] for a
     /// misheard command verb.
     pub label: String,
+    /// How close the heard words were to the corrected ones, in [0, 1].
+    pub similarity: f32,
 }
 
 /// The result of transcribing one command.
@@ -143,6 +152,14 @@ pub struct Transcript {
     pub corrections: Vec<Correction>,
     /// The scene object the command refers to, if any.
     pub target: Option<String>,
+    /// How sure the transcriber is, in [0, 1]: the least confident word's
+    /// [`WordConfidence::confidence`].
+    pub confidence: f32,
+    /// Each heard word with its confidence.
+    pub words: Vec<WordConfidence>,
+    /// The confidence is below [`TranscriberOptions::confirm_below`]: the operator must confirm,
+    /// edit or repeat the command before anything is reshaped.
+    pub needs_confirmation: bool,
     /// Length of the speech after silence trimming, in seconds.
     pub speech_seconds: f32,
     /// Time spent trimming, transcribing and correcting, in milliseconds.
@@ -217,7 +234,7 @@ impl Transcriber {
         let prompt_labels = if self.options.scene_prompt { labels } else { &[] };
         let prompt = initial_prompt(self.options.command_prompt, prompt_labels);
         let audio_ctx = self.options.window.audio_ctx(speech.len(), self.header.n_audio_ctx);
-        let heard = self.run_whisper(speech, &prompt, audio_ctx)?;
+        let (heard, tokens) = self.run_whisper(speech, &prompt, audio_ctx)?;
         if heard.chars().all(|character| !character.is_alphanumeric()) {
             return Err(SpeechError::NoSpeech);
         }
@@ -232,6 +249,7 @@ impl Transcriber {
                 heard: found.heard.clone(),
                 corrected: found.corrected.clone(),
                 label: found.label.clone(),
+                similarity: found.score,
             });
         }
         let verbs = if self.options.correct_verbs { find_misheard_verbs(&heard) } else { Vec::new() };
@@ -247,8 +265,16 @@ impl Transcriber {
                 heard: verb.heard.clone(),
                 corrected: verb.corrected.clone(),
                 label: COMMAND_VERB_LABEL.to_string(),
+                similarity: verb.score,
             });
         }
+        let penalties: Vec<_> = replacements
+            .iter()
+            .zip(&corrections)
+            .map(|((span, _), correction)| (span.clone(), correction.similarity))
+            .collect();
+        let words = word_confidences(&heard, &word_probabilities(&tokens, &heard), &penalties);
+        let confidence = transcript_confidence(&words);
         // whisper starts some sentences in lower case; the command text always starts in upper case.
         let text = capitalise(&apply_replacements(&heard, &replacements));
         Ok(Transcript {
@@ -256,14 +282,22 @@ impl Transcriber {
             heard,
             corrections,
             target: found.map(|found| found.label),
+            confidence,
+            words,
+            needs_confirmation: confidence < self.options.confirm_below,
             speech_seconds,
             timing_ms: started.elapsed().as_secs_f64() * 1000.0,
         })
     }
 
-    /// One English whisper pass over `speech` with the configured decoding; returns the trimmed
-    /// text.
-    fn run_whisper(&mut self, speech: &[f32], prompt: &str, audio_ctx: i32) -> Result<String, SpeechError> {
+    /// One English whisper pass over `speech` with the configured decoding; returns the text with
+    /// repetitions collapsed, and the decoded text tokens with their probabilities.
+    fn run_whisper(
+        &mut self,
+        speech: &[f32],
+        prompt: &str,
+        audio_ctx: i32,
+    ) -> Result<(String, Vec<DecodedToken>), SpeechError> {
         let strategy = match self.options.decoding {
             Decoding::Greedy => SamplingStrategy::Greedy { best_of: 1 },
             Decoding::BeamSearch { beam_size } => {
@@ -288,12 +322,24 @@ impl Transcriber {
         // once per state, so a reused state makes a command's text depend on the ones before it.
         let mut state = new_state(&self.context)?;
         state.full(params, speech).map_err(|error| SpeechError::Whisper { detail: error.to_string() })?;
+        let first_special = self.context.token_eot();
         let mut text = String::new();
+        let mut tokens = Vec::new();
         for segment in state.as_iter() {
             let piece = segment.to_str_lossy().map_err(|error| SpeechError::Whisper { detail: error.to_string() })?;
             text.push_str(&piece);
+            for index in 0..segment.n_tokens() {
+                let Some(token) = segment.get_token(index) else { continue };
+                // Ids from end-of-text on are special and timestamp tokens, not text.
+                if token.token_id() >= first_special {
+                    continue;
+                }
+                let token_text =
+                    token.to_str_lossy().map_err(|error| SpeechError::Whisper { detail: error.to_string() })?;
+                tokens.push(DecodedToken { text: token_text.into_owned(), probability: token.token_probability() });
+            }
         }
-        Ok(collapse_repetitions(&text))
+        Ok((collapse_repetitions(&text), tokens))
     }
 
     /// The underlying whisper context, for comparisons against bare whisper-rs.

@@ -136,3 +136,27 @@ fn replacements_apply_together_and_a_label_spelled_apart_takes_the_label_spellin
     );
     assert_eq!(corrected, "pass close to the cellphone.");
 }
+
+#[test]
+fn a_misheard_direction_command_is_never_snapped_to_an_object() {
+    // The issue's case: "drift a little towards the back" heard as "Board a little towards the
+    // mag" in a kitchen with a cutting board and a coffee mug.
+    let kitchen = labels(&["cutting board", "coffee mug", "kettle"]);
+    assert_eq!(find_object("Board a little towards the mag.", &kitchen, true), None);
+    assert_eq!(find_object("Go a bit to the left, mag.", &kitchen, true), None);
+    // A side of an object is not a direction: "to the right of the mug" keeps its target.
+    let found = find_object("go to the right of the mag", &kitchen, true).unwrap();
+    assert_eq!(found.label, "coffee mug");
+}
+
+#[test]
+fn only_a_phrase_in_an_object_slot_names_an_object() {
+    let kitchen = labels(&["cutting board", "coffee mug", "kettle"]);
+    // Exact mentions after a determiner or a slot word count ...
+    assert_eq!(find_object("avoid the kettle", &kitchen, true).unwrap().label, "kettle");
+    assert_eq!(find_object("stay away from kettle", &kitchen, true).unwrap().label, "kettle");
+    // ... but not a label word standing alone, and misheard ones only right after a slot word.
+    assert_eq!(find_object("Board a little further", &kitchen, false), None);
+    assert_eq!(find_object("avoid the cattle", &kitchen, true), None);
+    assert_eq!(find_object("stay away from the cattle", &kitchen, true).unwrap().label, "kettle");
+}

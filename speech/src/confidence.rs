@@ -1,0 +1,141 @@
+//! How sure the transcriber is of a transcript: whisper's probability for each word it decoded,
+//! lowered where a correction replaced the word (by the correction's similarity), and the
+//! threshold below which the operator is asked "did you say …?".
+
+use std::ops::Range;
+
+use serde::Serialize;
+
+use crate::scene::word_positions;
+
+/// Transcripts whose [`Transcript::confidence`](crate::Transcript::confidence) is below this are
+/// confirmed by the operator before anything is reshaped. Calibrated on the tuning set
+/// (`recordings/`, never on `recordings/heldout/`) with `examples/calibrate.rs`
+/// ([`crate::evaluation::calibrate_threshold`]): the most confident wrong command there ("go down
+/// a bit" heard as "Go higher, mid.") has 0.394, rounded up.
+pub const CONFIDENCE_THRESHOLD: f32 = 0.4;
+
+/// One decoded text token: its text and whisper's probability for it.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct DecodedToken {
+    /// The token's text, with its leading space.
+    pub text: String,
+    /// Probability whisper gave the token when it chose it.
+    pub probability: f32,
+}
+
+/// One word of the transcript and how sure the transcriber is of it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WordConfidence {
+    /// The word as whisper heard it (lower case).
+    pub word: String,
+    /// Whisper's probability for the word (its least likely token), times the similarity of the
+    /// correction that replaced it, if one did.
+    pub confidence: f32,
+}
+
+/// The confidence of each word of `heard` (whisper's text after repetitions were collapsed, so a
+/// subsequence of the tokens' words), from the decoded `tokens`: a word's probability is that of
+/// its least likely token. A word of `heard` the tokens do not hold gets 0.
+pub(crate) fn word_probabilities(tokens: &[DecodedToken], heard: &str) -> Vec<(Range<usize>, f32)> {
+    let mut raw = String::new();
+    let mut token_spans = Vec::with_capacity(tokens.len());
+    for token in tokens {
+        let start = raw.len();
+        raw.push_str(&token.text);
+        token_spans.push((start..raw.len(), token.probability));
+    }
+    let raw_words: Vec<(String, f32)> = word_positions(&raw)
+        .into_iter()
+        .map(|(word, span)| {
+            let probability = token_spans
+                .iter()
+                .filter(|(token, _)| token.start < span.end && span.start < token.end)
+                .map(|(_, probability)| *probability)
+                .fold(1.0_f32, f32::min);
+            (word, probability)
+        })
+        .collect();
+    let mut next = 0;
+    word_positions(heard)
+        .into_iter()
+        .map(|(word, span)| {
+            match raw_words[next.min(raw_words.len())..].iter().position(|(raw_word, _)| *raw_word == word) {
+                Some(offset) => {
+                    let probability = raw_words[next + offset].1;
+                    next += offset + 1;
+                    (span, probability)
+                }
+                None => (span, 0.0),
+            }
+        })
+        .collect()
+}
+
+/// The words of `heard` with their confidence: whisper's probability, times the similarity of
+/// each correction (a byte range of `heard` and its similarity) overlapping the word.
+pub(crate) fn word_confidences(
+    heard: &str,
+    probabilities: &[(Range<usize>, f32)],
+    corrections: &[(Range<usize>, f32)],
+) -> Vec<WordConfidence> {
+    probabilities
+        .iter()
+        .map(|(span, probability)| {
+            let penalty: f32 = corrections
+                .iter()
+                .filter(|(corrected, _)| corrected.start < span.end && span.start < corrected.end)
+                .map(|(_, similarity)| *similarity)
+                .product();
+            WordConfidence { word: heard[span.clone()].to_lowercase(), confidence: probability * penalty }
+        })
+        .collect()
+}
+
+/// The transcript's confidence: that of its least sure word (1 for no words).
+pub(crate) fn transcript_confidence(words: &[WordConfidence]) -> f32 {
+    words.iter().map(|word| word.confidence).fold(1.0, f32::min)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tokens(pieces: &[(&str, f32)]) -> Vec<DecodedToken> {
+        pieces
+            .iter()
+            .map(|(text, probability)| DecodedToken { text: text.to_string(), probability: *probability })
+            .collect()
+    }
+
+    #[test]
+    fn a_word_takes_its_least_likely_token_and_repeats_dropped_from_the_text_are_skipped() {
+        let decoded = tokens(&[(" Go", 0.9), (" to", 0.8), (" the", 0.95), (" le", 0.6), ("ft", 0.4), (".", 0.9)]);
+        let words = word_probabilities(&decoded, "Go to the left.");
+        let probabilities: Vec<f32> = words.iter().map(|(_, probability)| *probability).collect();
+        assert_eq!(probabilities, vec![0.9, 0.8, 0.95, 0.4]);
+        let repeated = tokens(&[(" Go", 0.9), (" left", 0.7), (".", 0.9), (" Go", 0.2), (" left", 0.1)]);
+        let words = word_probabilities(&repeated, "Go left.");
+        assert_eq!(words.iter().map(|(_, probability)| *probability).collect::<Vec<_>>(), vec![0.9, 0.7]);
+    }
+
+    #[test]
+    fn a_word_whisper_did_not_decode_has_no_confidence() {
+        let words = word_probabilities(&tokens(&[(" Go", 0.9)]), "Go left");
+        assert_eq!(words[1].1, 0.0);
+    }
+
+    #[test]
+    fn a_corrected_word_loses_confidence_by_the_correction_similarity() {
+        let heard = "move closer to the model";
+        let probabilities = word_probabilities(
+            &tokens(&[(" move", 0.9), (" closer", 0.9), (" to", 0.9), (" the", 0.9), (" model", 0.8)]),
+            heard,
+        );
+        let words = word_confidences(heard, &probabilities, &[(19..24, 0.5)]);
+        assert_eq!(words[4].word, "model");
+        assert!((words[4].confidence - 0.4).abs() < 1e-6);
+        assert!((transcript_confidence(&words) - 0.4).abs() < 1e-6);
+        assert_eq!(transcript_confidence(&[]), 1.0);
+    }
+}
