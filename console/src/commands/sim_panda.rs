@@ -4,7 +4,7 @@
 
 use anyhow::Context;
 use chrono::{DateTime, SecondsFormat, Utc};
-use robot_link::{GoalActivity, GoalEvent, NetworkScope, RosConfig, SimPanda, SimPandaConfig, parse_domain_id};
+use robot_link::{GoalActivity, GoalEvent, NetworkScope, Rmw, RosConfig, SimPanda, SimPandaConfig, parse_domain_id};
 use tokio::sync::broadcast;
 
 /// Arguments of `sayshape sim-panda`.
@@ -28,6 +28,15 @@ pub struct SimPandaArgs {
     /// Talk DDS on every network interface (a real cell's LAN) instead of this machine only.
     #[arg(long)]
     pub ros_network: bool,
+    /// The middleware whose service mapping to serve, rmw_fastrtps_cpp or rmw_cyclonedds_cpp;
+    /// defaults to RMW_IMPLEMENTATION or rmw_fastrtps_cpp.
+    #[arg(long, value_name = "RMW", value_parser = rmw)]
+    pub rmw: Option<Rmw>,
+}
+
+/// `--rmw`, one of the supported middlewares.
+fn rmw(text: &str) -> Result<Rmw, robot_link::ConfigError> {
+    Rmw::parse(text, "--rmw")
 }
 
 /// `--domain-id`, checked as ROS 2 allows (0..=232).
@@ -45,12 +54,16 @@ pub fn run(args: SimPandaArgs) -> anyhow::Result<()> {
     if args.ros_network {
         ros.network = NetworkScope::Network;
     }
+    if let Some(rmw) = args.rmw {
+        ros.rmw = rmw;
+    }
     ros.namespace = args.namespace;
     ros.controller = args.controller;
     ros.joint_prefix = args.joint_prefix;
     let summary = format!(
-        "sim panda: serving {} and {}joint_states on ROS domain {} ({}); Ctrl-C stops",
+        "sim panda: serving {} ({}) and {}joint_states on ROS domain {} ({}); Ctrl-C stops",
         ros.absolute_action_name(),
+        ros.rmw,
         ros.namespace_prefix(),
         ros.domain_id,
         match ros.network {

@@ -79,6 +79,10 @@ pub enum Action {
     CancelExecution,
     /// The coordinator marked the current trial.
     MarkTrial(TrialResult),
+    /// The coordinator opens the questionnaire (a block's end without a plan).
+    AskRatings,
+    /// The participant answered the questionnaire: one answer per item, in its order.
+    Rate(Vec<u8>),
     /// Leave the console.
     Quit,
     /// The clock moved on (drives the study timer).
@@ -91,6 +95,8 @@ pub enum Action {
     TranscriptReady(Transcript),
     /// Listening or transcribing failed; the reason is for the operator.
     SpeechFailed(String),
+    /// The operator's answer to "did you say …?" about a low-confidence transcript.
+    AnswerTranscript(TranscriptAnswer),
     /// The robot link changed state.
     LinkChanged(LinkState),
     /// A running execution made progress.
@@ -114,10 +120,25 @@ pub enum Effect {
     StopRecording,
     /// Execute a confirmed path. The app emits this only after an explicit confirmation.
     Execute(ExecuteRequest),
+    /// Publish a new proposal's paths and plan for RViz-style viewers (nothing moves).
+    Preview(Box<robot_link::Preview>),
     /// Stop an execution.
     CancelExecution(ExecutionId),
     /// Start push-to-talk capture.
     StartListening,
     /// Stop capture and transcribe.
     StopListening,
+}
+
+/// An answer to "did you say …?".
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TranscriptAnswer {
+    /// Yes: reshape with the transcript as it is.
+    Confirm,
+    /// Put the transcript into the command line to correct it; Enter submits it.
+    Edit,
+    /// Listen again.
+    Repeat,
+    /// Neither: drop the transcript.
+    Discard,
 }

@@ -49,6 +49,9 @@ pub trait RobotService: Send {
     fn execute(&mut self, request: ExecuteRequest, reply: ActionSender);
     /// Asks the robot to stop the execution `id`; returns at once.
     fn cancel(&mut self, id: ExecutionId, reply: ActionSender);
+    /// Shows a new proposal to the cell's viewers before anything is sent; returns at once. A
+    /// robot without viewers (the default) has nobody to show it to.
+    fn preview(&mut self, _preview: robot_link::Preview) {}
 }
 
 /// The services the console drives; a `None` is a service that is not plugged in.

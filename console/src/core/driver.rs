@@ -82,6 +82,11 @@ pub fn dispatch(effect: Effect, services: &mut Services, reply: &ActionSender) {
                 robot.cancel(id, reply.clone());
             }
         }
+        Effect::Preview(preview) => {
+            if let Some(robot) = services.robot.as_mut() {
+                robot.preview(*preview);
+            }
+        }
         Effect::StartListening => match services.speech.as_mut() {
             Some(speech) => speech.start_listening(reply.clone()),
             None => {

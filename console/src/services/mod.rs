@@ -3,6 +3,7 @@
 //! speech. Each call returns at once; the work runs on a worker thread or a tokio task and answers
 //! through the [`ActionSender`](crate::core::queue::ActionSender) it was given.
 
+pub mod cell;
 pub mod guide;
 pub mod paths;
 pub mod reshaper;
@@ -40,7 +41,7 @@ pub(crate) mod test_support {
     use crate::core::queue::ActionQueue;
 
     pub fn sim_args() -> RobotArgs {
-        RobotArgs { robot: RobotChoice::Sim, ros_network: false, sim_time_scale: 4.0 }
+        RobotArgs { robot: RobotChoice::Sim, ros_network: false, sim_time_scale: 4.0, cell: Default::default() }
     }
 
     /// Applies nothing: collects the robot's answers until `done` says stop (or 60 s pass).

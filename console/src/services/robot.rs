@@ -11,10 +11,11 @@ use std::time::Instant;
 use reshaper::{Scene, Trajectory};
 use robot_link::{
     Canceller, Execution, ExecutionEvent, HandGuide, LinkError, LinkPhase, LinkTimeouts, NetworkScope, NotReady,
-    PandaKinematics, RobotLink, RosConfig, RosLink, SimPanda, SimPandaConfig, Violation,
+    PandaKinematics, Preview, RobotLink, RosLink, SimPanda, SimPandaConfig, Violation,
 };
 
 use super::JointStates;
+use super::cell::{CellArgs, CellError};
 use crate::core::action::Action;
 use crate::core::boundary::RobotService;
 use crate::core::messages::{ExecuteRequest, ExecutionId, LinkState, Outcome, RobotFeedback};
@@ -45,14 +46,17 @@ pub struct RobotArgs {
     /// SimPanda's simulated seconds per wall second.
     #[arg(long, value_name = "SCALE", default_value_t = 1.0)]
     pub sim_time_scale: f64,
+    /// The cell: profile, middleware, cell file (SimPanda serves the same).
+    #[command(flatten)]
+    pub cell: CellArgs,
 }
 
 /// Why the robot link could not start.
 #[derive(Debug, thiserror::Error)]
 pub enum RobotStartError {
-    /// The ROS 2 environment variables ask for something unsupported.
-    #[error("reading the ROS 2 environment: {0}")]
-    Environment(#[from] robot_link::ConfigError),
+    /// The ROS 2 environment, the cell file or a cell flag asks for something unsupported.
+    #[error("the robot cell's settings: {0}")]
+    Cell(#[from] CellError),
     /// `--ros-network` was given for the simulated robot.
     #[error("--ros-network is only for --robot ros; SimPanda always stays on this machine")]
     NetworkForSim,
@@ -75,6 +79,8 @@ pub struct LinkRobot {
     runtime: tokio::runtime::Handle,
     running: Arc<Mutex<HashMap<ExecutionId, Canceller>>>,
     reporter: Arc<LinkReporter>,
+    /// The last proposal shown to the cell's viewers.
+    shown: Preview,
 }
 
 /// Tells the app the link's state, once per change, from whichever task sees it first; the lock
@@ -116,7 +122,7 @@ impl LinkRobot {
         scene_path: &Trajectory,
         reply: ActionSender,
     ) -> Result<LinkRobot, RobotStartError> {
-        let mut config = RosConfig::from_environment(|name| std::env::var(name).ok())?;
+        let mut config = args.cell.ros_config(|name| std::env::var(name).ok())?;
         let (sim, peer) = match args.robot {
             RobotChoice::Sim => {
                 if args.ros_network {
@@ -132,7 +138,7 @@ impl LinkRobot {
                     time_scale: args.sim_time_scale,
                     ..SimPandaConfig::default()
                 })?;
-                (Some(sim), format!("SimPanda (this machine, {})", config.namespace))
+                (Some(sim), format!("SimPanda (this machine, {}, {})", config.namespace, config.rmw))
             }
             RobotChoice::Ros => {
                 if args.ros_network {
@@ -142,7 +148,7 @@ impl LinkRobot {
                     NetworkScope::Localhost => "this machine",
                     NetworkScope::Network => "cell network",
                 };
-                (None, format!("{} @ domain {} ({scope})", config.controller, config.domain_id))
+                (None, format!("{} @ domain {} ({scope}, {})", config.controller, config.domain_id, config.rmw))
             }
         };
         let link = Arc::new(RosLink::start(config, LinkTimeouts::default())?);
@@ -167,6 +173,7 @@ impl LinkRobot {
             runtime,
             running: Arc::new(Mutex::new(HashMap::new())),
             reporter,
+            shown: Preview::default(),
         })
     }
 
@@ -254,6 +261,12 @@ impl RobotService for LinkRobot {
                 return;
             }
         };
+        if request.plan.as_ref() != Some(&plan) {
+            // Planned again from the live joints: the viewers see the plan that is sent, and the
+            // link publishes it before it sends the goal.
+            let reshaped = request.trajectory.waypoints().to_vec();
+            self.preview(Preview { reshaped, plan: Some(plan.clone()), ..self.shown.clone() });
+        }
         let execution = self.link.execute(plan);
         let id = request.id;
         self.running.lock().unwrap_or_else(PoisonError::into_inner).insert(id, execution.canceller());
@@ -268,6 +281,12 @@ impl RobotService for LinkRobot {
         if let Some(canceller) = self.running.lock().unwrap_or_else(PoisonError::into_inner).get(&id) {
             canceller.cancel();
         }
+    }
+
+    fn preview(&mut self, preview: Preview) {
+        self.shown = preview.clone();
+        // Only a link whose thread has ended refuses, and then every execution reports that.
+        let _ = self.link.publish_preview(preview);
     }
 }
 

@@ -91,7 +91,7 @@ impl Goal<'_> {
         let (_, mut phase) = self.link.monitor.phase();
         match self.send(trajectory, &mut phase).await {
             Ok(true) => {}
-            Ok(false) => return self.finish(Outcome::Rejected).await,
+            Ok(false) => return self.finish(Outcome::Rejected { joints: self.link.config.joint_names() }).await,
             Err(Unsent::Lost(cause)) => return Err(self.abandon(cause)),
             Err(Unsent::GaveUp(cause)) => return self.give_up(cause, None).await,
         }

@@ -45,8 +45,11 @@ pub enum Outcome {
     Succeeded,
     /// The operator cancelled; the robot stopped.
     Cancelled,
-    /// The action server refused the goal without a reason (ROS 2 rejection).
-    Rejected,
+    /// The action server refused the goal at send_goal (ROS 2 gives no reason on the wire).
+    Rejected {
+        /// The joint names the goal carried.
+        joints: Vec<String>,
+    },
     /// The controller aborted the goal or refused it with a result code.
     Aborted {
         /// The standard code (see [`TrajectoryErrorCode::meaning`]).
@@ -61,7 +64,12 @@ impl std::fmt::Display for Outcome {
         match self {
             Self::Succeeded => write!(f, "succeeded"),
             Self::Cancelled => write!(f, "cancelled by the operator; the robot stopped"),
-            Self::Rejected => write!(f, "rejected by the action server"),
+            Self::Rejected { joints } => write!(
+                f,
+                "the controller refused the goal: joint_trajectory_controller refuses a joint set other than its own \
+                 (this side sent {}; check --robot-profile) or a malformed trajectory; its log says which",
+                joints.join(", ")
+            ),
             Self::Aborted { code, detail } => write!(f, "aborted with {code}: {detail}"),
         }
     }

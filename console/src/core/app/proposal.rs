@@ -17,6 +17,11 @@ impl App {
             return Update::default();
         }
         let command = command.clone();
+        let preview = robot_link::Preview {
+            original: proposal.original.waypoints().to_vec(),
+            reshaped: proposal.reshaped.waypoints().to_vec(),
+            plan: proposal.safety.plan.clone(),
+        };
         let log = vec![
             Event::Proposal {
                 iteration: self.iteration(),
@@ -32,7 +37,7 @@ impl App {
             Event::Safety { ok: proposal.safety.is_ok(), violations: proposal.safety.messages() },
         ];
         self.state.reshape = ReshapeState::Proposed { command, proposal: Box::new(proposal) };
-        Update { log, ..Update::default() }
+        Update { log, effect: Some(Effect::Preview(Box::new(preview))), ..Update::default() }
     }
 
     pub(super) fn reshape_failed(&mut self, id: RequestId, reason: String) -> Update {
