@@ -18,6 +18,30 @@ pub const KEY_CANCEL_EXECUTION: &str = "stop robot";
 pub const KEY_MARK_SUCCESS: &str = "trial ok";
 /// Help text of the trial-failure key.
 pub const KEY_MARK_FAILURE: &str = "trial failed";
+/// Help bar: open the questionnaire.
+pub const KEY_ASK_RATINGS: &str = "questionnaire";
+/// Help bar, questionnaire: the next item.
+pub const KEY_RATE_NEXT: &str = "next item";
+/// Help bar, questionnaire: the previous item.
+pub const KEY_RATE_PREVIOUS: &str = "previous item";
+/// Help bar, questionnaire: record the answers.
+pub const KEY_RATE_SUBMIT: &str = "record answers";
+/// Questionnaire popup: its title.
+pub const QUESTIONNAIRE_TITLE: &str = "Questionnaire";
+/// Questionnaire popup: how to answer (followed by the scale).
+pub const QUESTIONNAIRE_HOW: &str = "Type the answer for the highlighted item:";
+/// Questionnaire popup: what the scale's ends mean.
+pub const QUESTIONNAIRE_SCALE_ENDS: &str = "(lowest = strongly disagree, highest = strongly agree)";
+/// Questionnaire popup: items still without an answer.
+pub const QUESTIONNAIRE_UNANSWERED: &str = "unanswered";
+/// Study panel: the plan's block, before "n/m".
+pub const STUDY_BLOCK: &str = "block";
+/// Study panel: after the count of marked trials of the block.
+pub const STUDY_TRIALS_MARKED: &str = "trials";
+/// Study panel: the plan's next interface.
+pub const STUDY_NEXT: &str = "next";
+/// Study panel: the plan's last block.
+pub const STUDY_LAST_BLOCK: &str = "last block";
 /// Help text of the quit key.
 pub const KEY_QUIT: &str = "quit";
 /// Help text of the send key.
@@ -52,6 +76,10 @@ pub const SPEECH_TRANSCRIBING: &str = "transcribing…";
 pub const SPEECH_HEARD: &str = "heard";
 /// Speech: failure, before the reason.
 pub const SPEECH_FAILED: &str = "speech failed";
+/// The question about a low-confidence transcript, before the transcript in quotes.
+pub const SPEECH_ASK: &str = "did you say";
+/// The answers to "did you say …?", each after its keys.
+pub const SPEECH_ASK_ANSWERS: [&str; 4] = ["yes", "edit", "say again", "drop"];
 
 /// Title of the proposal panel.
 pub const PROPOSAL_TITLE: &str = "Proposal";
@@ -164,6 +192,8 @@ pub const STATUS_NOTHING_RUNNING: &str = "the robot is not moving";
 pub const STATUS_CANCELLING: &str = "stopping the robot…";
 /// Status: still transcribing.
 pub const STATUS_STILL_TRANSCRIBING: &str = "still transcribing the last command";
+/// Status: the questionnaire's answers were logged.
+pub const STATUS_RATED: &str = "Answers recorded.";
 /// Status: trial marked, before the trial number.
 pub const STATUS_TRIAL_MARKED: &str = "marked trial";
 

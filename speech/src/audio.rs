@@ -214,25 +214,29 @@ const ABSOLUTE_FLOOR: f32 = 1e-3;
 /// A frame counts as sound when its RMS exceeds the larger of -60 dBFS, twice the quietest
 /// frames' level (the noise floor) and the loudest frame's level less 40 dB.
 pub fn trim_silence(samples: &[f32]) -> &[f32] {
+    match speech_bounds(samples) {
+        Some(bounds) => {
+            let start = bounds.start.saturating_sub(MARGIN);
+            let end = (bounds.end + MARGIN).min(samples.len());
+            &samples[start..end]
+        }
+        None => &samples[..0],
+    }
+}
+
+/// The sample range of 16 kHz mono `samples` from the first to the last frame that holds sound
+/// (as [`trim_silence`] decides, without its margin); `None` when everything is silent.
+pub fn speech_bounds(samples: &[f32]) -> Option<std::ops::Range<usize>> {
     let levels: Vec<f32> = samples
         .chunks(FRAME)
         .map(|frame| (frame.iter().map(|sample| sample * sample).sum::<f32>() / frame.len() as f32).sqrt())
         .collect();
-    let Some(loudest) = levels.iter().copied().reduce(f32::max) else {
-        return &samples[..0];
-    };
+    let loudest = levels.iter().copied().reduce(f32::max)?;
     let mut sorted = levels.clone();
     sorted.sort_by(f32::total_cmp);
     let noise_floor = sorted[sorted.len() / 10];
     let threshold = ABSOLUTE_FLOOR.max(noise_floor * 2.0).max(loudest * 0.01);
     let first = levels.iter().position(|&level| level > threshold);
     let last = levels.iter().rposition(|&level| level > threshold);
-    match (first, last) {
-        (Some(first), Some(last)) => {
-            let start = (first * FRAME).saturating_sub(MARGIN);
-            let end = ((last + 1) * FRAME + MARGIN).min(samples.len());
-            &samples[start..end]
-        }
-        _ => &samples[..0],
-    }
+    Some(first? * FRAME..((last? + 1) * FRAME).min(samples.len()))
 }

@@ -5,6 +5,7 @@ use std::time::Instant;
 
 use serde::Serialize;
 
+use crate::endpoint::{EndpointSettings, Endpointer, FRAME_SAMPLES, ListenState};
 use crate::evaluation::RecordingSet;
 use crate::transcriber::{Transcriber, bare_params, new_state};
 use crate::{SpeechError, WHISPER_SAMPLE_RATE};
@@ -137,4 +138,76 @@ fn summarise_both(clips: &[ClipTiming]) -> (LatencySummary, LatencySummary) {
     let ours: Vec<f64> = clips.iter().map(|clip| clip.transcriber_ms).collect();
     let bare: Vec<f64> = clips.iter().map(|clip| clip.bare_ms).collect();
     (summarise(&ours, audio), summarise(&bare, audio))
+}
+
+/// How one clip, streamed in 20 ms pieces as a microphone delivers it, was endpointed.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ClipEndpoint {
+    /// The clip's file.
+    pub file: std::path::PathBuf,
+    /// Where the speech ends in the recording (seconds, [`crate::speech_bounds`]).
+    pub speech_end_seconds: f64,
+    /// Where the endpointer ended the utterance (seconds); `None` if it never started or ended
+    /// before the recording's end.
+    pub ended_at_seconds: Option<f64>,
+    /// `ended_at_seconds` less `speech_end_seconds`: what endpointing adds after the speech.
+    pub added_seconds: Option<f64>,
+    /// Whether the captured utterance holds all of the speech.
+    pub holds_all_speech: bool,
+}
+
+/// Endpointing over a recordings set.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EndpointReport {
+    /// The endpointer's settings.
+    pub settings: EndpointSettings,
+    /// Clips whose utterance ended within the recording and holds all of the speech.
+    pub clips_endpointed: usize,
+    /// Clips in the set.
+    pub clips: usize,
+    /// Median time endpointing adds after the end of speech, seconds.
+    pub added_p50_seconds: f64,
+    /// Longest time endpointing adds after the end of speech, seconds (the goal is ≤ 0.5 s).
+    pub added_max_seconds: f64,
+    /// Per clip.
+    pub per_clip: Vec<ClipEndpoint>,
+}
+
+/// Streams every clip of `set` through an [`Endpointer`] with `settings` in 20 ms pieces, and
+/// measures when the utterance ends against where the speech ends.
+pub fn endpointing(set: &RecordingSet, settings: EndpointSettings) -> Result<EndpointReport, SpeechError> {
+    let rate = f64::from(WHISPER_SAMPLE_RATE);
+    let mut per_clip = Vec::with_capacity(set.clips.len());
+    for clip in &set.clips {
+        let samples = crate::audio::load_wav(&set.path(clip))?;
+        let speech = crate::audio::speech_bounds(&samples).unwrap_or(0..0);
+        let mut endpointer = Endpointer::new(settings);
+        let mut ended_at = None;
+        for piece in samples.chunks(FRAME_SAMPLES) {
+            if endpointer.push(piece) == ListenState::Ended {
+                ended_at = Some(f64::from(endpointer.seconds_heard()));
+                break;
+            }
+        }
+        let captured = endpointer.utterance().len() as f64 / rate;
+        let speech_end_seconds = speech.end as f64 / rate;
+        let holds_all_speech = ended_at.is_some_and(|end| end - captured <= speech.start as f64 / rate);
+        per_clip.push(ClipEndpoint {
+            file: clip.file.clone(),
+            speech_end_seconds,
+            ended_at_seconds: ended_at,
+            added_seconds: ended_at.map(|end| end - speech_end_seconds),
+            holds_all_speech,
+        });
+    }
+    let mut added: Vec<f64> = per_clip.iter().filter_map(|clip| clip.added_seconds).collect();
+    added.sort_by(f64::total_cmp);
+    Ok(EndpointReport {
+        settings,
+        clips_endpointed: per_clip.iter().filter(|clip| clip.holds_all_speech).count(),
+        clips: per_clip.len(),
+        added_p50_seconds: added.get(added.len() / 2).copied().unwrap_or(0.0),
+        added_max_seconds: added.last().copied().unwrap_or(0.0),
+        per_clip,
+    })
 }

@@ -25,7 +25,8 @@ mod store;
 mod transcriber;
 
 pub use audio::{
-    MAX_WAV_BYTES, MAX_WAV_SECONDS, WAV_SAMPLE_RATES, WHISPER_SAMPLE_RATE, load_wav, to_whisper_format, trim_silence,
+    MAX_WAV_BYTES, MAX_WAV_SECONDS, WAV_SAMPLE_RATES, WHISPER_SAMPLE_RATE, load_wav, speech_bounds, to_whisper_format,
+    trim_silence,
 };
 pub use confidence::{CONFIDENCE_THRESHOLD, WordConfidence};
 pub use error::SpeechError;

@@ -39,7 +39,8 @@ pub enum BenchCommand {
     /// Frame render time on the demo scene and idle CPU of the event loop.
     Console(ConsoleBenchArgs),
     /// Transcription latency and real-time factor per clip of a recordings set, against bare
-    /// whisper-rs with the full 30 s window on the same clips in the same run.
+    /// whisper-rs with the full 30 s window on the same clips in the same run; accuracy (WER,
+    /// targets, wrong and confident wrong commands, confirmations asked) and endpointing delay.
     Speech(SpeechBenchArgs),
     /// Export (CSV, per-trial CSV, JSON, Markdown) and figures of synthetic session logs, against
     /// only reading the same files in the same run.
@@ -175,8 +176,13 @@ fn speech_latency(args: SpeechBenchArgs) -> anyhow::Result<()> {
     let set = speech::evaluation::RecordingSet::load(&args.recordings)
         .with_context(|| format!("reading the recordings in {}", args.recordings.display()))?;
     let mut transcriber = super::transcribe::load_transcriber(args.whisper_model.as_deref())?;
-    let report = speech::benchmark::compare_with_bare_whisper(&mut transcriber, &set, args.repeats)
+    let latency = speech::benchmark::compare_with_bare_whisper(&mut transcriber, &set, args.repeats)
         .context("timing the recordings")?;
+    let options = transcriber.options().clone();
+    let accuracy = speech::evaluation::evaluate(&mut transcriber, &set, options).context("scoring the recordings")?;
+    let endpointing = speech::benchmark::endpointing(&set, speech::endpoint::EndpointSettings::default())
+        .context("endpointing the recordings")?;
+    let report = serde_json::json!({ "latency": latency, "accuracy": accuracy, "endpointing": endpointing });
     println!("{}", serde_json::to_string_pretty(&report)?);
     Ok(())
 }

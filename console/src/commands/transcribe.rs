@@ -16,7 +16,8 @@ pub struct TranscribeArgs {
     /// Scene TOML whose object labels bias recognition and correct misheard object names.
     #[arg(long, value_name = "FILE")]
     pub scene: Option<PathBuf>,
-    /// Print the result as JSON: text, heard, corrections, target, speech_seconds, timing_ms.
+    /// Print the result as JSON: text, heard, corrections (with their similarity), target,
+    /// confidence, words (each with its confidence), needs_confirmation, speech_seconds, timing_ms.
     #[arg(long)]
     pub json: bool,
     /// A GGML whisper model to use instead of the store's tiny.en.
@@ -60,6 +61,8 @@ pub fn run(args: TranscribeArgs) -> anyhow::Result<()> {
         for correction in &transcript.corrections {
             println!("  heard {:?}, corrected to {:?} ({})", correction.heard, correction.corrected, correction.label);
         }
+        let asks = if transcript.needs_confirmation { ": the console asks \"did you say …?\"" } else { "" };
+        println!("  confidence {:.2}{asks}", transcript.confidence);
     }
     Ok(())
 }

@@ -87,6 +87,7 @@ impl App {
             Action::Submit(command) => self.submit(command),
             Action::TranscriptReady(transcript) => self.heard(transcript),
             Action::SpeechFailed(reason) => self.speech_failed(reason),
+            Action::AnswerTranscript(answer) => self.answer_transcript(answer),
             Action::Talk => Update::effect(self.talk()),
             Action::EditCommand => self.edit_command(),
             Action::PickTarget(index) => self.pick_target(index),
@@ -118,6 +119,8 @@ impl App {
             Action::RobotFeedback(feedback) => self.feedback(feedback),
             Action::Outcome(id, outcome) => self.outcome(id, outcome),
             Action::MarkTrial(result) => self.mark_trial(result),
+            Action::AskRatings => self.ask_ratings(),
+            Action::Rate(values) => self.rate(&values),
             Action::Tick(now) => self.tick(now),
             Action::Quit => self.quit(),
         }

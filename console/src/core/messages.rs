@@ -93,6 +93,11 @@ pub struct Transcript {
     pub corrections: Vec<Correction>,
     /// Where the audio came from: `microphone`, or the WAV file a script played.
     pub source: String,
+    /// How sure the recogniser is, in [0, 1].
+    pub confidence: f32,
+    /// Below the confidence threshold: the operator is asked "did you say …?" before anything is
+    /// reshaped.
+    pub needs_confirmation: bool,
 }
 
 /// The state of the connection to the robot.

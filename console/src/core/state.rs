@@ -11,6 +11,8 @@ use super::messages::{ExecutionId, LinkState, Outcome, RequestId, Transcript};
 use crate::logs::session::Interface;
 use crate::pipeline::Proposal;
 use crate::pipeline::interface_paths::CostWeights;
+use crate::study::plan::PlannedBlock;
+use crate::study::questionnaire::Questionnaire;
 
 /// How much one key press changes a Prog weight.
 pub const WEIGHT_STEP: f64 = 0.25;
@@ -203,6 +205,9 @@ pub enum SpeechState {
     Transcribing,
     /// The last transcript (its text went into the command line).
     Heard(Transcript),
+    /// A transcript not confident enough to use as it is: "did you say …?" waits for the operator
+    /// to confirm, edit or repeat it.
+    Asking(Transcript),
     /// Listening or transcribing failed.
     Failed(String),
 }
@@ -259,6 +264,12 @@ pub struct Study {
     pub now: Instant,
     /// The finished trials, oldest first.
     pub finished: Vec<TrialRecord>,
+    /// What the participant is asked after each block or trial.
+    pub questionnaire: Questionnaire,
+    /// Where this session is in the study plan, when it follows one.
+    pub block: Option<PlannedBlock>,
+    /// Whether the questionnaire waits for the participant's answers.
+    pub rating_due: bool,
 }
 
 impl Study {
@@ -340,6 +351,9 @@ impl ConsoleState {
                 trial_started: now,
                 now,
                 finished: Vec::new(),
+                questionnaire: Questionnaire::default(),
+                block: None,
+                rating_due: false,
             },
             prog: ProgState::default(),
             draw: DrawState::default(),

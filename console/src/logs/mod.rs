@@ -246,6 +246,8 @@ mod tests {
                     heard: "avoid the crystal classes".into(),
                     corrections: Vec::new(),
                     source: MICROPHONE_SOURCE.into(),
+                    confidence: 0.9,
+                    needs_confirmation: false,
                 }),
                 Action::Submit("avoid the crystal glasses".into()),
                 Action::Confirm,

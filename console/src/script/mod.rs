@@ -14,7 +14,14 @@
 //!
 //! [[step]]
 //! do = "speak"               # push-to-talk with a recorded WAV (relative to the script); the
-//! file = "../cmd03.wav"      # transcript goes into the command line and is submitted
+//! file = "../cmd03.wav"      # transcript goes into the command line and is submitted, unless
+//!                            # it is not confident enough: then "did you say …?" waits for a
+//!                            # did_you_say step
+//!
+//! [[step]]
+//! do = "did_you_say"         # answer "did you say …?": "confirm" reshapes the transcript as it
+//! answer = "edit"            # is (waits for the proposal), "edit" submits `text` instead,
+//! text = "move closer to the bottle"   # "repeat" speaks `file` again, "discard" drops it
 //!
 //! [[step]]
 //! do = "set_weights"         # prog: set the CHOMP cost weights and optimise (like Enter);
@@ -57,7 +64,14 @@
 //! [[step]]
 //! do = "mark"                # the coordinator's mark: "success" or "failure"; the next trial starts
 //! result = "success"
+//!
+//! [[step]]
+//! do = "rate"                # the participant answers the questionnaire, every item once
+//! answers = { satisfied = 4, easy = 5, safe = 4, natural = 3, predictable = 4 }
 //! ```
+//!
+//! The questionnaire is the paper's five items on 1–5 unless the script names a study file
+//! (`study = "plan.toml"`, relative to the script, the plan `sayshape study plan` writes).
 //!
 //! `type` and `speak` need the nl interface, `set_weights` prog, `draw` draw and `guide`
 //! kinesthetic; a script that mixes them is refused when it is read. So is a script over its
@@ -102,6 +116,8 @@ pub struct Script {
     /// The first trial's number.
     #[serde(default = "first_trial")]
     pub first_trial: u32,
+    /// The study file whose questionnaire `rate` steps answer, relative to the script.
+    pub study: Option<PathBuf>,
     /// The operator's steps, in order.
     #[serde(rename = "step", default)]
     pub steps: Vec<Step>,
@@ -134,6 +150,20 @@ pub enum OutcomeExpectation {
     Failed,
     /// The last safety check refused the path.
     Refused,
+}
+
+/// A script's answer to "did you say …?".
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DidYouSayAnswer {
+    /// Reshape the transcript as it is.
+    Confirm,
+    /// Submit the step's `text` instead.
+    Edit,
+    /// Listen again, to the step's `file`.
+    Repeat,
+    /// Drop the transcript.
+    Discard,
 }
 
 /// The coordinator's mark.
@@ -223,10 +253,26 @@ pub enum Step {
         #[serde(default)]
         expect: OutcomeExpectation,
     },
+    /// Answer "did you say …?" about the low-confidence transcript of the last `speak`.
+    DidYouSay {
+        /// The answer.
+        answer: DidYouSayAnswer,
+        /// `edit`: the command submitted instead of the transcript.
+        #[serde(default)]
+        text: Option<String>,
+        /// `repeat`: the WAV file heard this time, relative to the script.
+        #[serde(default)]
+        file: Option<PathBuf>,
+    },
     /// Mark the trial.
     Mark {
         /// `success` or `failure`.
         result: MarkExpectation,
+    },
+    /// Answer the questionnaire.
+    Rate {
+        /// One answer per item id.
+        answers: std::collections::BTreeMap<String, u8>,
     },
 }
 
@@ -248,6 +294,8 @@ impl Step {
             Step::Redo => "redo",
             Step::WaitOutcome { .. } => "wait_outcome",
             Step::Mark { .. } => "mark",
+            Step::DidYouSay { .. } => "did_you_say",
+            Step::Rate { .. } => "rate",
         }
     }
 }
@@ -256,7 +304,7 @@ impl Step {
     /// The interface the step belongs to; `None` for the steps every interface has.
     pub fn interface(&self) -> Option<Interface> {
         match self {
-            Step::Type { .. } | Step::Speak { .. } => Some(Interface::Nl),
+            Step::Type { .. } | Step::Speak { .. } | Step::DidYouSay { .. } => Some(Interface::Nl),
             Step::SetWeights { .. } => Some(Interface::Prog),
             Step::Draw { .. } => Some(Interface::Draw),
             Step::Guide { .. } => Some(Interface::Kinesthetic),
@@ -416,7 +464,9 @@ impl Step {
     /// The step's text, point count, coordinates and weights within their bounds.
     fn check_bounds(&self) -> Result<(), StepBound> {
         match self {
-            Step::Type { text } => check_command(text).map_err(StepBound::Command),
+            Step::Type { text } | Step::DidYouSay { text: Some(text), .. } => {
+                check_command(text).map_err(StepBound::Command)
+            }
             Step::SetWeights { distance, left, right, front, back, .. } => {
                 let weights =
                     [("distance", distance), ("left", left), ("right", right), ("front", front), ("back", back)];

@@ -2,20 +2,26 @@
 //! console's app with the real services, the session log and the Rerun recording; the player
 //! then waits for the answers the step needs and checks what the step expects.
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-use super::{MarkExpectation, OutcomeExpectation, SafetyExpectation, Script, ScriptReport, Step, StepFailed};
-use crate::core::action::{Action, TrialResult};
+use super::{
+    DidYouSayAnswer, MarkExpectation, OutcomeExpectation, SafetyExpectation, Script, ScriptReport, Step, StepFailed,
+};
+use crate::core::action::{Action, TranscriptAnswer, TrialResult};
 use crate::core::app::App;
 use crate::core::boundary::Services;
 use crate::core::driver;
 use crate::core::messages::{ExecutionId, HandMove, LinkState, Outcome};
 use crate::core::queue::ActionQueue;
-use crate::core::state::{ReshapeState, SpeechState, StudyLabels};
+use crate::core::state::{ReshapeState, SpeechState, Status, StudyLabels};
 use crate::logs::Journal;
 use crate::pipeline::interface_paths::CostWeights;
 use crate::services::WavQueue;
+use crate::strings;
+use crate::study::plan::StudyPlan;
+use crate::study::questionnaire::Questionnaire;
 use crate::wiring::{AudioInput, Console, ConsoleBuilder, LogOptions, ServiceOptions};
 
 /// How long a reshape may take (the first one loads the model).
@@ -44,8 +50,13 @@ pub fn run(path: &Path, services: ServiceOptions, logs: &LogOptions) -> anyhow::
         first_trial: script.first_trial,
     };
     let services = ServiceOptions { audio: AudioInput::WavFiles, ..services };
-    let Console { runtime, app, queue, services, mut journal, wavs } =
+    let questionnaire = match &script.study {
+        Some(study) => StudyPlan::load(&base.join(study))?.questionnaire,
+        None => Questionnaire::default(),
+    };
+    let Console { runtime, mut app, queue, services, mut journal, wavs } =
         ConsoleBuilder::load(scene.as_deref(), labels)?.build(services, logs)?;
+    app.set_study(questionnaire, None);
     let report = ScriptReport { log: journal.log_path(), recording: journal.recording_path() };
     let Some(wavs) = wavs else { anyhow::bail!("the script's speech service takes no WAV files") };
     let mut player = Player { app, queue, services, journal: &mut journal, wavs, base: base.to_owned(), sent: None };
@@ -218,6 +229,10 @@ impl Player<'_> {
             }
             Step::WaitOutcome { expect } => self.wait_outcome(playing, *expect).await,
             Step::Mark { result } => self.mark(playing, *result),
+            Step::DidYouSay { answer, text, file } => {
+                self.did_you_say(playing, *answer, text.as_deref(), file.as_deref()).await
+            }
+            Step::Rate { answers } => self.rate(playing, answers),
         }
     }
 
@@ -238,10 +253,17 @@ impl Player<'_> {
         self.wavs.queue(self.base.join(file));
         self.apply(Action::Talk)?;
         self.apply(Action::Talk)?;
+        self.submit_transcript(playing).await
+    }
+
+    /// Waits for the transcript of the capture that stopped; submits it and waits for the
+    /// proposal, unless the console asks "did you say …?" (a `did_you_say` step answers).
+    async fn submit_transcript(&mut self, playing: Playing) -> anyhow::Result<()> {
         self.wait(playing, "a transcript", SPEECH_TIMEOUT, |app| app.state().speech != SpeechState::Transcribing)
             .await?;
         let command = match &self.app.state().speech {
             SpeechState::Heard(transcript) => transcript.text.clone(),
+            SpeechState::Asking(_) => return Ok(()),
             SpeechState::Failed(reason) => {
                 return Err(playing.failed("a transcript", format!("speech failed: {reason}")));
             }
@@ -249,6 +271,40 @@ impl Player<'_> {
         };
         self.apply(Action::Submit(command))?;
         self.wait_for_proposal(playing).await
+    }
+
+    async fn did_you_say(
+        &mut self,
+        playing: Playing,
+        answer: DidYouSayAnswer,
+        text: Option<&str>,
+        file: Option<&Path>,
+    ) -> anyhow::Result<()> {
+        if !matches!(self.app.state().speech, SpeechState::Asking(_)) {
+            let speech = format!("speech is {:?}", self.app.state().speech);
+            return Err(playing.failed("\"did you say …?\" about a transcript", speech));
+        }
+        match answer {
+            DidYouSayAnswer::Confirm => {
+                self.apply(Action::AnswerTranscript(TranscriptAnswer::Confirm))?;
+                self.wait_for_proposal(playing).await
+            }
+            DidYouSayAnswer::Edit => {
+                let text = text.ok_or_else(|| playing.failed("the edited command (`text`)", "the step has none"))?;
+                self.apply(Action::AnswerTranscript(TranscriptAnswer::Edit))?;
+                self.apply(Action::Submit(text.to_string()))?;
+                self.wait_for_proposal(playing).await
+            }
+            DidYouSayAnswer::Repeat => {
+                let file =
+                    file.ok_or_else(|| playing.failed("the WAV file to repeat (`file`)", "the step has none"))?;
+                self.wavs.queue(self.base.join(file));
+                self.apply(Action::AnswerTranscript(TranscriptAnswer::Repeat))?;
+                self.apply(Action::Talk)?;
+                self.submit_transcript(playing).await
+            }
+            DidYouSayAnswer::Discard => self.apply(Action::AnswerTranscript(TranscriptAnswer::Discard)),
+        }
     }
 
     async fn draw(&mut self, playing: Playing, points: &[[f64; 2]]) -> anyhow::Result<()> {
@@ -409,6 +465,17 @@ impl Player<'_> {
             None => "no execution ran".to_string(),
         };
         Err(playing.failed(format!("the outcome {expect:?}").to_lowercase(), seen))
+    }
+
+    fn rate(&mut self, playing: Playing, answers: &BTreeMap<String, u8>) -> anyhow::Result<()> {
+        let given: Vec<(String, u8)> = answers.iter().map(|(item, value)| (item.clone(), *value)).collect();
+        let expected = "answers to the questionnaire";
+        let values = self.app.state().study.questionnaire.values_by_id(&given);
+        self.apply(Action::Rate(values.map_err(|error| playing.failed(expected, error.to_string()))?))?;
+        match &self.app.state().status {
+            Some(Status::Said(said)) if said == strings::STATUS_RATED => Ok(()),
+            _ => Err(playing.failed(expected, self.status())),
+        }
     }
 
     fn mark(&mut self, playing: Playing, result: MarkExpectation) -> anyhow::Result<()> {

@@ -56,6 +56,8 @@ impl SpeechModel {
                 .map(|correction| Correction { heard: correction.heard, corrected: correction.corrected })
                 .collect(),
             source: source.to_string(),
+            confidence: transcript.confidence,
+            needs_confirmation: transcript.needs_confirmation,
         })
     }
 }

@@ -17,6 +17,8 @@ pub mod screen;
 pub mod terminal;
 
 #[cfg(test)]
+mod did_you_say_tests;
+#[cfg(test)]
 mod loop_tests;
 #[cfg(test)]
 mod property_tests;

@@ -225,6 +225,8 @@ fn script_action(act: &ScriptAct) -> Action {
             heard: (*text).to_string(),
             corrections: Vec::new(),
             source: "microphone".into(),
+            confidence: 0.9,
+            needs_confirmation: false,
         }),
     }
 }

@@ -23,9 +23,11 @@ use super::components::robot::RobotPanel;
 use super::components::study::StudyPanel;
 use super::keys::{KeyCommand, KeyConfig};
 use super::popups::confirm::ConfirmPopup;
+use super::popups::questionnaire::QuestionnairePopup;
 use crate::core::action::Action;
 use crate::core::app::{App, Update};
 use crate::core::driver::Reducer;
+use crate::core::state::SpeechState;
 use crate::logs::session::Interface;
 
 /// The operator console on a terminal: the app and the panels that show it.
@@ -43,6 +45,7 @@ pub struct Screen {
     study: StudyPanel,
     help: HelpBar,
     confirm: ConfirmPopup,
+    questionnaire: QuestionnairePopup,
     /// Where the plot was last drawn, for mapping the mouse onto the table.
     plot_area: Cell<Rect>,
 }
@@ -77,6 +80,7 @@ impl Screen {
             study: StudyPanel::new(keys.clone()),
             help: HelpBar::new(keys.clone()),
             confirm: ConfirmPopup::new(keys.clone()),
+            questionnaire: QuestionnairePopup::new(keys.clone()),
             plot_area: Cell::new(Rect::default()),
             keys,
             app,
@@ -123,6 +127,14 @@ impl Screen {
         let state = self.app.state();
         if state.pending().is_some() {
             return self.confirm.handle_key(&key, state);
+        }
+        if matches!(state.speech, SpeechState::Asking(_))
+            && let Some(answer) = self.command_line.answer_key(&key)
+        {
+            return Some(answer);
+        }
+        if state.study.rating_due {
+            return self.questionnaire.handle_key(&key, state);
         }
         let input: &mut dyn Component = match state.study.interface {
             Interface::Nl => &mut self.command_line,
@@ -172,6 +184,7 @@ impl Screen {
         input.draw(frame, areas.command, state);
         self.help.draw(frame, areas.help, state);
         self.confirm.draw(frame, areas.main, state);
+        self.questionnaire.draw(frame, areas.main, state);
     }
 
     fn layout(&self, area: Rect) -> Areas {

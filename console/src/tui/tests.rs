@@ -741,6 +741,8 @@ fn push_to_talk_listens_then_transcribes_into_the_command_line() {
         heard: "stay away from the wind model".into(),
         corrections: vec![Correction { heard: "wind model".into(), corrected: "wine bottle".into() }],
         source: "microphone".into(),
+        confidence: 0.9,
+        needs_confirmation: false,
     }));
     assert_eq!(harness.app.command_text(), "stay away from the wine bottle");
     let screen = harness.screen(160, 48);

@@ -2,7 +2,7 @@
 //! when the command's was not in the scene.
 
 use super::{App, Update};
-use crate::core::action::Effect;
+use crate::core::action::{Effect, TranscriptAnswer};
 use crate::core::messages::{RequestId, ReshapeRequest, Transcript};
 use crate::core::state::SpeechState;
 use crate::logs::session::{CommandInput, Event, NameCorrection};
@@ -51,10 +51,45 @@ impl App {
                     .collect(),
             },
         ];
+        if transcript.needs_confirmation {
+            self.state.say(format!("{} \"{}\"?", strings::SPEECH_ASK, transcript.text));
+            self.state.speech = SpeechState::Asking(transcript);
+            return Update { log, ..Update::default() };
+        }
         self.spoken = Some(transcript.text.trim().to_string());
         let command_line = Some(transcript.text.clone());
         self.state.speech = SpeechState::Heard(transcript);
         Update { log, command_line, ..Update::default() }
+    }
+
+    /// The operator's answer to "did you say …?"; nothing happens unless a transcript is asked
+    /// about. Only a confirmed transcript is reshaped as it is.
+    pub(super) fn answer_transcript(&mut self, answer: TranscriptAnswer) -> Update {
+        let SpeechState::Asking(transcript) = &self.state.speech else { return Update::default() };
+        let transcript = transcript.clone();
+        match answer {
+            TranscriptAnswer::Confirm => {
+                self.spoken = Some(transcript.text.trim().to_string());
+                let text = transcript.text.clone();
+                self.state.speech = SpeechState::Heard(transcript);
+                self.submit(text)
+            }
+            TranscriptAnswer::Edit => {
+                self.spoken = Some(transcript.text.trim().to_string());
+                let command_line = Some(transcript.text.clone());
+                self.state.speech = SpeechState::Heard(transcript);
+                self.state.say(strings::STATUS_EDIT);
+                Update { command_line, ..Update::default() }
+            }
+            TranscriptAnswer::Repeat => {
+                self.state.speech = SpeechState::Listening;
+                Update::effect(Some(Effect::StartListening))
+            }
+            TranscriptAnswer::Discard => {
+                self.state.speech = SpeechState::Idle;
+                Update::default()
+            }
+        }
     }
 
     pub(super) fn speech_failed(&mut self, reason: String) -> Update {

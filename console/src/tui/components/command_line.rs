@@ -10,7 +10,7 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Paragraph};
 
 use super::{Component, with_status};
-use crate::core::action::Action;
+use crate::core::action::{Action, TranscriptAnswer};
 use crate::core::state::{ConsoleState, SpeechState};
 use crate::strings;
 use crate::tui::keys::{KeyCommand, KeyConfig};
@@ -112,7 +112,23 @@ impl CommandLine {
         true
     }
 
-    fn speech_line(speech: &SpeechState) -> Option<Line<'static>> {
+    /// The keys that answer "did you say …?" and their answers.
+    const ANSWER_KEYS: [(KeyCommand, TranscriptAnswer); 4] = [
+        (KeyCommand::Send, TranscriptAnswer::Confirm),
+        (KeyCommand::Edit, TranscriptAnswer::Edit),
+        (KeyCommand::Talk, TranscriptAnswer::Repeat),
+        (KeyCommand::Reject, TranscriptAnswer::Discard),
+    ];
+
+    /// The answer `key` gives to "did you say …?" while a transcript is asked about.
+    pub fn answer_key(&self, key: &KeyEvent) -> Option<Action> {
+        Self::ANSWER_KEYS
+            .iter()
+            .find(|(command, _)| self.keys.matches(*command, key))
+            .map(|(_, answer)| Action::AnswerTranscript(*answer))
+    }
+
+    fn speech_line(&self, speech: &SpeechState) -> Option<Line<'static>> {
         let (text, colour) = match speech {
             SpeechState::Idle => return None,
             SpeechState::Listening => (strings::SPEECH_LISTENING.to_string(), Color::Red),
@@ -127,6 +143,15 @@ impl CommandLine {
                 (text, Color::Gray)
             }
             SpeechState::Failed(reason) => (format!("{}: {reason}", strings::SPEECH_FAILED), Color::Red),
+            SpeechState::Asking(transcript) => {
+                let answers: Vec<String> = Self::ANSWER_KEYS
+                    .iter()
+                    .zip(strings::SPEECH_ASK_ANSWERS)
+                    .map(|((command, _), answer)| format!("{}: {answer}", self.keys.keys_of(*command)))
+                    .collect();
+                let question = format!("{} \"{}\"? {}", strings::SPEECH_ASK, transcript.text, answers.join(" · "));
+                (question, Color::Yellow)
+            }
         };
         Some(Line::styled(format!(" {text} "), Style::new().fg(colour)).right_aligned())
     }
@@ -135,7 +160,7 @@ impl CommandLine {
 impl Component for CommandLine {
     fn draw(&self, frame: &mut Frame, area: Rect, state: &ConsoleState) {
         let mut block = Block::bordered().title(format!(" {} ", strings::COMMAND_TITLE));
-        if let Some(speech) = Self::speech_line(&state.speech) {
+        if let Some(speech) = self.speech_line(&state.speech) {
             block = block.title(speech);
         }
         block = with_status(block, state, &self.keys);
