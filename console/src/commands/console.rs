@@ -2,13 +2,16 @@
 //! link and push-to-talk speech plugged in, every step written to the session log and the Rerun
 //! recording.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use crate::core::state::StudyLabels;
 use crate::logs::rerun::LiveViewer;
 use crate::logs::session::Interface;
 use crate::pipeline::ModelChoice;
 use crate::services::RobotArgs;
+use crate::study::plan::{PlannedBlock, StudyPlan};
+use crate::study::questionnaire::Questionnaire;
+use crate::study::{InvalidLogs, StudyTable, load_sessions};
 use crate::tui::event_loop;
 use crate::tui::keys::KeyConfig;
 use crate::tui::screen::Screen;
@@ -62,6 +65,10 @@ pub struct ConsoleArgs {
     /// Number of the first trial.
     #[arg(long, value_name = "N", default_value_t = 1)]
     pub trial: u32,
+    /// A study plan (`sayshape study plan`): the participant's next block not yet done in the
+    /// sessions directory picks the interface, and its questionnaire is asked.
+    #[arg(long, value_name = "FILE")]
+    pub plan: Option<PathBuf>,
     /// The robot.
     #[command(flatten)]
     pub robot: RobotArgs,
@@ -74,6 +81,11 @@ pub struct ConsoleArgs {
     /// A GGML whisper model for push-to-talk instead of the store's tiny.en.
     #[arg(long, value_name = "PATH")]
     pub whisper_model: Option<PathBuf>,
+    /// Hands-free speech: the talk key starts listening, the capture starts when speech starts
+    /// and ends after a short pause (a level meter shows the input); without it the talk key
+    /// starts and stops the capture.
+    #[arg(long)]
+    pub hands_free: bool,
 }
 
 impl Default for ConsoleArgs {
@@ -84,17 +96,22 @@ impl Default for ConsoleArgs {
             participant: DEFAULT_PARTICIPANT.to_string(),
             interface: Interface::Nl,
             trial: 1,
+            plan: None,
             robot: RobotArgs { sim_time_scale: 1.0, ..RobotArgs::default() },
             recording: RecordingArgs { rerun: Vec::new(), sessions: PathBuf::from(DEFAULT_SESSIONS) },
             models: ModelChoice::default(),
             whisper_model: None,
+            hands_free: false,
         }
     }
 }
 
 /// Runs the console until the operator quits.
 pub fn run(args: ConsoleArgs) -> anyhow::Result<()> {
-    let interface = args.interface;
+    let (interface, questionnaire, block) = match &args.plan {
+        Some(plan) => planned_block(plan, &args.participant, &args.recording.sessions)?,
+        None => (args.interface, Questionnaire::default(), None),
+    };
     let live = args.recording.live_viewer()?;
     let labels = StudyLabels { participant: args.participant, interface, first_trial: args.trial };
     let builder = ConsoleBuilder::load(args.scene.as_deref(), labels)?;
@@ -103,10 +120,11 @@ pub fn run(args: ConsoleArgs) -> anyhow::Result<()> {
         models: args.models,
         robot: args.robot,
         whisper_model: args.whisper_model,
-        audio: AudioInput::Microphone,
+        audio: if args.hands_free { AudioInput::HandsFreeMicrophone } else { AudioInput::Microphone },
     };
-    let Console { runtime, app, mut queue, mut services, mut journal, .. } =
+    let Console { runtime, mut app, mut queue, mut services, mut journal, .. } =
         builder.build(services, &LogOptions { dir: args.recording.sessions, live })?;
+    app.set_study(questionnaire, block);
     let mut screen = Screen::new(app, KeyConfig::default());
     let result = {
         let mut tui = Tui::enter(interface == Interface::Draw)?;
@@ -121,6 +139,29 @@ pub fn run(args: ConsoleArgs) -> anyhow::Result<()> {
     result?;
     eprintln!("session log: {}\nrecording:   {}", log.display(), recording.display());
     Ok(())
+}
+
+/// The interface, questionnaire and block of `participant`'s next block in the plan at `path`:
+/// the first in their order without the planned number of marked trials in `sessions`.
+fn planned_block(
+    path: &Path,
+    participant: &str,
+    sessions: &Path,
+) -> anyhow::Result<(Interface, Questionnaire, Option<PlannedBlock>)> {
+    let plan = StudyPlan::load(path)?;
+    let table = match load_sessions(sessions, InvalidLogs::Skip) {
+        Ok(loaded) => StudyTable::from_sessions(&loaded.sessions),
+        Err(_) => StudyTable::from_sessions(&[]),
+    };
+    let done = |interface| {
+        table.participants.iter().any(|row| {
+            row.participant == participant
+                && row.interface == interface
+                && row.stats.trials as u64 >= u64::from(plan.trials)
+        })
+    };
+    let (interface, block) = plan.next_block(participant, done)?;
+    Ok((interface, plan.questionnaire, Some(block)))
 }
 
 #[cfg(test)]

@@ -53,6 +53,19 @@ pub struct StudyPlan {
     pub participants: Vec<PlannedParticipant>,
 }
 
+/// Where one session stands in the plan: its participant's block on one interface.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct PlannedBlock {
+    /// The block's place in the participant's order, from 1.
+    pub number: usize,
+    /// How many blocks the participant has.
+    pub of: usize,
+    /// Marked trials planned for the block.
+    pub trials: u32,
+    /// The interface of the next block, if there is one.
+    pub next: Option<Interface>,
+}
+
 /// A plan that cannot be made, read or followed.
 #[derive(Debug, thiserror::Error)]
 pub enum PlanError {
@@ -174,6 +187,23 @@ impl StudyPlan {
         Ok(self.questionnaire.validate()?)
     }
 
+    /// The block `participant` runs next: the first interface in their order whose block
+    /// `completed` does not hold, with that interface; an error when every block is done.
+    pub fn next_block(
+        &self,
+        participant: &str,
+        completed: impl Fn(Interface) -> bool,
+    ) -> Result<(Interface, PlannedBlock), PlanError> {
+        let order = &self.participant(participant)?.order;
+        let at = order
+            .iter()
+            .position(|interface| !completed(*interface))
+            .ok_or_else(|| PlanError::Invalid(format!("participant '{participant}' has done every planned block")))?;
+        let block =
+            PlannedBlock { number: at + 1, of: order.len(), trials: self.trials, next: order.get(at + 1).copied() };
+        Ok((order[at], block))
+    }
+
     /// The participant `id`'s part of the plan.
     pub fn participant(&self, id: &str) -> Result<&PlannedParticipant, PlanError> {
         self.participants.iter().find(|participant| participant.id == id).ok_or_else(|| {
@@ -224,6 +254,16 @@ mod tests {
         assert!(
             plan.participant("P11").unwrap_err().to_string().contains("'P11' is not in the plan (it has P01 … P10)")
         );
+    }
+
+    #[test]
+    fn the_next_block_is_the_first_in_order_not_done() {
+        let plan = StudyPlan::counterbalanced(4, &Interface::ALL, 3).unwrap();
+        let order = plan.participant("P02").unwrap().order.clone();
+        let (interface, block) = plan.next_block("P02", |i| i == order[0]).unwrap();
+        assert_eq!((interface, block.number, block.of, block.next), (order[1], 2, 4, Some(order[2])));
+        let done = plan.next_block("P02", |_| true).unwrap_err().to_string();
+        assert!(done.contains("'P02' has done every planned block"), "{done}");
     }
 
     #[test]

@@ -63,6 +63,14 @@ pub enum KeyCommand {
     HandToStart,
     /// Kinesthetic: start or stop recording.
     ToggleRecording,
+    /// Open the questionnaire (a block's end without a plan).
+    AskRatings,
+    /// In the questionnaire: the next item.
+    RateNext,
+    /// In the questionnaire: the previous item.
+    RatePrevious,
+    /// In the questionnaire: record the answers once every item has one.
+    RateSubmit,
 }
 
 impl KeyCommand {
@@ -94,6 +102,10 @@ impl KeyCommand {
             KeyCommand::HandUp | KeyCommand::HandDown => strings::KEY_HAND_LIFT,
             KeyCommand::HandToStart => strings::KEY_HAND_TO_START,
             KeyCommand::ToggleRecording => strings::KEY_RECORD,
+            KeyCommand::AskRatings => strings::KEY_ASK_RATINGS,
+            KeyCommand::RateNext => strings::KEY_RATE_NEXT,
+            KeyCommand::RatePrevious => strings::KEY_RATE_PREVIOUS,
+            KeyCommand::RateSubmit => strings::KEY_RATE_SUBMIT,
         }
     }
 }
@@ -113,6 +125,11 @@ pub enum KeyContext {
     Guide,
     /// The confirmation popup is open.
     Confirm,
+    /// The questionnaire is open (digits answer the highlighted item).
+    Questionnaire,
+    /// The coordinator's rarer keys on the main screen, left out of the help bar to keep it on
+    /// one line at 80 columns (the README lists them).
+    Coordinator,
     /// Everywhere.
     Global,
 }
@@ -199,7 +216,7 @@ pub struct KeyConfig {
 impl Default for KeyConfig {
     fn default() -> Self {
         use KeyCommand as C;
-        use KeyContext::{Confirm, Draw, Global, Guide, Main, Nl, Prog};
+        use KeyContext::{Confirm, Coordinator, Draw, Global, Guide, Main, Nl, Prog, Questionnaire};
         let entry = |command, keys: &[KeyBinding], context| KeyEntry { command, keys: keys.to_vec(), context };
         let plain = KeyBinding::plain;
         KeyConfig {
@@ -225,6 +242,10 @@ impl Default for KeyConfig {
                 entry(C::CancelExecution, &[KeyBinding::plain(KeyCode::Esc)], Main),
                 entry(C::MarkSuccess, &[KeyBinding::ctrl('s')], Main),
                 entry(C::MarkFailure, &[KeyBinding::ctrl('f')], Main),
+                entry(C::AskRatings, &[KeyBinding::ctrl('r')], Coordinator),
+                entry(C::RateNext, &[plain(KeyCode::Down), plain(KeyCode::Tab)], Questionnaire),
+                entry(C::RatePrevious, &[plain(KeyCode::Up), plain(KeyCode::BackTab)], Questionnaire),
+                entry(C::RateSubmit, &[plain(KeyCode::Enter)], Questionnaire),
                 entry(C::HistoryOlder, &[KeyBinding::plain(KeyCode::Up)], Nl),
                 entry(C::HistoryNewer, &[KeyBinding::plain(KeyCode::Down)], Nl),
                 entry(C::Send, &[KeyBinding::plain(KeyCode::Enter), KeyBinding::plain(KeyCode::Char('y'))], Confirm),

@@ -23,4 +23,6 @@ mod loop_tests;
 #[cfg(test)]
 mod property_tests;
 #[cfg(test)]
+mod questionnaire_tests;
+#[cfg(test)]
 mod tests;

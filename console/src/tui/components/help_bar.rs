@@ -33,6 +33,9 @@ impl HelpBar {
         if state.pending().is_some() {
             return [KeyContext::Confirm, KeyContext::Confirm];
         }
+        if state.study.rating_due {
+            return [KeyContext::Questionnaire, KeyContext::Questionnaire];
+        }
         let interface = match state.study.interface {
             Interface::Nl => KeyContext::Nl,
             Interface::Prog => KeyContext::Prog,

@@ -59,6 +59,21 @@ impl Component for StudyPanel {
                 minutes_seconds(study.elapsed())
             )),
         ];
+        if let Some(block) = &study.block {
+            let next = match block.next {
+                Some(next) => format!("{} {}", strings::STUDY_NEXT, next.display_name()),
+                None => strings::STUDY_LAST_BLOCK.to_owned(),
+            };
+            let done = study.finished.len();
+            lines.push(Line::from(format!(
+                "{} {}/{} · {done}/{} {} · {next}",
+                strings::STUDY_BLOCK,
+                block.number,
+                block.of,
+                block.trials,
+                strings::STUDY_TRIALS_MARKED
+            )));
+        }
         if let Some(last) = study.finished.last() {
             lines.push(Line::from(vec![
                 Span::raw(format!("{} ({} {}): ", strings::STUDY_LAST_TRIAL, strings::STUDY_TRIAL, last.trial)),
@@ -75,6 +90,8 @@ impl Component for StudyPanel {
             Some(Action::MarkTrial(TrialResult::Success))
         } else if self.keys.matches(KeyCommand::MarkFailure, key) {
             Some(Action::MarkTrial(TrialResult::Failure))
+        } else if self.keys.matches(KeyCommand::AskRatings, key) {
+            Some(Action::AskRatings)
         } else {
             None
         }

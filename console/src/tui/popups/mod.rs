@@ -1,3 +1,4 @@
 //! Popups: small windows over the main screen that take the keys while open.
 
 pub mod confirm;
+pub mod questionnaire;
