@@ -218,8 +218,10 @@ impl PandaKinematics {
                 return Err(IkError::NonFinite { index, point: *point });
             }
             let target = Isometry3::from_parts(Translation3::new(point[0], point[1], point[2]), *orientation);
-            let seed = solutions.last().copied().unwrap_or(*start);
-            let solution = self.inverse(&target, &seed, index)?;
+            let solution = match solutions.last() {
+                Some(previous) => self.inverse(&target, previous, index)?,
+                None => self.first_solution(&target, start)?,
+            };
             if let Some(previous) = solutions.last() {
                 let (joint, jump) = largest_difference(previous, &solution);
                 if jump > self.settings.joint_jump_threshold {
@@ -234,6 +236,15 @@ impl PandaKinematics {
             solutions.push(solution);
         }
         Ok(solutions)
+    }
+
+    /// The joints for a path's first pose: the solution seeded from [`READY_POSE`], else the
+    /// one seeded from the robot's joints. Seeding from the robot alone lets the arm's
+    /// redundancy drift from one execution to the next (joint 1 turning further each time, joint
+    /// 3 making up for it) until a joint limit is reached; from the ready posture a path starts
+    /// in the same posture every time.
+    fn first_solution(&self, target: &Isometry3<f64>, start: &JointVector) -> Result<JointVector, IkError> {
+        self.inverse(target, &READY_POSE, 0).or_else(|_| self.inverse(target, start, 0))
     }
 
     fn frames(joints: &JointVector) -> Frames {

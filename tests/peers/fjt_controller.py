@@ -241,8 +241,9 @@ class Controller:
         self.velocities = [0.0] * len(self.joints)
         self.ended = (self.ended + [goal])[-20:]
         self.goal = None
-        emit({SUCCEEDED: "succeeded", CANCELED: "canceled", ABORTED: "aborted"}[status], goal_id=goal.id.hex(),
-             error_code=code, error_string=text)
+        name = {SUCCEEDED: "succeeded", CANCELED: "canceled", ABORTED: "aborted"}[status]
+        positions = [round(p, 4) for p in self.positions]
+        emit(name, goal_id=goal.id.hex(), error_code=code, error_string=text, positions=positions)
         self.publish_status()
         self.answer_results()
 

@@ -203,7 +203,7 @@ fn consecutive_executions_are_each_sent_once_and_outcomes_reach_the_session_log(
 }
 
 #[test]
-#[ignore = "100 executions take about two minutes; run with -- --ignored for the figure"]
+#[ignore = "100 executions take about 40 s; run with -- --ignored for the figure"]
 fn a_hundred_consecutive_executions_lose_and_duplicate_no_goal() {
     let Some(_network) = isolation::private_network() else { return };
     consecutive_executions(100);

@@ -445,7 +445,9 @@ fn publish(endpoints: &Endpoints, preview: Preview) {
     let config = &endpoints.config;
     let model = config.joint_prefix.trim_end_matches('_');
     let display = preview.plan.and_then(|plan| ros::display_trajectory_message(&plan, &config.joint_names(), model));
-    if let Some(Err(error)) = display.map(|message| endpoints.planned_path.publish(message)) {
+    if let Some(message) = display
+        && let Err(error) = endpoints.planned_path.publish(message)
+    {
         tracing::warn!("planned trajectory preview not published: {error:?}");
     }
 }
