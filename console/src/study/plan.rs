@@ -107,7 +107,7 @@ pub fn balanced_latin_square(n: usize) -> Vec<Vec<usize>> {
     let first: Vec<usize> =
         (0..n).map(|position| if position % 2 == 1 { position.div_ceil(2) } else { (n - position / 2) % n }).collect();
     let square: Vec<Vec<usize>> = (0..n).map(|row| first.iter().map(|item| (item + row) % n).collect()).collect();
-    if n % 2 == 0 {
+    if n.is_multiple_of(2) {
         return square;
     }
     let mirrored = square.iter().map(|row| row.iter().rev().copied().collect());

@@ -36,6 +36,15 @@ struct Bar {
     spread: Spread,
 }
 
+/// One bar chart: its file name, title, unit, bars, and the axis' top (else it fits the bars).
+struct BarChart {
+    name: String,
+    title: String,
+    unit: String,
+    bars: Vec<Bar>,
+    top: Option<f64>,
+}
+
 /// The colour of an interface, the same in every figure.
 fn colour(interface: Interface) -> RGBColor {
     match interface {
@@ -56,24 +65,24 @@ pub fn write_figures(table: &StudyTable, out: &Path) -> Result<Vec<PathBuf>, Plo
     let bars = |spread: fn(&super::Stats) -> Spread| -> Vec<Bar> {
         table.interfaces.iter().map(|row| Bar { interface: row.interface, spread: spread(&row.stats) }).collect()
     };
-    let mut charts: Vec<(String, String, String, Vec<Bar>, Option<f64>)> = vec![
-        ("iterations".into(), "Iterations per trial".into(), "iterations".into(), bars(|s| s.iterations), None),
-        ("time".into(), "Time per trial".into(), "seconds".into(), bars(|s| s.time_s), None),
-        ("success".into(), "Success rate".into(), "% of trials".into(), bars(|s| s.success_percent), Some(100.0)),
+    let chart =
+        |name: String, title: String, unit: &str, bars, top| BarChart { name, title, unit: unit.into(), bars, top };
+    let mut charts = vec![
+        chart("iterations".into(), "Iterations per trial".into(), "iterations", bars(|s| s.iterations), None),
+        chart("time".into(), "Time per trial".into(), "seconds", bars(|s| s.time_s), None),
+        chart("success".into(), "Success rate".into(), "% of trials", bars(|s| s.success_percent), Some(100.0)),
     ];
     for item in &table.rating_items {
         let rated = table.ratings.iter().filter(|row| row.item == *item);
         let bars = rated.map(|row| Bar { interface: row.interface, spread: row.score_100 }).collect();
-        charts.push((format!("rating_{item}"), format!("Rating: {item}"), "0–100".into(), bars, Some(100.0)));
+        charts.push(chart(format!("rating_{item}"), format!("Rating: {item}"), "0–100", bars, Some(100.0)));
     }
     let mut written = Vec::new();
-    for (name, title, unit, bars, top) in &charts {
-        let png = out.join(format!("{name}.png"));
-        let svg = out.join(format!("{name}.svg"));
-        draw_bars(BitMapBackend::new(&png, BAR_SIZE).into_drawing_area(), title, unit, bars, *top)
-            .map_err(|e| error(&png, &e))?;
-        draw_bars(SVGBackend::new(&svg, BAR_SIZE).into_drawing_area(), title, unit, bars, *top)
-            .map_err(|e| error(&svg, &e))?;
+    for chart in &charts {
+        let png = out.join(format!("{}.png", chart.name));
+        let svg = out.join(format!("{}.svg", chart.name));
+        draw_bars(BitMapBackend::new(&png, BAR_SIZE).into_drawing_area(), chart).map_err(|e| error(&png, &e))?;
+        draw_bars(SVGBackend::new(&svg, BAR_SIZE).into_drawing_area(), chart).map_err(|e| error(&svg, &e))?;
         written.extend([png, svg]);
     }
     let panels = u32::try_from(table.interfaces.len().max(1)).unwrap_or(1);
@@ -88,17 +97,13 @@ pub fn write_figures(table: &StudyTable, out: &Path) -> Result<Vec<PathBuf>, Plo
 
 type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 
-/// Bars of the means with their confidence intervals; `top` fixes the axis' top (else it fits).
-fn draw_bars<DB: DrawingBackend>(
-    root: DrawingArea<DB, Shift>,
-    title: &str,
-    unit: &str,
-    bars: &[Bar],
-    top: Option<f64>,
-) -> DrawResult<DB> {
+/// Bars of the means with their confidence intervals.
+fn draw_bars<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, chart: &BarChart) -> DrawResult<DB> {
+    let BarChart { title, unit, bars, top, .. } = chart;
     root.fill(&WHITE)?;
     let highest = bars.iter().map(|bar| bar.spread.ci95_high.max(bar.spread.mean)).fold(0.0, f64::max);
     let top = top.unwrap_or((highest * 1.15).max(1.0));
+    let unit = unit.as_str();
     let mut chart = ChartBuilder::on(&root)
         .caption(format!("{title} (mean, 95 % CI across participants)"), ("sans-serif", 20))
         .margin(12)

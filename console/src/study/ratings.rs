@@ -79,9 +79,12 @@ pub(super) fn item_ids(sessions: &[(String, Interface, Vec<RatingSet>)]) -> Vec<
     ids
 }
 
+/// Each participant's answers to one item on one interface: on the scale and in 0–100 form.
+type ParticipantAnswers<'a> = BTreeMap<&'a str, Vec<(f64, f64)>>;
+
 /// Per interface (in table order) and item: the participants' mean answers, spread across them.
 pub(super) fn rating_rows(sessions: &[(String, Interface, Vec<RatingSet>)]) -> Vec<RatingRow> {
-    let mut answers: BTreeMap<(Interface, &str), BTreeMap<&str, Vec<(f64, f64)>>> = BTreeMap::new();
+    let mut answers: BTreeMap<(Interface, &str), ParticipantAnswers> = BTreeMap::new();
     for (participant, interface, sets) in sessions {
         for set in sets {
             for answer in &set.answers {
