@@ -3,6 +3,7 @@
 //! This crate knows nothing of terminals or ROS: it takes geometry and text and returns geometry.
 
 pub mod data;
+pub mod follow;
 pub mod frame;
 pub mod limits;
 pub mod model;

@@ -1,13 +1,14 @@
 //! `sayshape gate`: fits a checkpoint's target gate (does the command name an object, and is
-//! that object in the scene) on a dataset's train and validation splits, and writes it beside
-//! the checkpoint. `sayshape train --release` does the same for the checkpoint it releases.
+//! that object in the scene) and its intent probes (the command's class and intensity) on a
+//! dataset's train and validation splits, and writes them beside the checkpoint. `sayshape train
+//! --release` does the same for the checkpoint it releases.
 
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use clap::Args;
 use reshaper::data::{Dataset, Split};
-use reshaper::model::{Checkpoint, GATE_FILE, ModelSamples, TargetGate, load_split};
+use reshaper::model::{Checkpoint, GATE_FILE, INTENT_FILE, IntentProbe, ModelSamples, TargetGate, load_split};
 use reshaper::text::{TextEncoder, TextFeatureConfig, TextFeaturizer};
 
 use super::train::text_encoder;
@@ -38,8 +39,21 @@ pub fn run(args: GateArgs) -> anyhow::Result<()> {
         load_split(&dataset, &args.data, Split::Train, encoder.clone(), config).context("preparing the train split")?;
     let validation = load_split(&dataset, &args.data, Split::Validation, encoder.clone(), config)
         .context("preparing the validation split")?;
-    let short = short_form_similarities(&dataset, encoder, config.max_objects)?;
-    fit_and_save(&train, &validation, &short, &[&args.checkpoint])
+    let short = short_form_similarities(&dataset, encoder.clone(), config.max_objects)?;
+    let intent = fit_and_save(&train, &validation, &short, &[&args.checkpoint])?;
+    if !dataset.split(Split::Phrasing).is_empty() {
+        let phrasing = load_split(&dataset, &args.data, Split::Phrasing, encoder, config)
+            .context("preparing the phrasing split")?;
+        let c = intent.measure(&phrasing);
+        println!(
+            "intent probes on the held-out phrasing split ({} commands, not used for fitting): class {:.1} % right, \
+             intensity {:.1} % right",
+            c.commands,
+            c.class_accuracy * 100.0,
+            c.intensity_accuracy * 100.0
+        );
+    }
+    Ok(())
 }
 
 /// Most validation commands rewritten to a short form of their target's label.
@@ -68,14 +82,14 @@ pub fn short_form_similarities(
 }
 
 /// Fits the gate on `train` (probe), `validation` and the `short_forms` similarities
-/// (threshold), prints how well it separates the validation split, and writes it into every
-/// directory of `dirs`.
+/// (threshold) and the intent probes on `train`, prints how well they read the validation split,
+/// writes both into every directory of `dirs` and returns the intent probes.
 pub fn fit_and_save(
     train: &ModelSamples,
     validation: &ModelSamples,
     short_forms: &[f32],
     dirs: &[&Path],
-) -> anyhow::Result<()> {
+) -> anyhow::Result<IntentProbe> {
     let gate = TargetGate::fit(train, validation, short_forms);
     let c = &gate.calibration;
     println!(
@@ -90,8 +104,17 @@ pub fn fit_and_save(
         c.absent_flagged * 100.0,
         c.absent
     );
+    let intent = IntentProbe::fit(train, validation)?;
+    let c = &intent.calibration;
+    println!(
+        "intent probes: on validation ({} commands): class {:.1} % right, intensity {:.1} % right",
+        c.commands,
+        c.class_accuracy * 100.0,
+        c.intensity_accuracy * 100.0
+    );
     for dir in dirs {
         gate.save(dir).with_context(|| format!("writing {} in {}", GATE_FILE, dir.display()))?;
+        intent.save(dir).with_context(|| format!("writing {} in {}", INTENT_FILE, dir.display()))?;
     }
-    Ok(())
+    Ok(intent)
 }

@@ -47,6 +47,7 @@ struct ReshapeJson<'a> {
     unknown_target: Option<UnknownJson<'a>>,
     sendable: bool,
     notes: Vec<String>,
+    following: Option<&'a reshaper::follow::Following>,
     refinement: &'a reshaper::refine::Refinement,
     similarities: Vec<TargetJson<'a>>,
     clearances: Vec<ClearanceJson<'a>>,
@@ -147,6 +148,7 @@ fn to_json<'a>(
         }),
         sendable: proposal.sendable(),
         notes: proposal.notes.clone(),
+        following: reshape.following.as_ref(),
         refinement: &reshape.refinement,
         similarities: reshape
             .similarities

@@ -116,6 +116,9 @@ pub struct Verdict {
     pub endpoints_ok: bool,
     /// Whether the path passes closer to some object's centre than its radius.
     pub entered_disc: bool,
+    /// Whether any safe path between the original's start and goal can have the effect
+    /// ([`effect_possible`]).
+    pub possible: bool,
 }
 
 /// The smallest planar distance from `path` (every point of every segment) to `object`'s edge,
@@ -158,6 +161,26 @@ pub fn effect(goal: Goal<'_>, original: &Trajectory, reshaped: &Trajectory) -> f
     }
 }
 
+/// Whether some path between `original`'s start and goal, keeping the refinement's clearance,
+/// can have the effect `goal` asks for by more than [`EFFECT_MARGIN_M`]: not a further command
+/// whose original is already closest to the target at its start or goal (no path between them
+/// passes further from it than they are), nor a closer command whose original already passes
+/// within the margin (plus the effect margin) of the target's edge.
+pub fn effect_possible(goal: Goal<'_>, original: &Trajectory) -> bool {
+    let edge_distance = |p: Point3, o: &Object| (p[0] - o.position[0]).hypot(p[1] - o.position[1]) - o.radius;
+    match goal {
+        Goal::Further(object) => {
+            let ends = [original.start(), original.goal()].into_iter().flatten().map(|p| edge_distance(p, object));
+            ends.fold(f64::INFINITY, f64::min) - min_clearance(original, object) > EFFECT_MARGIN_M
+        }
+        Goal::Closer(object) => {
+            let refine = reshaper::refine::RefineParams::default();
+            min_clearance(original, object) - (refine.clearance_margin + refine.slack) > EFFECT_MARGIN_M
+        }
+        Goal::Direction(_) => true,
+    }
+}
+
 /// Whether start and goal of `reshaped` lie within [`ENDPOINT_TOLERANCE_M`] of `original`'s.
 pub fn endpoints_kept(original: &Trajectory, reshaped: &Trajectory) -> bool {
     let near = |a: Option<Point3>, b: Option<Point3>| match (a, b) {
@@ -175,6 +198,7 @@ pub fn judge(goal: Goal<'_>, objects: &[Object], original: &Trajectory, reshaped
         semantic_ok: effect_m > EFFECT_MARGIN_M,
         endpoints_ok: endpoints_kept(original, reshaped),
         entered_disc: enters_disc(reshaped, objects),
+        possible: effect_possible(goal, original),
     }
 }
 
@@ -327,6 +351,10 @@ pub struct ClassRow {
     pub count: usize,
     /// Share of commands with semantic success, percent.
     pub success_pct: f64,
+    /// Commands whose effect some safe path can have ([`effect_possible`]).
+    pub possible: usize,
+    /// Share of those with semantic success, percent.
+    pub possible_success_pct: f64,
     /// Share whose proposal the safety check refused, percent.
     pub safety_refused_pct: f64,
     /// Commands whose path enters an object's disc.
@@ -427,6 +455,7 @@ fn median(values: &[f64]) -> Option<f64> {
 fn row(name: &str, results: &[&CommandResult]) -> ClassRow {
     let n = results.len();
     let count = |keep: &dyn Fn(&CommandResult) -> bool| results.iter().filter(|r| keep(r)).count();
+    let possible = |r: &CommandResult| r.verdict.is_none_or(|v| v.possible);
     let effects: Vec<f64> = results.iter().filter_map(|r| r.verdict.map(|v| 100.0 * v.effect_m)).collect();
     let distance: Vec<&&CommandResult> =
         results.iter().filter(|r| r.command.class.has_target() && !r.command.absent).collect();
@@ -435,6 +464,8 @@ fn row(name: &str, results: &[&CommandResult]) -> ClassRow {
         class: name.to_string(),
         count: n,
         success_pct: percent(count(&|r| r.success), n),
+        possible: count(&possible),
+        possible_success_pct: percent(count(&|r| r.success && possible(r)), count(&possible)),
         safety_refused_pct: percent(count(&|r| !r.safe), n),
         entered_disc: count(&|r| r.entered_disc),
         endpoints_ok_pct: percent(count(&|r| r.endpoints_ok), n),
@@ -516,10 +547,12 @@ pub fn run(dir: &Path, commands: &Path, models: &ModelChoice, json: bool) -> any
 
 fn format_row(row: &ClassRow) -> String {
     format!(
-        "| {} | {} | {:.1}% | {:.1}% | {} | {:.1}% | {:.1}% | {} | {} |",
+        "| {} | {} | {:.1}% | {:.1}% ({}) | {:.1}% | {} | {:.1}% | {:.1}% | {} | {} |",
         row.class,
         row.count,
         row.success_pct,
+        row.possible_success_pct,
+        row.possible,
         row.safety_refused_pct,
         row.entered_disc,
         row.endpoints_ok_pct,
@@ -539,9 +572,10 @@ fn print_report(report: &SceneEvalReport) {
         1000.0 * report.endpoint_tolerance_m
     );
     println!(
-        "| class | count | semantic success | safety refused | entered disc | endpoints ok | accepted | median effect (cm) | target ok |"
+        "| class | count | semantic success | where possible (count) | safety refused | entered disc | endpoints ok | accepted \
+         | median effect (cm) | target ok |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
     for row in report.rows.iter().chain([&report.total, &report.absent]) {
         println!("{}", format_row(row));
     }
@@ -624,6 +658,19 @@ mod tests {
         assert!(enters_disc(&line, std::slice::from_ref(&cup)));
         let clear = path(&[[0.45, -0.1], [0.45, 0.1]]);
         assert!(!enters_disc(&clear, std::slice::from_ref(&cup)));
+    }
+
+    #[test]
+    fn an_effect_no_path_between_the_ends_can_have_is_told_apart() {
+        let line = path(&[[0.0, 0.0], [0.5, 0.0], [1.0, 0.0]]);
+        let beside_start = object("jar", 0.0, 0.15, 0.03);
+        let beside_middle = object("jar", 0.5, 0.15, 0.03);
+        assert!(!effect_possible(Goal::Further(&beside_start), &line));
+        assert!(effect_possible(Goal::Further(&beside_middle), &line));
+        let grazing = object("jar", 0.5, 0.055, 0.03);
+        assert!(!effect_possible(Goal::Closer(&grazing), &line));
+        assert!(effect_possible(Goal::Closer(&beside_middle), &line));
+        assert!(effect_possible(Goal::Direction([0.0, 1.0]), &line));
     }
 
     #[test]

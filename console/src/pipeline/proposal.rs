@@ -58,9 +58,9 @@ pub fn total_only(total_ms: f64) -> StageTimings {
 }
 
 /// What the operator should know about a model reshape beyond its safety verdict and an unknown
-/// object: the refinement, the margin's limit on the effect.
+/// object: an edit the optimiser completed, the refinement, the margin's limit on the effect.
 fn model_notes(reshape: &ReshapeOutput) -> Vec<String> {
-    let mut notes = Vec::new();
+    let mut notes: Vec<String> = reshape.following.iter().filter_map(|following| following.note()).collect();
     if reshape.refinement.moved() || reshape.refinement.unresolved.is_some() {
         notes.push(reshape.refinement.summary());
     }

@@ -8,8 +8,10 @@ use std::time::Instant;
 use candle_core::{Device, Tensor};
 use serde::{Deserialize, Serialize};
 
+use super::intent::{CommandIntent, IntentProbe};
 use super::target_gate::TargetGate;
 use super::{Checkpoint, ModelError, ModelInput, ReshapeModel};
+use crate::follow::{FollowScene, Following, MIN_CLASS_PROBABILITY};
 use crate::frame::{PlanarFrame, Point2};
 use crate::refine::{RefineParams, Refinement, edge_clearance, refine};
 use crate::scene::Scene;
@@ -129,7 +131,8 @@ pub struct StageTimings {
     pub encode: f64,
     /// The model: encoder and autoregressive decoding.
     pub decode: f64,
-    /// The refinement that keeps the safety clearance.
+    /// The steps after the model: completing an edit that falls short of the command
+    /// ([`crate::follow`]) and the refinement that keeps the safety clearance.
     #[serde(default)]
     pub refine: f64,
     /// Everything, mapping and resampling included.
@@ -152,6 +155,10 @@ pub struct ReshapeOutput {
     /// Set when the command names an object that is not in the scene: the proposal must not be
     /// sent until the operator says which object was meant.
     pub unknown_target: Option<UnknownTarget>,
+    /// How the model's edit measured against the command's intent, and whether the optimiser
+    /// completed it; `None` for checkpoints without intent probes or when the probe is unsure.
+    #[serde(default)]
+    pub following: Option<Following>,
     /// What the refinement after the model did to keep the safety clearance.
     pub refinement: Refinement,
     /// Set when the safety margin kept the proposal from doing what the model asked about the
@@ -172,6 +179,7 @@ pub struct ReshapeOutput {
 pub struct Reshaper {
     checkpoint: Checkpoint,
     gate: Option<TargetGate>,
+    intent: Option<IntentProbe>,
     featurizer: TextFeaturizer,
     refine: RefineParams,
     pool: rayon::ThreadPool,
@@ -196,10 +204,23 @@ impl Reshaper {
             .build()
             .map_err(|e| ReshapeError::ThreadPool(e.to_string()))?;
         let gate = TargetGate::load(dir)?;
+        let intent = IntentProbe::load(dir)?;
+        if let Some(probe) = &intent
+            && probe.input_dim() != encoder.dim()
+        {
+            return Err(ModelError::Shape {
+                what: "intent probe inputs",
+                got: probe.input_dim(),
+                expected: encoder.dim(),
+                unit: "embedding columns",
+            }
+            .into());
+        }
         Ok(Reshaper {
             featurizer: TextFeaturizer::new(encoder, features),
             checkpoint,
             gate,
+            intent,
             refine: RefineParams::default(),
             pool,
         })
@@ -318,7 +339,31 @@ impl Reshaper {
         let mut points: Vec<Point2> = generated.chunks_exact(2).map(|p| [p[0] as f64, p[1] as f64]).collect();
         let goal = model_original[model_original.len() - 1];
         let goal_miss = spread_goal_correction(&mut points, model_original[0], goal);
-        let count = ((trajectory.len() - 1) as f64 * polyline_length(&points) / original_length).round() as usize + 1;
+        let intent = self.intent.as_ref().map(|probe| probe.read(&features.command_embedding));
+        let names_object = chosen_target.is_some() || self.names_object(intent, &features.command_embedding);
+        let object_missing = chosen_target.is_none()
+            && names_object
+            && self.gate.as_ref().is_some_and(|g| features.target_similarity < g.similarity_threshold);
+        let following = intent
+            .filter(|intent| !object_missing && (chosen_target.is_none() || intent.class.has_target()))
+            .and_then(|intent| {
+                FollowScene::new(scene, self.checkpoint.info.frame).follow(
+                    &model_original,
+                    &points,
+                    intent,
+                    Some(features.target_index),
+                )
+            })
+            .map(|(path, following)| {
+                points = path;
+                following
+            });
+        let spaced_like_original =
+            ((trajectory.len() - 1) as f64 * polyline_length(&points) / original_length).round() as usize + 1;
+        // A path the optimiser completed keeps its own points: the original's few waypoints
+        // would cut the bend that carries the effect.
+        let completed = following.as_ref().is_some_and(|f| f.completed);
+        let count = if completed { spaced_like_original.max(points.len()) } else { spaced_like_original };
         let planar = Trajectory::new(points.iter().map(|p| [p[0], p[1], 0.0]).collect()).resample_smooth(count.max(2));
         let smooth: Vec<Point2> = planar.waypoints().iter().map(|p| [p[0], p[1]]).collect();
         let modelled = frame.trajectory_to_world(&smooth, trajectory);
@@ -330,14 +375,11 @@ impl Reshaper {
             index: features.target_index,
             similarity: features.target_similarity,
         };
-        let verdict = self.gate.as_ref().map(|g| g.judge(&features.command_embedding, features.target_similarity));
-        let names_object = chosen_target.is_some() || verdict.is_none_or(|v| v.names_object >= 0.5);
-        let unknown_target =
-            (chosen_target.is_none() && verdict.is_some_and(|v| v.object_missing)).then(|| UnknownTarget {
-                named: named_object_phrase(command),
-                closest: target.clone(),
-                threshold: self.gate.as_ref().map_or(0.0, |g| g.similarity_threshold),
-            });
+        let unknown_target = object_missing.then(|| UnknownTarget {
+            named: named_object_phrase(command),
+            closest: target.clone(),
+            threshold: self.gate.as_ref().map_or(0.0, |g| g.similarity_threshold),
+        });
         let effect_limited = (names_object && refinement.pushed_from.contains(&target.label))
             .then(|| self.limited_effect(scene, trajectory, &modelled, &reshaped, target.index))
             .flatten();
@@ -353,6 +395,7 @@ impl Reshaper {
             target,
             names_object,
             unknown_target,
+            following,
             refinement,
             effect_limited,
             similarities,
@@ -369,6 +412,15 @@ impl Reshaper {
 }
 
 impl Reshaper {
+    /// Whether a command names an object: what the intent probe reads when it is sure of the
+    /// class, else the target gate's probe (true for checkpoints with neither).
+    fn names_object(&self, intent: Option<CommandIntent>, embedding: &[f32]) -> bool {
+        match intent.filter(|i| i.class_probability >= MIN_CLASS_PROBABILITY) {
+            Some(intent) => intent.class.has_target(),
+            None => self.gate.as_ref().is_none_or(|g| g.judge(embedding, 1.0).names_object >= 0.5),
+        }
+    }
+
     /// The sentence saying that the margin undid the model's move towards the target, when it
     /// undid most of it (the command asked for closer than the margin allows).
     fn limited_effect(

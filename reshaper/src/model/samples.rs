@@ -8,7 +8,7 @@ use std::sync::Arc;
 use candle_core::{Device, Tensor};
 
 use super::{ModelConfig, ModelError, ModelInput};
-use crate::data::{CommandClass, Dataset, Split, SplitData};
+use crate::data::{CommandClass, Dataset, Intensity, Split, SplitData};
 use crate::frame::Point2;
 use crate::text::{EmbeddingCache, TextEncoder, TextFeatureConfig, TextFeaturizer};
 use crate::trajectory::Trajectory;
@@ -39,6 +39,8 @@ pub struct ModelSamples {
     pub class: Vec<CommandClass>,
     /// The target object of each distance command.
     pub target: Vec<Option<usize>>,
+    /// The intensity each command asks with.
+    pub intensity: Vec<Intensity>,
 }
 
 /// The text features of every sample of a split, computed once with a cached encoder.
@@ -153,6 +155,7 @@ impl ModelSamples {
             text,
             class: split.records.iter().map(|r| r.class).collect(),
             target: split.records.iter().map(|r| r.target).collect(),
+            intensity: split.records.iter().map(|r| r.intensity).collect(),
         })
     }
 
@@ -188,6 +191,7 @@ impl ModelSamples {
             text: rows(&self.text, self.text_dim),
             class: indices.iter().map(|&i| self.class[i]).collect(),
             target: indices.iter().map(|&i| self.target[i]).collect(),
+            intensity: indices.iter().map(|&i| self.intensity[i]).collect(),
         }
     }
 

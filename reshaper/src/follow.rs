@@ -1,0 +1,261 @@
+//! Makes a proposal do what the command asks: the intent probes read the command's class and
+//! intensity, the model's edit is measured in that sense, and an edit that goes the wrong way or
+//! moves the path less than half of what the intensity means is completed by CHOMP with the
+//! generator's own cost for that command, started from the model's path (or from the original,
+//! when the model moved the wrong way). The safety refinement runs after this, as for every path.
+//!
+//! The generator's CHOMP moves paths by about 3 / 5 / 7 cm for "a bit" / plain / "much"
+//! distance commands and 2.7 / 4.7 / 9.7 cm for directions (the dataset manifest's `effects`);
+//! an edit is kept as the model made it when it reaches half of that.
+
+use serde::{Deserialize, Serialize};
+
+use crate::data::{
+    Chomp, ChompParams, CommandClass, Intensity, PlanarScene, SemanticGoal, effect, min_dense_clearance_to,
+    planar_scene_scaled, resample_polyline,
+};
+use crate::frame::{FrameScale, Point2};
+use crate::model::CommandIntent;
+use crate::scene::Scene;
+
+/// Points both paths are resampled to before their effect is compared.
+const MEASURE_POINTS: usize = 40;
+
+/// How often the semantic weight may double when CHOMP at the intensity's own weight moves the
+/// path less than required (a scene's objects and table edges can hold a path back).
+const WEIGHT_DOUBLINGS: u32 = 4;
+
+/// How far (m) beyond the path's clearance to the target the closer / further term reaches.
+const REACH_BEYOND_M: f64 = 0.15;
+
+/// Least probability of the probe's class for the step to act on it.
+pub const MIN_CLASS_PROBABILITY: f32 = 0.5;
+
+/// The typical effect (m) of a command of `class` at `intensity` in the generator's data.
+pub fn typical_effect_m(class: CommandClass, intensity: Intensity) -> f64 {
+    let distance = class.has_target();
+    match intensity {
+        Intensity::ABit if distance => 0.03,
+        Intensity::Normal if distance => 0.05,
+        Intensity::Much if distance => 0.07,
+        Intensity::ABit => 0.027,
+        Intensity::Normal => 0.047,
+        Intensity::Much => 0.097,
+    }
+}
+
+/// What the step did with one proposal.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Following {
+    /// The command's intent as the probes read it.
+    pub intent: CommandIntent,
+    /// The model's effect in the intent's sense (m, positive is the asked way).
+    pub model_effect_m: f64,
+    /// The effect the step requires (m): half of [`typical_effect_m`].
+    pub required_m: f64,
+    /// Whether CHOMP completed the model's edit.
+    pub completed: bool,
+    /// The effect after the step (m), before the safety refinement.
+    pub effect_m: f64,
+    /// Why no path between the start and the goal can have the effect asked for, when none can.
+    #[serde(default)]
+    pub impossible: Option<String>,
+}
+
+impl Following {
+    /// One line for the operator, when the step changed the model's path or no path can do
+    /// what the command asks.
+    pub fn note(&self) -> Option<String> {
+        if let Some(reason) = &self.impossible {
+            return Some(reason.clone());
+        }
+        self.completed.then(|| {
+            let how = if self.model_effect_m < 0.0 { "went the other way" } else { "was too small" };
+            format!(
+                "the model's edit {how} ({:+.1} cm); the optimiser made it {} ({:+.1} cm)",
+                self.model_effect_m * 100.0,
+                describe(self.intent.class, self.intent.intensity),
+                self.effect_m * 100.0
+            )
+        })
+    }
+}
+
+/// "a bit further", "much more to the left".
+fn describe(class: CommandClass, intensity: Intensity) -> String {
+    let amount = match intensity {
+        Intensity::ABit => "a bit ",
+        Intensity::Normal => "",
+        Intensity::Much => "much ",
+    };
+    match class {
+        CommandClass::Closer => format!("{amount}closer"),
+        CommandClass::Further => format!("{amount}further"),
+        direction => format!("{amount}more to the {}", direction.name()),
+    }
+}
+
+/// The model-frame planning problem the step works in, built once per reshape.
+pub struct FollowScene {
+    planar: PlanarScene,
+    params: ChompParams,
+    metres_per_unit: f64,
+}
+
+impl FollowScene {
+    /// `scene` in the model frame at `scale`, with the generator's CHOMP for that frame.
+    pub fn new(scene: &Scene, scale: FrameScale) -> FollowScene {
+        let (planar, frame) = planar_scene_scaled(scene, scale);
+        let params = match scale {
+            FrameScale::Metric => ChompParams::metric(),
+            FrameScale::Table => ChompParams::default(),
+        };
+        FollowScene { planar, params, metres_per_unit: 1.0 / frame.scale() }
+    }
+
+    /// The generator's CHOMP, its closer / further term reaching at least `reach` (model units)
+    /// past the target's edge: an object farther from the path than the generator's reach still
+    /// pulls or pushes it.
+    fn chomp_reaching(&self, reach: f64) -> Option<Chomp> {
+        let params = ChompParams { distance_radius: self.params.distance_radius.max(reach), ..self.params };
+        Chomp::new(params).ok()
+    }
+
+    /// Checks `model` (model frame, start and goal pinned) against `intent` about `target` and
+    /// completes it when it falls short; returns the path to refine and what was done. `None`
+    /// when the probe is unsure or a distance intent has no target.
+    pub fn follow(
+        &self,
+        original: &[Point2],
+        model: &[Point2],
+        intent: CommandIntent,
+        target: Option<usize>,
+    ) -> Option<(Vec<Point2>, Following)> {
+        let class = intent.class;
+        let target = if class.has_target() { Some(target?) } else { None };
+        if intent.class_probability < MIN_CLASS_PROBABILITY {
+            return None;
+        }
+        let original = resample_polyline(original, MEASURE_POINTS);
+        let measure = |path: &[Point2]| -> Option<f64> {
+            let path = resample_polyline(path, MEASURE_POINTS);
+            effect(&self.planar.objects, &original, &path, class, target).map(|e| e * self.metres_per_unit)
+        };
+        let model_effect_m = measure(model)?;
+        let required_m = 0.5 * typical_effect_m(class, intent.intensity);
+        let impossible = target.and_then(|t| self.further_than_the_ends_allow(class, t, &original, required_m));
+        let mut following =
+            Following { intent, model_effect_m, required_m, completed: false, effect_m: model_effect_m, impossible };
+        if model_effect_m >= required_m {
+            return Some((model.to_vec(), following));
+        }
+        let start = if model_effect_m > 0.0 { model } else { &original };
+        let clearance = target.map_or(0.0, |t| min_dense_clearance_to(&original, &self.planar.objects[t]));
+        let chomp = self.chomp_reaching(clearance + REACH_BEYOND_M / self.metres_per_unit)?;
+        let mut best: Option<(Vec<Point2>, f64)> = None;
+        for attempt in 0..WEIGHT_DOUBLINGS {
+            let weight = intent.intensity.weight() * f64::from(1u32 << attempt);
+            let goal = SemanticGoal { class, target, intensity: weight };
+            let Ok(outcome) = chomp.optimise(&self.planar, start, &goal) else { break };
+            let Some(effect_m) = measure(&outcome.path) else { break };
+            if best.as_ref().is_none_or(|(_, e)| effect_m > *e) {
+                best = Some((outcome.path, effect_m));
+            }
+            if effect_m >= required_m {
+                break;
+            }
+        }
+        match best {
+            Some((path, effect_m)) if effect_m > model_effect_m => {
+                following.completed = true;
+                following.effect_m = effect_m;
+                Some((path, following))
+            }
+            _ => Some((model.to_vec(), following)),
+        }
+    }
+}
+
+impl FollowScene {
+    /// For a further command: the sentence saying that the original is already closest to the
+    /// target at its start or goal, so no path between them can gain `required_m` from it.
+    fn further_than_the_ends_allow(
+        &self,
+        class: CommandClass,
+        target: usize,
+        original: &[Point2],
+        required_m: f64,
+    ) -> Option<String> {
+        let object = &self.planar.objects[target];
+        let (start, goal) = (original.first()?, original.last()?);
+        let ends = object.signed_distance(start).min(object.signed_distance(goal));
+        let room_m = (ends - min_dense_clearance_to(original, object)) * self.metres_per_unit;
+        (class == CommandClass::Further && room_m < required_m).then(|| {
+            let end = if object.signed_distance(start) <= object.signed_distance(goal) { "start" } else { "goal" };
+            format!(
+                "the path's {end} is {:.1} cm from the edge of '{}', and the path passes at most {:.1} cm closer: \
+                 no path from this start to this goal can keep much further from it",
+                ends * self.metres_per_unit * 100.0,
+                object.label,
+                room_m * 100.0
+            )
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::Scene;
+
+    fn intent(class: CommandClass, intensity: Intensity) -> CommandIntent {
+        CommandIntent { class, class_probability: 0.9, intensity, intensity_probability: 0.9 }
+    }
+
+    fn demo() -> (FollowScene, Vec<Point2>) {
+        let scene = Scene::demo();
+        let follow = FollowScene::new(&scene, FrameScale::Metric);
+        let original = crate::frame::PlanarFrame::for_scene_scaled(&scene, FrameScale::Metric)
+            .trajectory_to_model(scene.trajectory().expect("the demo gives its waypoints"));
+        (follow, original)
+    }
+
+    #[test]
+    fn an_edit_the_wrong_way_is_replaced_by_one_the_asked_way() {
+        let (follow, original) = demo();
+        let last = original.len() - 1;
+        let wrong: Vec<Point2> = original
+            .iter()
+            .enumerate()
+            .map(|(i, p)| if i == 0 || i == last { *p } else { [p[0] + 0.05, p[1]] })
+            .collect();
+        let (path, following) =
+            follow.follow(&original, &wrong, intent(CommandClass::Left, Intensity::Normal), None).expect("acts");
+        assert!(following.model_effect_m < 0.0, "{following:?}");
+        assert!(following.completed && following.effect_m >= following.required_m, "{following:?}");
+        assert_eq!(path.first(), original.first());
+        assert_eq!(path.last(), original.last());
+        assert!(following.note().is_some_and(|n| n.contains("went the other way")), "{following:?}");
+    }
+
+    #[test]
+    fn an_edit_large_enough_is_kept_as_the_model_made_it() {
+        let (follow, original) = demo();
+        let (path, following) =
+            follow.follow(&original, &original, intent(CommandClass::Left, Intensity::ABit), None).expect("acts");
+        assert!(following.completed, "{following:?}");
+        let (kept, again) =
+            follow.follow(&original, &path, intent(CommandClass::Left, Intensity::ABit), None).expect("acts");
+        assert!(!again.completed && again.note().is_none(), "{again:?}");
+        assert_eq!(kept, path);
+    }
+
+    #[test]
+    fn an_unsure_probe_or_a_missing_target_leaves_the_path_alone() {
+        let (follow, original) = demo();
+        let mut unsure = intent(CommandClass::Further, Intensity::Much);
+        assert!(follow.follow(&original, &original, unsure, None).is_none());
+        unsure.class_probability = 0.3;
+        assert!(follow.follow(&original, &original, unsure, Some(0)).is_none());
+    }
+}

@@ -1,0 +1,336 @@
+//! What a command asks for, read from its sentence embedding: the command class (closer,
+//! further or a direction) and its intensity ("a bit", plain, "much"), by a small network (one
+//! hidden ReLU layer shared by a softmax head for each).
+//!
+//! It is fitted after training on the train split's commands (each distinct command once, with
+//! a little Gaussian noise on the embedding so that nearby phrasings read alike) and measured on
+//! the validation split. [`Reshaper`](super::Reshaper) uses the intent to check the model's
+//! edit: an edit that goes the wrong way, or moves the path less than the intensity asks, is
+//! completed by the optimiser (see [`crate::follow`]).
+
+use std::collections::{HashMap, HashSet};
+use std::path::Path;
+
+use candle_core::{DType, Device, Module, Tensor};
+use candle_nn::{Linear, Optimizer, VarMap};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use super::ModelError;
+use super::init::{seeded_var_builder, standard_normal};
+use super::layers::{lecun, linear};
+use super::samples::ModelSamples;
+use crate::data::{CommandClass, Intensity};
+
+/// The probe's weights in a checkpoint directory (f16 safetensors).
+pub const INTENT_FILE: &str = "intent_probe.safetensors";
+/// How well the probe read the calibration split, beside its weights (JSON).
+pub const INTENT_CALIBRATION_FILE: &str = "intent_probe.json";
+/// The probe's layers, by tensor name prefix.
+const LAYER_NAMES: [&str; 3] = ["hidden", "classes", "intensities"];
+
+/// Width of the hidden layer.
+const HIDDEN: usize = 256;
+/// Mini-batch steps of the fit.
+const FIT_STEPS: usize = 3_000;
+/// Commands per mini-batch.
+const BATCH: usize = 256;
+/// AdamW learning rate.
+const LEARNING_RATE: f64 = 1e-3;
+/// AdamW weight decay.
+const WEIGHT_DECAY: f64 = 1e-3;
+/// Standard deviation of the noise added to each (unit-length) embedding while fitting.
+const EMBEDDING_NOISE: f32 = 0.02;
+/// Seed of the initialisation and of the batches.
+const FIT_SEED: u64 = 7;
+
+/// A dense layer: one weight row per output.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DenseLayer {
+    /// (outputs, inputs), row-major by output.
+    pub weights: Vec<Vec<f32>>,
+    /// One bias per output.
+    pub bias: Vec<f32>,
+}
+
+impl DenseLayer {
+    /// `weights · input + bias`.
+    pub fn apply(&self, input: &[f32]) -> Vec<f32> {
+        self.weights.iter().zip(&self.bias).map(|(w, b)| dot(w, input) + b).collect()
+    }
+
+    fn from_linear(layer: &Linear) -> candle_core::Result<DenseLayer> {
+        let bias = layer.bias().map_or(Ok(Vec::new()), |b| b.to_vec1::<f32>())?;
+        Ok(DenseLayer { weights: layer.weight().to_vec2::<f32>()?, bias })
+    }
+
+    /// The layer's weight and bias tensors in f16, named `<name>.weight` and `<name>.bias`.
+    fn tensors(&self, name: &str) -> candle_core::Result<Vec<(String, Tensor)>> {
+        let device = Device::Cpu;
+        let weight = Tensor::new(self.weights.clone(), &device)?.to_dtype(DType::F16)?;
+        let bias = Tensor::new(self.bias.as_slice(), &device)?.to_dtype(DType::F16)?;
+        Ok(vec![(format!("{name}.weight"), weight), (format!("{name}.bias"), bias)])
+    }
+
+    /// The layer `name` from `tensors` (as [`tensors`](Self::tensors) wrote it).
+    fn from_tensors(tensors: &HashMap<String, Tensor>, name: &str) -> candle_core::Result<DenseLayer> {
+        let get = |part: &str| {
+            tensors
+                .get(&format!("{name}.{part}"))
+                .ok_or_else(|| candle_core::Error::Msg(format!("no tensor {name}.{part}")))?
+                .to_dtype(DType::F32)
+        };
+        Ok(DenseLayer { weights: get("weight")?.to_vec2::<f32>()?, bias: get("bias")?.to_vec1::<f32>()? })
+    }
+
+    fn inputs(&self) -> usize {
+        self.weights.first().map_or(0, Vec::len)
+    }
+}
+
+/// How well the probes read the calibration split.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct IntentCalibration {
+    /// Commands measured.
+    pub commands: usize,
+    /// Share whose class was read right.
+    pub class_accuracy: f64,
+    /// Share whose intensity was read right.
+    pub intensity_accuracy: f64,
+}
+
+/// The fitted probe, stored beside a checkpoint.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IntentProbe {
+    /// The shared hidden layer over the sentence embedding (ReLU after it).
+    pub hidden: DenseLayer,
+    /// Logits over [`CommandClass::ALL`], in that order.
+    pub classes: DenseLayer,
+    /// Logits over [`Intensity::ALL`], in that order.
+    pub intensities: DenseLayer,
+    /// Measured on the calibration split.
+    pub calibration: IntentCalibration,
+}
+
+/// What one command asks for, as the probes read it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct CommandIntent {
+    /// The most probable class.
+    pub class: CommandClass,
+    /// Its probability.
+    pub class_probability: f32,
+    /// The most probable intensity.
+    pub intensity: Intensity,
+    /// Its probability.
+    pub intensity_probability: f32,
+}
+
+impl IntentProbe {
+    /// The probe stored in checkpoint `dir`, if one was fitted.
+    pub fn load(dir: &Path) -> Result<Option<IntentProbe>, ModelError> {
+        let path = dir.join(INTENT_FILE);
+        if !path.exists() {
+            return Ok(None);
+        }
+        let tensors = candle_core::safetensors::load(&path, &Device::Cpu).map_err(ModelError::checkpoint(&path))?;
+        let layer = |name: &str| DenseLayer::from_tensors(&tensors, name).map_err(ModelError::checkpoint(&path));
+        let (hidden, classes, intensities) = (layer(LAYER_NAMES[0])?, layer(LAYER_NAMES[1])?, layer(LAYER_NAMES[2])?);
+        let shapes_fit = classes.weights.len() == CommandClass::ALL.len()
+            && intensities.weights.len() == Intensity::ALL.len()
+            && classes.inputs() == hidden.weights.len()
+            && intensities.inputs() == hidden.weights.len()
+            && hidden.bias.len() == hidden.weights.len();
+        if !shapes_fit {
+            return Err(ModelError::Shape {
+                what: "intent probe outputs",
+                got: classes.weights.len(),
+                expected: CommandClass::ALL.len(),
+                unit: "classes",
+            });
+        }
+        let calibration_path = dir.join(INTENT_CALIBRATION_FILE);
+        let text = std::fs::read_to_string(&calibration_path).map_err(ModelError::checkpoint(&calibration_path))?;
+        let calibration = serde_json::from_str(&text).map_err(ModelError::checkpoint(&calibration_path))?;
+        Ok(Some(IntentProbe { hidden, classes, intensities, calibration }))
+    }
+
+    /// Writes the probe into checkpoint `dir`: weights in f16, calibration beside them.
+    pub fn save(&self, dir: &Path) -> Result<(), ModelError> {
+        let path = dir.join(INTENT_FILE);
+        let layers = [&self.hidden, &self.classes, &self.intensities];
+        let mut tensors = HashMap::new();
+        for (layer, name) in layers.iter().zip(LAYER_NAMES) {
+            tensors.extend(layer.tensors(name).map_err(ModelError::checkpoint(&path))?);
+        }
+        candle_core::safetensors::save(&tensors, &path).map_err(ModelError::checkpoint(&path))?;
+        let calibration_path = dir.join(INTENT_CALIBRATION_FILE);
+        let text =
+            serde_json::to_string_pretty(&self.calibration).map_err(ModelError::checkpoint(&calibration_path))?;
+        std::fs::write(&calibration_path, text + "\n").map_err(ModelError::checkpoint(&calibration_path))
+    }
+
+    /// The input width the probe expects (the sentence embedding's).
+    pub fn input_dim(&self) -> usize {
+        self.hidden.inputs()
+    }
+
+    /// Reads the intent of a command from its sentence embedding.
+    pub fn read(&self, embedding: &[f32]) -> CommandIntent {
+        let hidden: Vec<f32> = self.hidden.apply(embedding).into_iter().map(|x| x.max(0.0)).collect();
+        let (class, class_probability) = most_probable(&softmax(&self.classes.apply(&hidden)));
+        let (intensity, intensity_probability) = most_probable(&softmax(&self.intensities.apply(&hidden)));
+        CommandIntent {
+            class: CommandClass::ALL[class],
+            class_probability,
+            intensity: Intensity::ALL[intensity],
+            intensity_probability,
+        }
+    }
+
+    /// Fits the probe on `train` (each distinct command once) and measures it on `calibration`.
+    pub fn fit(train: &ModelSamples, calibration: &ModelSamples) -> Result<IntentProbe, ModelError> {
+        let dim = train.text_dim - train.max_objects;
+        let (hidden, classes, intensities) =
+            fit_network(&distinct_commands(train, dim), dim).map_err(ModelError::tensor("fitting the intent probe"))?;
+        let mut probe = IntentProbe {
+            hidden,
+            classes,
+            intensities,
+            calibration: IntentCalibration { commands: 0, class_accuracy: 0.0, intensity_accuracy: 0.0 },
+        };
+        probe.calibration = probe.measure(calibration);
+        Ok(probe)
+    }
+
+    /// How well the probes read `samples`.
+    pub fn measure(&self, samples: &ModelSamples) -> IntentCalibration {
+        let dim = samples.text_dim - samples.max_objects;
+        let (mut classes, mut intensities) = (0usize, 0usize);
+        for i in 0..samples.len() {
+            let intent = self.read(&samples.text[i * samples.text_dim..i * samples.text_dim + dim]);
+            classes += usize::from(intent.class == samples.class[i]);
+            intensities += usize::from(intent.intensity == samples.intensity[i]);
+        }
+        let share = |hits: usize| if samples.is_empty() { 0.0 } else { hits as f64 / samples.len() as f64 };
+        IntentCalibration {
+            commands: samples.len(),
+            class_accuracy: share(classes),
+            intensity_accuracy: share(intensities),
+        }
+    }
+}
+
+/// Each distinct command of `samples` once: its embedding, class and intensity.
+fn distinct_commands(samples: &ModelSamples, dim: usize) -> Vec<(&[f32], CommandClass, Intensity)> {
+    let mut seen: HashSet<Vec<u32>> = HashSet::new();
+    let mut rows = Vec::new();
+    for i in 0..samples.len() {
+        let embedding = &samples.text[i * samples.text_dim..i * samples.text_dim + dim];
+        if seen.insert(embedding.iter().map(|x| x.to_bits()).collect()) {
+            rows.push((embedding, samples.class[i], samples.intensity[i]));
+        }
+    }
+    rows
+}
+
+/// Fits the hidden layer and both heads by AdamW on the summed cross-entropies, over
+/// mini-batches of `rows` with noise on the embeddings.
+fn fit_network(
+    rows: &[(&[f32], CommandClass, Intensity)],
+    dim: usize,
+) -> candle_core::Result<(DenseLayer, DenseLayer, DenseLayer)> {
+    let device = Device::Cpu;
+    let varmap = VarMap::new();
+    let vb = seeded_var_builder(&varmap, FIT_SEED, &device);
+    let hidden = linear(dim, HIDDEN, (2.0f64).sqrt() * lecun(dim), vb.pp("hidden"))?;
+    let classes = linear(HIDDEN, CommandClass::ALL.len(), lecun(HIDDEN), vb.pp("classes"))?;
+    let intensities = linear(HIDDEN, Intensity::ALL.len(), lecun(HIDDEN), vb.pp("intensities"))?;
+    let params = candle_nn::ParamsAdamW { lr: LEARNING_RATE, weight_decay: WEIGHT_DECAY, ..Default::default() };
+    let mut optimizer = candle_nn::AdamW::new(varmap.all_vars(), params)?;
+    let mut rng = ChaCha8Rng::seed_from_u64(FIT_SEED);
+    let batch = BATCH.min(rows.len().max(1));
+    for _ in 0..FIT_STEPS {
+        let mut inputs = Vec::with_capacity(batch * dim);
+        let (mut class_ids, mut intensity_ids) = (Vec::with_capacity(batch), Vec::with_capacity(batch));
+        for _ in 0..batch {
+            let (embedding, class, intensity) = rows[rng.random_range(0..rows.len())];
+            inputs.extend(embedding.iter().map(|x| x + EMBEDDING_NOISE * standard_normal(&mut rng) as f32));
+            class_ids.push(class_slot(class) as u32);
+            intensity_ids.push(intensity_slot(intensity) as u32);
+        }
+        let x = Tensor::from_vec(inputs, (batch, dim), &device)?;
+        let h = hidden.forward(&x)?.relu()?;
+        let class_loss =
+            candle_nn::loss::cross_entropy(&classes.forward(&h)?, &Tensor::from_vec(class_ids, batch, &device)?)?;
+        let intensity_loss = candle_nn::loss::cross_entropy(
+            &intensities.forward(&h)?,
+            &Tensor::from_vec(intensity_ids, batch, &device)?,
+        )?;
+        optimizer.backward_step(&(class_loss + intensity_loss)?)?;
+    }
+    Ok((DenseLayer::from_linear(&hidden)?, DenseLayer::from_linear(&classes)?, DenseLayer::from_linear(&intensities)?))
+}
+
+fn class_slot(class: CommandClass) -> usize {
+    CommandClass::ALL.iter().position(|&c| c == class).unwrap_or(0)
+}
+
+fn intensity_slot(intensity: Intensity) -> usize {
+    Intensity::ALL.iter().position(|&i| i == intensity).unwrap_or(0)
+}
+
+fn most_probable(probabilities: &[f32]) -> (usize, f32) {
+    probabilities.iter().copied().enumerate().fold((0, f32::MIN), |best, (i, p)| if p > best.1 { (i, p) } else { best })
+}
+
+fn softmax(logits: &[f32]) -> Vec<f32> {
+    let top = logits.iter().copied().fold(f32::MIN, f32::max);
+    let exps: Vec<f32> = logits.iter().map(|l| (l - top).exp()).collect();
+    let total: f32 = exps.iter().sum();
+    exps.iter().map(|e| e / total).collect()
+}
+
+fn dot(a: &[f32], b: &[f32]) -> f32 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn softmax_sums_to_one_and_keeps_the_order() {
+        let p = softmax(&[2.0, -1.0, 0.5]);
+        assert!((p.iter().sum::<f32>() - 1.0).abs() < 1e-6);
+        assert_eq!(most_probable(&p).0, 0);
+    }
+
+    #[test]
+    fn a_fitted_network_reads_separable_commands() {
+        let basis = |i: usize| -> Vec<f32> { (0..8).map(|j| if j == i { 1.0 } else { 0.0 }).collect() };
+        let embeddings: Vec<Vec<f32>> = (0..6).map(basis).collect();
+        let rows: Vec<(&[f32], CommandClass, Intensity)> = embeddings
+            .iter()
+            .zip(CommandClass::ALL)
+            .enumerate()
+            .map(|(i, (e, class))| (e.as_slice(), class, Intensity::ALL[i % 3]))
+            .collect();
+        let (hidden, classes, intensities) = fit_network(&rows, 8).expect("fits");
+        let fitted = IntentProbe {
+            hidden,
+            classes,
+            intensities,
+            calibration: IntentCalibration { commands: 6, class_accuracy: 1.0, intensity_accuracy: 1.0 },
+        };
+        let dir = tempfile::tempdir().expect("a temporary directory");
+        fitted.save(dir.path()).expect("saves");
+        let probe = IntentProbe::load(dir.path()).expect("loads").expect("is there");
+        assert_eq!((probe.input_dim(), probe.calibration.commands), (8, 6));
+        for (embedding, class, intensity) in rows {
+            let intent = probe.read(embedding);
+            assert_eq!((intent.class, intent.intensity), (class, intensity), "{intent:?}");
+            assert!(intent.class_probability > 0.5, "{intent:?}");
+        }
+    }
+}
