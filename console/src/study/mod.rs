@@ -409,7 +409,7 @@ impl StudyTable {
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
-    use crate::logs::session::{RatingAnswer, Record};
+    use crate::logs::session::RatingAnswer;
     use crate::pipeline::proposal::total_only;
 
     /// A session log built by hand: `(t_ms, trial, event)` per record after the `session_start`.
@@ -421,17 +421,7 @@ pub(crate) mod tests {
     ) -> SessionFile {
         let start =
             (0, 1, Event::SessionStart { scene: "bartender".into(), tool_version: "0.1.0".into(), session_id: None });
-        let records = std::iter::once(start)
-            .chain(events)
-            .map(|(t_ms, trial, event)| Record {
-                t_ms,
-                wall: "2026-05-04T09:30:00.000Z".into(),
-                participant: participant.into(),
-                interface,
-                trial,
-                event,
-            })
-            .collect();
+        let records = synthetic::records(participant, interface, std::iter::once(start).chain(events).collect());
         SessionFile {
             path: PathBuf::from(name),
             participant: participant.into(),

@@ -100,6 +100,12 @@ fn session(
         Event::Ratings { scope: RatingScope::Block, scale_min: min, scale_max: max, answers: answers.collect() };
     events.push((t_ms + 30_000, trials, ratings));
     events.push((t_ms + 31_000, trials, Event::SessionEnd));
+    records(participant, interface, events)
+}
+
+/// The records of `participant` on `interface`, one per `(t_ms, trial, event)`, all at one wall
+/// time.
+pub(crate) fn records(participant: &str, interface: Interface, events: Vec<(u64, u32, Event)>) -> Vec<Record> {
     events
         .into_iter()
         .map(|(t_ms, trial, event)| Record {
