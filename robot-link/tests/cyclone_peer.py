@@ -9,80 +9,17 @@ Usage: python3 cyclone_peer.py [timeout_seconds] [domain_id]
 """
 
 import json
+import pathlib
 import sys
 import time
-from dataclasses import dataclass
 
-from cyclonedds.core import Policy, Qos
 from cyclonedds.domain import DomainParticipant
-from cyclonedds.idl import IdlStruct
-from cyclonedds.idl.types import float64, int32, sequence, uint32
 from cyclonedds.sub import DataReader
 from cyclonedds.topic import Topic
-from cyclonedds.util import duration
 
-
-@dataclass
-class Time(IdlStruct, typename="builtin_interfaces::msg::dds_::Time_"):
-    sec: int32
-    nanosec: uint32
-
-
-@dataclass
-class Header(IdlStruct, typename="std_msgs::msg::dds_::Header_"):
-    stamp: Time
-    frame_id: str
-
-
-@dataclass
-class JointState(IdlStruct, typename="sensor_msgs::msg::dds_::JointState_"):
-    header: Header
-    name: sequence[str]
-    position: sequence[float64]
-    velocity: sequence[float64]
-    effort: sequence[float64]
-
-
-@dataclass
-class Point(IdlStruct, typename="geometry_msgs::msg::dds_::Point_"):
-    x: float64
-    y: float64
-    z: float64
-
-
-@dataclass
-class Quaternion(IdlStruct, typename="geometry_msgs::msg::dds_::Quaternion_"):
-    x: float64
-    y: float64
-    z: float64
-    w: float64
-
-
-@dataclass
-class Pose(IdlStruct, typename="geometry_msgs::msg::dds_::Pose_"):
-    position: Point
-    orientation: Quaternion
-
-
-@dataclass
-class PoseStamped(IdlStruct, typename="geometry_msgs::msg::dds_::PoseStamped_"):
-    header: Header
-    pose: Pose
-
-
-@dataclass
-class Path(IdlStruct, typename="nav_msgs::msg::dds_::Path_"):
-    header: Header
-    poses: sequence[PoseStamped]
-
-
-def qos(latched):
-    return Qos(
-        Policy.Reliability.Reliable(duration(seconds=1)),
-        Policy.Durability.TransientLocal if latched else Policy.Durability.Volatile,
-        Policy.History.KeepLast(1 if latched else 10),
-        Policy.DataRepresentation(use_cdrv0_representation=True),
-    )
+# The ROS 2 message types are shared with the independent controller (tests/peers/ros_msgs.py).
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "tests" / "peers"))
+from ros_msgs import JointState, Path, qos  # noqa: E402
 
 
 def path_fields(path):
@@ -103,13 +40,13 @@ def main():
     participant = DomainParticipant(domain)
     readers = {
         "joint_state": DataReader(
-            participant, Topic(participant, "rt/joint_states", JointState), qos=qos(False)
+            participant, Topic(participant, "rt/joint_states", JointState), qos=qos(latched=False)
         ),
         "original_path": DataReader(
-            participant, Topic(participant, "rt/sayshape/original_path", Path), qos=qos(True)
+            participant, Topic(participant, "rt/sayshape/original_path", Path), qos=qos(latched=True)
         ),
         "reshaped_path": DataReader(
-            participant, Topic(participant, "rt/sayshape/reshaped_path", Path), qos=qos(True)
+            participant, Topic(participant, "rt/sayshape/reshaped_path", Path), qos=qos(latched=True)
         ),
     }
     received = {}
