@@ -18,6 +18,14 @@ pub const KEY_CANCEL_EXECUTION: &str = "stop robot";
 pub const KEY_MARK_SUCCESS: &str = "trial ok";
 /// Help text of the trial-failure key.
 pub const KEY_MARK_FAILURE: &str = "trial failed";
+/// Help bar: open the help screen.
+pub const KEY_HELP: &str = "help";
+/// Help screen: its title.
+pub const HELP_TITLE: &str = "Keys";
+/// Help screen: the heading of the keys that work now.
+pub const HELP_NOW: &str = "Now";
+/// Help screen: how to close it.
+pub const HELP_CLOSE: &str = "any key closes this screen";
 /// Help bar: open the questionnaire.
 pub const KEY_ASK_RATINGS: &str = "questionnaire";
 /// Help bar, questionnaire: the next item.
@@ -70,6 +78,10 @@ pub const COMMAND_PROMPT: &str = "> ";
 pub const COMMAND_HINT: &str = "type a correction, e.g. \"stay further away from the glasses\"";
 /// Speech: capturing.
 pub const SPEECH_LISTENING: &str = "listening… press the talk key again to stop";
+/// Hands-free speech: listening, nobody speaks yet.
+pub const SPEECH_HANDS_FREE_WAITING: &str = "hands-free: waiting for speech";
+/// Hands-free speech: capturing until a pause.
+pub const SPEECH_HANDS_FREE_SPEAKING: &str = "hands-free: hearing speech, pause to end";
 /// Speech: transcribing.
 pub const SPEECH_TRANSCRIBING: &str = "transcribing…";
 /// Speech: what was heard, before the raw text.

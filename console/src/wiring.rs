@@ -27,8 +27,10 @@ pub const MAX_TRIAL: u32 = 1_000_000;
 /// Where push-to-talk audio comes from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum AudioInput {
-    /// The default microphone (the interactive console).
+    /// The default microphone (the interactive console), push-to-talk.
     Microphone,
+    /// The default microphone, hands-free: capture starts on speech and ends after a pause.
+    HandsFreeMicrophone,
     /// WAV files queued by a script.
     WavFiles,
 }
@@ -141,7 +143,10 @@ impl ConsoleBuilder {
         let joints = robot.joint_states();
         let guide = HandRecorder::new(robot.hand(), joints.clone());
         let (speech, wavs): (Box<dyn SpeechService>, _) = match options.audio {
-            AudioInput::Microphone => (Box::new(MicrophoneSpeech::start(options.whisper_model, &self.scene)), None),
+            AudioInput::Microphone | AudioInput::HandsFreeMicrophone => {
+                let hands_free = options.audio == AudioInput::HandsFreeMicrophone;
+                (Box::new(MicrophoneSpeech::start(options.whisper_model, &self.scene, hands_free)), None)
+            }
             AudioInput::WavFiles => {
                 let (speech, wavs) = WavSpeech::start(options.whisper_model, &self.scene);
                 (Box::new(speech), Some(wavs))

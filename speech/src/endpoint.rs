@@ -1,7 +1,9 @@
 //! Hands-free capture: listening starts when speech starts and ends after a short silence
 //! (endpointing), over a stream of 16 kHz mono samples from a microphone or a WAV file played in
-//! real time. Frames of 20 ms are compared with the noise floor, which is tracked while nobody
-//! speaks, so steady fan or motor noise does not count as speech.
+//! real time. Frames of 20 ms are compared with the noise floor (the mean level of the frames
+//! without speech) plus a margin that grows with how much the noise level wanders, both tracked
+//! while nobody speaks: steady fan or motor noise, and rumbling noise whose level jumps from frame
+//! to frame, do not count as speech.
 
 use std::collections::VecDeque;
 
@@ -13,14 +15,20 @@ use crate::transcriber::MAX_SPEECH_SECONDS;
 /// Samples per analysis frame: 20 ms at 16 kHz.
 pub const FRAME_SAMPLES: usize = 320;
 
+/// The weight of the latest noise frame in the noise floor once it is learnt (about 0.4 s).
+const NOISE_RATE: f32 = 0.05;
+
 /// Levels are never reported below this, in dBFS (digital silence has no logarithm).
 pub const SILENCE_DBFS: f32 = -90.0;
 
 /// How the endpointer tells speech from silence.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct EndpointSettings {
-    /// A frame this many dB above the noise floor is speech.
+    /// A frame this many dB above the noise floor, plus [`EndpointSettings::spread_factor`] times
+    /// the noise level's mean deviation, is speech.
     pub speech_above_floor_db: f32,
+    /// How many mean deviations of the noise level are added to the margin.
+    pub spread_factor: f32,
     /// A frame below this level (dBFS) is silence, whatever the floor.
     pub absolute_floor_dbfs: f32,
     /// Speech lasting this long (seconds) starts an utterance; shorter clicks do not.
@@ -37,6 +45,7 @@ impl Default for EndpointSettings {
     fn default() -> Self {
         Self {
             speech_above_floor_db: 6.0,
+            spread_factor: 1.0,
             absolute_floor_dbfs: -55.0,
             start_seconds: 0.1,
             end_silence_seconds: 0.4,
@@ -66,6 +75,9 @@ pub struct Endpointer {
     pre_roll: VecDeque<f32>,
     utterance: Vec<f32>,
     noise_floor: Option<f32>,
+    noise_spread: f32,
+    noise_frames: usize,
+    previous_speech: bool,
     level_dbfs: f32,
     speech_run: usize,
     silence_run: usize,
@@ -93,6 +105,9 @@ impl Endpointer {
             pre_roll: VecDeque::new(),
             utterance: Vec::new(),
             noise_floor: None,
+            noise_spread: 0.0,
+            noise_frames: 0,
+            previous_speech: false,
             level_dbfs: SILENCE_DBFS,
             speech_run: 0,
             silence_run: 0,
@@ -123,14 +138,14 @@ impl Endpointer {
         self.frames += 1;
         self.level_dbfs = level_dbfs(frame);
         let floor = *self.noise_floor.get_or_insert(self.level_dbfs);
-        let threshold = self.settings.absolute_floor_dbfs.max(floor + self.settings.speech_above_floor_db);
+        let margin = self.settings.speech_above_floor_db + self.settings.spread_factor * self.noise_spread;
+        let threshold = self.settings.absolute_floor_dbfs.max(floor + margin);
         let speech = self.level_dbfs > threshold;
         match self.state {
             ListenState::Waiting => {
-                // The floor follows quieter frames at once and louder ones slowly (about 2 s).
-                let next =
-                    if self.level_dbfs < floor { self.level_dbfs } else { floor + 0.01 * (self.level_dbfs - floor) };
-                self.noise_floor = Some(next);
+                if !speech {
+                    self.learn_noise(floor);
+                }
                 self.pre_roll.extend(frame);
                 let keep = frames_in(self.settings.pre_roll_seconds) * FRAME_SAMPLES;
                 while self.pre_roll.len() > keep {
@@ -145,7 +160,9 @@ impl Endpointer {
             }
             ListenState::Speaking => {
                 self.utterance.extend_from_slice(frame);
-                if speech {
+                // Speech lasts: a single loud frame in a pause is noise and does not end the pause.
+                let speech_before = std::mem::replace(&mut self.previous_speech, speech);
+                if speech && speech_before {
                     self.silence_run = 0;
                     self.last_speech_frame = self.frames;
                 } else {
@@ -158,6 +175,16 @@ impl Endpointer {
             }
             ListenState::Ended => {}
         }
+    }
+
+    /// Moves the noise floor and spread towards the latest frame's level: an average over all
+    /// noise frames at first, then over about the last 0.4 s.
+    fn learn_noise(&mut self, floor: f32) {
+        self.noise_frames += 1;
+        let rate = (1.0 / self.noise_frames as f32).max(NOISE_RATE);
+        let deviation = (self.level_dbfs - floor).abs();
+        self.noise_floor = Some(floor + rate * (self.level_dbfs - floor));
+        self.noise_spread += rate * (deviation - self.noise_spread);
     }
 
     /// The state after the samples fed so far.
@@ -194,6 +221,7 @@ impl Endpointer {
     pub fn take_utterance(&mut self) -> Vec<f32> {
         self.state = ListenState::Waiting;
         self.speech_run = 0;
+        self.previous_speech = false;
         self.silence_run = 0;
         std::mem::take(&mut self.utterance)
     }
@@ -233,6 +261,51 @@ mod tests {
         click.extend(tone(0.5, 0.05));
         assert_eq!(endpointer.push(&click), ListenState::Waiting);
         assert_eq!(endpointer.push(&vec![0.0; 16_000]), ListenState::Waiting);
+    }
+
+    /// Brown (random-walk) noise with RMS `rms`, from a fixed seed.
+    fn brown_noise(count: usize, rms: f32) -> Vec<f32> {
+        let mut state = 0x2545_f491_u32;
+        let mut level = 0.0_f32;
+        let walk: Vec<f32> = (0..count)
+            .map(|_| {
+                state ^= state << 13;
+                state ^= state >> 17;
+                state ^= state << 5;
+                level = 0.995 * level + (state as f32 / u32::MAX as f32 - 0.5);
+                level
+            })
+            .collect();
+        let actual = (walk.iter().map(|sample| sample * sample).sum::<f32>() / count as f32).sqrt();
+        walk.iter().map(|sample| sample * rms / actual).collect()
+    }
+
+    #[test]
+    fn speech_in_brown_noise_at_10_db_ends_within_half_a_second_of_its_end() {
+        // 1.5 s of "syllables" (a tone whose loudness rises and falls four times a second) in
+        // brown noise 10 dB below the speech's RMS, with 1 s of noise before and after.
+        let syllables: Vec<f32> = tone(1.5, 1.0)
+            .iter()
+            .enumerate()
+            .map(|(index, sample)| sample * (index as f32 * std::f32::consts::TAU * 2.0 / 16_000.0).sin().abs())
+            .collect();
+        let speech_rms = (syllables.iter().map(|sample| sample * sample).sum::<f32>() / syllables.len() as f32).sqrt();
+        let mut stream = vec![0.0; 16_000];
+        stream.extend(&syllables);
+        stream.extend(vec![0.0; 16_000]);
+        let noise = brown_noise(stream.len(), speech_rms / 10.0_f32.powf(0.5));
+        let noisy: Vec<f32> = stream.iter().zip(&noise).map(|(speech, noise)| speech + noise).collect();
+        let mut endpointer = Endpointer::new(EndpointSettings::default());
+        let mut ended = None;
+        for (index, piece) in noisy.chunks(FRAME_SAMPLES).enumerate() {
+            if endpointer.push(piece) == ListenState::Ended {
+                ended = Some((index + 1) as f32 * FRAME_SAMPLES as f32 / 16_000.0);
+                break;
+            }
+        }
+        let ended = ended.expect("the utterance ends in the noise after it");
+        assert!((2.5..=3.0).contains(&ended), "ended at {ended} s; speech ends at 2.5 s");
+        assert!(endpointer.utterance().len() >= syllables.len());
     }
 
     #[test]

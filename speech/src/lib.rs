@@ -18,6 +18,7 @@ pub mod endpoint;
 mod error;
 pub mod evaluation;
 mod ggml;
+mod listener;
 mod mel;
 mod microphone;
 pub mod scene;
@@ -31,6 +32,7 @@ pub use audio::{
 pub use confidence::{CONFIDENCE_THRESHOLD, WordConfidence};
 pub use error::SpeechError;
 pub use ggml::{GGML_MAGIC, GgmlHeader, MatrixFormat, convert_ct2_to_ggml, inspect_ggml};
+pub use listener::Listener;
 pub use mel::slaney_mel_filters;
 pub use microphone::{Microphone, Recording, input_device_names};
 pub use store::{TINY_EN_GGML, ensure_tiny_en_ggml};

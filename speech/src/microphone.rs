@@ -144,6 +144,29 @@ impl std::fmt::Debug for Recording {
 }
 
 impl Recording {
+    /// The sample rate of [`Recording::take_new`]'s samples, in Hz.
+    pub fn sample_rate(&self) -> u32 {
+        self.sample_rate
+    }
+
+    /// The channel count of [`Recording::take_new`]'s samples.
+    pub fn channels(&self) -> u16 {
+        self.channels
+    }
+
+    /// The samples captured since the last call (or the start), interleaved at the device's rate
+    /// and channel count, while recording goes on: hands-free listening reads them as they come.
+    pub fn take_new(&self) -> Result<Vec<f32>, SpeechError> {
+        if let Some(detail) = self.failure.lock().ok().and_then(|mut slot| slot.take()) {
+            return Err(SpeechError::Microphone { device: self.device.clone(), detail });
+        }
+        let mut samples = self.samples.lock().map_err(|_| SpeechError::Microphone {
+            device: self.device.clone(),
+            detail: "the capture callback panicked".into(),
+        })?;
+        Ok(std::mem::take(&mut *samples))
+    }
+
     /// Stops recording and returns what was heard as 16 kHz mono samples.
     pub fn stop(self) -> Result<Vec<f32>, SpeechError> {
         let Recording { stream, samples, failure, device, sample_rate, channels } = self;

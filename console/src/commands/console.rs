@@ -4,6 +4,8 @@
 
 use std::path::{Path, PathBuf};
 
+use anyhow::Context;
+
 use crate::core::state::StudyLabels;
 use crate::logs::rerun::LiveViewer;
 use crate::logs::session::Interface;
@@ -69,6 +71,13 @@ pub struct ConsoleArgs {
     /// sessions directory picks the interface, and its questionnaire is asked.
     #[arg(long, value_name = "FILE")]
     pub plan: Option<PathBuf>,
+    /// A key file remapping keys (default: `~/.config/sayshape/keys.toml` when it exists).
+    #[arg(long, value_name = "FILE")]
+    pub keys: Option<PathBuf>,
+    /// Write every key binding (the defaults, or `--keys`' remapping) to FILE and exit: a key
+    /// file to edit.
+    #[arg(long, value_name = "FILE")]
+    pub write_keys: Option<PathBuf>,
     /// The robot.
     #[command(flatten)]
     pub robot: RobotArgs,
@@ -97,6 +106,8 @@ impl Default for ConsoleArgs {
             interface: Interface::Nl,
             trial: 1,
             plan: None,
+            keys: None,
+            write_keys: None,
             robot: RobotArgs { sim_time_scale: 1.0, ..RobotArgs::default() },
             recording: RecordingArgs { rerun: Vec::new(), sessions: PathBuf::from(DEFAULT_SESSIONS) },
             models: ModelChoice::default(),
@@ -108,6 +119,12 @@ impl Default for ConsoleArgs {
 
 /// Runs the console until the operator quits.
 pub fn run(args: ConsoleArgs) -> anyhow::Result<()> {
+    let keys = KeyConfig::load(args.keys.as_deref())?;
+    if let Some(path) = &args.write_keys {
+        std::fs::write(path, keys.to_file()).with_context(|| format!("writing {}", path.display()))?;
+        eprintln!("{}: every key binding; pass it with --keys or copy it to ~/.config/sayshape/keys.toml", path.display());
+        return Ok(());
+    }
     let (interface, questionnaire, block) = match &args.plan {
         Some(plan) => planned_block(plan, &args.participant, &args.recording.sessions)?,
         None => (args.interface, Questionnaire::default(), None),
@@ -125,7 +142,7 @@ pub fn run(args: ConsoleArgs) -> anyhow::Result<()> {
     let Console { runtime, mut app, mut queue, mut services, mut journal, .. } =
         builder.build(services, &LogOptions { dir: args.recording.sessions, live })?;
     app.set_study(questionnaire, block);
-    let mut screen = Screen::new(app, KeyConfig::default());
+    let mut screen = Screen::new(app, keys);
     let result = {
         let mut tui = Tui::enter(interface == Interface::Draw)?;
         runtime.block_on(async {

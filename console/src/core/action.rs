@@ -97,6 +97,8 @@ pub enum Action {
     SpeechFailed(String),
     /// The operator's answer to "did you say …?" about a low-confidence transcript.
     AnswerTranscript(TranscriptAnswer),
+    /// Hands-free listening: whether speech has started or ended, and the input level.
+    Listening(ListenUpdate),
     /// The robot link changed state.
     LinkChanged(LinkState),
     /// A running execution made progress.
@@ -141,4 +143,13 @@ pub enum TranscriptAnswer {
     Repeat,
     /// Neither: drop the transcript.
     Discard,
+}
+
+/// Where hands-free listening is, for the level meter and the speech state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ListenUpdate {
+    /// Waiting for speech, capturing it, or the utterance ended (transcribing follows).
+    pub state: speech::endpoint::ListenState,
+    /// The input level in dBFS.
+    pub level_dbfs: f32,
 }

@@ -88,6 +88,7 @@ impl App {
             Action::TranscriptReady(transcript) => self.heard(transcript),
             Action::SpeechFailed(reason) => self.speech_failed(reason),
             Action::AnswerTranscript(answer) => self.answer_transcript(answer),
+            Action::Listening(update) => self.listening(update),
             Action::Talk => Update::effect(self.talk()),
             Action::EditCommand => self.edit_command(),
             Action::PickTarget(index) => self.pick_target(index),

@@ -205,6 +205,13 @@ pub enum SpeechState {
     Transcribing,
     /// The last transcript (its text went into the command line).
     Heard(Transcript),
+    /// Hands-free listening: capture starts on speech and ends after a short pause.
+    HandsFree {
+        /// Speech has started and is being captured.
+        speaking: bool,
+        /// The input level in dBFS, for the level meter.
+        level_dbfs: f32,
+    },
     /// A transcript not confident enough to use as it is: "did you say …?" waits for the operator
     /// to confirm, edit or repeat it.
     Asking(Transcript),

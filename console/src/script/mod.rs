@@ -16,7 +16,9 @@
 //! do = "speak"               # push-to-talk with a recorded WAV (relative to the script); the
 //! file = "../cmd03.wav"      # transcript goes into the command line and is submitted, unless
 //!                            # it is not confident enough: then "did you say …?" waits for a
-//!                            # did_you_say step
+//!                            # did_you_say step. `hands_free = true` streams the file through
+//!                            # the hands-free listener instead (one talk key press; the capture
+//!                            # starts on speech and ends after its pause)
 //!
 //! [[step]]
 //! do = "did_you_say"         # answer "did you say …?": "confirm" reshapes the transcript as it
@@ -185,10 +187,15 @@ pub enum Step {
         /// The command.
         text: String,
     },
-    /// Push-to-talk with a WAV file; the transcript is submitted; waits for the proposal.
+    /// Push-to-talk with a WAV file (or, `hands_free`, the file streamed through the hands-free
+    /// listener); the transcript is submitted unless "did you say …?" asks; waits for the proposal.
     Speak {
         /// The WAV file, relative to the script.
         file: PathBuf,
+        /// Stream the file as a microphone would deliver it: one talk key press, the capture
+        /// starts on speech and ends after its pause.
+        #[serde(default)]
+        hands_free: bool,
     },
     /// Prog: set the cost weights and optimise; waits for the proposal.
     SetWeights {
@@ -523,7 +530,7 @@ mod tests {
         let base = Path::new(BARTENDER_NL).parent().unwrap();
         assert!(base.join(script.scene.as_ref().unwrap()).is_file());
         for step in &script.steps {
-            if let Step::Speak { file } = step {
+            if let Step::Speak { file, .. } = step {
                 assert!(base.join(file).is_file(), "{} is missing", file.display());
             }
         }

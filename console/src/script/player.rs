@@ -199,7 +199,7 @@ impl Player<'_> {
                 self.apply(Action::Submit(text.clone()))?;
                 self.wait_for_proposal(playing).await
             }
-            Step::Speak { file } => self.speak(playing, file).await,
+            Step::Speak { file, hands_free } => self.speak(playing, file, *hands_free).await,
             Step::SetWeights { target, distance, left, right, front, back } => {
                 let target = self.object(playing, target.as_deref(), "a scene object named")?.unwrap_or(0);
                 let (distance, left, right, front, back) = (*distance, *left, *right, *front, *back);
@@ -249,18 +249,28 @@ impl Player<'_> {
         }
     }
 
-    async fn speak(&mut self, playing: Playing, file: &Path) -> anyhow::Result<()> {
-        self.wavs.queue(self.base.join(file));
-        self.apply(Action::Talk)?;
-        self.apply(Action::Talk)?;
+    async fn speak(&mut self, playing: Playing, file: &Path, hands_free: bool) -> anyhow::Result<()> {
+        if hands_free {
+            self.wavs.stream(self.base.join(file));
+            self.apply(Action::Talk)?;
+        } else {
+            self.wavs.queue(self.base.join(file));
+            self.apply(Action::Talk)?;
+            self.apply(Action::Talk)?;
+        }
         self.submit_transcript(playing).await
     }
 
     /// Waits for the transcript of the capture that stopped; submits it and waits for the
     /// proposal, unless the console asks "did you say …?" (a `did_you_say` step answers).
     async fn submit_transcript(&mut self, playing: Playing) -> anyhow::Result<()> {
-        self.wait(playing, "a transcript", SPEECH_TIMEOUT, |app| app.state().speech != SpeechState::Transcribing)
-            .await?;
+        let listening = |app: &App| {
+            matches!(
+                app.state().speech,
+                SpeechState::Listening | SpeechState::HandsFree { .. } | SpeechState::Transcribing
+            )
+        };
+        self.wait(playing, "a transcript", SPEECH_TIMEOUT, |app| !listening(app)).await?;
         let command = match &self.app.state().speech {
             SpeechState::Heard(transcript) => transcript.text.clone(),
             SpeechState::Asking(_) => return Ok(()),

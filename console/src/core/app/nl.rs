@@ -2,7 +2,7 @@
 //! when the command's was not in the scene.
 
 use super::{App, Update};
-use crate::core::action::{Effect, TranscriptAnswer};
+use crate::core::action::{Effect, ListenUpdate, TranscriptAnswer};
 use crate::core::messages::{RequestId, ReshapeRequest, Transcript};
 use crate::core::state::SpeechState;
 use crate::logs::session::{CommandInput, Event, NameCorrection};
@@ -97,9 +97,26 @@ impl App {
         Update::default()
     }
 
+    /// Hands-free listening moved on; ignored unless the console is listening.
+    pub(super) fn listening(&mut self, update: ListenUpdate) -> Update {
+        if !matches!(self.state.speech, SpeechState::Listening | SpeechState::HandsFree { .. }) {
+            return Update::default();
+        }
+        self.state.speech = match update.state {
+            speech::endpoint::ListenState::Waiting => {
+                SpeechState::HandsFree { speaking: false, level_dbfs: update.level_dbfs }
+            }
+            speech::endpoint::ListenState::Speaking => {
+                SpeechState::HandsFree { speaking: true, level_dbfs: update.level_dbfs }
+            }
+            speech::endpoint::ListenState::Ended => SpeechState::Transcribing,
+        };
+        Update::default()
+    }
+
     pub(super) fn talk(&mut self) -> Option<Effect> {
         match self.state.speech {
-            SpeechState::Listening => {
+            SpeechState::Listening | SpeechState::HandsFree { .. } => {
                 self.state.speech = SpeechState::Transcribing;
                 Some(Effect::StopListening)
             }

@@ -133,6 +133,14 @@ impl CommandLine {
             SpeechState::Idle => return None,
             SpeechState::Listening => (strings::SPEECH_LISTENING.to_string(), Color::Red),
             SpeechState::Transcribing => (strings::SPEECH_TRANSCRIBING.to_string(), Color::Yellow),
+            SpeechState::HandsFree { speaking, level_dbfs } => {
+                let (what, colour) = if *speaking {
+                    (strings::SPEECH_HANDS_FREE_SPEAKING, Color::Red)
+                } else {
+                    (strings::SPEECH_HANDS_FREE_WAITING, Color::Green)
+                };
+                (format!("{what} {} {level_dbfs:.0} dB", level_meter(*level_dbfs)), colour)
+            }
             SpeechState::Heard(transcript) => {
                 let corrections: Vec<String> =
                     transcript.corrections.iter().map(|c| format!("\"{}\" → \"{}\"", c.heard, c.corrected)).collect();
@@ -155,6 +163,15 @@ impl CommandLine {
         };
         Some(Line::styled(format!(" {text} "), Style::new().fg(colour)).right_aligned())
     }
+}
+
+/// Cells of the level meter; each stands for 6 dB, from -60 dBFS up.
+const METER_CELLS: usize = 10;
+
+/// A bar of [`METER_CELLS`] cells, as many full as the level reaches above -60 dBFS.
+fn level_meter(level_dbfs: f32) -> String {
+    let full = ((level_dbfs + 60.0) / 6.0).clamp(0.0, METER_CELLS as f32) as usize;
+    format!("{}{}", "█".repeat(full), "░".repeat(METER_CELLS - full))
 }
 
 impl Component for CommandLine {
