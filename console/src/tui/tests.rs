@@ -495,7 +495,8 @@ fn esc_in_the_popup_rejects_rather_than_cancels() {
     harness.propose("stay further away from the glasses", &[]);
     harness.press(KeyCode::Esc);
     assert!(!harness.app.is_confirming());
-    assert!(harness.effects.iter().all(|effect| matches!(effect, Effect::Reshape(_))), "{:?}", harness.effects);
+    let nothing_sent = |effect: &Effect| matches!(effect, Effect::Reshape(_) | Effect::Preview(_));
+    assert!(harness.effects.iter().all(nothing_sent), "{:?}", harness.effects);
 }
 
 #[test]
@@ -565,6 +566,22 @@ fn undo_is_refused_while_the_robot_moves() {
     harness.ctrl('z');
     assert_eq!(harness.original(), first.reshaped);
     assert_eq!(harness.app.status_text().as_deref(), Some(strings::STATUS_ROBOT_BUSY));
+}
+
+#[test]
+fn a_new_proposal_is_previewed_for_the_cells_viewers_and_a_superseded_one_is_not() {
+    let mut harness = Harness::new();
+    let old = harness.submit("closer to the bottle");
+    let new = harness.submit("away from the phone");
+    harness.apply(Action::ProposalReady(old.id, Box::new(proposal_from(&old.original, &[]))));
+    assert!(!harness.effects.iter().any(|effect| matches!(effect, Effect::Preview(_))), "{:?}", harness.effects);
+    let proposal = proposal_from(&new.original, &[]);
+    harness.apply(Action::ProposalReady(new.id, Box::new(proposal.clone())));
+    let Some(Effect::Preview(preview)) = harness.effects.last() else { panic!("{:?}", harness.effects.last()) };
+    assert_eq!(preview.original, proposal.original.waypoints());
+    assert_eq!(preview.reshaped, proposal.reshaped.waypoints());
+    assert_eq!(preview.plan, proposal.safety.plan, "the plan shown is the plan a confirm sends");
+    assert!(harness.executions().is_empty(), "a preview sends nothing");
 }
 
 #[test]
@@ -829,8 +846,9 @@ fn a_proposal_about_a_missing_object_cannot_be_sent_until_the_operator_picks_one
     assert!(screen.contains(strings::CONFIRM_PICK) && screen.contains("2 crystal glasses"), "{screen}");
     harness.press(KeyCode::Enter);
     assert!(harness.executions().is_empty(), "nothing is sent before the object is picked");
+    let effects = harness.effects.len();
     harness.press(KeyCode::Char('9'));
-    assert!(matches!(harness.effects.last(), Some(Effect::Reshape(r)) if r.id == request.id), "9 is no object here");
+    assert_eq!(harness.effects.len(), effects, "9 is no object here: {:?}", harness.effects.last());
     harness.press(KeyCode::Char('2'));
     let again = match harness.effects.last() {
         Some(Effect::Reshape(again)) => again.clone(),
