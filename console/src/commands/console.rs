@@ -122,7 +122,10 @@ pub fn run(args: ConsoleArgs) -> anyhow::Result<()> {
     let keys = KeyConfig::load(args.keys.as_deref())?;
     if let Some(path) = &args.write_keys {
         std::fs::write(path, keys.to_file()).with_context(|| format!("writing {}", path.display()))?;
-        eprintln!("{}: every key binding; pass it with --keys or copy it to ~/.config/sayshape/keys.toml", path.display());
+        eprintln!(
+            "{}: every key binding; pass it with --keys or copy it to ~/.config/sayshape/keys.toml",
+            path.display()
+        );
         return Ok(());
     }
     let (interface, questionnaire, block) = match &args.plan {

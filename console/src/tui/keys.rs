@@ -63,6 +63,8 @@ pub enum KeyCommand {
     HandToStart,
     /// Kinesthetic: start or stop recording.
     ToggleRecording,
+    /// Open or close the help screen.
+    Help,
     /// Open the questionnaire (a block's end without a plan).
     AskRatings,
     /// In the questionnaire: the next item.
@@ -102,6 +104,7 @@ impl KeyCommand {
             KeyCommand::HandUp | KeyCommand::HandDown => strings::KEY_HAND_LIFT,
             KeyCommand::HandToStart => strings::KEY_HAND_TO_START,
             KeyCommand::ToggleRecording => strings::KEY_RECORD,
+            KeyCommand::Help => strings::KEY_HELP,
             KeyCommand::AskRatings => strings::KEY_ASK_RATINGS,
             KeyCommand::RateNext => strings::KEY_RATE_NEXT,
             KeyCommand::RatePrevious => strings::KEY_RATE_PREVIOUS,
@@ -132,6 +135,8 @@ pub enum KeyContext {
     Coordinator,
     /// Everywhere.
     Global,
+    /// Everywhere, but left out of the help bar: the help key, named on the plot's top border.
+    Anywhere,
 }
 
 /// One key with its modifiers.
@@ -216,7 +221,7 @@ pub struct KeyConfig {
 impl Default for KeyConfig {
     fn default() -> Self {
         use KeyCommand as C;
-        use KeyContext::{Confirm, Coordinator, Draw, Global, Guide, Main, Nl, Prog, Questionnaire};
+        use KeyContext::{Anywhere, Confirm, Coordinator, Draw, Global, Guide, Main, Nl, Prog, Questionnaire};
         let entry = |command, keys: &[KeyBinding], context| KeyEntry { command, keys: keys.to_vec(), context };
         let plain = KeyBinding::plain;
         KeyConfig {
@@ -251,6 +256,7 @@ impl Default for KeyConfig {
                 entry(C::Send, &[KeyBinding::plain(KeyCode::Enter), KeyBinding::plain(KeyCode::Char('y'))], Confirm),
                 entry(C::Reject, &[KeyBinding::plain(KeyCode::Esc), KeyBinding::plain(KeyCode::Char('n'))], Confirm),
                 entry(C::Edit, &[KeyBinding::plain(KeyCode::Char('e'))], Confirm),
+                entry(C::Help, &[plain(KeyCode::Char('?')), plain(KeyCode::F(1))], Anywhere),
                 entry(C::Quit, &[KeyBinding::ctrl('q'), KeyBinding::ctrl('c')], Global),
             ],
         }
@@ -258,8 +264,12 @@ impl Default for KeyConfig {
 }
 
 impl KeyConfig {
+    /// Every binding, in help-bar order.
+    pub fn entries(&self) -> &[KeyEntry] {
+        &self.entries
+    }
+
     /// A table with `command`'s keys replaced by `keys`.
-    #[cfg(test)]
     pub fn with_keys(mut self, command: KeyCommand, keys: Vec<KeyBinding>) -> KeyConfig {
         for entry in self.entries.iter_mut().filter(|entry| entry.command == command) {
             entry.keys = keys.clone();

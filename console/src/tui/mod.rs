@@ -11,6 +11,7 @@
 pub mod bench;
 pub mod components;
 pub mod event_loop;
+pub mod key_file;
 pub mod keys;
 pub mod popups;
 pub mod screen;

@@ -23,12 +23,14 @@ use super::components::robot::RobotPanel;
 use super::components::study::StudyPanel;
 use super::keys::{KeyCommand, KeyConfig};
 use super::popups::confirm::ConfirmPopup;
+use super::popups::help::HelpScreen;
 use super::popups::questionnaire::QuestionnairePopup;
 use crate::core::action::Action;
 use crate::core::app::{App, Update};
 use crate::core::driver::Reducer;
 use crate::core::state::SpeechState;
 use crate::logs::session::Interface;
+use crate::strings;
 
 /// The operator console on a terminal: the app and the panels that show it.
 pub struct Screen {
@@ -46,6 +48,9 @@ pub struct Screen {
     help: HelpBar,
     confirm: ConfirmPopup,
     questionnaire: QuestionnairePopup,
+    help_screen: HelpScreen,
+    /// Whether the help screen is open.
+    help_open: bool,
     /// Where the plot was last drawn, for mapping the mouse onto the table.
     plot_area: Cell<Rect>,
 }
@@ -81,6 +86,8 @@ impl Screen {
             help: HelpBar::new(keys.clone()),
             confirm: ConfirmPopup::new(keys.clone()),
             questionnaire: QuestionnairePopup::new(keys.clone()),
+            help_screen: HelpScreen::new(keys.clone()),
+            help_open: false,
             plot_area: Cell::new(Rect::default()),
             keys,
             app,
@@ -124,7 +131,16 @@ impl Screen {
         if self.keys.matches(KeyCommand::Quit, &key) {
             return Some(Action::Quit);
         }
+        if self.help_open {
+            self.help_open = false;
+            return None;
+        }
         let state = self.app.state();
+        let typing = state.study.interface == Interface::Nl && !self.command_line.text().is_empty();
+        if self.keys.matches(KeyCommand::Help, &key) && !(typing && state.pending().is_none()) {
+            self.help_open = true;
+            return None;
+        }
         if state.pending().is_some() {
             return self.confirm.handle_key(&key, state);
         }
@@ -185,6 +201,21 @@ impl Screen {
         self.help.draw(frame, areas.help, state);
         self.confirm.draw(frame, areas.main, state);
         self.questionnaire.draw(frame, areas.main, state);
+        if self.help_open {
+            self.help_screen.draw(frame, frame.area(), &HelpBar::contexts(state));
+        } else {
+            self.draw_help_hint(frame, areas.plot);
+        }
+    }
+
+    /// Names the help key on the plot's top border, right-aligned.
+    fn draw_help_hint(&self, frame: &mut Frame, plot: Rect) {
+        let hint = format!(" {} {} ", self.keys.keys_of(KeyCommand::Help), strings::KEY_HELP);
+        let width = u16::try_from(hint.chars().count()).unwrap_or(u16::MAX);
+        if plot.width > width + 24 && plot.height > 0 {
+            let area = Rect { x: plot.right() - width - 1, y: plot.y, width, height: 1 };
+            frame.render_widget(ratatui::widgets::Paragraph::new(hint), area);
+        }
     }
 
     fn layout(&self, area: Rect) -> Areas {

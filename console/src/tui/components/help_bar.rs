@@ -29,7 +29,7 @@ impl HelpBar {
     }
 
     /// The key contexts that apply now: the popup's, or the interface's and the shared ones.
-    fn contexts(state: &ConsoleState) -> [KeyContext; 2] {
+    pub fn contexts(state: &ConsoleState) -> [KeyContext; 2] {
         if state.pending().is_some() {
             return [KeyContext::Confirm, KeyContext::Confirm];
         }
