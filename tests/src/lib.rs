@@ -82,6 +82,15 @@ pub fn replay_script(script: &str, out: &Path) -> String {
     String::from_utf8(replay.stdout).expect("sayshape prints UTF-8")
 }
 
+/// The `event` kinds of session log `log` (one JSON event per line) that are among `kept`, in order.
+pub fn event_kinds(log: &str, kept: &[&str]) -> Vec<String> {
+    log.lines()
+        .map(|line| serde_json::from_str::<serde_json::Value>(line).expect("a session log line is JSON"))
+        .filter_map(|event| event["event"].as_str().map(String::from))
+        .filter(|kind| kept.contains(&kind.as_str()))
+        .collect()
+}
+
 /// The JSON study table of the session logs in `sessions` (`sayshape study export --format json`).
 pub fn export_study_json(sessions: &Path) -> Vec<u8> {
     run_ok(sayshape().args(["study", "export", "--format", "json", "--sessions"]).arg(sessions)).stdout

@@ -4,7 +4,7 @@
 //! private network namespace.
 
 use robot_link::isolation;
-use sayshape_e2e::{files_with_extension, replay_script, run_err, sayshape, workspace_root};
+use sayshape_e2e::{event_kinds, files_with_extension, replay_script, run_err, sayshape, workspace_root};
 
 const SCRIPT: &str = "recordings/scripts/bartender_speech.toml";
 
@@ -15,12 +15,7 @@ fn unsure_transcripts_wait_for_the_answer_and_a_hands_free_one_is_sent() {
     replay_script(SCRIPT, out.path());
     let logs = files_with_extension(out.path(), "jsonl");
     let log = std::fs::read_to_string(&logs[0]).unwrap();
-    let kinds: Vec<String> = log
-        .lines()
-        .map(|line| serde_json::from_str::<serde_json::Value>(line).unwrap())
-        .filter_map(|event| event["event"].as_str().map(String::from))
-        .filter(|kind| ["transcript", "command", "proposal", "send"].contains(&kind.as_str()))
-        .collect();
+    let kinds = event_kinds(&log, &["transcript", "command", "proposal", "send"]);
     let expected = [
         "command",
         "transcript",

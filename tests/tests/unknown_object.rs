@@ -3,7 +3,7 @@
 //! reports it in its JSON. The script test starts DDS, so it runs in a private network namespace.
 
 use robot_link::isolation;
-use sayshape_e2e::{files_with_extension, replay_script, run_err, run_ok, sayshape};
+use sayshape_e2e::{event_kinds, files_with_extension, replay_script, run_err, run_ok, sayshape};
 
 const SCRIPT: &str = "recordings/scripts/bartender_unknown_object.toml";
 
@@ -34,12 +34,7 @@ fn a_script_picks_the_object_the_command_meant_and_only_then_sends() {
     replay_script(SCRIPT, out.path());
     let logs = files_with_extension(out.path(), "jsonl");
     let log = std::fs::read_to_string(&logs[0]).unwrap();
-    let kinds: Vec<String> = log
-        .lines()
-        .map(|line| serde_json::from_str::<serde_json::Value>(line).unwrap())
-        .filter_map(|event| event["event"].as_str().map(String::from))
-        .filter(|kind| ["proposal", "target_picked", "confirm", "send"].contains(&kind.as_str()))
-        .collect();
+    let kinds = event_kinds(&log, &["proposal", "target_picked", "confirm", "send"]);
     assert_eq!(kinds, ["proposal", "target_picked", "proposal", "confirm", "send"], "{log}");
     assert!(log.contains("no 'kettle' in this scene"), "{log}");
 }
