@@ -20,6 +20,8 @@ pub mod terminal;
 #[cfg(test)]
 mod did_you_say_tests;
 #[cfg(test)]
+mod help_tests;
+#[cfg(test)]
 mod loop_tests;
 #[cfg(test)]
 mod property_tests;
