@@ -36,10 +36,10 @@ fn rmw(text: &str) -> Result<Rmw, ConfigError> {
 #[derive(Debug, thiserror::Error)]
 pub enum CellError {
     /// A ROS 2 environment variable or a cell file value is not valid.
-    #[error("{0}")]
+    #[error(transparent)]
     Config(#[from] ConfigError),
     /// A profile name is not known.
-    #[error("{0}")]
+    #[error(transparent)]
     Profile(#[from] UnknownProfile),
     /// The cell file cannot be read.
     #[error("cannot read the cell file {path}: {source}")]

@@ -54,8 +54,9 @@ pub struct RobotArgs {
 /// Why the robot link could not start.
 #[derive(Debug, thiserror::Error)]
 pub enum RobotStartError {
-    /// The ROS 2 environment, the cell file or a cell flag asks for something unsupported.
-    #[error("the robot cell's settings: {0}")]
+    /// The ROS 2 environment, the cell file or a cell flag asks for something unsupported (the
+    /// error names the variable, file or flag).
+    #[error(transparent)]
     Cell(#[from] CellError),
     /// `--ros-network` was given for the simulated robot.
     #[error("--ros-network is only for --robot ros; SimPanda always stays on this machine")]
