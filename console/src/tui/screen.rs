@@ -65,6 +65,9 @@ struct Areas {
     history: Rect,
     command: Rect,
     help: Rect,
+    /// Where the confirmation popup goes: over the main area on a wide terminal, docked over the
+    /// side panels on a narrow one (under 120 columns), so the plot stays in view.
+    popup: Rect,
 }
 
 impl Screen {
@@ -199,7 +202,7 @@ impl Screen {
         };
         input.draw(frame, areas.command, state);
         self.help.draw(frame, areas.help, state);
-        self.confirm.draw(frame, areas.main, state);
+        self.confirm.draw(frame, areas.popup, state);
         self.questionnaire.draw(frame, areas.main, state);
         if self.help_open {
             self.help_screen.draw(frame, frame.area(), &HelpBar::contexts(state));
@@ -235,7 +238,8 @@ impl Screen {
             Constraint::Length(history),
         ])
         .areas(side);
-        Areas { main, plot, proposal, robot, study, history, command, help }
+        let popup = if area.width >= 120 { main } else { side };
+        Areas { main, plot, proposal, robot, study, history, command, help, popup }
     }
 }
 

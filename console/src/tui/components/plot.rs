@@ -149,13 +149,31 @@ fn on_dot_cell(x: f64, y: f64, x_bounds: [f64; 2], y_bounds: [f64; 2], inner: Re
     (x_bounds[0] + across * width, y_bounds[1] - down * height)
 }
 
-/// Where an object's label starts: one cell right of its circle, or one cell left of it when
-/// the label would run over the table's right edge and fits on the left.
-fn label_column(centre: f64, radius: f64, label: &str, cell_width: f64, table_x: [f64; 2]) -> f64 {
-    let length = label.chars().count() as f64 * cell_width;
-    let right = centre + radius + cell_width;
-    let left = centre - radius - cell_width - length;
-    if right + length > table_x[1] && left >= table_x[0] { left } else { right }
+/// The size of one terminal cell in canvas units: `[width, height]`.
+type CellSize = [f64; 2];
+
+/// Where an object's label starts (canvas `[x, y]`) and the text shown: one cell right of its
+/// circle; else one cell left of it; else, when neither side has room inside the table, centred
+/// one row below the circle (above it at the table's bottom), kept inside the table and cut to its
+/// width.
+fn label_place(centre: [f64; 2], radius: f64, label: &str, cell: CellSize, table: [[f64; 2]; 2]) -> ([f64; 2], String) {
+    let [table_x, table_y] = table;
+    let length = label.chars().count() as f64 * cell[0];
+    let right = centre[0] + radius + cell[0];
+    let left = centre[0] - radius - cell[0] - length;
+    if right + length <= table_x[1] {
+        return ([right, centre[1]], label.to_owned());
+    }
+    if left >= table_x[0] {
+        return ([left, centre[1]], label.to_owned());
+    }
+    let fits = ((table_x[1] - table_x[0]) / cell[0]).floor().max(1.0) as usize;
+    let shown: String = label.chars().take(fits).collect();
+    let length = shown.chars().count() as f64 * cell[0];
+    let x = (centre[0] - length / 2.0).clamp(table_x[0], (table_x[1] - length).max(table_x[0]));
+    let below = centre[1] - radius - cell[1];
+    let y = if below - cell[1] >= table_y[0] { below } else { centre[1] + radius + cell[1] };
+    ([x, y], shown)
 }
 
 fn draw_path(ctx: &mut Context, projection: &Projection, points: &[Point3], colour: Color) {
@@ -189,11 +207,17 @@ impl Component for ScenePlot {
         let scene = &state.scene;
         let block = plot_block(&scene.name);
         let PlotGeometry { projection, corners, margin, x_bounds, y_bounds, inner } = PlotGeometry::new(scene, area);
-        let cell_width = (x_bounds[1] - x_bounds[0]) / f64::from(inner.width.max(1));
-        let table_x = [
-            corners.iter().map(|c| c.0).fold(f64::INFINITY, f64::min),
-            corners.iter().map(|c| c.0).fold(f64::NEG_INFINITY, f64::max),
+        let cell = [
+            (x_bounds[1] - x_bounds[0]) / f64::from(inner.width.max(1)),
+            (y_bounds[1] - y_bounds[0]) / f64::from(inner.height.max(1)),
         ];
+        let span = |axis: fn(&(f64, f64)) -> f64| {
+            [
+                corners.iter().map(axis).fold(f64::INFINITY, f64::min),
+                corners.iter().map(axis).fold(f64::NEG_INFINITY, f64::max),
+            ]
+        };
+        let table = [span(|c| c.0), span(|c| c.1)];
         let original = match state.pending() {
             Some(proposal) => &proposal.original,
             None => &state.history.current().trajectory,
@@ -227,9 +251,10 @@ impl Component for ScenePlot {
                     for object in &scene.objects {
                         let (x, y) = projection.project(object.position[0], object.position[1]);
                         ctx.draw(&Circle::new(x, y, object.radius, OBJECT_COLOUR));
-                        let label_x = label_column(x, object.radius, &object.label, cell_width, table_x);
-                        let (label_x, label_y) = on_cell((label_x, y));
-                        ctx.print(label_x, label_y, Line::styled(object.label.clone(), OBJECT_COLOUR));
+                        let ([label_x, label_y], shown) =
+                            label_place([x, y], object.radius, &object.label, cell, table);
+                        let (label_x, label_y) = on_cell((label_x, label_y));
+                        ctx.print(label_x, label_y, Line::styled(shown, OBJECT_COLOUR));
                     }
                     ctx.layer();
                     draw_path(ctx, &projection, original.waypoints(), ORIGINAL_COLOUR);
@@ -263,6 +288,20 @@ impl Component for ScenePlot {
 mod tests {
     use super::*;
     use reshaper::Axis;
+
+    #[test]
+    fn a_label_goes_right_then_left_then_under_its_object_and_stays_inside_the_table() {
+        let (cell, table) = ([0.05, 0.1], [[0.0, 1.0], [0.0, 1.0]]);
+        let place = |x: f64, label: &str| label_place([x, 0.5], 0.05, label, cell, table);
+        assert_eq!(place(0.2, "cup"), ([0.3, 0.5], "cup".to_owned()));
+        let (left, _) = place(0.8, "bottle");
+        assert!((left[0] - 0.4).abs() < 1e-12 && left[1] == 0.5, "{left:?}");
+        let (at, shown) = place(0.55, "crystal glasses");
+        assert_eq!(shown, "crystal glasses");
+        assert!(at[0] >= 0.0 && at[0] + 15.0 * 0.05 <= 1.0 + 1e-12 && at[1] < 0.5, "{at:?}");
+        let (at, shown) = place(0.5, "a label far longer than the whole table is");
+        assert_eq!((at[0], shown.chars().count()), (0.0, 20), "cut to the table's 20 cells");
+    }
 
     #[test]
     fn fitted_bounds_have_equal_metres_per_dot_on_both_axes() {
