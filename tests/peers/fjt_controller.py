@@ -10,8 +10,9 @@ no ros2-client, no sayshape code. It behaves as joint_trajectory_controller does
 - aborts with PATH_TOLERANCE_VIOLATED when a joint's tracking error (`--lag`) exceeds the path
   tolerance sent with the goal, and ends SUCCESSFUL otherwise;
 - listens to the previews (`sayshape/original_path`, `sayshape/reshaped_path`,
-  `display_planned_path`) and says, for each goal, which previews arrived before it and whether
-  the previewed plan is the trajectory that came.
+  `display_planned_path`) and says, for each goal, which previews were written before it (by the
+  source timestamps of both), how long before, and whether the previewed plan is the trajectory
+  that came.
 
 It prints one JSON object per line on stdout (`event`, wall time `t` in ms, details) and runs
 until killed.
@@ -124,8 +125,8 @@ class Controller:
         self.goal = None
         self.ended = []  # terminal goals, newest last (their status stays published)
         self.pending_results = []  # (request header, goal id)
-        self.previews_since_goal = {}
-        self.last_display = None
+        self.previews = []  # (key, source timestamp ns, sample), oldest first
+        self.last_goal_written = 0
         self.seen_goal_ids = set()
         self.stepped = time.monotonic()
         self.setup_entities()
@@ -151,7 +152,7 @@ class Controller:
         self.feedback = writer(f"rt/{action}/feedback", feedback)
         self.status = writer(f"rt/{action}/status", m.GoalStatusArray, latched=True)
         self.joint_states = writer("rt/joint_states", m.JointState)
-        self.previews = {
+        self.preview_readers = {
             key: reader(f"rt/{topic}", m.DisplayTrajectory if key == "display" else m.Path, latched=True)
             for key, topic in PREVIEWS.items()
         }
@@ -163,7 +164,10 @@ class Controller:
         header = {"client_id": request.client_id, "sequence_number": request.sequence_number}
         reason = refusal(request, self.joints)
         trajectory = request.goal.trajectory
-        display = self.last_display
+        written = request.sample_info.source_timestamp
+        before = [(key, ts, sample) for key, ts, sample in self.previews if self.last_goal_written < ts < written]
+        displays = [sample for key, _, sample in before if key == "display"]
+        display = displays[-1] if displays else None
         previewed = display is not None and display_matches(display, trajectory)
         details = {
             "goal_id": goal_id.hex(),
@@ -171,7 +175,8 @@ class Controller:
             "duplicate": goal_id in self.seen_goal_ids,
             "points": len(trajectory.points),
             "joint_names": list(trajectory.joint_names),
-            "previews_before": sorted(self.previews_since_goal),
+            "previews_before": sorted({key for key, _, _ in before}),
+            "preview_lead_ms": (written - before[-1][1]) / 1e6 if before else None,
             "previewed_plan_matches": previewed,
             "previewed_points": sum(len(t.joint_trajectory.points) for t in display.trajectory) if display else 0,
             "path_tolerance": {t.name: t.position for t in request.goal.path_tolerance},
@@ -179,7 +184,8 @@ class Controller:
             "goal_time_tolerance": seconds(request.goal.goal_time_tolerance),
         }
         self.seen_goal_ids.add(goal_id)
-        self.previews_since_goal = {}
+        self.previews = [preview for preview in self.previews if preview[1] > written]
+        self.last_goal_written = written
         accepted = reason is None
         self.send_goal_reply.write(
             m.SendGoalResponse(request.client_id, request.sequence_number, accepted, wall_stamp())
@@ -295,11 +301,10 @@ class Controller:
         self.joint_states.write(m.JointState(header, self.joints, list(self.positions), list(self.velocities), []))
 
     def take_previews(self):
-        for key, reader in self.previews.items():
+        for key, reader in self.preview_readers.items():
             for sample in taken(reader):
-                self.previews_since_goal[key] = self.previews_since_goal.get(key, 0) + 1
+                self.previews.append((key, sample.sample_info.source_timestamp, sample))
                 if key == "display":
-                    self.last_display = sample
                     points = sum(len(t.joint_trajectory.points) for t in sample.trajectory)
                     emit("preview", topic=PREVIEWS[key], model_id=sample.model_id, points=points)
                 else:
@@ -309,8 +314,11 @@ class Controller:
         emit("ready", joints=self.joints, controller=self.args.controller, feedback=self.args.feedback)
         next_state = next_feedback = time.monotonic()
         while True:
+            goals = taken(self.send_goal)
+            # Previews written before a goal in hand have arrived by now; which came before
+            # each goal is decided by the writers' source timestamps (one clock: sayshape's).
             self.take_previews()
-            for request in taken(self.send_goal):
+            for request in goals:
                 self.on_send_goal(request)
             for request in taken(self.cancel):
                 self.on_cancel(request)

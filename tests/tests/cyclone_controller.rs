@@ -230,6 +230,15 @@ fn consecutive_executions(count: usize) {
     );
     assert_eq!(figures, (count, count, count, count), "{:?}", controller.named("rejected"));
     assert_goals_well_formed(&accepted);
+    let mut leads: Vec<f64> = accepted.iter().filter_map(|goal| goal["preview_lead_ms"].as_f64()).collect();
+    leads.sort_by(f64::total_cmp);
+    eprintln!(
+        "measured: the last preview was written {:.2}–{:.2} ms (median {:.2}) before its goal, {} of {count} goals",
+        leads[0],
+        leads[leads.len() - 1],
+        leads[leads.len() / 2],
+        leads.len()
+    );
 }
 
 #[test]
