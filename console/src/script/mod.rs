@@ -566,6 +566,9 @@ mod tests {
             [[step]]
             do = "mark"
             result = "failure"
+            [[step]]
+            do = "rate"
+            answers = { satisfied = 4, easy = 5 }
         "#;
         let script: Script = toml::from_str(text).unwrap();
         let names: Vec<&str> = script.steps.iter().map(Step::name).collect();
@@ -581,9 +584,12 @@ mod tests {
                 "undo",
                 "redo",
                 "wait_outcome",
-                "mark"
+                "mark",
+                "rate"
             ]
         );
+        let Step::Rate { answers } = &script.steps[10] else { unreachable!() };
+        assert_eq!(answers.get("easy"), Some(&5));
         assert_eq!(script.steps[8], Step::WaitOutcome { expect: OutcomeExpectation::Succeeded });
         assert_eq!(script.first_trial, 1);
     }
