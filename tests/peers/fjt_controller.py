@@ -35,7 +35,7 @@ from cyclonedds.topic import Topic
 import ros_msgs as m
 
 # action_msgs/GoalStatus
-ACCEPTED, EXECUTING, CANCELING, SUCCEEDED, CANCELED, ABORTED = 1, 2, 3, 4, 5, 6
+EXECUTING, CANCELING, SUCCEEDED, CANCELED, ABORTED = 2, 3, 4, 5, 6
 TERMINAL = (SUCCEEDED, CANCELED, ABORTED)
 # control_msgs/FollowJointTrajectory result codes
 SUCCESSFUL, PATH_TOLERANCE_VIOLATED = 0, -4
@@ -57,10 +57,6 @@ def wall_stamp():
 
 def seconds(duration):
     return duration.sec + duration.nanosec * 1e-9
-
-
-def zero_vector3():
-    return m.Vector3(0.0, 0.0, 0.0)
 
 
 class Goal:
@@ -280,7 +276,10 @@ class Controller:
         t = goal.elapsed()
         desired = goal.desired(t)
         duration = m.Duration(sec=int(t), nanosec=int((t % 1) * 1e9))
-        point = lambda positions: m.JointTrajectoryPoint(positions=positions, time_from_start=duration)
+
+        def point(positions):
+            return m.JointTrajectoryPoint(positions=positions, time_from_start=duration)
+
         error = [d - a for d, a in zip(desired, self.positions)]
         kind = self.feedback_type.__dataclass_fields__["feedback"].type
         feedback = kind(
