@@ -1,8 +1,9 @@
-//! Makes a proposal do what the command asks: the intent probes read the command's class and
+//! Makes a proposal do what the command asks: the intent probe reads the command's class and
 //! intensity, the model's edit is measured in that sense, and an edit that goes the wrong way or
-//! moves the path less than half of what the intensity means is completed by CHOMP with the
-//! generator's own cost for that command, started from the model's path (or from the original,
-//! when the model moved the wrong way). The safety refinement runs after this, as for every path.
+//! moves the path less than half of what the intensity means is replaced by CHOMP's with the
+//! generator's own cost for that command (the path the model was trained to imitate), its
+//! semantic weight doubled while a scene's objects or edges hold the path back. The safety
+//! refinement runs after this, as for every path.
 //!
 //! The generator's CHOMP moves paths by about 3 / 5 / 7 cm for "a bit" / plain / "much"
 //! distance commands and 2.7 / 4.7 / 9.7 cm for directions (the dataset manifest's `effects`);
@@ -21,8 +22,12 @@ use crate::scene::Scene;
 /// Points both paths are resampled to before their effect is compared.
 const MEASURE_POINTS: usize = 40;
 
+/// The smallest effect (m) the generator keeps a sample for: CHOMP's weight doubles while its
+/// path moves less than this (or than the required effect, when that is smaller).
+const LEAST_EFFECT_M: f64 = 0.015;
+
 /// How often the semantic weight may double when CHOMP at the intensity's own weight moves the
-/// path less than required (a scene's objects and table edges can hold a path back).
+/// path less than [`LEAST_EFFECT_M`] (a scene's objects and table edges can hold a path back).
 const WEIGHT_DOUBLINGS: u32 = 4;
 
 /// How far (m) beyond the path's clearance to the target the closer / further term reaches.
@@ -53,8 +58,8 @@ pub struct Following {
     pub model_effect_m: f64,
     /// The effect the step requires (m): half of [`typical_effect_m`].
     pub required_m: f64,
-    /// Whether CHOMP completed the model's edit.
-    pub completed: bool,
+    /// Whether CHOMP's path replaced the model's.
+    pub replaced: bool,
     /// The effect after the step (m), before the safety refinement.
     pub effect_m: f64,
     /// Why no path between the start and the goal can have the effect asked for, when none can.
@@ -69,10 +74,10 @@ impl Following {
         if let Some(reason) = &self.impossible {
             return Some(reason.clone());
         }
-        self.completed.then(|| {
+        self.replaced.then(|| {
             let how = if self.model_effect_m < 0.0 { "went the other way" } else { "was too small" };
             format!(
-                "the model's edit {how} ({:+.1} cm); the optimiser made it {} ({:+.1} cm)",
+                "the model's edit {how} ({:+.1} cm); CHOMP's path, which the model imitates, goes {} ({:+.1} cm)",
                 self.model_effect_m * 100.0,
                 describe(self.intent.class, self.intent.intensity),
                 self.effect_m * 100.0
@@ -106,11 +111,17 @@ impl FollowScene {
     /// `scene` in the model frame at `scale`, with the generator's CHOMP for that frame.
     pub fn new(scene: &Scene, scale: FrameScale) -> FollowScene {
         let (planar, frame) = planar_scene_scaled(scene, scale);
+        FollowScene::in_model_frame(planar, scale, 1.0 / frame.scale())
+    }
+
+    /// A problem already in the model frame at `scale` (a dataset sample), `metres_per_unit`
+    /// metres to one model unit.
+    pub fn in_model_frame(planar: PlanarScene, scale: FrameScale, metres_per_unit: f64) -> FollowScene {
         let params = match scale {
             FrameScale::Metric => ChompParams::metric(),
             FrameScale::Table => ChompParams::default(),
         };
-        FollowScene { planar, params, metres_per_unit: 1.0 / frame.scale() }
+        FollowScene { planar, params, metres_per_unit }
     }
 
     /// The generator's CHOMP, its closer / further term reaching at least `reach` (model units)
@@ -145,29 +156,28 @@ impl FollowScene {
         let required_m = 0.5 * typical_effect_m(class, intent.intensity);
         let impossible = target.and_then(|t| self.further_than_the_ends_allow(class, t, &original, required_m));
         let mut following =
-            Following { intent, model_effect_m, required_m, completed: false, effect_m: model_effect_m, impossible };
+            Following { intent, model_effect_m, required_m, replaced: false, effect_m: model_effect_m, impossible };
         if model_effect_m >= required_m {
             return Some((model.to_vec(), following));
         }
-        let start = if model_effect_m > 0.0 { model } else { &original };
         let clearance = target.map_or(0.0, |t| min_dense_clearance_to(&original, &self.planar.objects[t]));
         let chomp = self.chomp_reaching(clearance + REACH_BEYOND_M / self.metres_per_unit)?;
         let mut best: Option<(Vec<Point2>, f64)> = None;
         for attempt in 0..WEIGHT_DOUBLINGS {
             let weight = intent.intensity.weight() * f64::from(1u32 << attempt);
             let goal = SemanticGoal { class, target, intensity: weight };
-            let Ok(outcome) = chomp.optimise(&self.planar, start, &goal) else { break };
+            let Ok(outcome) = chomp.optimise(&self.planar, &original, &goal) else { break };
             let Some(effect_m) = measure(&outcome.path) else { break };
             if best.as_ref().is_none_or(|(_, e)| effect_m > *e) {
                 best = Some((outcome.path, effect_m));
             }
-            if effect_m >= required_m {
+            if effect_m >= LEAST_EFFECT_M.min(required_m) {
                 break;
             }
         }
         match best {
             Some((path, effect_m)) if effect_m > model_effect_m => {
-                following.completed = true;
+                following.replaced = true;
                 following.effect_m = effect_m;
                 Some((path, following))
             }
@@ -232,7 +242,7 @@ mod tests {
         let (path, following) =
             follow.follow(&original, &wrong, intent(CommandClass::Left, Intensity::Normal), None).expect("acts");
         assert!(following.model_effect_m < 0.0, "{following:?}");
-        assert!(following.completed && following.effect_m >= following.required_m, "{following:?}");
+        assert!(following.replaced && following.effect_m >= following.required_m, "{following:?}");
         assert_eq!(path.first(), original.first());
         assert_eq!(path.last(), original.last());
         assert!(following.note().is_some_and(|n| n.contains("went the other way")), "{following:?}");
@@ -243,10 +253,10 @@ mod tests {
         let (follow, original) = demo();
         let (path, following) =
             follow.follow(&original, &original, intent(CommandClass::Left, Intensity::ABit), None).expect("acts");
-        assert!(following.completed, "{following:?}");
+        assert!(following.replaced, "{following:?}");
         let (kept, again) =
             follow.follow(&original, &path, intent(CommandClass::Left, Intensity::ABit), None).expect("acts");
-        assert!(!again.completed && again.note().is_none(), "{again:?}");
+        assert!(!again.replaced && again.note().is_none(), "{again:?}");
         assert_eq!(kept, path);
     }
 

@@ -6,8 +6,11 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use clap::Args;
+use reshaper::FrameScale;
 use reshaper::data::{Dataset, Split};
-use reshaper::model::{Architecture, Checkpoint, DEFAULT_MARGIN, EvalModel, SplitReport, evaluate_split, load_split};
+use reshaper::model::{
+    Architecture, Checkpoint, DEFAULT_MARGIN, EvalModel, IntentProbe, SplitReport, evaluate_split, load_split,
+};
 
 use super::train::text_encoder;
 use crate::pipeline::ModelChoice;
@@ -77,7 +80,17 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
             };
             let samples = load_split(&dataset, data, split, encoder.clone(), &checkpoint.info.model)
                 .with_context(|| format!("preparing the {split} split"))?;
-            let entry = EvalModel { name: row_name, model: &checkpoint.model, parameters: checkpoint.info.parameters };
+            let intent = match checkpoint.info.frame {
+                FrameScale::Metric => IntentProbe::load(&checkpoint.dir)
+                    .with_context(|| format!("loading the intent probe of {}", checkpoint.dir.display()))?,
+                FrameScale::Table => None,
+            };
+            let entry = EvalModel {
+                name: row_name,
+                model: &checkpoint.model,
+                parameters: checkpoint.info.parameters,
+                intent: intent.as_ref(),
+            };
             let single = evaluate_split(split.name(), &samples, &[entry], args.margin)?;
             report = Some(match report {
                 None => single,

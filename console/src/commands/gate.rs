@@ -41,13 +41,16 @@ pub fn run(args: GateArgs) -> anyhow::Result<()> {
         .context("preparing the validation split")?;
     let short = short_form_similarities(&dataset, encoder.clone(), config.max_objects)?;
     let intent = fit_and_save(&train, &validation, &short, &[&args.checkpoint])?;
-    if !dataset.split(Split::Phrasing).is_empty() {
-        let phrasing = load_split(&dataset, &args.data, Split::Phrasing, encoder, config)
-            .context("preparing the phrasing split")?;
-        let c = intent.measure(&phrasing);
+    for split in [Split::Novel, Split::Phrasing] {
+        if dataset.split(split).is_empty() {
+            continue;
+        }
+        let samples = load_split(&dataset, &args.data, split, encoder.clone(), config)
+            .with_context(|| format!("preparing the {split} split"))?;
+        let c = intent.measure(&samples);
         println!(
-            "intent probes on the held-out phrasing split ({} commands, not used for fitting): class {:.1} % right, \
-             intensity {:.1} % right",
+            "intent probe on the {split} split ({} commands, not used for fitting): class {:.1} % right, intensity \
+             {:.1} % right",
             c.commands,
             c.class_accuracy * 100.0,
             c.intensity_accuracy * 100.0

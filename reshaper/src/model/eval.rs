@@ -6,11 +6,13 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
+use super::intent::IntentProbe;
 use super::samples::ModelSamples;
 use super::train::{generate_all, mean_squared, teacher_forced_losses};
 use super::{ModelError, ReshapeModel};
-use crate::data::{CommandClass, PlanarObject, centroid, min_clearance_to};
-use crate::frame::Point2;
+use crate::data::{Bounds, CommandClass, PlanarObject, PlanarScene, centroid, min_clearance_to, resample_polyline};
+use crate::follow::FollowScene;
+use crate::frame::{FrameScale, METRES_PER_MODEL_UNIT, Point2};
 
 /// Default semantic margin, model units (5 mm on a 1 m table). The generator guarantees 0.01
 /// at its 20 waypoints; at the model's 10 waypoints the reference paths themselves reach 0.01
@@ -83,6 +85,10 @@ pub struct EvalModel<'a> {
     pub model: &'a ReshapeModel,
     /// Its parameter count.
     pub parameters: usize,
+    /// Its intent probe, for checkpoints in the metric frame that have one: the table then
+    /// also has a row "<name> + follow" for its paths after [`crate::follow`], as the
+    /// `Reshaper` gives them.
+    pub intent: Option<&'a IntentProbe>,
 }
 
 /// Evaluates `models` on `samples` (one split) next to the naive copy and the reference paths.
@@ -104,8 +110,51 @@ pub fn evaluate_split(
         let (_, teacher_forced_mse) = teacher_forced_losses(entry.model, samples, 1.0)?;
         let generated = generate_all(entry.model, samples)?;
         rows.push(row(entry.name, Some(entry.parameters), teacher_forced_mse, &generated, samples, naive_mse, margin));
+        if let Some(probe) = entry.intent {
+            let followed = followed_paths(&generated, samples, probe);
+            let name = format!("{} + follow", entry.name);
+            rows.push(row(&name, Some(entry.parameters), teacher_forced_mse, &followed, samples, naive_mse, margin));
+        }
     }
     Ok(SplitReport { split: split.into(), samples: samples.len(), margin, rows })
+}
+
+/// `generated` (every sample's model path) after the follow step, as the `Reshaper` applies it
+/// in the metric frame: the probe reads each command, the target is the most similar label, and
+/// the completed path is resampled to the model's waypoints.
+fn followed_paths(generated: &[f32], samples: &ModelSamples, probe: &IntentProbe) -> Vec<f32> {
+    let embedding_dim = samples.text_dim - samples.max_objects;
+    let mut paths = Vec::with_capacity(generated.len());
+    for i in 0..samples.len() {
+        let text = &samples.text[i * samples.text_dim..(i + 1) * samples.text_dim];
+        let objects = sample_planar_objects(samples, i);
+        let similarities = &text[embedding_dim..embedding_dim + objects.len()];
+        let target = (0..objects.len()).max_by(|&a, &b| similarities[a].total_cmp(&similarities[b]));
+        let original = samples.path(&samples.original, i);
+        let model = samples.path(generated, i);
+        let b = &samples.bounds[4 * i..4 * i + 4];
+        let planar = PlanarScene {
+            objects,
+            bounds: Bounds { min: [b[0] as f64, b[1] as f64], max: [b[2] as f64, b[3] as f64] },
+            start: original[0],
+            goal: original[original.len() - 1],
+        };
+        let follow = FollowScene::in_model_frame(planar, FrameScale::Metric, METRES_PER_MODEL_UNIT);
+        let path = follow
+            .follow(&original, &model, probe.read(&text[..embedding_dim]), target)
+            .map_or(model, |(path, _)| resample_polyline(&path, samples.waypoints));
+        paths.extend(path.iter().flat_map(|p| [p[0] as f32, p[1] as f32]));
+    }
+    paths
+}
+
+/// Sample `index`'s real objects as planar discs.
+fn sample_planar_objects(samples: &ModelSamples, index: usize) -> Vec<PlanarObject> {
+    samples
+        .sample_objects(index)
+        .iter()
+        .map(|o| PlanarObject { label: String::new(), centre: [o[0], o[1]], radius: o[2] })
+        .collect()
 }
 
 fn row(
@@ -181,11 +230,7 @@ fn metrics(paths: &[f32], samples: &ModelSamples, indices: &[usize], margin: f64
     for &i in indices {
         let path = samples.path(paths, i);
         let original = samples.path(&samples.original, i);
-        let objects: Vec<PlanarObject> = samples
-            .sample_objects(i)
-            .iter()
-            .map(|o| PlanarObject { label: String::new(), centre: [o[0], o[1]], radius: o[2] })
-            .collect();
+        let objects = sample_planar_objects(samples, i);
         m.mse += mean_squared(&paths[i * row..(i + 1) * row], &samples.reshaped[i * row..(i + 1) * row]);
         let target = samples.target[i].and_then(|t| objects.get(t));
         if obeys(samples.class[i], target, &original, &path, margin) {

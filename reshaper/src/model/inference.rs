@@ -156,7 +156,7 @@ pub struct ReshapeOutput {
     /// sent until the operator says which object was meant.
     pub unknown_target: Option<UnknownTarget>,
     /// How the model's edit measured against the command's intent, and whether the optimiser
-    /// completed it; `None` for checkpoints without intent probes or when the probe is unsure.
+    /// replaced it; `None` for checkpoints without intent probes or when the probe is unsure.
     #[serde(default)]
     pub following: Option<Following>,
     /// What the refinement after the model did to keep the safety clearance.
@@ -360,10 +360,10 @@ impl Reshaper {
             });
         let spaced_like_original =
             ((trajectory.len() - 1) as f64 * polyline_length(&points) / original_length).round() as usize + 1;
-        // A path the optimiser completed keeps its own points: the original's few waypoints
+        // A path the optimiser made keeps its own points: the original's few waypoints
         // would cut the bend that carries the effect.
-        let completed = following.as_ref().is_some_and(|f| f.completed);
-        let count = if completed { spaced_like_original.max(points.len()) } else { spaced_like_original };
+        let replaced = following.as_ref().is_some_and(|f| f.replaced);
+        let count = if replaced { spaced_like_original.max(points.len()) } else { spaced_like_original };
         let planar = Trajectory::new(points.iter().map(|p| [p[0], p[1], 0.0]).collect()).resample_smooth(count.max(2));
         let smooth: Vec<Point2> = planar.waypoints().iter().map(|p| [p[0], p[1]]).collect();
         let modelled = frame.trajectory_to_world(&smooth, trajectory);

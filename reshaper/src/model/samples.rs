@@ -41,6 +41,8 @@ pub struct ModelSamples {
     pub target: Vec<Option<usize>>,
     /// The intensity each command asks with.
     pub intensity: Vec<Intensity>,
+    /// The table per sample, (n, 4) = min x, min y, max x, max y.
+    pub bounds: Vec<f32>,
 }
 
 /// The text features of every sample of a split, computed once with a cached encoder.
@@ -156,6 +158,7 @@ impl ModelSamples {
             class: split.records.iter().map(|r| r.class).collect(),
             target: split.records.iter().map(|r| r.target).collect(),
             intensity: split.records.iter().map(|r| r.intensity).collect(),
+            bounds: split.bounds.clone(),
         })
     }
 
@@ -192,6 +195,7 @@ impl ModelSamples {
             class: indices.iter().map(|&i| self.class[i]).collect(),
             target: indices.iter().map(|&i| self.target[i]).collect(),
             intensity: indices.iter().map(|&i| self.intensity[i]).collect(),
+            bounds: rows(&self.bounds, 4),
         }
     }
 
