@@ -66,6 +66,8 @@ fn the_questionnaire_opens_when_the_planned_block_is_done_and_logs_the_answers()
     }
     console.press(KeyCode::Enter);
     assert!(!console.screen.state().study.rating_due);
+    let said = console.screen.status_text().unwrap_or_default();
+    assert!(said.ends_with("quit and run the same command again for Draw."), "{said}");
     let Event::Ratings { scope, scale_min, scale_max, answers } = console.ratings()[0] else { unreachable!() };
     assert_eq!((*scope, *scale_min, *scale_max), (RatingScope::Block, 1, 5));
     let given: Vec<(&str, u8)> = answers.iter().map(|answer| (answer.item.as_str(), answer.value)).collect();
