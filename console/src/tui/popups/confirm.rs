@@ -137,7 +137,8 @@ impl ConfirmPopup {
 
     /// Where the popup goes: centred at the bottom of `over`, as tall as its wrapped text.
     fn area(lines: &[Line], over: Rect) -> Rect {
-        let width = over.width.saturating_sub(4).min(72);
+        // Docked over the narrow side column, it takes the column's whole width.
+        let width = if over.width < 60 { over.width } else { over.width.saturating_sub(4).min(72) };
         let inner_width = usize::from(width.saturating_sub(2).max(1));
         let rows: usize = lines.iter().map(|line| line.width().div_ceil(inner_width).max(1)).sum();
         let height = u16::try_from(rows + 2).unwrap_or(u16::MAX).min(over.height);
