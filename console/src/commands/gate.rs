@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use clap::Args;
-use reshaper::data::{Dataset, Split};
+use reshaper::data::{CommandClass, Dataset, Split};
 use reshaper::model::{Checkpoint, GATE_FILE, INTENT_FILE, IntentProbe, ModelSamples, TargetGate, load_split};
 use reshaper::text::{TextEncoder, TextFeatureConfig, TextFeaturizer};
 
@@ -55,8 +55,19 @@ pub fn run(args: GateArgs) -> anyhow::Result<()> {
             c.class_accuracy * 100.0,
             c.intensity_accuracy * 100.0
         );
+        print_confusion(&c.class_confusion);
     }
     Ok(())
+}
+
+/// Prints a class confusion table (rows: the command's class, columns: the class read).
+fn print_confusion(confusion: &[Vec<usize>]) {
+    let names: Vec<&str> = CommandClass::ALL.iter().map(|c| c.name()).collect();
+    println!("  {:>8} | read as: {}", "class", names.join(" "));
+    for (name, row) in names.iter().zip(confusion) {
+        let cells: Vec<String> = row.iter().zip(&names).map(|(n, w)| format!("{n:>w$}", w = w.len())).collect();
+        println!("  {name:>8} |          {}", cells.join(" "));
+    }
 }
 
 /// Most validation commands rewritten to a short form of their target's label.

@@ -98,6 +98,9 @@ pub struct IntentCalibration {
     pub class_accuracy: f64,
     /// Share whose intensity was read right.
     pub intensity_accuracy: f64,
+    /// Commands of each class (rows, [`CommandClass::ALL`] order) read as each class (columns).
+    #[serde(default)]
+    pub class_confusion: Vec<Vec<usize>>,
 }
 
 /// The fitted probe, stored beside a checkpoint.
@@ -197,7 +200,12 @@ impl IntentProbe {
             hidden,
             classes,
             intensities,
-            calibration: IntentCalibration { commands: 0, class_accuracy: 0.0, intensity_accuracy: 0.0 },
+            calibration: IntentCalibration {
+                commands: 0,
+                class_accuracy: 0.0,
+                intensity_accuracy: 0.0,
+                class_confusion: Vec::new(),
+            },
         };
         probe.calibration = probe.measure(calibration);
         Ok(probe)
@@ -207,8 +215,10 @@ impl IntentProbe {
     pub fn measure(&self, samples: &ModelSamples) -> IntentCalibration {
         let dim = samples.text_dim - samples.max_objects;
         let (mut classes, mut intensities) = (0usize, 0usize);
+        let mut class_confusion = vec![vec![0usize; CommandClass::ALL.len()]; CommandClass::ALL.len()];
         for i in 0..samples.len() {
             let intent = self.read(&samples.text[i * samples.text_dim..i * samples.text_dim + dim]);
+            class_confusion[class_slot(samples.class[i])][class_slot(intent.class)] += 1;
             classes += usize::from(intent.class == samples.class[i]);
             intensities += usize::from(intent.intensity == samples.intensity[i]);
         }
@@ -217,6 +227,7 @@ impl IntentProbe {
             commands: samples.len(),
             class_accuracy: share(classes),
             intensity_accuracy: share(intensities),
+            class_confusion,
         }
     }
 }
@@ -321,7 +332,12 @@ mod tests {
             hidden,
             classes,
             intensities,
-            calibration: IntentCalibration { commands: 6, class_accuracy: 1.0, intensity_accuracy: 1.0 },
+            calibration: IntentCalibration {
+                commands: 6,
+                class_accuracy: 1.0,
+                intensity_accuracy: 1.0,
+                class_confusion: Vec::new(),
+            },
         };
         let dir = tempfile::tempdir().expect("a temporary directory");
         fitted.save(dir.path()).expect("saves");
