@@ -206,10 +206,6 @@ pub const STATUS_CANCELLING: &str = "stopping the robot…";
 pub const STATUS_STILL_TRANSCRIBING: &str = "still transcribing the last command";
 /// Status: the questionnaire's answers were logged.
 pub const STATUS_RATED: &str = "Answers recorded.";
-/// Status: the plan's block is done (followed by the next interface).
-pub const STATUS_BLOCK_DONE: &str = "Block done: quit and run the same command again for";
-/// Status: the participant's last planned block is done.
-pub const STATUS_STUDY_DONE: &str = "Last block done: this participant has finished the study.";
 /// Status: trial marked, before the trial number.
 pub const STATUS_TRIAL_MARKED: &str = "marked trial";
 

@@ -117,7 +117,8 @@ impl Default for ConsoleArgs {
     }
 }
 
-/// Runs the console until the operator quits.
+/// Runs the console until the operator quits; with a plan, the participant's blocks one after
+/// the other, each in its own session, until every block is done or the operator quits.
 pub fn run(args: ConsoleArgs) -> anyhow::Result<()> {
     let keys = KeyConfig::load(args.keys.as_deref())?;
     if let Some(path) = &args.write_keys {
@@ -128,22 +129,50 @@ pub fn run(args: ConsoleArgs) -> anyhow::Result<()> {
         );
         return Ok(());
     }
-    let (interface, questionnaire, block) = match &args.plan {
-        Some(plan) => planned_block(plan, &args.participant, &args.recording.sessions)?,
-        None => (args.interface, Questionnaire::default(), None),
+    let Some(plan) = &args.plan else {
+        run_session(&args, keys, args.interface, Questionnaire::default(), None)?;
+        return Ok(());
     };
+    let Some(mut next) = planned_block(plan, &args.participant, &args.recording.sessions)? else {
+        anyhow::bail!("participant '{}' has done every block of {}", args.participant, plan.display());
+    };
+    loop {
+        let (interface, questionnaire, block) = next;
+        eprintln!("{}: block {} of {}, {}", args.participant, block.number, block.of, interface.display_name());
+        if !run_session(&args, keys.clone(), interface, questionnaire, Some(block))? {
+            return Ok(());
+        }
+        match planned_block(plan, &args.participant, &args.recording.sessions)? {
+            Some(following) => next = following,
+            None => {
+                eprintln!("{} has done every planned block", args.participant);
+                return Ok(());
+            }
+        }
+    }
+}
+
+/// Runs one session of the console on `interface` until the operator quits or the plan's
+/// `block` is finished (its trials marked and the questionnaire answered); returns whether it was.
+fn run_session(
+    args: &ConsoleArgs,
+    keys: KeyConfig,
+    interface: Interface,
+    questionnaire: Questionnaire,
+    block: Option<PlannedBlock>,
+) -> anyhow::Result<bool> {
     let live = args.recording.live_viewer()?;
-    let labels = StudyLabels { participant: args.participant, interface, first_trial: args.trial };
+    let labels = StudyLabels { participant: args.participant.clone(), interface, first_trial: args.trial };
     let builder = ConsoleBuilder::load(args.scene.as_deref(), labels)?;
     crate::tui::terminal::ensure_terminal()?;
     let services = ServiceOptions {
-        models: args.models,
-        robot: args.robot,
-        whisper_model: args.whisper_model,
+        models: args.models.clone(),
+        robot: args.robot.clone(),
+        whisper_model: args.whisper_model.clone(),
         audio: if args.hands_free { AudioInput::HandsFreeMicrophone } else { AudioInput::Microphone },
     };
     let Console { runtime, mut app, mut queue, mut services, mut journal, .. } =
-        builder.build(services, &LogOptions { dir: args.recording.sessions, live })?;
+        builder.build(services, &LogOptions { dir: args.recording.sessions.clone(), live })?;
     app.set_study(questionnaire, block);
     let mut screen = Screen::new(app, keys);
     let result = {
@@ -158,16 +187,17 @@ pub fn run(args: ConsoleArgs) -> anyhow::Result<()> {
     journal.finish()?;
     result?;
     eprintln!("session log: {}\nrecording:   {}", log.display(), recording.display());
-    Ok(())
+    Ok(screen.block_finished())
 }
 
 /// The interface, questionnaire and block of `participant`'s next block in the plan at `path`:
-/// the first in their order without the planned number of marked trials in `sessions`.
+/// the first in their order without the planned number of marked trials in `sessions`; `None`
+/// when every block has them.
 fn planned_block(
     path: &Path,
     participant: &str,
     sessions: &Path,
-) -> anyhow::Result<(Interface, Questionnaire, Option<PlannedBlock>)> {
+) -> anyhow::Result<Option<(Interface, Questionnaire, PlannedBlock)>> {
     let plan = StudyPlan::load(path)?;
     let table = match load_sessions(sessions, InvalidLogs::Skip) {
         Ok(loaded) => StudyTable::from_sessions(&loaded.sessions),
@@ -180,8 +210,8 @@ fn planned_block(
                 && row.stats.trials as u64 >= u64::from(plan.trials)
         })
     };
-    let (interface, block) = plan.next_block(participant, done)?;
-    Ok((interface, plan.questionnaire, Some(block)))
+    let next = plan.next_block(participant, done)?;
+    Ok(next.map(|(interface, block)| (interface, plan.questionnaire.clone(), block)))
 }
 
 #[cfg(test)]

@@ -277,6 +277,9 @@ pub struct Study {
     pub block: Option<PlannedBlock>,
     /// Whether the questionnaire waits for the participant's answers.
     pub rating_due: bool,
+    /// Whether the plan's block is done (every trial marked, the questionnaire answered): the
+    /// console then ends the session and starts the next block.
+    pub block_finished: bool,
 }
 
 impl Study {
@@ -361,6 +364,7 @@ impl ConsoleState {
                 questionnaire: Questionnaire::default(),
                 block: None,
                 rating_due: false,
+                block_finished: false,
             },
             prog: ProgState::default(),
             draw: DrawState::default(),

@@ -483,7 +483,7 @@ impl Player<'_> {
         let values = self.app.state().study.questionnaire.values_by_id(&given);
         self.apply(Action::Rate(values.map_err(|error| playing.failed(expected, error.to_string()))?))?;
         match &self.app.state().status {
-            Some(Status::Said(said)) if said.starts_with(strings::STATUS_RATED) => Ok(()),
+            Some(Status::Said(said)) if said == strings::STATUS_RATED => Ok(()),
             _ => Err(playing.failed(expected, self.status())),
         }
     }

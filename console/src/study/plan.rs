@@ -188,20 +188,17 @@ impl StudyPlan {
     }
 
     /// The block `participant` runs next: the first interface in their order whose block
-    /// `completed` does not hold, with that interface; an error when every block is done.
+    /// `completed` does not hold, with that interface; `None` when every block is done.
     pub fn next_block(
         &self,
         participant: &str,
         completed: impl Fn(Interface) -> bool,
-    ) -> Result<(Interface, PlannedBlock), PlanError> {
+    ) -> Result<Option<(Interface, PlannedBlock)>, PlanError> {
         let order = &self.participant(participant)?.order;
-        let at = order
-            .iter()
-            .position(|interface| !completed(*interface))
-            .ok_or_else(|| PlanError::Invalid(format!("participant '{participant}' has done every planned block")))?;
+        let Some(at) = order.iter().position(|interface| !completed(*interface)) else { return Ok(None) };
         let block =
             PlannedBlock { number: at + 1, of: order.len(), trials: self.trials, next: order.get(at + 1).copied() };
-        Ok((order[at], block))
+        Ok(Some((order[at], block)))
     }
 
     /// The participant `id`'s part of the plan.
@@ -260,10 +257,9 @@ mod tests {
     fn the_next_block_is_the_first_in_order_not_done() {
         let plan = StudyPlan::counterbalanced(4, &Interface::ALL, 3).unwrap();
         let order = plan.participant("P02").unwrap().order.clone();
-        let (interface, block) = plan.next_block("P02", |i| i == order[0]).unwrap();
+        let (interface, block) = plan.next_block("P02", |i| i == order[0]).unwrap().unwrap();
         assert_eq!((interface, block.number, block.of, block.next), (order[1], 2, 4, Some(order[2])));
-        let done = plan.next_block("P02", |_| true).unwrap_err().to_string();
-        assert!(done.contains("'P02' has done every planned block"), "{done}");
+        assert_eq!(plan.next_block("P02", |_| true).unwrap(), None, "every block done");
     }
 
     #[test]

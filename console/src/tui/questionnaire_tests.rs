@@ -59,6 +59,8 @@ fn the_questionnaire_opens_when_the_planned_block_is_done_and_logs_the_answers()
     let mut console = Rated::new(Questionnaire::default());
     console.apply(Action::MarkTrial(TrialResult::Success));
     assert!(!console.screen.state().study.rating_due, "one of two trials marked");
+    console.apply(Action::Rate(vec![3; 5]));
+    assert!(!console.screen.should_quit(), "rating before the block's end does not end it");
     console.apply(Action::MarkTrial(TrialResult::Failure));
     assert!(console.screen.state().study.rating_due);
     for digit in ['4', '5', '3', '4', '2'] {
@@ -66,9 +68,11 @@ fn the_questionnaire_opens_when_the_planned_block_is_done_and_logs_the_answers()
     }
     console.press(KeyCode::Enter);
     assert!(!console.screen.state().study.rating_due);
-    let said = console.screen.status_text().unwrap_or_default();
-    assert!(said.ends_with("quit and run the same command again for Draw."), "{said}");
-    let Event::Ratings { scope, scale_min, scale_max, answers } = console.ratings()[0] else { unreachable!() };
+    let study = &console.screen.state().study;
+    assert!(study.block_finished && console.screen.should_quit(), "the console ends the block's session");
+    let Event::Ratings { scope, scale_min, scale_max, answers } = *console.ratings().last().unwrap() else {
+        unreachable!()
+    };
     assert_eq!((*scope, *scale_min, *scale_max), (RatingScope::Block, 1, 5));
     let given: Vec<(&str, u8)> = answers.iter().map(|answer| (answer.item.as_str(), answer.value)).collect();
     assert_eq!(given, [("satisfied", 4), ("easy", 5), ("safe", 3), ("natural", 4), ("predictable", 2)]);

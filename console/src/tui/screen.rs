@@ -115,6 +115,11 @@ impl Screen {
         self.state().pending().is_some()
     }
 
+    /// Whether the session ended because the plan's block is finished.
+    pub fn block_finished(&self) -> bool {
+        self.app.state().study.block_finished
+    }
+
     /// Whether the operator asked to leave.
     pub fn should_quit(&self) -> bool {
         self.app.should_quit()

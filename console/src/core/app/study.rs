@@ -33,16 +33,10 @@ impl App {
             Ok(answers) => {
                 let study = &mut self.state.study;
                 study.rating_due = false;
-                let block_done =
-                    study.block.as_ref().filter(|block| study.finished.len() as u64 >= u64::from(block.trials));
-                let said = match block_done.map(|block| block.next) {
-                    Some(Some(next)) => {
-                        format!("{} {} {}.", strings::STATUS_RATED, strings::STATUS_BLOCK_DONE, next.display_name())
-                    }
-                    Some(None) => format!("{} {}", strings::STATUS_RATED, strings::STATUS_STUDY_DONE),
-                    None => strings::STATUS_RATED.to_owned(),
-                };
-                self.state.say(said);
+                let trials = study.finished.len() as u64;
+                study.block_finished = study.block.as_ref().is_some_and(|block| trials >= u64::from(block.trials));
+                self.should_quit |= study.block_finished;
+                self.state.say(strings::STATUS_RATED);
                 Update::default().logged(Event::Ratings { scope, scale_min, scale_max, answers })
             }
             Err(error) => {
