@@ -1,14 +1,16 @@
-//! "Did you say …?": a low-confidence transcript is never reshaped until the operator confirms,
-//! edits or repeats it, with the keys of the key table.
+//! Speech on the screen: a low-confidence transcript is never reshaped until the operator
+//! confirms, edits or repeats it ("did you say …?", with the keys of the key table), and
+//! hands-free listening shows its state and level meter.
 
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
+use speech::endpoint::ListenState;
 
 use super::keys::KeyConfig;
 use super::screen::Screen;
 use super::tests::demo_app;
-use crate::core::action::{Action, Effect};
+use crate::core::action::{Action, Effect, ListenUpdate};
 use crate::core::driver::Reducer;
 use crate::core::messages::{LinkState, Transcript};
 use crate::core::state::SpeechState;
@@ -104,4 +106,22 @@ fn a_confident_transcript_goes_into_the_command_line_without_asking() {
     console.apply(heard("Stay away from the kettle.", 0.95));
     assert!(matches!(console.screen.state().speech, SpeechState::Heard(_)));
     assert_eq!(console.screen.command_text(), "Stay away from the kettle.");
+}
+
+#[test]
+fn hands_free_listening_shows_its_state_and_level_until_the_pause_ends_it() {
+    let mut console = Console::new();
+    console.key(KeyCode::Char('t'), KeyModifiers::CONTROL);
+    let listening = |state, level_dbfs| Action::Listening(ListenUpdate { state, level_dbfs });
+    console.apply(listening(ListenState::Waiting, -57.0));
+    assert!(console.text_on_screen().contains("hands-free: waiting for speech ░░░░░░░░░░ -57 dB"));
+    console.apply(listening(ListenState::Speaking, -21.0));
+    assert_eq!(console.screen.state().speech, SpeechState::HandsFree { speaking: true, level_dbfs: -21.0 });
+    assert!(console.text_on_screen().contains("hearing speech, pause to end ██████░░░░ -21 dB"));
+    console.apply(listening(ListenState::Ended, -60.0));
+    assert_eq!(console.screen.state().speech, SpeechState::Transcribing);
+    // A late level update after the transcript changes nothing.
+    console.apply(heard("Stay away from the kettle.", 0.95));
+    console.apply(listening(ListenState::Waiting, -50.0));
+    assert!(matches!(console.screen.state().speech, SpeechState::Heard(_)));
 }
