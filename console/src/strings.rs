@@ -45,7 +45,7 @@ pub const QUESTIONNAIRE_UNANSWERED: &str = "unanswered";
 /// Study panel: the plan's block, before "n/m".
 pub const STUDY_BLOCK: &str = "block";
 /// Study panel: after the count of marked trials of the block.
-pub const STUDY_TRIALS_MARKED: &str = "trials";
+pub const STUDY_TRIALS_MARKED: &str = "done";
 /// Study panel: the plan's next interface.
 pub const STUDY_NEXT: &str = "next";
 /// Study panel: the plan's last block.

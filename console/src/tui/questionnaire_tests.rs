@@ -105,5 +105,8 @@ fn snapshot_questionnaire_80x24() {
 fn the_study_panel_says_which_block_this_is_and_what_comes_next() {
     let console = Rated::new(Questionnaire::default());
     let screen = console.screen_text(160, 48);
-    assert!(screen.contains("block 2/4 · 0/2 trials · next Draw"), "{screen}");
+    assert!(screen.contains("P07 · NL · trial 1 · block 2/4"), "{screen}");
+    assert!(screen.contains("0/2 done · next Draw · iterations 0 · 0:00"), "{screen}");
+    let small = console.screen_text(80, 24);
+    assert!(small.contains("block 2/4") && small.contains("next Draw"), "seen at 80x24 too:\n{small}");
 }

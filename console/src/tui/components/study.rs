@@ -44,36 +44,26 @@ fn result_span(result: TrialResult) -> Span<'static> {
 impl Component for StudyPanel {
     fn draw(&self, frame: &mut Frame, area: Rect, state: &ConsoleState) {
         let study = &state.study;
-        let mut lines = vec![
-            Line::from(format!(
-                "{} · {} · {} {}",
-                study.participant,
-                study.interface.display_name(),
-                strings::STUDY_TRIAL,
-                study.trial
-            )),
-            Line::from(format!(
-                "{} {} · {}",
-                strings::STUDY_ITERATIONS,
-                study.iterations,
-                minutes_seconds(study.elapsed())
-            )),
-        ];
+        let mut first = format!(
+            "{} · {} · {} {}",
+            study.participant,
+            study.interface.display_name(),
+            strings::STUDY_TRIAL,
+            study.trial
+        );
+        let mut second =
+            format!("{} {} · {}", strings::STUDY_ITERATIONS, study.iterations, minutes_seconds(study.elapsed()));
         if let Some(block) = &study.block {
+            first.push_str(&format!(" · {} {}/{}", strings::STUDY_BLOCK, block.number, block.of));
             let next = match block.next {
                 Some(next) => format!("{} {}", strings::STUDY_NEXT, next.display_name()),
                 None => strings::STUDY_LAST_BLOCK.to_owned(),
             };
             let done = study.finished.len();
-            lines.push(Line::from(format!(
-                "{} {}/{} · {done}/{} {} · {next}",
-                strings::STUDY_BLOCK,
-                block.number,
-                block.of,
-                block.trials,
-                strings::STUDY_TRIALS_MARKED
-            )));
+            // What the block needs comes first: the line is cut at the panel's edge.
+            second = format!("{done}/{} {} · {next} · {second}", block.trials, strings::STUDY_TRIALS_MARKED);
         }
+        let mut lines = vec![Line::from(first), Line::from(second)];
         if let Some(last) = study.finished.last() {
             lines.push(Line::from(vec![
                 Span::raw(format!("{} ({} {}): ", strings::STUDY_LAST_TRIAL, strings::STUDY_TRIAL, last.trial)),
