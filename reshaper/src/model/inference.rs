@@ -288,16 +288,7 @@ impl Reshaper {
         chosen_target: Option<usize>,
     ) -> Result<ReshapeOutput, ReshapeError> {
         let started = Instant::now();
-        let config = &self.checkpoint.info.model;
-        if trajectory.len() < 2 {
-            return Err(ReshapeError::TooFewWaypoints { count: trajectory.len() });
-        }
-        if scene.objects.is_empty() {
-            return Err(ReshapeError::NoObjects);
-        }
-        if scene.objects.len() > config.max_objects {
-            return Err(ReshapeError::TooManyObjects { count: scene.objects.len(), max: config.max_objects });
-        }
+        self.check_inputs(scene, trajectory)?;
         let frame = PlanarFrame::for_scene_scaled(scene, self.checkpoint.info.frame);
         let model_original = frame.trajectory_to_model(trajectory);
         let original_length = polyline_length(&model_original);
@@ -312,28 +303,7 @@ impl Reshaper {
         }
         let encoded = Instant::now();
 
-        let resampled = super::samples::resample_points(&model_original, config.waypoints);
-        let mut objects = vec![0f32; 3 * config.max_objects];
-        let mut mask = vec![0f32; config.max_objects];
-        for (slot, object) in scene.objects.iter().enumerate() {
-            let centre = frame.to_model(&[object.position[0], object.position[1], 0.0]);
-            objects[3 * slot..3 * slot + 3].copy_from_slice(&[
-                centre[0] as f32,
-                centre[1] as f32,
-                frame.length_to_model(object.radius) as f32,
-            ]);
-            mask[slot] = 1.0;
-        }
-        let path: Vec<f32> = resampled.iter().flat_map(|p| [p[0] as f32, p[1] as f32]).collect();
-        let generated = run_model(
-            &self.checkpoint.model,
-            config.waypoints,
-            config.max_objects,
-            path,
-            objects,
-            mask,
-            features.model_input(),
-        )?;
+        let generated = self.run_on_scene(scene, &frame, &model_original, features.model_input())?;
         let decoded = Instant::now();
 
         let mut points: Vec<Point2> = generated.chunks_exact(2).map(|p| [p[0] as f64, p[1] as f64]).collect();
@@ -346,26 +316,9 @@ impl Reshaper {
             && self.gate.as_ref().is_some_and(|g| features.target_similarity < g.similarity_threshold);
         let following = intent
             .filter(|intent| !object_missing && (chosen_target.is_none() || intent.class.has_target()))
-            .and_then(|intent| {
-                FollowScene::new(scene, self.checkpoint.info.frame).follow(
-                    &model_original,
-                    &points,
-                    intent,
-                    Some(features.target_index),
-                )
-            })
-            .map(|(path, following)| {
-                points = path;
-                following
-            });
-        let spaced_like_original =
-            ((trajectory.len() - 1) as f64 * polyline_length(&points) / original_length).round() as usize + 1;
-        // A path the optimiser made keeps its own points: the original's few waypoints
-        // would cut the bend that carries the effect.
+            .and_then(|intent| self.follow(scene, &model_original, &mut points, intent, features.target_index));
         let replaced = following.as_ref().is_some_and(|f| f.replaced);
-        let count = if replaced { spaced_like_original.max(points.len()) } else { spaced_like_original };
-        let planar = Trajectory::new(points.iter().map(|p| [p[0], p[1], 0.0]).collect()).resample_smooth(count.max(2));
-        let smooth: Vec<Point2> = planar.waypoints().iter().map(|p| [p[0], p[1]]).collect();
+        let smooth = resampled_for(&points, trajectory.len(), original_length, replaced);
         let modelled = frame.trajectory_to_world(&smooth, trajectory);
         let (reshaped, refinement) = refine(scene, &modelled, &self.refine);
         let refined = Instant::now();
@@ -383,11 +336,6 @@ impl Reshaper {
         let effect_limited = (names_object && refinement.pushed_from.contains(&target.label))
             .then(|| self.limited_effect(scene, trajectory, &modelled, &reshaped, target.index))
             .flatten();
-        let similarities = labels
-            .iter()
-            .zip(&features.similarity)
-            .map(|(label, &similarity)| ObjectSimilarity { label: label.to_string(), similarity })
-            .collect();
         let ms = |from: Instant, to: Instant| to.duration_since(from).as_secs_f64() * 1e3;
         Ok(ReshapeOutput {
             original: trajectory.clone(),
@@ -398,7 +346,11 @@ impl Reshaper {
             following,
             refinement,
             effect_limited,
-            similarities,
+            similarities: labels
+                .iter()
+                .zip(&features.similarity)
+                .map(|(label, &similarity)| ObjectSimilarity { label: label.to_string(), similarity })
+                .collect(),
             timing_ms: StageTimings {
                 encode: ms(started, encoded),
                 decode: ms(encoded, decoded),
@@ -412,6 +364,63 @@ impl Reshaper {
 }
 
 impl Reshaper {
+    /// Why `trajectory` in `scene` cannot be reshaped by this model, if it cannot.
+    fn check_inputs(&self, scene: &Scene, trajectory: &Trajectory) -> Result<(), ReshapeError> {
+        let max = self.checkpoint.info.model.max_objects;
+        if trajectory.len() < 2 {
+            return Err(ReshapeError::TooFewWaypoints { count: trajectory.len() });
+        }
+        if scene.objects.is_empty() {
+            return Err(ReshapeError::NoObjects);
+        }
+        if scene.objects.len() > max {
+            return Err(ReshapeError::TooManyObjects { count: scene.objects.len(), max });
+        }
+        Ok(())
+    }
+
+    /// Runs the model on `scene` (its objects in `frame`) and the original path in the model
+    /// frame; returns the generated waypoints, flat (x, y).
+    fn run_on_scene(
+        &self,
+        scene: &Scene,
+        frame: &PlanarFrame,
+        model_original: &[Point2],
+        text: Vec<f32>,
+    ) -> Result<Vec<f32>, ReshapeError> {
+        let config = &self.checkpoint.info.model;
+        let resampled = super::samples::resample_points(model_original, config.waypoints);
+        let mut objects = vec![0f32; 3 * config.max_objects];
+        let mut mask = vec![0f32; config.max_objects];
+        for (slot, object) in scene.objects.iter().enumerate() {
+            let centre = frame.to_model(&[object.position[0], object.position[1], 0.0]);
+            objects[3 * slot..3 * slot + 3].copy_from_slice(&[
+                centre[0] as f32,
+                centre[1] as f32,
+                frame.length_to_model(object.radius) as f32,
+            ]);
+            mask[slot] = 1.0;
+        }
+        let path: Vec<f32> = resampled.iter().flat_map(|p| [p[0] as f32, p[1] as f32]).collect();
+        Ok(run_model(&self.checkpoint.model, config.waypoints, config.max_objects, path, objects, mask, text)?)
+    }
+
+    /// The follow step on the model's `points` (model frame), which it replaces when CHOMP's
+    /// path does what `intent` asks and the model's does not.
+    fn follow(
+        &self,
+        scene: &Scene,
+        model_original: &[Point2],
+        points: &mut Vec<Point2>,
+        intent: CommandIntent,
+        target: usize,
+    ) -> Option<Following> {
+        let follow = FollowScene::new(scene, self.checkpoint.info.frame);
+        let (path, following) = follow.follow(model_original, points, intent, Some(target))?;
+        *points = path;
+        Some(following)
+    }
+
     /// Whether a command names an object: what the intent probe reads when it is sure of the
     /// class, else the target gate's probe (true for checkpoints with neither).
     fn names_object(&self, intent: Option<CommandIntent>, embedding: &[f32]) -> bool {
@@ -476,6 +485,18 @@ fn named_object_phrase(command: &str) -> Option<String> {
     let start = words.iter().rposition(|w| ARTICLES.contains(&w.as_str()))? + 1;
     let phrase: Vec<&str> = words[start..].iter().map(String::as_str).take_while(|w| !ENDS.contains(w)).collect();
     (!phrase.is_empty()).then(|| phrase.join(" "))
+}
+
+/// `points` (model frame) resampled smoothly to as many waypoints as the original's spacing
+/// (`original_waypoints` over `original_length`) gives them; a path the optimiser made keeps at
+/// least its own points, since the original's few waypoints would cut the bend that carries the
+/// effect.
+fn resampled_for(points: &[Point2], original_waypoints: usize, original_length: f64, replaced: bool) -> Vec<Point2> {
+    let spaced_like_original =
+        ((original_waypoints - 1) as f64 * polyline_length(points) / original_length).round() as usize + 1;
+    let count = if replaced { spaced_like_original.max(points.len()) } else { spaced_like_original };
+    let planar = Trajectory::new(points.iter().map(|p| [p[0], p[1], 0.0]).collect()).resample_smooth(count.max(2));
+    planar.waypoints().iter().map(|p| [p[0], p[1]]).collect()
 }
 
 /// Runs `model` on one sample given as flat arrays; returns the path, (waypoints × 2).
