@@ -1,4 +1,4 @@
-//! `sayshape bench console|speech`, as JSON on standard output: the console's speed targets — the
+//! `sayshape bench console|speech|study|reshape`, as JSON on standard output: the console's speed targets — the
 //! time to render one frame (goal ≤ 5 ms) and the CPU the idle event loop uses (goal < 2 %) — and
 //! speech latency per clip against bare whisper with the full 30 s window (goal ≤ 0.4 s for 3 s);
 //! and the study export and figures of 1,000 synthetic session logs (goal ≤ 2 s).
@@ -45,6 +45,9 @@ pub enum BenchCommand {
     /// Export (CSV, per-trial CSV, JSON, Markdown) and figures of synthetic session logs, against
     /// only reading the same files in the same run.
     Study(StudyBenchArgs),
+    /// Reshape latency per stage on the scene-level evaluation commands, with the follow step
+    /// and without it (the same checkpoint, its intent probe left out) in the same run.
+    Reshape(super::bench_reshape::ReshapeBenchArgs),
 }
 
 /// Arguments of `sayshape bench study`.
@@ -123,6 +126,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         BenchCommand::Console(args) => console(args),
         BenchCommand::Speech(args) => speech_latency(args),
         BenchCommand::Study(args) => study(args),
+        BenchCommand::Reshape(args) => super::bench_reshape::run(args),
     }
 }
 

@@ -1,6 +1,7 @@
 //! One module per subcommand; `dispatch` routes a parsed command line to it.
 
 pub mod bench;
+pub mod bench_reshape;
 pub mod console;
 pub mod data;
 pub mod eval;

@@ -88,10 +88,13 @@ pub struct EvalCommand {
 }
 
 /// A scene and what every command on it needs.
-struct LoadedScene {
-    scene: Scene,
-    original: Trajectory,
-    checker: SafetyChecker,
+pub struct LoadedScene {
+    /// The scene.
+    pub scene: Scene,
+    /// Its original path.
+    pub original: Trajectory,
+    /// Its safety check.
+    pub checker: SafetyChecker,
 }
 
 /// What a command is measured against.
@@ -305,7 +308,7 @@ fn validate(number: usize, entry: &CommandEntry, scene: &Scene) -> anyhow::Resul
 }
 
 /// Reads and checks the commands file and loads the scenes it names, before any model runs.
-fn prepare(dir: &Path, commands: &Path) -> anyhow::Result<(BTreeMap<String, LoadedScene>, Vec<EvalCommand>)> {
+pub fn prepare(dir: &Path, commands: &Path) -> anyhow::Result<(BTreeMap<String, LoadedScene>, Vec<EvalCommand>)> {
     let entries = read_commands(commands)?;
     let scenes = load_scenes(dir, &entries)?;
     let checked = entries

@@ -248,6 +248,14 @@ impl Reshaper {
         self.reshape(scene, &diagonal.resample(9), "warm up").map(|_| ())
     }
 
+    /// The same reshaper without its intent probe: proposals as the model and the refinement
+    /// make them, without the follow step (the baseline `sayshape bench reshape` measures
+    /// against).
+    pub fn without_intent_probe(mut self) -> Reshaper {
+        self.intent = None;
+        self
+    }
+
     /// The checkpoint's target gate, if one was fitted.
     pub fn gate(&self) -> Option<&TargetGate> {
         self.gate.as_ref()

@@ -1,0 +1,117 @@
+//! `sayshape bench reshape`: reshape latency per stage on every command of the scene-level
+//! evaluation set (goal: total p50 ≤ 15 ms), with the follow step and, as the baseline in the same
+//! run, without it (the same checkpoint with its intent probe left out), the two alternating
+//! command by command.
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+use clap::Args;
+use reshaper::model::{Reshaper, StageTimings};
+use serde::Serialize;
+
+use super::scene_eval::prepare;
+use crate::pipeline::ModelChoice;
+
+/// Arguments of `sayshape bench reshape`.
+#[derive(Debug, Args)]
+pub struct ReshapeBenchArgs {
+    /// The scenes directory.
+    #[arg(long, default_value = "scenes/eval")]
+    pub scenes: PathBuf,
+    /// The commands file (see `sayshape eval --scenes`).
+    #[arg(long, default_value = "scenes/eval/commands.toml")]
+    pub commands: PathBuf,
+    /// Times every command is reshaped by each variant.
+    #[arg(long, default_value_t = 1)]
+    pub rounds: usize,
+    /// The reshaping model.
+    #[command(flatten)]
+    pub models: ModelChoice,
+}
+
+/// Percentiles of one stage, milliseconds.
+#[derive(Debug, Serialize)]
+struct StageStats {
+    p50: f64,
+    p95: f64,
+}
+
+/// One variant's figures.
+#[derive(Debug, Serialize)]
+struct VariantStats {
+    reshapes: usize,
+    encode_ms: StageStats,
+    decode_ms: StageStats,
+    refine_ms: StageStats,
+    total_ms: StageStats,
+    /// Reshapes whose model path the follow step replaced.
+    replaced: usize,
+}
+
+/// The benchmark's output.
+#[derive(Debug, Serialize)]
+struct ReshapeBench {
+    commands: usize,
+    rounds: usize,
+    with_follow: VariantStats,
+    without_follow: VariantStats,
+}
+
+/// Runs `sayshape bench reshape`.
+pub fn run(args: ReshapeBenchArgs) -> anyhow::Result<()> {
+    let (scenes, commands) = prepare(&args.scenes, &args.commands)?;
+    let with_follow = args.models.load()?;
+    let without_follow = args.models.load()?.without_intent_probe();
+    for loaded in scenes.values() {
+        with_follow.warm_up(&loaded.scene)?;
+        without_follow.warm_up(&loaded.scene)?;
+    }
+    let mut timings: [Vec<StageTimings>; 2] = [Vec::new(), Vec::new()];
+    let mut replaced = [0usize; 2];
+    for _ in 0..args.rounds {
+        for command in &commands {
+            let loaded = &scenes[&command.scene];
+            for (variant, reshaper) in [&with_follow, &without_follow].into_iter().enumerate() {
+                let output = reshape(reshaper, &loaded.scene, &loaded.original, &command.text)
+                    .with_context(|| format!("command {} (\"{}\")", command.number, command.text))?;
+                replaced[variant] += usize::from(output.following.as_ref().is_some_and(|f| f.replaced));
+                timings[variant].push(output.timing_ms);
+            }
+        }
+    }
+    let report = ReshapeBench {
+        commands: commands.len(),
+        rounds: args.rounds,
+        with_follow: stats(&timings[0], replaced[0]),
+        without_follow: stats(&timings[1], replaced[1]),
+    };
+    println!("{}", serde_json::to_string_pretty(&report)?);
+    Ok(())
+}
+
+fn reshape(
+    reshaper: &Reshaper,
+    scene: &reshaper::Scene,
+    original: &reshaper::Trajectory,
+    text: &str,
+) -> anyhow::Result<reshaper::model::ReshapeOutput> {
+    Ok(reshaper.reshape(scene, original, text)?)
+}
+
+fn stats(timings: &[StageTimings], replaced: usize) -> VariantStats {
+    let stage = |pick: fn(&StageTimings) -> f64| {
+        let mut values: Vec<f64> = timings.iter().map(pick).collect();
+        values.sort_by(f64::total_cmp);
+        let at = |q: f64| values.get(((q * values.len() as f64).ceil() as usize).max(1) - 1).copied().unwrap_or(0.0);
+        StageStats { p50: at(0.5), p95: at(0.95) }
+    };
+    VariantStats {
+        reshapes: timings.len(),
+        encode_ms: stage(|t| t.encode),
+        decode_ms: stage(|t| t.decode),
+        refine_ms: stage(|t| t.refine),
+        total_ms: stage(|t| t.total),
+        replaced,
+    }
+}
