@@ -33,6 +33,10 @@ const WEIGHT_DOUBLINGS: u32 = 4;
 /// How far (m) beyond the path's clearance to the target the closer / further term reaches.
 const REACH_BEYOND_M: f64 = 0.15;
 
+/// Below this probability of its class the probe does not overrule a model edit that does what
+/// its second reading asks.
+const TRUST_THE_MODEL_BELOW: f32 = 0.8;
+
 /// Least probability of the probe's class for the step to act on it.
 pub const MIN_CLASS_PROBABILITY: f32 = 0.5;
 
@@ -132,7 +136,7 @@ impl FollowScene {
         Chomp::new(params).ok()
     }
 
-    /// Checks `model` (model frame, start and goal pinned) against `intent` about `target` and
+    /// Checks `model` (model frame, start and goal pinned) against `intent` about the `named` object and
     /// completes it when it falls short; returns the path to refine and what was done. `None`
     /// when the probe is unsure or a distance intent has no target.
     pub fn follow(
@@ -140,10 +144,10 @@ impl FollowScene {
         original: &[Point2],
         model: &[Point2],
         intent: CommandIntent,
-        target: Option<usize>,
+        named: Option<usize>,
     ) -> Option<(Vec<Point2>, Following)> {
         let class = intent.class;
-        let target = if class.has_target() { Some(target?) } else { None };
+        let target = if class.has_target() { Some(named?) } else { None };
         if intent.class_probability < MIN_CLASS_PROBABILITY {
             return None;
         }
@@ -157,7 +161,7 @@ impl FollowScene {
         let impossible = target.and_then(|t| self.further_than_the_ends_allow(class, t, &original, required_m));
         let mut following =
             Following { intent, model_effect_m, required_m, replaced: false, effect_m: model_effect_m, impossible };
-        if model_effect_m >= required_m {
+        if model_effect_m >= required_m || self.model_does_the_runner_up(&original, model, intent, named) {
             return Some((model.to_vec(), following));
         }
         let clearance = target.map_or(0.0, |t| min_dense_clearance_to(&original, &self.planar.objects[t]));
@@ -187,6 +191,26 @@ impl FollowScene {
 }
 
 impl FollowScene {
+    /// Whether the probe was unsure ([`TRUST_THE_MODEL_BELOW`]) and the model's edit does what
+    /// the probe's second reading asks, by half of its typical effect: then the model's reading
+    /// is kept rather than overruled.
+    fn model_does_the_runner_up(
+        &self,
+        original: &[Point2],
+        model: &[Point2],
+        intent: CommandIntent,
+        target: Option<usize>,
+    ) -> bool {
+        let class = intent.runner_up;
+        let target = if class.has_target() { target } else { None };
+        if intent.class_probability >= TRUST_THE_MODEL_BELOW || (class.has_target() && target.is_none()) {
+            return false;
+        }
+        let model = resample_polyline(model, MEASURE_POINTS);
+        effect(&self.planar.objects, original, &model, class, target)
+            .is_some_and(|e| e * self.metres_per_unit >= 0.5 * typical_effect_m(class, intent.intensity))
+    }
+
     /// For a further command: the sentence saying that the original is already closest to the
     /// target at its start or goal, so no path between them can gain `required_m` from it.
     fn further_than_the_ends_allow(
@@ -219,7 +243,14 @@ mod tests {
     use crate::scene::Scene;
 
     fn intent(class: CommandClass, intensity: Intensity) -> CommandIntent {
-        CommandIntent { class, class_probability: 0.9, intensity, intensity_probability: 0.9 }
+        CommandIntent {
+            class,
+            class_probability: 0.9,
+            intensity,
+            intensity_probability: 0.9,
+            runner_up: CommandClass::Closer,
+            runner_up_probability: 0.05,
+        }
     }
 
     fn demo() -> (FollowScene, Vec<Point2>) {
@@ -258,6 +289,26 @@ mod tests {
             follow.follow(&original, &path, intent(CommandClass::Left, Intensity::ABit), None).expect("acts");
         assert!(!again.replaced && again.note().is_none(), "{again:?}");
         assert_eq!(kept, path);
+    }
+
+    #[test]
+    fn an_unsure_probe_keeps_a_model_edit_that_does_its_second_reading() {
+        let (follow, original) = demo();
+        let last = original.len() - 1;
+        // Model-frame +y is the operator's front: the model moved the path 3 cm to the front.
+        let front: Vec<Point2> = original
+            .iter()
+            .enumerate()
+            .map(|(i, p)| if i == 0 || i == last { *p } else { [p[0], p[1] + 0.05] })
+            .collect();
+        let mut unsure = intent(CommandClass::Back, Intensity::ABit);
+        unsure.runner_up = CommandClass::Front;
+        unsure.class_probability = 0.55;
+        let (path, following) = follow.follow(&original, &front, unsure, None).expect("acts");
+        assert!(!following.replaced && path == front, "{following:?}");
+        unsure.class_probability = 0.95;
+        let (_, sure) = follow.follow(&original, &front, unsure, None).expect("acts");
+        assert!(sure.replaced, "{sure:?}");
     }
 
     #[test]

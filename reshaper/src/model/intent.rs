@@ -127,6 +127,16 @@ pub struct CommandIntent {
     pub intensity: Intensity,
     /// Its probability.
     pub intensity_probability: f32,
+    /// The second most probable class.
+    #[serde(default = "closer")]
+    pub runner_up: CommandClass,
+    /// Its probability.
+    #[serde(default)]
+    pub runner_up_probability: f32,
+}
+
+fn closer() -> CommandClass {
+    CommandClass::Closer
 }
 
 impl IntentProbe {
@@ -181,13 +191,18 @@ impl IntentProbe {
     /// Reads the intent of a command from its sentence embedding.
     pub fn read(&self, embedding: &[f32]) -> CommandIntent {
         let hidden: Vec<f32> = self.hidden.apply(embedding).into_iter().map(|x| x.max(0.0)).collect();
-        let (class, class_probability) = most_probable(&softmax(&self.classes.apply(&hidden)));
+        let mut classes = softmax(&self.classes.apply(&hidden));
+        let (class, class_probability) = most_probable(&classes);
+        classes[class] = f32::MIN;
+        let (runner_up, runner_up_probability) = most_probable(&classes);
         let (intensity, intensity_probability) = most_probable(&softmax(&self.intensities.apply(&hidden)));
         CommandIntent {
             class: CommandClass::ALL[class],
             class_probability,
             intensity: Intensity::ALL[intensity],
             intensity_probability,
+            runner_up: CommandClass::ALL[runner_up],
+            runner_up_probability,
         }
     }
 
