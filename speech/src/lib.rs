@@ -8,7 +8,11 @@
 //! - [`Transcriber`]: English transcription (greedy by default) returning a [`Transcript`] with
 //!   the scene object it refers to and the corrections made (misheard object names snapped to the
 //!   scene's labels, a misheard first verb snapped to the command verbs).
-//! - [`evaluation`] and [`benchmark`]: accuracy and latency on the recordings set.
+//!   Each transcript has a confidence (whisper's token probabilities, lowered by corrections);
+//!   below [`CONFIDENCE_THRESHOLD`] the console asks "did you say …?".
+//! - [`endpoint`] and [`Listener`]: hands-free capture, from the start of speech to a short pause.
+//! - [`evaluation`] and [`benchmark`]: accuracy, latency and endpointing on a recordings set (the
+//!   tuning set `recordings/` or the held-out `recordings/heldout/`).
 
 mod audio;
 pub mod benchmark;
