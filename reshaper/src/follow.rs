@@ -41,7 +41,7 @@ const TRUST_THE_MODEL_BELOW: f32 = 0.8;
 pub const MIN_CLASS_PROBABILITY: f32 = 0.5;
 
 /// The typical effect (m) of a command of `class` at `intensity` in the generator's data.
-pub fn typical_effect_m(class: CommandClass, intensity: Intensity) -> f64 {
+fn typical_effect_m(class: CommandClass, intensity: Intensity) -> f64 {
     let distance = class.has_target();
     match intensity {
         Intensity::ABit if distance => 0.03,
@@ -53,6 +53,11 @@ pub fn typical_effect_m(class: CommandClass, intensity: Intensity) -> f64 {
     }
 }
 
+/// The effect (m) an edit must have to be kept as the model made it: half of the typical one.
+fn required_effect_m(class: CommandClass, intensity: Intensity) -> f64 {
+    0.5 * typical_effect_m(class, intensity)
+}
+
 /// What the step did with one proposal.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Following {
@@ -60,14 +65,13 @@ pub struct Following {
     pub intent: CommandIntent,
     /// The model's effect in the intent's sense (m, positive is the asked way).
     pub model_effect_m: f64,
-    /// The effect the step requires (m): half of [`typical_effect_m`].
+    /// The effect the step requires (m): half of the intensity's typical effect.
     pub required_m: f64,
     /// Whether CHOMP's path replaced the model's.
     pub replaced: bool,
     /// The effect after the step (m), before the safety refinement.
     pub effect_m: f64,
     /// Why no path between the start and the goal can have the effect asked for, when none can.
-    #[serde(default)]
     pub impossible: Option<String>,
 }
 
@@ -136,33 +140,29 @@ impl FollowScene {
         Chomp::new(params).ok()
     }
 
-    /// Checks `model` (model frame, start and goal pinned) against `intent` about the `named` object and
-    /// completes it when it falls short; returns the path to refine and what was done. `None`
-    /// when the probe is unsure or a distance intent has no target.
+    /// Checks `model` (model frame, start and goal pinned) against `intent` about the `named`
+    /// object; returns what was done and CHOMP's path when it replaces the model's. `None` when
+    /// the probe is unsure or a distance intent has no target.
     pub fn follow(
         &self,
         original: &[Point2],
         model: &[Point2],
         intent: CommandIntent,
         named: Option<usize>,
-    ) -> Option<(Vec<Point2>, Following)> {
+    ) -> Option<(Following, Option<Vec<Point2>>)> {
         let class = intent.class;
         let target = if class.has_target() { Some(named?) } else { None };
         if intent.class_probability < MIN_CLASS_PROBABILITY {
             return None;
         }
         let original = resample_polyline(original, MEASURE_POINTS);
-        let measure = |path: &[Point2]| -> Option<f64> {
-            let path = resample_polyline(path, MEASURE_POINTS);
-            effect(&self.planar.objects, &original, &path, class, target).map(|e| e * self.metres_per_unit)
-        };
-        let model_effect_m = measure(model)?;
-        let required_m = 0.5 * typical_effect_m(class, intent.intensity);
+        let model_effect_m = self.effect_m(&original, model, class, target)?;
+        let required_m = required_effect_m(class, intent.intensity);
         let impossible = target.and_then(|t| self.further_than_the_ends_allow(class, t, &original, required_m));
         let mut following =
             Following { intent, model_effect_m, required_m, replaced: false, effect_m: model_effect_m, impossible };
         if model_effect_m >= required_m || self.model_does_the_runner_up(&original, model, intent, named) {
-            return Some((model.to_vec(), following));
+            return Some((following, None));
         }
         let clearance = target.map_or(0.0, |t| min_dense_clearance_to(&original, &self.planar.objects[t]));
         let chomp = self.chomp_reaching(clearance + REACH_BEYOND_M / self.metres_per_unit)?;
@@ -171,7 +171,7 @@ impl FollowScene {
             let weight = intent.intensity.weight() * f64::from(1u32 << attempt);
             let goal = SemanticGoal { class, target, intensity: weight };
             let Ok(outcome) = chomp.optimise(&self.planar, &original, &goal) else { break };
-            let Some(effect_m) = measure(&outcome.path) else { break };
+            let Some(effect_m) = self.effect_m(&original, &outcome.path, class, target) else { break };
             if best.as_ref().is_none_or(|(_, e)| effect_m > *e) {
                 best = Some((outcome.path, effect_m));
             }
@@ -183,10 +183,23 @@ impl FollowScene {
             Some((path, effect_m)) if effect_m > model_effect_m => {
                 following.replaced = true;
                 following.effect_m = effect_m;
-                Some((path, following))
+                Some((following, Some(path)))
             }
-            _ => Some((model.to_vec(), following)),
+            _ => Some((following, None)),
         }
+    }
+
+    /// How far (m) `path` does what `class` asks of `original` (already resampled to
+    /// [`MEASURE_POINTS`]), about `target`.
+    fn effect_m(
+        &self,
+        original: &[Point2],
+        path: &[Point2],
+        class: CommandClass,
+        target: Option<usize>,
+    ) -> Option<f64> {
+        let path = resample_polyline(path, MEASURE_POINTS);
+        effect(&self.planar.objects, original, &path, class, target).map(|e| e * self.metres_per_unit)
     }
 }
 
@@ -206,9 +219,7 @@ impl FollowScene {
         if intent.class_probability >= TRUST_THE_MODEL_BELOW || (class.has_target() && target.is_none()) {
             return false;
         }
-        let model = resample_polyline(model, MEASURE_POINTS);
-        effect(&self.planar.objects, original, &model, class, target)
-            .is_some_and(|e| e * self.metres_per_unit >= 0.5 * typical_effect_m(class, intent.intensity))
+        self.effect_m(original, model, class, target).is_some_and(|e| e >= required_effect_m(class, intent.intensity))
     }
 
     /// For a further command: the sentence saying that the original is already closest to the
@@ -270,8 +281,9 @@ mod tests {
             .enumerate()
             .map(|(i, p)| if i == 0 || i == last { *p } else { [p[0] + 0.05, p[1]] })
             .collect();
-        let (path, following) =
+        let (following, path) =
             follow.follow(&original, &wrong, intent(CommandClass::Left, Intensity::Normal), None).expect("acts");
+        let path = path.expect("CHOMP's path replaces the model's");
         assert!(following.model_effect_m < 0.0, "{following:?}");
         assert!(following.replaced && following.effect_m >= following.required_m, "{following:?}");
         assert_eq!(path.first(), original.first());
@@ -282,13 +294,14 @@ mod tests {
     #[test]
     fn an_edit_large_enough_is_kept_as_the_model_made_it() {
         let (follow, original) = demo();
-        let (path, following) =
+        let (following, path) =
             follow.follow(&original, &original, intent(CommandClass::Left, Intensity::ABit), None).expect("acts");
         assert!(following.replaced, "{following:?}");
-        let (kept, again) =
+        let path = path.expect("CHOMP's path replaces the model's");
+        let (again, kept) =
             follow.follow(&original, &path, intent(CommandClass::Left, Intensity::ABit), None).expect("acts");
         assert!(!again.replaced && again.note().is_none(), "{again:?}");
-        assert_eq!(kept, path);
+        assert!(kept.is_none(), "the model's path is kept as it is");
     }
 
     #[test]
@@ -304,10 +317,10 @@ mod tests {
         let mut unsure = intent(CommandClass::Back, Intensity::ABit);
         unsure.runner_up = CommandClass::Front;
         unsure.class_probability = 0.55;
-        let (path, following) = follow.follow(&original, &front, unsure, None).expect("acts");
-        assert!(!following.replaced && path == front, "{following:?}");
+        let (following, path) = follow.follow(&original, &front, unsure, None).expect("acts");
+        assert!(!following.replaced && path.is_none(), "{following:?}");
         unsure.class_probability = 0.95;
-        let (_, sure) = follow.follow(&original, &front, unsure, None).expect("acts");
+        let (sure, _) = follow.follow(&original, &front, unsure, None).expect("acts");
         assert!(sure.replaced, "{sure:?}");
     }
 

@@ -7,10 +7,10 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use clap::Args;
-use reshaper::model::{Reshaper, StageTimings};
+use reshaper::model::StageTimings;
 use serde::Serialize;
 
-use super::scene_eval::prepare;
+use super::scene_eval::{prepare, quantile};
 use crate::pipeline::ModelChoice;
 
 /// Arguments of `sayshape bench reshape`.
@@ -73,7 +73,8 @@ pub fn run(args: ReshapeBenchArgs) -> anyhow::Result<()> {
         for command in &commands {
             let loaded = &scenes[&command.scene];
             for (variant, reshaper) in [&with_follow, &without_follow].into_iter().enumerate() {
-                let output = reshape(reshaper, &loaded.scene, &loaded.original, &command.text)
+                let output = reshaper
+                    .reshape(&loaded.scene, &loaded.original, &command.text)
                     .with_context(|| format!("command {} (\"{}\")", command.number, command.text))?;
                 replaced[variant] += usize::from(output.following.as_ref().is_some_and(|f| f.replaced));
                 timings[variant].push(output.timing_ms);
@@ -90,20 +91,10 @@ pub fn run(args: ReshapeBenchArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn reshape(
-    reshaper: &Reshaper,
-    scene: &reshaper::Scene,
-    original: &reshaper::Trajectory,
-    text: &str,
-) -> anyhow::Result<reshaper::model::ReshapeOutput> {
-    Ok(reshaper.reshape(scene, original, text)?)
-}
-
 fn stats(timings: &[StageTimings], replaced: usize) -> VariantStats {
     let stage = |pick: fn(&StageTimings) -> f64| {
-        let mut values: Vec<f64> = timings.iter().map(pick).collect();
-        values.sort_by(f64::total_cmp);
-        let at = |q: f64| values.get(((q * values.len() as f64).ceil() as usize).max(1) - 1).copied().unwrap_or(0.0);
+        let values: Vec<f64> = timings.iter().map(pick).collect();
+        let at = |q: f64| quantile(&values, q).unwrap_or(0.0);
         StageStats { p50: at(0.5), p95: at(0.95) }
     };
     VariantStats {

@@ -170,10 +170,9 @@ pub fn effect(goal: Goal<'_>, original: &Trajectory, reshaped: &Trajectory) -> f
 /// passes further from it than they are), nor a closer command whose original already passes
 /// within the margin (plus the effect margin) of the target's edge.
 pub fn effect_possible(goal: Goal<'_>, original: &Trajectory) -> bool {
-    let edge_distance = |p: Point3, o: &Object| (p[0] - o.position[0]).hypot(p[1] - o.position[1]) - o.radius;
     match goal {
         Goal::Further(object) => {
-            let ends = [original.start(), original.goal()].into_iter().flatten().map(|p| edge_distance(p, object));
+            let ends = [original.start(), original.goal()].into_iter().flatten().map(|p| object.clearance(&p));
             ends.fold(f64::INFINITY, f64::min) - min_clearance(original, object) > EFFECT_MARGIN_M
         }
         Goal::Closer(object) => {
@@ -437,7 +436,7 @@ fn sorted_finite(values: &[f64]) -> Vec<f64> {
 }
 
 /// The value at quantile `q` (nearest rank) of `values`; `None` when empty.
-fn quantile(values: &[f64], q: f64) -> Option<f64> {
+pub fn quantile(values: &[f64], q: f64) -> Option<f64> {
     let sorted = sorted_finite(values);
     let rank = ((q * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len().max(1));
     sorted.get(rank - 1).copied()

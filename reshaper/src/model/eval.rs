@@ -142,7 +142,8 @@ fn followed_paths(generated: &[f32], samples: &ModelSamples, probe: &IntentProbe
         let follow = FollowScene::in_model_frame(planar, FrameScale::Metric, METRES_PER_MODEL_UNIT);
         let path = follow
             .follow(&original, &model, probe.read(&text[..embedding_dim]), target)
-            .map_or(model, |(path, _)| resample_polyline(&path, samples.waypoints));
+            .and_then(|(_, replacement)| replacement)
+            .map_or(model, |path| resample_polyline(&path, samples.waypoints));
         paths.extend(path.iter().flat_map(|p| [p[0] as f32, p[1] as f32]));
     }
     paths

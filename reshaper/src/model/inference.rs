@@ -321,7 +321,7 @@ impl Reshaper {
         let names_object = chosen_target.is_some() || self.names_object(intent, &features.command_embedding);
         let object_missing = chosen_target.is_none()
             && names_object
-            && self.gate.as_ref().is_some_and(|g| features.target_similarity < g.similarity_threshold);
+            && self.gate.as_ref().is_some_and(|g| g.no_label_matches(features.target_similarity));
         let following = intent
             .filter(|intent| !object_missing && (chosen_target.is_none() || intent.class.has_target()))
             .and_then(|intent| self.follow(scene, &model_original, &mut points, intent, features.target_index));
@@ -424,8 +424,10 @@ impl Reshaper {
         target: usize,
     ) -> Option<Following> {
         let follow = FollowScene::new(scene, self.checkpoint.info.frame);
-        let (path, following) = follow.follow(model_original, points, intent, Some(target))?;
-        *points = path;
+        let (following, replacement) = follow.follow(model_original, points, intent, Some(target))?;
+        if let Some(path) = replacement {
+            *points = path;
+        }
         Some(following)
     }
 
@@ -434,7 +436,7 @@ impl Reshaper {
     fn names_object(&self, intent: Option<CommandIntent>, embedding: &[f32]) -> bool {
         match intent.filter(|i| i.class_probability >= MIN_CLASS_PROBABILITY) {
             Some(intent) => intent.class.has_target(),
-            None => self.gate.as_ref().is_none_or(|g| g.judge(embedding, 1.0).names_object >= 0.5),
+            None => self.gate.as_ref().is_none_or(|g| g.names_object(embedding) >= 0.5),
         }
     }
 

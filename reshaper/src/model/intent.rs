@@ -90,7 +90,7 @@ impl DenseLayer {
 }
 
 /// How well the probes read the calibration split.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct IntentCalibration {
     /// Commands measured.
     pub commands: usize,
@@ -128,15 +128,9 @@ pub struct CommandIntent {
     /// Its probability.
     pub intensity_probability: f32,
     /// The second most probable class.
-    #[serde(default = "closer")]
     pub runner_up: CommandClass,
     /// Its probability.
-    #[serde(default)]
     pub runner_up_probability: f32,
-}
-
-fn closer() -> CommandClass {
-    CommandClass::Closer
 }
 
 impl IntentProbe {
@@ -211,17 +205,7 @@ impl IntentProbe {
         let dim = train.text_dim - train.max_objects;
         let (hidden, classes, intensities) =
             fit_network(&distinct_commands(train, dim), dim).map_err(ModelError::tensor("fitting the intent probe"))?;
-        let mut probe = IntentProbe {
-            hidden,
-            classes,
-            intensities,
-            calibration: IntentCalibration {
-                commands: 0,
-                class_accuracy: 0.0,
-                intensity_accuracy: 0.0,
-                class_confusion: Vec::new(),
-            },
-        };
+        let mut probe = IntentProbe { hidden, classes, intensities, calibration: IntentCalibration::default() };
         probe.calibration = probe.measure(calibration);
         Ok(probe)
     }
@@ -299,7 +283,7 @@ fn fit_network(
 }
 
 fn class_slot(class: CommandClass) -> usize {
-    CommandClass::ALL.iter().position(|&c| c == class).unwrap_or(0)
+    class.index() as usize
 }
 
 fn intensity_slot(intensity: Intensity) -> usize {

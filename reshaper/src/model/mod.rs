@@ -38,7 +38,7 @@ pub use intent::{CommandIntent, DenseLayer, INTENT_CALIBRATION_FILE, INTENT_FILE
 pub use network::{FcnBaseline, ModelInput, ReshapeModel, ReshapeTransformer};
 pub use plot::draw_loss_curve;
 pub use samples::{ModelSamples, cached_text_features, load_split, precompute_text_features};
-pub use target_gate::{GATE_FILE, GateCalibration, GateVerdict, TargetGate};
+pub use target_gate::{GATE_FILE, GateCalibration, TargetGate};
 pub use train::{
     DataSource, LOSS_PLOT_FILE, StepReport, TrainObserver, TrainSummary, Trainer, generate_all, parameter_count,
 };

@@ -63,15 +63,6 @@ pub struct TargetGate {
     pub calibration: GateCalibration,
 }
 
-/// The gate's verdict on one command in one scene.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct GateVerdict {
-    /// Probability that the command names an object.
-    pub names_object: f32,
-    /// Whether the command names an object and no label is similar enough to it.
-    pub object_missing: bool,
-}
-
 impl TargetGate {
     /// The gate stored in checkpoint `dir`, if one was fitted.
     pub fn load(dir: &Path) -> Result<Option<TargetGate>, ModelError> {
@@ -90,21 +81,21 @@ impl TargetGate {
         std::fs::write(&path, text + "\n").map_err(ModelError::checkpoint(&path))
     }
 
-    /// Judges a command from its sentence embedding and its best label similarity.
-    pub fn judge(&self, embedding: &[f32], best_similarity: f32) -> GateVerdict {
-        let names_object = self.names_object(embedding);
-        GateVerdict { names_object, object_missing: self.missing(names_object, best_similarity) }
+    /// The probe's probability that a command with this sentence embedding names an object.
+    pub fn names_object(&self, embedding: &[f32]) -> f32 {
+        sigmoid(dot(&self.weights, embedding) + self.bias)
     }
 
-    /// The probe's probability that a command with this sentence embedding names an object.
-    fn names_object(&self, embedding: &[f32]) -> f32 {
-        sigmoid(dot(&self.weights, embedding) + self.bias)
+    /// Whether no label with `best_similarity` to a command is similar enough to be the object
+    /// it names.
+    pub fn no_label_matches(&self, best_similarity: f32) -> bool {
+        best_similarity < self.similarity_threshold
     }
 
     /// Whether a command named an object (probability `names_object`) that no label with
     /// `best_similarity` matches.
     fn missing(&self, names_object: f32, best_similarity: f32) -> bool {
-        names_object >= 0.5 && best_similarity < self.similarity_threshold
+        names_object >= 0.5 && self.no_label_matches(best_similarity)
     }
 
     /// Fits the probe on `train` and the threshold on `calibration` (both model samples of a
