@@ -9,6 +9,7 @@ mod logs;
 mod pipeline;
 mod script;
 mod services;
+mod stats;
 mod strings;
 mod study;
 mod tui;

@@ -10,8 +10,9 @@ use clap::Args;
 use reshaper::model::StageTimings;
 use serde::Serialize;
 
-use super::scene_eval::{prepare, quantile};
+use super::scene_eval::prepare;
 use crate::pipeline::ModelChoice;
+use crate::stats::quantile;
 
 /// Arguments of `sayshape bench reshape`.
 #[derive(Debug, Args)]

@@ -26,6 +26,7 @@ use reshaper::{Object, Point3, Scene, Trajectory, View};
 use serde::{Deserialize, Serialize};
 
 use crate::pipeline::{ModelChoice, Proposal, SafetyChecker, load_scene, original_trajectory, propose};
+use crate::stats::{median, quantile};
 
 /// How much a command must change the path, metres: clearance to the target for distance
 /// commands, centroid displacement for direction commands.
@@ -428,31 +429,6 @@ fn percent(count: usize, of: usize) -> f64 {
     if of == 0 { 0.0 } else { 100.0 * count as f64 / of as f64 }
 }
 
-/// The finite values of `values`, in increasing order.
-fn sorted_finite(values: &[f64]) -> Vec<f64> {
-    let mut sorted: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
-    sorted.sort_by(f64::total_cmp);
-    sorted
-}
-
-/// The value at quantile `q` (nearest rank) of `values`; `None` when empty.
-pub fn quantile(values: &[f64], q: f64) -> Option<f64> {
-    let sorted = sorted_finite(values);
-    let rank = ((q * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len().max(1));
-    sorted.get(rank - 1).copied()
-}
-
-/// The median of `values` (mean of the middle two for an even count); `None` when empty.
-fn median(values: &[f64]) -> Option<f64> {
-    let sorted = sorted_finite(values);
-    let n = sorted.len();
-    match n {
-        0 => None,
-        _ if n % 2 == 1 => Some(sorted[n / 2]),
-        _ => Some((sorted[n / 2 - 1] + sorted[n / 2]) / 2.0),
-    }
-}
-
 /// The table row of `results`.
 fn row(name: &str, results: &[&CommandResult]) -> ClassRow {
     let n = results.len();
@@ -696,17 +672,6 @@ mod tests {
         assert!(judge(Goal::Further(&cup), &[], &original, &away).semantic_ok);
         assert!(!judge(Goal::Further(&cup), &[], &original, &barely).semantic_ok);
         assert!(!judge(Goal::Closer(&cup), &[], &original, &away).semantic_ok);
-    }
-
-    #[test]
-    fn medians_and_percentiles() {
-        assert_eq!(median(&[3.0, 1.0, 2.0]), Some(2.0));
-        assert_eq!(median(&[4.0, 1.0, 2.0, 3.0]), Some(2.5));
-        assert_eq!(median(&[]), None);
-        let values: Vec<f64> = (1..=20).map(f64::from).collect();
-        assert_eq!(quantile(&values, 0.5), Some(10.0));
-        assert_eq!(quantile(&values, 0.95), Some(19.0));
-        assert_eq!(quantile(&[], 0.5), None);
     }
 
     fn entry(scene: &str, class: &str, target: Option<&str>, absent: bool) -> CommandEntry {

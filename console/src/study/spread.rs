@@ -33,9 +33,7 @@ impl Spread {
         } else {
             0.0
         };
-        let mut sorted = values.to_vec();
-        sorted.sort_by(f64::total_cmp);
-        let median = if n % 2 == 1 { sorted[n / 2] } else { (sorted[n / 2 - 1] + sorted[n / 2]) / 2.0 };
+        let median = crate::stats::median(values)?;
         let half_width = if n > 1 { t_975(n - 1) * sd / (n as f64).sqrt() } else { 0.0 };
         Some(Spread { n, mean, sd, median, ci95_low: mean - half_width, ci95_high: mean + half_width })
     }
