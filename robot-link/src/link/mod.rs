@@ -269,9 +269,6 @@ struct Endpoints {
     planned_path: Publisher<messages::DisplayTrajectory>,
     config: RosConfig,
     monitor: Monitor,
-    /// When the link was set up: previewers that subscribe are given until
-    /// [`PREVIEWER_GRACE`] after it to be matched before a goal goes out.
-    started: Instant,
 }
 
 impl RosLink {
@@ -398,16 +395,7 @@ fn set_up(
     let spinner = node.spinner().map_err(dds)?;
     let monitor =
         Monitor::new(Discovery::new(participant, &config), timeouts, config.joint_names(), phase, joint_state);
-    let endpoints = Endpoints {
-        node,
-        action,
-        original_path,
-        reshaped_path,
-        planned_path,
-        config,
-        monitor,
-        started: Instant::now(),
-    };
+    let endpoints = Endpoints { node, action, original_path, reshaped_path, planned_path, config, monitor };
     Ok((Rc::new(endpoints), subscription, spinner))
 }
 
@@ -434,7 +422,6 @@ async fn run(
             Request::Execute { trajectory, events, cancel } => {
                 let endpoints = Rc::clone(&endpoints);
                 tokio::task::spawn_local(async move {
-                    previewers_matched(&endpoints).await;
                     let result = goal::execute(&endpoints, trajectory, &events, cancel).await;
                     let _ = events.send(ExecutionEvent::Finished(result));
                 });
@@ -443,35 +430,6 @@ async fn run(
         }
     }
     endpoints.node.stop_spinner();
-}
-
-/// How long after the link is set up a goal waits for preview subscribers (RViz, a cell's
-/// monitor) that have not been matched yet, so that the previews reach them before the goal.
-const PREVIEWER_GRACE: Duration = Duration::from_secs(2);
-/// How long a goal waits after a late match, for the latched previews to reach the new reader.
-const LATE_MATCH_SETTLE: Duration = Duration::from_millis(100);
-
-/// Waits, at most until [`PREVIEWER_GRACE`] after set-up, until every preview publisher has a
-/// matched subscriber: shortly after start, discovery may have matched the controller but not a
-/// previewer yet, and a goal sent then would reach the controller before the previews reach it.
-/// Later, or with previewers matched, it returns at once.
-async fn previewers_matched(endpoints: &Endpoints) {
-    let node = &endpoints.node;
-    let unmatched = || {
-        endpoints.original_path.get_subscription_count(node) == 0
-            || endpoints.reshaped_path.get_subscription_count(node) == 0
-            || endpoints.planned_path.get_subscription_count(node) == 0
-    };
-    let deadline = endpoints.started + PREVIEWER_GRACE;
-    if !unmatched() || Instant::now() >= deadline {
-        return;
-    }
-    while unmatched() && Instant::now() < deadline {
-        tokio::time::sleep(Duration::from_millis(20)).await;
-    }
-    if !unmatched() {
-        tokio::time::sleep(LATE_MATCH_SETTLE).await;
-    }
 }
 
 /// Publishes both paths, then the plan (when there is one).
