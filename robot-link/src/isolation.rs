@@ -73,7 +73,7 @@ pub fn private_network() -> Option<PrivateNetwork> {
     let output = Command::new("unshare")
         .args(["-n", "sh", "-c", &script])
         .arg(&binary)
-        .args([test_name.as_str(), "--exact", "--nocapture", "--test-threads=1"])
+        .args([test_name.as_str(), "--exact", "--include-ignored", "--nocapture", "--test-threads=1"])
         .env(CHILD_MARKER, "1")
         .output()
         .unwrap_or_else(|error| panic!("cannot run `unshare -n` (needs root and util-linux): {error}"));
@@ -84,6 +84,8 @@ pub fn private_network() -> Option<PrivateNetwork> {
         "test `{test_name}` failed in its private network namespace ({}):\n--- stdout ---\n{stdout}\n--- stderr ---\n{stderr}",
         output.status
     );
+    // What the test printed (its measured figures) shows where the caller's output does.
+    eprint!("{stderr}");
     None
 }
 

@@ -12,13 +12,14 @@ no ros2-client, no sayshape code. It behaves as joint_trajectory_controller does
 - listens to the previews (`sayshape/original_path`, `sayshape/reshaped_path`,
   `display_planned_path`) and says, for each goal, which previews were written before it (by the
   source timestamps of both), how long before, and whether the previewed plan is the trajectory
-  that came.
+  that came. `--previewer-delay` creates those readers only some time after start, as a viewer
+  that discovery finds after the controller.
 
 It prints one JSON object per line on stdout (`event`, wall time `t` in ms, details) and runs
 until killed.
 
 Usage: python3 fjt_controller.py [--domain N] [--controller NAME] [--joint-prefix P]
-       [--speed S] [--feedback 4|6.3] [--lag RAD] [--extra-joint NAME]...
+       [--speed S] [--feedback 4|6.3] [--lag RAD] [--extra-joint NAME]... [--previewer-delay S]
 """
 
 import argparse
@@ -148,10 +149,16 @@ class Controller:
         self.feedback = writer(f"rt/{action}/feedback", feedback)
         self.status = writer(f"rt/{action}/status", m.GoalStatusArray, latched=True)
         self.joint_states = writer("rt/joint_states", m.JointState)
-        self.preview_readers = {
-            key: reader(f"rt/{topic}", m.DisplayTrajectory if key == "display" else m.Path, latched=True)
-            for key, topic in PREVIEWS.items()
-        }
+        self.preview_readers = {}
+        self.previewer_due = time.monotonic() + self.args.previewer_delay
+
+        def previewer():
+            self.preview_readers = {
+                key: reader(f"rt/{topic}", m.DisplayTrajectory if key == "display" else m.Path, latched=True)
+                for key, topic in PREVIEWS.items()
+            }
+
+        self.create_previewer = previewer
 
     # --- services -------------------------------------------------------------------------
 
@@ -313,6 +320,8 @@ class Controller:
         emit("ready", joints=self.joints, controller=self.args.controller, feedback=self.args.feedback)
         next_state = next_feedback = time.monotonic()
         while True:
+            if not self.preview_readers and time.monotonic() >= self.previewer_due:
+                self.create_previewer()
             goals = taken(self.send_goal)
             # Previews written before a goal in hand have arrived by now; which came before
             # each goal is decided by the writers' source timestamps (one clock: sayshape's).
@@ -362,6 +371,9 @@ def main():
     parser.add_argument("--feedback", choices=["4", "6.3"], default="4", help="control_msgs feedback layout")
     parser.add_argument("--lag", type=float, default=0.0, help="joint 1 tracking error after 30%% (rad)")
     parser.add_argument("--extra-joint", action="append", default=[], help="a joint beyond the seven arm joints")
+    parser.add_argument(
+        "--previewer-delay", type=float, default=0.0, help="seconds after start before the preview readers exist"
+    )
     Controller(parser.parse_args()).run()
 
 

@@ -7,8 +7,7 @@
 //! previews reached the controller before the goal, the request headers it decoded.
 //!
 //! Figures (execution time against plan, detection of a killed controller) are printed as
-//! measured; the 100-execution run is `#[ignore]`d (run it with `-- --ignored`), and so is the
-//! real-time run while its preview check races (#14).
+//! measured; the 100-execution run is `#[ignore]`d (run it with `-- --ignored`).
 
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
@@ -181,8 +180,6 @@ fn assert_goals_well_formed(accepted: &[Value]) {
 }
 
 #[test]
-#[ignore = "known race, #14 open: under load the first goal of a session can reach the controller before its \
-            previews (previews_before [] in 2 of 4 full test runs); run it with --ignored"]
 fn a_confirmed_path_executes_in_real_time_on_an_independent_cyclone_controller_after_its_previews() {
     let Some(_network) = isolation::private_network() else { return };
     let controller = CycloneController::start(&["--feedback", "6.3"]);
@@ -197,6 +194,18 @@ fn a_confirmed_path_executes_in_real_time_on_an_independent_cyclone_controller_a
     eprintln!("measured: a {planned:.2} s trajectory executed in {took:.2} s on the Cyclone controller");
     assert!((took - planned).abs() < 0.1 * planned + 0.2, "real time: {took} s for {planned} s");
     assert_eq!(controller.named("result_sent")[0]["error_code"], 0);
+}
+
+#[test]
+fn a_viewer_discovered_after_the_controller_still_gets_the_previews_before_the_first_goal() {
+    let Some(_network) = isolation::private_network() else { return };
+    let controller = CycloneController::start(&["--speed", "20", "--previewer-delay", "1.5"]);
+    let (output, events) = play(1, "succeeded", &[CYCLONE]);
+    assert!(succeeded(&output), "{}", stderr_of(&output));
+    let accepted = controller.named("accepted");
+    assert_eq!((accepted.len(), named(&events, "send").len()), (1, 1), "{events:?}");
+    assert_goals_well_formed(&accepted);
+    eprintln!("measured: the last preview was written {} ms before the goal", accepted[0]["preview_lead_ms"]);
 }
 
 #[test]

@@ -72,6 +72,8 @@ pub(super) async fn execute(
     let id = GoalId::new_random();
     let controller = link.monitor.start(id, &start).map_err(LinkError::NotReady)?;
     link.monitor.follow_feedback(Some((id, events.clone(), trajectory.duration())));
+    // Viewers get the previews before the controller gets the goal.
+    link.previews.delivered().await;
     let goal = Goal { link, id, controller, events };
     let result = goal.run(&trajectory, cancel).await;
     link.monitor.follow_feedback(None);

@@ -12,23 +12,22 @@ mod discovery;
 mod goal;
 mod monitor;
 mod phase;
+mod preview;
 
 use std::rc::Rc;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use futures::StreamExt;
-use ros2_client::{Node, Publisher, Subscription, action::ActionClient};
+use ros2_client::{Node, Subscription, action::ActionClient};
 use rustdds::GUID;
 use tokio::sync::{mpsc, watch};
 
 pub use phase::{ControllerId, LinkPhase, NotReady, REST_VELOCITY, START_TOLERANCE};
 
-use crate::config::{
-    DISPLAY_TRAJECTORY_TOPIC, JOINT_STATES_TOPIC, ORIGINAL_PATH_TOPIC, RESHAPED_PATH_TOPIC, RosConfig,
-};
+use crate::config::{JOINT_STATES_TOPIC, RosConfig};
 use crate::error::LinkError;
-use crate::kinematics::{JointVector, PandaKinematics};
+use crate::kinematics::JointVector;
 use crate::messages::{
     self, FollowJointTrajectoryFeedbackPrefix, FollowJointTrajectoryGoal, FollowJointTrajectoryResult,
     TrajectoryErrorCode,
@@ -37,6 +36,7 @@ use crate::ros;
 use crate::timing::JointTrajectory;
 use discovery::Discovery;
 use monitor::Monitor;
+use preview::PreviewWriters;
 
 /// How an accepted or refused trajectory ended.
 #[derive(Debug, Clone, PartialEq)]
@@ -264,9 +264,7 @@ type FollowJointTrajectoryClient =
 struct Endpoints {
     node: Node,
     action: FollowJointTrajectoryClient,
-    original_path: Publisher<messages::Path>,
-    reshaped_path: Publisher<messages::Path>,
-    planned_path: Publisher<messages::DisplayTrajectory>,
+    previews: PreviewWriters,
     config: RosConfig,
     monitor: Monitor,
 }
@@ -383,19 +381,11 @@ fn set_up(
         .create_topic(&ros::name(&config.namespace, JOINT_STATES_TOPIC)?, ros::joint_state_type(), &ros::topic_qos())
         .map_err(dds)?;
     let subscription = node.create_subscription(&joint_topic, None).map_err(dds)?;
-    let preview = |topic: &str, kind: ros2_client::MessageTypeName| -> Result<rustdds::Topic, LinkError> {
-        node.create_topic(&ros::name(&config.namespace, topic)?, kind, &ros::preview_qos()).map_err(dds)
-    };
-    let original_topic = preview(ORIGINAL_PATH_TOPIC, ros::path_type())?;
-    let reshaped_topic = preview(RESHAPED_PATH_TOPIC, ros::path_type())?;
-    let planned_topic = preview(DISPLAY_TRAJECTORY_TOPIC, ros::display_trajectory_type())?;
-    let original_path = node.create_publisher(&original_topic, None).map_err(dds)?;
-    let reshaped_path = node.create_publisher(&reshaped_topic, None).map_err(dds)?;
-    let planned_path = node.create_publisher(&planned_topic, None).map_err(dds)?;
+    let previews = PreviewWriters::create(&node, &participant, &config)?;
     let spinner = node.spinner().map_err(dds)?;
     let monitor =
         Monitor::new(Discovery::new(participant, &config), timeouts, config.joint_names(), phase, joint_state);
-    let endpoints = Endpoints { node, action, original_path, reshaped_path, planned_path, config, monitor };
+    let endpoints = Endpoints { node, action, previews, config, monitor };
     Ok((Rc::new(endpoints), subscription, spinner))
 }
 
@@ -426,30 +416,10 @@ async fn run(
                     let _ = events.send(ExecutionEvent::Finished(result));
                 });
             }
-            Request::Preview(preview) => publish(&endpoints, preview),
+            Request::Preview(preview) => endpoints.previews.publish(preview),
         }
     }
     endpoints.node.stop_spinner();
-}
-
-/// Publishes both paths, then the plan (when there is one).
-fn publish(endpoints: &Endpoints, preview: Preview) {
-    let orientation = PandaKinematics::gripper_down();
-    for (publisher, path) in
-        [(&endpoints.original_path, preview.original), (&endpoints.reshaped_path, preview.reshaped)]
-    {
-        if let Err(error) = publisher.publish(ros::path_message(&path, &orientation)) {
-            tracing::warn!("path preview not published: {error:?}");
-        }
-    }
-    let config = &endpoints.config;
-    let model = config.joint_prefix.trim_end_matches('_');
-    let display = preview.plan.and_then(|plan| ros::display_trajectory_message(&plan, &config.joint_names(), model));
-    if let Some(message) = display
-        && let Err(error) = endpoints.planned_path.publish(message)
-    {
-        tracing::warn!("planned trajectory preview not published: {error:?}");
-    }
 }
 
 /// Books every joint state, goal status and feedback message against its writer's participant.
