@@ -11,7 +11,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::data::closest_on_segment;
+use crate::data::{closest_on_segment, hypot_at_least};
 use crate::scene::{CLEARANCE_MARGIN_M, Object, Scene, Table};
 use crate::trajectory::{Point3, Trajectory};
 
@@ -117,8 +117,9 @@ pub fn refine(scene: &Scene, path: &Trajectory, params: &RefineParams) -> (Traje
     let reference = path.resample(count);
     let mut points = reference.waypoints().to_vec();
     let mut pushed = vec![false; keepouts.len()];
+    let mut displacement = Vec::with_capacity(points.len());
     for iteration in 1..=params.max_iterations {
-        smooth_displacement(&mut points, reference.waypoints());
+        smooth_displacement(&mut points, reference.waypoints(), &mut displacement);
         let worst = project(&mut points, &keepouts, &scene.table, params, &mut pushed);
         refinement.iterations = iteration;
         if worst <= TOLERANCE_M {
@@ -191,10 +192,9 @@ fn blocked_endpoint(start: &Point3, goal: &Point3, keepouts: &[Keepout], params:
 /// Whether every segment below each object's ceiling keeps `required - slack_allowance`.
 fn path_is_clear(points: &[Point3], keepouts: &[Keepout], slack_allowance: f64) -> bool {
     keepouts.iter().all(|keepout| {
-        points
-            .windows(2)
-            .filter(|pair| pair[0][2].min(pair[1][2]) <= keepout.ceiling)
-            .all(|pair| segment_distance(&pair[0], &pair[1], &keepout.centre) >= keepout.required - slack_allowance)
+        points.windows(2).filter(|pair| pair[0][2].min(pair[1][2]) <= keepout.ceiling).all(|pair| {
+            hypot_at_least(segment_offset(&pair[0], &pair[1], &keepout.centre), keepout.required - slack_allowance)
+        })
     })
 }
 
@@ -208,12 +208,12 @@ fn dense_count(path: &Trajectory, params: &RefineParams) -> usize {
 }
 
 /// Diffuses the displacement from `reference` along the path (ends fixed), so that pushes
-/// spread into smooth bends.
-fn smooth_displacement(points: &mut [Point3], reference: &[Point3]) {
+/// spread into smooth bends; `displacement` is scratch space, reused between calls.
+fn smooth_displacement(points: &mut [Point3], reference: &[Point3], displacement: &mut Vec<[f64; 2]>) {
     let last = points.len() - 1;
     for _ in 0..SMOOTHING_SWEEPS {
-        let displacement: Vec<[f64; 2]> =
-            points.iter().zip(reference).map(|(p, r)| [p[0] - r[0], p[1] - r[1]]).collect();
+        displacement.clear();
+        displacement.extend(points.iter().zip(reference).map(|(p, r)| [p[0] - r[0], p[1] - r[1]]));
         for i in 1..last {
             for axis in 0..2 {
                 let average = 0.5 * (displacement[i - 1][axis] + displacement[i + 1][axis]);
@@ -240,10 +240,10 @@ fn project(
                 continue;
             }
             let offset = [points[i][0] - keepout.centre[0], points[i][1] - keepout.centre[1]];
-            let distance = offset[0].hypot(offset[1]);
-            if distance >= keepout.required {
+            if hypot_at_least(offset, keepout.required) {
                 continue;
             }
+            let distance = offset[0].hypot(offset[1]);
             worst = worst.max(keepout.required - distance);
             pushed[k] = true;
             let direction = if distance > 1e-9 {
@@ -288,8 +288,14 @@ fn sparse_enough(dense: &Trajectory, wanted: usize, keepouts: &[Keepout], slack_
 
 /// Planar distance from `c` to the segment `a`–`b`.
 fn segment_distance(a: &Point3, b: &Point3, c: &[f64; 2]) -> f64 {
+    let offset = segment_offset(a, b, c);
+    offset[0].hypot(offset[1])
+}
+
+/// Planar offset from the point of the segment `a`–`b` closest to `c` to `c`.
+fn segment_offset(a: &Point3, b: &Point3, c: &[f64; 2]) -> [f64; 2] {
     let closest = closest_on_segment(&[a[0], a[1]], &[b[0], b[1]], c);
-    (c[0] - closest[0]).hypot(c[1] - closest[1])
+    [c[0] - closest[0], c[1] - closest[1]]
 }
 
 fn planar(a: &Point3, b: &Point3) -> f64 {

@@ -38,13 +38,19 @@ struct StageStats {
     p95: f64,
 }
 
-/// One variant's figures.
+/// One variant's figures: each stage of [`StageTimings`], with `refine_ms` split into the follow
+/// step, resampling and the safety refinement proper, and what `total_ms` holds beyond the
+/// stages (input checks, frame mapping, the proposal's notes).
 #[derive(Debug, Serialize)]
 struct VariantStats {
     reshapes: usize,
     encode_ms: StageStats,
     decode_ms: StageStats,
     refine_ms: StageStats,
+    follow_ms: StageStats,
+    resample_ms: StageStats,
+    refinement_ms: StageStats,
+    other_ms: StageStats,
     total_ms: StageStats,
     /// Reshapes whose model path the follow step replaced.
     replaced: usize,
@@ -103,6 +109,10 @@ fn stats(timings: &[StageTimings], replaced: usize) -> VariantStats {
         encode_ms: stage(|t| t.encode),
         decode_ms: stage(|t| t.decode),
         refine_ms: stage(|t| t.refine),
+        follow_ms: stage(|t| t.follow),
+        resample_ms: stage(|t| t.resample),
+        refinement_ms: stage(|t| t.refine - t.follow - t.resample),
+        other_ms: stage(|t| t.total - t.encode - t.decode - t.refine),
         total_ms: stage(|t| t.total),
         replaced,
     }

@@ -54,7 +54,7 @@ impl Proposal {
 
 /// Timings of a proposal made without the model: only the total.
 pub fn total_only(total_ms: f64) -> StageTimings {
-    StageTimings { encode: 0.0, decode: 0.0, refine: 0.0, total: total_ms }
+    StageTimings { encode: 0.0, decode: 0.0, refine: 0.0, follow: 0.0, resample: 0.0, total: total_ms }
 }
 
 /// What the operator should know about a model reshape beyond its safety verdict and an unknown

@@ -19,7 +19,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::geometry::{PlanarScene, distance2, resample_polyline};
+use super::geometry::{PlanarScene, clearly_longer, distance2, resample_polyline};
 use super::language::CommandClass;
 use crate::frame::Point2;
 
@@ -476,6 +476,10 @@ impl Chomp {
             grad[1] += slope * normal[1];
         };
         for object in &scene.objects {
+            let offset = [x[0] - object.centre[0], x[1] - object.centre[1]];
+            if clearly_longer(offset, object.radius + epsilon) {
+                continue;
+            }
             let length = distance2(x, &object.centre).max(1e-12);
             let normal = [(x[0] - object.centre[0]) / length, (x[1] - object.centre[1]) / length];
             add(length - object.radius, normal);

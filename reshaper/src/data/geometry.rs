@@ -94,6 +94,46 @@ pub fn distance2(a: &Point2, b: &Point2) -> f64 {
     (a[0] - b[0]).hypot(a[1] - b[1])
 }
 
+/// Relative room around `length²` within which the squared tests below leave the answer to
+/// `hypot`: far wider than the rounding of the squares (a few parts in 10¹⁶).
+const SQUARED_ROOM: f64 = 1e-9;
+/// Lengths and offsets whose squares are normal numbers, so that comparing squares is exact up
+/// to their rounding.
+const SQUARED_RANGE: std::ops::RangeInclusive<f64> = 1e-100..=1e100;
+
+/// `offset[0].hypot(offset[1]) >= length`, the same answer for every input, without the square
+/// root unless the squares are too close to tell apart (libm's `hypot` is the largest cost of the
+/// loops that test many points against a few discs).
+pub(crate) fn hypot_at_least(offset: [f64; 2], length: f64) -> bool {
+    match squared_order(offset, length) {
+        Some(longer) => longer,
+        None => offset[0].hypot(offset[1]) >= length,
+    }
+}
+
+/// Whether `offset` is certainly longer than `length` by more than the rounding of any
+/// expression built on its `hypot` (`hypot(offset) - a >= b` where `a + b = length`).
+pub(crate) fn clearly_longer(offset: [f64; 2], length: f64) -> bool {
+    squared_order(offset, length) == Some(true)
+}
+
+/// `Some(true)` when `offset` is longer than `length` by more than [`SQUARED_ROOM`] relatively,
+/// `Some(false)` when shorter by as much, `None` when too close (or out of [`SQUARED_RANGE`]).
+fn squared_order(offset: [f64; 2], length: f64) -> Option<bool> {
+    if !SQUARED_RANGE.contains(&length) || offset.iter().any(|c| c.abs() > *SQUARED_RANGE.end()) {
+        return None;
+    }
+    let squared = offset[0] * offset[0] + offset[1] * offset[1];
+    let bound = length * length;
+    if squared > bound * (1.0 + SQUARED_ROOM) {
+        Some(true)
+    } else if squared < bound * (1.0 - SQUARED_ROOM) {
+        Some(false)
+    } else {
+        None
+    }
+}
+
 /// The smallest signed distance from any point of `path` to `object`'s edge.
 pub fn min_clearance_to(path: &[Point2], object: &PlanarObject) -> f64 {
     path.iter().map(|p| object.signed_distance(p)).fold(f64::INFINITY, f64::min)
@@ -161,6 +201,27 @@ fn through_trajectory(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_squared_test_answers_as_hypot_does_on_and_around_the_boundary() {
+        let lengths = [0.0, -0.01, 1e-300, 1e-100, 0.004, 0.0634, 0.5, 3.0, 1e100, 1e300, f64::INFINITY, f64::NAN];
+        for length in lengths {
+            let mut offsets = vec![[0.0, 0.0], [f64::NAN, 0.0], [f64::INFINITY, 0.01], [1e-200, 0.0], [1e200, 1e200]];
+            for angle in 0..24 {
+                let direction = [f64::from(angle).cos(), f64::from(angle).sin()];
+                for scale in [0.5, 1.0 - 1e-9, 1.0 - 1e-15, 1.0, 1.0 + 1e-15, 1.0 + 1e-9, 2.0] {
+                    offsets.push([direction[0] * length * scale, direction[1] * length * scale]);
+                }
+            }
+            for offset in offsets {
+                assert_eq!(
+                    hypot_at_least(offset, length),
+                    offset[0].hypot(offset[1]) >= length,
+                    "{offset:?} vs {length}"
+                );
+            }
+        }
+    }
 
     #[test]
     fn signed_distance_is_negative_inside_a_disc() {

@@ -132,9 +132,16 @@ pub struct StageTimings {
     /// The model: encoder and autoregressive decoding.
     pub decode: f64,
     /// The steps after the model: completing an edit that falls short of the command
-    /// ([`crate::follow`]) and the refinement that keeps the safety clearance.
+    /// ([`crate::follow`]), resampling to the original's spacing and the refinement that keeps
+    /// the safety clearance.
     #[serde(default)]
     pub refine: f64,
+    /// Of `refine`, the follow step alone (the intent probe and CHOMP when it runs).
+    #[serde(default)]
+    pub follow: f64,
+    /// Of `refine`, resampling the path and mapping it back to the world frame.
+    #[serde(default)]
+    pub resample: f64,
     /// Everything, mapping and resampling included.
     pub total: f64,
 }
@@ -325,9 +332,11 @@ impl Reshaper {
         let following = intent
             .filter(|intent| !object_missing && (chosen_target.is_none() || intent.class.has_target()))
             .and_then(|intent| self.follow(scene, &model_original, &mut points, intent, features.target_index));
+        let followed = Instant::now();
         let replaced = following.as_ref().is_some_and(|f| f.replaced);
         let smooth = resampled_for(&points, trajectory.len(), original_length, replaced);
         let modelled = frame.trajectory_to_world(&smooth, trajectory);
+        let resampled = Instant::now();
         let (reshaped, refinement) = refine(scene, &modelled, &self.refine);
         let refined = Instant::now();
 
@@ -363,6 +372,8 @@ impl Reshaper {
                 encode: ms(started, encoded),
                 decode: ms(encoded, decoded),
                 refine: ms(decoded, refined),
+                follow: ms(decoded, followed),
+                resample: ms(followed, resampled),
                 total: ms(started, Instant::now()),
             },
             goal_correction_m: goal_miss / frame.scale(),

@@ -262,8 +262,8 @@ pub struct NameCorrection {
 }
 
 /// The log's form of [`StageTimings`]: the same milliseconds, named `encode_ms`, `decode_ms`,
-/// `refine_ms` and `total_ms` in the JSON line (`refine_ms` is absent from logs written before
-/// the refinement existed and reads as 0).
+/// `refine_ms` (of which `follow_ms` and `resample_ms`) and `total_ms` in the JSON line (the
+/// three are absent from logs written before they were measured and read as 0).
 mod timing_fields {
     use reshaper::model::StageTimings;
     use serde::{Deserialize, Deserializer, Serialize, Serializer};
@@ -274,12 +274,23 @@ mod timing_fields {
         decode_ms: f64,
         #[serde(default)]
         refine_ms: f64,
+        #[serde(default)]
+        follow_ms: f64,
+        #[serde(default)]
+        resample_ms: f64,
         total_ms: f64,
     }
 
     pub fn serialize<S: Serializer>(timing: &StageTimings, serializer: S) -> Result<S::Ok, S::Error> {
-        Fields { encode_ms: timing.encode, decode_ms: timing.decode, refine_ms: timing.refine, total_ms: timing.total }
-            .serialize(serializer)
+        Fields {
+            encode_ms: timing.encode,
+            decode_ms: timing.decode,
+            refine_ms: timing.refine,
+            follow_ms: timing.follow,
+            resample_ms: timing.resample,
+            total_ms: timing.total,
+        }
+        .serialize(serializer)
     }
 
     pub fn deserialize<'de, D: Deserializer<'de>>(deserializer: D) -> Result<StageTimings, D::Error> {
@@ -288,6 +299,8 @@ mod timing_fields {
             encode: fields.encode_ms,
             decode: fields.decode_ms,
             refine: fields.refine_ms,
+            follow: fields.follow_ms,
+            resample: fields.resample_ms,
             total: fields.total_ms,
         })
     }
@@ -388,7 +401,14 @@ mod tests {
                 reshaped: vec![[0.3, -0.2, 0.2], [0.45, 0.0, 0.22], [0.5, 0.2, 0.25]],
                 target: Some("crystal glasses".into()),
                 similarity: Some(0.875),
-                timing: StageTimings { encode: 12.5, decode: 30.0, refine: 0.0, total: 44.25 },
+                timing: StageTimings {
+                    encode: 12.5,
+                    decode: 30.0,
+                    refine: 0.0,
+                    follow: 0.0,
+                    resample: 0.0,
+                    total: 44.25,
+                },
                 unknown_target: None,
                 notes: Vec::new(),
             },
@@ -399,7 +419,7 @@ mod tests {
                 reshaped: vec![[0.3, -0.2, 0.2], [0.5, 0.2, 0.25]],
                 target: None,
                 similarity: None,
-                timing: StageTimings { encode: 0.0, decode: 0.0, refine: 0.0, total: 3.5 },
+                timing: StageTimings { encode: 0.0, decode: 0.0, refine: 0.0, follow: 0.0, resample: 0.0, total: 3.5 },
                 unknown_target: None,
                 notes: Vec::new(),
             },
