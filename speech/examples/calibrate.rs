@@ -21,7 +21,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let evaluation = evaluate(&mut transcriber, &set, TranscriberOptions::default())?;
     for clip in &evaluation.clips {
         println!(
-            "{:<11} {:.3} {} {} {:?} -> {:?} ({:?})",
+            "{:<24} {:.3} {} {} {:?} -> {:?} ({:?})",
             clip.file.display(),
             clip.confidence,
             if clip.wrong_command { "WRONG" } else { "ok   " },
@@ -42,5 +42,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         evaluation.confirmations_asked,
     );
     println!("threshold this set calls for: {:.3}", calibrate_threshold(&evaluation.clips));
+    let whisper_only = TranscriberOptions { read_as_command: false, ..TranscriberOptions::default() };
+    let without = evaluate(&mut transcriber, &set, whisper_only)?;
+    println!(
+        "without the command reading (whisper's probabilities and corrections only): wrong {}, confident wrong {}, \
+         asked {}, threshold {:.3}",
+        without.wrong_commands,
+        without.confident_wrong_commands,
+        without.confirmations_asked,
+        calibrate_threshold(&without.clips),
+    );
     Ok(())
 }

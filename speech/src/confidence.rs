@@ -6,7 +6,10 @@ use std::ops::Range;
 
 use serde::Serialize;
 
-use crate::scene::word_positions;
+use crate::scene::{
+    COMMAND_WORDS, DETERMINERS, DIRECTION_WORDS, DISTANCE_WORDS, FUNCTION_WORDS, OBJECT_SLOT_WORDS, word_positions,
+    words,
+};
 
 /// Transcripts whose [`Transcript::confidence`](crate::Transcript::confidence) is below this are
 /// confirmed by the operator before anything is reshaped. Calibrated on the tuning set
@@ -14,6 +17,57 @@ use crate::scene::word_positions;
 /// ([`crate::evaluation::calibrate_threshold`]): the most confident wrong command there ("go down
 /// a bit" heard as "Go higher, mid.") has 0.394, rounded up.
 pub const CONFIDENCE_THRESHOLD: f32 = 0.4;
+
+/// Each word of a transcript outside the command vocabulary and the scene's labels
+/// ([`command_reading`]) multiplies the transcript's confidence by this: an unknown word is as
+/// doubtful as a phrase only just close enough to be snapped to a label
+/// ([`SNAP_THRESHOLD`](crate::scene::SNAP_THRESHOLD) 0.45), so two of them make any transcript
+/// ask "did you say …?".
+pub const UNKNOWN_WORD_FACTOR: f32 = 0.5;
+
+/// How a transcript reads against the command vocabulary: the words of robot-motion commands
+/// ([`COMMAND_WORDS`], [`DIRECTION_WORDS`], [`DISTANCE_WORDS`]), the words around them (function
+/// words, determiners, [`OBJECT_SLOT_WORDS`]) and the words of the scene's object labels.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct CommandReading {
+    /// Words of the transcript that name a motion, direction, distance, intensity or speed.
+    pub command_words: usize,
+    /// Words of the transcript outside the vocabulary, in order, lower case.
+    pub unknown_words: Vec<String>,
+}
+
+impl CommandReading {
+    /// What the reading does to the transcript's confidence: 0 when no word names a motion (the
+    /// transcript is not a command: "Thank you."), otherwise [`UNKNOWN_WORD_FACTOR`] to the power
+    /// of the unknown words.
+    pub fn factor(&self) -> f32 {
+        if self.command_words == 0 {
+            return 0.0;
+        }
+        let unknown = i32::try_from(self.unknown_words.len()).unwrap_or(i32::MAX);
+        UNKNOWN_WORD_FACTOR.powi(unknown)
+    }
+}
+
+/// How `text` (the transcript after corrections) reads against the command vocabulary and the
+/// scene's object `labels`. Hyphenated words count as their parts ("left-hand").
+pub(crate) fn command_reading(text: &str, labels: &[String]) -> CommandReading {
+    let label_words: Vec<String> = labels.iter().flat_map(|label| words(&label.replace('-', " "))).collect();
+    let is_command =
+        |word: &str| COMMAND_WORDS.contains(&word) || DIRECTION_WORDS.contains(&word) || DISTANCE_WORDS.contains(&word);
+    let is_known = |word: &str| {
+        is_command(word)
+            || FUNCTION_WORDS.contains(&word)
+            || DETERMINERS.contains(&word)
+            || OBJECT_SLOT_WORDS.contains(&word)
+            || label_words.iter().any(|label_word| label_word == word)
+    };
+    let heard = words(&text.replace('-', " "));
+    CommandReading {
+        command_words: heard.iter().filter(|word| is_command(word)).count(),
+        unknown_words: heard.into_iter().filter(|word| !is_known(word)).collect(),
+    }
+}
 
 /// One decoded text token: its text and whisper's probability for it.
 #[derive(Debug, Clone, PartialEq)]
@@ -123,6 +177,37 @@ mod tests {
     fn a_word_whisper_did_not_decode_has_no_confidence() {
         let words = word_probabilities(&tokens(&[(" Go", 0.9)]), "Go left");
         assert_eq!(words[1].1, 0.0);
+    }
+
+    fn labels(names: &[&str]) -> Vec<String> {
+        names.iter().map(|name| name.to_string()).collect()
+    }
+
+    #[test]
+    fn a_command_in_the_vocabulary_keeps_its_confidence() {
+        let scene = labels(&["coffee mug", "fruit bowl", "kettle"]);
+        for text in
+            ["Keep it away from the kettle.", "Go to the right of the coffee mug.", "Move a bit faster.", "Stop."]
+        {
+            let reading = command_reading(text, &scene);
+            assert!(reading.unknown_words.is_empty(), "{text}: {:?}", reading.unknown_words);
+            assert_eq!(reading.factor(), 1.0, "{text}");
+        }
+    }
+
+    #[test]
+    fn unknown_words_halve_the_confidence_and_no_motion_word_zeroes_it() {
+        let scene = labels(&["cutting board", "mug"]);
+        let nonsense = command_reading("The O'Bark went slightly.", &scene);
+        assert_eq!(nonsense.unknown_words, vec!["o'bark", "went"]);
+        assert_eq!(nonsense.factor(), 0.25);
+        let one_verb = command_reading("Swerve to the left of the mug.", &scene);
+        assert_eq!(one_verb.unknown_words, vec!["swerve"]);
+        assert_eq!(one_verb.factor(), 0.5);
+        let not_a_command = command_reading("Thank you.", &scene);
+        assert_eq!(not_a_command.command_words, 0);
+        assert_eq!(not_a_command.factor(), 0.0);
+        assert_eq!(command_reading("", &scene).factor(), 0.0);
     }
 
     #[test]

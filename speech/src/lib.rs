@@ -21,6 +21,7 @@ mod ct2;
 pub mod endpoint;
 mod error;
 pub mod evaluation;
+pub mod frontend;
 mod ggml;
 mod listener;
 mod mel;
@@ -33,7 +34,7 @@ pub use audio::{
     MAX_WAV_BYTES, MAX_WAV_SECONDS, WAV_SAMPLE_RATES, WHISPER_SAMPLE_RATE, load_wav, speech_bounds, to_whisper_format,
     trim_silence,
 };
-pub use confidence::{CONFIDENCE_THRESHOLD, WordConfidence};
+pub use confidence::{CONFIDENCE_THRESHOLD, UNKNOWN_WORD_FACTOR, WordConfidence};
 pub use error::SpeechError;
 pub use ggml::{GGML_MAGIC, GgmlHeader, MatrixFormat, convert_ct2_to_ggml, inspect_ggml};
 pub use listener::Listener;

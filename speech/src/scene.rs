@@ -16,7 +16,7 @@ pub const COMMAND_VERBS: &[&str] =
     &["move", "go", "stay", "keep", "pass", "fly", "slow", "speed", "get", "come", "stop", "turn"];
 
 /// Function words that never start, end or belong to an object phrase.
-const FUNCTION_WORDS: &[&str] = &[
+pub(crate) const FUNCTION_WORDS: &[&str] = &[
     "the", "a", "an", "to", "of", "from", "at", "on", "in", "into", "onto", "with", "and", "or", "it", "its", "this",
     "that", "please", "when", "while", "then", "is", "be", "you", "your", "me", "my", "by", "for", "as", "so", "too",
     "now", "there", "here", "out", "off", "side",
@@ -92,7 +92,7 @@ pub const OBJECT_SLOT_WORDS: &[&str] = &[
 ];
 
 /// Determiners that may stand between an object slot word and the object phrase.
-const DETERMINERS: &[&str] = &["the", "a", "an", "that", "this", "those", "these"];
+pub(crate) const DETERMINERS: &[&str] = &["the", "a", "an", "that", "this", "those", "these"];
 
 /// Words that name a direction of motion; "left" in "to the left of the mug" names a side of an
 /// object instead (it is followed by "of").

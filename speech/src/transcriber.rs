@@ -8,8 +8,10 @@ use whisper_rs::{FullParams, SamplingStrategy, WhisperContext, WhisperContextPar
 use crate::SpeechError;
 use crate::audio::{WHISPER_SAMPLE_RATE, trim_silence};
 use crate::confidence::{
-    CONFIDENCE_THRESHOLD, DecodedToken, WordConfidence, transcript_confidence, word_confidences, word_probabilities,
+    CONFIDENCE_THRESHOLD, DecodedToken, WordConfidence, command_reading, transcript_confidence, word_confidences,
+    word_probabilities,
 };
+use crate::frontend::FrontEnd;
 use crate::ggml::{GgmlHeader, inspect_ggml};
 use crate::scene::{apply_replacements, capitalise, find_misheard_verbs, find_object, initial_prompt};
 
@@ -69,7 +71,9 @@ pub enum Decoding {
 /// (`examples/measure.rs`): the window fitted to the clip plus 384 positions (+256 drops "lower"
 /// from "go lower near the phone", the full window loops on "go down a bit" and costs ~4× the
 /// time), greedy decoding with whisper's temperature fallback (beam search 2–5 was no more
-/// accurate and 2–5× slower), both prompts, snapping and verb correction.
+/// accurate and 2–5× slower), both prompts, snapping and verb correction, the command reading in
+/// the confidence, and the front end's noise subtraction ([`FrontEnd::DEFAULT`],
+/// `examples/front_end.rs`).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct TranscriberOptions {
     /// Encoder window sizing.
@@ -87,6 +91,12 @@ pub struct TranscriberOptions {
     /// Replace a sentence's first word by the nearest command verb when it is none
     /// ([`crate::scene::find_misheard_verbs`]).
     pub correct_verbs: bool,
+    /// Lower the confidence of a transcript that does not read as a command
+    /// ([`crate::UNKNOWN_WORD_FACTOR`]): no word names a motion, or words are outside the command
+    /// vocabulary and the scene's labels.
+    pub read_as_command: bool,
+    /// Filtering before whisper hears the audio (and before silence trimming).
+    pub front_end: FrontEnd,
     /// CPU threads for whisper.
     pub threads: usize,
     /// Transcripts less confident than this ask the operator to confirm
@@ -104,6 +114,8 @@ impl Default for TranscriberOptions {
             scene_prompt: true,
             snap_to_scene: true,
             correct_verbs: true,
+            read_as_command: true,
+            front_end: FrontEnd::DEFAULT,
             threads: std::thread::available_parallelism().map(usize::from).unwrap_or(1),
             confirm_below: CONFIDENCE_THRESHOLD,
         }
@@ -119,6 +131,8 @@ impl TranscriberOptions {
             scene_prompt: false,
             snap_to_scene: false,
             correct_verbs: false,
+            read_as_command: false,
+            front_end: FrontEnd::NONE,
             ..Self::default()
         }
     }
@@ -153,10 +167,14 @@ pub struct Transcript {
     /// The scene object the command refers to, if any.
     pub target: Option<String>,
     /// How sure the transcriber is, in [0, 1]: the least confident word's
-    /// [`WordConfidence::confidence`].
+    /// [`WordConfidence::confidence`], times [`crate::UNKNOWN_WORD_FACTOR`] for each of the
+    /// [`Transcript::unknown_words`], and 0 when no word names a motion (with
+    /// [`TranscriberOptions::read_as_command`]).
     pub confidence: f32,
     /// Each heard word with its confidence.
     pub words: Vec<WordConfidence>,
+    /// Words of the text outside the command vocabulary and the scene's labels.
+    pub unknown_words: Vec<String>,
     /// The confidence is below [`TranscriberOptions::confirm_below`]: the operator must confirm,
     /// edit or repeat the command before anything is reshaped.
     pub needs_confirmation: bool,
@@ -215,7 +233,8 @@ impl Transcriber {
     /// of the scene (empty when unknown).
     pub fn transcribe(&mut self, samples: &[f32], labels: &[String]) -> Result<Transcript, SpeechError> {
         let started = Instant::now();
-        let speech = trim_silence(samples);
+        let filtered = self.options.front_end.process(samples);
+        let speech = trim_silence(&filtered);
         if speech.is_empty() {
             return Err(SpeechError::NoSpeech);
         }
@@ -274,9 +293,11 @@ impl Transcriber {
             .map(|((span, _), correction)| (span.clone(), correction.similarity))
             .collect();
         let words = word_confidences(&heard, &word_probabilities(&tokens, &heard), &penalties);
-        let confidence = transcript_confidence(&words);
         // whisper starts some sentences in lower case; the command text always starts in upper case.
         let text = capitalise(&apply_replacements(&heard, &replacements));
+        let reading = command_reading(&text, labels);
+        let reading_factor = if self.options.read_as_command { reading.factor() } else { 1.0 };
+        let confidence = transcript_confidence(&words) * reading_factor;
         Ok(Transcript {
             text,
             heard,
@@ -284,6 +305,7 @@ impl Transcriber {
             target: found.map(|found| found.label),
             confidence,
             words,
+            unknown_words: reading.unknown_words,
             needs_confirmation: confidence < self.options.confirm_below,
             speech_seconds,
             timing_ms: started.elapsed().as_secs_f64() * 1000.0,

@@ -129,7 +129,18 @@ fn transcript_reports_heard_text_corrections_and_timing_as_json() {
     let transcript = transcriber().transcribe_file(&set.path(clip), set.labels(&clip.scene)).unwrap();
     assert_eq!(transcript.target.as_deref(), Some("wine bottle"));
     let json = serde_json::to_value(&transcript).unwrap();
-    for field in ["text", "heard", "corrections", "timing_ms", "target", "confidence", "words", "needs_confirmation"] {
+    let fields = [
+        "text",
+        "heard",
+        "corrections",
+        "timing_ms",
+        "target",
+        "confidence",
+        "words",
+        "unknown_words",
+        "needs_confirmation",
+    ];
+    for field in fields {
         assert!(json.get(field).is_some(), "no {field} in {json}");
     }
     assert!(transcript.timing_ms > 0.0);

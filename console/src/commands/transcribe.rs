@@ -17,7 +17,8 @@ pub struct TranscribeArgs {
     #[arg(long, value_name = "FILE")]
     pub scene: Option<PathBuf>,
     /// Print the result as JSON: text, heard, corrections (with their similarity), target,
-    /// confidence, words (each with its confidence), needs_confirmation, speech_seconds, timing_ms.
+    /// confidence, words (each with its confidence), unknown_words (outside the command
+    /// vocabulary and the scene's labels), needs_confirmation, speech_seconds, timing_ms.
     #[arg(long)]
     pub json: bool,
     /// A GGML whisper model to use instead of the store's tiny.en.
@@ -60,6 +61,9 @@ pub fn run(args: TranscribeArgs) -> anyhow::Result<()> {
         println!("{}", transcript.text);
         for correction in &transcript.corrections {
             println!("  heard {:?}, corrected to {:?} ({})", correction.heard, correction.corrected, correction.label);
+        }
+        if !transcript.unknown_words.is_empty() {
+            println!("  not in the command vocabulary: {}", transcript.unknown_words.join(", "));
         }
         let asks = if transcript.needs_confirmation { ": the console asks \"did you say …?\"" } else { "" };
         println!("  confidence {:.2}{asks}", transcript.confidence);
