@@ -69,7 +69,7 @@ struct ReshapeBench {
 pub fn run(args: ReshapeBenchArgs) -> anyhow::Result<()> {
     let (scenes, commands) = prepare(&args.scenes, &args.commands)?;
     let with_follow = args.models.load()?;
-    let without_follow = args.models.load()?.without_intent_probe();
+    let without_follow = with_follow.without_intent_probe()?;
     for loaded in scenes.values() {
         with_follow.warm_up(&loaded.scene)?;
         without_follow.warm_up(&loaded.scene)?;

@@ -255,12 +255,15 @@ impl Reshaper {
         self.reshape(scene, &diagonal.resample(9), "warm up").map(|_| ())
     }
 
-    /// The same reshaper without its intent probe: proposals as the model and the refinement
-    /// make them, without the follow step (the baseline `sayshape bench reshape` measures
-    /// against).
-    pub fn without_intent_probe(mut self) -> Reshaper {
-        self.intent = None;
-        self
+    /// The same checkpoint again without its intent probe: proposals as the model and the
+    /// refinement make them, without the follow step (the baseline `sayshape bench reshape`
+    /// measures against). It shares this reshaper's text encoder, so the weights are in memory
+    /// once as in the console, and has an embedding cache of its own, so a command new to it is
+    /// embedded again.
+    pub fn without_intent_probe(&self) -> Result<Reshaper, ReshapeError> {
+        let mut baseline = Reshaper::new(&self.checkpoint.dir, self.featurizer.sentence_encoder().clone())?;
+        baseline.intent = None;
+        Ok(baseline)
     }
 
     /// The checkpoint's target gate, if one was fitted.

@@ -96,6 +96,11 @@ impl TextFeaturizer {
         self.sentence_encoder.dim() + self.config.max_objects
     }
 
+    /// The sentence encoder (shared: a clone of the `Arc` uses the same weights).
+    pub fn sentence_encoder(&self) -> &Arc<dyn TextEncoder> {
+        &self.sentence_encoder
+    }
+
     /// The embedding cache (for its statistics).
     pub fn cache(&self) -> &EmbeddingCache {
         &self.cache
