@@ -23,7 +23,8 @@ pub struct ReshapeBenchArgs {
     /// The commands file (see `sayshape eval --scenes`).
     #[arg(long, default_value = "scenes/eval/commands.toml")]
     pub commands: PathBuf,
-    /// Times every command is reshaped by each variant.
+    /// Times every command is reshaped by each variant (each round by freshly loaded variants,
+    /// so that every command is new to them).
     #[arg(long, default_value_t = 1)]
     pub rounds: usize,
     /// The reshaping model.
@@ -68,18 +69,20 @@ struct ReshapeBench {
 /// Runs `sayshape bench reshape`.
 pub fn run(args: ReshapeBenchArgs) -> anyhow::Result<()> {
     let (scenes, commands) = prepare(&args.scenes, &args.commands)?;
-    let with_follow = args.models.load()?;
-    let without_follow = with_follow.without_intent_probe()?;
-    for loaded in scenes.values() {
-        with_follow.warm_up(&loaded.scene)?;
-        without_follow.warm_up(&loaded.scene)?;
-    }
+    let loaded = args.models.load()?;
     let mut timings: [Vec<StageTimings>; 2] = [Vec::new(), Vec::new()];
     let mut replaced = [0usize; 2];
     for _ in 0..args.rounds {
+        // Reloaded each round, with empty embedding caches: every command is new to each.
+        let variants = [loaded.reloaded()?, loaded.without_intent_probe()?];
+        for reshaper in &variants {
+            for scene in scenes.values() {
+                reshaper.warm_up(&scene.scene)?;
+            }
+        }
         for command in &commands {
             let loaded = &scenes[&command.scene];
-            for (variant, reshaper) in [&with_follow, &without_follow].into_iter().enumerate() {
+            for (variant, reshaper) in variants.iter().enumerate() {
                 let output = reshaper
                     .reshape(&loaded.scene, &loaded.original, &command.text)
                     .with_context(|| format!("command {} (\"{}\")", command.number, command.text))?;

@@ -255,13 +255,18 @@ impl Reshaper {
         self.reshape(scene, &diagonal.resample(9), "warm up").map(|_| ())
     }
 
-    /// The same checkpoint again without its intent probe: proposals as the model and the
+    /// The checkpoint loaded again from its directory, sharing this reshaper's text encoder (its
+    /// weights stay in memory once, as in the console) with an embedding cache of its own, so
+    /// that every command is new to it: a benchmark's next round.
+    pub fn reloaded(&self) -> Result<Reshaper, ReshapeError> {
+        Reshaper::new(&self.checkpoint.dir, self.featurizer.sentence_encoder().clone())
+    }
+
+    /// [`reloaded`](Self::reloaded) without its intent probe: proposals as the model and the
     /// refinement make them, without the follow step (the baseline `sayshape bench reshape`
-    /// measures against). It shares this reshaper's text encoder, so the weights are in memory
-    /// once as in the console, and has an embedding cache of its own, so a command new to it is
-    /// embedded again.
+    /// measures against).
     pub fn without_intent_probe(&self) -> Result<Reshaper, ReshapeError> {
-        let mut baseline = Reshaper::new(&self.checkpoint.dir, self.featurizer.sentence_encoder().clone())?;
+        let mut baseline = self.reloaded()?;
         baseline.intent = None;
         Ok(baseline)
     }
