@@ -24,6 +24,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../recordings"));
     let only: Option<&str> = arguments.get(2).map(String::as_str);
     let tuning = RecordingSet::load(&recordings)?;
+    print_processing_time(&tuning)?;
     let scratch = tempfile::tempdir()?;
     let mut sets = vec![("as recorded", tuning.clone())];
     for noise in [Noise::Brown, Noise::Hum] {
@@ -47,16 +48,33 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let options = TranscriberOptions { front_end, ..TranscriberOptions::default() };
             let evaluation = evaluate(&mut transcriber, set, options)?;
             println!(
-                "{name:<46} {set_name:<12} WER {:5.1} %  targets {}/{}  wrong {:2}  asked {:2}  {:.0} ms/clip",
+                "{name:<46} {set_name:<12} WER {:5.1} %  targets {}/{}  wrong {:2} ({} confident)  asked {:2}  {:.0} ms/clip",
                 100.0 * evaluation.word_error_rate,
                 evaluation.targets_recovered,
                 evaluation.targets_named,
                 evaluation.wrong_commands,
+                evaluation.confident_wrong_commands,
                 evaluation.confirmations_asked,
                 evaluation.mean_timing_ms,
             );
         }
     }
+    Ok(())
+}
+
+/// Prints how long the subtraction ([`Denoise::MILD`]) takes over each clip of `set` (median and slowest).
+fn print_processing_time(set: &RecordingSet) -> Result<(), Box<dyn std::error::Error>> {
+    let mut milliseconds = Vec::with_capacity(set.clips.len());
+    for clip in &set.clips {
+        let samples = load_wav(&set.path(clip))?;
+        let started = std::time::Instant::now();
+        std::hint::black_box(FrontEnd { high_pass_hz: None, denoise: Some(Denoise::MILD) }.process(&samples));
+        milliseconds.push(started.elapsed().as_secs_f64() * 1000.0);
+    }
+    milliseconds.sort_by(f64::total_cmp);
+    let median = milliseconds.get(milliseconds.len() / 2).copied().unwrap_or(0.0);
+    let slowest = milliseconds.last().copied().unwrap_or(0.0);
+    println!("front end alone: median {median:.2} ms, slowest {slowest:.2} ms a clip");
     Ok(())
 }
 

@@ -1,7 +1,9 @@
-//! The audio front end before whisper: a high-pass filter (speech carries nothing whisper needs
-//! below about 100 Hz, where fan and motor hum and brown rumble put most of their energy) and a
-//! spectral subtraction of the steady noise, estimated from the clip's quietest frames (the
-//! pauses around the command).
+//! An audio front end before whisper, measured for #17 and off by default
+//! ([`TranscriberOptions::front_end`](crate::TranscriberOptions::front_end)): a high-pass filter
+//! (speech carries nothing whisper needs below about 100 Hz, where fan and motor hum and brown
+//! rumble put most of their energy) and a spectral subtraction of the steady noise, estimated from
+//! the clip's quietest windows (the pauses around the command). `examples/front_end.rs` measures
+//! both on the tuning set and on copies of it in synthetic brown noise and hum.
 
 use std::sync::Arc;
 
@@ -23,11 +25,6 @@ pub struct FrontEnd {
 impl FrontEnd {
     /// No processing: whisper hears the samples as they are.
     pub const NONE: FrontEnd = FrontEnd { high_pass_hz: None, denoise: None };
-
-    /// The transcriber's default: [`Denoise::DEFAULT`], no high-pass filter (chosen on the tuning
-    /// set with `examples/front_end.rs`: the subtraction took its word error rate from 9.5 to
-    /// 6.2 %; a high-pass filter at 100 or 200 Hz raised it to 13.7 and 10.9 %).
-    pub const DEFAULT: FrontEnd = FrontEnd { high_pass_hz: None, denoise: Some(Denoise::DEFAULT) };
 
     /// `samples` (16 kHz mono) after the front end.
     pub fn process(&self, samples: &[f32]) -> Vec<f32> {
@@ -105,9 +102,10 @@ pub struct Denoise {
 
 impl Denoise {
     /// The noise subtracted once, each bin keeping at least 0.3 of its amplitude (-10 dB), the
-    /// quietest tenth of the windows taken as noise. Subtracting twice, or keeping 0.5, did worse
-    /// on the tuning set and its noisy copies (`examples/front_end.rs`).
-    pub const DEFAULT: Denoise = Denoise { over_subtraction: 1.0, floor: 0.3, noise_fraction: 0.1 };
+    /// quietest tenth of the windows taken as noise: the best setting on the tuning set
+    /// (`examples/front_end.rs`; subtracting twice, or keeping 0.5, did worse). The transcriber
+    /// does not use it by default: it made whisper worse in brown noise at 10 dB.
+    pub const MILD: Denoise = Denoise { over_subtraction: 1.0, floor: 0.3, noise_fraction: 0.1 };
 
     /// `samples` with the steady noise subtracted; clips shorter than four windows are returned
     /// as they are (too short to tell the noise from the speech).

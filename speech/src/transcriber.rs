@@ -71,9 +71,9 @@ pub enum Decoding {
 /// (`examples/measure.rs`): the window fitted to the clip plus 384 positions (+256 drops "lower"
 /// from "go lower near the phone", the full window loops on "go down a bit" and costs ~4× the
 /// time), greedy decoding with whisper's temperature fallback (beam search 2–5 was no more
-/// accurate and 2–5× slower), both prompts, snapping and verb correction, the command reading in
-/// the confidence, and the front end's noise subtraction ([`FrontEnd::DEFAULT`],
-/// `examples/front_end.rs`).
+/// accurate and 2–5× slower), both prompts, snapping and verb correction, and the command reading
+/// in the confidence. No front end: neither a high-pass filter nor noise subtraction helped both
+/// the tuning set and its copies in 10 dB brown noise (`examples/front_end.rs`).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct TranscriberOptions {
     /// Encoder window sizing.
@@ -115,7 +115,7 @@ impl Default for TranscriberOptions {
             snap_to_scene: true,
             correct_verbs: true,
             read_as_command: true,
-            front_end: FrontEnd::DEFAULT,
+            front_end: FrontEnd::NONE,
             threads: std::thread::available_parallelism().map(usize::from).unwrap_or(1),
             confirm_below: CONFIDENCE_THRESHOLD,
         }

@@ -72,7 +72,7 @@ fn tones_in_noise(noise: f32) -> (Vec<f32>, std::ops::Range<usize>) {
     (noisy, speech)
 }
 
-const DENOISE: Denoise = Denoise::DEFAULT;
+const DENOISE: Denoise = Denoise::MILD;
 
 #[test]
 fn subtraction_turns_steady_noise_down_and_keeps_the_tones() {
