@@ -5,6 +5,7 @@
 //! the clip's quietest windows (the pauses around the command). `examples/front_end.rs` measures
 //! both on the tuning set and on copies of it in synthetic brown noise and hum.
 
+use std::borrow::Cow;
 use std::sync::Arc;
 
 use rustfft::num_complex::Complex32;
@@ -26,15 +27,18 @@ impl FrontEnd {
     /// No processing: whisper hears the samples as they are.
     pub const NONE: FrontEnd = FrontEnd { high_pass_hz: None, denoise: None };
 
-    /// `samples` (16 kHz mono) after the front end.
-    pub fn process(&self, samples: &[f32]) -> Vec<f32> {
+    /// `samples` (16 kHz mono) after the front end; borrowed as they are when it does nothing.
+    pub fn process<'a>(&self, samples: &'a [f32]) -> Cow<'a, [f32]> {
+        if *self == FrontEnd::NONE {
+            return Cow::Borrowed(samples);
+        }
         let mut audio = samples.to_vec();
         if let Some(cutoff) = self.high_pass_hz {
             high_pass(&mut audio, cutoff);
         }
         match self.denoise {
-            Some(denoise) => denoise.apply(&audio),
-            None => audio,
+            Some(denoise) => Cow::Owned(denoise.apply(&audio)),
+            None => Cow::Owned(audio),
         }
     }
 }

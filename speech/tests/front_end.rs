@@ -96,5 +96,5 @@ fn subtraction_gives_a_clean_signal_back_and_leaves_a_short_clip_alone() {
     assert!(error < 1e-4, "largest change {error}");
     let short = sine(300.0, 0.1, 0.3);
     assert_eq!(DENOISE.apply(&short), short);
-    assert_eq!(FrontEnd::NONE.process(&short), short);
+    assert_eq!(FrontEnd::NONE.process(&short).as_ref(), &short[..]);
 }
