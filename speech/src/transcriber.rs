@@ -1,5 +1,6 @@
 //! Whisper transcription of short spoken commands, aware of the command vocabulary and the scene.
 
+use std::ops::Range;
 use std::path::Path;
 use std::time::Instant;
 
@@ -13,7 +14,7 @@ use crate::confidence::{
 };
 use crate::frontend::FrontEnd;
 use crate::ggml::{GgmlHeader, inspect_ggml};
-use crate::scene::{apply_replacements, capitalise, find_misheard_verbs, find_object, initial_prompt};
+use crate::scene::{ObjectMatch, apply_replacements, capitalise, find_misheard_verbs, find_object, initial_prompt};
 
 /// Longest speech accepted, in seconds: one whisper window. Longer speech is refused, not split:
 /// a spoken command is a sentence, and a long recording is almost always a mistake.
@@ -257,41 +258,11 @@ impl Transcriber {
         if heard.chars().all(|character| !character.is_alphanumeric()) {
             return Err(SpeechError::NoSpeech);
         }
-        let found = find_object(&heard, labels, self.options.snap_to_scene);
-        let mut replacements = Vec::new();
-        let mut corrections = Vec::new();
-        if let Some(found) = &found
-            && found.heard != found.corrected
-        {
-            replacements.push((found.span.clone(), found.corrected.as_str()));
-            corrections.push(Correction {
-                heard: found.heard.clone(),
-                corrected: found.corrected.clone(),
-                label: found.label.clone(),
-                similarity: found.score,
-            });
-        }
-        let verbs = if self.options.correct_verbs { find_misheard_verbs(&heard) } else { Vec::new() };
-        for verb in &verbs {
-            let overlaps_object = found.as_ref().is_some_and(|found| {
-                found.heard != found.corrected && verb.span.start < found.span.end && found.span.start < verb.span.end
-            });
-            if overlaps_object {
-                continue;
-            }
-            replacements.push((verb.span.clone(), verb.corrected.as_str()));
-            corrections.push(Correction {
-                heard: verb.heard.clone(),
-                corrected: verb.corrected.clone(),
-                label: COMMAND_VERB_LABEL.to_string(),
-                similarity: verb.score,
-            });
-        }
-        let penalties: Vec<_> = replacements
-            .iter()
-            .zip(&corrections)
-            .map(|((span, _), correction)| (span.clone(), correction.similarity))
-            .collect();
+        let (found, corrected) = self.corrections(&heard, labels);
+        let replacements: Vec<_> =
+            corrected.iter().map(|(span, correction)| (span.clone(), correction.corrected.as_str())).collect();
+        let penalties: Vec<_> =
+            corrected.iter().map(|(span, correction)| (span.clone(), correction.similarity)).collect();
         let words = word_confidences(&heard, &word_probabilities(&tokens, &heard), &penalties);
         // whisper starts some sentences in lower case; the command text always starts in upper case.
         let text = capitalise(&apply_replacements(&heard, &replacements));
@@ -301,7 +272,7 @@ impl Transcriber {
         Ok(Transcript {
             text,
             heard,
-            corrections,
+            corrections: corrected.into_iter().map(|(_, correction)| correction).collect(),
             target: found.map(|found| found.label),
             confidence,
             words,
@@ -310,6 +281,42 @@ impl Transcriber {
             speech_seconds,
             timing_ms: started.elapsed().as_secs_f64() * 1000.0,
         })
+    }
+
+    /// The scene object `heard` names, and the corrections to make to it, each with its byte
+    /// range in `heard`: the object phrase snapped to its label, and misheard command verbs that
+    /// do not overlap it (with the options that turn them on).
+    fn corrections(&self, heard: &str, labels: &[String]) -> (Option<ObjectMatch>, Vec<(Range<usize>, Correction)>) {
+        let found = find_object(heard, labels, self.options.snap_to_scene);
+        let mut corrected = Vec::new();
+        if let Some(found) = &found
+            && found.heard != found.corrected
+        {
+            let correction = Correction {
+                heard: found.heard.clone(),
+                corrected: found.corrected.clone(),
+                label: found.label.clone(),
+                similarity: found.score,
+            };
+            corrected.push((found.span.clone(), correction));
+        }
+        let verbs = if self.options.correct_verbs { find_misheard_verbs(heard) } else { Vec::new() };
+        for verb in verbs {
+            let overlaps_object = found.as_ref().is_some_and(|found| {
+                found.heard != found.corrected && verb.span.start < found.span.end && found.span.start < verb.span.end
+            });
+            if overlaps_object {
+                continue;
+            }
+            let correction = Correction {
+                heard: verb.heard,
+                corrected: verb.corrected,
+                label: COMMAND_VERB_LABEL.to_string(),
+                similarity: verb.score,
+            };
+            corrected.push((verb.span, correction));
+        }
+        (found, corrected)
     }
 
     /// One English whisper pass over `speech` with the configured decoding; returns the text with
