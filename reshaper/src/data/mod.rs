@@ -55,11 +55,11 @@ pub use generate::{
     Generator, GeneratorConfig, Rejections, Sample, SceneParams, SceneSamples, StageTimes, draw_scene, effect, safe,
     satisfies,
 };
+pub(crate) use geometry::hypot_at_least;
 pub use geometry::{
     Bounds, MAP_HALF_SIZE, PlanarObject, PlanarScene, centroid, closest_on_segment, distance2, mean_displacement,
     min_clearance_to, min_dense_clearance_to, resample_polyline, resample_spline, segment_clearance,
 };
-pub(crate) use geometry::hypot_at_least;
 pub use heldout_phrasing::{HELD_OUT_INTENSITY_WORDS, HELD_OUT_OTHER_WORDS, HELD_OUT_VERBS};
 pub use language::{
     CommandClass, Intensity, LabelGenerator, Phrase, Phrasing, TemplateCounts, template_counts, training_template_count,
