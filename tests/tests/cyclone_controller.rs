@@ -199,7 +199,7 @@ fn a_confirmed_path_executes_in_real_time_on_an_independent_cyclone_controller_a
 #[test]
 fn a_viewer_discovered_after_the_controller_still_gets_the_previews_before_the_first_goal() {
     let Some(_network) = isolation::private_network() else { return };
-    let controller = CycloneController::start(&["--speed", "20", "--previewer-delay", "1.5"]);
+    let controller = CycloneController::start(&["--speed", "20", "--previewer-delay", "1.0"]);
     let (output, events) = play(1, "succeeded", &[CYCLONE]);
     assert!(succeeded(&output), "{}", stderr_of(&output));
     let accepted = controller.named("accepted");
