@@ -129,15 +129,9 @@ class Controller:
         self.setup_entities()
 
     def setup_entities(self):
-        participant = DomainParticipant(self.args.domain)
+        self.participant = DomainParticipant(self.args.domain)
         action = f"{self.args.controller}/follow_joint_trajectory/_action"
-
-        def reader(name, kind, **qos):
-            return DataReader(participant, Topic(participant, name, kind), qos=m.qos(**qos))
-
-        def writer(name, kind, **qos):
-            return DataWriter(participant, Topic(participant, name, kind), qos=m.qos(**qos))
-
+        reader, writer = self.reader, self.writer
         feedback = m.FeedbackMessage63 if self.args.feedback == "6.3" else m.FeedbackMessage
         self.feedback_type = feedback
         self.send_goal = reader(f"rq/{action}/send_goalRequest", m.SendGoalRequest, depth=100)
@@ -152,13 +146,18 @@ class Controller:
         self.preview_readers = {}
         self.previewer_due = time.monotonic() + self.args.previewer_delay
 
-        def previewer():
-            self.preview_readers = {
-                key: reader(f"rt/{topic}", m.DisplayTrajectory if key == "display" else m.Path, latched=True)
-                for key, topic in PREVIEWS.items()
-            }
+    def reader(self, name, kind, **qos):
+        return DataReader(self.participant, Topic(self.participant, name, kind), qos=m.qos(**qos))
 
-        self.create_previewer = previewer
+    def writer(self, name, kind, **qos):
+        return DataWriter(self.participant, Topic(self.participant, name, kind), qos=m.qos(**qos))
+
+    def create_preview_readers(self):
+        """The readers of the previews, latched as RViz's displays are."""
+        self.preview_readers = {
+            key: self.reader(f"rt/{topic}", m.DisplayTrajectory if key == "display" else m.Path, latched=True)
+            for key, topic in PREVIEWS.items()
+        }
 
     # --- services -------------------------------------------------------------------------
 
@@ -321,7 +320,7 @@ class Controller:
         next_state = next_feedback = time.monotonic()
         while True:
             if not self.preview_readers and time.monotonic() >= self.previewer_due:
-                self.create_previewer()
+                self.create_preview_readers()
             goals = taken(self.send_goal)
             # Previews written before a goal in hand have arrived by now; which came before
             # each goal is decided by the writers' source timestamps (one clock: sayshape's).

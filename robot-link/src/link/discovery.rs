@@ -84,6 +84,12 @@ impl Discovery {
         LinkError::NoController { action, domain, waited, found }
     }
 
+    /// Whether another participant has a reader on each of the DDS `topics`.
+    pub(super) fn has_readers_on(&self, topics: &[String]) -> bool {
+        let readers = self.readers();
+        topics.iter().all(|topic| readers.iter().any(|(_, name)| name == topic))
+    }
+
     fn readers(&self) -> Vec<Endpoint> {
         self.participant
             .discovered_readers()

@@ -73,7 +73,7 @@ pub(super) async fn execute(
     let controller = link.monitor.start(id, &start).map_err(LinkError::NotReady)?;
     link.monitor.follow_feedback(Some((id, events.clone(), trajectory.duration())));
     // Viewers get the previews before the controller gets the goal.
-    link.previews.delivered().await;
+    link.previews.delivered(link.monitor.discovery()).await;
     let goal = Goal { link, id, controller, events };
     let result = goal.run(&trajectory, cancel).await;
     link.monitor.follow_feedback(None);

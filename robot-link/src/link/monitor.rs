@@ -108,6 +108,11 @@ impl Monitor {
         self.transition(|machine| machine.start(goal))
     }
 
+    /// What DDS discovery knows about the domain.
+    pub(super) fn discovery(&self) -> &Discovery {
+        &self.discovery
+    }
+
     /// A joint state from `writer`'s participant.
     pub(super) fn heard_joint_state(&self, writer: ControllerId, sample: JointStateSample) {
         self.heard.borrow_mut().insert(writer, sample.received);

@@ -15,6 +15,7 @@ use rustdds::no_key::DataWriterCdr;
 use rustdds::{DomainParticipant, Timestamp, Topic, TopicDescription};
 
 use super::Preview;
+use super::discovery::Discovery;
 use crate::config::{DISPLAY_TRAJECTORY_TOPIC, ORIGINAL_PATH_TOPIC, RESHAPED_PATH_TOPIC, RosConfig};
 use crate::error::LinkError;
 use crate::kinematics::PandaKinematics;
@@ -45,8 +46,6 @@ pub(super) struct PreviewWriters {
     joint_names: Vec<String>,
     /// When the writers were created.
     created: Instant,
-    /// The link's participant, for what discovery knows of the preview readers.
-    participant: DomainParticipant,
     /// Whether a goal has waited for the previews yet (only the first waits for discovery).
     waited_once: Cell<bool>,
 }
@@ -69,9 +68,8 @@ impl PreviewWriters {
             reshaped_path: publisher.create_datawriter_no_key_cdr(&reshaped, None).map_err(dds)?,
             planned_path: publisher.create_datawriter_no_key_cdr(&planned, None).map_err(dds)?,
             model: config.joint_prefix.trim_end_matches('_').to_string(),
-            joint_names: config.joint_names().to_vec(),
+            joint_names: config.joint_names(),
             created: Instant::now(),
-            participant: participant.clone(),
             waited_once: Cell::new(false),
         })
     }
@@ -97,10 +95,10 @@ impl PreviewWriters {
     /// first waits until every writer has a matched reader, at most until [`DISCOVERY_GRACE`]
     /// after set-up or [`FIRST_GOAL_GRACE`] from now, whichever is later; every goal then waits
     /// until every matched reader acknowledged the previews (at most [`ACKNOWLEDGE_WAIT`]).
-    pub(super) async fn delivered(&self) {
-        if !self.waited_once.replace(true) && !self.all_matched() {
+    pub(super) async fn delivered(&self, discovery: &Discovery) {
+        if !self.waited_once.replace(true) && !self.all_matched(discovery) {
             let deadline = (self.created + DISCOVERY_GRACE).max(Instant::now() + FIRST_GOAL_GRACE);
-            while !self.all_matched() && Instant::now() < deadline {
+            while !self.all_matched(discovery) && Instant::now() < deadline {
                 tokio::time::sleep(MATCH_POLL).await;
             }
             tokio::time::sleep(MATCH_SETTLE).await;
@@ -121,15 +119,8 @@ impl PreviewWriters {
     }
 
     /// Whether discovery knows a reader on each preview topic.
-    fn all_matched(&self) -> bool {
-        let readers: Vec<String> = self
-            .participant
-            .discovered_readers()
-            .into_iter()
-            .map(|reader| reader.subscription_topic_data.topic_name().clone())
-            .collect();
-        [self.original_path.topic(), self.reshaped_path.topic(), self.planned_path.topic()]
-            .iter()
-            .all(|topic| readers.contains(&topic.name()))
+    fn all_matched(&self, discovery: &Discovery) -> bool {
+        let topics = [self.original_path.topic(), self.reshaped_path.topic(), self.planned_path.topic()];
+        discovery.has_readers_on(&topics.map(|topic| topic.name()))
     }
 }
