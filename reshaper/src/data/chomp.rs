@@ -19,7 +19,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::geometry::{PlanarScene, clearly_longer, distance2, resample_polyline};
+use super::geometry::{PlanarScene, clearly_longer, resample_polyline};
 use super::language::CommandClass;
 use crate::frame::Point2;
 
@@ -480,8 +480,8 @@ impl Chomp {
             if clearly_longer(offset, object.radius + epsilon) {
                 continue;
             }
-            let length = distance2(x, &object.centre).max(1e-12);
-            let normal = [(x[0] - object.centre[0]) / length, (x[1] - object.centre[1]) / length];
+            let length = offset[0].hypot(offset[1]).max(1e-12);
+            let normal = [offset[0] / length, offset[1] / length];
             add(length - object.radius, normal);
         }
         let b = &scene.bounds;
