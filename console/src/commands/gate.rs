@@ -7,8 +7,10 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use clap::Args;
-use reshaper::data::{CommandClass, Dataset, Split};
-use reshaper::model::{Checkpoint, GATE_FILE, INTENT_FILE, IntentProbe, ModelSamples, TargetGate, load_split};
+use reshaper::data::{CommandClass, Dataset, Split, probe_commands, probe_grammar_size};
+use reshaper::model::{
+    Checkpoint, EmbeddedCommand, GATE_FILE, INTENT_FILE, IntentProbe, ModelSamples, TargetGate, load_split,
+};
 use reshaper::text::{TextEncoder, TextFeatureConfig, TextFeaturizer};
 
 use super::train::text_encoder;
@@ -40,7 +42,8 @@ pub fn run(args: GateArgs) -> anyhow::Result<()> {
     let validation = load_split(&dataset, &args.data, Split::Validation, encoder.clone(), config)
         .context("preparing the validation split")?;
     let short = short_form_similarities(&dataset, encoder.clone(), config.max_objects)?;
-    let intent = fit_and_save(&train, &validation, &short, &[&args.checkpoint])?;
+    let extra = probe_grammar_commands(encoder.as_ref())?;
+    let intent = fit_and_save(&train, &extra, &validation, &short, &[&args.checkpoint])?;
     for split in [Split::Novel, Split::Phrasing] {
         if dataset.split(split).is_empty() {
             continue;
@@ -95,16 +98,48 @@ pub fn short_form_similarities(
     Ok(similarities)
 }
 
-/// Fits the gate on `train` (probe), `validation` and the `short_forms` similarities
-/// (threshold) and the intent probes on `train`, prints how well they read the validation split,
-/// writes both into every directory of `dirs` and returns the intent probes.
+/// Sentences of the probe grammar the probes are fitted on beside the train split.
+const PROBE_GRAMMAR_COMMANDS: usize = 12_000;
+/// Their seed.
+const PROBE_GRAMMAR_SEED: u64 = 2026;
+/// Sentences embedded at once.
+const EMBED_BATCH: usize = 64;
+
+/// The probe grammar's sentences (`reshaper::data::probe_commands`) with their sentence
+/// embeddings, for fitting the probes on more of an operator's language than the dataset's.
+pub fn probe_grammar_commands(encoder: &dyn TextEncoder) -> anyhow::Result<Vec<EmbeddedCommand>> {
+    let started = std::time::Instant::now();
+    let commands = probe_commands(PROBE_GRAMMAR_SEED, PROBE_GRAMMAR_COMMANDS);
+    let mut embedded = Vec::with_capacity(commands.len());
+    for chunk in commands.chunks(EMBED_BATCH) {
+        let texts: Vec<&str> = chunk.iter().map(|c| c.text.as_str()).collect();
+        let embeddings = encoder.embed(&texts).context("embedding the probe grammar's sentences")?;
+        for (row, command) in chunk.iter().enumerate() {
+            let embedding = embeddings.row(row).to_vec();
+            embedded.push(EmbeddedCommand { embedding, class: command.class, intensity: command.intensity });
+        }
+    }
+    let (frames, patterns) = probe_grammar_size();
+    println!(
+        "probe grammar ({frames} frames, {patterns} patterns): {} sentences embedded in {:.0} s",
+        embedded.len(),
+        started.elapsed().as_secs_f64()
+    );
+    Ok(embedded)
+}
+
+/// Fits the gate on `train` and `extra` (probe), `validation` and the `short_forms`
+/// similarities (threshold) and the intent probes on `train` and `extra`, prints how well they
+/// read the validation split, writes both into every directory of `dirs` and returns the intent
+/// probes.
 pub fn fit_and_save(
     train: &ModelSamples,
+    extra: &[EmbeddedCommand],
     validation: &ModelSamples,
     short_forms: &[f32],
     dirs: &[&Path],
 ) -> anyhow::Result<IntentProbe> {
-    let gate = TargetGate::fit(train, validation, short_forms);
+    let gate = TargetGate::fit(train, extra, validation, short_forms);
     let c = &gate.calibration;
     println!(
         "target gate: threshold {:.3}; on validation: names-an-object {:.1} % right, present targets flagged {:.1} % \
@@ -118,7 +153,7 @@ pub fn fit_and_save(
         c.absent_flagged * 100.0,
         c.absent
     );
-    let intent = IntentProbe::fit(train, validation)?;
+    let intent = IntentProbe::fit(train, extra, validation)?;
     let c = &intent.calibration;
     println!(
         "intent probes: on validation ({} commands): class {:.1} % right, intensity {:.1} % right",

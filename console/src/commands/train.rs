@@ -291,7 +291,8 @@ pub fn run(args: TrainArgs) -> anyhow::Result<()> {
         println!("release checkpoint (f16): {}", release.display());
         let short =
             super::gate::short_form_similarities(&dataset, encoder.clone(), dataset.manifest.config.scene.max_objects)?;
-        super::gate::fit_and_save(&train, &validation, &short, &[&summary.dir, release])?;
+        let extra = super::gate::probe_grammar_commands(encoder.as_ref())?;
+        super::gate::fit_and_save(&train, &extra, &validation, &short, &[&summary.dir, release])?;
     }
     Ok(())
 }

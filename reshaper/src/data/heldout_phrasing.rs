@@ -173,36 +173,9 @@ mod tests {
     use super::*;
     use crate::data::language::training_grammar;
 
-    /// The training grammar's every word sequence: each pattern with its slot words filled in
-    /// every way, and every politeness form, as space-padded lower-case text.
-    fn training_texts() -> Vec<String> {
-        let grammar = training_grammar();
-        let mut texts = Vec::new();
-        for pattern in &grammar.patterns {
-            let (name, fills): (&str, Vec<&str>) = match pattern.slot {
-                Some(slot) => {
-                    (grammar.spec.slots[slot].0, grammar.spec.slots[slot].1.iter().map(|(_, w)| *w).collect())
-                }
-                None => ("", vec![""]),
-            };
-            for fill in fills {
-                let text = pattern.text.replace(&format!("{{{name}}}"), fill);
-                texts.push(text.replace(['{', '}', ','], " "));
-            }
-        }
-        let spec = grammar.spec;
-        for prefix in spec.light_prefixes.iter().chain(spec.verb_prefixes.iter().map(|(p, _)| p)) {
-            texts.push(format!(" {prefix} "));
-        }
-        for suffix in spec.suffixes {
-            texts.push(format!(" {} ", suffix.replace(',', " ")));
-        }
-        texts.into_iter().map(|t| format!(" {} ", t.split_whitespace().collect::<Vec<_>>().join(" "))).collect()
-    }
-
     #[test]
     fn no_held_out_verb_word_or_pattern_occurs_in_the_training_grammar() {
-        let texts = training_texts();
+        let texts = training_grammar().word_sequences();
         for word in HELD_OUT_VERBS.iter().chain(HELD_OUT_INTENSITY_WORDS).chain(HELD_OUT_OTHER_WORDS) {
             let needle = format!(" {word} ");
             assert!(texts.iter().all(|t| !t.contains(&needle)), "{word:?} occurs in the training grammar");

@@ -22,6 +22,7 @@ use rand::seq::IndexedRandom;
 use serde::{Deserialize, Serialize};
 
 use super::heldout_phrasing::held_out_grammar;
+use super::probe_phrasing::probe_grammar;
 use crate::frame::Point2;
 
 /// What a command asks for.
@@ -316,6 +317,31 @@ impl Grammar {
         forms
     }
 
+    /// Every word sequence of the grammar: each pattern with its slot words filled in every way,
+    /// and every politeness form, as space-padded lower-case text (placeholders as `obj` and
+    /// `dir`).
+    pub(super) fn word_sequences(&self) -> Vec<String> {
+        let mut texts = Vec::new();
+        for pattern in &self.patterns {
+            let (name, fills): (&str, Vec<&str>) = match pattern.slot {
+                Some(slot) => (self.spec.slots[slot].0, self.spec.slots[slot].1.iter().map(|(_, w)| *w).collect()),
+                None => ("", vec![""]),
+            };
+            for fill in fills {
+                let text = pattern.text.replace(&format!("{{{name}}}"), fill);
+                texts.push(text.replace(['{', '}', ','], " "));
+            }
+        }
+        let spec = self.spec;
+        for prefix in spec.light_prefixes.iter().chain(spec.verb_prefixes.iter().map(|(p, _)| p)) {
+            texts.push(format!(" {prefix} "));
+        }
+        for suffix in spec.suffixes {
+            texts.push(format!(" {} ", suffix.replace(',', " ")));
+        }
+        texts.into_iter().map(|t| format!(" {} ", t.split_whitespace().collect::<Vec<_>>().join(" "))).collect()
+    }
+
     /// Distinct surface patterns without politeness forms.
     pub(super) fn pattern_count(&self) -> usize {
         self.patterns.iter().map(|p| p.text.as_str()).collect::<std::collections::HashSet<_>>().len()
@@ -406,6 +432,21 @@ const GERUNDS: &[(&str, &str)] = &[
     ("veer", "veering"),
     ("walk", "walking"),
     ("arc", "arcing"),
+    ("stick", "sticking"),
+    ("cling", "clinging"),
+    ("hold", "holding"),
+    ("bring", "bringing"),
+    ("draw", "drawing"),
+    ("take", "taking"),
+    ("narrow", "narrowing"),
+    ("shrink", "shrinking"),
+    ("reduce", "reducing"),
+    ("tighten", "tightening"),
+    ("widen", "widening"),
+    ("increase", "increasing"),
+    ("retreat", "retreating"),
+    ("use", "using"),
+    ("follow", "following"),
     ("sidle", "sidling"),
     ("edge", "edging"),
     ("inch", "inching"),
@@ -723,6 +764,25 @@ pub fn template_counts() -> TemplateCounts {
     }
 }
 
+/// Every word the reshaper's command reading was fitted on: the words of the training grammar
+/// and of the probe grammar (verbs, prepositions, intensity words, politeness forms) and the
+/// four direction names; lower case, sorted, each once, without object names.
+pub fn command_words() -> Vec<String> {
+    let mut words: std::collections::BTreeSet<String> =
+        CommandClass::ALL[2..].iter().map(|c| c.name().to_string()).collect();
+    for grammar in [training_grammar(), probe_grammar()] {
+        for text in grammar.word_sequences() {
+            for word in text.split(|c: char| !c.is_alphanumeric() && c != '\'') {
+                let word = word.trim_matches('\'');
+                if !word.is_empty() && word != "obj" && word != "dir" {
+                    words.insert(word.to_string());
+                }
+            }
+        }
+    }
+    words.into_iter().collect()
+}
+
 /// Distinct training surface patterns, without politeness forms (see [`TemplateCounts`]).
 pub fn training_template_count() -> usize {
     training_grammar().pattern_count()
@@ -909,7 +969,7 @@ mod tests {
         assert!(counts.training_patterns >= 300, "{counts:?}");
         assert_eq!(training_template_count(), counts.training_patterns);
         assert!(counts.training_patterns_with_politeness > counts.training_patterns);
-        for grammar in [training_grammar(), held_out_grammar()] {
+        for grammar in [training_grammar(), held_out_grammar(), probe_grammar()] {
             assert_eq!(grammar.pattern_count(), grammar.patterns.len(), "a duplicate pattern");
             let ids: std::collections::HashSet<&str> = grammar.patterns.iter().map(|p| p.id.as_str()).collect();
             assert_eq!(ids.len(), grammar.patterns.len());

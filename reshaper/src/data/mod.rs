@@ -37,6 +37,7 @@ mod geometry;
 mod heldout_phrasing;
 mod language;
 mod plot;
+mod probe_phrasing;
 mod split;
 mod vocabulary;
 
@@ -62,9 +63,11 @@ pub use geometry::{
 };
 pub use heldout_phrasing::{HELD_OUT_INTENSITY_WORDS, HELD_OUT_OTHER_WORDS, HELD_OUT_VERBS};
 pub use language::{
-    CommandClass, Intensity, LabelGenerator, Phrase, Phrasing, TemplateCounts, template_counts, training_template_count,
+    CommandClass, Intensity, LabelGenerator, Phrase, Phrasing, TemplateCounts, command_words, template_counts,
+    training_template_count,
 };
 pub use plot::{draw_contact_sheet, draw_sample};
+pub use probe_phrasing::{LabelledCommand, probe_commands, probe_grammar_size};
 pub use split::{Split, SplitFractions};
 pub use vocabulary::{IMAGENET_CLASS_NAMES, Vocabulary, VocabularyError};
 

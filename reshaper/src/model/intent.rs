@@ -103,6 +103,18 @@ pub struct IntentCalibration {
     pub class_confusion: Vec<Vec<usize>>,
 }
 
+/// A command's sentence embedding with the class and intensity it says: a fitting row that
+/// comes from text alone, not from a dataset split.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EmbeddedCommand {
+    /// The sentence embedding (unit length).
+    pub embedding: Vec<f32>,
+    /// What the command asks for.
+    pub class: CommandClass,
+    /// How strongly.
+    pub intensity: Intensity,
+}
+
 /// The fitted probe, stored beside a checkpoint.
 #[derive(Debug, Clone, PartialEq)]
 pub struct IntentProbe {
@@ -200,11 +212,26 @@ impl IntentProbe {
         }
     }
 
-    /// Fits the probe on `train` (each distinct command once) and measures it on `calibration`.
-    pub fn fit(train: &ModelSamples, calibration: &ModelSamples) -> Result<IntentProbe, ModelError> {
+    /// Fits the probe on `train` (each distinct command once) and the `extra` commands (text
+    /// alone, such as the probe grammar's), and measures it on `calibration`.
+    pub fn fit(
+        train: &ModelSamples,
+        extra: &[EmbeddedCommand],
+        calibration: &ModelSamples,
+    ) -> Result<IntentProbe, ModelError> {
         let dim = train.text_dim - train.max_objects;
+        let mut rows = distinct_commands(train, dim);
+        rows.extend(extra.iter().map(|c| (c.embedding.as_slice(), c.class, c.intensity)));
+        if let Some(row) = rows.iter().find(|row| row.0.len() != dim) {
+            return Err(ModelError::Shape {
+                what: "extra command embedding",
+                got: row.0.len(),
+                expected: dim,
+                unit: "values",
+            });
+        }
         let (hidden, classes, intensities) =
-            fit_network(&distinct_commands(train, dim), dim).map_err(ModelError::tensor("fitting the intent probe"))?;
+            fit_network(&rows, dim).map_err(ModelError::tensor("fitting the intent probe"))?;
         let mut probe = IntentProbe { hidden, classes, intensities, calibration: IntentCalibration::default() };
         probe.calibration = probe.measure(calibration);
         Ok(probe)

@@ -34,7 +34,9 @@ pub use inference::{
     ObjectSimilarity, ReshapeError, ReshapeOutput, Reshaper, StageTimings, TargetObject, UnknownTarget,
 };
 pub use init::seeded_var_builder;
-pub use intent::{CommandIntent, DenseLayer, INTENT_CALIBRATION_FILE, INTENT_FILE, IntentCalibration, IntentProbe};
+pub use intent::{
+    CommandIntent, DenseLayer, EmbeddedCommand, INTENT_CALIBRATION_FILE, INTENT_FILE, IntentCalibration, IntentProbe,
+};
 pub use network::{FcnBaseline, ModelInput, ReshapeModel, ReshapeTransformer};
 pub use plot::draw_loss_curve;
 pub use samples::{ModelSamples, cached_text_features, load_split, precompute_text_features};

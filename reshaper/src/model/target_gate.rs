@@ -14,6 +14,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use super::ModelError;
+use super::intent::EmbeddedCommand;
 use super::samples::ModelSamples;
 
 /// The gate's file in a checkpoint directory.
@@ -101,9 +102,24 @@ impl TargetGate {
     /// Fits the probe on `train` and the threshold on `calibration` (both model samples of a
     /// dataset split, with text features) together with `short_forms`: the target similarities
     /// of calibration commands that name their target by a shorter form of its label.
-    pub fn fit(train: &ModelSamples, calibration: &ModelSamples, short_forms: &[f32]) -> TargetGate {
+    /// The `extra` commands (text alone) join the train split's in fitting the probe.
+    pub fn fit(
+        train: &ModelSamples,
+        extra: &[EmbeddedCommand],
+        calibration: &ModelSamples,
+        short_forms: &[f32],
+    ) -> TargetGate {
         let embedding_dim = train.text_dim - train.max_objects;
-        let (weights, bias) = fit_probe(train, embedding_dim);
+        let mut rows: Vec<(&[f32], bool)> = (0..train.class.len())
+            .map(|i| (&train.text[i * train.text_dim..i * train.text_dim + embedding_dim], train.class[i].has_target()))
+            .collect();
+        rows.extend(
+            extra
+                .iter()
+                .filter(|c| c.embedding.len() == embedding_dim)
+                .map(|c| (c.embedding.as_slice(), c.class.has_target())),
+        );
+        let (weights, bias) = fit_probe(&rows, embedding_dim);
         let mut gate = TargetGate {
             weights,
             bias,
@@ -191,9 +207,9 @@ fn score_split(samples: &ModelSamples, embedding_dim: usize) -> Vec<ScoredSample
 
 /// Logistic regression of "names an object" on the sentence embedding, full-batch gradient
 /// descent with a small L2 penalty (the classes are balanced by weighting).
-fn fit_probe(samples: &ModelSamples, embedding_dim: usize) -> (Vec<f32>, f32) {
-    let n = samples.class.len();
-    let labels: Vec<f32> = samples.class.iter().map(|c| if c.has_target() { 1.0 } else { 0.0 }).collect();
+fn fit_probe(rows: &[(&[f32], bool)], embedding_dim: usize) -> (Vec<f32>, f32) {
+    let n = rows.len();
+    let labels: Vec<f32> = rows.iter().map(|&(_, names)| if names { 1.0 } else { 0.0 }).collect();
     let positives = labels.iter().sum::<f32>().max(1.0);
     let negatives = (n as f32 - positives).max(1.0);
     let sample_weight: Vec<f32> =
@@ -203,8 +219,7 @@ fn fit_probe(samples: &ModelSamples, embedding_dim: usize) -> (Vec<f32>, f32) {
     for _ in 0..PROBE_STEPS {
         let mut gradient = vec![0f32; embedding_dim];
         let mut bias_gradient = 0f32;
-        for i in 0..n {
-            let embedding = &samples.text[i * samples.text_dim..i * samples.text_dim + embedding_dim];
+        for (i, &(embedding, _)) in rows.iter().enumerate() {
             let error = (sigmoid(dot(&weights, embedding) + bias) - labels[i]) * sample_weight[i];
             for (g, x) in gradient.iter_mut().zip(embedding) {
                 *g += error * x;
