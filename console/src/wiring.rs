@@ -42,8 +42,8 @@ pub struct ServiceOptions {
     pub models: ModelChoice,
     /// The robot.
     pub robot: RobotArgs,
-    /// A GGML whisper model instead of the store's tiny.en.
-    pub whisper_model: Option<PathBuf>,
+    /// The whisper model (the store's tiny.en by default).
+    pub whisper_model: speech::WhisperModel,
     /// Where push-to-talk audio comes from.
     pub audio: AudioInput,
 }

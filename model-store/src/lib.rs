@@ -17,7 +17,10 @@ use std::path::{Path, PathBuf};
 
 use sha2::{Digest, Sha256};
 
-pub use catalogue::{MINILM_L6_V2, PinnedWheel, WHISPER_TINY_EN, default_wheels};
+pub use catalogue::{
+    MINILM_L6_V2, PinnedWheel, WHISPER_BASE_PART1, WHISPER_BASE_PART2, WHISPER_TINY_EN, default_wheels,
+    whisper_base_wheels,
+};
 pub use manifest::{EntryKind, Manifest, ManifestEntry};
 pub use pip::Pip;
 

@@ -25,9 +25,22 @@ pub const CONFIDENCE_THRESHOLD: f32 = 0.4;
 /// ask "did you say …?".
 pub const UNKNOWN_WORD_FACTOR: f32 = 0.5;
 
+/// Words of politeness forms, auxiliaries and interjections that may stand in a command but
+/// never make a sentence one, even where the caller's extra command words
+/// ([`TranscriberOptions::command_words`](crate::TranscriberOptions::command_words)) hold them:
+/// "Thank you, the kettle." names no motion.
+pub const COURTESY_WORDS: &[&str] = &[
+    "please", "thanks", "thank", "kindly", "cheers", "hey", "ok", "okay", "alright", "fine", "good", "great", "yes",
+    "no", "could", "can", "would", "will", "mind", "if", "do", "don't", "not", "are", "is", "should", "be", "feel",
+    "free", "just", "i", "i'd", "we", "we're", "you're", "it's", "that's", "there's", "want", "like", "need", "what",
+    "how", "me", "my", "your",
+];
+
 /// How a transcript reads against the command vocabulary: the words of robot-motion commands
-/// ([`COMMAND_WORDS`], [`DIRECTION_WORDS`], [`DISTANCE_WORDS`]), the words around them (function
-/// words, determiners, [`OBJECT_SLOT_WORDS`]) and the words of the scene's object labels.
+/// ([`COMMAND_WORDS`], [`DIRECTION_WORDS`], [`DISTANCE_WORDS`]; with an object of the scene named,
+/// also the caller's extra command words outside [`COURTESY_WORDS`] and the function words), the
+/// words around them (function words, determiners, [`OBJECT_SLOT_WORDS`], every extra word) and
+/// the words of the scene's object labels.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct CommandReading {
     /// Words of the transcript that name a motion, direction, distance, intensity or speed.
@@ -49,20 +62,32 @@ impl CommandReading {
     }
 }
 
-/// How `text` (the transcript after corrections) reads against the command vocabulary and the
-/// scene's object `labels`. Hyphenated words count as their parts ("left-hand").
-pub(crate) fn command_reading(text: &str, labels: &[String]) -> CommandReading {
+/// How `text` (the transcript after corrections) reads against the command vocabulary, the
+/// caller's `extra` command words (lower case: the words of the reshaper's command grammar) and
+/// the scene's object `labels`. Every extra word is known. An extra word names a motion only in a
+/// transcript that names an object of the scene, and only when it is no function word,
+/// determiner, object-slot word or courtesy word: the grammar's verbs ("avoid", "hug",
+/// "approach") act on objects, while directions have words of their own ([`DIRECTION_WORDS`]).
+/// Hyphenated words count as their parts ("left-hand").
+pub(crate) fn command_reading(text: &str, labels: &[String], extra: &[String]) -> CommandReading {
     let label_words: Vec<String> = labels.iter().flat_map(|label| words(&label.replace('-', " "))).collect();
-    let is_command =
+    let is_label = |word: &str| label_words.iter().any(|label| label == word);
+    let is_surrounding =
+        |word: &str| FUNCTION_WORDS.contains(&word) || DETERMINERS.contains(&word) || OBJECT_SLOT_WORDS.contains(&word);
+    let is_extra = |word: &str| extra.iter().any(|extra_word| extra_word == word);
+    let is_listed_command =
         |word: &str| COMMAND_WORDS.contains(&word) || DIRECTION_WORDS.contains(&word) || DISTANCE_WORDS.contains(&word);
-    let is_known = |word: &str| {
-        is_command(word)
-            || FUNCTION_WORDS.contains(&word)
-            || DETERMINERS.contains(&word)
-            || OBJECT_SLOT_WORDS.contains(&word)
-            || label_words.iter().any(|label_word| label_word == word)
-    };
     let heard = words(&text.replace('-', " "));
+    let names_an_object = heard.iter().any(|word| is_label(word) && !is_listed_command(word));
+    let is_command = |word: &str| {
+        is_listed_command(word)
+            || (names_an_object
+                && is_extra(word)
+                && !is_label(word)
+                && !is_surrounding(word)
+                && !COURTESY_WORDS.contains(&word))
+    };
+    let is_known = |word: &str| is_command(word) || is_surrounding(word) || is_extra(word) || is_label(word);
     CommandReading {
         command_words: heard.iter().filter(|word| is_command(word)).count(),
         unknown_words: heard.into_iter().filter(|word| !is_known(word)).collect(),
@@ -189,7 +214,7 @@ mod tests {
         for text in
             ["Keep it away from the kettle.", "Go to the right of the coffee mug.", "Move a bit faster.", "Stop."]
         {
-            let reading = command_reading(text, &scene);
+            let reading = command_reading(text, &scene, &[]);
             assert!(reading.unknown_words.is_empty(), "{text}: {:?}", reading.unknown_words);
             assert_eq!(reading.factor(), 1.0, "{text}");
         }
@@ -198,16 +223,65 @@ mod tests {
     #[test]
     fn unknown_words_halve_the_confidence_and_no_motion_word_zeroes_it() {
         let scene = labels(&["cutting board", "mug"]);
-        let nonsense = command_reading("The O'Bark went slightly.", &scene);
+        let nonsense = command_reading("The O'Bark went slightly.", &scene, &[]);
         assert_eq!(nonsense.unknown_words, vec!["o'bark", "went"]);
         assert_eq!(nonsense.factor(), 0.25);
-        let one_verb = command_reading("Swerve to the left of the mug.", &scene);
+        let one_verb = command_reading("Swerve to the left of the mug.", &scene, &[]);
         assert_eq!(one_verb.unknown_words, vec!["swerve"]);
         assert_eq!(one_verb.factor(), 0.5);
-        let not_a_command = command_reading("Thank you.", &scene);
+        let not_a_command = command_reading("Thank you.", &scene, &[]);
         assert_eq!(not_a_command.command_words, 0);
         assert_eq!(not_a_command.factor(), 0.0);
-        assert_eq!(command_reading("", &scene).factor(), 0.0);
+        assert_eq!(command_reading("", &scene, &[]).factor(), 0.0);
+    }
+
+    /// Words of the reshaper's grammar, as the console passes them (a sample).
+    fn grammar_words() -> Vec<String> {
+        [
+            "approach", "avoid", "clear", "could", "okay", "please", "steer", "thank", "thanks", "the", "you", "room",
+            "give",
+        ]
+        .map(String::from)
+        .to_vec()
+    }
+
+    #[test]
+    fn the_grammars_verbs_make_a_command_read_as_one() {
+        let scene = labels(&["cable reel", "cutting board"]);
+        for text in
+            ["Avoid the cable reel.", "Could you approach the cutting board, please?", "Steer clear of the cable reel."]
+        {
+            let without = command_reading(text, &scene, &[]);
+            assert!(without.factor() < 0.5, "{text}: {without:?}");
+            let with = command_reading(text, &scene, &grammar_words());
+            assert!(with.unknown_words.is_empty(), "{text}: {:?}", with.unknown_words);
+            assert_eq!(with.factor(), 1.0, "{text}");
+        }
+    }
+
+    #[test]
+    fn courtesy_words_of_the_grammar_name_no_motion() {
+        let scene = labels(&["kettle"]);
+        for text in ["Thank you.", "Thanks, you.", "Could you, please?", "Okay, the kettle.", "Thank you, kettle."] {
+            let reading = command_reading(text, &scene, &grammar_words());
+            assert!(reading.unknown_words.is_empty(), "{text}: {:?}", reading.unknown_words);
+            assert_eq!(reading.command_words, 0, "{text}");
+            assert_eq!(reading.factor(), 0.0, "{text}");
+        }
+        // A word outside both vocabularies still halves the confidence.
+        assert_eq!(command_reading("Avoid the kettle, mate.", &scene, &grammar_words()).factor(), 0.5);
+    }
+
+    #[test]
+    fn a_grammar_verb_without_an_object_of_the_scene_names_no_motion() {
+        let scene = labels(&["kettle"]);
+        let words = grammar_words();
+        let no_object = command_reading("Avoid the mug.", &scene, &words);
+        assert_eq!((no_object.command_words, no_object.unknown_words.clone()), (0, vec!["mug".to_string()]));
+        assert_eq!(no_object.factor(), 0.0);
+        assert_eq!(command_reading("Avoid the kettle.", &scene, &words).factor(), 1.0);
+        // Directions keep their own words.
+        assert_eq!(command_reading("Steer to the left.", &scene, &words).factor(), 1.0);
     }
 
     #[test]

@@ -1,4 +1,5 @@
-//! Reader for CTranslate2 `model.bin` files (format version 6, `WhisperSpec`).
+//! Reader for CTranslate2 `model.bin` files (format version 6, `WhisperSpec`), whole or split
+//! into parts that join in order.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -102,6 +103,34 @@ impl Cursor<'_> {
     }
 }
 
+/// The files of a CTranslate2 whisper model: its weights (one `model.bin`, or the parts it was
+/// split into, joined in order) and its `vocabulary.txt`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Ct2Files {
+    /// `model.bin`, or its parts in the order their bytes join.
+    pub weights: Vec<PathBuf>,
+    /// The vocabulary, one byte-level BPE token a line, special tokens after the ordinary ones.
+    pub vocabulary: PathBuf,
+}
+
+impl Ct2Files {
+    /// The files of the model in `dir`: `model.bin`, else `model.bin.part1`, `model.bin.part2`, …
+    /// (as many as follow each other), with `vocabulary.txt`.
+    pub fn in_dir(dir: &Path) -> Result<Self, SpeechError> {
+        let vocabulary = dir.join("vocabulary.txt");
+        let whole = dir.join("model.bin");
+        if whole.exists() {
+            return Ok(Self { weights: vec![whole], vocabulary });
+        }
+        let parts: Vec<PathBuf> =
+            (1..).map(|number| dir.join(format!("model.bin.part{number}"))).take_while(|part| part.exists()).collect();
+        if parts.len() < 2 {
+            return Err(invalid(dir, "neither model.bin nor model.bin.part1 + model.bin.part2 is there".into()));
+        }
+        Ok(Self { weights: parts, vocabulary })
+    }
+}
+
 fn invalid(path: &Path, detail: String) -> SpeechError {
     SpeechError::InvalidCt2 { path: path.to_path_buf(), detail }
 }
@@ -111,6 +140,24 @@ impl Ct2Model {
     pub fn read(path: &Path) -> Result<Self, SpeechError> {
         let bytes = std::fs::read(path).map_err(|source| SpeechError::io(path, source))?;
         Self::from_bytes(path, bytes)
+    }
+
+    /// Reads the parts of one `model.bin`, joined in order (a single part is the whole file).
+    pub fn read_joined(parts: &[PathBuf]) -> Result<Self, SpeechError> {
+        let Some(first) = parts.first() else {
+            return Err(invalid(Path::new("model.bin"), "no weight files given".into()));
+        };
+        if parts.len() == 1 {
+            return Self::read(first);
+        }
+        let mut bytes = Vec::new();
+        for part in parts {
+            let mut file = std::fs::File::open(part).map_err(|source| SpeechError::io(part, source))?;
+            std::io::Read::read_to_end(&mut file, &mut bytes).map_err(|source| SpeechError::io(part, source))?;
+        }
+        // Errors name the whole file the parts make up.
+        let joined = first.with_extension("");
+        Self::from_bytes(&joined, bytes)
     }
 
     /// Indexes the contents `bytes` of a `model.bin`; `path` names it in errors.

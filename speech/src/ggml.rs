@@ -10,7 +10,7 @@ use std::path::Path;
 use half::f16;
 
 use crate::SpeechError;
-use crate::ct2::{Ct2Dtype, Ct2Model, Ct2Variable};
+use crate::ct2::{Ct2Dtype, Ct2Files, Ct2Model, Ct2Variable};
 use crate::mel::slaney_mel_filters;
 
 /// The first four bytes of every GGML file, read as a little-endian u32.
@@ -459,38 +459,23 @@ fn quantise_q8_0(values: &[u8], row: usize) -> Option<Vec<u8>> {
     Some(out)
 }
 
-/// Where the weights of a CTranslate2 model directory are: `model.bin`, or the two halves
-/// `model.bin.part1` + `model.bin.part2` some packages split it into.
-fn read_ct2_weights(model_dir: &Path) -> Result<Ct2Model, SpeechError> {
-    let whole = model_dir.join("model.bin");
-    if whole.exists() {
-        return Ct2Model::read(&whole);
-    }
-    let first = model_dir.join("model.bin.part1");
-    let second = model_dir.join("model.bin.part2");
-    if first.exists() && second.exists() {
-        let mut bytes = std::fs::read(&first).map_err(|source| SpeechError::io(&first, source))?;
-        let rest = std::fs::read(&second).map_err(|source| SpeechError::io(&second, source))?;
-        bytes.extend_from_slice(&rest);
-        return Ct2Model::from_bytes(&whole, bytes);
-    }
-    Err(SpeechError::InvalidCt2 {
-        path: model_dir.to_path_buf(),
-        detail: "neither model.bin nor model.bin.part1 + model.bin.part2 is there".into(),
-    })
+/// Ordinary (non-special) tokens whisper.cpp expects before the special ones for a model of
+/// `n_vocab` tokens: it tells a multilingual model by `n_vocab >= 51865` and then numbers
+/// end-of-text 50257 (50256 in the English-only models), the language tokens after
+/// start-of-transcript, and the task and timestamp tokens after those. The vocabulary section
+/// must hold exactly the ordinary tokens, or every special token id would be off by the
+/// difference.
+pub(crate) fn ordinary_tokens(n_vocab: i32) -> usize {
+    if n_vocab >= 51865 { 50257 } else { 50256 }
 }
 
-/// Converts the CTranslate2 whisper model in `model_dir` (`model.bin`, `vocabulary.txt`) into a
-/// GGML file at `output` that whisper.cpp loads, its matrices stored as `format`; returns the
-/// header written.
-pub fn convert_ct2_to_ggml(model_dir: &Path, output: &Path, format: MatrixFormat) -> Result<GgmlHeader, SpeechError> {
-    let model = read_ct2_weights(model_dir)?;
-    let vocabulary = read_vocabulary(&model_dir.join("vocabulary.txt"))?;
-    let invalid = |detail: String| SpeechError::InvalidCt2 { path: model_dir.to_path_buf(), detail };
+/// The hyper-parameters of `model` as a GGML header for matrices in `format`, checked; `source`
+/// names the model in errors.
+fn header_of(model: &Ct2Model, format: MatrixFormat, source: &Path) -> Result<GgmlHeader, SpeechError> {
+    let invalid = |detail: String| SpeechError::InvalidCt2 { path: source.to_path_buf(), detail };
     let as_i32 = |value: usize, what: &str| {
         i32::try_from(value).map_err(|_| invalid(format!("{what} {value} does not fit in int32")))
     };
-
     let embedding = model.variable("decoder/embeddings/weight")?;
     let audio_positions = model.variable("encoder/position_encodings/encodings")?;
     let text_positions = model.variable("decoder/position_encodings/encodings")?;
@@ -502,48 +487,98 @@ pub fn convert_ct2_to_ggml(model_dir: &Path, output: &Path, format: MatrixFormat
     {
         return Err(invalid("embedding, positional or conv1 tensors have unexpected ranks".into()));
     }
-    let state = audio_positions.dims[1];
-    let encoder_layers = count_layers(&model, "encoder");
-    let decoder_layers = count_layers(&model, "decoder");
     let header = GgmlHeader {
         n_vocab: as_i32(embedding.dims[0], "n_vocab")?,
         n_audio_ctx: as_i32(audio_positions.dims[0], "n_audio_ctx")?,
-        n_audio_state: as_i32(state, "n_audio_state")?,
+        n_audio_state: as_i32(audio_positions.dims[1], "n_audio_state")?,
         n_audio_head: model.scalar("encoder/num_heads")? as i32,
-        n_audio_layer: as_i32(encoder_layers, "n_audio_layer")?,
+        n_audio_layer: as_i32(count_layers(model, "encoder"), "n_audio_layer")?,
         n_text_ctx: as_i32(text_positions.dims[0], "n_text_ctx")?,
         n_text_state: as_i32(text_positions.dims[1], "n_text_state")?,
         n_text_head: model.scalar("decoder/num_heads")? as i32,
-        n_text_layer: as_i32(decoder_layers, "n_text_layer")?,
+        n_text_layer: as_i32(count_layers(model, "decoder"), "n_text_layer")?,
         n_mels: as_i32(conv1.dims[1], "n_mels")?,
         ftype: format.ftype(),
     };
     if let Some(problem) = header.implausibility() {
         return Err(invalid(format!("implausible hyper-parameters: {problem}")));
     }
+    Ok(header)
+}
 
+/// Converts the CTranslate2 whisper model in `model_dir` (`model.bin` or its parts
+/// `model.bin.part1`, `model.bin.part2`, …, and `vocabulary.txt`) into a GGML file at `output`
+/// that whisper.cpp loads, its matrices stored as `format`; returns the header written.
+pub fn convert_ct2_to_ggml(model_dir: &Path, output: &Path, format: MatrixFormat) -> Result<GgmlHeader, SpeechError> {
+    convert_ct2_files_to_ggml(&Ct2Files::in_dir(model_dir)?, output, format)
+}
+
+/// Converts the CTranslate2 whisper model in `files` (its weights joined in order, so the parts
+/// may lie in different directories) into a GGML file at `output`, as [`convert_ct2_to_ggml`].
+/// English-only (n_vocab 51864) and multilingual (51865 and more) models convert alike; the
+/// vocabulary must hold the number of ordinary tokens whisper.cpp expects for the model's n_vocab.
+pub fn convert_ct2_files_to_ggml(
+    files: &Ct2Files,
+    output: &Path,
+    format: MatrixFormat,
+) -> Result<GgmlHeader, SpeechError> {
+    let model = Ct2Model::read_joined(&files.weights)?;
+    let vocabulary = read_vocabulary(&files.vocabulary)?;
+    let header = header_of(&model, format, model.path())?;
+    let expected = ordinary_tokens(header.n_vocab);
+    if vocabulary.len() != expected {
+        let kind = if header.n_vocab >= 51865 { "multilingual" } else { "English-only" };
+        return Err(SpeechError::InvalidCt2 {
+            path: files.vocabulary.clone(),
+            detail: format!(
+                "{} ordinary tokens before <|endoftext|>; whisper.cpp needs {expected} for an {kind} model \
+                 (n_vocab {})",
+                vocabulary.len(),
+                header.n_vocab
+            ),
+        });
+    }
     let file = std::fs::File::create(output).map_err(|source| SpeechError::io(output, source))?;
     let mut out = BufWriter::new(file);
     let io = |source| SpeechError::io(output, source);
-    out.write_all(&GGML_MAGIC.to_le_bytes()).map_err(io)?;
+    write_preamble(&mut out, &header, &vocabulary).map_err(io)?;
+    write_tensors(&mut out, &model, &header, format, output)?;
+    out.flush().map_err(io)?;
+    Ok(header)
+}
+
+/// Magic, header, mel filter bank and vocabulary.
+fn write_preamble(out: &mut impl Write, header: &GgmlHeader, vocabulary: &[Vec<u8>]) -> std::io::Result<()> {
+    out.write_all(&GGML_MAGIC.to_le_bytes())?;
     for field in header.fields() {
-        out.write_all(&field.to_le_bytes()).map_err(io)?;
+        out.write_all(&field.to_le_bytes())?;
     }
-
     let n_mels = header.n_mels as usize;
-    out.write_all(&(n_mels as i32).to_le_bytes()).map_err(io)?;
-    out.write_all(&((N_FFT / 2 + 1) as i32).to_le_bytes()).map_err(io)?;
+    out.write_all(&(n_mels as i32).to_le_bytes())?;
+    out.write_all(&((N_FFT / 2 + 1) as i32).to_le_bytes())?;
     for weight in slaney_mel_filters(SAMPLE_RATE, N_FFT, n_mels) {
-        out.write_all(&weight.to_le_bytes()).map_err(io)?;
+        out.write_all(&weight.to_le_bytes())?;
     }
-
-    out.write_all(&as_i32(vocabulary.len(), "vocabulary size")?.to_le_bytes()).map_err(io)?;
-    for token in &vocabulary {
-        out.write_all(&(token.len() as u32).to_le_bytes()).map_err(io)?;
-        out.write_all(token).map_err(io)?;
+    out.write_all(&(vocabulary.len() as i32).to_le_bytes())?;
+    for token in vocabulary {
+        out.write_all(&(token.len() as u32).to_le_bytes())?;
+        out.write_all(token)?;
     }
+    Ok(())
+}
 
-    for tensor in tensor_plan(encoder_layers, decoder_layers, state) {
+/// Every tensor of whisper.cpp's layout, each with its dimensions, type and name.
+fn write_tensors(
+    out: &mut impl Write,
+    model: &Ct2Model,
+    header: &GgmlHeader,
+    format: MatrixFormat,
+    output: &Path,
+) -> Result<(), SpeechError> {
+    let io = |source| SpeechError::io(output, source);
+    let invalid = |detail: String| SpeechError::InvalidCt2 { path: model.path().to_path_buf(), detail };
+    let plan = tensor_plan(header.n_audio_layer as usize, header.n_text_layer as usize, header.n_audio_state as usize);
+    for tensor in plan {
         let variable = model.variable(&tensor.source)?;
         let mut dims = variable.dims.clone();
         if let Some(rows) = &tensor.rows {
@@ -558,7 +593,7 @@ pub fn convert_ct2_to_ggml(model_dir: &Path, output: &Path, format: MatrixFormat
             Storage::Vector | Storage::ConvBias => GGML_TYPE_F32,
         };
         let as_f16 = ggml_type == GGML_TYPE_F16;
-        let mut data = tensor_bytes(&model, &tensor.source, variable, tensor.rows.as_ref(), as_f16)?;
+        let mut data = tensor_bytes(model, &tensor.source, variable, tensor.rows.as_ref(), as_f16)?;
         if ggml_type == GGML_TYPE_Q8_0 {
             let row = dims.last().copied().unwrap_or(0);
             data = quantise_q8_0(&data, row).ok_or_else(|| {
@@ -569,13 +604,14 @@ pub fn convert_ct2_to_ggml(model_dir: &Path, output: &Path, format: MatrixFormat
         out.write_all(&(tensor.name.len() as i32).to_le_bytes()).map_err(io)?;
         out.write_all(&ggml_type.to_le_bytes()).map_err(io)?;
         for &dim in dims.iter().rev() {
-            out.write_all(&as_i32(dim, "tensor dimension")?.to_le_bytes()).map_err(io)?;
+            let dim =
+                i32::try_from(dim).map_err(|_| invalid(format!("{}: dimension {dim} is too large", tensor.name)))?;
+            out.write_all(&dim.to_le_bytes()).map_err(io)?;
         }
         out.write_all(tensor.name.as_bytes()).map_err(io)?;
         out.write_all(&data).map_err(io)?;
     }
-    out.flush().map_err(io)?;
-    Ok(header)
+    Ok(())
 }
 
 #[cfg(test)]

@@ -96,6 +96,12 @@ pub struct TranscriberOptions {
     /// ([`crate::UNKNOWN_WORD_FACTOR`]): no word names a motion, or words are outside the command
     /// vocabulary and the scene's labels.
     pub read_as_command: bool,
+    /// Extra words of the command vocabulary, lower case: the console passes every word of the
+    /// reshaper's command grammar (`reshaper::data::command_words`), so that commands the reshaper
+    /// understands ("Avoid the cable reel.") read as commands. They count as known words in the
+    /// command reading and, outside [`crate::COURTESY_WORDS`] and the function words,
+    /// as motion words; they do not join the decoder prompt.
+    pub command_words: Vec<String>,
     /// Filtering before whisper hears the audio (and before silence trimming).
     pub front_end: FrontEnd,
     /// CPU threads for whisper.
@@ -116,6 +122,7 @@ impl Default for TranscriberOptions {
             snap_to_scene: true,
             correct_verbs: true,
             read_as_command: true,
+            command_words: Vec::new(),
             front_end: FrontEnd::NONE,
             threads: std::thread::available_parallelism().map(usize::from).unwrap_or(1),
             confirm_below: CONFIDENCE_THRESHOLD,
@@ -214,6 +221,12 @@ impl Transcriber {
         &self.header
     }
 
+    /// Whether the model is multilingual (whisper.cpp's rule: n_vocab of 51865 or more). Such a
+    /// model is still told to transcribe English, never to detect the language.
+    pub fn is_multilingual(&self) -> bool {
+        self.context.is_multilingual()
+    }
+
     /// The options in use.
     pub fn options(&self) -> &TranscriberOptions {
         &self.options
@@ -266,7 +279,7 @@ impl Transcriber {
         let words = word_confidences(&heard, &word_probabilities(&tokens, &heard), &penalties);
         // whisper starts some sentences in lower case; the command text always starts in upper case.
         let text = capitalise(&apply_replacements(&heard, &replacements));
-        let reading = command_reading(&text, labels);
+        let reading = command_reading(&text, labels, &self.options.command_words);
         let reading_factor = if self.options.read_as_command { reading.factor() } else { 1.0 };
         let confidence = transcript_confidence(&words) * reading_factor;
         Ok(Transcript {
@@ -390,6 +403,8 @@ pub(crate) fn bare_params<'a, 'b>(threads: usize) -> FullParams<'a, 'b> {
 }
 
 /// English decoding with `strategy` on `threads` threads, without past context or console output.
+/// The language is set, not detected: a multilingual model gets the `<|en|>` and transcribe tokens
+/// after start-of-transcript (an English-only model ignores the setting).
 fn english_params<'a, 'b>(strategy: SamplingStrategy, threads: usize) -> FullParams<'a, 'b> {
     let mut params = FullParams::new(strategy);
     params.set_n_threads(threads.clamp(1, i32::MAX as usize) as i32);

@@ -83,9 +83,10 @@ pub struct SpeechBenchArgs {
     /// Runs per clip and method; the fastest counts.
     #[arg(long, default_value_t = 3)]
     pub repeats: usize,
-    /// A GGML whisper model to use instead of the store's tiny.en.
-    #[arg(long, value_name = "PATH")]
-    pub whisper_model: Option<PathBuf>,
+    /// The whisper model: `tiny.en` (the store's, the default), `base` (the store's optional
+    /// multilingual base) or a GGML file's path; bare whisper runs on the same model.
+    #[arg(long, value_name = "tiny.en|base|PATH", default_value = "tiny.en")]
+    pub whisper_model: speech::WhisperModel,
 }
 
 /// Arguments of `sayshape bench console`.
@@ -179,7 +180,7 @@ fn speech_latency(args: SpeechBenchArgs) -> anyhow::Result<()> {
     anyhow::ensure!(args.repeats > 0, "--repeats must be at least 1");
     let set = speech::evaluation::RecordingSet::load(&args.recordings)
         .with_context(|| format!("reading the recordings in {}", args.recordings.display()))?;
-    let mut transcriber = super::transcribe::load_transcriber(args.whisper_model.as_deref())?;
+    let mut transcriber = super::transcribe::load_transcriber(&args.whisper_model)?;
     let latency = speech::benchmark::compare_with_bare_whisper(&mut transcriber, &set, args.repeats)
         .context("timing the recordings")?;
     let options = transcriber.options().clone();

@@ -87,9 +87,10 @@ pub struct ConsoleArgs {
     /// The reshaping model.
     #[command(flatten)]
     pub models: ModelChoice,
-    /// A GGML whisper model for push-to-talk instead of the store's tiny.en.
-    #[arg(long, value_name = "PATH")]
-    pub whisper_model: Option<PathBuf>,
+    /// The whisper model for speech: `tiny.en` (the store's, the default), `base` (the store's
+    /// optional multilingual base: `sayshape models fetch --whisper base`) or a GGML file's path.
+    #[arg(long, value_name = "tiny.en|base|PATH", default_value = "tiny.en")]
+    pub whisper_model: speech::WhisperModel,
     /// Hands-free speech: the talk key starts listening, the capture starts when speech starts
     /// and ends after a short pause (a level meter shows the input); without it the talk key
     /// starts and stops the capture.
@@ -111,7 +112,7 @@ impl Default for ConsoleArgs {
             robot: RobotArgs { sim_time_scale: 1.0, ..RobotArgs::default() },
             recording: RecordingArgs { rerun: Vec::new(), sessions: PathBuf::from(DEFAULT_SESSIONS) },
             models: ModelChoice::default(),
-            whisper_model: None,
+            whisper_model: speech::WhisperModel::TinyEn,
             hands_free: false,
         }
     }

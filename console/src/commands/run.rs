@@ -29,9 +29,10 @@ pub struct RunArgs {
     /// The reshaping model.
     #[command(flatten)]
     pub models: ModelChoice,
-    /// A GGML whisper model for `speak` steps instead of the store's tiny.en.
-    #[arg(long, value_name = "PATH")]
-    pub whisper_model: Option<PathBuf>,
+    /// The whisper model for `speak` steps: `tiny.en` (the store's, the default), `base` (the
+    /// store's optional multilingual base) or a GGML file's path.
+    #[arg(long, value_name = "tiny.en|base|PATH", default_value = "tiny.en")]
+    pub whisper_model: speech::WhisperModel,
 }
 
 /// Runs `sayshape run`.

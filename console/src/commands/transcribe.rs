@@ -1,12 +1,11 @@
-//! `sayshape transcribe FILE.wav [--scene FILE] [--json] [--whisper-model PATH]`: one spoken
-//! command to text, with the scene's object names corrected.
+//! `sayshape transcribe FILE.wav [--scene FILE] [--json] [--whisper-model tiny.en|base|PATH]`:
+//! one spoken command to text, with the scene's object names corrected.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::Context;
 use clap::Args;
-use model_store::ModelStore;
-use speech::{Transcriber, TranscriberOptions};
+use speech::{Transcriber, WhisperModel};
 
 /// Arguments of `sayshape transcribe`.
 #[derive(Debug, Args)]
@@ -21,22 +20,17 @@ pub struct TranscribeArgs {
     /// vocabulary and the scene's labels), needs_confirmation, speech_seconds, timing_ms.
     #[arg(long)]
     pub json: bool,
-    /// A GGML whisper model to use instead of the store's tiny.en.
-    #[arg(long, value_name = "PATH")]
-    pub whisper_model: Option<PathBuf>,
+    /// The whisper model: `tiny.en` (the store's, the default), `base` (the store's optional
+    /// multilingual base: `sayshape models fetch --whisper base`) or a GGML file's path.
+    #[arg(long, value_name = "tiny.en|base|PATH", default_value = "tiny.en")]
+    pub whisper_model: WhisperModel,
 }
 
-/// The transcriber with default options on `whisper_model`, or on the store's tiny.en (built on
-/// first use) when none is given.
-pub(crate) fn load_transcriber(whisper_model: Option<&Path>) -> anyhow::Result<Transcriber> {
-    let model = match whisper_model {
-        Some(path) => path.to_path_buf(),
-        None => {
-            let store = ModelStore::open_default().context("opening the model store")?;
-            speech::ensure_tiny_en_ggml(&store).context("preparing the whisper tiny.en model")?
-        }
-    };
-    Transcriber::load(&model, TranscriberOptions::default())
+/// The transcriber with the console's options on `whisper_model` (a store model is converted on
+/// first use).
+pub(crate) fn load_transcriber(whisper_model: &WhisperModel) -> anyhow::Result<Transcriber> {
+    let model = whisper_model.ggml_path().with_context(|| format!("preparing the whisper model {whisper_model}"))?;
+    Transcriber::load(&model, crate::services::speech::transcriber_options())
         .with_context(|| format!("loading the whisper model {}", model.display()))
 }
 
@@ -51,7 +45,7 @@ pub fn run(args: TranscribeArgs) -> anyhow::Result<()> {
             .collect(),
         None => Vec::new(),
     };
-    let mut transcriber = load_transcriber(args.whisper_model.as_deref())?;
+    let mut transcriber = load_transcriber(&args.whisper_model)?;
     let transcript = transcriber
         .transcribe_file(&args.file, &labels)
         .with_context(|| format!("transcribing {}", args.file.display()))?;

@@ -18,28 +18,32 @@ use crate::core::queue::ActionSender;
 /// Where push-to-talk audio comes from in an interactive session.
 pub const MICROPHONE_SOURCE: &str = "microphone";
 
+/// The console's transcriber options: the defaults, with every word of the reshaper's command
+/// grammar in the command vocabulary (`reshaper::data::command_words`), so that a command the
+/// reshaper understands reads as one.
+pub fn transcriber_options() -> speech::TranscriberOptions {
+    speech::TranscriberOptions { command_words: reshaper::data::command_words(), ..Default::default() }
+}
+
 /// The whisper model and the scene's labels, loaded once on first use.
 struct SpeechModel {
-    model: Option<PathBuf>,
+    model: speech::WhisperModel,
     labels: Vec<String>,
     transcriber: Option<speech::Transcriber>,
 }
 
 impl SpeechModel {
-    fn new(model: Option<PathBuf>, scene: &Scene) -> SpeechModel {
+    fn new(model: speech::WhisperModel, scene: &Scene) -> SpeechModel {
         SpeechModel { model, labels: scene.labels().into_iter().map(str::to_owned).collect(), transcriber: None }
     }
 
     fn transcriber(&mut self) -> Result<&mut speech::Transcriber, String> {
         if self.transcriber.is_none() {
-            let path = match &self.model {
-                Some(path) => path.clone(),
-                None => {
-                    let store = model_store::ModelStore::open_default().map_err(|error| error.to_string())?;
-                    speech::ensure_tiny_en_ggml(&store).map_err(|error| error.to_string())?
-                }
-            };
-            let loaded = speech::Transcriber::load(&path, speech::TranscriberOptions::default())
+            let path = self
+                .model
+                .ggml_path()
+                .map_err(|error| format!("preparing the whisper model {}: {error}", self.model))?;
+            let loaded = speech::Transcriber::load(&path, transcriber_options())
                 .map_err(|error| format!("loading the whisper model {}: {error}", path.display()))?;
             self.transcriber = Some(loaded);
         }
@@ -154,7 +158,7 @@ impl MicrophoneSpeech {
     /// Starts the microphone thread (the device is opened on the first talk key). With
     /// `hands_free`, the talk key starts listening and the capture starts on speech and ends after
     /// a short pause (the talk key again ends it at once); else the talk key starts and stops it.
-    pub fn start(model: Option<PathBuf>, scene: &Scene, hands_free: bool) -> MicrophoneSpeech {
+    pub fn start(model: speech::WhisperModel, scene: &Scene, hands_free: bool) -> MicrophoneSpeech {
         let (orders, inbox) = mpsc::channel();
         let mut model = SpeechModel::new(model, scene);
         std::thread::spawn(move || {
@@ -255,7 +259,7 @@ fn hands_free_on_file(file: &Path, reply: &ActionSender) -> Result<Option<Vec<f3
 
 impl WavSpeech {
     /// Starts the transcription thread; the whisper model is loaded on first use.
-    pub fn start(model: Option<PathBuf>, scene: &Scene) -> (WavSpeech, WavQueue) {
+    pub fn start(model: speech::WhisperModel, scene: &Scene) -> (WavSpeech, WavQueue) {
         let (files, inbox) = mpsc::channel::<(QueuedWav, ActionSender)>();
         let mut model = SpeechModel::new(model, scene);
         std::thread::spawn(move || {
@@ -308,7 +312,7 @@ mod tests {
 
     #[test]
     fn a_wav_push_to_talk_without_a_queued_file_says_so() {
-        let (mut speech, _queue) = WavSpeech::start(None, &Scene::demo());
+        let (mut speech, _queue) = WavSpeech::start(speech::WhisperModel::TinyEn, &Scene::demo());
         let mut actions = ActionQueue::new();
         speech.start_listening(actions.sender());
         speech.stop_listening(actions.sender());
@@ -336,7 +340,7 @@ mod tests {
 
     #[test]
     fn a_streamed_wav_is_heard_hands_free_from_speech_start_to_its_pause() {
-        let (mut speech, queue) = WavSpeech::start(None, &Scene::demo());
+        let (mut speech, queue) = WavSpeech::start(speech::WhisperModel::TinyEn, &Scene::demo());
         let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("../recordings/cmd03.wav");
         queue.stream(file);
         let mut actions = ActionQueue::new();
