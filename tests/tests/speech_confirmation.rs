@@ -43,7 +43,7 @@ fn confirming_a_proposal_while_did_you_say_is_open_fails_the_script() {
         "participant = \"P05\"\ninterface = \"nl\"\nscene = {:?}\n\n[[step]]\ndo = \"speak\"\nfile = {:?}\n\n\
          [[step]]\ndo = \"confirm\"\n",
         root.join("scenes/bartender.toml"),
-        root.join("recordings/cmd01.wav"),
+        root.join("recordings/cmd06.wav"),
     );
     std::fs::write(&script, text).unwrap();
     let stderr = run_err(sayshape().arg("run").arg(&script).arg("--out").arg(dir.path()));
