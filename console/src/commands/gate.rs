@@ -9,7 +9,8 @@ use anyhow::Context;
 use clap::Args;
 use reshaper::data::{CommandClass, Dataset, Split, probe_commands, probe_grammar_size};
 use reshaper::model::{
-    Checkpoint, EmbeddedCommand, GATE_FILE, INTENT_FILE, IntentProbe, ModelSamples, TargetGate, load_split,
+    Checkpoint, EmbeddedCommand, GATE_FILE, INTENT_FILE, IntentProbe, ModelSamples, TargetGate,
+    embed_labelled_commands, load_split,
 };
 use reshaper::text::{TextEncoder, TextFeatureConfig, TextFeaturizer};
 
@@ -102,23 +103,13 @@ pub fn short_form_similarities(
 const PROBE_GRAMMAR_COMMANDS: usize = 12_000;
 /// Their seed.
 const PROBE_GRAMMAR_SEED: u64 = 2026;
-/// Sentences embedded at once.
-const EMBED_BATCH: usize = 64;
 
 /// The probe grammar's sentences (`reshaper::data::probe_commands`) with their sentence
 /// embeddings, for fitting the probes on more of an operator's language than the dataset's.
 pub fn probe_grammar_commands(encoder: &dyn TextEncoder) -> anyhow::Result<Vec<EmbeddedCommand>> {
     let started = std::time::Instant::now();
     let commands = probe_commands(PROBE_GRAMMAR_SEED, PROBE_GRAMMAR_COMMANDS);
-    let mut embedded = Vec::with_capacity(commands.len());
-    for chunk in commands.chunks(EMBED_BATCH) {
-        let texts: Vec<&str> = chunk.iter().map(|c| c.text.as_str()).collect();
-        let embeddings = encoder.embed(&texts).context("embedding the probe grammar's sentences")?;
-        for (row, command) in chunk.iter().enumerate() {
-            let embedding = embeddings.row(row).to_vec();
-            embedded.push(EmbeddedCommand { embedding, class: command.class, intensity: command.intensity });
-        }
-    }
+    let embedded = embed_labelled_commands(encoder, &commands).context("embedding the probe grammar's sentences")?;
     let (frames, patterns) = probe_grammar_size();
     println!(
         "probe grammar ({frames} frames, {patterns} patterns): {} sentences embedded in {:.0} s",

@@ -39,7 +39,7 @@ pub use intent::{
 };
 pub use network::{FcnBaseline, ModelInput, ReshapeModel, ReshapeTransformer};
 pub use plot::draw_loss_curve;
-pub use samples::{ModelSamples, cached_text_features, load_split, precompute_text_features};
+pub use samples::{ModelSamples, cached_text_features, embed_labelled_commands, load_split, precompute_text_features};
 pub use target_gate::{GATE_FILE, GateCalibration, TargetGate};
 pub use train::{
     DataSource, LOSS_PLOT_FILE, StepReport, TrainObserver, TrainSummary, Trainer, generate_all, parameter_count,

@@ -7,8 +7,9 @@ use std::sync::Arc;
 
 use candle_core::{Device, Tensor};
 
+use super::intent::EmbeddedCommand;
 use super::{ModelConfig, ModelError, ModelInput};
-use crate::data::{CommandClass, Dataset, Intensity, Split, SplitData};
+use crate::data::{CommandClass, Dataset, Intensity, LabelledCommand, Split, SplitData};
 use crate::frame::Point2;
 use crate::text::{EmbeddingCache, TextEncoder, TextFeatureConfig, TextFeaturizer};
 use crate::trajectory::Trajectory;
@@ -43,6 +44,24 @@ pub struct ModelSamples {
     pub intensity: Vec<Intensity>,
     /// The table per sample, (n, 4) = min x, min y, max x, max y.
     pub bounds: Vec<f32>,
+}
+
+/// The sentence embeddings of `commands` (text alone, such as the probe grammar's), embedded
+/// in the same chunks as a split's texts, as fitting rows for the probes.
+pub fn embed_labelled_commands(
+    encoder: &dyn TextEncoder,
+    commands: &[LabelledCommand],
+) -> Result<Vec<EmbeddedCommand>, ModelError> {
+    let mut embedded = Vec::with_capacity(commands.len());
+    for chunk in commands.chunks(EMBED_CHUNK) {
+        let texts: Vec<&str> = chunk.iter().map(|c| c.text.as_str()).collect();
+        let embeddings = encoder.embed(&texts)?;
+        for (row, command) in chunk.iter().enumerate() {
+            let embedding = embeddings.row(row).to_vec();
+            embedded.push(EmbeddedCommand { embedding, class: command.class, intensity: command.intensity });
+        }
+    }
+    Ok(embedded)
 }
 
 /// The text features of every sample of a split, computed once with a cached encoder.
