@@ -154,6 +154,12 @@ impl PandaKinematics {
         jacobian
     }
 
+    /// Translation speed of the flange (m/s) at `joints` moving at `joint_velocities` (rad/s).
+    pub fn flange_speed(&self, joints: &JointVector, joint_velocities: &JointVector) -> f64 {
+        let rate = nalgebra::SVector::<f64, JOINT_COUNT>::from(*joint_velocities);
+        (self.jacobian(joints).fixed_rows::<3>(0) * rate).norm()
+    }
+
     /// Joint positions that put the flange at `target`, starting the search at `seed`.
     ///
     /// `index` only labels the error.

@@ -24,6 +24,12 @@ pub use link::{
 };
 pub use messages::TrajectoryErrorCode;
 pub use profile::{RobotProfile, Tolerances, UnknownProfile};
-pub use safety::{Obstacle, PlanError, ProposalToCheck, SafetyEnvelope, Violation, Workspace, plan_cartesian_path};
+pub use safety::{
+    Obstacle, PlanError, ProposalToCheck, SafetyEnvelope, Violation, Workspace, plan_cartesian_path,
+    plan_cartesian_path_with_speeds,
+};
 pub use sim_panda::{GoalActivity, GoalEvent, HandGuide, HandPush, HandState, SimPanda, SimPandaConfig};
-pub use timing::{JointTrajectory, TimeParameterisation, TimingError, TrajectoryPoint};
+pub use timing::{
+    JointSamples, JointTrajectory, MAX_SPEED_FACTOR, Shortfall, SpeedProfiledTrajectory, TimeParameterisation,
+    TimingError, TrajectoryPoint,
+};

@@ -1,7 +1,7 @@
 //! The safety envelope: one check that names every reason not to send a proposal.
 //!
 //! The console converts its scene into the plain geometry here ([`Workspace`], [`Obstacle`]),
-//! plans with [`plan_cartesian_path`], and calls [`SafetyEnvelope::check`] before asking the
+//! plans with [`plan_cartesian_path`] (or [`plan_cartesian_path_with_speeds`]), and calls [`SafetyEnvelope::check`] before asking the
 //! operator for confirmation and again right before sending, with the robot's latest joint state.
 
 use nalgebra::UnitQuaternion;
@@ -11,7 +11,7 @@ use crate::kinematics::{
     JOINT_VELOCITY_MAX, JointVector, PandaKinematics,
 };
 use crate::link::NotReady;
-use crate::timing::{JointTrajectory, TimeParameterisation, TimingError};
+use crate::timing::{JointTrajectory, SpeedProfiledTrajectory, TimeParameterisation, TimingError, check_speed_profile};
 
 /// The allowed region for the flange: a table rectangle in the base frame plus a height band.
 #[derive(Debug, Clone, PartialEq)]
@@ -82,6 +82,21 @@ pub fn plan_cartesian_path(
 ) -> Result<JointTrajectory, PlanError> {
     let joints = kinematics.inverse_path(path, orientation, start)?;
     Ok(timing.parameterise(start, &joints)?)
+}
+
+/// [`plan_cartesian_path`] with a speed profile: one factor per waypoint of `path`, timed by
+/// [`TimeParameterisation::parameterise_with_speeds`]. The factors are checked before IK runs.
+pub fn plan_cartesian_path_with_speeds(
+    kinematics: &PandaKinematics,
+    timing: &TimeParameterisation,
+    path: &[[f64; 3]],
+    speeds: &[f64],
+    orientation: &UnitQuaternion<f64>,
+    start: &JointVector,
+) -> Result<SpeedProfiledTrajectory, PlanError> {
+    check_speed_profile(speeds, path.len())?;
+    let joints = kinematics.inverse_path(path, orientation, start)?;
+    Ok(timing.parameterise_with_speeds(start, &joints, speeds)?)
 }
 
 /// Everything the envelope judges about one proposal.
@@ -395,10 +410,7 @@ fn check_trajectory_limits(trajectory: &JointTrajectory, violations: &mut Vec<Vi
     let fastest = trajectory
         .points
         .iter()
-        .map(|p| {
-            let rate = nalgebra::SVector::<f64, JOINT_COUNT>::from(p.velocities);
-            ((kinematics.jacobian(&p.positions).fixed_rows::<3>(0) * rate).norm(), p.time_from_start)
-        })
+        .map(|p| (kinematics.flange_speed(&p.positions, &p.velocities), p.time_from_start))
         .max_by(|a, b| a.0.total_cmp(&b.0));
     if let Some((speed, time)) = fastest
         && speed > CARTESIAN_SPEED_MAX * slack
@@ -452,25 +464,37 @@ mod tests {
             .collect()
     }
 
+    /// The joints with the flange at the path's first waypoint, gripper down.
+    fn start_of(path: &[[f64; 3]]) -> JointVector {
+        let first = nalgebra::Translation3::new(path[0][0], path[0][1], path[0][2]);
+        let pose = nalgebra::Isometry3::from_parts(first, PandaKinematics::gripper_down());
+        PandaKinematics::default().inverse(&pose, &READY_POSE, 0).unwrap()
+    }
+
     fn plan(path: &[[f64; 3]]) -> Result<JointTrajectory, PlanError> {
-        let kinematics = PandaKinematics::default();
-        let start = kinematics
-            .inverse(
-                &nalgebra::Isometry3::from_parts(
-                    nalgebra::Translation3::new(path[0][0], path[0][1], path[0][2]),
-                    PandaKinematics::gripper_down(),
-                ),
-                &READY_POSE,
-                0,
-            )
-            .unwrap();
-        plan_cartesian_path(
-            &kinematics,
-            &TimeParameterisation::default(),
+        let (kinematics, timing, down) =
+            (PandaKinematics::default(), TimeParameterisation::default(), PandaKinematics::gripper_down());
+        plan_cartesian_path(&kinematics, &timing, path, &down, &start_of(path))
+    }
+
+    fn plan_with_speeds(path: &[[f64; 3]], speeds: &[f64]) -> Result<JointTrajectory, PlanError> {
+        let (kinematics, timing, down) =
+            (PandaKinematics::default(), TimeParameterisation::default(), PandaKinematics::gripper_down());
+        plan_cartesian_path_with_speeds(&kinematics, &timing, path, speeds, &down, &start_of(path))
+            .map(|profiled| profiled.trajectory)
+    }
+
+    /// Only the trajectory's violations of `envelope()`, with the robot where it starts.
+    fn check_plan(path: &[[f64; 3]], plan: &Result<JointTrajectory, PlanError>) -> Vec<Violation> {
+        let robot = plan.as_ref().map_or(READY_POSE, |trajectory| trajectory.points[0].positions);
+        envelope().check(&ProposalToCheck {
             path,
-            &PandaKinematics::gripper_down(),
-            &start,
-        )
+            expected_start: path[0],
+            expected_goal: path[path.len() - 1],
+            obstacles: &[],
+            plan,
+            robot_joints: Some(&robot),
+        })
     }
 
     #[test]
@@ -563,6 +587,36 @@ mod tests {
             Violation::AccelerationLimit { joint: 7, acceleration, limit, .. } if *acceleration == 9.0 && *limit == 5.0
         )));
         assert!(violations.contains(&Violation::RobotStateUnknown));
+    }
+
+    #[test]
+    fn a_speed_profiled_plan_passes_and_the_same_plan_run_twice_as_fast_is_refused() {
+        let path = line([0.45, -0.25, 0.25], [0.45, 0.25, 0.25], 50);
+        // Slower within 10 cm of a glass at y = 0, faster elsewhere.
+        let speeds: Vec<f64> = path.iter().map(|p| if p[1].abs() < 0.1 { 0.6 } else { 1.3 }).collect();
+        let planned = plan_with_speeds(&path, &speeds);
+        assert_eq!(check_plan(&path, &planned), vec![]);
+        let mut hurried = planned.clone().unwrap();
+        for point in &mut hurried.points {
+            point.time_from_start /= 2.0;
+            point.velocities = point.velocities.map(|v| 2.0 * v);
+            point.accelerations = point.accelerations.map(|a| 4.0 * a);
+        }
+        let violations = check_plan(&path, &Ok(hurried));
+        assert!(
+            violations
+                .iter()
+                .any(|v| matches!(v, Violation::VelocityLimit { .. } | Violation::AccelerationLimit { .. })),
+            "{violations:#?}"
+        );
+        let miscounted = plan_with_speeds(&path, &speeds[1..]);
+        assert!(matches!(
+            check_plan(&path, &miscounted).as_slice(),
+            [Violation::PlanningFailed(PlanError::Timing(TimingError::SpeedCountMismatch {
+                factors: 49,
+                waypoints: 50
+            }))]
+        ));
     }
 
     #[test]

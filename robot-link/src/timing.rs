@@ -5,6 +5,17 @@
 //! and comes back to rest with zero acceleration at both ends. The profile is stretched uniformly
 //! until every joint velocity and acceleration limit and the Cartesian speed limit hold (with a
 //! margin), then sampled at a fixed period into [`JointTrajectory`] points.
+//!
+//! [`TimeParameterisation::parameterise_with_speeds`] times the same path by a speed profile
+//! (one factor per waypoint, see [`speed_profile`]); [`measure`] finds the speed profile a
+//! recorded or planned motion has.
+
+mod measure;
+mod speed_profile;
+
+pub use measure::{JointSamples, SPEED_WINDOW_HALF_WIDTH, flange_speeds_at_waypoints, speed_profile_at_waypoints};
+pub(crate) use speed_profile::check_speed_profile;
+pub use speed_profile::{MAX_SPEED_FACTOR, Shortfall, SpeedProfiledTrajectory};
 
 use crate::kinematics::{
     CARTESIAN_SPEED_MAX, JOINT_ACCELERATION_MAX, JOINT_COUNT, JOINT_VELOCITY_MAX, JointVector, PandaKinematics,
@@ -100,6 +111,30 @@ pub enum TimingError {
     /// A joint value is NaN or infinite.
     #[error("joint waypoint {0} has a non-finite value")]
     NonFinite(usize),
+    /// The speed profile does not have one factor per waypoint.
+    #[error("the speed profile has {factors} factor(s) for {waypoints} waypoint(s); it needs one per waypoint")]
+    SpeedCountMismatch {
+        /// Factors given.
+        factors: usize,
+        /// Waypoints of the path.
+        waypoints: usize,
+    },
+    /// A speed factor is NaN or infinite.
+    #[error("the speed factor of waypoint {index} is {factor}, not a finite number")]
+    NonFiniteSpeed {
+        /// Index of the waypoint.
+        index: usize,
+        /// The factor given.
+        factor: f64,
+    },
+    /// A speed factor is not in (0, [`MAX_SPEED_FACTOR`]].
+    #[error("the speed factor of waypoint {index} is {factor}; factors must lie in (0, {MAX_SPEED_FACTOR}]")]
+    SpeedFactorOutOfRange {
+        /// Index of the waypoint.
+        index: usize,
+        /// The factor given.
+        factor: f64,
+    },
 }
 
 /// Settings of the time parameterisation.
@@ -128,6 +163,13 @@ impl TimeParameterisation {
     /// Timed trajectory from `start` (the robot's current joints, at rest) through `waypoints`,
     /// ending at rest with zero acceleration at the last waypoint.
     pub fn parameterise(&self, start: &JointVector, waypoints: &[JointVector]) -> Result<JointTrajectory, TimingError> {
+        let timing = self.default_timing(start, waypoints)?;
+        let points = sample_times(timing.duration, self.sample_period).map(|t| timing.state(t)).collect();
+        Ok(JointTrajectory { points })
+    }
+
+    /// The path's spline and the fastest admissible profile for it, stretched by the speed scale.
+    fn default_timing(&self, start: &JointVector, waypoints: &[JointVector]) -> Result<DefaultTiming, TimingError> {
         if !(self.speed_scale > 0.0 && self.speed_scale <= 1.0) {
             return Err(TimingError::InvalidSpeedScale(self.speed_scale));
         }
@@ -139,7 +181,7 @@ impl TimeParameterisation {
         }
         let spline = PathSpline::through(start, waypoints).ok_or(TimingError::NoMotion(waypoints.len()))?;
         let kinematics = PandaKinematics::default();
-        let margin = self.limit_margin.clamp(0.01, 1.0);
+        let margin = self.margin();
         let (duration, ramp) = RAMP_FRACTIONS
             .iter()
             .map(|&ramp| (spline.minimum_duration(&kinematics, &Profile::new(ramp), margin), ramp))
@@ -149,17 +191,60 @@ impl TimeParameterisation {
                     if candidate.0 < best.0 { candidate } else { best }
                 },
             );
-        let duration = duration / self.speed_scale;
-        let profile = Profile::new(ramp);
-        let steps = (duration / self.sample_period).ceil().max(1.0) as usize;
-        let points = (0..=steps)
-            .map(|step| {
-                let t = (step as f64 * self.sample_period).min(duration);
-                spline.state(&profile, duration, t)
-            })
-            .collect();
-        Ok(JointTrajectory { points })
+        Ok(DefaultTiming { spline, profile: Profile::new(ramp), duration: duration / self.speed_scale })
     }
+
+    /// The fraction of each limit a trajectory may use.
+    fn margin(&self) -> f64 {
+        self.limit_margin.clamp(0.01, 1.0)
+    }
+}
+
+/// Output times `0, period, 2·period, …` up to and including `duration`.
+fn sample_times(duration: f64, period: f64) -> impl Iterator<Item = f64> {
+    let steps = (duration / period).ceil().max(1.0) as usize;
+    (0..=steps).map(move |step| (step as f64 * period).min(duration))
+}
+
+/// The default timing of one path: its spline driven by one profile over `duration`.
+struct DefaultTiming {
+    spline: PathSpline,
+    profile: Profile,
+    duration: f64,
+}
+
+impl DefaultTiming {
+    /// State at default time `t`.
+    fn state(&self, t: f64) -> TrajectoryPoint {
+        self.spline.state(&self.profile, self.duration, t)
+    }
+
+    /// Path parameter (cumulative joint-space distance) reached at default time `t`.
+    fn path_position(&self, t: f64) -> f64 {
+        self.spline.length() * self.profile.at(t / self.duration).0
+    }
+
+    /// The default time at which the path parameter reaches `u` (by bisection: it only grows).
+    fn time_at_path_position(&self, u: f64) -> f64 {
+        if u >= self.spline.length() {
+            return self.duration;
+        }
+        let (mut early, mut late) = (0.0, self.duration);
+        for _ in 0..60 {
+            let middle = 0.5 * (early + late);
+            if self.path_position(middle) < u {
+                early = middle;
+            } else {
+                late = middle;
+            }
+        }
+        late
+    }
+}
+
+/// The segment `[nodes[k], nodes[k + 1]]` holding `x` (the first or last one beyond the ends).
+fn segment_index(nodes: &[f64], x: f64) -> usize {
+    nodes.partition_point(|node| *node <= x).clamp(1, nodes.len() - 1) - 1
 }
 
 /// Profile `s(τ)` on τ ∈ [0, 1] from 0 to 1: smoothstep velocity ramps around a cruise.
@@ -200,6 +285,9 @@ struct PathSpline {
     knots: Vec<f64>,
     values: Vec<JointVector>,
     curvature: Vec<JointVector>,
+    /// The knot of each waypoint: a waypoint equal to the one before it shares that one's knot
+    /// (the start's knot is 0).
+    waypoint_knots: Vec<usize>,
 }
 
 impl PathSpline {
@@ -207,6 +295,7 @@ impl PathSpline {
     fn through(start: &JointVector, waypoints: &[JointVector]) -> Option<Self> {
         let mut values = vec![*start];
         let mut knots = vec![0.0];
+        let mut waypoint_knots = Vec::with_capacity(waypoints.len());
         for waypoint in waypoints {
             let last = values.last().copied().unwrap_or(*start);
             let step = distance(&last, waypoint);
@@ -214,12 +303,13 @@ impl PathSpline {
                 knots.push(knots.last().copied().unwrap_or(0.0) + step);
                 values.push(*waypoint);
             }
+            waypoint_knots.push(knots.len() - 1);
         }
         if values.len() < 2 {
             return None;
         }
         let curvature = natural_spline_curvature(&knots, &values);
-        Some(Self { knots, values, curvature })
+        Some(Self { knots, values, curvature, waypoint_knots })
     }
 
     fn length(&self) -> f64 {
@@ -229,7 +319,7 @@ impl PathSpline {
     /// (q, dq/du, d²q/du²) at u.
     fn at(&self, u: f64) -> (JointVector, JointVector, JointVector) {
         let u = u.clamp(0.0, self.length());
-        let segment = self.knots.partition_point(|k| *k <= u).clamp(1, self.knots.len() - 1) - 1;
+        let segment = segment_index(&self.knots, u);
         let (u0, u1) = (self.knots[segment], self.knots[segment + 1]);
         let h = u1 - u0;
         let (a, b) = ((u1 - u) / h, (u - u0) / h);
@@ -262,9 +352,7 @@ impl PathSpline {
                     .max(velocity.abs() / (JOINT_VELOCITY_MAX[j] * margin))
                     .max((acceleration.abs() / (JOINT_ACCELERATION_MAX[j] * margin)).sqrt());
             }
-            let jacobian = kinematics.jacobian(&q);
-            let joint_rate = nalgebra::SVector::<f64, JOINT_COUNT>::from(dq) * (length * ds);
-            let cartesian_speed = (jacobian.fixed_rows::<3>(0) * joint_rate).norm();
+            let cartesian_speed = kinematics.flange_speed(&q, &dq.map(|d| d * (length * ds)));
             needed = needed.max(cartesian_speed / (CARTESIAN_SPEED_MAX * margin));
         }
         needed.max(1e-3)
@@ -332,7 +420,8 @@ mod tests {
     use super::*;
     use crate::kinematics::READY_POSE;
 
-    fn path() -> Vec<JointVector> {
+    /// Twenty joint waypoints along a straight joint-space line from the ready pose.
+    pub(super) fn path() -> Vec<JointVector> {
         (1..=20)
             .map(|i| {
                 let f = i as f64 / 20.0;
@@ -357,9 +446,10 @@ mod tests {
         }
     }
 
-    #[test]
-    fn trajectory_respects_velocity_and_acceleration_limits() {
-        let trajectory = TimeParameterisation::default().parameterise(&READY_POSE, &path()).unwrap();
+    /// Every joint velocity and acceleration and the flange's speed within the limits, densely
+    /// between the points too.
+    pub(super) fn assert_within_limits(trajectory: &JointTrajectory) {
+        let kinematics = PandaKinematics::default();
         let dense = (0..=2000).map(|i| trajectory.duration() * i as f64 / 2000.0);
         for t in dense {
             let point = trajectory.sample(t).unwrap();
@@ -367,7 +457,15 @@ mod tests {
                 assert!(point.velocities[j].abs() <= JOINT_VELOCITY_MAX[j], "joint {j} v at {t}");
                 assert!(point.accelerations[j].abs() <= JOINT_ACCELERATION_MAX[j], "joint {j} a at {t}");
             }
+            let speed = kinematics.flange_speed(&point.positions, &point.velocities);
+            assert!(speed <= CARTESIAN_SPEED_MAX, "flange at {speed} m/s at {t}");
         }
+    }
+
+    #[test]
+    fn trajectory_respects_velocity_and_acceleration_limits() {
+        let trajectory = TimeParameterisation::default().parameterise(&READY_POSE, &path()).unwrap();
+        assert_within_limits(&trajectory);
         // Not needlessly slow: some limit is used to at least 80 %.
         let peak = trajectory
             .points
