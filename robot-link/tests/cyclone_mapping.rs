@@ -7,49 +7,10 @@
 
 mod common;
 
-use std::io::{BufRead, BufReader};
-use std::process::{Child, Command, Stdio};
-
-use common::{DISCOVERY, runtime, wave};
+use common::{DISCOVERY, IndependentController as Controller, cyclone_link, runtime, wave};
 use robot_link::{
-    ExecutionEvent, LinkTimeouts, Outcome, Rmw, RobotLink, RobotProfile, RosConfig, RosLink, SimPanda, SimPandaConfig,
-    isolation,
+    ExecutionEvent, Outcome, Rmw, RobotLink, RobotProfile, RosConfig, SimPanda, SimPandaConfig, isolation,
 };
-
-/// The independent controller with `args`, started and ready (it printed its first line).
-struct Controller(Child);
-
-impl Controller {
-    fn start(args: &[&str]) -> Controller {
-        let script = concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/peers/fjt_controller.py");
-        let mut child = Command::new("python3")
-            .arg(script)
-            .args(args)
-            .stdout(Stdio::piped())
-            .spawn()
-            .expect("python3 runs (cargo xtask test installs cyclonedds)");
-        let mut first = String::new();
-        let stdout = child.stdout.take().expect("piped stdout");
-        let mut lines = BufReader::new(stdout);
-        lines.read_line(&mut first).expect("the controller prints");
-        assert!(first.contains("\"ready\""), "{first}");
-        // Keep reading so the controller never blocks on a full pipe.
-        std::thread::spawn(move || lines.lines().map_while(Result::ok).for_each(drop));
-        Controller(child)
-    }
-}
-
-impl Drop for Controller {
-    fn drop(&mut self) {
-        let _ = self.0.kill();
-        let _ = self.0.wait();
-    }
-}
-
-fn cyclone_link(profile: RobotProfile) -> RosLink {
-    let config = profile.apply(RosConfig { rmw: Rmw::CycloneDds, ..RosConfig::default() });
-    RosLink::start(config, LinkTimeouts::default()).expect("link starts")
-}
 
 #[test]
 fn control_msgs_6_3_feedback_is_progress_and_a_cancel_is_confirmed_by_the_cyclone_controller() {

@@ -6,7 +6,9 @@
 //!    Cartesian waypoints, which gives its arc position `s` along the path (m). The projection
 //!    searches forward from the previous sample's segment, at most [`PROJECTION_LOOKAHEAD`] of
 //!    path ahead, and `s` never goes back (a running maximum), so a path passing near itself
-//!    is followed in order.
+//!    is followed in order. Samples farther than [`OFF_PATH`] from the path (the move to its
+//!    start, say) leave `s` where it was; the first sample on the path is searched for along
+//!    all of it, and samples before it are not used.
 //! 2. The speed at a waypoint at arc position `s_k` is the mean speed over the path window
 //!    `[s_k − h, s_k + h]` (`h` the half-width, normally [`SPEED_WINDOW_HALF_WIDTH`]), clipped to
 //!    the path 0.1 mm inside its ends: the window's length divided by the time between entering
@@ -24,6 +26,8 @@ pub const SPEED_WINDOW_HALF_WIDTH: f64 = 0.025;
 /// How far along the path (m) one sample's projection may be beyond the previous one's; at
 /// 50 Hz that is 5 m/s, three times the flange's speed limit.
 const PROJECTION_LOOKAHEAD: f64 = 0.1;
+/// Samples farther than this from the path's polyline (m) are not on it.
+const OFF_PATH: f64 = 0.02;
 /// Windows end this far inside the path's ends (m), which a tracking error may not quite reach.
 const END_MARGIN: f64 = 1e-4;
 /// Period at which the reference trajectory is sampled to be measured (s).
@@ -68,8 +72,8 @@ pub fn flange_speeds_at_waypoints(samples: &JointSamples, waypoints: &[[f64; 3]]
     let flange: Vec<[f64; 3]> =
         samples.positions.iter().map(|joints| kinematics.forward(joints).translation.vector.into()).collect();
     let path = Polyline::through(waypoints);
-    let arcs = path.follow(&flange);
-    let times = &samples.times[..arcs.len().min(samples.times.len())];
+    let (first, arcs) = path.follow(&flange);
+    let times = samples.times.get(first..(first + arcs.len()).min(samples.times.len())).unwrap_or_default();
     let length = path.length();
     path.arc
         .iter()
@@ -144,23 +148,30 @@ impl<'a> Polyline<'a> {
         (distance(point, &nearest), self.arc[k] + fraction * (self.arc[k + 1] - self.arc[k]))
     }
 
-    /// The arc positions of successive flange positions, followed forward along the path.
-    fn follow(&self, flange: &[[f64; 3]]) -> Vec<f64> {
-        let (mut segment, mut reached) = (0, 0.0_f64);
-        let mut arcs = Vec::with_capacity(flange.len());
-        for point in flange {
-            let horizon = reached + PROJECTION_LOOKAHEAD;
-            let nearest = (segment..self.points.len() - 1)
-                .take_while(|&k| k == segment || self.arc[k] <= horizon)
+    /// The index of the first flange position on the path (searched along all of it), and the
+    /// arc positions from there on, followed forward along the path.
+    fn follow(&self, flange: &[[f64; 3]]) -> (usize, Vec<f64>) {
+        let nearest = |from: usize, horizon: f64, point: &[f64; 3]| {
+            (from..self.points.len() - 1)
+                .take_while(|&k| k == from || self.arc[k] <= horizon)
                 .map(|k| (k, self.project(k, point)))
-                .min_by(|a, b| a.1.0.total_cmp(&b.1.0));
-            if let Some((k, (_, arc))) = nearest {
+                .min_by(|a, b| a.1.0.total_cmp(&b.1.0))
+                .filter(|(_, (off, _))| *off <= OFF_PATH)
+        };
+        let Some((first, (mut segment, (_, mut reached)))) =
+            flange.iter().enumerate().find_map(|(i, point)| Some((i, nearest(0, f64::INFINITY, point)?)))
+        else {
+            return (flange.len(), Vec::new());
+        };
+        let mut arcs = Vec::with_capacity(flange.len() - first);
+        for point in &flange[first..] {
+            if let Some((k, (_, arc))) = nearest(segment, reached + PROJECTION_LOOKAHEAD, point) {
                 segment = k;
                 reached = reached.max(arc);
             }
             arcs.push(reached);
         }
-        arcs
+        (first, arcs)
     }
 }
 
@@ -217,6 +228,22 @@ mod tests {
             let sampled = coarse[k].expect("measured");
             assert!((sampled / value - 1.0).abs() < 0.01, "waypoint {k}: {sampled} at 50 Hz, {value} at 1 kHz");
         }
+    }
+
+    #[test]
+    fn samples_off_the_path_before_it_change_nothing() {
+        let on_path = JointSamples::of_trajectory(&default_trajectory(), 0.001);
+        let mut away = READY_POSE;
+        away[1] += 0.3;
+        let mut recorded = JointSamples::default();
+        (1..=20).for_each(|i| recorded.push(-0.05 * i as f64, away));
+        recorded.times.reverse();
+        recorded.times.extend(&on_path.times);
+        recorded.positions.extend(&on_path.positions);
+        let profile = |samples: &JointSamples| {
+            speed_profile_at_waypoints(samples, &cartesian_path(), &default_trajectory(), SPEED_WINDOW_HALF_WIDTH)
+        };
+        assert_eq!(profile(&recorded), profile(&on_path));
     }
 
     #[test]

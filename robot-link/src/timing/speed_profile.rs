@@ -325,12 +325,12 @@ fn smoothed_below(values: &[f64], half_width: usize) -> Vec<f64> {
 /// Sub-steps per output interval at which the interpolated trajectory is checked.
 const CHECK_SUBSTEPS: usize = 8;
 
-/// Whether the trajectory as interpolated between its points ([`JointTrajectory::sample`])
-/// keeps every joint velocity and acceleration limit and the flange's speed limit.
+/// Whether the trajectory at its points and as interpolated between them
+/// ([`JointTrajectory::sample`]) keeps every joint velocity and acceleration limit and the flange's speed limit.
 fn keeps_limits_between_points(trajectory: &JointTrajectory) -> bool {
     let kinematics = PandaKinematics::default();
     trajectory.points.windows(2).all(|pair| {
-        (1..CHECK_SUBSTEPS).all(|i| {
+        (0..CHECK_SUBSTEPS).all(|i| {
             let t = pair[0].time_from_start
                 + (pair[1].time_from_start - pair[0].time_from_start) * i as f64 / CHECK_SUBSTEPS as f64;
             trajectory.sample(t).is_some_and(|point| {
