@@ -72,7 +72,7 @@ impl std::fmt::Display for Shortfall {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "waypoint {} runs at {:.2}x the default speed instead of {:.2}x: the joint or flange speed limits bind",
+            "waypoint {} runs at {:.2}x the default speed instead of {:.2}x: the joint and flange limits bind",
             self.waypoint, self.achieved, self.requested
         )
     }
