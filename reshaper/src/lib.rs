@@ -7,6 +7,7 @@ pub mod follow;
 pub mod frame;
 pub mod limits;
 pub mod model;
+pub mod motion;
 pub mod refine;
 pub mod scene;
 pub mod text;

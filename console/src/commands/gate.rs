@@ -7,7 +7,9 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use clap::Args;
-use reshaper::data::{CommandClass, Dataset, Split, probe_commands, probe_grammar_size};
+use reshaper::data::{
+    CommandClass, Dataset, Phrasing, Split, motion_commands, motion_grammar_size, probe_commands, probe_grammar_size,
+};
 use reshaper::model::{
     Checkpoint, EmbeddedCommand, GATE_FILE, INTENT_FILE, IntentProbe, ModelSamples, TargetGate,
     embed_labelled_commands, load_split,
@@ -45,6 +47,7 @@ pub fn run(args: GateArgs) -> anyhow::Result<()> {
     let short = short_form_similarities(&dataset, encoder.clone(), config.max_objects)?;
     let extra = probe_grammar_commands(encoder.as_ref())?;
     let intent = fit_and_save(&train, &extra, &validation, &short, &[&args.checkpoint])?;
+    measure_held_out_motion(&args.checkpoint, encoder.as_ref(), &intent)?;
     for split in [Split::Novel, Split::Phrasing] {
         if dataset.split(split).is_empty() {
             continue;
@@ -68,7 +71,7 @@ pub fn run(args: GateArgs) -> anyhow::Result<()> {
 fn print_confusion(confusion: &[Vec<usize>]) {
     let names: Vec<&str> = CommandClass::ALL.iter().map(|c| c.name()).collect();
     println!("  {:>8} | read as: {}", "class", names.join(" "));
-    for (name, row) in names.iter().zip(confusion) {
+    for (name, row) in names.iter().zip(confusion).filter(|(_, row)| row.iter().any(|&n| n > 0)) {
         let cells: Vec<String> = row.iter().zip(&names).map(|(n, w)| format!("{n:>w$}", w = w.len())).collect();
         println!("  {name:>8} |          {}", cells.join(" "));
     }
@@ -103,20 +106,61 @@ pub fn short_form_similarities(
 const PROBE_GRAMMAR_COMMANDS: usize = 12_000;
 /// Their seed.
 const PROBE_GRAMMAR_SEED: u64 = 2026;
+/// Height and speed sentences of the training motion grammar the probes are fitted on.
+const MOTION_COMMANDS: usize = 12_000;
+/// Their seed.
+const MOTION_SEED: u64 = 2027;
+/// Held-out height and speed sentences the probes are measured on (never fitted on).
+const HELD_OUT_MOTION_COMMANDS: usize = 2_000;
+/// Their seed.
+const HELD_OUT_MOTION_SEED: u64 = 2028;
 
-/// The probe grammar's sentences (`reshaper::data::probe_commands`) with their sentence
-/// embeddings, for fitting the probes on more of an operator's language than the dataset's.
+/// The probe grammar's sentences (`reshaper::data::probe_commands`) and the height and speed
+/// training grammar's (`reshaper::data::motion_commands`) with their sentence embeddings, for
+/// fitting the probes on more of an operator's language than the dataset's.
 pub fn probe_grammar_commands(encoder: &dyn TextEncoder) -> anyhow::Result<Vec<EmbeddedCommand>> {
     let started = std::time::Instant::now();
-    let commands = probe_commands(PROBE_GRAMMAR_SEED, PROBE_GRAMMAR_COMMANDS);
+    let mut commands = probe_commands(PROBE_GRAMMAR_SEED, PROBE_GRAMMAR_COMMANDS);
+    commands.extend(motion_commands(MOTION_SEED, MOTION_COMMANDS, Phrasing::Training));
     let embedded = embed_labelled_commands(encoder, &commands).context("embedding the probe grammar's sentences")?;
     let (frames, patterns) = probe_grammar_size();
+    let (motion_patterns, _) = motion_grammar_size();
     println!(
-        "probe grammar ({frames} frames, {patterns} patterns): {} sentences embedded in {:.0} s",
+        "probe grammar ({frames} frames, {patterns} patterns) and height and speed grammar ({motion_patterns} \
+         patterns): {} sentences embedded in {:.0} s",
         embedded.len(),
         started.elapsed().as_secs_f64()
     );
     Ok(embedded)
+}
+
+/// Prints how the probes in `checkpoint` read the held-out height and speed grammar's sentences.
+pub fn measure_held_out_motion(
+    checkpoint: &Path,
+    encoder: &dyn TextEncoder,
+    intent: &IntentProbe,
+) -> anyhow::Result<()> {
+    let commands = motion_commands(HELD_OUT_MOTION_SEED, HELD_OUT_MOTION_COMMANDS, Phrasing::HeldOut);
+    let embedded = embed_labelled_commands(encoder, &commands).context("embedding the held-out motion sentences")?;
+    let c = intent.measure_commands(&embedded);
+    let gate = TargetGate::load(checkpoint)?;
+    let read_as_naming = |e: &EmbeddedCommand| gate.as_ref().is_some_and(|g| g.names_object(&e.embedding) >= 0.5);
+    let count = |naming: bool, read: bool| {
+        embedded.iter().filter(|e| e.names_object == naming && read_as_naming(e) == read).count()
+    };
+    println!(
+        "intent probe on held-out height and speed phrasings ({} commands, not used for fitting): class {:.1} % \
+         right, intensity {:.1} % right; names-an-object: {} of {} naming and {} of {} whole-path commands read right",
+        c.commands,
+        c.class_accuracy * 100.0,
+        c.intensity_accuracy * 100.0,
+        count(true, true),
+        count(true, true) + count(true, false),
+        count(false, false),
+        count(false, false) + count(false, true)
+    );
+    print_confusion(&c.class_confusion);
+    Ok(())
 }
 
 /// Fits the gate on `train` and `extra` (probe), `validation` and the `short_forms`

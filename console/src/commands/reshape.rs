@@ -9,7 +9,9 @@ use reshaper::model::ReshapeOutput;
 use reshaper::{Scene, Trajectory};
 use serde::Serialize;
 
-use crate::pipeline::{ModelChoice, Proposal, SafetyChecker, load_scene, object_index, original_trajectory, propose};
+use crate::pipeline::{
+    CommandOnPath, ModelChoice, Proposal, SafetyChecker, load_scene, object_index, original_trajectory, propose,
+};
 
 /// Arguments of `sayshape reshape`.
 #[derive(Debug, Args)]
@@ -25,8 +27,9 @@ pub struct ReshapeArgs {
     /// does not have.
     #[arg(long, value_name = "LABEL")]
     pub target: Option<String>,
-    /// Print one JSON object (fields `original`, `reshaped`, `target`, `similarities`, `safety`,
-    /// `timing_ms`, ...) instead of a report.
+    /// Print one JSON object (fields `original`, `reshaped`, `original_speed`, `reshaped_speed`
+    /// (one factor per waypoint, 1.0 = the robot's default speed), `motion`, `target`,
+    /// `similarities`, `safety`, `timing_ms`, ...) instead of a report.
     #[arg(long)]
     pub json: bool,
     /// Which model files to use.
@@ -42,6 +45,9 @@ struct ReshapeJson<'a> {
     command_truncated: bool,
     original: &'a [[f64; 3]],
     reshaped: &'a [[f64; 3]],
+    original_speed: &'a [f64],
+    reshaped_speed: &'a [f64],
+    motion: Option<MotionJson<'a>>,
     target: TargetJson<'a>,
     names_object: bool,
     unknown_target: Option<UnknownJson<'a>>,
@@ -53,6 +59,14 @@ struct ReshapeJson<'a> {
     clearances: Vec<ClearanceJson<'a>>,
     safety: SafetyJson,
     timing_ms: reshaper::model::StageTimings,
+}
+
+/// What a height or speed command changed.
+#[derive(Debug, Serialize)]
+struct MotionJson<'a> {
+    #[serde(flatten)]
+    edit: &'a reshaper::motion::MotionEdit,
+    summary: String,
 }
 
 /// An object the command names that the scene does not have.
@@ -94,7 +108,8 @@ pub fn run(args: ReshapeArgs) -> anyhow::Result<()> {
     let reshaper = args.models.load()?;
     let checker = SafetyChecker::for_scene(&scene);
     let target = args.target.as_deref().map(|label| object_index(&scene, label)).transpose()?;
-    let proposal = propose(&reshaper, &checker, &scene, &original, &args.command, target, None)?;
+    let request = CommandOnPath { target, ..CommandOnPath::new(&original, &args.command) };
+    let proposal = propose(&reshaper, &checker, &scene, &request, None)?;
     let reshape = proposal.model.as_deref().context("the model gave no report of its reshape")?;
     let mut out = std::io::stdout().lock();
     let written = if args.json {
@@ -138,6 +153,9 @@ fn to_json<'a>(
         command_truncated: reshape.command_truncated,
         original: reshape.original.waypoints(),
         reshaped: reshape.reshaped.waypoints(),
+        original_speed: &reshape.original_speed,
+        reshaped_speed: &reshape.reshaped_speed,
+        motion: reshape.motion.as_ref().map(|edit| MotionJson { edit, summary: edit.summary() }),
         target: TargetJson { label: &reshape.target.label, similarity: reshape.target.similarity },
         names_object: reshape.names_object,
         unknown_target: reshape.unknown_target.as_ref().map(|unknown| UnknownJson {

@@ -7,6 +7,8 @@
 //!   [`EFFECT_MARGIN_M`];
 //! - a direction command succeeds when the path's arc-length-weighted centroid moves more than
 //!   [`EFFECT_MARGIN_M`] along the operator's direction (the scene's `view`);
+//! - a height or speed command (higher, lower, slower, faster; about an object or the whole path)
+//!   is judged by the path's heights and speed profile ([`motion`]);
 //! - a command naming an object the scene does not have (`absent = true`) succeeds when the
 //!   reshaper flags the object as not found.
 //!
@@ -14,18 +16,21 @@
 //! original's), the safety verdict, paths entering an object's disc, and reshape latency.
 //!
 //! The commands file holds one `[[command]]` table per command: `scene` (a scene file stem in
-//! DIR), `text`, `class` (closer, further, left, right, front, back), `target` (the object's
-//! label, for closer and further) and `absent = true` when the named object is not in the scene.
+//! DIR), `text`, `class` (closer, further, left, right, front, back, higher, lower, slower,
+//! faster), `target` (the object's label: needed for closer and further, optional for height and
+//! speed) and `absent = true` when the named object is not in the scene.
+
+mod motion;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, anyhow, bail};
-use reshaper::data::CommandClass;
+use reshaper::data::{Channel, CommandClass};
 use reshaper::{Object, Point3, Scene, Trajectory, View};
 use serde::{Deserialize, Serialize};
 
-use crate::pipeline::{ModelChoice, Proposal, SafetyChecker, load_scene, original_trajectory, propose};
+use crate::pipeline::{CommandOnPath, ModelChoice, Proposal, SafetyChecker, load_scene, original_trajectory, propose};
 use crate::stats::{median, quantile};
 
 /// How much a command must change the path, metres: clearance to the target for distance
@@ -281,18 +286,20 @@ fn validate(number: usize, entry: &CommandEntry, scene: &Scene) -> anyhow::Resul
     }
     let class: CommandClass = parse_class(&entry.class).map_err(fail)?;
     let target = entry.target.as_deref().map(str::trim);
-    match (class.has_target(), target, entry.absent) {
-        (true, None, _) => return Err(fail(format!("a '{}' command needs a target", class.name()))),
-        (true, Some(label), false) if scene.object(label).is_none() => {
+    let may_name = class.has_target() || class.channel() != Channel::Plane;
+    match (class.has_target(), may_name, target, entry.absent) {
+        (true, _, None, _) => return Err(fail(format!("a '{}' command needs a target", class.name()))),
+        (_, true, None, true) => return Err(fail("an absent object needs its label in target".into())),
+        (_, true, Some(label), false) if scene.object(label).is_none() => {
             let labels = scene.labels().join("', '");
             return Err(fail(format!(
                 "the target '{label}' is not in the scene (objects: '{labels}'); mark it absent = true"
             )));
         }
-        (true, Some(label), true) if scene.object(label).is_some() => {
+        (_, true, Some(label), true) if scene.object(label).is_some() => {
             return Err(fail(format!("the target '{label}' is marked absent but the scene has it")));
         }
-        (false, Some(_), _) | (false, _, true) => {
+        (_, false, Some(_), _) | (_, false, _, true) => {
             return Err(fail(format!("a '{}' command names no object: drop target and absent", class.name())));
         }
         _ => {}
@@ -328,7 +335,18 @@ fn assess(command: &EvalCommand, loaded: &LoadedScene, proposal: &Proposal) -> C
         (CommandClass::Further, false) => command.target.as_deref().and_then(|t| scene.object(t)).map(Goal::Further),
         (class, false) => world_direction(class, &scene.view).map(Goal::Direction),
     };
-    let verdict = goal.map(|goal| judge(goal, &scene.objects, &loaded.original, &proposal.reshaped));
+    let verdict = if command.class.channel() != Channel::Plane && !command.absent {
+        let target = command.target.as_deref().and_then(|t| scene.object(t));
+        let speed = vec![1.0; loaded.original.len()];
+        let original = motion::Motion { path: &loaded.original, speed: &speed };
+        // The speed the plan achieves, where the robot's limits hold a faster request back.
+        let achieved = &proposal.safety.achieved_speed;
+        let speed = if achieved.is_empty() { &proposal.reshaped_speed } else { achieved };
+        let edited = motion::Motion { path: &proposal.reshaped, speed };
+        Some(motion::judge_motion(command.class, target, scene, original, edited))
+    } else {
+        goal.map(|goal| judge(goal, &scene.objects, &loaded.original, &proposal.reshaped))
+    };
     let flagged_unknown = proposal.unknown_target.is_some();
     let success = if command.absent { flagged_unknown } else { verdict.is_some_and(|v| v.semantic_ok) };
     CommandResult {
@@ -366,9 +384,10 @@ pub struct ClassRow {
     pub endpoints_ok_pct: f64,
     /// Share that succeed, keep the endpoints and pass the safety check, percent.
     pub accepted_pct: f64,
-    /// Median effect in the commanded sense, centimetres (none for absent objects).
+    /// Median effect in the commanded sense, centimetres, or for speed commands percent of the
+    /// original speed (none for absent objects).
     pub median_effect_cm: Option<f64>,
-    /// Share of distance commands whose picked object is the one meant, percent.
+    /// Share of commands naming a present object whose picked object is the one meant, percent.
     pub target_ok_pct: Option<f64>,
 }
 
@@ -436,7 +455,7 @@ fn row(name: &str, results: &[&CommandResult]) -> ClassRow {
     let possible = |r: &CommandResult| r.verdict.is_none_or(|v| v.possible);
     let effects: Vec<f64> = results.iter().filter_map(|r| r.verdict.map(|v| 100.0 * v.effect_m)).collect();
     let distance: Vec<&&CommandResult> =
-        results.iter().filter(|r| r.command.class.has_target() && !r.command.absent).collect();
+        results.iter().filter(|r| r.command.target.is_some() && !r.command.absent).collect();
     let target_ok = distance.iter().filter(|r| r.command.target.as_deref() == Some(r.picked.as_str())).count();
     ClassRow {
         class: name.to_string(),
@@ -459,6 +478,7 @@ pub fn summarise(scenes: usize, results: Vec<CommandResult>) -> SceneEvalReport 
     let absent: Vec<&CommandResult> = results.iter().filter(|r| r.command.absent).collect();
     let rows = CommandClass::ALL
         .iter()
+        .filter(|class| class.channel() == Channel::Plane || present.iter().any(|r| r.command.class == **class))
         .map(|class| {
             let of_class: Vec<&CommandResult> = present.iter().copied().filter(|r| r.command.class == *class).collect();
             row(class.name(), &of_class)
@@ -508,7 +528,8 @@ pub fn run(dir: &Path, commands: &Path, models: &ModelChoice, json: bool) -> any
     let mut results = Vec::with_capacity(checked.len());
     for command in &checked {
         let loaded = &scenes[&command.scene];
-        let proposal = propose(&reshaper, &loaded.checker, &loaded.scene, &loaded.original, &command.text, None, None)
+        let request = CommandOnPath::new(&loaded.original, &command.text);
+        let proposal = propose(&reshaper, &loaded.checker, &loaded.scene, &request, None)
             .with_context(|| format!("command {} (scene '{}', \"{}\")", command.number, command.scene, command.text))?;
         results.push(assess(command, loaded, &proposal));
         bar.inc(1);
@@ -535,7 +556,10 @@ fn format_row(row: &ClassRow) -> String {
         row.entered_disc,
         row.endpoints_ok_pct,
         row.accepted_pct,
-        row.median_effect_cm.map_or("–".to_string(), |cm| format!("{cm:.2}")),
+        row.median_effect_cm.map_or("–".to_string(), |cm| {
+            // A speed command's effect is a share of the original speed.
+            if matches!(row.class.as_str(), "slower" | "faster") { format!("{cm:.0} %") } else { format!("{cm:.2}") }
+        }),
         row.target_ok_pct.map_or("–".to_string(), |pct| format!("{pct:.1}%")),
     )
 }
@@ -725,9 +749,20 @@ mod tests {
             assert!(report.is_ok(), "the original path of {name} is unsafe: {:?}", report.messages());
             assert!(!enters_disc(&loaded.original, &loaded.scene.objects), "{name}");
         }
-        for class in CommandClass::ALL {
+        for class in CommandClass::PLANAR {
             assert!(commands.iter().any(|c| c.class == class && !c.absent), "no {} command", class.name());
         }
         assert!(commands.iter().any(|c| c.absent));
+    }
+
+    #[test]
+    fn the_independent_height_and_speed_set_is_valid() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes/eval_fresh");
+        let (scenes, commands) = prepare(&root, &root.join("motion_commands.toml")).unwrap();
+        assert!(scenes.len() >= 10 && commands.len() >= 120, "{} scenes, {} commands", scenes.len(), commands.len());
+        for class in CommandClass::MOTION {
+            let of_class = || commands.iter().filter(move |c| c.class == class);
+            assert!(of_class().any(|c| c.target.is_some()) && of_class().any(|c| c.target.is_none()), "{class}");
+        }
     }
 }

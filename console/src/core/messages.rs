@@ -54,6 +54,8 @@ pub struct ReshapeRequest {
     pub id: RequestId,
     /// The current original path (the last accepted proposal, or the scene's path).
     pub original: Trajectory,
+    /// Its speed factor at each waypoint (1.0 = the robot's default speed).
+    pub original_speed: Vec<f64>,
     /// The operator's command, as typed or transcribed.
     pub command: String,
     /// The scene object (index) the operator said the command is about, when the command's own

@@ -110,6 +110,8 @@ pub struct AcceptedPath {
     pub command: Option<String>,
     /// The path.
     pub trajectory: Trajectory,
+    /// Its speed factor at each waypoint (1.0 = the robot's default speed).
+    pub speed: Vec<f64>,
 }
 
 /// Accepted paths with undo and redo. The current entry is the original the next command reshapes.
@@ -122,7 +124,8 @@ pub struct PathHistory {
 impl PathHistory {
     /// A history that holds only the scene's path.
     pub fn new(original: Trajectory) -> PathHistory {
-        PathHistory { entries: vec![AcceptedPath { command: None, trajectory: original }], current: 0 }
+        let speed = vec![1.0; original.len()];
+        PathHistory { entries: vec![AcceptedPath { command: None, trajectory: original, speed }], current: 0 }
     }
 
     /// The current original.
@@ -140,10 +143,11 @@ impl PathHistory {
         &self.entries
     }
 
-    /// Makes `trajectory` the new original; entries that could have been redone are dropped.
-    pub fn accept(&mut self, command: String, trajectory: Trajectory) {
+    /// Makes `trajectory` (with its speed factors) the new original; entries that could have
+    /// been redone are dropped.
+    pub fn accept(&mut self, command: String, trajectory: Trajectory, speed: Vec<f64>) {
         self.entries.truncate(self.current + 1);
-        self.entries.push(AcceptedPath { command: Some(command), trajectory });
+        self.entries.push(AcceptedPath { command: Some(command), trajectory, speed });
         self.current += 1;
     }
 
@@ -419,8 +423,8 @@ mod tests {
     #[test]
     fn undo_and_redo_walk_the_accepted_paths() {
         let mut history = PathHistory::new(path(0.0));
-        history.accept("a".into(), path(1.0));
-        history.accept("b".into(), path(2.0));
+        history.accept("a".into(), path(1.0), Vec::new());
+        history.accept("b".into(), path(2.0), Vec::new());
         assert!(history.undo());
         assert_eq!(history.current().trajectory, path(1.0));
         assert!(history.undo());
@@ -434,9 +438,9 @@ mod tests {
     #[test]
     fn accepting_after_undo_drops_the_redo_entries() {
         let mut history = PathHistory::new(path(0.0));
-        history.accept("a".into(), path(1.0));
+        history.accept("a".into(), path(1.0), Vec::new());
         history.undo();
-        history.accept("c".into(), path(3.0));
+        history.accept("c".into(), path(3.0), Vec::new());
         assert_eq!(history.entries().len(), 2);
         assert_eq!(history.current().command.as_deref(), Some("c"));
         assert!(!history.redo());

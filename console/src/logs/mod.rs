@@ -153,6 +153,8 @@ mod tests {
             reply.send(Action::ProposalReady(
                 request.id,
                 Box::new(Proposal {
+                    original_speed: request.original_speed.clone(),
+                    reshaped_speed: request.original_speed,
                     original: request.original,
                     reshaped: Trajectory::new(reshaped),
                     target: Some(Target {

@@ -244,6 +244,7 @@ impl Recorder {
             timing,
             unknown_target,
             notes,
+            ..
         } = event
         else {
             return Ok(());
@@ -456,6 +457,7 @@ mod tests {
                     command: "stay away from the crystal glasses".into(),
                     original,
                     reshaped: reshaped.clone(),
+                    speed: Vec::new(),
                     target: Some("crystal glasses".into()),
                     similarity: Some(0.93),
                     timing: StageTimings {

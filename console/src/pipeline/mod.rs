@@ -21,7 +21,7 @@ use anyhow::Context;
 use reshaper::{Scene, Trajectory};
 
 pub use models::ModelChoice;
-pub use proposal::{Proposal, Target, propose, propose_manual};
+pub use proposal::{CommandOnPath, Proposal, Target, propose, propose_manual};
 pub use safety::{SafetyChecker, SafetyReport, SafetyViolation};
 
 /// The scene index of the object labelled `label`, or an error listing the labels.

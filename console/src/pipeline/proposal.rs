@@ -5,6 +5,7 @@
 use std::time::Instant;
 
 use reshaper::model::{ObjectSimilarity, ReshapeOutput, Reshaper, StageTimings};
+use reshaper::motion::MotionEdit;
 use reshaper::{Scene, Trajectory};
 use robot_link::JointVector;
 
@@ -27,6 +28,11 @@ pub struct Proposal {
     pub original: Trajectory,
     /// The path the reshaper (or the operator's weights, drawing or guiding) proposes.
     pub reshaped: Trajectory,
+    /// The speed factor at each waypoint of `original` (1.0 = the robot's default speed).
+    pub original_speed: Vec<f64>,
+    /// The speed factor at each waypoint of `reshaped`: changed by a speed command, carried
+    /// along by the others; the default for Prog, Draw and Kinesthetic paths.
+    pub reshaped_speed: Vec<f64>,
     /// The scene object the proposal is about; `None` for directions, drawn and guided paths.
     pub target: Option<Target>,
     /// The similarity of every scene object to the command, in scene order (NL only).
@@ -60,7 +66,8 @@ pub fn total_only(total_ms: f64) -> StageTimings {
 /// What the operator should know about a model reshape beyond its safety verdict and an unknown
 /// object: an edit the optimiser completed, the refinement, the margin's limit on the effect.
 fn model_notes(reshape: &ReshapeOutput) -> Vec<String> {
-    let mut notes: Vec<String> = reshape.following.iter().filter_map(|following| following.note()).collect();
+    let mut notes: Vec<String> = reshape.motion.iter().map(MotionEdit::summary).collect();
+    notes.extend(reshape.following.iter().filter_map(|following| following.note()));
     if reshape.refinement.moved() || reshape.refinement.unresolved.is_some() {
         notes.push(reshape.refinement.summary());
     }
@@ -68,26 +75,55 @@ fn model_notes(reshape: &ReshapeOutput) -> Vec<String> {
     notes
 }
 
-/// Reshapes `original` in `scene` by `command` and checks the result; `target` (a scene object
-/// index) is the operator's choice of object when the command's was not in the scene.
+/// One command for the model: the path it applies to (with its speed factors, `None` for the
+/// default speed everywhere), its words, and the operator's choice of object (a scene index)
+/// when the command's was not in the scene.
+#[derive(Debug, Clone, Copy)]
+pub struct CommandOnPath<'a> {
+    /// The current original path.
+    pub original: &'a Trajectory,
+    /// Its speed factors, one per waypoint.
+    pub speed: Option<&'a [f64]>,
+    /// The command, as typed or transcribed.
+    pub command: &'a str,
+    /// The object the operator picked.
+    pub target: Option<usize>,
+}
+
+impl<'a> CommandOnPath<'a> {
+    /// `command` on `original` at the default speed, about the object its words name.
+    pub fn new(original: &'a Trajectory, command: &'a str) -> CommandOnPath<'a> {
+        CommandOnPath { original, speed: None, command, target: None }
+    }
+}
+
+/// Reshapes the path of `request` in `scene` by its command and checks the result.
 pub fn propose(
     reshaper: &Reshaper,
     checker: &SafetyChecker,
     scene: &Scene,
-    original: &Trajectory,
-    command: &str,
-    target: Option<usize>,
+    request: &CommandOnPath<'_>,
     robot_joints: Option<&JointVector>,
 ) -> anyhow::Result<Proposal> {
-    let reshape = match target {
-        Some(index) => reshaper.reshape_about(scene, original, command, index)?,
-        None => reshaper.reshape(scene, original, command)?,
+    let default_speed;
+    let speed = match request.speed {
+        Some(speed) => speed,
+        None => {
+            default_speed = vec![1.0; request.original.len()];
+            &default_speed
+        }
     };
-    let safety = checker.check(original, &reshape.reshaped, robot_joints);
+    let (original, command) = (request.original, request.command);
+    let reshape = reshaper.reshape_with_speeds(scene, original, speed, command, request.target)?;
+    let safety = checker.check_with_speeds(original, &reshape.reshaped, &reshape.reshaped_speed, robot_joints);
+    let mut notes = model_notes(&reshape);
+    notes.extend(safety.speed_limited.iter().cloned());
     let named = reshape.names_object && reshape.unknown_target.is_none();
     Ok(Proposal {
         original: reshape.original.clone(),
         reshaped: reshape.reshaped.clone(),
+        original_speed: reshape.original_speed.clone(),
+        reshaped_speed: reshape.reshaped_speed.clone(),
         target: named.then(|| Target {
             label: reshape.target.label.clone(),
             similarity: Some(f64::from(reshape.target.similarity)),
@@ -96,7 +132,7 @@ pub fn propose(
         safety,
         timing: reshape.timing_ms,
         unknown_target: reshape.unknown_target.as_ref().map(reshaper::model::UnknownTarget::message),
-        notes: model_notes(&reshape),
+        notes,
         model: Some(Box::new(reshape)),
     })
 }
@@ -126,6 +162,8 @@ pub fn propose_manual(
     let safety = checker.check(original, &reshaped, robot_joints);
     Ok(Proposal {
         original: original.clone(),
+        original_speed: vec![1.0; original.len()],
+        reshaped_speed: vec![1.0; reshaped.len()],
         reshaped,
         target,
         similarities: Vec::new(),

@@ -6,7 +6,7 @@ use reshaper::{Point3, Scene, Trajectory};
 use robot_link::kinematics::READY_POSE;
 use robot_link::{
     IkError, JointTrajectory, JointVector, Obstacle, PandaKinematics, PlanError, ProposalToCheck, SafetyEnvelope,
-    TimeParameterisation, TimingError, Violation, Workspace, plan_cartesian_path,
+    TimeParameterisation, TimingError, Violation, Workspace, plan_cartesian_path, plan_cartesian_path_with_speeds,
 };
 
 /// The longest Cartesian step between the points the IK follows, metres.
@@ -113,6 +113,11 @@ pub struct SafetyReport {
     pub plan: Option<JointTrajectory>,
     /// Whether no robot state was known and the robot was assumed at rest at the path's start.
     pub assumed_robot_at_start: bool,
+    /// The speed factor the plan achieves at each displayed waypoint, when the path has a speed
+    /// profile (empty at the default speed everywhere).
+    pub achieved_speed: Vec<f64>,
+    /// Where the robot's limits keep the plan from the speed asked for, in words.
+    pub speed_limited: Option<String>,
 }
 
 impl SafetyReport {
@@ -209,6 +214,19 @@ impl SafetyChecker {
         proposed: &Trajectory,
         robot_joints: Option<&JointVector>,
     ) -> SafetyReport {
+        self.check_with_speeds(original, proposed, &[], robot_joints)
+    }
+
+    /// [`check`](Self::check) for a path with a speed profile: `speed` holds one factor per
+    /// waypoint of `proposed` (empty, or every factor 1.0: the default speed), followed along the
+    /// checked points by arc length and timed with it.
+    pub fn check_with_speeds(
+        &self,
+        original: &Trajectory,
+        proposed: &Trajectory,
+        speed: &[f64],
+        robot_joints: Option<&JointVector>,
+    ) -> SafetyReport {
         let dense = densify(proposed);
         let path = dense.waypoints();
         let start_joints = match robot_joints {
@@ -218,8 +236,18 @@ impl SafetyChecker {
                 .inverse_path(&path[..path.len().min(1)], &PandaKinematics::gripper_down(), &READY_POSE)
                 .map(|solutions| solutions.first().copied().unwrap_or(READY_POSE)),
         };
+        let profiled = !speed.iter().all(|&s| s == 1.0);
+        let dense_speed = if profiled { speeds_along(proposed, speed, &dense) } else { Vec::new() };
+        let mut achieved = None;
         let plan = start_joints.map_err(PlanError::from).and_then(|start| {
-            plan_cartesian_path(&self.kinematics, &self.timing, path, &PandaKinematics::gripper_down(), &start)
+            let gripper = PandaKinematics::gripper_down();
+            if !profiled {
+                return plan_cartesian_path(&self.kinematics, &self.timing, path, &gripper, &start);
+            }
+            let timed =
+                plan_cartesian_path_with_speeds(&self.kinematics, &self.timing, path, &dense_speed, &gripper, &start)?;
+            achieved = Some((timed.requested, timed.achieved));
+            Ok(timed.trajectory)
         });
         let robot = match (robot_joints, &plan) {
             (Some(joints), _) => Some(*joints),
@@ -228,6 +256,10 @@ impl SafetyChecker {
         };
         let mut report = self.judge(original, proposed, &dense, &plan, robot.as_ref());
         report.assumed_robot_at_start = robot_joints.is_none();
+        if let Some((requested, achieved)) = achieved {
+            report.speed_limited = speed_limit_note(&requested, &achieved);
+            report.achieved_speed = speeds_along(&dense, &achieved, proposed);
+        }
         report
     }
 
@@ -263,9 +295,42 @@ impl SafetyChecker {
         SafetyReport {
             violations: found.into_iter().map(|what| checked.locate(what)).collect(),
             plan: plan.as_ref().ok().cloned(),
-            assumed_robot_at_start: false,
+            ..SafetyReport::default()
         }
     }
+}
+
+/// `values` (one per waypoint of `from`) at each waypoint of `to`, a path along the same line,
+/// matched by arc-length fraction.
+fn speeds_along(from: &Trajectory, values: &[f64], to: &Trajectory) -> Vec<f64> {
+    let lengths = from.cumulative_lengths();
+    let total = lengths.last().copied().unwrap_or(0.0).max(1e-12);
+    let to_lengths = to.cumulative_lengths();
+    let to_total = to_lengths.last().copied().unwrap_or(0.0).max(1e-12);
+    let at: Vec<f64> = to_lengths
+        .iter()
+        .map(|&s| {
+            let s = s / to_total * total;
+            let i = lengths.partition_point(|&l| l < s).clamp(1, lengths.len().max(2) - 1);
+            let (l0, l1) = (lengths[i - 1], lengths[i]);
+            (i - 1) as f64 + if l1 > l0 { ((s - l0) / (l1 - l0)).clamp(0.0, 1.0) } else { 0.0 }
+        })
+        .collect();
+    reshaper::motion::values_at(values, &at)
+}
+
+/// The sentence saying how far the limits keep a faster request from its speed, when they keep
+/// it more than 5 % below it somewhere it asked for more than the default.
+fn speed_limit_note(requested: &[f64], achieved: &[f64]) -> Option<String> {
+    let faster = requested.iter().zip(achieved).filter(|(r, _)| **r > 1.0);
+    let (asked, got) = faster.fold((1.0f64, f64::INFINITY), |(asked, got), (r, a)| (asked.max(*r), got.min(*a)));
+    (got.is_finite() && got < 0.95 * asked).then(|| {
+        format!(
+            "the robot's joint and speed limits hold it to {:.0} % faster in places (asked: {:.0} %)",
+            (got - 1.0).max(0.0) * 100.0,
+            (asked - 1.0) * 100.0
+        )
+    })
 }
 
 /// `proposed` resampled at no more than [`MAX_IK_STEP_M`] between points, so the joints move

@@ -12,7 +12,7 @@ use crate::core::action::Action;
 use crate::core::boundary::ReshapeService;
 use crate::core::messages::ReshapeRequest;
 use crate::core::queue::ActionSender;
-use crate::pipeline::{ModelChoice, SafetyChecker, propose};
+use crate::pipeline::{CommandOnPath, ModelChoice, SafetyChecker, propose};
 
 /// The reshaping model on its own worker thread.
 pub struct ModelReshaper {
@@ -34,9 +34,13 @@ impl ModelReshaper {
             move |request: ReshapeRequest| {
                 let answer = loaded.as_ref().map_err(Clone::clone).and_then(|reshaper| {
                     let joints = latest_joints(joints.as_ref());
-                    let (original, command) = (&request.original, &request.command);
-                    propose(reshaper, &checker, &scene, original, command, request.target, joints.as_ref())
-                        .map_err(|error| format!("{error:#}"))
+                    let on_path = CommandOnPath {
+                        original: &request.original,
+                        speed: Some(&request.original_speed),
+                        command: &request.command,
+                        target: request.target,
+                    };
+                    propose(reshaper, &checker, &scene, &on_path, joints.as_ref()).map_err(|error| format!("{error:#}"))
                 });
                 match answer {
                     Ok(proposal) => Action::ProposalReady(request.id, Box::new(proposal)),

@@ -73,6 +73,7 @@ fn session(
                 command: "stay further away from the crystal glasses".into(),
                 original,
                 reshaped,
+                speed: Vec::new(),
                 target: Some("crystal glasses".into()),
                 similarity: Some(0.9),
                 timing: total_only(40.0),

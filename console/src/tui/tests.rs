@@ -64,6 +64,8 @@ pub(super) fn proposal_from(original: &Trajectory, violations: &[SafetyViolation
     let similarity = |label: &str, similarity| ObjectSimilarity { label: label.to_string(), similarity };
     Proposal {
         original: original.clone(),
+        original_speed: vec![1.0; original.len()],
+        reshaped_speed: vec![1.0; original.len()],
         reshaped: Trajectory::new(reshaped),
         target: Some(Target { label: "crystal glasses".into(), similarity: Some(0.93) }),
         similarities: vec![

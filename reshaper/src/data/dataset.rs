@@ -221,7 +221,8 @@ impl SplitData {
 
     /// Samples per command class name.
     pub fn class_counts(&self) -> BTreeMap<String, usize> {
-        let mut counts: BTreeMap<String, usize> = CommandClass::ALL.iter().map(|c| (c.name().to_string(), 0)).collect();
+        let mut counts: BTreeMap<String, usize> =
+            CommandClass::PLANAR.iter().map(|c| (c.name().to_string(), 0)).collect();
         for record in &self.records {
             *counts.entry(record.class.name().to_string()).or_default() += 1;
         }
@@ -295,7 +296,7 @@ pub struct EffectSize {
     pub median_m: f64,
 }
 
-/// Per class × intensity (in [`CommandClass::ALL`] × [`Intensity::ALL`] order, empty cells
+/// Per class × intensity (in [`CommandClass::PLANAR`] × [`Intensity::ALL`] order, empty cells
 /// left out), the mean and median effect of the samples of `splits` in metres: how much the
 /// smallest clearance to the target (along the path's segments) rises for further or falls for
 /// closer, or how far the waypoints' centroid moves along the direction. Model units become
@@ -316,7 +317,7 @@ pub fn effect_sizes<'a>(splits: impl IntoIterator<Item = &'a SplitData>, frame: 
         }
     }
     let mut sizes = Vec::new();
-    for class in CommandClass::ALL {
+    for class in CommandClass::PLANAR {
         for intensity in Intensity::ALL {
             let Some(values) = cells.get_mut(&(class, intensity)) else {
                 continue;

@@ -495,7 +495,7 @@ impl Generator {
             // Directions nearly along the start-to-goal line only slide waypoints along the path.
             let (s, g) = (scene.start, scene.goal);
             let length = distance2(&s, &g).max(1e-12);
-            let across: Vec<CommandClass> = CommandClass::ALL[2..]
+            let across: Vec<CommandClass> = CommandClass::PLANAR[2..]
                 .iter()
                 .copied()
                 .filter(|c| {

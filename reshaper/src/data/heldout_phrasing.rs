@@ -68,7 +68,7 @@ pub const HELD_OUT_OTHER_WORDS: &[&str] = &[
     "if you don't mind",
 ];
 
-const HCMP: SlotWords = &[
+pub(super) const HCMP: SlotWords = &[
     (Intensity::ABit, "somewhat"),
     (Intensity::ABit, "a smidge"),
     (Intensity::ABit, "a hair"),
@@ -79,7 +79,7 @@ const HCMP: SlotWords = &[
     (Intensity::Much, "considerably"),
 ];
 
-const HTRAIL: SlotWords = &[
+pub(super) const HTRAIL: SlotWords = &[
     (Intensity::ABit, "a smidge"),
     (Intensity::ABit, "mildly"),
     (Intensity::ABit, "somewhat"),

@@ -22,6 +22,7 @@ use rand::seq::IndexedRandom;
 use serde::{Deserialize, Serialize};
 
 use super::heldout_phrasing::held_out_grammar;
+use super::motion_phrasing::motion_training_grammar;
 use super::probe_phrasing::probe_grammar;
 use crate::frame::Point2;
 
@@ -41,11 +42,46 @@ pub enum CommandClass {
     Front,
     /// Towards the operator's back, model (0, -1).
     Back,
+    /// Raise the path: overall, or over a named object.
+    Higher,
+    /// Lower the path (never below an object's top where it passes over one, nor the table's band).
+    Lower,
+    /// Move more slowly: overall, or near a named object.
+    Slower,
+    /// Move faster: overall, or near a named object (as far as the robot's limits allow).
+    Faster,
+}
+
+/// Which part of a motion a command class changes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Channel {
+    /// The path in the table's plane (the reshaping transformer's classes).
+    Plane,
+    /// The tool's height along the path.
+    Height,
+    /// The speed along the path.
+    Speed,
 }
 
 impl CommandClass {
-    /// Every class, in index order.
-    pub const ALL: [CommandClass; 6] = [
+    /// Every class, in index order: the planar ones first, then height and speed.
+    pub const ALL: [CommandClass; 10] = [
+        CommandClass::Closer,
+        CommandClass::Further,
+        CommandClass::Left,
+        CommandClass::Right,
+        CommandClass::Front,
+        CommandClass::Back,
+        CommandClass::Higher,
+        CommandClass::Lower,
+        CommandClass::Slower,
+        CommandClass::Faster,
+    ];
+
+    /// The planar classes, in index order: the ones the dataset's paths and the reshaping
+    /// transformer know (a planar-only intent probe reads these).
+    pub const PLANAR: [CommandClass; 6] = [
         CommandClass::Closer,
         CommandClass::Further,
         CommandClass::Left,
@@ -53,6 +89,10 @@ impl CommandClass {
         CommandClass::Front,
         CommandClass::Back,
     ];
+
+    /// The height and speed classes.
+    pub const MOTION: [CommandClass; 4] =
+        [CommandClass::Higher, CommandClass::Lower, CommandClass::Slower, CommandClass::Faster];
 
     /// The class's index in [`CommandClass::ALL`] (the dataset's `class` array).
     pub fn index(self) -> u32 {
@@ -73,10 +113,15 @@ impl CommandClass {
             CommandClass::Right => "right",
             CommandClass::Front => "front",
             CommandClass::Back => "back",
+            CommandClass::Higher => "higher",
+            CommandClass::Lower => "lower",
+            CommandClass::Slower => "slower",
+            CommandClass::Faster => "faster",
         }
     }
 
-    /// Whether the command names a target object (closer and further).
+    /// Whether the command must name a target object (closer and further); height and speed
+    /// commands may name one ("higher over the bottle") or not ("a bit slower").
     pub fn has_target(self) -> bool {
         matches!(self, CommandClass::Closer | CommandClass::Further)
     }
@@ -84,11 +129,20 @@ impl CommandClass {
     /// The direction in the model frame, for direction classes.
     pub fn direction(self) -> Option<Point2> {
         match self {
-            CommandClass::Closer | CommandClass::Further => None,
             CommandClass::Left => Some([-1.0, 0.0]),
             CommandClass::Right => Some([1.0, 0.0]),
             CommandClass::Front => Some([0.0, 1.0]),
             CommandClass::Back => Some([0.0, -1.0]),
+            _ => None,
+        }
+    }
+
+    /// The part of the motion the class changes.
+    pub fn channel(self) -> Channel {
+        match self {
+            CommandClass::Higher | CommandClass::Lower => Channel::Height,
+            CommandClass::Slower | CommandClass::Faster => Channel::Speed,
+            _ => Channel::Plane,
         }
     }
 }
@@ -160,7 +214,7 @@ impl Classes {
         match self {
             Classes::Closer => class == CommandClass::Closer,
             Classes::Further => class == CommandClass::Further,
-            Classes::Directions => !class.has_target(),
+            Classes::Directions => class.direction().is_some(),
             Classes::LeftRight => matches!(class, CommandClass::Left | CommandClass::Right),
             Classes::Only(only) => class == only,
         }
@@ -482,7 +536,7 @@ const fn fixed(mut frame: Frame, intensity: Intensity) -> Frame {
 }
 
 /// Before a comparative: "{a bit} closer", "{much} further"; nothing for normal.
-const CMP: SlotWords = &[
+pub(super) const CMP: SlotWords = &[
     (Intensity::ABit, "a bit"),
     (Intensity::ABit, "a little"),
     (Intensity::ABit, "slightly"),
@@ -498,7 +552,7 @@ const CMP: SlotWords = &[
 ];
 
 /// A quantity of "more": "{a little more} room"; "more" for normal.
-const MORE: SlotWords = &[
+pub(super) const MORE: SlotWords = &[
     (Intensity::ABit, "a bit more"),
     (Intensity::ABit, "a little more"),
     (Intensity::ABit, "slightly more"),
@@ -512,7 +566,7 @@ const MORE: SlotWords = &[
 ];
 
 /// A quantity of "less": "leave the cup {a bit less} room"; "less" for normal.
-const LESS: SlotWords = &[
+pub(super) const LESS: SlotWords = &[
     (Intensity::ABit, "a bit less"),
     (Intensity::ABit, "a little less"),
     (Intensity::ABit, "slightly less"),
@@ -523,7 +577,7 @@ const LESS: SlotWords = &[
 ];
 
 /// After the phrase: "hug the cup {a bit}"; nothing for normal.
-const TRAIL: SlotWords = &[
+pub(super) const TRAIL: SlotWords = &[
     (Intensity::ABit, "a bit"),
     (Intensity::ABit, "a little"),
     (Intensity::ABit, "slightly"),
@@ -764,13 +818,14 @@ pub fn template_counts() -> TemplateCounts {
     }
 }
 
-/// Every word the reshaper's command reading was fitted on: the words of the training grammar
-/// and of the probe grammar (verbs, prepositions, intensity words, politeness forms) and the
-/// four direction names; lower case, sorted, each once, without object names.
+/// Every word the reshaper's command reading was fitted on: the words of the training grammar,
+/// the probe grammar and the height and speed training grammar (verbs, prepositions, intensity
+/// words, politeness forms) and the four direction names; lower case, sorted, each once, without
+/// object names.
 pub fn command_words() -> Vec<String> {
     let mut words: std::collections::BTreeSet<String> =
-        CommandClass::ALL[2..].iter().map(|c| c.name().to_string()).collect();
-    for grammar in [training_grammar(), probe_grammar()] {
+        CommandClass::PLANAR[2..].iter().map(|c| c.name().to_string()).collect();
+    for grammar in [training_grammar(), probe_grammar(), motion_training_grammar()] {
         for text in grammar.word_sequences() {
             for word in text.split(|c: char| !c.is_alphanumeric() && c != '\'') {
                 let word = word.trim_matches('\'');
@@ -843,7 +898,7 @@ mod tests {
     fn phrases_without_novel_allowed_never_use_novel_phrasing() {
         let mut rng = ChaCha8Rng::seed_from_u64(5);
         for _ in 0..4000 {
-            let class = *CommandClass::ALL.choose(&mut rng).unwrap();
+            let class = *CommandClass::PLANAR.choose(&mut rng).unwrap();
             let intensity = *Intensity::ALL.choose(&mut rng).unwrap();
             let phrase = LabelGenerator.phrase(&mut rng, class, intensity, "teapot", false);
             assert!(!phrase.novel_phrasing, "{phrase:?}");
@@ -869,7 +924,7 @@ mod tests {
         };
         if class.has_target() {
             assert!(text.contains("teapot"), "{text}");
-            for other in &CommandClass::ALL[2..] {
+            for other in &CommandClass::PLANAR[2..] {
                 if *other != CommandClass::Back {
                     assert!(!says(of(*other)), "{class}: {text}");
                 }
@@ -877,7 +932,7 @@ mod tests {
         } else {
             assert!(says(of(class)), "{class}: {text}");
             assert!(!text.contains("teapot"), "{text}");
-            for other in &CommandClass::ALL[2..] {
+            for other in &CommandClass::PLANAR[2..] {
                 if *other != class {
                     assert!(!says(of(*other)), "{class}: {text}");
                 }
@@ -889,7 +944,7 @@ mod tests {
     fn held_out_phrases_are_well_formed_and_marked() {
         let mut rng = ChaCha8Rng::seed_from_u64(6);
         for _ in 0..3000 {
-            let class = *CommandClass::ALL.choose(&mut rng).unwrap();
+            let class = *CommandClass::PLANAR.choose(&mut rng).unwrap();
             let intensity = *Intensity::ALL.choose(&mut rng).unwrap();
             let phrase = LabelGenerator.phrase_in(&mut rng, Phrasing::HeldOut, class, intensity, "teapot");
             assert!(phrase.novel_phrasing && phrase.template.starts_with("heldout/"));
@@ -901,7 +956,7 @@ mod tests {
     fn no_phrase_doubles_an_article_or_an_intensity_word() {
         let mut rng = ChaCha8Rng::seed_from_u64(21);
         for _ in 0..5000 {
-            let class = *CommandClass::ALL.choose(&mut rng).unwrap();
+            let class = *CommandClass::PLANAR.choose(&mut rng).unwrap();
             let intensity = *Intensity::ALL.choose(&mut rng).unwrap();
             let text = LabelGenerator.phrase(&mut rng, class, intensity, "cup", true).text;
             assert!(
@@ -953,7 +1008,7 @@ mod tests {
             "massively",
         ];
         for _ in 0..3000 {
-            let class = *CommandClass::ALL.choose(&mut rng).unwrap();
+            let class = *CommandClass::PLANAR.choose(&mut rng).unwrap();
             let allow_novel = rng.random_bool(0.5);
             let a_bit = LabelGenerator.phrase(&mut rng, class, Intensity::ABit, "cup", allow_novel);
             assert!(soft.iter().any(|w| a_bit.text.contains(w)), "{a_bit:?}");
@@ -991,7 +1046,7 @@ mod tests {
                     assert!(words.iter().any(|(i, _)| *i == intensity), "{name} {intensity:?}");
                 }
             }
-            for class in CommandClass::ALL {
+            for class in CommandClass::PLANAR {
                 for intensity in Intensity::ALL {
                     assert!(
                         (0..grammar.spec.frames.len())
@@ -1008,7 +1063,7 @@ mod tests {
         let mut rng = ChaCha8Rng::seed_from_u64(12);
         let mut seen = 0;
         for _ in 0..4000 {
-            let class = *CommandClass::ALL.choose(&mut rng).unwrap();
+            let class = *CommandClass::PLANAR.choose(&mut rng).unwrap();
             let text = LabelGenerator.phrase(&mut rng, class, Intensity::Normal, "cup", false).text;
             if let Some(rest) = text.strip_prefix("would you mind ") {
                 let verb = rest.split(' ').next().unwrap();

@@ -36,6 +36,7 @@ mod generate;
 mod geometry;
 mod heldout_phrasing;
 mod language;
+mod motion_phrasing;
 mod plot;
 mod probe_phrasing;
 mod split;
@@ -63,9 +64,10 @@ pub use geometry::{
 };
 pub use heldout_phrasing::{HELD_OUT_INTENSITY_WORDS, HELD_OUT_OTHER_WORDS, HELD_OUT_VERBS};
 pub use language::{
-    CommandClass, Intensity, LabelGenerator, Phrase, Phrasing, TemplateCounts, command_words, template_counts,
+    Channel, CommandClass, Intensity, LabelGenerator, Phrase, Phrasing, TemplateCounts, command_words, template_counts,
     training_template_count,
 };
+pub use motion_phrasing::{HELD_OUT_MOTION_WORDS, motion_commands, motion_grammar_size};
 pub use plot::{draw_contact_sheet, draw_sample};
 pub use probe_phrasing::{LabelledCommand, probe_commands, probe_grammar_size};
 pub use split::{Split, SplitFractions};

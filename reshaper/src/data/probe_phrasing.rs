@@ -403,6 +403,8 @@ pub struct LabelledCommand {
     pub class: CommandClass,
     /// How strongly.
     pub intensity: Intensity,
+    /// Whether the sentence names an object (its pattern has the object slot).
+    pub names_object: bool,
 }
 
 /// `count` sentences of the probe grammar: classes and intensities drawn uniformly, objects
@@ -413,11 +415,12 @@ pub fn probe_commands(seed: u64, count: usize) -> Vec<LabelledCommand> {
     let grammar = probe_grammar();
     (0..count)
         .map(|_| {
-            let class = *CommandClass::ALL.choose(&mut rng).expect("classes exist");
+            let class = *CommandClass::PLANAR.choose(&mut rng).expect("classes exist");
             let intensity = *Intensity::ALL.choose(&mut rng).expect("intensities exist");
             let object = vocabulary.draw_labels(&mut rng, 1, false).pop().unwrap_or_else(|| "cup".to_string());
-            let text = grammar.phrase(&mut rng, class, intensity, &object).text;
-            LabelledCommand { text, class, intensity }
+            let phrase = grammar.phrase(&mut rng, class, intensity, &object);
+            let names_object = grammar.patterns.iter().any(|p| p.id == phrase.template && p.text.contains("{obj}"));
+            LabelledCommand { text: phrase.text, class, intensity, names_object }
         })
         .collect()
 }
@@ -470,7 +473,7 @@ mod tests {
                 assert!(direction_words(command.class).into_iter().any(says), "{command:?}");
             }
         }
-        for class in CommandClass::ALL {
+        for class in CommandClass::PLANAR {
             assert!(commands.iter().filter(|c| c.class == class).count() > 350, "{class}");
         }
     }
@@ -483,7 +486,7 @@ mod tests {
             ["great deal", "whole lot", "significantly", "substantially", "quite a bit", "ton", "dramatically"];
         let strong_too = ["big time", "big margin", "well over", "much farther", "plenty", "lots of", "ample"];
         for _ in 0..2000 {
-            let class = *CommandClass::ALL.choose(&mut rng).unwrap();
+            let class = *CommandClass::PLANAR.choose(&mut rng).unwrap();
             let a_bit = probe_phrase(&mut rng, class, Intensity::ABit, "cup");
             assert!(soft.iter().any(|w| a_bit.contains(w)), "{a_bit}");
             let much = probe_phrase(&mut rng, class, Intensity::Much, "cup");

@@ -41,14 +41,15 @@ impl Augmentation {
         };
         let flip = if self.mirror && rng.random_bool(0.5) { -1.0 } else { 1.0 };
         match class {
-            CommandClass::Closer | CommandClass::Further => {
+            CommandClass::Left | CommandClass::Right => [scale, 0.0, 0.0, scale * flip],
+            CommandClass::Front | CommandClass::Back => [scale * flip, 0.0, 0.0, scale],
+            // Distance, height and speed commands mean the same in any rotation of the plane.
+            _ => {
                 let angle = if self.rotate { rng.random_range(0.0..std::f64::consts::TAU) } else { 0.0 };
                 let (s, c) = angle.sin_cos();
                 // R(angle) · diag(flip, 1), times the scale.
                 [scale * c * flip, -scale * s, scale * s * flip, scale * c]
             }
-            CommandClass::Left | CommandClass::Right => [scale, 0.0, 0.0, scale * flip],
-            CommandClass::Front | CommandClass::Back => [scale * flip, 0.0, 0.0, scale],
         }
     }
 

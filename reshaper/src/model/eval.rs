@@ -170,7 +170,7 @@ fn row(
     let generation_mse = mean_squared(paths, &samples.reshaped);
     let all: Vec<usize> = (0..samples.len()).collect();
     let mut per_class = BTreeMap::new();
-    for class in CommandClass::ALL {
+    for class in CommandClass::PLANAR {
         let indices: Vec<usize> = all.iter().copied().filter(|&i| samples.class[i] == class).collect();
         if !indices.is_empty() {
             per_class.insert(class.name().to_string(), metrics(paths, samples, &indices, margin));

@@ -8,15 +8,20 @@ use std::time::Instant;
 use candle_core::{Device, Tensor};
 use serde::{Deserialize, Serialize};
 
+use self::motion::EncodedCommand;
 use super::intent::{CommandIntent, IntentProbe};
 use super::target_gate::TargetGate;
 use super::{Checkpoint, ModelError, ModelInput, ReshapeModel};
+use crate::data::Channel;
 use crate::follow::{FollowScene, Following, MIN_CLASS_PROBABILITY};
 use crate::frame::{PlanarFrame, Point2};
+use crate::motion::{MAX_SPEED_FACTOR, MIN_SPEED_FACTOR, MotionEdit, resample_profile};
 use crate::refine::{RefineParams, Refinement, edge_clearance, refine};
 use crate::scene::Scene;
 use crate::text::{BertEncoder, TextEncoder, TextError, TextFeatureConfig, TextFeaturizer};
 use crate::trajectory::Trajectory;
+
+mod motion;
 
 /// What can stop a reshape.
 #[derive(Debug, thiserror::Error)]
@@ -68,6 +73,26 @@ pub enum ReshapeError {
     /// The single-threaded inference pool could not be created.
     #[error("cannot create the inference thread pool: {0}")]
     ThreadPool(String),
+    /// The speed profile does not have one factor per waypoint.
+    #[error("the speed profile has {count} factors for {waypoints} waypoints; one per waypoint is needed")]
+    SpeedCount {
+        /// Factors given.
+        count: usize,
+        /// Waypoints of the trajectory.
+        waypoints: usize,
+    },
+    /// A speed factor is not a number within the allowed range.
+    #[error("speed factor #{index} is {value}; factors must lie in {min}..={max}")]
+    SpeedOutOfRange {
+        /// Its waypoint.
+        index: usize,
+        /// The value given.
+        value: f64,
+        /// The slowest allowed.
+        min: f64,
+        /// The fastest allowed.
+        max: f64,
+    },
 }
 
 impl From<TextError> for ReshapeError {
@@ -180,6 +205,16 @@ pub struct ReshapeOutput {
     pub goal_correction_m: f64,
     /// Whether the command was longer than the text encoder's maximum and was cut.
     pub command_truncated: bool,
+    /// The speed factor at each waypoint of `original` (1.0 = the robot's default speed).
+    #[serde(default)]
+    pub original_speed: Vec<f64>,
+    /// The speed factor at each waypoint of `reshaped`: the original's carried along by a planar
+    /// reshape, changed by a speed command.
+    #[serde(default)]
+    pub reshaped_speed: Vec<f64>,
+    /// What a height or speed command changed (`None` for planar commands).
+    #[serde(default)]
+    pub motion: Option<MotionEdit>,
 }
 
 /// A loaded reshaping model with its text encoder, running single-threaded.
@@ -289,7 +324,25 @@ impl Reshaper {
         if target >= scene.objects.len() {
             return Err(ReshapeError::NoSuchObject { index: target, count: scene.objects.len() });
         }
-        self.pool.install(|| self.reshape_here(scene, trajectory, command, Some(target)))
+        self.pool.install(|| self.reshape_here(scene, trajectory, None, command, Some(target)))
+    }
+
+    /// Reshapes like [`reshape`](Self::reshape) a trajectory whose waypoints have the speed
+    /// factors `speeds` (one per waypoint, 1.0 = the default speed; what an earlier speed
+    /// command left), about the object at `target` when the operator chose one.
+    pub fn reshape_with_speeds(
+        &self,
+        scene: &Scene,
+        trajectory: &Trajectory,
+        speeds: &[f64],
+        command: &str,
+        target: Option<usize>,
+    ) -> Result<ReshapeOutput, ReshapeError> {
+        if let Some(index) = target.filter(|&index| index >= scene.objects.len()) {
+            return Err(ReshapeError::NoSuchObject { index, count: scene.objects.len() });
+        }
+        check_speeds(speeds, trajectory.len())?;
+        self.pool.install(|| self.reshape_here(scene, trajectory, Some(speeds), command, target))
     }
 
     /// Reshapes `trajectory` in `scene` by `command`: maps into the model frame, runs the
@@ -300,13 +353,14 @@ impl Reshaper {
         trajectory: &Trajectory,
         command: &str,
     ) -> Result<ReshapeOutput, ReshapeError> {
-        self.pool.install(|| self.reshape_here(scene, trajectory, command, None))
+        self.pool.install(|| self.reshape_here(scene, trajectory, None, command, None))
     }
 
     fn reshape_here(
         &self,
         scene: &Scene,
         trajectory: &Trajectory,
+        speeds: Option<&[f64]>,
         command: &str,
         chosen_target: Option<usize>,
     ) -> Result<ReshapeOutput, ReshapeError> {
@@ -325,6 +379,13 @@ impl Reshaper {
             point_features_at(&mut features, chosen);
         }
         let encoded = Instant::now();
+        let intent = self.intent.as_ref().map(|probe| probe.read(&features.command_embedding));
+        let original_speed = speeds.map_or_else(|| vec![1.0; trajectory.len()], <[f64]>::to_vec);
+        let sure = |i: &CommandIntent| i.class_probability >= MIN_CLASS_PROBABILITY;
+        if let Some(intent) = intent.filter(|i| i.class.channel() != Channel::Plane && sure(i)) {
+            let command = EncodedCommand { text: command, features: &features, intent, chosen_target };
+            return self.reshape_motion(scene, trajectory, original_speed, &command, started);
+        }
 
         let generated = self.run_on_scene(scene, &frame, &model_original, features.model_input())?;
         let decoded = Instant::now();
@@ -332,11 +393,8 @@ impl Reshaper {
         let mut points: Vec<Point2> = generated.chunks_exact(2).map(|p| [p[0] as f64, p[1] as f64]).collect();
         let goal = model_original[model_original.len() - 1];
         let goal_miss = spread_goal_correction(&mut points, model_original[0], goal);
-        let intent = self.intent.as_ref().map(|probe| probe.read(&features.command_embedding));
         let names_object = chosen_target.is_some() || self.names_object(intent, &features.command_embedding);
-        let object_missing = chosen_target.is_none()
-            && names_object
-            && self.gate.as_ref().is_some_and(|g| g.no_label_matches(features.target_similarity));
+        let object_missing = self.object_missing(names_object, chosen_target, features.target_similarity);
         let following = intent
             .filter(|intent| !object_missing && (chosen_target.is_none() || intent.class.has_target()))
             .and_then(|intent| self.follow(scene, &model_original, &mut points, intent, features.target_index));
@@ -348,34 +406,20 @@ impl Reshaper {
         let (reshaped, refinement) = refine(scene, &modelled, &self.refine);
         let refined = Instant::now();
 
-        let target = TargetObject {
-            label: labels[features.target_index].to_string(),
-            index: features.target_index,
-            similarity: features.target_similarity,
-        };
-        let unknown_target = object_missing.then(|| UnknownTarget {
-            named: named_object_phrase(command),
-            closest: target.clone(),
-            threshold: self.gate.as_ref().map_or(0.0, |g| g.similarity_threshold),
-        });
+        let (target, unknown_target, similarities) = self.reading(command, &features, &labels, object_missing);
         let effect_limited = (names_object && refinement.pushed_from.contains(&target.label))
             .then(|| self.limited_effect(scene, trajectory, &modelled, &reshaped, target.index))
             .flatten();
         let ms = |from: Instant, to: Instant| to.duration_since(from).as_secs_f64() * 1e3;
         Ok(ReshapeOutput {
             original: trajectory.clone(),
-            reshaped,
             target,
             names_object,
             unknown_target,
             following,
             refinement,
             effect_limited,
-            similarities: labels
-                .iter()
-                .zip(&features.similarity)
-                .map(|(label, &similarity)| ObjectSimilarity { label: label.to_string(), similarity })
-                .collect(),
+            similarities,
             timing_ms: StageTimings {
                 encode: ms(started, encoded),
                 decode: ms(encoded, decoded),
@@ -386,11 +430,47 @@ impl Reshaper {
             },
             goal_correction_m: goal_miss / frame.scale(),
             command_truncated: features.command_truncated,
+            reshaped_speed: resample_profile(&original_speed, reshaped.len()),
+            original_speed,
+            reshaped,
+            motion: None,
         })
     }
 }
 
 impl Reshaper {
+    /// The object the command is about, the unknown-target report when it names one the scene
+    /// does not have, and every label's similarity.
+    fn reading(
+        &self,
+        command: &str,
+        features: &crate::text::TextFeatures,
+        labels: &[&str],
+        object_missing: bool,
+    ) -> (TargetObject, Option<UnknownTarget>, Vec<ObjectSimilarity>) {
+        let target = TargetObject {
+            label: labels[features.target_index].to_string(),
+            index: features.target_index,
+            similarity: features.target_similarity,
+        };
+        let unknown_target = object_missing.then(|| UnknownTarget {
+            named: named_object_phrase(command),
+            closest: target.clone(),
+            threshold: self.gate.as_ref().map_or(0.0, |g| g.similarity_threshold),
+        });
+        let similarities = labels
+            .iter()
+            .zip(&features.similarity)
+            .map(|(label, &similarity)| ObjectSimilarity { label: label.to_string(), similarity })
+            .collect();
+        (target, unknown_target, similarities)
+    }
+
+    /// Whether the command names an object (`names_object`) that no label of the scene matches.
+    fn object_missing(&self, names_object: bool, chosen_target: Option<usize>, similarity: f32) -> bool {
+        chosen_target.is_none() && names_object && self.gate.as_ref().is_some_and(|g| g.no_label_matches(similarity))
+    }
+
     /// Why `trajectory` in `scene` cannot be reshaped by this model, if it cannot.
     fn check_inputs(&self, scene: &Scene, trajectory: &Trajectory) -> Result<(), ReshapeError> {
         let max = self.checkpoint.info.model.max_objects;
@@ -452,10 +532,14 @@ impl Reshaper {
 
     /// Whether a command names an object: what the intent probe reads when it is sure of the
     /// class, else the target gate's probe (true for checkpoints with neither).
+    /// Height and speed commands may name an object or not: the gate's probe tells (false
+    /// without a gate).
     fn names_object(&self, intent: Option<CommandIntent>, embedding: &[f32]) -> bool {
+        let gate_says = |default: bool| self.gate.as_ref().map_or(default, |g| g.names_object(embedding) >= 0.5);
         match intent.filter(|i| i.class_probability >= MIN_CLASS_PROBABILITY) {
+            Some(intent) if intent.class.channel() != Channel::Plane => gate_says(false),
             Some(intent) => intent.class.has_target(),
-            None => self.gate.as_ref().is_none_or(|g| g.names_object(embedding) >= 0.5),
+            None => gate_says(true),
         }
     }
 
@@ -487,6 +571,23 @@ impl Reshaper {
                 asked.max(0.0) * 100.0
             )
         })
+    }
+}
+
+/// Why `speeds` cannot be a profile of `waypoints` waypoints, if it cannot.
+fn check_speeds(speeds: &[f64], waypoints: usize) -> Result<(), ReshapeError> {
+    if speeds.len() != waypoints {
+        return Err(ReshapeError::SpeedCount { count: speeds.len(), waypoints });
+    }
+    let bad = speeds.iter().position(|s| !(MIN_SPEED_FACTOR..=MAX_SPEED_FACTOR).contains(s));
+    match bad {
+        Some(index) => Err(ReshapeError::SpeedOutOfRange {
+            index,
+            value: speeds[index],
+            min: MIN_SPEED_FACTOR,
+            max: MAX_SPEED_FACTOR,
+        }),
+        None => Ok(()),
     }
 }
 

@@ -113,6 +113,8 @@ pub struct EmbeddedCommand {
     pub class: CommandClass,
     /// How strongly.
     pub intensity: Intensity,
+    /// Whether it names an object.
+    pub names_object: bool,
 }
 
 /// The fitted probe, stored beside a checkpoint.
@@ -120,7 +122,8 @@ pub struct EmbeddedCommand {
 pub struct IntentProbe {
     /// The shared hidden layer over the sentence embedding (ReLU after it).
     pub hidden: DenseLayer,
-    /// Logits over [`CommandClass::ALL`], in that order.
+    /// Logits over [`CommandClass::ALL`] (or, fitted before the height and speed classes, over
+    /// [`CommandClass::PLANAR`]), in that order.
     pub classes: DenseLayer,
     /// Logits over [`Intensity::ALL`], in that order.
     pub intensities: DenseLayer,
@@ -155,7 +158,9 @@ impl IntentProbe {
         let tensors = candle_core::safetensors::load(&path, &Device::Cpu).map_err(ModelError::checkpoint(&path))?;
         let layer = |name: &str| DenseLayer::from_tensors(&tensors, name).map_err(ModelError::checkpoint(&path));
         let (hidden, classes, intensities) = (layer(LAYER_NAMES[0])?, layer(LAYER_NAMES[1])?, layer(LAYER_NAMES[2])?);
-        let shapes_fit = classes.weights.len() == CommandClass::ALL.len()
+        // A probe fitted before the height and speed classes reads the planar ones only.
+        let class_count_known = [CommandClass::PLANAR.len(), CommandClass::ALL.len()].contains(&classes.weights.len());
+        let shapes_fit = class_count_known
             && intensities.weights.len() == Intensity::ALL.len()
             && classes.inputs() == hidden.weights.len()
             && intensities.inputs() == hidden.weights.len()
@@ -240,17 +245,29 @@ impl IntentProbe {
     /// How well the probes read `samples`.
     pub fn measure(&self, samples: &ModelSamples) -> IntentCalibration {
         let dim = samples.text_dim - samples.max_objects;
-        let (mut classes, mut intensities) = (0usize, 0usize);
+        self.measure_rows((0..samples.len()).map(|i| {
+            (&samples.text[i * samples.text_dim..i * samples.text_dim + dim], samples.class[i], samples.intensity[i])
+        }))
+    }
+
+    /// How well the probes read `commands` (text alone, such as a held-out grammar's).
+    pub fn measure_commands(&self, commands: &[EmbeddedCommand]) -> IntentCalibration {
+        self.measure_rows(commands.iter().map(|c| (c.embedding.as_slice(), c.class, c.intensity)))
+    }
+
+    fn measure_rows<'a>(&self, rows: impl Iterator<Item = (&'a [f32], CommandClass, Intensity)>) -> IntentCalibration {
+        let (mut commands, mut classes, mut intensities) = (0usize, 0usize, 0usize);
         let mut class_confusion = vec![vec![0usize; CommandClass::ALL.len()]; CommandClass::ALL.len()];
-        for i in 0..samples.len() {
-            let intent = self.read(&samples.text[i * samples.text_dim..i * samples.text_dim + dim]);
-            class_confusion[class_slot(samples.class[i])][class_slot(intent.class)] += 1;
-            classes += usize::from(intent.class == samples.class[i]);
-            intensities += usize::from(intent.intensity == samples.intensity[i]);
+        for (embedding, class, intensity) in rows {
+            let intent = self.read(embedding);
+            class_confusion[class_slot(class)][class_slot(intent.class)] += 1;
+            classes += usize::from(intent.class == class);
+            intensities += usize::from(intent.intensity == intensity);
+            commands += 1;
         }
-        let share = |hits: usize| if samples.is_empty() { 0.0 } else { hits as f64 / samples.len() as f64 };
+        let share = |hits: usize| if commands == 0 { 0.0 } else { hits as f64 / commands as f64 };
         IntentCalibration {
-            commands: samples.len(),
+            commands,
             class_accuracy: share(classes),
             intensity_accuracy: share(intensities),
             class_confusion,

@@ -58,7 +58,12 @@ pub fn embed_labelled_commands(
         let embeddings = encoder.embed(&texts)?;
         for (row, command) in chunk.iter().enumerate() {
             let embedding = embeddings.row(row).to_vec();
-            embedded.push(EmbeddedCommand { embedding, class: command.class, intensity: command.intensity });
+            embedded.push(EmbeddedCommand {
+                embedding,
+                class: command.class,
+                intensity: command.intensity,
+                names_object: command.names_object,
+            });
         }
     }
     Ok(embedded)

@@ -117,7 +117,7 @@ impl TargetGate {
             extra
                 .iter()
                 .filter(|c| c.embedding.len() == embedding_dim)
-                .map(|c| (c.embedding.as_slice(), c.class.has_target())),
+                .map(|c| (c.embedding.as_slice(), c.names_object)),
         );
         let (weights, bias) = fit_probe(&rows, embedding_dim);
         let mut gate = TargetGate {

@@ -30,6 +30,7 @@ impl App {
         Effect::Reshape(ReshapeRequest {
             id,
             original: self.state.history.current().trajectory.clone(),
+            original_speed: self.state.history.current().speed.clone(),
             command,
             target,
         })

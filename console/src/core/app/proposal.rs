@@ -28,6 +28,11 @@ impl App {
                 command: command.clone(),
                 original: proposal.original.waypoints().to_vec(),
                 reshaped: proposal.reshaped.waypoints().to_vec(),
+                speed: if proposal.reshaped_speed.iter().all(|&s| s == 1.0) {
+                    Vec::new()
+                } else {
+                    proposal.reshaped_speed.clone()
+                },
                 target: proposal.target.as_ref().map(|target| target.label.clone()),
                 similarity: proposal.target.as_ref().and_then(|target| target.similarity),
                 timing: proposal.timing,

@@ -24,6 +24,7 @@ impl App {
             return Update::default();
         }
         let (trajectory, plan) = (proposal.reshaped.clone(), proposal.safety.plan.clone());
+        let speed = proposal.reshaped_speed.clone();
         if self.robot_busy() {
             return Update::default();
         }
@@ -33,7 +34,7 @@ impl App {
         }
         let iteration = self.iteration();
         let Some(command) = self.take_pending() else { return Update::default() };
-        self.state.history.accept(command, trajectory.clone());
+        self.state.history.accept(command, trajectory.clone(), speed);
         self.next_execution += 1;
         let id = ExecutionId(self.next_execution);
         let robot = &mut self.state.robot;

@@ -1,0 +1,431 @@
+//! Height and speed edits: "go a bit higher over the bottle", "stay low", "slow down near the
+//! glasses", "speed up".
+//!
+//! The intent probe reads the class (higher, lower, slower, faster) and the intensity; a command
+//! that names an object acts near it, one that does not acts along the whole path. The edit is
+//! one smooth channel per waypoint, found by the same optimiser for both channels: the desired
+//! change (a raised-cosine window around the object, or the whole path with its ends held)
+//! traded against CHOMP's smoothness metric (the sum of squared differences of successive
+//! changes), with hard bounds — for height the table's height band and, where the path passes
+//! over an object, the object's top plus the safety margin; for speed [`MIN_SPEED_FACTOR`] to
+//! [`MAX_SPEED_FACTOR`]. The planar path is kept exactly; the path is subdivided so that
+//! successive waypoints are at most [`MOTION_SPACING_M`] apart, every original waypoint kept.
+//!
+//! | intensity | height | slower | faster |
+//! |---|---|---|---|
+//! | "a bit" | 3 cm | × 0.75 | × 1.25 |
+//! | plain | 6 cm | × 0.55 | × 1.5 |
+//! | "much" | 10 cm | × 0.35 | × 2 |
+
+use serde::{Deserialize, Serialize};
+
+use crate::data::{CommandClass, Intensity};
+use crate::scene::{CLEARANCE_MARGIN_M, Object, Scene};
+use crate::trajectory::{Point3, Trajectory, distance};
+
+/// Largest distance (m) between successive waypoints of an edited path.
+pub const MOTION_SPACING_M: f64 = 0.02;
+/// Slowest speed factor a path may have (of the robot's default speed).
+pub const MIN_SPEED_FACTOR: f64 = 0.2;
+/// Fastest speed factor a path may ask for (the time parameterisation caps it where the
+/// robot's limits bind).
+pub const MAX_SPEED_FACTOR: f64 = 2.0;
+/// How far (m) beyond the path's closest approach to a named object a speed change reaches.
+pub const SPEED_NEAR_M: f64 = 0.10;
+/// How far (m) beyond the path's closest approach to a named object a height change is whole.
+const HEIGHT_NEAR_M: f64 = 0.05;
+/// Width (m) of the raised-cosine ramp at the edge of a window.
+const WINDOW_RAMP_M: f64 = 0.06;
+/// Arc length (m) over which a whole-path height change ramps up from each fixed end.
+const END_RAMP_M: f64 = 0.10;
+/// Extra height (m) kept above an object's top plus the margin, so replanning never lands on it.
+const HEIGHT_SLACK_M: f64 = 0.005;
+/// Weight of the smoothness term against the desired change (per waypoint).
+const SMOOTHNESS: f64 = 2.0;
+/// Sweeps of the projected Gauss-Seidel solve.
+const SWEEPS: usize = 300;
+
+/// The height change (m) of an intensity.
+pub fn height_change_m(intensity: Intensity) -> f64 {
+    match intensity {
+        Intensity::ABit => 0.03,
+        Intensity::Normal => 0.06,
+        Intensity::Much => 0.10,
+    }
+}
+
+/// The speed factor of a slower or faster command at an intensity.
+pub fn speed_factor(class: CommandClass, intensity: Intensity) -> f64 {
+    let faster = class == CommandClass::Faster;
+    match intensity {
+        Intensity::ABit if faster => 1.25,
+        Intensity::Normal if faster => 1.5,
+        Intensity::Much if faster => 2.0,
+        Intensity::ABit => 0.75,
+        Intensity::Normal => 0.55,
+        Intensity::Much => 0.35,
+    }
+}
+
+/// What a height or speed edit did, for the operator and the log.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MotionEdit {
+    /// Higher, lower, slower or faster.
+    pub class: CommandClass,
+    /// How strongly it was asked.
+    pub intensity: Intensity,
+    /// The object it acts near (`None`: the whole path).
+    pub target: Option<String>,
+    /// Height: the largest change in the asked sense (m, positive is as asked). Speed: the
+    /// factor asked for in the window.
+    pub amount: f64,
+    /// What the intensity asks for (m for height, the factor for speed).
+    pub asked: f64,
+    /// How far (m) from the object's edge the change reaches, for a named object.
+    pub within_m: Option<f64>,
+    /// Why the change is smaller than asked, when it is.
+    pub limited: Option<String>,
+}
+
+impl MotionEdit {
+    /// One line for the operator: "up to 6.0 cm higher over the wine bottle", "45 % slower
+    /// within 10 cm of the crystal glasses".
+    pub fn summary(&self) -> String {
+        let place = |over: &str| match (&self.target, self.within_m) {
+            (Some(label), Some(within)) if over == "within" => {
+                format!(" within {:.0} cm of the {label}", within * 100.0)
+            }
+            (Some(label), _) => format!(" {over} the {label}"),
+            (None, _) => " along the whole path".to_string(),
+        };
+        let text = match self.class {
+            CommandClass::Higher => format!("up to {:.1} cm higher{}", self.amount * 100.0, place("over")),
+            CommandClass::Lower => format!("up to {:.1} cm lower{}", self.amount * 100.0, place("over")),
+            _ => {
+                let percent = ((self.amount - 1.0) * 100.0).abs().round();
+                let way = if self.amount < 1.0 { "slower" } else { "faster" };
+                format!("{percent:.0} % {way}{}", place("within"))
+            }
+        };
+        match &self.limited {
+            Some(reason) => format!("{text} ({reason})"),
+            None => text,
+        }
+    }
+}
+
+/// A path subdivided so that no two successive waypoints are more than `spacing` apart, with
+/// every waypoint of `path` kept exactly; returns it with, for each new waypoint, the fractional
+/// index into `path` it lies at.
+pub fn subdivide(path: &Trajectory, spacing: f64) -> (Trajectory, Vec<f64>) {
+    let points = path.waypoints();
+    let mut dense = Vec::with_capacity(points.len());
+    let mut at = Vec::with_capacity(points.len());
+    for (index, pair) in points.windows(2).enumerate() {
+        let parts = (distance(&pair[0], &pair[1]) / spacing).ceil().max(1.0) as usize;
+        for part in 0..parts {
+            let t = part as f64 / parts as f64;
+            dense.push(std::array::from_fn(|k| pair[0][k] + (pair[1][k] - pair[0][k]) * t));
+            at.push(index as f64 + t);
+        }
+    }
+    if let Some(last) = points.last() {
+        dense.push(*last);
+        at.push((points.len() - 1) as f64);
+    }
+    (Trajectory::new(dense), at)
+}
+
+/// `values` (one per waypoint of a path) read at fractional waypoint indices, linearly.
+pub fn values_at(values: &[f64], at: &[f64]) -> Vec<f64> {
+    let Some(last) = values.len().checked_sub(1) else { return vec![1.0; at.len()] };
+    at.iter()
+        .map(|&position| {
+            let position = position.clamp(0.0, last as f64);
+            let low = position.floor() as usize;
+            let high = (low + 1).min(last);
+            let t = position - low as f64;
+            values[low] + (values[high] - values[low]) * t
+        })
+        .collect()
+}
+
+/// A speed profile of `from` carried onto a path of `count` waypoints by arc-length fraction
+/// (how a planar reshape keeps the speeds an earlier command asked for).
+pub fn resample_profile(from: &[f64], count: usize) -> Vec<f64> {
+    if from.len() < 2 || count < 2 {
+        return vec![from.first().copied().unwrap_or(1.0); count];
+    }
+    let scale = (from.len() - 1) as f64 / (count - 1) as f64;
+    values_at(from, &(0..count).map(|i| i as f64 * scale).collect::<Vec<_>>())
+}
+
+/// Raised-cosine weight in [0, 1]: 1 up to `full`, 0 from `full + ramp`.
+fn window(value: f64, full: f64, ramp: f64) -> f64 {
+    if value <= full {
+        1.0
+    } else if value >= full + ramp {
+        0.0
+    } else {
+        0.5 * (1.0 + (std::f64::consts::PI * (value - full) / ramp).cos())
+    }
+}
+
+/// Weights near `object`: whole within `near` of the path's closest approach to its edge;
+/// returns them with how far (m) from the edge the whole part reaches.
+fn near_object(path: &[Point3], object: &Object, near: f64) -> (Vec<f64>, f64) {
+    let edges: Vec<f64> = path.iter().map(|p| object.clearance(p)).collect();
+    let closest = edges.iter().copied().fold(f64::INFINITY, f64::min).max(0.0);
+    let reach = closest + near;
+    (edges.iter().map(|&d| window(d, reach, WINDOW_RAMP_M)).collect(), reach)
+}
+
+/// Weights that hold both ends of the path and are whole from [`END_RAMP_M`] of arc length in.
+fn held_ends(path: &Trajectory) -> Vec<f64> {
+    let lengths = path.cumulative_lengths();
+    let total = lengths.last().copied().unwrap_or(0.0);
+    let ramp = END_RAMP_M.min(0.3 * total).max(1e-9);
+    lengths.iter().map(|&s| window(ramp - s.min(total - s), 0.0, ramp)).collect()
+}
+
+/// Minimises `Σ (x − desired)² + SMOOTHNESS Σ (x[i+1] − x[i])²` within `[lower, upper]` at
+/// every waypoint, the first and last held at `desired`'s, by projected Gauss-Seidel (a convex
+/// problem: the sweeps converge to its one minimum; sequential, so deterministic).
+fn smooth_within(desired: &[f64], lower: &[f64], upper: &[f64]) -> Vec<f64> {
+    let n = desired.len();
+    let mut x: Vec<f64> = (0..n).map(|i| desired[i].clamp(lower[i], upper[i].max(lower[i]))).collect();
+    if n < 3 {
+        return x;
+    }
+    for _ in 0..SWEEPS {
+        for i in 1..n - 1 {
+            let value = (desired[i] + SMOOTHNESS * (x[i - 1] + x[i + 1])) / (1.0 + 2.0 * SMOOTHNESS);
+            x[i] = value.clamp(lower[i], upper[i].max(lower[i]));
+        }
+    }
+    x
+}
+
+/// The tool's height bounds at each waypoint: the table's band, and above every object the path
+/// passes over (inside its disc plus the margin, above its top plus the margin) that top.
+fn height_bounds(scene: &Scene, path: &[Point3]) -> (Vec<f64>, Vec<f64>, Vec<Option<usize>>) {
+    let table = &scene.table;
+    let mut lower = vec![table.min_height; path.len()];
+    let mut holder = vec![None; path.len()];
+    for (i, point) in path.iter().enumerate() {
+        for (index, object) in scene.objects.iter().enumerate() {
+            let over = object.height + CLEARANCE_MARGIN_M;
+            // Every waypoint from which a segment could reach into the disc plus the margin.
+            let inside = object.clearance(point) < CLEARANCE_MARGIN_M + MOTION_SPACING_M + HEIGHT_SLACK_M;
+            if inside && point[2] >= over && over + HEIGHT_SLACK_M > lower[i] {
+                lower[i] = (over + HEIGHT_SLACK_M).min(point[2]);
+                holder[i] = Some(index);
+            }
+        }
+    }
+    (lower, vec![table.max_height; path.len()], holder)
+}
+
+/// Raises or lowers `path` (planar path kept, subdivided to [`MOTION_SPACING_M`]) as a higher or
+/// lower command at `intensity` asks, near `target` (a scene index) or along the whole path.
+/// Returns the edited path, the fractional original index of each of its waypoints, and what
+/// was done.
+pub fn edit_height(
+    scene: &Scene,
+    path: &Trajectory,
+    class: CommandClass,
+    intensity: Intensity,
+    target: Option<usize>,
+) -> (Trajectory, Vec<f64>, MotionEdit) {
+    let (dense, at) = subdivide(path, MOTION_SPACING_M);
+    let points = dense.waypoints();
+    let sign = if class == CommandClass::Lower { -1.0 } else { 1.0 };
+    let asked = height_change_m(intensity);
+    let ends = held_ends(&dense);
+    let (weights, within) = match target.and_then(|i| scene.objects.get(i)) {
+        Some(object) => {
+            let (near, reach) = near_object(points, object, HEIGHT_NEAR_M);
+            (near.iter().zip(&ends).map(|(a, b)| a * b).collect(), Some(reach))
+        }
+        None => (ends, None),
+    };
+    let desired: Vec<f64> = points.iter().zip(&weights).map(|(p, w)| p[2] + sign * asked * w).collect();
+    let (lower, upper, holder) = height_bounds(scene, points);
+    let mut lower = lower;
+    let mut upper = upper;
+    for (i, point) in points.iter().enumerate() {
+        // A path already outside the band is not moved further out by the bounds.
+        lower[i] = lower[i].min(point[2]);
+        upper[i] = upper[i].max(point[2]);
+    }
+    let (first, last) = (0, points.len() - 1);
+    lower[first] = points[first][2];
+    upper[first] = points[first][2];
+    lower[last] = points[last][2];
+    upper[last] = points[last][2];
+    let heights = smooth_within(&desired, &lower, &upper);
+    let edited: Vec<Point3> = points.iter().zip(&heights).map(|(p, &z)| [p[0], p[1], z]).collect();
+    let amount = points.iter().zip(&heights).map(|(p, z)| sign * (z - p[2])).fold(0.0, f64::max);
+    let limited = (amount < 0.9 * asked).then(|| height_limit(scene, &weights, &holder, class));
+    let edit = MotionEdit {
+        class,
+        intensity,
+        target: target.and_then(|i| scene.objects.get(i)).map(|o| o.label.clone()),
+        amount,
+        asked,
+        within_m: within,
+        limited,
+    };
+    (Trajectory::new(edited), at, edit)
+}
+
+/// Why a height change came out smaller than asked.
+fn height_limit(scene: &Scene, weights: &[f64], holder: &[Option<usize>], class: CommandClass) -> String {
+    if class == CommandClass::Higher {
+        return format!("the table's height band ends at {:.0} cm", scene.table.max_height * 100.0);
+    }
+    let held_by = holder.iter().zip(weights).filter(|(_, w)| **w > 0.0).find_map(|(h, _)| *h);
+    match held_by.and_then(|i| scene.objects.get(i)) {
+        Some(object) => format!(
+            "the path passes over the {}, whose top with the margin is at {:.0} cm",
+            object.label,
+            (object.height + CLEARANCE_MARGIN_M) * 100.0
+        ),
+        None => format!("the table's height band starts at {:.0} cm", scene.table.min_height * 100.0),
+    }
+}
+
+/// Scales the speed profile `speeds` (one factor per waypoint of `path`) as a slower or faster
+/// command at `intensity` asks, near `target` (a scene index: within [`SPEED_NEAR_M`] of the
+/// path's closest approach to its edge) or along the whole path. `path` should be subdivided
+/// (see [`subdivide`]) so the window has waypoints to act on.
+pub fn edit_speed(
+    scene: &Scene,
+    path: &Trajectory,
+    speeds: &[f64],
+    class: CommandClass,
+    intensity: Intensity,
+    target: Option<usize>,
+) -> (Vec<f64>, MotionEdit) {
+    let points = path.waypoints();
+    let asked = speed_factor(class, intensity);
+    let (weights, within) = match target.and_then(|i| scene.objects.get(i)) {
+        Some(object) => {
+            let (near, reach) = near_object(points, object, SPEED_NEAR_M);
+            (near, Some(reach))
+        }
+        None => (vec![1.0; points.len()], None),
+    };
+    let current = resample_profile(speeds, points.len());
+    let desired: Vec<f64> = current.iter().zip(&weights).map(|(s, w)| s * (1.0 + (asked - 1.0) * w)).collect();
+    let lower = vec![MIN_SPEED_FACTOR; points.len()];
+    let upper = vec![MAX_SPEED_FACTOR; points.len()];
+    let mut profile = smooth_within(&desired, &lower, &upper);
+    if target.is_none() {
+        // The ends of a whole-path change are not held: the robot starts and stops at rest.
+        profile = desired.iter().map(|s| s.clamp(MIN_SPEED_FACTOR, MAX_SPEED_FACTOR)).collect();
+    }
+    let ratios = profile.iter().zip(&current).zip(&weights).filter(|(_, w)| **w >= 1.0).map(|((p, c), _)| p / c);
+    let amount =
+        if class == CommandClass::Slower { ratios.fold(f64::INFINITY, f64::min) } else { ratios.fold(0.0, f64::max) };
+    let amount = if amount.is_finite() && amount > 0.0 { amount } else { 1.0 };
+    let limited = ((amount - asked).abs() > 0.02)
+        .then(|| format!("speeds stay between {MIN_SPEED_FACTOR:.1} and {MAX_SPEED_FACTOR:.1} times the default"));
+    let edit = MotionEdit {
+        class,
+        intensity,
+        target: target.and_then(|i| scene.objects.get(i)).map(|o| o.label.clone()),
+        amount,
+        asked,
+        within_m: within,
+        limited,
+    };
+    (profile, edit)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scene() -> Scene {
+        Scene::demo()
+    }
+
+    fn glasses(scene: &Scene) -> usize {
+        scene.objects.iter().position(|o| o.label == "crystal glasses").expect("the demo has glasses")
+    }
+
+    #[test]
+    fn subdividing_keeps_every_waypoint_and_the_spacing() {
+        let path = scene().trajectory().cloned().expect("the demo has a path");
+        let (dense, at) = subdivide(&path, MOTION_SPACING_M);
+        assert!(dense.waypoints().windows(2).all(|w| distance(&w[0], &w[1]) <= MOTION_SPACING_M + 1e-12));
+        for (index, point) in path.waypoints().iter().enumerate() {
+            let position = at.iter().position(|&a| a == index as f64).expect("kept");
+            assert_eq!(dense.waypoints()[position], *point);
+        }
+        assert_eq!(values_at(&[1.0, 3.0], &[0.5]), vec![2.0]);
+    }
+
+    #[test]
+    fn higher_over_an_object_raises_the_path_there_and_keeps_the_ends_and_the_plane() {
+        let scene = scene();
+        let path = scene.trajectory().cloned().expect("a path");
+        let (edited, _, edit) =
+            edit_height(&scene, &path, CommandClass::Higher, Intensity::Normal, Some(glasses(&scene)));
+        let (dense, _) = subdivide(&path, MOTION_SPACING_M);
+        assert_eq!(edited.start(), path.start());
+        assert_eq!(edited.goal(), path.goal());
+        let lifts: Vec<f64> = edited.waypoints().iter().zip(dense.waypoints()).map(|(a, b)| a[2] - b[2]).collect();
+        assert!(lifts.iter().all(|&l| l >= -1e-9), "{lifts:?}");
+        assert!((edit.amount - 0.06).abs() < 0.005, "{edit:?}");
+        assert!(edited.waypoints().iter().zip(dense.waypoints()).all(|(a, b)| a[0] == b[0] && a[1] == b[1]));
+        let object = &scene.objects[glasses(&scene)];
+        let far = edited.waypoints().iter().zip(&lifts).filter(|(p, _)| object.clearance(p) > 0.25);
+        assert!(far.clone().count() > 0 && far.into_iter().all(|(_, l)| *l < 1e-3));
+        assert!(edit.summary().starts_with("up to 6.0 cm higher over the crystal glasses"), "{}", edit.summary());
+    }
+
+    #[test]
+    fn lower_never_goes_below_the_band_or_into_an_object_it_passes_over() {
+        let mut scene = scene();
+        scene.table.min_height = 0.18;
+        let path = scene.trajectory().cloned().expect("a path");
+        let (edited, _, edit) = edit_height(&scene, &path, CommandClass::Lower, Intensity::Much, None);
+        assert!(edited.waypoints().iter().all(|p| p[2] >= 0.18 - 1e-9));
+        assert!(edit.limited.as_deref().is_some_and(|l| l.contains("18 cm")), "{edit:?}");
+        let phone = scene.objects.iter().find(|o| o.label == "cellphone").expect("a phone").clone();
+        for p in edited.waypoints() {
+            if phone.clearance(p) < CLEARANCE_MARGIN_M {
+                assert!(p[2] >= phone.height + CLEARANCE_MARGIN_M, "{p:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn slower_near_an_object_slows_only_there_and_smoothly() {
+        let scene = scene();
+        let path = scene.trajectory().cloned().expect("a path");
+        let (dense, _) = subdivide(&path, MOTION_SPACING_M);
+        let ones = vec![1.0; dense.len()];
+        let target = glasses(&scene);
+        let (profile, edit) = edit_speed(&scene, &dense, &ones, CommandClass::Slower, Intensity::Normal, Some(target));
+        let object = &scene.objects[target];
+        let reach = edit.within_m.expect("a window");
+        for (point, &factor) in dense.waypoints().iter().zip(&profile) {
+            let edge = object.clearance(point);
+            if edge <= reach - 0.02 {
+                assert!(factor < 0.7, "{edge} {factor}");
+            }
+            if edge >= reach + WINDOW_RAMP_M + 0.05 {
+                assert!((factor - 1.0).abs() < 0.05, "{edge} {factor}");
+            }
+        }
+        assert!(profile.windows(2).all(|w| (w[1] - w[0]).abs() < 0.15), "{profile:?}");
+        assert!(edit.summary().contains("% slower within"), "{}", edit.summary());
+        let (faster, edit) = edit_speed(&scene, &dense, &profile, CommandClass::Faster, Intensity::Much, None);
+        assert!(faster.iter().zip(&profile).all(|(f, p)| (f / p - 2.0).abs() < 1e-9 || *f == MAX_SPEED_FACTOR));
+        assert_eq!(edit.summary(), "100 % faster along the whole path");
+        assert_eq!(resample_profile(&[1.0, 0.5, 1.0], 5), vec![1.0, 0.75, 0.5, 0.75, 1.0]);
+    }
+}
