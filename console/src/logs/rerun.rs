@@ -17,11 +17,15 @@
 //! - `world/objects/footprints` — each object's disc as a labelled circle at z = 0 (static);
 //! - `world/paths/original` — the path a proposal was applied to (the scene's path at iteration 0);
 //! - `world/paths/proposal` — the proposed path, labelled with its command;
+//! - `world/paths/proposal/speed` — the proposed path's waypoints coloured by their speed factor:
+//!   the proposal's colour at the default speed, bluer where slower, redder where faster;
 //! - `world/paths/executed` — the tool positions the robot reported during an execution;
 //! - `log/commands`, `log/transcripts`, `log/safety`, `log/operator` (confirm, reject, undo, redo,
 //!   send), `log/robot` (outcomes), `log/study` (session and trial start, marks, end) — text logs;
 //! - `latency/reshape/encode_ms`, `latency/reshape/decode_ms`, `latency/reshape/total_ms`,
-//!   `latency/execution_s` — scalars.
+//!   `latency/execution_s` — scalars;
+//! - `speed/proposal` — the proposed path's speed factor at each waypoint (1.0 = the robot's
+//!   default speed), a bar chart over the waypoints' indices.
 
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -29,7 +33,7 @@ use std::time::Duration;
 use rerun::external::re_uri::ProxyUri;
 use rerun::sink::{FileSink, GrpcSink, LogSink};
 use rerun::{
-    Color, LineStrips3D, Points3D, RecordingStream, RecordingStreamBuilder, Scalars, TextLog, TextLogLevel,
+    BarChart, Color, LineStrips3D, Points3D, RecordingStream, RecordingStreamBuilder, Scalars, TextLog, TextLogLevel,
     ViewCoordinates,
 };
 use reshaper::{Scene, Trajectory};
@@ -46,6 +50,10 @@ pub const FOOTPRINTS_ENTITY: &str = "world/objects/footprints";
 pub const ORIGINAL_ENTITY: &str = "world/paths/original";
 /// Entity path of the proposed paths.
 pub const PROPOSAL_ENTITY: &str = "world/paths/proposal";
+/// Entity path of the proposed paths' waypoints, coloured by their speed factor.
+pub const PROPOSAL_SPEED_POINTS_ENTITY: &str = "world/paths/proposal/speed";
+/// Entity path of the proposed paths' speed factors, one bar per waypoint.
+pub const PROPOSAL_SPEED_ENTITY: &str = "speed/proposal";
 /// Entity path of the executed paths.
 pub const EXECUTED_ENTITY: &str = "world/paths/executed";
 /// Entity path of the commands' text log.
@@ -73,6 +81,14 @@ const ORIGINAL_COLOR: [u8; 3] = [160, 160, 160];
 const PROPOSAL_COLOR: [u8; 3] = [255, 140, 0];
 const EXECUTED_COLOR: [u8; 3] = [40, 180, 80];
 const SCENE_COLOR: [u8; 3] = [90, 130, 200];
+/// The colour of a waypoint at half the default speed or slower.
+const SLOW_COLOR: [u8; 3] = [40, 110, 255];
+/// The colour of a waypoint at one and a half times the default speed or faster.
+const FAST_COLOR: [u8; 3] = [230, 30, 30];
+/// How far a speed factor is from the default when its waypoint takes the slow or fast colour.
+const FULL_SPEED_CHANGE: f64 = 0.5;
+/// The radius of the speed-coloured waypoints.
+const SPEED_POINT_RADIUS: f32 = 0.008;
 const PATH_RADIUS: f32 = 0.004;
 const CIRCLE_SEGMENTS: usize = 48;
 const FLUSH_TIMEOUT: Duration = Duration::from_secs(10);
@@ -239,12 +255,12 @@ impl Recorder {
             command,
             original,
             reshaped,
+            speed,
             target,
             similarity,
             timing,
             unknown_target,
             notes,
-            ..
         } = event
         else {
             return Ok(());
@@ -258,6 +274,7 @@ impl Recorder {
             (None, _) => format!("#{iteration}: {command}"),
         };
         self.log(PROPOSAL_ENTITY, &path_strip(reshaped, &label, PROPOSAL_COLOR))?;
+        self.record_speed(reshaped, speed)?;
         self.log(ENCODE_LATENCY_ENTITY, &Scalars::single(timing.encode))?;
         self.log(DECODE_LATENCY_ENTITY, &Scalars::single(timing.decode))?;
         self.log(TOTAL_LATENCY_ENTITY, &Scalars::single(timing.total))?;
@@ -265,6 +282,18 @@ impl Recorder {
             self.text(OPERATOR_ENTITY, TextLogLevel::INFO, format!("#{iteration}: {note}"))?;
         }
         Ok(())
+    }
+
+    /// Logs a proposed path's speed factors (`speed` empty: the default everywhere): its
+    /// waypoints coloured by them, and one bar per waypoint. Logged for every proposal, so a
+    /// proposal at the default speed replaces an earlier slowed one.
+    fn record_speed(&self, reshaped: &[Waypoint], speed: &[f64]) -> Result<(), RecordingError> {
+        let factors: Vec<f64> = (0..reshaped.len()).map(|index| speed.get(index).copied().unwrap_or(1.0)).collect();
+        let points = Points3D::new(reshaped.iter().map(|p| [p[0] as f32, p[1] as f32, p[2] as f32]))
+            .with_colors(factors.iter().map(|&factor| rgb(speed_color(factor))))
+            .with_radii([SPEED_POINT_RADIUS]);
+        self.log(PROPOSAL_SPEED_POINTS_ENTITY, &points)?;
+        self.log(PROPOSAL_SPEED_ENTITY, &BarChart::new(factors).with_color(rgb(PROPOSAL_COLOR)))
     }
 
     /// Logs how an execution ended, with the path the robot reported.
@@ -376,6 +405,18 @@ fn live_sink(live: &LiveViewer) -> Result<Option<GrpcSink>, RecordingError> {
     Ok(Some(GrpcSink::new(uri)))
 }
 
+/// The colour of a waypoint at speed `factor`: the proposal's at the default speed, blending
+/// into [`SLOW_COLOR`] down to half of it and into [`FAST_COLOR`] up to one and a half times it.
+fn speed_color(factor: f64) -> [u8; 3] {
+    let change = ((factor - 1.0) / FULL_SPEED_CHANGE).clamp(-1.0, 1.0);
+    let towards = if change < 0.0 { SLOW_COLOR } else { FAST_COLOR };
+    let share = change.abs();
+    std::array::from_fn(|channel| {
+        let (from, to) = (f64::from(PROPOSAL_COLOR[channel]), f64::from(towards[channel]));
+        (from + share * (to - from)).round() as u8
+    })
+}
+
 fn rgb([red, green, blue]: [u8; 3]) -> Color {
     Color::from_rgb(red, green, blue)
 }
@@ -432,6 +473,7 @@ mod tests {
         let original = scene_path.waypoints().to_vec();
         let mut reshaped = original.clone();
         reshaped[2][1] -= 0.05;
+        reshaped[1][2] += 0.06;
         vec![
             record(
                 0,
@@ -457,7 +499,7 @@ mod tests {
                     command: "stay away from the crystal glasses".into(),
                     original,
                     reshaped: reshaped.clone(),
-                    speed: Vec::new(),
+                    speed: vec![1.0, 1.0, 0.8, 0.55, 0.55, 0.55, 0.8, 1.0, 1.0],
                     target: Some("crystal glasses".into()),
                     similarity: Some(0.93),
                     timing: StageTimings {
@@ -505,6 +547,8 @@ mod tests {
             FOOTPRINTS_ENTITY,
             ORIGINAL_ENTITY,
             PROPOSAL_ENTITY,
+            PROPOSAL_SPEED_POINTS_ENTITY,
+            PROPOSAL_SPEED_ENTITY,
             EXECUTED_ENTITY,
             COMMANDS_ENTITY,
             TRANSCRIPTS_ENTITY,
@@ -519,21 +563,40 @@ mod tests {
         ] {
             assert!(printed.contains(&format!("/{entity}")), "{entity} is missing from `rerun rrd print`:\n{printed}");
         }
-        let proposal_chunks = run_rerun(&[
-            "rrd".as_ref(),
-            "print".as_ref(),
-            "-vv".as_ref(),
-            "--entity".as_ref(),
-            format!("/{PROPOSAL_ENTITY}").as_ref(),
-            path.as_os_str(),
-        ]);
-        let proposal_chunks = String::from_utf8_lossy(&proposal_chunks.stdout);
+        let proposal_chunks = entity_data(&path, PROPOSAL_ENTITY);
         for timeline in ["session_time", "iteration", "trial"] {
             assert!(
                 proposal_chunks.contains(&format!("index_name: {timeline}")),
                 "the proposal is not on the {timeline} timeline:\n{proposal_chunks}"
             );
         }
+        assert!(proposal_chunks.contains("[0.41, -0.31, 0.28]"), "the raised waypoint, in 3-D:\n{proposal_chunks}");
+        let speed = entity_data(&path, PROPOSAL_SPEED_ENTITY);
+        assert!(speed.contains("[1.0, 1.0, 0.8, 0.55, 0.55, 0.55, 0.8, 1.0, 1.0]"), "the speed factors:\n{speed}");
+    }
+
+    /// What `rerun rrd print -vvv` shows of `entity` in the recording at `path`: its chunks'
+    /// headers and data.
+    fn entity_data(path: &Path, entity: &str) -> String {
+        let printed = run_rerun(&[
+            "rrd".as_ref(),
+            "print".as_ref(),
+            "-vvv".as_ref(),
+            "--entity".as_ref(),
+            format!("/{entity}").as_ref(),
+            path.as_os_str(),
+        ]);
+        String::from_utf8_lossy(&printed.stdout).into_owned()
+    }
+
+    #[test]
+    fn a_waypoint_is_bluer_the_slower_and_redder_the_faster_it_runs() {
+        assert_eq!(speed_color(1.0), PROPOSAL_COLOR);
+        assert_eq!((speed_color(0.5), speed_color(0.2)), (SLOW_COLOR, SLOW_COLOR));
+        assert_eq!((speed_color(1.5), speed_color(2.0)), (FAST_COLOR, FAST_COLOR));
+        let (slowed, sped_up) = (speed_color(0.75), speed_color(1.25));
+        assert!(slowed[2] > PROPOSAL_COLOR[2] && slowed[2] < SLOW_COLOR[2], "{slowed:?}");
+        assert!(sped_up[1] < PROPOSAL_COLOR[1] && sped_up[1] > FAST_COLOR[1], "{sped_up:?}");
     }
 
     #[test]

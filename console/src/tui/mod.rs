@@ -24,6 +24,8 @@ mod help_tests;
 #[cfg(test)]
 mod loop_tests;
 #[cfg(test)]
+mod profile_tests;
+#[cfg(test)]
 mod property_tests;
 #[cfg(test)]
 mod questionnaire_tests;

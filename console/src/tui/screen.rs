@@ -17,6 +17,7 @@ use super::components::help_bar::HelpBar;
 use super::components::history::HistoryPanel;
 use super::components::plot;
 use super::components::plot::ScenePlot;
+use super::components::profile::ProfilePlot;
 use super::components::prog::ProgPanel;
 use super::components::proposal::ProposalPanel;
 use super::components::robot::RobotPanel;
@@ -37,6 +38,7 @@ pub struct Screen {
     app: App,
     keys: Arc<KeyConfig>,
     plot: ScenePlot,
+    profile: ProfilePlot,
     command_line: CommandLine,
     prog: ProgPanel,
     drawing: DrawPanel,
@@ -59,14 +61,17 @@ pub struct Screen {
 struct Areas {
     main: Rect,
     plot: Rect,
+    /// The side view under the plot (no rows when it is not shown).
+    profile: Rect,
     proposal: Rect,
     robot: Rect,
     study: Rect,
     history: Rect,
     command: Rect,
     help: Rect,
-    /// Where the confirmation popup goes: over the main area on a wide terminal, docked over the
-    /// side panels on a narrow one (under 120 columns), so the plot stays in view.
+    /// Where the confirmation popup goes: over the bottom of the top-down plot on a wide terminal,
+    /// docked over the side panels on a narrow one (under 120 columns), so the side view (and on a
+    /// narrow terminal the plot) stays in view.
     popup: Rect,
 }
 
@@ -79,6 +84,7 @@ impl Screen {
         Screen {
             guide: GuidePanel::new(keys.clone(), state.scene.view, start),
             plot: ScenePlot,
+            profile: ProfilePlot,
             command_line: CommandLine::new(keys.clone()),
             prog: ProgPanel::new(keys.clone()),
             drawing: DrawPanel::new(keys.clone()),
@@ -194,6 +200,9 @@ impl Screen {
         let areas = self.layout(frame.area());
         let state = self.app.state();
         self.plot.draw(frame, areas.plot, state);
+        if areas.profile.height > 0 {
+            self.profile.draw(frame, areas.profile, state);
+        }
         self.proposal.draw(frame, areas.proposal, state);
         self.robot.draw(frame, areas.robot, state);
         self.study.draw(frame, areas.study, state);
@@ -234,7 +243,11 @@ impl Screen {
             Layout::vertical([Constraint::Fill(1), Constraint::Length(input_rows), Constraint::Length(help_rows)])
                 .areas(area);
         let plot_share = if area.width >= 120 { 60 } else { 50 };
-        let [plot, side] = Layout::horizontal([Constraint::Percentage(plot_share), Constraint::Fill(1)]).areas(main);
+        let [plot_column, side] =
+            Layout::horizontal([Constraint::Percentage(plot_share), Constraint::Fill(1)]).areas(main);
+        let profile_rows = self.profile.rows_needed(state, plot_column.height);
+        let [plot, profile] =
+            Layout::vertical([Constraint::Fill(1), Constraint::Length(profile_rows)]).areas(plot_column);
         let (panel, history) = if main.height >= 30 { (5, 8) } else { (4, 4) };
         let [proposal, robot, study, history] = Layout::vertical([
             Constraint::Fill(1),
@@ -243,8 +256,8 @@ impl Screen {
             Constraint::Length(history),
         ])
         .areas(side);
-        let popup = if area.width >= 120 { main } else { side };
-        Areas { main, plot, proposal, robot, study, history, command, help, popup }
+        let popup = if area.width >= 120 { plot } else { side };
+        Areas { main, plot, profile, proposal, robot, study, history, command, help, popup }
     }
 }
 

@@ -103,13 +103,14 @@ pub(super) fn demo_app(keys: KeyConfig) -> Screen {
 }
 
 /// Drives an app with keys and actions, keeping every effect it asked for.
-struct Harness {
+pub(super) struct Harness {
     app: Screen,
     effects: Vec<Effect>,
 }
 
 impl Harness {
-    fn new() -> Harness {
+    /// A connected console on the NL interface.
+    pub(super) fn new() -> Harness {
         Harness::for_interface(Interface::Nl)
     }
 
@@ -146,7 +147,8 @@ impl Harness {
         }
     }
 
-    fn press(&mut self, code: KeyCode) {
+    /// Presses `code` without modifiers.
+    pub(super) fn press(&mut self, code: KeyCode) {
         self.key(code, KeyModifiers::NONE);
     }
 
@@ -160,14 +162,15 @@ impl Harness {
         }
     }
 
-    fn apply(&mut self, action: Action) {
+    /// Applies `action`, keeping the effect it asks for.
+    pub(super) fn apply(&mut self, action: Action) {
         if let Some(effect) = self.app.update(action).effect {
             self.effects.push(effect);
         }
     }
 
     /// Types `command`, presses Enter, and returns the reshape request it produced.
-    fn submit(&mut self, command: &str) -> ReshapeRequest {
+    pub(super) fn submit(&mut self, command: &str) -> ReshapeRequest {
         self.type_text(command);
         self.press(KeyCode::Enter);
         match self.effects.last() {
@@ -202,19 +205,21 @@ impl Harness {
         self.app.state().history.current().trajectory.clone()
     }
 
-    fn terminal(&self, width: u16, height: u16) -> Terminal<TestBackend> {
+    /// The screen drawn on an in-memory terminal of `width` × `height` cells.
+    pub(super) fn terminal(&self, width: u16, height: u16) -> Terminal<TestBackend> {
         let Ok(mut terminal) = Terminal::new(TestBackend::new(width, height));
         let Ok(_) = terminal.draw(|frame| self.app.draw(frame));
         terminal
     }
 
-    fn screen(&self, width: u16, height: u16) -> String {
+    /// The screen's text at `width` × `height`.
+    pub(super) fn screen(&self, width: u16, height: u16) -> String {
         self.terminal(width, height).backend().to_string()
     }
 }
 
 /// How many braille cells (the plot's drawing, not its legend) have `colour`.
-fn count_plot_cells(terminal: &Terminal<TestBackend>, colour: Color) -> usize {
+pub(super) fn count_plot_cells(terminal: &Terminal<TestBackend>, colour: Color) -> usize {
     let is_braille = |symbol: &str| symbol.chars().next().is_some_and(|c| ('\u{2801}'..='\u{28FF}').contains(&c));
     terminal.backend().buffer().content().iter().filter(|cell| cell.fg == colour && is_braille(cell.symbol())).count()
 }

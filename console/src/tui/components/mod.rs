@@ -7,6 +7,7 @@ pub mod guide;
 pub mod help_bar;
 pub mod history;
 pub mod plot;
+pub mod profile;
 pub mod prog;
 pub mod proposal;
 pub mod robot;

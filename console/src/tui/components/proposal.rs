@@ -1,5 +1,6 @@
-//! The proposal panel: the command, its target object and similarity, the latency, and the
-//! safety result with each violation named.
+//! The proposal panel: the command, its target object and similarity, what the proposal changes
+//! (its notes: the motion, the refinement, the limits met), the safety result with each violation
+//! named, and the latency.
 
 use ratatui::Frame;
 use ratatui::layout::Rect;
@@ -12,6 +13,9 @@ use crate::core::state::{ConsoleState, ReshapeState};
 use crate::logs::session::Interface;
 use crate::pipeline::Proposal;
 use crate::strings;
+
+/// The label of the proposal's notes (what it changes).
+const PROPOSAL_NOTES: &str = "changes";
 
 /// The proposal panel.
 #[derive(Debug, Default)]
@@ -34,6 +38,10 @@ fn proposal_lines(command: &str, proposal: &Proposal) -> Vec<Line<'static>> {
         spans.extend(target.similarity.map(|similarity| Span::raw(format!("  {similarity:.2}"))));
         lines.push(Line::from(spans));
     }
+    lines.extend(proposal.notes.iter().enumerate().map(|(index, note)| {
+        let name = if index == 0 { PROPOSAL_NOTES } else { "" };
+        Line::from(vec![label(name), Span::styled(note.clone(), Style::new().fg(Color::Cyan))])
+    }));
     let violations = &proposal.safety.violations;
     let verdict = if violations.is_empty() {
         Span::styled(strings::SAFETY_OK, Style::new().fg(Color::Green))
