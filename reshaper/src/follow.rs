@@ -12,7 +12,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::data::{
-    Channel, Chomp, ChompParams, CommandClass, Intensity, PlanarScene, SemanticGoal, effect, min_dense_clearance_to,
+    Chomp, ChompParams, CommandClass, Intensity, PlanarScene, SemanticGoal, effect, min_dense_clearance_to,
     planar_scene_scaled, resample_polyline,
 };
 use crate::frame::{FrameScale, Point2};
@@ -142,7 +142,7 @@ impl FollowScene {
 
     /// Checks `model` (model frame, start and goal pinned) against `intent` about the `named`
     /// object; returns what was done and CHOMP's path when it replaces the model's. `None` when
-    /// the probe is unsure, a distance intent has no target or the intent is a height or speed one.
+    /// the probe is unsure or a distance intent has no target.
     pub fn follow(
         &self,
         original: &[Point2],
@@ -152,7 +152,7 @@ impl FollowScene {
     ) -> Option<(Following, Option<Vec<Point2>>)> {
         let class = intent.class;
         let target = if class.has_target() { Some(named?) } else { None };
-        if intent.class_probability < MIN_CLASS_PROBABILITY || class.channel() != Channel::Plane {
+        if intent.class_probability < MIN_CLASS_PROBABILITY {
             return None;
         }
         let original = resample_polyline(original, MEASURE_POINTS);

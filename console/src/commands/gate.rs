@@ -11,8 +11,8 @@ use reshaper::data::{
     CommandClass, Dataset, Phrasing, Split, motion_commands, motion_grammar_size, probe_commands, probe_grammar_size,
 };
 use reshaper::model::{
-    Checkpoint, EmbeddedCommand, GATE_FILE, INTENT_FILE, IntentProbe, ModelSamples, TargetGate,
-    embed_labelled_commands, load_split,
+    Checkpoint, EmbeddedCommand, GATE_FILE, INTENT_FILE, IntentProbe, MOTION_PROBE_FILE, ModelSamples, MotionProbe,
+    TargetGate, embed_labelled_commands, load_split,
 };
 use reshaper::text::{TextEncoder, TextFeatureConfig, TextFeaturizer};
 
@@ -46,8 +46,8 @@ pub fn run(args: GateArgs) -> anyhow::Result<()> {
         .context("preparing the validation split")?;
     let short = short_form_similarities(&dataset, encoder.clone(), config.max_objects)?;
     let extra = probe_grammar_commands(encoder.as_ref())?;
-    let intent = fit_and_save(&train, &extra, &validation, &short, &[&args.checkpoint])?;
-    measure_held_out_motion(&args.checkpoint, encoder.as_ref(), &intent)?;
+    let held_out = held_out_motion_commands(encoder.as_ref())?;
+    let intent = fit_and_save(&train, &extra, &validation, &short, &held_out, &[&args.checkpoint])?;
     for split in [Split::Novel, Split::Phrasing] {
         if dataset.split(split).is_empty() {
             continue;
@@ -62,17 +62,18 @@ pub fn run(args: GateArgs) -> anyhow::Result<()> {
             c.class_accuracy * 100.0,
             c.intensity_accuracy * 100.0
         );
-        print_confusion(&c.class_confusion);
+        let names: Vec<&str> = CommandClass::PLANAR.iter().map(|c| c.name()).collect();
+        print_confusion(&names, &c.class_confusion);
     }
     Ok(())
 }
 
-/// Prints a class confusion table (rows: the command's class, columns: the class read).
-fn print_confusion(confusion: &[Vec<usize>]) {
-    let names: Vec<&str> = CommandClass::ALL.iter().map(|c| c.name()).collect();
+/// Prints a class confusion table (rows: the command's class, columns: the class read), each
+/// class called by its name in `names`.
+fn print_confusion(names: &[&str], confusion: &[Vec<usize>]) {
     println!("  {:>8} | read as: {}", "class", names.join(" "));
     for (name, row) in names.iter().zip(confusion).filter(|(_, row)| row.iter().any(|&n| n > 0)) {
-        let cells: Vec<String> = row.iter().zip(&names).map(|(n, w)| format!("{n:>w$}", w = w.len())).collect();
+        let cells: Vec<String> = row.iter().zip(names).map(|(n, w)| format!("{n:>w$}", w = w.len())).collect();
         println!("  {name:>8} |          {}", cells.join(" "));
     }
 }
@@ -134,44 +135,58 @@ pub fn probe_grammar_commands(encoder: &dyn TextEncoder) -> anyhow::Result<Vec<E
     Ok(embedded)
 }
 
-/// Prints how the probes in `checkpoint` read the held-out height and speed grammar's sentences.
-pub fn measure_held_out_motion(
-    checkpoint: &Path,
-    encoder: &dyn TextEncoder,
-    intent: &IntentProbe,
-) -> anyhow::Result<()> {
+/// The held-out height and speed grammar's sentences with their embeddings: what the motion
+/// probe and the gate's names-an-object probe are measured on, never fitted on.
+pub fn held_out_motion_commands(encoder: &dyn TextEncoder) -> anyhow::Result<Vec<EmbeddedCommand>> {
     let commands = motion_commands(HELD_OUT_MOTION_SEED, HELD_OUT_MOTION_COMMANDS, Phrasing::HeldOut);
-    let embedded = embed_labelled_commands(encoder, &commands).context("embedding the held-out motion sentences")?;
-    let c = intent.measure_commands(&embedded);
-    let gate = TargetGate::load(checkpoint)?;
-    let read_as_naming = |e: &EmbeddedCommand| gate.as_ref().is_some_and(|g| g.names_object(&e.embedding) >= 0.5);
-    let count = |naming: bool, read: bool| {
-        embedded.iter().filter(|e| e.names_object == naming && read_as_naming(e) == read).count()
-    };
+    embed_labelled_commands(encoder, &commands).context("embedding the held-out height and speed sentences")
+}
+
+/// Fits the motion probe on `train` and `extra`, prints how it reads `validation` (all planar)
+/// and `held_out`, and how the gate tells whether the held-out sentences name an object.
+fn fit_motion_probe(
+    train: &ModelSamples,
+    extra: &[EmbeddedCommand],
+    validation: &ModelSamples,
+    held_out: &[EmbeddedCommand],
+    gate: &TargetGate,
+) -> anyhow::Result<MotionProbe> {
+    let (probe, reading) = MotionProbe::fit(train, extra, validation, held_out)?;
+    let c = probe.calibration();
     println!(
-        "intent probe on held-out height and speed phrasings ({} commands, not used for fitting): class {:.1} % \
-         right, intensity {:.1} % right; names-an-object: {} of {} naming and {} of {} whole-path commands read right",
+        "motion probe: validation ({} planar commands) read as planar {:.1} %; held-out height and speed phrasings \
+         ({} commands, not used for fitting): class {:.1} % right, intensity {:.1} % right",
         c.commands,
         c.class_accuracy * 100.0,
-        c.intensity_accuracy * 100.0,
+        reading.commands,
+        reading.class_accuracy * 100.0,
+        reading.intensity_accuracy * 100.0
+    );
+    let names: Vec<&str> = std::iter::once("planar").chain(CommandClass::MOTION.iter().map(|c| c.name())).collect();
+    print_confusion(&names, &reading.class_confusion);
+    let count = |naming: bool, read: bool| {
+        held_out.iter().filter(|e| e.names_object == naming && (gate.names_object(&e.embedding) >= 0.5) == read).count()
+    };
+    println!(
+        "target gate on those: names-an-object read right for {} of {} naming and {} of {} whole-path commands",
         count(true, true),
         count(true, true) + count(true, false),
         count(false, false),
         count(false, false) + count(false, true)
     );
-    print_confusion(&c.class_confusion);
-    Ok(())
+    Ok(probe)
 }
 
 /// Fits the gate on `train` and `extra` (probe), `validation` and the `short_forms`
-/// similarities (threshold) and the intent probes on `train` and `extra`, prints how well they
-/// read the validation split, writes both into every directory of `dirs` and returns the intent
-/// probes.
+/// similarities (threshold), the intent probes and the motion probe on `train` and `extra`,
+/// prints how well they read the validation split (and the motion probe `held_out`), writes
+/// them into every directory of `dirs` and returns the intent probes.
 pub fn fit_and_save(
     train: &ModelSamples,
     extra: &[EmbeddedCommand],
     validation: &ModelSamples,
     short_forms: &[f32],
+    held_out: &[EmbeddedCommand],
     dirs: &[&Path],
 ) -> anyhow::Result<IntentProbe> {
     let gate = TargetGate::fit(train, extra, validation, short_forms);
@@ -196,9 +211,11 @@ pub fn fit_and_save(
         c.class_accuracy * 100.0,
         c.intensity_accuracy * 100.0
     );
+    let motion = fit_motion_probe(train, extra, validation, held_out, &gate)?;
     for dir in dirs {
         gate.save(dir).with_context(|| format!("writing {} in {}", GATE_FILE, dir.display()))?;
         intent.save(dir).with_context(|| format!("writing {} in {}", INTENT_FILE, dir.display()))?;
+        motion.save(dir).with_context(|| format!("writing {} in {}", MOTION_PROBE_FILE, dir.display()))?;
     }
     Ok(intent)
 }

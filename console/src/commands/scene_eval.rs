@@ -218,6 +218,8 @@ pub struct CommandResult {
     pub command: EvalCommand,
     /// The object the reshaper took the command to be about.
     pub picked: String,
+    /// The class the intent probe read (when it was sure enough to act on it).
+    pub read_as: Option<CommandClass>,
     /// The geometry verdict; `None` for absent-object commands.
     pub verdict: Option<Verdict>,
     /// Whether start and goal were kept (also for absent-object commands).
@@ -352,6 +354,9 @@ fn assess(command: &EvalCommand, loaded: &LoadedScene, proposal: &Proposal) -> C
     CommandResult {
         command: command.clone(),
         picked: proposal.model.as_ref().map(|model| model.target.label.clone()).unwrap_or_default(),
+        read_as: proposal.model.as_ref().and_then(|model| {
+            model.motion.as_ref().map(|m| m.class).or(model.following.as_ref().map(|f| f.intent.class))
+        }),
         verdict,
         endpoints_ok: endpoints_kept(&loaded.original, &proposal.reshaped),
         entered_disc: enters_disc(&proposal.reshaped, &scene.objects),

@@ -292,8 +292,8 @@ pub fn run(args: TrainArgs) -> anyhow::Result<()> {
         let short =
             super::gate::short_form_similarities(&dataset, encoder.clone(), dataset.manifest.config.scene.max_objects)?;
         let extra = super::gate::probe_grammar_commands(encoder.as_ref())?;
-        let intent = super::gate::fit_and_save(&train, &extra, &validation, &short, &[&summary.dir, release])?;
-        super::gate::measure_held_out_motion(release, encoder.as_ref(), &intent)?;
+        let held_out = super::gate::held_out_motion_commands(encoder.as_ref())?;
+        super::gate::fit_and_save(&train, &extra, &validation, &short, &held_out, &[&summary.dir, release])?;
     }
     Ok(())
 }

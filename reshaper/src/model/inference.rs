@@ -10,9 +10,9 @@ use serde::{Deserialize, Serialize};
 
 use self::motion::EncodedCommand;
 use super::intent::{CommandIntent, IntentProbe};
+use super::motion_probe::MotionProbe;
 use super::target_gate::TargetGate;
 use super::{Checkpoint, ModelError, ModelInput, ReshapeModel};
-use crate::data::Channel;
 use crate::follow::{FollowScene, Following, MIN_CLASS_PROBABILITY};
 use crate::frame::{PlanarFrame, Point2};
 use crate::motion::{MAX_SPEED_FACTOR, MIN_SPEED_FACTOR, MotionEdit, resample_profile};
@@ -222,6 +222,7 @@ pub struct Reshaper {
     checkpoint: Checkpoint,
     gate: Option<TargetGate>,
     intent: Option<IntentProbe>,
+    motion_probe: Option<MotionProbe>,
     featurizer: TextFeaturizer,
     refine: RefineParams,
     pool: rayon::ThreadPool,
@@ -247,22 +248,22 @@ impl Reshaper {
             .map_err(|e| ReshapeError::ThreadPool(e.to_string()))?;
         let gate = TargetGate::load(dir)?;
         let intent = IntentProbe::load(dir)?;
-        if let Some(probe) = &intent
-            && probe.input_dim() != encoder.dim()
-        {
-            return Err(ModelError::Shape {
-                what: "intent probe inputs",
-                got: probe.input_dim(),
-                expected: encoder.dim(),
-                unit: "embedding columns",
+        let motion_probe = MotionProbe::load(dir)?;
+        let widths = [("intent probe inputs", intent.as_ref().map(IntentProbe::input_dim))]
+            .into_iter()
+            .chain([("motion probe inputs", motion_probe.as_ref().map(MotionProbe::input_dim))]);
+        for (what, width) in widths {
+            if let Some(got) = width.filter(|&width| width != encoder.dim()) {
+                let error = ModelError::Shape { what, got, expected: encoder.dim(), unit: "embedding columns" };
+                return Err(error.into());
             }
-            .into());
         }
         Ok(Reshaper {
             featurizer: TextFeaturizer::new(encoder, features),
             checkpoint,
             gate,
             intent,
+            motion_probe,
             refine: RefineParams::default(),
             pool,
         })
@@ -303,6 +304,7 @@ impl Reshaper {
     pub fn without_intent_probe(&self) -> Result<Reshaper, ReshapeError> {
         let mut baseline = self.reloaded()?;
         baseline.intent = None;
+        baseline.motion_probe = None;
         Ok(baseline)
     }
 
@@ -379,13 +381,12 @@ impl Reshaper {
             point_features_at(&mut features, chosen);
         }
         let encoded = Instant::now();
-        let intent = self.intent.as_ref().map(|probe| probe.read(&features.command_embedding));
         let original_speed = speeds.map_or_else(|| vec![1.0; trajectory.len()], <[f64]>::to_vec);
-        let sure = |i: &CommandIntent| i.class_probability >= MIN_CLASS_PROBABILITY;
-        if let Some(intent) = intent.filter(|i| i.class.channel() != Channel::Plane && sure(i)) {
+        if let Some(intent) = self.motion_probe.as_ref().and_then(|probe| probe.read(&features.command_embedding)) {
             let command = EncodedCommand { text: command, features: &features, intent, chosen_target };
             return self.reshape_motion(scene, trajectory, original_speed, &command, started);
         }
+        let intent = self.intent.as_ref().map(|probe| probe.read(&features.command_embedding));
 
         let generated = self.run_on_scene(scene, &frame, &model_original, features.model_input())?;
         let decoded = Instant::now();
@@ -532,14 +533,10 @@ impl Reshaper {
 
     /// Whether a command names an object: what the intent probe reads when it is sure of the
     /// class, else the target gate's probe (true for checkpoints with neither).
-    /// Height and speed commands may name an object or not: the gate's probe tells (false
-    /// without a gate).
     fn names_object(&self, intent: Option<CommandIntent>, embedding: &[f32]) -> bool {
-        let gate_says = |default: bool| self.gate.as_ref().map_or(default, |g| g.names_object(embedding) >= 0.5);
         match intent.filter(|i| i.class_probability >= MIN_CLASS_PROBABILITY) {
-            Some(intent) if intent.class.channel() != Channel::Plane => gate_says(false),
             Some(intent) => intent.class.has_target(),
-            None => gate_says(true),
+            None => self.gate.as_ref().is_none_or(|g| g.names_object(embedding) >= 0.5),
         }
     }
 

@@ -21,7 +21,7 @@ use super::ModelError;
 use super::init::{seeded_var_builder, standard_normal};
 use super::layers::{lecun, linear};
 use super::samples::ModelSamples;
-use crate::data::{CommandClass, Intensity};
+use crate::data::{Channel, CommandClass, Intensity};
 
 /// The probe's weights in a checkpoint directory (f16 safetensors).
 pub const INTENT_FILE: &str = "intent_probe.safetensors";
@@ -151,16 +151,23 @@ pub struct CommandIntent {
 impl IntentProbe {
     /// The probe stored in checkpoint `dir`, if one was fitted.
     pub fn load(dir: &Path) -> Result<Option<IntentProbe>, ModelError> {
-        let path = dir.join(INTENT_FILE);
+        IntentProbe::load_files(dir, [INTENT_FILE, INTENT_CALIBRATION_FILE], CommandClass::PLANAR.len())
+    }
+
+    /// The probe in `files` (weights, calibration) of `dir` with `class_count` classes, if there.
+    pub(super) fn load_files(
+        dir: &Path,
+        files: [&str; 2],
+        class_count: usize,
+    ) -> Result<Option<IntentProbe>, ModelError> {
+        let path = dir.join(files[0]);
         if !path.exists() {
             return Ok(None);
         }
         let tensors = candle_core::safetensors::load(&path, &Device::Cpu).map_err(ModelError::checkpoint(&path))?;
         let layer = |name: &str| DenseLayer::from_tensors(&tensors, name).map_err(ModelError::checkpoint(&path));
         let (hidden, classes, intensities) = (layer(LAYER_NAMES[0])?, layer(LAYER_NAMES[1])?, layer(LAYER_NAMES[2])?);
-        // A probe fitted before the height and speed classes reads the planar ones only.
-        let class_count_known = [CommandClass::PLANAR.len(), CommandClass::ALL.len()].contains(&classes.weights.len());
-        let shapes_fit = class_count_known
+        let shapes_fit = classes.weights.len() == class_count
             && intensities.weights.len() == Intensity::ALL.len()
             && classes.inputs() == hidden.weights.len()
             && intensities.inputs() == hidden.weights.len()
@@ -169,11 +176,11 @@ impl IntentProbe {
             return Err(ModelError::Shape {
                 what: "intent probe outputs",
                 got: classes.weights.len(),
-                expected: CommandClass::ALL.len(),
+                expected: class_count,
                 unit: "classes",
             });
         }
-        let calibration_path = dir.join(INTENT_CALIBRATION_FILE);
+        let calibration_path = dir.join(files[1]);
         let text = std::fs::read_to_string(&calibration_path).map_err(ModelError::checkpoint(&calibration_path))?;
         let calibration = serde_json::from_str(&text).map_err(ModelError::checkpoint(&calibration_path))?;
         Ok(Some(IntentProbe { hidden, classes, intensities, calibration }))
@@ -181,14 +188,19 @@ impl IntentProbe {
 
     /// Writes the probe into checkpoint `dir`: weights in f16, calibration beside them.
     pub fn save(&self, dir: &Path) -> Result<(), ModelError> {
-        let path = dir.join(INTENT_FILE);
+        self.save_files(dir, [INTENT_FILE, INTENT_CALIBRATION_FILE])
+    }
+
+    /// Writes the probe into `files` (weights, calibration) of `dir`.
+    pub(super) fn save_files(&self, dir: &Path, files: [&str; 2]) -> Result<(), ModelError> {
+        let path = dir.join(files[0]);
         let layers = [&self.hidden, &self.classes, &self.intensities];
         let mut tensors = HashMap::new();
         for (layer, name) in layers.iter().zip(LAYER_NAMES) {
             tensors.extend(layer.tensors(name).map_err(ModelError::checkpoint(&path))?);
         }
         candle_core::safetensors::save(&tensors, &path).map_err(ModelError::checkpoint(&path))?;
-        let calibration_path = dir.join(INTENT_CALIBRATION_FILE);
+        let calibration_path = dir.join(files[1]);
         let text =
             serde_json::to_string_pretty(&self.calibration).map_err(ModelError::checkpoint(&calibration_path))?;
         std::fs::write(&calibration_path, text + "\n").map_err(ModelError::checkpoint(&calibration_path))
@@ -199,14 +211,19 @@ impl IntentProbe {
         self.hidden.inputs()
     }
 
+    /// The probabilities of each class slot and of each intensity (in [`Intensity::ALL`] order).
+    pub(super) fn probabilities(&self, embedding: &[f32]) -> (Vec<f32>, Vec<f32>) {
+        let hidden: Vec<f32> = self.hidden.apply(embedding).into_iter().map(|x| x.max(0.0)).collect();
+        (softmax(&self.classes.apply(&hidden)), softmax(&self.intensities.apply(&hidden)))
+    }
+
     /// Reads the intent of a command from its sentence embedding.
     pub fn read(&self, embedding: &[f32]) -> CommandIntent {
-        let hidden: Vec<f32> = self.hidden.apply(embedding).into_iter().map(|x| x.max(0.0)).collect();
-        let mut classes = softmax(&self.classes.apply(&hidden));
+        let (mut classes, intensities) = self.probabilities(embedding);
         let (class, class_probability) = most_probable(&classes);
         classes[class] = f32::MIN;
         let (runner_up, runner_up_probability) = most_probable(&classes);
-        let (intensity, intensity_probability) = most_probable(&softmax(&self.intensities.apply(&hidden)));
+        let (intensity, intensity_probability) = most_probable(&intensities);
         CommandIntent {
             class: CommandClass::ALL[class],
             class_probability,
@@ -226,17 +243,14 @@ impl IntentProbe {
     ) -> Result<IntentProbe, ModelError> {
         let dim = train.text_dim - train.max_objects;
         let mut rows = distinct_commands(train, dim);
-        rows.extend(extra.iter().map(|c| (c.embedding.as_slice(), c.class, c.intensity)));
-        if let Some(row) = rows.iter().find(|row| row.0.len() != dim) {
-            return Err(ModelError::Shape {
-                what: "extra command embedding",
-                got: row.0.len(),
-                expected: dim,
-                unit: "values",
-            });
-        }
-        let (hidden, classes, intensities) =
-            fit_network(&rows, dim).map_err(ModelError::tensor("fitting the intent probe"))?;
+        // Height and speed commands are the motion probe's (`super::motion_probe`).
+        let planar = extra.iter().filter(|c| c.class.channel() == Channel::Plane);
+        rows.extend(planar.map(|c| (c.embedding.as_slice(), c.class, c.intensity)));
+        check_widths(rows.iter().map(|row| row.0), dim)?;
+        let slots: Vec<(&[f32], usize, usize)> =
+            rows.iter().map(|&(e, class, intensity)| (e, class_slot(class), intensity_slot(intensity))).collect();
+        let (hidden, classes, intensities) = fit_network(&slots, dim, CommandClass::PLANAR.len())
+            .map_err(ModelError::tensor("fitting the intent probe"))?;
         let mut probe = IntentProbe { hidden, classes, intensities, calibration: IntentCalibration::default() };
         probe.calibration = probe.measure(calibration);
         Ok(probe)
@@ -245,24 +259,25 @@ impl IntentProbe {
     /// How well the probes read `samples`.
     pub fn measure(&self, samples: &ModelSamples) -> IntentCalibration {
         let dim = samples.text_dim - samples.max_objects;
-        self.measure_rows((0..samples.len()).map(|i| {
-            (&samples.text[i * samples.text_dim..i * samples.text_dim + dim], samples.class[i], samples.intensity[i])
+        self.measure_slots((0..samples.len()).map(|i| {
+            let embedding = &samples.text[i * samples.text_dim..i * samples.text_dim + dim];
+            (embedding, class_slot(samples.class[i]), intensity_slot(samples.intensity[i]))
         }))
     }
 
-    /// How well the probes read `commands` (text alone, such as a held-out grammar's).
-    pub fn measure_commands(&self, commands: &[EmbeddedCommand]) -> IntentCalibration {
-        self.measure_rows(commands.iter().map(|c| (c.embedding.as_slice(), c.class, c.intensity)))
-    }
-
-    fn measure_rows<'a>(&self, rows: impl Iterator<Item = (&'a [f32], CommandClass, Intensity)>) -> IntentCalibration {
+    /// How well the probes read rows of (embedding, class slot, intensity slot).
+    pub(super) fn measure_slots<'a>(&self, rows: impl Iterator<Item = (&'a [f32], usize, usize)>) -> IntentCalibration {
         let (mut commands, mut classes, mut intensities) = (0usize, 0usize, 0usize);
-        let mut class_confusion = vec![vec![0usize; CommandClass::ALL.len()]; CommandClass::ALL.len()];
+        let count = self.classes.weights.len();
+        let mut class_confusion = vec![vec![0usize; count]; count];
         for (embedding, class, intensity) in rows {
-            let intent = self.read(embedding);
-            class_confusion[class_slot(class)][class_slot(intent.class)] += 1;
-            classes += usize::from(intent.class == class);
-            intensities += usize::from(intent.intensity == intensity);
+            let (class_p, intensity_p) = self.probabilities(embedding);
+            let (read, read_intensity) = (most_probable(&class_p).0, most_probable(&intensity_p).0);
+            if let Some(row) = class_confusion.get_mut(class) {
+                row[read] += 1;
+            }
+            classes += usize::from(read == class);
+            intensities += usize::from(read_intensity == intensity);
             commands += 1;
         }
         let share = |hits: usize| if commands == 0 { 0.0 } else { hits as f64 / commands as f64 };
@@ -276,7 +291,7 @@ impl IntentProbe {
 }
 
 /// Each distinct command of `samples` once: its embedding, class and intensity.
-fn distinct_commands(samples: &ModelSamples, dim: usize) -> Vec<(&[f32], CommandClass, Intensity)> {
+pub(super) fn distinct_commands(samples: &ModelSamples, dim: usize) -> Vec<(&[f32], CommandClass, Intensity)> {
     let mut seen: HashSet<Vec<u32>> = HashSet::new();
     let mut rows = Vec::new();
     for i in 0..samples.len() {
@@ -288,17 +303,32 @@ fn distinct_commands(samples: &ModelSamples, dim: usize) -> Vec<(&[f32], Command
     rows
 }
 
-/// Fits the hidden layer and both heads by AdamW on the summed cross-entropies, over
-/// mini-batches of `rows` with noise on the embeddings.
-fn fit_network(
-    rows: &[(&[f32], CommandClass, Intensity)],
+/// Refuses the first embedding whose width is not `dim`.
+pub(super) fn check_widths<'a>(mut embeddings: impl Iterator<Item = &'a [f32]>, dim: usize) -> Result<(), ModelError> {
+    match embeddings.find(|e| e.len() != dim) {
+        Some(embedding) => Err(ModelError::Shape {
+            what: "extra command embedding",
+            got: embedding.len(),
+            expected: dim,
+            unit: "values",
+        }),
+        None => Ok(()),
+    }
+}
+
+/// Fits the hidden layer and both heads (`class_count` classes) by AdamW on the summed
+/// cross-entropies, over mini-batches of `rows` (embedding, class slot, intensity slot) with
+/// noise on the embeddings.
+pub(super) fn fit_network(
+    rows: &[(&[f32], usize, usize)],
     dim: usize,
+    class_count: usize,
 ) -> candle_core::Result<(DenseLayer, DenseLayer, DenseLayer)> {
     let device = Device::Cpu;
     let varmap = VarMap::new();
     let vb = seeded_var_builder(&varmap, FIT_SEED, &device);
     let hidden = linear(dim, HIDDEN, (2.0f64).sqrt() * lecun(dim), vb.pp("hidden"))?;
-    let classes = linear(HIDDEN, CommandClass::ALL.len(), lecun(HIDDEN), vb.pp("classes"))?;
+    let classes = linear(HIDDEN, class_count, lecun(HIDDEN), vb.pp("classes"))?;
     let intensities = linear(HIDDEN, Intensity::ALL.len(), lecun(HIDDEN), vb.pp("intensities"))?;
     let params = candle_nn::ParamsAdamW { lr: LEARNING_RATE, weight_decay: WEIGHT_DECAY, ..Default::default() };
     let mut optimizer = candle_nn::AdamW::new(varmap.all_vars(), params)?;
@@ -310,8 +340,8 @@ fn fit_network(
         for _ in 0..batch {
             let (embedding, class, intensity) = rows[rng.random_range(0..rows.len())];
             inputs.extend(embedding.iter().map(|x| x + EMBEDDING_NOISE * standard_normal(&mut rng) as f32));
-            class_ids.push(class_slot(class) as u32);
-            intensity_ids.push(intensity_slot(intensity) as u32);
+            class_ids.push(class as u32);
+            intensity_ids.push(intensity as u32);
         }
         let x = Tensor::from_vec(inputs, (batch, dim), &device)?;
         let h = hidden.forward(&x)?.relu()?;
@@ -330,11 +360,11 @@ fn class_slot(class: CommandClass) -> usize {
     class.index() as usize
 }
 
-fn intensity_slot(intensity: Intensity) -> usize {
+pub(super) fn intensity_slot(intensity: Intensity) -> usize {
     Intensity::ALL.iter().position(|&i| i == intensity).unwrap_or(0)
 }
 
-fn most_probable(probabilities: &[f32]) -> (usize, f32) {
+pub(super) fn most_probable(probabilities: &[f32]) -> (usize, f32) {
     probabilities.iter().copied().enumerate().fold((0, f32::MIN), |best, (i, p)| if p > best.1 { (i, p) } else { best })
 }
 
@@ -366,11 +396,13 @@ mod tests {
         let embeddings: Vec<Vec<f32>> = (0..6).map(basis).collect();
         let rows: Vec<(&[f32], CommandClass, Intensity)> = embeddings
             .iter()
-            .zip(CommandClass::ALL)
+            .zip(CommandClass::PLANAR)
             .enumerate()
             .map(|(i, (e, class))| (e.as_slice(), class, Intensity::ALL[i % 3]))
             .collect();
-        let (hidden, classes, intensities) = fit_network(&rows, 8).expect("fits");
+        let slots: Vec<(&[f32], usize, usize)> =
+            rows.iter().map(|&(e, c, i)| (e, class_slot(c), intensity_slot(i))).collect();
+        let (hidden, classes, intensities) = fit_network(&slots, 8, 6).expect("fits");
         let fitted = IntentProbe {
             hidden,
             classes,

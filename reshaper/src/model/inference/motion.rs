@@ -25,7 +25,106 @@ pub(super) struct EncodedCommand<'a> {
     pub(super) chosen_target: Option<usize>,
 }
 
+/// Words after an article that are not scene objects: intensities ("a bit"), the robot's own
+/// motion ("the arm", "the whole path") and the table and the path's parts ("the surface", "the
+/// rest of the way").
+const NOT_OBJECTS: &[&str] = &[
+    "bit",
+    "little",
+    "lot",
+    "touch",
+    "tad",
+    "smidge",
+    "hair",
+    "notch",
+    "fraction",
+    "good",
+    "few",
+    "tiny",
+    "slight",
+    "path",
+    "arm",
+    "tool",
+    "gripper",
+    "robot",
+    "speed",
+    "pace",
+    "route",
+    "motion",
+    "movement",
+    "trajectory",
+    "whole",
+    "height",
+    "way",
+    "time",
+    "moment",
+    "move",
+    "table",
+    "tabletop",
+    "surface",
+    "ground",
+    "floor",
+    "workspace",
+    "start",
+    "end",
+    "goal",
+    "beginning",
+    "rest",
+    "middle",
+    "inch",
+    "centimetre",
+    "centimetres",
+    "centimeter",
+    "centimeters",
+    "cm",
+    "couple",
+    "wee",
+    "smidgen",
+    "level",
+    "step",
+    "entire",
+    "full",
+    "second",
+    "last",
+    "first",
+    "next",
+    "same",
+    "pass",
+    "trip",
+    "run",
+    "journey",
+    "lift",
+    "bunch",
+    "margin",
+    "clearance",
+];
+
+/// Whether `command` has an article followed by a word that can name a scene object.
+fn mentions_an_object(command: &str) -> bool {
+    const ARTICLES: [&str; 6] = ["the", "a", "an", "that", "this", "my"];
+    let words: Vec<String> = command
+        .split(|c: char| !c.is_alphanumeric() && c != '\'')
+        .filter(|w| !w.is_empty())
+        .map(str::to_lowercase)
+        .collect();
+    words.windows(2).any(|pair| ARTICLES.contains(&pair[0].as_str()) && !NOT_OBJECTS.contains(&pair[1].as_str()))
+}
+
 impl Reshaper {
+    /// Whether a height or speed command is about an object rather than the whole path: the
+    /// gate's probe says it names one, and a label matches or its words have a noun phrase that
+    /// is not an intensity or the robot's own motion ("a bit", "the whole path").
+    fn motion_names_object(&self, command: &EncodedCommand<'_>) -> bool {
+        let features = command.features;
+        match &self.gate {
+            Some(gate) => {
+                gate.names_object(&features.command_embedding) >= 0.5
+                    && (!gate.no_label_matches(features.target_similarity) || mentions_an_object(command.text))
+            }
+            None => mentions_an_object(command.text),
+        }
+    }
+
     /// Reshapes `trajectory` (with `original_speed`, one factor per waypoint) by a height or
     /// speed command: about the named object when it names one, else along the whole path.
     pub(super) fn reshape_motion(
@@ -38,8 +137,7 @@ impl Reshaper {
     ) -> Result<ReshapeOutput, ReshapeError> {
         let encoded = Instant::now();
         let features = command.features;
-        let names_object =
-            command.chosen_target.is_some() || self.names_object(Some(command.intent), &features.command_embedding);
+        let names_object = command.chosen_target.is_some() || self.motion_names_object(command);
         let object_missing = self.object_missing(names_object, command.chosen_target, features.target_similarity);
         let target = names_object.then_some(features.target_index);
         let (class, intensity) = (command.intent.class, command.intent.intensity);
@@ -84,5 +182,20 @@ impl Reshaper {
             reshaped_speed,
             motion: Some(edit),
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::mentions_an_object;
+
+    #[test]
+    fn intensities_and_the_robot_s_own_motion_are_not_objects() {
+        for whole_path in ["slow down a bit", "lift the arm a little", "raise the whole path", "speed up, thanks"] {
+            assert!(!mentions_an_object(whole_path), "{whole_path}");
+        }
+        for naming in ["slow down near the cup a bit", "go higher over my kettle", "give the vase more headroom"] {
+            assert!(mentions_an_object(naming), "{naming}");
+        }
     }
 }
