@@ -249,23 +249,19 @@ pub fn edit_height(
         }
         None => (ends, None),
     };
-    let desired: Vec<f64> = points.iter().zip(&weights).map(|(p, w)| p[2] + sign * asked * w).collect();
-    let (lower, upper, holder) = height_bounds(scene, points);
-    let mut lower = lower;
-    let mut upper = upper;
-    for (i, point) in points.iter().enumerate() {
-        // A path already outside the band is not moved further out by the bounds.
-        lower[i] = lower[i].min(point[2]);
-        upper[i] = upper[i].max(point[2]);
+    // The change is smoothed, not the heights: an original's own height profile is kept.
+    let desired: Vec<f64> = weights.iter().map(|w| sign * asked * w).collect();
+    let (floor, ceiling, holder) = height_bounds(scene, points);
+    // A path already outside the band is not moved further out by the bounds.
+    let mut lower: Vec<f64> = points.iter().zip(&floor).map(|(p, f)| (f - p[2]).min(0.0)).collect();
+    let mut upper: Vec<f64> = points.iter().zip(&ceiling).map(|(p, c)| (c - p[2]).max(0.0)).collect();
+    let last = points.len() - 1;
+    for end in [0, last] {
+        (lower[end], upper[end]) = (0.0, 0.0);
     }
-    let (first, last) = (0, points.len() - 1);
-    lower[first] = points[first][2];
-    upper[first] = points[first][2];
-    lower[last] = points[last][2];
-    upper[last] = points[last][2];
-    let heights = smooth_within(&desired, &lower, &upper);
-    let edited: Vec<Point3> = points.iter().zip(&heights).map(|(p, &z)| [p[0], p[1], z]).collect();
-    let amount = points.iter().zip(&heights).map(|(p, z)| sign * (z - p[2])).fold(0.0, f64::max);
+    let changes = smooth_within(&desired, &lower, &upper);
+    let edited: Vec<Point3> = points.iter().zip(&changes).map(|(p, dz)| [p[0], p[1], p[2] + dz]).collect();
+    let amount = changes.iter().map(|dz| sign * dz).fold(0.0, f64::max);
     let limited = (amount < 0.9 * asked).then(|| height_limit(scene, &weights, &holder, class));
     let edit = MotionEdit {
         class,
@@ -317,15 +313,18 @@ pub fn edit_speed(
         None => (vec![1.0; points.len()], None),
     };
     let current = resample_profile(speeds, points.len());
-    let desired: Vec<f64> = current.iter().zip(&weights).map(|(s, w)| s * (1.0 + (asked - 1.0) * w)).collect();
-    let lower = vec![MIN_SPEED_FACTOR; points.len()];
-    let upper = vec![MAX_SPEED_FACTOR; points.len()];
-    let mut profile = smooth_within(&desired, &lower, &upper);
-    if target.is_none() {
+    // The multiplier is smoothed, not the speeds: an earlier command's profile is kept.
+    let desired: Vec<f64> = weights.iter().map(|w| 1.0 + (asked - 1.0) * w).collect();
+    let lower: Vec<f64> = current.iter().map(|s| MIN_SPEED_FACTOR / s).collect();
+    let upper: Vec<f64> = current.iter().map(|s| MAX_SPEED_FACTOR / s).collect();
+    let multipliers = if target.is_some() {
+        smooth_within(&desired, &lower, &upper)
+    } else {
         // The ends of a whole-path change are not held: the robot starts and stops at rest.
-        profile = desired.iter().map(|s| s.clamp(MIN_SPEED_FACTOR, MAX_SPEED_FACTOR)).collect();
-    }
-    let ratios = profile.iter().zip(&current).zip(&weights).filter(|(_, w)| **w >= 1.0).map(|((p, c), _)| p / c);
+        desired.iter().zip(lower.iter().zip(&upper)).map(|(m, (lo, hi))| m.clamp(*lo, *hi)).collect()
+    };
+    let profile: Vec<f64> = current.iter().zip(&multipliers).map(|(s, m)| s * m).collect();
+    let ratios = multipliers.iter().zip(&weights).filter(|(_, w)| **w >= 1.0).map(|(m, _)| *m);
     let amount =
         if class == CommandClass::Slower { ratios.fold(f64::INFINITY, f64::min) } else { ratios.fold(0.0, f64::max) };
     let amount = if amount.is_finite() && amount > 0.0 { amount } else { 1.0 };
@@ -384,6 +383,25 @@ mod tests {
         let far = edited.waypoints().iter().zip(&lifts).filter(|(p, _)| object.clearance(p) > 0.25);
         assert!(far.clone().count() > 0 && far.into_iter().all(|(_, l)| *l < 1e-3));
         assert!(edit.summary().starts_with("up to 6.0 cm higher over the crystal glasses"), "{}", edit.summary());
+    }
+
+    #[test]
+    fn an_edit_keeps_the_original_s_own_height_profile_away_from_the_object() {
+        let scene = scene();
+        let zigzag: Vec<Point3> =
+            (0..41).map(|i| [0.3 + 0.016 * f64::from(i), -0.35, 0.2 + 0.03 * f64::from(i % 2)]).collect();
+        let path = Trajectory::new(zigzag);
+        let bottle = scene.objects.iter().position(|o| o.label == "wine bottle").expect("a bottle");
+        let (edited, _, edit) = edit_height(&scene, &path, CommandClass::Higher, Intensity::Much, Some(bottle));
+        assert!(edit.amount > 0.09, "{edit:?}");
+        let object = &scene.objects[bottle];
+        let (dense, _) = subdivide(&path, MOTION_SPACING_M);
+        let far: Vec<(&Point3, &Point3)> =
+            dense.waypoints().iter().zip(edited.waypoints()).filter(|(p, _)| object.clearance(p) > 0.25).collect();
+        assert!(far.len() >= 8, "{}", far.len());
+        for (before, after) in far {
+            assert!((after[2] - before[2]).abs() < 1e-6, "{before:?} -> {after:?}");
+        }
     }
 
     #[test]

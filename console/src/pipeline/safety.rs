@@ -320,15 +320,20 @@ fn speeds_along(from: &Trajectory, values: &[f64], to: &Trajectory) -> Vec<f64> 
 }
 
 /// The sentence saying how far the limits keep a faster request from its speed, when they keep
-/// it more than 5 % below it somewhere it asked for more than the default.
+/// it more than 5 % below it on average where it asked for more than the default.
 fn speed_limit_note(requested: &[f64], achieved: &[f64]) -> Option<String> {
-    let faster = requested.iter().zip(achieved).filter(|(r, _)| **r > 1.0);
-    let (asked, got) = faster.fold((1.0f64, f64::INFINITY), |(asked, got), (r, a)| (asked.max(*r), got.min(*a)));
-    (got.is_finite() && got < 0.95 * asked).then(|| {
+    let faster: Vec<(f64, f64)> =
+        requested.iter().zip(achieved).filter(|(r, _)| **r > 1.0).map(|(r, a)| (*r, *a)).collect();
+    let mean = |values: &mut dyn Iterator<Item = f64>| values.sum::<f64>() / faster.len().max(1) as f64;
+    let (asked, got) = (mean(&mut faster.iter().map(|p| p.0)), mean(&mut faster.iter().map(|p| p.1)));
+    let least = faster.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
+    (!faster.is_empty() && got < 0.95 * asked).then(|| {
         format!(
-            "the robot's joint and speed limits hold it to {:.0} % faster in places (asked: {:.0} %)",
+            "the robot's joint and speed limits allow {:.0} % faster on average where {:.0} % was asked ({:.0} % in \
+             places)",
             (got - 1.0).max(0.0) * 100.0,
-            (asked - 1.0) * 100.0
+            (asked - 1.0) * 100.0,
+            (least - 1.0).max(0.0) * 100.0
         )
     })
 }
