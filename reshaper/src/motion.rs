@@ -88,6 +88,19 @@ pub struct MotionEdit {
 }
 
 impl MotionEdit {
+    /// What a command of `class` at `intensity` about `target` (a scene index) asks for, before
+    /// the edit: nothing done yet and no limit.
+    fn asked(
+        scene: &Scene,
+        (class, intensity): (CommandClass, Intensity),
+        target: Option<usize>,
+        asked: f64,
+        within_m: Option<f64>,
+    ) -> MotionEdit {
+        let target = target.and_then(|i| scene.objects.get(i)).map(|o| o.label.clone());
+        MotionEdit { class, intensity, target, amount: 0.0, asked, within_m, limited: None }
+    }
+
     /// One line for the operator: "up to 6.0 cm higher over the wine bottle", "45 % slower
     /// within 10 cm of the crystal glasses".
     pub fn summary(&self) -> String {
@@ -263,15 +276,7 @@ pub fn edit_height(
     let edited: Vec<Point3> = points.iter().zip(&changes).map(|(p, dz)| [p[0], p[1], p[2] + dz]).collect();
     let amount = changes.iter().map(|dz| sign * dz).fold(0.0, f64::max);
     let limited = (amount < 0.9 * asked).then(|| height_limit(scene, &weights, &holder, class));
-    let edit = MotionEdit {
-        class,
-        intensity,
-        target: target.and_then(|i| scene.objects.get(i)).map(|o| o.label.clone()),
-        amount,
-        asked,
-        within_m: within,
-        limited,
-    };
+    let edit = MotionEdit { amount, limited, ..MotionEdit::asked(scene, (class, intensity), target, asked, within) };
     (Trajectory::new(edited), at, edit)
 }
 
@@ -330,15 +335,7 @@ pub fn edit_speed(
     let amount = if amount.is_finite() && amount > 0.0 { amount } else { 1.0 };
     let limited = ((amount - asked).abs() > 0.02)
         .then(|| format!("speeds stay between {MIN_SPEED_FACTOR:.1} and {MAX_SPEED_FACTOR:.1} times the default"));
-    let edit = MotionEdit {
-        class,
-        intensity,
-        target: target.and_then(|i| scene.objects.get(i)).map(|o| o.label.clone()),
-        amount,
-        asked,
-        within_m: within,
-        limited,
-    };
+    let edit = MotionEdit { amount, limited, ..MotionEdit::asked(scene, (class, intensity), target, asked, within) };
     (profile, edit)
 }
 

@@ -66,18 +66,15 @@ pub enum Channel {
 
 impl CommandClass {
     /// Every class, in index order: the planar ones first, then height and speed.
-    pub const ALL: [CommandClass; 10] = [
-        CommandClass::Closer,
-        CommandClass::Further,
-        CommandClass::Left,
-        CommandClass::Right,
-        CommandClass::Front,
-        CommandClass::Back,
-        CommandClass::Higher,
-        CommandClass::Lower,
-        CommandClass::Slower,
-        CommandClass::Faster,
-    ];
+    pub const ALL: [CommandClass; 10] = {
+        let mut all = [CommandClass::Closer; 10];
+        let mut i = 0;
+        while i < all.len() {
+            all[i] = if i < 6 { CommandClass::PLANAR[i] } else { CommandClass::MOTION[i - 6] };
+            i += 1;
+        }
+        all
+    };
 
     /// The planar classes, in index order: the ones the dataset's paths and the reshaping
     /// transformer know (a planar-only intent probe reads these).

@@ -9,16 +9,11 @@
 //! ([`HELD_OUT_MOTION_WORDS`]) with the planar held-out grammar's intensity words and politeness
 //! forms, and none of its verbs occurs in any grammar the probes are fitted on (a test checks it).
 
-use rand::SeedableRng;
-use rand::seq::IndexedRandom;
-use rand_chacha::ChaCha8Rng;
-
 use super::heldout_phrasing::{HCMP, HTRAIL};
 use super::language::{
-    CMP, Classes, CommandClass, Frame, Grammar, GrammarSpec, Intensity, LESS, MORE, Phrasing, Politeness, TRAIL, frame,
+    CMP, Classes, CommandClass, Frame, Grammar, GrammarSpec, LESS, MORE, Phrasing, Politeness, TRAIL, frame,
 };
-use super::probe_phrasing::LabelledCommand;
-use super::vocabulary::Vocabulary;
+use super::probe_phrasing::{LabelledCommand, labelled_commands};
 
 use Politeness::{Full, Light, SuffixOnly};
 
@@ -167,22 +162,11 @@ fn motion_held_out_grammar() -> &'static Grammar {
 /// intensities drawn uniformly, objects from the training object names. The same seed gives the
 /// same list.
 pub fn motion_commands(seed: u64, count: usize, phrasing: Phrasing) -> Vec<LabelledCommand> {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let vocabulary = Vocabulary::imagenet();
     let grammar = match phrasing {
         Phrasing::Training => motion_training_grammar(),
         Phrasing::HeldOut => motion_held_out_grammar(),
     };
-    (0..count)
-        .map(|_| {
-            let class = *CommandClass::MOTION.choose(&mut rng).expect("classes exist");
-            let intensity = *Intensity::ALL.choose(&mut rng).expect("intensities exist");
-            let object = vocabulary.draw_labels(&mut rng, 1, false).pop().unwrap_or_else(|| "cup".to_string());
-            let phrase = grammar.phrase(&mut rng, class, intensity, &object);
-            let names_object = grammar.patterns.iter().any(|p| p.id == phrase.template && p.text.contains("{obj}"));
-            LabelledCommand { text: phrase.text, class, intensity, names_object }
-        })
-        .collect()
+    labelled_commands(grammar, &CommandClass::MOTION, seed, count)
 }
 
 /// Distinct surface patterns of the height and speed grammars (training, held out), without
@@ -193,7 +177,11 @@ pub fn motion_grammar_size() -> (usize, usize) {
 
 #[cfg(test)]
 mod tests {
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
     use super::*;
+    use crate::data::Intensity;
     use crate::data::heldout_phrasing::{HELD_OUT_INTENSITY_WORDS, HELD_OUT_OTHER_WORDS, HELD_OUT_VERBS};
     use crate::data::language::training_grammar;
     use crate::data::probe_phrasing::probe_grammar;

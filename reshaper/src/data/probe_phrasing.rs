@@ -410,12 +410,22 @@ pub struct LabelledCommand {
 /// `count` sentences of the probe grammar: classes and intensities drawn uniformly, objects
 /// from the training object names (never the novel ones). The same seed gives the same list.
 pub fn probe_commands(seed: u64, count: usize) -> Vec<LabelledCommand> {
+    labelled_commands(probe_grammar(), &CommandClass::PLANAR, seed, count)
+}
+
+/// `count` sentences of `grammar` for `classes` and every intensity, drawn uniformly, about
+/// training object names, labelled with what they say. The same seed gives the same list.
+pub(super) fn labelled_commands(
+    grammar: &Grammar,
+    classes: &[CommandClass],
+    seed: u64,
+    count: usize,
+) -> Vec<LabelledCommand> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let vocabulary = Vocabulary::imagenet();
-    let grammar = probe_grammar();
     (0..count)
         .map(|_| {
-            let class = *CommandClass::PLANAR.choose(&mut rng).expect("classes exist");
+            let class = *classes.choose(&mut rng).expect("classes exist");
             let intensity = *Intensity::ALL.choose(&mut rng).expect("intensities exist");
             let object = vocabulary.draw_labels(&mut rng, 1, false).pop().unwrap_or_else(|| "cup".to_string());
             let phrase = grammar.phrase(&mut rng, class, intensity, &object);
