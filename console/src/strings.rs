@@ -300,3 +300,13 @@ pub const PROPOSAL_IDLE_PROG: &str = "No proposal. Set the weights below and pre
 pub const PROPOSAL_IDLE_DRAW: &str = "No proposal. Draw the new path on the plot with the mouse.";
 /// The proposal panel before any proposal, Kinesthetic.
 pub const PROPOSAL_IDLE_GUIDE: &str = "No proposal. Guide the arm along the new path while recording.";
+/// The label of the proposal's notes in its panel (what it changes).
+pub const PROPOSAL_NOTES: &str = "changes";
+/// The title of the height and speed panel under the plot.
+pub const PROFILE_TITLE: &str = "Height and speed along the path";
+/// Its height axis (centimetres).
+pub const PROFILE_HEIGHT: &str = "z cm";
+/// Its speed axis (factors of the robot's default speed).
+pub const PROFILE_SPEED: &str = "speed";
+/// Its distance axis, after the range in centimetres.
+pub const PROFILE_DISTANCE: &str = "along the path";

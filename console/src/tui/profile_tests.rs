@@ -5,10 +5,10 @@ use crossterm::event::KeyCode;
 use reshaper::Trajectory;
 
 use super::components::plot::PROPOSAL_COLOUR;
-use super::components::profile::PROFILE_TITLE;
 use super::tests::{Harness, count_plot_cells, proposal_from};
 use crate::core::action::Action;
 use crate::pipeline::Proposal;
+use crate::strings::PROFILE_TITLE;
 
 /// What the reshaper says of the hand-made proposal.
 const RAISED: &str = "up to 6.0 cm higher over the crystal glasses";

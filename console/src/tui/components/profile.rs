@@ -19,15 +19,7 @@ use reshaper::Trajectory;
 use super::Component;
 use super::plot::{ORIGINAL_COLOUR, PROPOSAL_COLOUR};
 use crate::core::state::ConsoleState;
-
-/// The panel's title.
-pub const PROFILE_TITLE: &str = "Height and speed along the path";
-/// The height axis's name (its unit: centimetres).
-const HEIGHT_NAME: &str = "z cm";
-/// The speed axis's name (its values are factors of the robot's default speed).
-const SPEED_NAME: &str = "speed";
-/// The distance axis's name (shown after its range in centimetres).
-const DISTANCE_NAME: &str = "along the path";
+use crate::strings;
 
 /// Columns left of each chart's axis for its name and its top and bottom values.
 const GUTTER: u16 = 10;
@@ -158,7 +150,7 @@ impl Profiles {
         let high = (values().fold(f64::NEG_INFINITY, f64::max) + 1.0).ceil();
         let (low, high) = if low.is_finite() && high.is_finite() { (low, high) } else { (0.0, 1.0) };
         ProfileChart {
-            name: HEIGHT_NAME,
+            name: strings::PROFILE_HEIGHT,
             bounds: [low, high],
             labels: [format!("{high:.0}"), format!("{low:.0}")],
             lines,
@@ -170,7 +162,7 @@ impl Profiles {
         let lines: Vec<_> = self.coloured().map(|(p, colour)| (p.points(&p.speed, 1.0), colour)).collect();
         let fastest = lines.iter().flat_map(|(points, _)| points.iter().map(|point| point.1)).fold(1.0, f64::max);
         ProfileChart {
-            name: SPEED_NAME,
+            name: strings::PROFILE_SPEED,
             bounds: [0.0, fastest],
             labels: [format!("{fastest:.1}×"), "0×".into()],
             lines,
@@ -226,7 +218,8 @@ impl ProfileChart {
 
 /// The distance axis's range and name, for the panel's bottom edge: `0–88 cm along the path`.
 fn distance_title(length_cm: f64) -> Line<'static> {
-    Line::styled(format!(" 0–{length_cm:.0} cm {DISTANCE_NAME} "), Style::new().fg(Color::DarkGray)).right_aligned()
+    Line::styled(format!(" 0–{length_cm:.0} cm {} ", strings::PROFILE_DISTANCE), Style::new().fg(Color::DarkGray))
+        .right_aligned()
 }
 
 /// The side view.
@@ -252,7 +245,8 @@ impl Component for ProfilePlot {
     fn draw(&self, frame: &mut Frame, area: Rect, state: &ConsoleState) {
         let profiles = Profiles::of(state);
         let length_cm = profiles.length_cm();
-        let block = Block::bordered().title(format!(" {PROFILE_TITLE} ")).title_bottom(distance_title(length_cm));
+        let block =
+            Block::bordered().title(format!(" {} ", strings::PROFILE_TITLE)).title_bottom(distance_title(length_cm));
         let inner = block.inner(area);
         frame.render_widget(block, area);
         if inner.width < GUTTER + 8 || inner.height < 4 {

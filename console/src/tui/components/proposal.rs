@@ -14,9 +14,6 @@ use crate::logs::session::Interface;
 use crate::pipeline::Proposal;
 use crate::strings;
 
-/// The label of the proposal's notes (what it changes).
-const PROPOSAL_NOTES: &str = "changes";
-
 /// The proposal panel.
 #[derive(Debug, Default)]
 pub struct ProposalPanel;
@@ -39,7 +36,7 @@ fn proposal_lines(command: &str, proposal: &Proposal) -> Vec<Line<'static>> {
         lines.push(Line::from(spans));
     }
     lines.extend(proposal.notes.iter().enumerate().map(|(index, note)| {
-        let name = if index == 0 { PROPOSAL_NOTES } else { "" };
+        let name = if index == 0 { strings::PROPOSAL_NOTES } else { "" };
         Line::from(vec![label(name), Span::styled(note.clone(), Style::new().fg(Color::Cyan))])
     }));
     let violations = &proposal.safety.violations;
