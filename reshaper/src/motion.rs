@@ -163,6 +163,23 @@ pub fn values_at(values: &[f64], at: &[f64]) -> Vec<f64> {
         .collect()
 }
 
+/// `values` (one per point whose cumulative arc length from the start is `lengths`) at each arc
+/// length of `at`, linearly between points and held at the ends.
+pub fn values_at_lengths(lengths: &[f64], values: &[f64], at: &[f64]) -> Vec<f64> {
+    if lengths.len() < 2 {
+        return values_at(values, &vec![0.0; at.len()]);
+    }
+    let positions: Vec<f64> = at
+        .iter()
+        .map(|&s| {
+            let i = lengths.partition_point(|&l| l < s).clamp(1, lengths.len() - 1);
+            let (l0, l1) = (lengths[i - 1], lengths[i]);
+            (i - 1) as f64 + if l1 > l0 { ((s - l0) / (l1 - l0)).clamp(0.0, 1.0) } else { 0.0 }
+        })
+        .collect();
+    values_at(values, &positions)
+}
+
 /// A speed profile of `from` carried onto a path of `count` waypoints by arc-length fraction
 /// (how a planar reshape keeps the speeds an earlier command asked for).
 pub fn resample_profile(from: &[f64], count: usize) -> Vec<f64> {

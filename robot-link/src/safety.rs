@@ -1,8 +1,9 @@
 //! The safety envelope: one check that names every reason not to send a proposal.
 //!
 //! The console converts its scene into the plain geometry here ([`Workspace`], [`Obstacle`]),
-//! plans with [`plan_cartesian_path`] (or [`plan_cartesian_path_with_speeds`]), and calls [`SafetyEnvelope::check`] before asking the
-//! operator for confirmation and again right before sending, with the robot's latest joint state.
+//! plans with [`plan_cartesian_path`] (or [`plan_cartesian_path_with_speeds`]), and calls
+//! [`SafetyEnvelope::check`] before asking the operator for confirmation and again right before
+//! sending, with the robot's latest joint state.
 
 use nalgebra::UnitQuaternion;
 

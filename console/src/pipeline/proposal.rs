@@ -105,14 +105,8 @@ pub fn propose(
     request: &CommandOnPath<'_>,
     robot_joints: Option<&JointVector>,
 ) -> anyhow::Result<Proposal> {
-    let default_speed;
-    let speed = match request.speed {
-        Some(speed) => speed,
-        None => {
-            default_speed = vec![1.0; request.original.len()];
-            &default_speed
-        }
-    };
+    let default_speed = vec![1.0; request.original.len()];
+    let speed = request.speed.unwrap_or(&default_speed);
     let (original, command) = (request.original, request.command);
     let reshape = reshaper.reshape_with_speeds(scene, original, speed, command, request.target)?;
     let safety = checker.check_with_speeds(original, &reshape.reshaped, &reshape.reshaped_speed, robot_joints);

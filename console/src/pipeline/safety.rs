@@ -307,16 +307,8 @@ fn speeds_along(from: &Trajectory, values: &[f64], to: &Trajectory) -> Vec<f64> 
     let total = lengths.last().copied().unwrap_or(0.0).max(1e-12);
     let to_lengths = to.cumulative_lengths();
     let to_total = to_lengths.last().copied().unwrap_or(0.0).max(1e-12);
-    let at: Vec<f64> = to_lengths
-        .iter()
-        .map(|&s| {
-            let s = s / to_total * total;
-            let i = lengths.partition_point(|&l| l < s).clamp(1, lengths.len().max(2) - 1);
-            let (l0, l1) = (lengths[i - 1], lengths[i]);
-            (i - 1) as f64 + if l1 > l0 { ((s - l0) / (l1 - l0)).clamp(0.0, 1.0) } else { 0.0 }
-        })
-        .collect();
-    reshaper::motion::values_at(values, &at)
+    let at: Vec<f64> = to_lengths.iter().map(|&s| s / to_total * total).collect();
+    reshaper::motion::values_at_lengths(&lengths, values, &at)
 }
 
 /// The sentence saying how far the limits keep a faster request from its speed, when they keep

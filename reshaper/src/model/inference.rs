@@ -323,9 +323,7 @@ impl Reshaper {
         command: &str,
         target: usize,
     ) -> Result<ReshapeOutput, ReshapeError> {
-        if target >= scene.objects.len() {
-            return Err(ReshapeError::NoSuchObject { index: target, count: scene.objects.len() });
-        }
+        check_target(scene, Some(target))?;
         self.pool.install(|| self.reshape_here(scene, trajectory, None, command, Some(target)))
     }
 
@@ -340,9 +338,7 @@ impl Reshaper {
         command: &str,
         target: Option<usize>,
     ) -> Result<ReshapeOutput, ReshapeError> {
-        if let Some(index) = target.filter(|&index| index >= scene.objects.len()) {
-            return Err(ReshapeError::NoSuchObject { index, count: scene.objects.len() });
-        }
+        check_target(scene, target)?;
         check_speeds(speeds, trajectory.len())?;
         self.pool.install(|| self.reshape_here(scene, trajectory, Some(speeds), command, target))
     }
@@ -384,7 +380,7 @@ impl Reshaper {
         let original_speed = speeds.map_or_else(|| vec![1.0; trajectory.len()], <[f64]>::to_vec);
         if let Some(intent) = self.motion_probe.as_ref().and_then(|probe| probe.read(&features.command_embedding)) {
             let command = EncodedCommand { text: command, features: &features, intent, chosen_target };
-            return self.reshape_motion(scene, trajectory, original_speed, &command, started);
+            return self.reshape_motion(scene, trajectory, original_speed, &command, [started, encoded]);
         }
         let intent = self.intent.as_ref().map(|probe| probe.read(&features.command_embedding));
 
@@ -571,6 +567,14 @@ impl Reshaper {
     }
 }
 
+/// Why the operator's choice `target` (a scene index) cannot be the command's object, if it cannot.
+fn check_target(scene: &Scene, target: Option<usize>) -> Result<(), ReshapeError> {
+    match target.filter(|&index| index >= scene.objects.len()) {
+        Some(index) => Err(ReshapeError::NoSuchObject { index, count: scene.objects.len() }),
+        None => Ok(()),
+    }
+}
+
 /// Why `speeds` cannot be a profile of `waypoints` waypoints, if it cannot.
 fn check_speeds(speeds: &[f64], waypoints: usize) -> Result<(), ReshapeError> {
     if speeds.len() != waypoints {
@@ -598,10 +602,12 @@ fn point_features_at(features: &mut crate::text::TextFeatures, chosen: usize) {
     features.target_similarity = features.similarity[chosen];
 }
 
+/// The words that start an object phrase ("the kettle", "my cup").
+const ARTICLES: [&str; 6] = ["the", "a", "an", "that", "this", "my"];
+
 /// The words after the command's last article ("the kettle" → "kettle"), up to a word that
 /// ends an object phrase; `None` when the command has none.
 fn named_object_phrase(command: &str) -> Option<String> {
-    const ARTICLES: [&str; 6] = ["the", "a", "an", "that", "this", "my"];
     const ENDS: [&str; 12] =
         ["please", "a", "by", "much", "more", "thanks", "now", "slightly", "it", "so", "and", "then"];
     let words: Vec<String> = command

@@ -10,7 +10,7 @@
 //!   about the whole path, the mean over the whole path.
 
 use reshaper::data::CommandClass;
-use reshaper::motion::SPEED_NEAR_M;
+use reshaper::motion::{SPEED_NEAR_M, values_at_lengths};
 use reshaper::scene::CLEARANCE_MARGIN_M;
 use reshaper::{Object, Scene, Trajectory};
 
@@ -50,16 +50,7 @@ fn planar_lengths(path: &Trajectory) -> Vec<f64> {
 
 /// `values` (one per waypoint of `original`) at each waypoint of `edited`, by planar arc length.
 fn carried(original: &Trajectory, values: &[f64], edited: &Trajectory) -> Vec<f64> {
-    let from = planar_lengths(original);
-    planar_lengths(edited)
-        .iter()
-        .map(|&s| {
-            let i = from.partition_point(|&l| l < s).clamp(1, from.len().max(2) - 1);
-            let (l0, l1) = (from[i - 1], from[i]);
-            let t = if l1 > l0 { ((s - l0) / (l1 - l0)).clamp(0.0, 1.0) } else { 0.0 };
-            values[i - 1] + (values[i] - values[i - 1]) * t
-        })
-        .collect()
+    values_at_lengths(&planar_lengths(original), values, &planar_lengths(edited))
 }
 
 /// Which waypoints of `path` lie within `reach` (beyond the closest approach) of `object`'s edge.

@@ -4,11 +4,11 @@
 
 use std::time::Instant;
 
-use super::{ReshapeError, ReshapeOutput, Reshaper, StageTimings};
+use super::{ARTICLES, ReshapeError, ReshapeOutput, Reshaper, StageTimings};
 use crate::data::Channel;
 use crate::model::CommandIntent;
 use crate::motion::{MOTION_SPACING_M, edit_height, edit_speed, resample_profile, subdivide, values_at};
-use crate::refine::{Refinement, refine};
+use crate::refine::refine;
 use crate::scene::Scene;
 use crate::text::TextFeatures;
 use crate::trajectory::Trajectory;
@@ -101,7 +101,6 @@ const NOT_OBJECTS: &[&str] = &[
 
 /// Whether `command` has an article followed by a word that can name a scene object.
 fn mentions_an_object(command: &str) -> bool {
-    const ARTICLES: [&str; 6] = ["the", "a", "an", "that", "this", "my"];
     let words: Vec<String> = command
         .split(|c: char| !c.is_alphanumeric() && c != '\'')
         .filter(|w| !w.is_empty())
@@ -127,15 +126,15 @@ impl Reshaper {
 
     /// Reshapes `trajectory` (with `original_speed`, one factor per waypoint) by a height or
     /// speed command: about the named object when it names one, else along the whole path.
+    /// `started` and `encoded` are when the reshape began and when its text was encoded.
     pub(super) fn reshape_motion(
         &self,
         scene: &Scene,
         trajectory: &Trajectory,
         original_speed: Vec<f64>,
         command: &EncodedCommand<'_>,
-        started: Instant,
+        [started, encoded]: [Instant; 2],
     ) -> Result<ReshapeOutput, ReshapeError> {
-        let encoded = Instant::now();
         let features = command.features;
         let names_object = command.chosen_target.is_some() || self.motion_names_object(command);
         let object_missing = self.object_missing(names_object, command.chosen_target, features.target_similarity);
@@ -151,7 +150,7 @@ impl Reshaper {
             (dense, profile, edit)
         };
         let edited = Instant::now();
-        let (reshaped, refinement): (Trajectory, Refinement) = refine(scene, &path, &self.refine);
+        let (reshaped, refinement) = refine(scene, &path, &self.refine);
         let reshaped_speed =
             if reshaped.len() == speeds.len() { speeds } else { resample_profile(&speeds, reshaped.len()) };
         let refined = Instant::now();
