@@ -1,8 +1,10 @@
 //! The one mapping between the world frame and the model's normalised planar frame.
 //!
 //! The model sees the scene from above in [-0.5, 0.5]², as in the paper: model +x is the
-//! operator's right and model +y the operator's front. Heights never enter the model; on the way
-//! back each reshaped waypoint takes the original's height at the same arc-length fraction.
+//! operator's right and model +y the operator's front. A planar model never sees heights: on the
+//! way back each reshaped waypoint takes the original's height at the same arc-length fraction.
+//! A motion model also reads and writes each waypoint's height (world z in model units, the same
+//! scale as the plane) and speed channel ([`speed_to_channel`]).
 
 use serde::{Deserialize, Serialize};
 
@@ -20,6 +22,21 @@ pub const FIXED_GOAL: Point2 = [0.4, 0.4];
 /// Metres of the world per model unit in the [`FrameScale::Metric`] frame: a 0.6 m table (the
 /// shipped scenes' size) spans the model's unit square exactly as in the table frame.
 pub const METRES_PER_MODEL_UNIT: f64 = 0.6;
+
+/// Speed channel per unit of speed factor: the channel is `(factor − 1) ×` this, so that the
+/// default speed is 0 and "much slower" (× 0.35) moves it about as far as "much higher" (10 cm)
+/// moves the height channel.
+pub const SPEED_CHANNEL_PER_FACTOR: f64 = 0.2;
+
+/// A speed factor (1.0 = the robot's default speed) as the motion model's speed channel.
+pub fn speed_to_channel(factor: f64) -> f64 {
+    (factor - 1.0) * SPEED_CHANNEL_PER_FACTOR
+}
+
+/// The motion model's speed channel as a speed factor.
+pub fn channel_to_speed(channel: f64) -> f64 {
+    1.0 + channel / SPEED_CHANNEL_PER_FACTOR
+}
 
 /// How a scene's lengths become model units.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]

@@ -19,7 +19,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::data::{CommandClass, Intensity};
+use crate::data::{Channel, CommandClass, Intensity};
 use crate::scene::{CLEARANCE_MARGIN_M, Object, Scene};
 use crate::trajectory::{Point3, Trajectory, distance};
 
@@ -32,6 +32,12 @@ pub const MIN_SPEED_FACTOR: f64 = 0.2;
 pub const MAX_SPEED_FACTOR: f64 = 2.0;
 /// How far (m) beyond the path's closest approach to a named object a speed change reaches.
 pub const SPEED_NEAR_M: f64 = 0.10;
+/// The least height change (m) in the asked sense that counts as doing a height command (the
+/// generator's samples make at least it, the dataset evaluation asks for it).
+pub const HEIGHT_EFFECT_M: f64 = 0.01;
+/// The least change of a speed factor, as a share of the original's, in the asked sense that
+/// counts as doing a speed command.
+pub const SPEED_EFFECT: f64 = 0.10;
 /// How far (m) beyond the path's closest approach to a named object a height change is whole.
 const HEIGHT_NEAR_M: f64 = 0.05;
 /// Width (m) of the raised-cosine ramp at the edge of a window.
@@ -67,6 +73,52 @@ pub fn speed_factor(class: CommandClass, intensity: Intensity) -> f64 {
     }
 }
 
+/// How much of a height or speed command's least effect ([`HEIGHT_EFFECT_M`], [`SPEED_EFFECT`])
+/// the change from the original's heights (m) and speeds to the edited ones makes, at its best
+/// waypoint in the asked sense (1.0 or more: the command is done); `None` for a planar class.
+pub fn motion_effect(
+    class: CommandClass,
+    heights: &[f64],
+    speeds: &[f64],
+    edited_heights: &[f64],
+    edited_speeds: &[f64],
+) -> Option<f64> {
+    let sign = if matches!(class, CommandClass::Lower | CommandClass::Slower) { -1.0 } else { 1.0 };
+    let best = |changes: &mut dyn Iterator<Item = f64>| changes.map(|c| sign * c).fold(f64::NEG_INFINITY, f64::max);
+    match class.channel() {
+        Channel::Height => {
+            let mut changes = heights.iter().zip(edited_heights).map(|(a, b)| b - a);
+            Some(best(&mut changes) / HEIGHT_EFFECT_M)
+        }
+        Channel::Speed => {
+            let mut changes = speeds.iter().zip(edited_speeds).map(|(a, b)| b / a - 1.0);
+            Some(best(&mut changes) / SPEED_EFFECT)
+        }
+        Channel::Plane => None,
+    }
+}
+
+/// `heights` (m, one per waypoint of `path`, such as a model's) held inside the bounds a height
+/// edit keeps: the table's band and, over an object the path passes over, its top plus the
+/// margin; the ends keep the path's own heights.
+pub fn bounded_heights(scene: &Scene, path: &[Point3], heights: &[f64]) -> Vec<f64> {
+    let (floor, ceiling, _) = height_bounds(scene, path);
+    let last = path.len().saturating_sub(1);
+    heights
+        .iter()
+        .enumerate()
+        .map(|(i, &z)| {
+            let own = path[i][2];
+            if i == 0 || i == last { own } else { z.clamp(floor[i].min(own), ceiling[i].max(own)) }
+        })
+        .collect()
+}
+
+/// `speeds` (such as a model's) within [`MIN_SPEED_FACTOR`] to [`MAX_SPEED_FACTOR`].
+pub fn bounded_speeds(speeds: &[f64]) -> Vec<f64> {
+    speeds.iter().map(|s| s.clamp(MIN_SPEED_FACTOR, MAX_SPEED_FACTOR)).collect()
+}
+
 /// What a height or speed edit did, for the operator and the log.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MotionEdit {
@@ -85,6 +137,20 @@ pub struct MotionEdit {
     pub within_m: Option<f64>,
     /// Why the change is smaller than asked, when it is.
     pub limited: Option<String>,
+    /// How the reshaping transformer's own edit measured, for a motion checkpoint.
+    #[serde(default)]
+    pub model: Option<ModelMotion>,
+}
+
+/// How a motion transformer's own height or speed edit measured against the command.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ModelMotion {
+    /// The share of the least effect ([`motion_effect`]) its edit made: 1.0 or more does the
+    /// command, a negative share went the other way.
+    pub effect: f64,
+    /// Whether the optimiser's edit replaced it: it went the other way, fell short of the least
+    /// effect, or made less than half of what the optimiser's makes.
+    pub replaced: bool,
 }
 
 impl MotionEdit {
@@ -98,7 +164,19 @@ impl MotionEdit {
         within_m: Option<f64>,
     ) -> MotionEdit {
         let target = target.and_then(|i| scene.objects.get(i)).map(|o| o.label.clone());
-        MotionEdit { class, intensity, target, amount: 0.0, asked, within_m, limited: None }
+        MotionEdit { class, intensity, target, amount: 0.0, asked, within_m, limited: None, model: None }
+    }
+
+    /// One line for the operator when the optimiser's edit replaced the model's.
+    pub fn model_note(&self) -> Option<String> {
+        let model = self.model.filter(|m| m.replaced)?;
+        let channel = if self.class.channel() == Channel::Height { "height" } else { "speed" };
+        let how = if model.effect < 0.0 { "went the other way" } else { "was too small" };
+        Some(format!(
+            "the model's {channel} edit {how} ({:.0} % of the least change that counts); the optimiser's edit, which \
+             the model imitates, is used",
+            model.effect * 100.0
+        ))
     }
 
     /// One line for the operator: "up to 6.0 cm higher over the wine bottle", "45 % slower

@@ -36,6 +36,35 @@ fn the_same_seed_gives_byte_identical_files_whatever_the_thread_count() {
 }
 
 #[test]
+fn height_and_speed_samples_leave_the_planar_samples_as_they_were_and_load_back() {
+    let planar = generate_with_threads(config(9), 2);
+    let both = generate_with_threads(GeneratorConfig { motion_samples: 60, ..config(9) }, 2);
+    let dir = tempfile::tempdir().unwrap();
+    both.write(dir.path()).unwrap();
+    let loaded = Dataset::load(dir.path()).unwrap();
+    assert_eq!(loaded.splits, both.splits);
+    assert_eq!(loaded.manifest.config, both.manifest.config);
+    let mut motion = 0;
+    for split in Split::ALL {
+        let (before, after) = (planar.split(split), both.split(split));
+        let n = before.len();
+        assert_eq!(before.records, after.records[..n], "{split}");
+        assert_eq!(before.reshaped, after.reshaped[..before.reshaped.len()], "{split}");
+        for i in n..after.len() {
+            let class = after.records[i].class;
+            assert!(CommandClass::MOTION.contains(&class), "{split} {i}: {class}");
+            assert_eq!(after.original_path(i), after.reshaped_path(i), "a height or speed sample keeps the plane");
+            assert_ne!(after.original_motion(i), after.reshaped_motion(i), "{split} {i}: nothing changed");
+            motion += 1;
+        }
+        for i in 0..n {
+            assert_eq!(after.original_motion(i), after.reshaped_motion(i), "a planar sample keeps heights and speeds");
+        }
+    }
+    assert_eq!(motion, 60);
+}
+
+#[test]
 fn a_written_dataset_loads_back_unchanged() {
     let dataset = generate_with_threads(config(8), 2);
     let dir = tempfile::tempdir().unwrap();

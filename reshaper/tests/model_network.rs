@@ -32,8 +32,18 @@ fn tiny_transformer(layer_norm: bool) -> ModelConfig {
             text_tokens: 2,
             similarity_temperature: 0.05,
             text_context: true,
+            motion: false,
         }),
     }
+}
+
+/// The tiny transformer reading and writing heights and speeds.
+fn tiny_motion() -> ModelConfig {
+    let mut config = tiny_transformer(false);
+    if let Architecture::Transformer(t) = &mut config.architecture {
+        t.motion = true;
+    }
+    config
 }
 
 fn tiny_fcn() -> ModelConfig {
@@ -42,13 +52,19 @@ fn tiny_fcn() -> ModelConfig {
 
 /// A random batch of the documented shapes, with one padded object slot per sample.
 fn random_input(batch: usize, device: &Device) -> (ModelInput, Tensor) {
-    let original = (Tensor::rand(-0.5f32, 0.5, (batch, WAYPOINTS, 2), device).unwrap()).clone();
-    let target = (&original + Tensor::randn(0f32, 0.05, (batch, WAYPOINTS, 2), device).unwrap()).unwrap();
+    random_input_for(&tiny_transformer(false), batch, device)
+}
+
+/// A random batch of `config`'s channels and object features.
+fn random_input_for(config: &ModelConfig, batch: usize, device: &Device) -> (ModelInput, Tensor) {
+    let channels = config.channels();
+    let original = (Tensor::rand(-0.5f32, 0.5, (batch, WAYPOINTS, channels), device).unwrap()).clone();
+    let target = (&original + Tensor::randn(0f32, 0.05, (batch, WAYPOINTS, channels), device).unwrap()).unwrap();
     let mask: Vec<f32> =
         (0..batch).flat_map(|_| (0..OBJECTS).map(|i| if i + 1 < OBJECTS { 1.0 } else { 0.0 })).collect();
     let input = ModelInput {
         original,
-        objects: Tensor::rand(-0.4f32, 0.4, (batch, OBJECTS, 3), device).unwrap(),
+        objects: Tensor::rand(-0.4f32, 0.4, (batch, OBJECTS, config.object_features()), device).unwrap(),
         object_mask: Tensor::from_vec(mask, (batch, OBJECTS), device).unwrap(),
         text: Tensor::randn(0f32, 0.3, (batch, EMBEDDING + OBJECTS), device).unwrap(),
     };
@@ -59,7 +75,7 @@ fn assert_every_parameter_gets_a_gradient(config: &ModelConfig) {
     let device = Device::Cpu;
     let varmap = VarMap::new();
     let model = ReshapeModel::new(config, seeded_var_builder(&varmap, 7, &device)).unwrap();
-    let (input, target) = random_input(4, &device);
+    let (input, target) = random_input_for(config, 4, &device);
     let predicted = model.teacher_forced(&input, &target).unwrap();
     let loss = candle_nn::loss::huber(&predicted, &target, 0.05).unwrap();
     let grads = loss.backward().unwrap();
@@ -89,6 +105,32 @@ fn every_transformer_parameter_gets_a_gradient_with_layer_norm() {
 #[test]
 fn every_fcn_parameter_gets_a_gradient() {
     assert_every_parameter_gets_a_gradient(&tiny_fcn());
+}
+
+#[test]
+fn every_motion_transformer_parameter_gets_a_gradient() {
+    assert_every_parameter_gets_a_gradient(&tiny_motion());
+}
+
+#[test]
+fn a_motion_model_started_from_planar_weights_predicts_the_planar_path_and_no_height_or_speed_change() {
+    let device = Device::Cpu;
+    // Weights are seeded by name: the motion model has the planar one's plus its zero maps.
+    let planar = ReshapeModel::new(&tiny_transformer(false), seeded_var_builder(&VarMap::new(), 4, &device)).unwrap();
+    let motion = ReshapeModel::new(&tiny_motion(), seeded_var_builder(&VarMap::new(), 4, &device)).unwrap();
+    let (input, _) = random_input_for(&tiny_motion(), 3, &device);
+    let planar_input = ModelInput {
+        original: input.original.narrow(2, 0, 2).unwrap().contiguous().unwrap(),
+        objects: input.objects.narrow(2, 0, 3).unwrap().contiguous().unwrap(),
+        ..input.clone()
+    };
+    let both = motion.generate(&input).unwrap();
+    assert_eq!(both.dims(), &[3, WAYPOINTS, 4]);
+    let plane = (both.narrow(2, 0, 2).unwrap() - planar.generate(&planar_input).unwrap()).unwrap();
+    let max = |t: Tensor| t.abs().unwrap().max_all().unwrap().to_scalar::<f32>().unwrap();
+    assert!(max(plane) <= 1e-6);
+    assert!(max((both.narrow(2, 2, 2).unwrap() - input.original.narrow(2, 2, 2).unwrap()).unwrap()) <= 1e-6);
+    assert!(input.check(&tiny_transformer(false)).is_err() && input.check(&tiny_motion()).is_ok());
 }
 
 #[test]

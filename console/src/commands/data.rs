@@ -28,9 +28,13 @@ pub enum DataCommand {
 /// Arguments of `sayshape data generate`.
 #[derive(Debug, Args)]
 pub struct GenerateArgs {
-    /// Samples over all splits.
+    /// Planar samples (closer, further, directions) over all splits.
     #[arg(long, default_value_t = 10_000)]
     pub samples: usize,
+    /// Height and speed samples over all splits, on scenes of their own after the planar ones
+    /// (the planar samples stay exactly those of the same command without it).
+    #[arg(long, default_value_t = 0)]
+    pub motion_samples: usize,
     /// The seed; the same seed and options give byte-identical files.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
@@ -85,6 +89,7 @@ pub fn run(args: DataArgs) -> anyhow::Result<()> {
 fn generate(args: GenerateArgs) -> anyhow::Result<()> {
     let mut config = GeneratorConfig {
         samples: args.samples,
+        motion_samples: args.motion_samples,
         seed: args.seed,
         waypoints: args.waypoints,
         samples_per_scene: args.per_scene,
@@ -92,7 +97,7 @@ fn generate(args: GenerateArgs) -> anyhow::Result<()> {
     };
     config.scene.max_objects = args.max_objects;
     config.scene.min_objects = config.scene.min_objects.min(args.max_objects.max(1));
-    let bar = ProgressBar::new(args.samples as u64);
+    let bar = ProgressBar::new((args.samples + args.motion_samples) as u64);
     bar.set_style(
         ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} samples (eta {eta})")
             .context("building the progress bar")?,
@@ -106,7 +111,7 @@ fn generate(args: GenerateArgs) -> anyhow::Result<()> {
     let manifest = &dataset.manifest;
     println!(
         "wrote {} samples ({} scenes) to {} in {:.1} s",
-        args.samples,
+        args.samples + args.motion_samples,
         config.scene_count(),
         args.out.display(),
         elapsed.as_secs_f64()

@@ -9,7 +9,8 @@ use clap::Args;
 use reshaper::FrameScale;
 use reshaper::data::{Dataset, Split};
 use reshaper::model::{
-    Architecture, Checkpoint, DEFAULT_MARGIN, EvalModel, IntentProbe, SplitReport, evaluate_split, load_split,
+    Architecture, Checkpoint, DEFAULT_MARGIN, EvalModel, IntentProbe, MotionProbe, SplitReport, evaluate_split,
+    load_split,
 };
 
 use super::train::text_encoder;
@@ -80,16 +81,21 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
             };
             let samples = load_split(&dataset, data, split, encoder.clone(), &checkpoint.info.model)
                 .with_context(|| format!("preparing the {split} split"))?;
-            let intent = match checkpoint.info.frame {
-                FrameScale::Metric => IntentProbe::load(&checkpoint.dir)
-                    .with_context(|| format!("loading the intent probe of {}", checkpoint.dir.display()))?,
-                FrameScale::Table => None,
+            let (intent, motion) = match checkpoint.info.frame {
+                FrameScale::Metric => (
+                    IntentProbe::load(&checkpoint.dir)
+                        .with_context(|| format!("loading the intent probe of {}", checkpoint.dir.display()))?,
+                    MotionProbe::load(&checkpoint.dir)
+                        .with_context(|| format!("loading the motion probe of {}", checkpoint.dir.display()))?,
+                ),
+                FrameScale::Table => (None, None),
             };
             let entry = EvalModel {
                 name: row_name,
                 model: &checkpoint.model,
                 parameters: checkpoint.info.parameters,
                 intent: intent.as_ref(),
+                motion: motion.as_ref(),
             };
             let single = evaluate_split(split.name(), &samples, &[entry], args.margin)?;
             report = Some(match report {
@@ -159,6 +165,7 @@ fn print_report(report: &SplitReport) {
             m.max_deviation,
         );
     }
+    print_channels(report);
     for row in report.rows.iter().filter(|r| r.parameters.is_some()) {
         println!("\n{} on {}, per command class:\n", row.name, report.split);
         println!("| class | samples | MSE | semantic success | goal err | collisions | max deviation |");
@@ -174,5 +181,29 @@ fn print_report(report: &SplitReport) {
                 m.max_deviation
             );
         }
+    }
+}
+
+/// Generation MSE per channel against the naive copy's, for a motion model's report.
+fn print_channels(report: &SplitReport) {
+    let Some(naive) = report.rows.iter().find(|r| r.name == "naive") else { return };
+    let (Some(naive_height), Some(naive_speed)) = (naive.channels.height, naive.channels.speed) else { return };
+    println!("\nper channel, generation MSE (× naive):\n");
+    println!("| model | plane | height | speed |");
+    println!("|---|---|---|---|");
+    let ratio = |mse: f64, naive: f64| mse / naive.max(f64::MIN_POSITIVE);
+    for row in &report.rows {
+        let c = &row.channels;
+        let (height, speed) = (c.height.unwrap_or(f64::NAN), c.speed.unwrap_or(f64::NAN));
+        println!(
+            "| {} | {:.2e} ({:.3}) | {:.2e} ({:.3}) | {:.2e} ({:.3}) |",
+            row.name,
+            c.plane,
+            ratio(c.plane, naive.channels.plane),
+            height,
+            ratio(height, naive_height),
+            speed,
+            ratio(speed, naive_speed)
+        );
     }
 }

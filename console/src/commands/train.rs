@@ -62,6 +62,10 @@ pub struct TrainArgs {
     /// Add a linear map of the text feature to every transformer token.
     #[arg(long)]
     pub text_context: bool,
+    /// Read and write heights and speeds too (`[x, y, height, speed]` waypoints; the dataset's
+    /// height and speed samples are learnt). `--init-from` may name a planar checkpoint.
+    #[arg(long)]
+    pub motion: bool,
     /// FCN hidden widths, comma separated.
     #[arg(long, value_delimiter = ',', default_value = "1024,512,512,512,512,512")]
     pub fcn_hidden: Vec<usize>,
@@ -163,6 +167,7 @@ impl TrainArgs {
                 text_tokens: self.text_tokens,
                 similarity_temperature: 0.05,
                 text_context: self.text_context,
+                motion: self.motion,
             }),
             ModelKind::Fcn => Architecture::Fcn(FcnConfig { hidden: self.fcn_hidden.clone() }),
         };

@@ -67,6 +67,7 @@ pub fn total_only(total_ms: f64) -> StageTimings {
 /// object: an edit the optimiser completed, the refinement, the margin's limit on the effect.
 fn model_notes(reshape: &ReshapeOutput) -> Vec<String> {
     let mut notes: Vec<String> = reshape.motion.iter().map(MotionEdit::summary).collect();
+    notes.extend(reshape.motion.iter().filter_map(MotionEdit::model_note));
     notes.extend(reshape.following.iter().filter_map(|following| following.note()));
     if reshape.refinement.moved() || reshape.refinement.unresolved.is_some() {
         notes.push(reshape.refinement.summary());

@@ -17,7 +17,10 @@ use crate::frame::{FrameScale, METRES_PER_MODEL_UNIT};
 pub const FORMAT: &str = "sayshape-synthetic/1";
 
 /// The generator's version: the crate version and the generator algorithm's revision.
-pub const GENERATOR_VERSION: &str = concat!("reshaper ", env!("CARGO_PKG_VERSION"), ", data generator 2");
+pub const GENERATOR_VERSION: &str = concat!("reshaper ", env!("CARGO_PKG_VERSION"), ", data generator 3");
+
+/// The height (m) of the path and of every object in a dataset made before heights were drawn.
+const UNDRAWN_HEIGHT_M: f64 = 0.15;
 
 /// One sample's text and metadata: a line of `<split>.jsonl`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -59,6 +62,12 @@ pub struct SplitData {
     pub objects: Vec<f32>,
     /// Objects per sample, (n).
     pub object_count: Vec<u32>,
+    /// The original's height (model units above the table) and speed factor, (n, N, 2).
+    pub original_motion: Vec<f32>,
+    /// The reshaped path's height and speed factor, (n, N, 2).
+    pub reshaped_motion: Vec<f32>,
+    /// Each object's height above the table (model units), (n, max_objects); padding is zero.
+    pub object_heights: Vec<f32>,
     /// The table (where paths may go) per sample, (n, 4) = min x, min y, max x, max y.
     pub bounds: Vec<f32>,
     /// Target object index, -1 for direction commands, (n).
@@ -84,6 +93,12 @@ pub struct SplitTensors {
     pub object_mask: Tensor,
     /// (n) u32.
     pub object_count: Tensor,
+    /// (n, N, 2) f32: height and speed factor.
+    pub original_motion: Tensor,
+    /// (n, N, 2) f32: height and speed factor.
+    pub reshaped_motion: Tensor,
+    /// (n, max_objects) f32.
+    pub object_heights: Tensor,
     /// (n, 4) f32: min x, min y, max x, max y of the table.
     pub bounds: Tensor,
     /// (n) i64.
@@ -103,6 +118,9 @@ impl SplitData {
             reshaped: Vec::new(),
             objects: Vec::new(),
             object_count: Vec::new(),
+            original_motion: Vec::new(),
+            reshaped_motion: Vec::new(),
+            object_heights: Vec::new(),
             bounds: Vec::new(),
             target: Vec::new(),
             class: Vec::new(),
@@ -122,6 +140,10 @@ impl SplitData {
             }
         }
         self.object_count.push(sample.objects.len() as u32);
+        self.original_motion.extend(flat(&sample.original_motion));
+        self.reshaped_motion.extend(flat(&sample.reshaped_motion));
+        self.object_heights
+            .extend((0..self.max_objects).map(|slot| sample.object_heights.get(slot).map_or(0.0, |&h| h as f32)));
         let b = &sample.bounds;
         self.bounds.extend([b.min[0], b.min[1], b.max[0], b.max[1]].map(|v| v as f32));
         self.target.push(sample.target.map_or(-1, |t| t as i64));
@@ -159,6 +181,22 @@ impl SplitData {
     /// Sample `index`'s reshaped path as `[x, y]` points.
     pub fn reshaped_path(&self, index: usize) -> Vec<[f64; 2]> {
         self.path(&self.reshaped, index)
+    }
+
+    /// Sample `index`'s original `[height, speed factor]` per waypoint.
+    pub fn original_motion(&self, index: usize) -> Vec<[f64; 2]> {
+        self.path(&self.original_motion, index)
+    }
+
+    /// Sample `index`'s reshaped `[height, speed factor]` per waypoint.
+    pub fn reshaped_motion(&self, index: usize) -> Vec<[f64; 2]> {
+        self.path(&self.reshaped_motion, index)
+    }
+
+    /// Sample `index`'s real objects' heights.
+    pub fn sample_object_heights(&self, index: usize) -> Vec<f64> {
+        let row = &self.object_heights[index * self.max_objects..(index + 1) * self.max_objects];
+        row.iter().take(self.object_count[index] as usize).map(|&h| h as f64).collect()
     }
 
     fn path(&self, data: &[f32], index: usize) -> Vec<[f64; 2]> {
@@ -212,6 +250,9 @@ impl SplitData {
             objects: Tensor::from_slice(&self.objects, (n, self.max_objects, 3), device)?,
             object_mask: Tensor::from_vec(self.object_mask(), (n, self.max_objects), device)?,
             object_count: Tensor::from_slice(&self.object_count, n, device)?,
+            original_motion: Tensor::from_slice(&self.original_motion, (n, self.waypoints, 2), device)?,
+            reshaped_motion: Tensor::from_slice(&self.reshaped_motion, (n, self.waypoints, 2), device)?,
+            object_heights: Tensor::from_slice(&self.object_heights, (n, self.max_objects), device)?,
             bounds: Tensor::from_slice(&self.bounds, (n, 4), device)?,
             target: Tensor::from_slice(&self.target, n, device)?,
             class: Tensor::from_slice(&self.class, n, device)?,
@@ -434,6 +475,9 @@ impl Dataset {
                 ("reshaped", tensors.reshaped),
                 ("objects", tensors.objects),
                 ("object_count", tensors.object_count),
+                ("original_motion", tensors.original_motion),
+                ("reshaped_motion", tensors.reshaped_motion),
+                ("object_heights", tensors.object_heights),
                 ("bounds", tensors.bounds),
                 ("target", tensors.target),
                 ("class", tensors.class),
@@ -500,13 +544,30 @@ impl Dataset {
             };
             let f32s = |t: Tensor| t.to_vec1::<f32>().map_err(|e| DataError::format(&path, e));
             let u32s = |t: Tensor| t.to_vec1::<u32>().map_err(|e| DataError::format(&path, e));
+            let object_count = u32s(array("object_count", DType::U32, &[n])?)?;
+            // Generator 2 and before: the path and every object 15 cm high, the default speed.
+            let undrawn = (UNDRAWN_HEIGHT_M / METRES_PER_MODEL_UNIT) as f32;
+            let motion = |name: &str| match tensors.contains_key(name) {
+                true => f32s(array(name, DType::F32, &[n, waypoints, 2])?),
+                false => Ok([undrawn, 1.0].repeat(n * waypoints)),
+            };
+            let object_heights = match tensors.contains_key("object_heights") {
+                true => f32s(array("object_heights", DType::F32, &[n, max_objects])?)?,
+                false => object_count
+                    .iter()
+                    .flat_map(|&c| (0..max_objects).map(move |slot| if slot < c as usize { undrawn } else { 0.0 }))
+                    .collect(),
+            };
             let data = SplitData {
                 waypoints,
                 max_objects,
                 original: f32s(array("original", DType::F32, &[n, waypoints, 2])?)?,
                 reshaped: f32s(array("reshaped", DType::F32, &[n, waypoints, 2])?)?,
                 objects: f32s(array("objects", DType::F32, &[n, max_objects, 3])?)?,
-                object_count: u32s(array("object_count", DType::U32, &[n])?)?,
+                object_count,
+                original_motion: motion("original_motion")?,
+                reshaped_motion: motion("reshaped_motion")?,
+                object_heights,
                 bounds: if tensors.contains_key("bounds") {
                     f32s(array("bounds", DType::F32, &[n, 4])?)?
                 } else {

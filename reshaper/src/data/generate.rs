@@ -22,6 +22,7 @@ use super::geometry::{
     resample_polyline,
 };
 use super::language::{CommandClass, Intensity, LabelGenerator, Phrase, Phrasing};
+use super::motion_samples::{MotionProfile, draw_profile, motion_label};
 use super::split::{Split, SplitFractions};
 use super::vocabulary::Vocabulary;
 use crate::frame::{FrameScale, METRES_PER_MODEL_UNIT, Point2};
@@ -117,8 +118,12 @@ impl SceneParams {
 /// Every parameter of a dataset; stored in its manifest.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct GeneratorConfig {
-    /// Samples in all splits together.
+    /// Planar samples (closer, further, directions) in all splits together.
     pub samples: usize,
+    /// Height and speed samples in all splits together, on scenes of their own after the planar
+    /// ones (0 in datasets made before them; metric frame only).
+    #[serde(default)]
+    pub motion_samples: usize,
     /// The seed everything is drawn from.
     pub seed: u64,
     /// How scene lengths became model units (manifests written before the metric frame are
@@ -163,6 +168,7 @@ impl GeneratorConfig {
     pub fn metric() -> GeneratorConfig {
         GeneratorConfig {
             samples: 10_000,
+            motion_samples: 0,
             seed: 0,
             frame: FrameScale::Metric,
             waypoints: 20,
@@ -239,6 +245,9 @@ impl GeneratorConfig {
         if !(s.table_side[0] >= 0.5 && s.table_side[0] <= s.table_side[1] && s.table_side[1] <= 4.0) {
             return bad("scene.table_side", s.table_side[0], "0.5 <= smallest side <= largest side <= 4");
         }
+        if self.motion_samples > 0 && self.frame != FrameScale::Metric {
+            return bad("motion_samples", self.motion_samples as f64, "0 outside the metric frame");
+        }
         if !(0.0..0.5).contains(&self.safety_clearance) {
             return bad("safety_clearance", self.safety_clearance, "0 <= clearance < 0.5");
         }
@@ -248,9 +257,23 @@ impl GeneratorConfig {
         Ok(())
     }
 
-    /// How many scenes the samples need.
+    /// How many scenes the samples need: the planar ones, then the height and speed ones.
     pub fn scene_count(&self) -> usize {
+        self.planar_scene_count() + self.motion_samples.div_ceil(self.samples_per_scene)
+    }
+
+    /// How many scenes the planar samples need (scenes `0..` this).
+    pub fn planar_scene_count(&self) -> usize {
         self.samples.div_ceil(self.samples_per_scene)
+    }
+
+    /// The samples scene `index` holds (the last planar and the last height and speed scene hold
+    /// the remainders) and whether they are height and speed samples.
+    fn scene_samples(&self, index: usize) -> (usize, bool) {
+        let planar = self.planar_scene_count();
+        let (index, total, motion) =
+            if index < planar { (index, self.samples, false) } else { (index - planar, self.motion_samples, true) };
+        (self.samples_per_scene.min(total - index * self.samples_per_scene), motion)
     }
 }
 
@@ -261,8 +284,16 @@ pub struct Sample {
     pub scene: usize,
     /// The A* path, `waypoints` points.
     pub original: Vec<Point2>,
-    /// The CHOMP reshape of it, `waypoints` points, same ends.
+    /// The CHOMP reshape of it, `waypoints` points, same ends (the original for a height or
+    /// speed command).
     pub reshaped: Vec<Point2>,
+    /// The original's height (model units above the table) and speed factor per waypoint.
+    pub original_motion: Vec<[f64; 2]>,
+    /// The reshaped path's height and speed factor per waypoint (the original's for a planar
+    /// command).
+    pub reshaped_motion: Vec<[f64; 2]>,
+    /// Each object's height above the table, model units.
+    pub object_heights: Vec<f64>,
     /// The scene's objects.
     pub objects: Vec<PlanarObject>,
     /// The scene's table (where paths may go).
@@ -421,7 +452,7 @@ impl Generator {
     /// The samples of scene `index` (the last scene holds the remainder).
     pub fn scene(&self, index: usize) -> Result<(SceneSamples, StageTimes), DataError> {
         let config = &self.config;
-        let wanted = config.samples_per_scene.min(config.samples - index * config.samples_per_scene);
+        let (wanted, motion) = config.scene_samples(index);
         let split = config.splits.split_of(index);
         let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
         rng.set_stream(index as u64);
@@ -442,7 +473,9 @@ impl Generator {
             }
             times.labels += clock.elapsed();
             let original = resample_polyline(&dense, config.waypoints);
-            let drawn_scene = DrawnScene { scene: &scene, dense: &dense, original: &original, split };
+            let profile = draw_profile(config.seed, index, &scene, &original);
+            let drawn_scene =
+                DrawnScene { scene: &scene, dense: &dense, original: &original, split, profile: &profile };
             let mut samples = Vec::with_capacity(wanted);
             let mut rejected_commands = 0;
             let mut rejections = Rejections::default();
@@ -450,7 +483,11 @@ impl Generator {
             // intensities stay balanced whichever of them are harder to satisfy.
             let mut intensity = *Intensity::ALL.choose(&mut rng).expect("intensities exist");
             while samples.len() < wanted && rejected_commands < COMMAND_ATTEMPTS * wanted {
-                let drawn = self.command(&mut rng, &drawn_scene, intensity, &mut times);
+                let drawn = if motion {
+                    motion_command(&mut rng, &drawn_scene, intensity)
+                } else {
+                    self.command(&mut rng, &drawn_scene, intensity, &mut times)
+                };
                 if drawn.is_ok() {
                     intensity = *Intensity::ALL.choose(&mut rng).expect("intensities exist");
                 }
@@ -488,7 +525,7 @@ impl Generator {
         intensity: Intensity,
         times: &mut StageTimes,
     ) -> Result<Sample, Rejection> {
-        let DrawnScene { scene, dense, original, split } = *drawn;
+        let DrawnScene { scene, dense, original, split, profile } = *drawn;
         let config = &self.config;
         let clock = Instant::now();
         let class = if rng.random_bool(config.direction_share) {
@@ -566,10 +603,15 @@ impl Generator {
         };
         times.chomp += clock.elapsed();
         verdict?;
+        let original_motion: Vec<[f64; 2]> =
+            profile.heights.iter().zip(&profile.speeds).map(|(z, s)| [*z, *s]).collect();
         Ok(Sample {
             scene: 0,
             original: original.to_vec(),
             reshaped,
+            reshaped_motion: original_motion.clone(),
+            original_motion,
+            object_heights: profile.object_heights.clone(),
             objects: scene.objects.clone(),
             bounds: scene.bounds,
             class,
@@ -591,6 +633,29 @@ struct DrawnScene<'a> {
     original: &'a [Point2],
     /// The split the scene is in.
     split: Split,
+    /// Its heights and the original's height and speed profile.
+    profile: &'a MotionProfile,
+}
+
+/// One height or speed command in the drawn scene, labelled by the edit.
+fn motion_command(rng: &mut ChaCha8Rng, drawn: &DrawnScene<'_>, intensity: Intensity) -> Result<Sample, Rejection> {
+    let DrawnScene { scene, original, split, profile, .. } = *drawn;
+    let label = motion_label(rng, scene, original, profile, intensity, split).ok_or(Rejection::TooSmall)?;
+    let pairs = |heights: &[f64], speeds: &[f64]| heights.iter().zip(speeds).map(|(z, s)| [*z, *s]).collect();
+    Ok(Sample {
+        scene: 0,
+        original: original.to_vec(),
+        reshaped: original.to_vec(),
+        original_motion: pairs(&profile.heights, &profile.speeds),
+        reshaped_motion: pairs(&label.heights, &label.speeds),
+        object_heights: profile.object_heights.clone(),
+        objects: scene.objects.clone(),
+        bounds: scene.bounds,
+        class: label.class,
+        intensity,
+        target: label.target,
+        phrase: label.phrase,
+    })
 }
 
 /// The intensities whose reshapes must bracket `intensity`'s: itself and its neighbours.

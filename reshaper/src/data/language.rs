@@ -393,6 +393,11 @@ impl Grammar {
         texts.into_iter().map(|t| format!(" {} ", t.split_whitespace().collect::<Vec<_>>().join(" "))).collect()
     }
 
+    /// Whether the pattern `template` (a [`Phrase::template`]) has the object slot.
+    pub(super) fn names_object(&self, template: &str) -> bool {
+        self.patterns.iter().any(|p| p.id == template && p.text.contains("{obj}"))
+    }
+
     /// Distinct surface patterns without politeness forms.
     pub(super) fn pattern_count(&self) -> usize {
         self.patterns.iter().map(|p| p.text.as_str()).collect::<std::collections::HashSet<_>>().len()

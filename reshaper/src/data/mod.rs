@@ -19,9 +19,19 @@
 //!     `bounds` f32 (n, 4) = the table's min x, min y, max x, max y (absent in generator-1
 //!     files: [-0.5, 0.5]²), `target` i64 (n) (object index, -1 for direction commands),
 //!     `class` u32 (n) (index into [`CommandClass::ALL`]: closer, further, left, right, front,
-//!     back) and `intensity` f32 (n) (the intensity's weight, [`Intensity::weight`]);
+//!     back, then higher, lower, slower, faster) and `intensity` f32 (n) (the intensity's
+//!     weight, [`Intensity::weight`]); `original_motion` and `reshaped_motion` f32 (n, N, 2) =
+//!     each waypoint's height (model units above the table) and speed factor (1.0 = the robot's
+//!     default), and `object_heights` f32 (n, max_objects) (absent in generator-2 files: the
+//!     path and every object 15 cm high, the default speed);
 //!   * `<split>.jsonl`, one [`SampleRecord`] per line in the same order: scene index, text,
 //!     class, intensity, target index and label, all labels, template id, novel phrasing flag.
+//!
+//! Height and speed samples (`--motion-samples`, metric frame) come after the planar ones, on
+//! scenes of their own: each keeps the planar path and changes its heights or speeds as
+//! [`crate::motion`]'s edit does for a sentence of the height and speed grammars; every scene's
+//! object heights and original profile are drawn from a stream of their own, so the planar
+//! samples are exactly those of a dataset made without them.
 //!
 //! Splits are by scene (map): every sample of a scene is in one split. The novel split uses
 //! object names that never occur in the other splits and, about half the time, the held-out
@@ -37,6 +47,7 @@ mod geometry;
 mod heldout_phrasing;
 mod language;
 mod motion_phrasing;
+mod motion_samples;
 mod plot;
 mod probe_phrasing;
 mod split;

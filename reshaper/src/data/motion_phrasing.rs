@@ -2,16 +2,17 @@
 //! ("go a bit higher over the bottle", "slow down near the glasses", "speed up"), each with or
 //! without an object.
 //!
-//! They are text only: the reshaping transformer's dataset stays planar, and these sentences fit
-//! the intent probe's height and speed classes and the target gate's names-an-object probe
-//! beside the probe grammar. The training grammar's words come from the planar training
+//! They fit the intent probe's height and speed classes and the target gate's names-an-object
+//! probe beside the probe grammar (text only), and say the commands of the dataset's height and
+//! speed samples (training grammar in the training splits, held-out in the phrasing split). The training grammar's words come from the planar training
 //! grammar's slots and politeness forms; the held-out one has its own verbs and nouns
 //! ([`HELD_OUT_MOTION_WORDS`]) with the planar held-out grammar's intensity words and politeness
 //! forms, and none of its verbs occurs in any grammar the probes are fitted on (a test checks it).
 
 use super::heldout_phrasing::{HCMP, HTRAIL};
 use super::language::{
-    CMP, Classes, CommandClass, Frame, Grammar, GrammarSpec, LESS, MORE, Phrasing, Politeness, TRAIL, frame,
+    CMP, Classes, CommandClass, Frame, Grammar, GrammarSpec, Intensity, LESS, MORE, Phrase, Phrasing, Politeness,
+    TRAIL, frame,
 };
 use super::probe_phrasing::{LabelledCommand, labelled_commands};
 
@@ -167,6 +168,24 @@ pub fn motion_commands(seed: u64, count: usize, phrasing: Phrasing) -> Vec<Label
         Phrasing::HeldOut => motion_held_out_grammar(),
     };
     labelled_commands(grammar, &CommandClass::MOTION, seed, count)
+}
+
+/// A height or speed sentence from the training or the held-out grammar about `object`, with
+/// whether its pattern names the object (otherwise it is about the whole path).
+pub(super) fn motion_phrase(
+    rng: &mut impl rand::Rng,
+    phrasing: Phrasing,
+    class: CommandClass,
+    intensity: Intensity,
+    object: &str,
+) -> (Phrase, bool) {
+    let grammar = match phrasing {
+        Phrasing::Training => motion_training_grammar(),
+        Phrasing::HeldOut => motion_held_out_grammar(),
+    };
+    let phrase = grammar.phrase(rng, class, intensity, object);
+    let names_object = grammar.names_object(&phrase.template);
+    (phrase, names_object)
 }
 
 /// Distinct surface patterns of the height and speed grammars (training, held out), without

@@ -1,4 +1,5 @@
-//! Drawing samples with plotters: objects with labels, the original, the reshape, the command.
+//! Drawing samples with plotters: objects with labels, the original, the reshape, the command,
+//! and under the map a side view (height along the path) and the speed profile of both.
 
 use std::path::Path;
 
@@ -9,6 +10,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use super::DataError;
 use super::dataset::SplitData;
 use super::split::Split;
+use crate::frame::METRES_PER_MODEL_UNIT;
 
 /// Pixels of one panel's side.
 const PANEL: u32 = 360;
@@ -16,6 +18,8 @@ const PANEL: u32 = 360;
 const CAPTION: u32 = 44;
 /// Characters per caption line before wrapping.
 const CAPTION_WIDTH: usize = 44;
+/// Pixels of each strip under the map (height, then speed).
+const STRIP: u32 = 64;
 
 const ORIGINAL: RGBColor = RGBColor(40, 90, 200);
 const RESHAPED: RGBColor = RGBColor(215, 60, 40);
@@ -43,7 +47,7 @@ pub fn draw_contact_sheet(
     let rows = indices.len().div_ceil(columns).max(1);
     let plot_error =
         |e: &dyn std::fmt::Display| DataError::Plot { path: path.display().to_string(), reason: e.to_string() };
-    let size = (PANEL * columns as u32, (PANEL + CAPTION) * rows as u32);
+    let size = (PANEL * columns as u32, (PANEL + CAPTION + 2 * STRIP) * rows as u32);
     let root = BitMapBackend::new(path, size).into_drawing_area();
     root.fill(&WHITE).map_err(|e| plot_error(&e))?;
     let panels = root.split_evenly((rows, columns));
@@ -60,7 +64,11 @@ fn draw_panel<DB: DrawingBackend>(
     index: usize,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     let record = &data.records[index];
-    let (top, map) = area.split_vertically(CAPTION);
+    let (top, rest) = area.split_vertically(CAPTION);
+    let (map, strips) = rest.split_vertically(PANEL);
+    let (heights, speeds) = strips.split_vertically(STRIP);
+    draw_profile(&heights, data, index, "height, cm", |m| m[0] * METRES_PER_MODEL_UNIT * 100.0)?;
+    draw_profile(&speeds, data, index, "speed ×", |m| m[1])?;
     let caption = wrap(&format!("\"{}\"", record.text), CAPTION_WIDTH);
     for (line, text) in caption.iter().take(2).enumerate() {
         top.draw_text(text, &("sans-serif", 15).into_font().color(&BLACK), (8, 4 + 17 * line as i32))?;
@@ -113,6 +121,35 @@ fn draw_panel<DB: DrawingBackend>(
         &("sans-serif", 12).into_font().color(&RGBColor(90, 90, 90)),
         (12, map.dim_in_pixel().1 as i32 - 24),
     )?;
+    Ok(())
+}
+
+/// One strip under the map: a channel of sample `index` (`value` of each waypoint's height and
+/// speed) along the path, original and reshaped, over the fraction of the path's waypoints.
+fn draw_profile<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    data: &SplitData,
+    index: usize,
+    name: &str,
+    value: impl Fn(&[f64; 2]) -> f64,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let series = [(data.original_motion(index), ORIGINAL), (data.reshaped_motion(index), RESHAPED)];
+    let values = series.iter().flat_map(|(motion, _)| motion.iter().map(&value));
+    let (low, high) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
+    let pad = ((high - low) * 0.15).max(if name.starts_with("speed") { 0.1 } else { 1.0 });
+    let mut chart = ChartBuilder::on(area)
+        .margin_left(8)
+        .margin_right(8)
+        .margin_top(4)
+        .y_label_area_size(30)
+        .build_cartesian_2d(0.0..1.0, (low - pad)..(high + pad))?;
+    chart.configure_mesh().disable_x_mesh().disable_x_axis().y_labels(3).label_style(("sans-serif", 10)).draw()?;
+    for (motion, colour) in series {
+        let last = motion.len().saturating_sub(1).max(1) as f64;
+        let points = motion.iter().enumerate().map(|(i, m)| (i as f64 / last, value(m)));
+        chart.draw_series(LineSeries::new(points, colour.stroke_width(2)))?;
+    }
+    area.draw_text(name, &("sans-serif", 11).into_font().color(&RGBColor(90, 90, 90)), (42, 4))?;
     Ok(())
 }
 

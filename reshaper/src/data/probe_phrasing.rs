@@ -429,7 +429,7 @@ pub(super) fn labelled_commands(
             let intensity = *Intensity::ALL.choose(&mut rng).expect("intensities exist");
             let object = vocabulary.draw_labels(&mut rng, 1, false).pop().unwrap_or_else(|| "cup".to_string());
             let phrase = grammar.phrase(&mut rng, class, intensity, &object);
-            let names_object = grammar.patterns.iter().any(|p| p.id == phrase.template && p.text.contains("{obj}"));
+            let names_object = grammar.names_object(&phrase.template);
             LabelledCommand { text: phrase.text, class, intensity, names_object }
         })
         .collect()

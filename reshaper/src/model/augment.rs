@@ -1,5 +1,5 @@
-//! Geometric augmentation: true rotations, uniform scaling and mirroring, applied to the
-//! original path, the reshaped path and the objects together.
+//! Geometric augmentation: true rotations, uniform scaling and mirroring of the plane, applied to
+//! the original path, the reshaped path and the objects together (heights and speeds are kept).
 //!
 //! A command's meaning must survive the transform, because its text feature is not changed:
 //! distance commands (closer / further) are invariant under every similarity transform, so they
@@ -55,8 +55,9 @@ impl Augmentation {
 
     /// Transforms every sample of `batch` in place, each by its own random map.
     pub fn apply(&self, batch: &mut ModelSamples, rng: &mut impl Rng) {
-        let path = 2 * batch.waypoints;
-        let objects = 3 * batch.max_objects;
+        let (channels, features) = (batch.channels, batch.object_features);
+        let path = channels * batch.waypoints;
+        let objects = features * batch.max_objects;
         for index in 0..batch.len() {
             let [a, b, c, d] = self.draw(batch.class[index], rng);
             let scale = (a * d - b * c).abs().sqrt() as f32;
@@ -66,9 +67,9 @@ impl Augmentation {
                 xy[1] = (c * x + d * y) as f32;
             };
             for data in [&mut batch.original, &mut batch.reshaped] {
-                data[index * path..(index + 1) * path].chunks_exact_mut(2).for_each(map);
+                data[index * path..(index + 1) * path].chunks_exact_mut(channels).for_each(|p| map(&mut p[..2]));
             }
-            for object in batch.objects[index * objects..(index + 1) * objects].chunks_exact_mut(3) {
+            for object in batch.objects[index * objects..(index + 1) * objects].chunks_exact_mut(features) {
                 map(&mut object[..2]);
                 object[2] *= scale;
             }

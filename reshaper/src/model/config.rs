@@ -58,6 +58,10 @@ pub struct TransformerConfig {
     /// Also add a linear map of the text feature to every encoder and decoder token.
     #[serde(default)]
     pub text_context: bool,
+    /// Read and write `[x, y, height, speed]` waypoints and objects with their heights, not
+    /// only the plane (checkpoints made before it are planar).
+    #[serde(default)]
+    pub motion: bool,
 }
 
 /// Sizes of the fully connected baseline.
@@ -80,6 +84,7 @@ impl TransformerConfig {
             text_tokens: 1,
             similarity_temperature: 0.05,
             text_context: false,
+            motion: false,
         }
     }
 }
@@ -95,6 +100,22 @@ impl ModelConfig {
     /// Width of the text feature: sentence embedding ⊕ one similarity per object slot.
     pub fn text_dim(&self) -> usize {
         self.embedding_dim + self.max_objects
+    }
+
+    /// Whether the network reads and writes heights and speeds as well as the plane.
+    pub fn motion(&self) -> bool {
+        matches!(&self.architecture, Architecture::Transformer(t) if t.motion)
+    }
+
+    /// Values per waypoint the network reads and writes: x, y, and with
+    /// [`motion`](Self::motion) the height and the speed channel.
+    pub fn channels(&self) -> usize {
+        if self.motion() { 4 } else { 2 }
+    }
+
+    /// Values per object slot: x, y, radius, and with [`motion`](Self::motion) the height.
+    pub fn object_features(&self) -> usize {
+        if self.motion() { 4 } else { 3 }
     }
 
     /// Checks that the sizes can build a model, naming the first bad value.
@@ -186,8 +207,11 @@ impl ModelConfig {
                 let tokens = m + n;
                 let memory = tokens + t.text_tokens as u64;
                 let steps = n - 1;
-                let embed = 2 * (tokens + 2 * steps) * 2 * d
-                    + 2 * m * 3 * d
+                // The height and speed maps double the point embeddings and add the objects'
+                // heights and the head's two outputs.
+                let motion = u64::from(t.motion);
+                let embed = 2 * (tokens + 2 * steps) * 2 * d * (1 + motion)
+                    + 2 * m * (3 + motion) * d
                     + 2 * text_dim * d * (t.text_tokens + usize::from(t.text_context)) as u64;
                 let block =
                     |count: u64, context: u64| 2 * count * (4 * d * d + 2 * d * ff) + 2 * 2 * count * context * d;
@@ -197,7 +221,7 @@ impl ModelConfig {
                 let per_step = 2 * (6 * d * d + 2 * d * ff) + 2 * 2 * (steps / 2 + 1) * d + 2 * 2 * memory * d;
                 let cross_kv = 2 * memory * 2 * d * d;
                 let decoder = t.decoder_layers as u64 * (steps * per_step + cross_kv);
-                let head = steps * 2 * (d * d + 2 * d);
+                let head = steps * 2 * (d * d + 2 * (1 + motion) * d);
                 embed + encoder + decoder + head
             }
         }

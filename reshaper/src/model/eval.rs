@@ -7,12 +7,18 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 
 use super::intent::IntentProbe;
+use super::motion_probe::MotionProbe;
 use super::samples::ModelSamples;
 use super::train::{generate_all, mean_squared, teacher_forced_losses};
 use super::{ModelError, ReshapeModel};
-use crate::data::{Bounds, CommandClass, PlanarObject, PlanarScene, centroid, min_clearance_to, resample_polyline};
+use crate::data::{
+    Bounds, Channel, CommandClass, PlanarObject, PlanarScene, centroid, min_clearance_to, resample_polyline,
+};
 use crate::follow::FollowScene;
-use crate::frame::{FrameScale, METRES_PER_MODEL_UNIT, Point2};
+use crate::frame::{FrameScale, METRES_PER_MODEL_UNIT, Point2, speed_to_channel};
+use crate::motion::motion_effect;
+#[cfg(doc)]
+use crate::motion::{HEIGHT_EFFECT_M, SPEED_EFFECT};
 
 /// Default semantic margin, model units (5 mm on a 1 m table). The generator guarantees 0.01
 /// at its 20 waypoints; at the model's 10 waypoints the reference paths themselves reach 0.01
@@ -58,10 +64,39 @@ pub struct ModelRow {
     pub generation_mse: f64,
     /// `generation_mse` over the naive copy's.
     pub ratio_to_naive: f64,
+    /// Generation MSE of each channel (a planar model's rows have only the plane's).
+    pub channels: ChannelMse,
     /// Measures over all samples of the split.
     pub overall: PathMetrics,
     /// Measures per command class.
     pub per_class: BTreeMap<String, PathMetrics>,
+}
+
+/// Generation MSE per channel, model units² (the speed channel is
+/// [`speed_to_channel`](crate::frame::speed_to_channel)'s).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct ChannelMse {
+    /// x and y.
+    pub plane: f64,
+    /// The height (motion models only).
+    pub height: Option<f64>,
+    /// The speed channel (motion models only).
+    pub speed: Option<f64>,
+}
+
+impl ChannelMse {
+    /// The MSE of each channel of `paths` against `reference` (both flat, `channels` values per
+    /// waypoint).
+    fn of(paths: &[f32], reference: &[f32], channels: usize) -> ChannelMse {
+        let channel = |range: std::ops::Range<usize>| {
+            let pick = |data: &[f32]| -> Vec<f32> {
+                data.chunks_exact(channels).flat_map(|p| p[range.clone()].to_vec()).collect()
+            };
+            mean_squared(&pick(paths), &pick(reference))
+        };
+        let motion = channels == 4;
+        ChannelMse { plane: channel(0..2), height: motion.then(|| channel(2..3)), speed: motion.then(|| channel(3..4)) }
+    }
 }
 
 /// The table of one split.
@@ -89,6 +124,9 @@ pub struct EvalModel<'a> {
     /// also has a row "<name> + follow" for its paths after [`crate::follow`], as the
     /// `Reshaper` gives them.
     pub intent: Option<&'a IntentProbe>,
+    /// Its motion probe: a command it reads as a height or speed one keeps the model's path in
+    /// the "+ follow" row (the `Reshaper`'s height and speed branch keeps the plane).
+    pub motion: Option<&'a MotionProbe>,
 }
 
 /// Evaluates `models` on `samples` (one split) next to the naive copy and the reference paths.
@@ -111,7 +149,7 @@ pub fn evaluate_split(
         let generated = generate_all(entry.model, samples)?;
         rows.push(row(entry.name, Some(entry.parameters), teacher_forced_mse, &generated, samples, naive_mse, margin));
         if let Some(probe) = entry.intent {
-            let followed = followed_paths(&generated, samples, probe);
+            let followed = followed_paths(&generated, samples, probe, entry.motion);
             let name = format!("{} + follow", entry.name);
             rows.push(row(&name, Some(entry.parameters), teacher_forced_mse, &followed, samples, naive_mse, margin));
         }
@@ -122,7 +160,12 @@ pub fn evaluate_split(
 /// `generated` (every sample's model path) after the follow step, as the `Reshaper` applies it
 /// in the metric frame: the probe reads each command, the target is the most similar label, and
 /// the completed path is resampled to the model's waypoints.
-fn followed_paths(generated: &[f32], samples: &ModelSamples, probe: &IntentProbe) -> Vec<f32> {
+fn followed_paths(
+    generated: &[f32],
+    samples: &ModelSamples,
+    probe: &IntentProbe,
+    motion_probe: Option<&MotionProbe>,
+) -> Vec<f32> {
     let embedding_dim = samples.text_dim - samples.max_objects;
     let mut paths = Vec::with_capacity(generated.len());
     for i in 0..samples.len() {
@@ -140,11 +183,20 @@ fn followed_paths(generated: &[f32], samples: &ModelSamples, probe: &IntentProbe
             goal: original[original.len() - 1],
         };
         let follow = FollowScene::in_model_frame(planar, FrameScale::Metric, METRES_PER_MODEL_UNIT);
-        let path = follow
-            .follow(&original, &model, probe.read(&text[..embedding_dim]), target)
-            .and_then(|(_, replacement)| replacement)
-            .map_or(model, |path| resample_polyline(&path, samples.waypoints));
-        paths.extend(path.iter().flat_map(|p| [p[0] as f32, p[1] as f32]));
+        let embedding = &text[..embedding_dim];
+        let path = if motion_probe.and_then(|p| p.read(embedding)).is_some() {
+            model
+        } else {
+            follow
+                .follow(&original, &model, probe.read(embedding), target)
+                .and_then(|(_, replacement)| replacement)
+                .map_or(model, |path| resample_polyline(&path, samples.waypoints))
+        };
+        let motion = samples.motion(generated, i).unwrap_or_default();
+        let (motion, shown) = if motion.is_empty() { (vec![[0.0; 2]; path.len()], 2) } else { (motion, 4) };
+        paths.extend(path.iter().zip(&motion).flat_map(|(p, [z, speed])| {
+            [p[0] as f32, p[1] as f32, *z as f32, speed_to_channel(*speed) as f32].into_iter().take(shown)
+        }));
     }
     paths
 }
@@ -170,7 +222,7 @@ fn row(
     let generation_mse = mean_squared(paths, &samples.reshaped);
     let all: Vec<usize> = (0..samples.len()).collect();
     let mut per_class = BTreeMap::new();
-    for class in CommandClass::PLANAR {
+    for class in CommandClass::ALL {
         let indices: Vec<usize> = all.iter().copied().filter(|&i| samples.class[i] == class).collect();
         if !indices.is_empty() {
             per_class.insert(class.name().to_string(), metrics(paths, samples, &indices, margin));
@@ -188,6 +240,7 @@ fn row(
         },
         generation_mse,
         ratio_to_naive: generation_mse / naive_mse.max(f64::MIN_POSITIVE),
+        channels: ChannelMse::of(paths, &samples.reshaped, samples.channels),
         overall: metrics(paths, samples, &all, margin),
         per_class,
     }
@@ -214,6 +267,19 @@ pub fn obeys(
     }
 }
 
+/// Whether the heights and speeds of `path` (per waypoint) do a height or speed command of
+/// `class` against the original's by [`HEIGHT_EFFECT_M`] or [`SPEED_EFFECT`] at some waypoint;
+/// never for a planar model's paths, which have none.
+fn obeys_motion(class: CommandClass, original: Option<Vec<[f64; 2]>>, path: Option<Vec<[f64; 2]>>) -> bool {
+    let (Some(original), Some(path)) = (original, path) else { return false };
+    // Heights in metres, speeds as factors.
+    let scale = [METRES_PER_MODEL_UNIT, 1.0];
+    let column = |values: &[[f64; 2]], k: usize| values.iter().map(|v| v[k] * scale[k]).collect::<Vec<_>>();
+    let effect =
+        motion_effect(class, &column(&original, 0), &column(&original, 1), &column(&path, 0), &column(&path, 1));
+    effect.is_some_and(|e| e >= 1.0)
+}
+
 /// Whether a point of `path` (its waypoints and 4 points along each segment) is inside an object.
 pub fn collides(path: &[Point2], objects: &[PlanarObject]) -> bool {
     path.windows(2).any(|w| {
@@ -227,14 +293,18 @@ pub fn collides(path: &[Point2], objects: &[PlanarObject]) -> bool {
 
 fn metrics(paths: &[f32], samples: &ModelSamples, indices: &[usize], margin: f64) -> PathMetrics {
     let mut m = PathMetrics { samples: indices.len(), ..PathMetrics::default() };
-    let row = 2 * samples.waypoints;
+    let row = samples.channels * samples.waypoints;
     for &i in indices {
         let path = samples.path(paths, i);
         let original = samples.path(&samples.original, i);
         let objects = sample_planar_objects(samples, i);
         m.mse += mean_squared(&paths[i * row..(i + 1) * row], &samples.reshaped[i * row..(i + 1) * row]);
         let target = samples.target[i].and_then(|t| objects.get(t));
-        if obeys(samples.class[i], target, &original, &path, margin) {
+        let obeyed = match samples.class[i].channel() {
+            Channel::Plane => obeys(samples.class[i], target, &original, &path, margin),
+            _ => obeys_motion(samples.class[i], samples.motion(&samples.original, i), samples.motion(paths, i)),
+        };
+        if obeyed {
             m.semantic_success += 1.0;
         }
         let distance = |a: &Point2, b: &Point2| (a[0] - b[0]).hypot(a[1] - b[1]);

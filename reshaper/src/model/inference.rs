@@ -12,7 +12,7 @@ use self::motion::EncodedCommand;
 use super::intent::{CommandIntent, IntentProbe};
 use super::motion_probe::MotionProbe;
 use super::target_gate::TargetGate;
-use super::{Checkpoint, ModelError, ModelInput, ReshapeModel};
+use super::{Checkpoint, ModelConfig, ModelError, ModelInput, ReshapeModel};
 use crate::follow::{FollowScene, Following, MIN_CLASS_PROBABILITY};
 use crate::frame::{PlanarFrame, Point2};
 use crate::motion::{MAX_SPEED_FACTOR, MIN_SPEED_FACTOR, MotionEdit, resample_profile};
@@ -384,10 +384,14 @@ impl Reshaper {
         }
         let intent = self.intent.as_ref().map(|probe| probe.read(&features.command_embedding));
 
-        let generated = self.run_on_scene(scene, &frame, &model_original, features.model_input())?;
+        let path = self.model_path(&frame, trajectory, &original_speed);
+        let generated = self.run_on_scene(scene, &frame, path, features.model_input())?;
         let decoded = Instant::now();
 
-        let mut points: Vec<Point2> = generated.chunks_exact(2).map(|p| [p[0] as f64, p[1] as f64]).collect();
+        let channels = self.checkpoint.info.model.channels();
+        // A motion model's heights and speeds are ignored for a planar command: as with a planar
+        // model, the original's are carried along the reshaped path.
+        let mut points: Vec<Point2> = generated.chunks_exact(channels).map(|p| [p[0] as f64, p[1] as f64]).collect();
         let goal = model_original[model_original.len() - 1];
         let goal_miss = spread_goal_correction(&mut points, model_original[0], goal);
         let names_object = chosen_target.is_some() || self.names_object(intent, &features.command_embedding);
@@ -483,30 +487,42 @@ impl Reshaper {
         Ok(())
     }
 
-    /// Runs the model on `scene` (its objects in `frame`) and the original path in the model
-    /// frame; returns the generated waypoints, flat (x, y).
+    /// `trajectory` (with `speeds`, one per waypoint) as the model reads it: its channels in
+    /// `frame` at the model's waypoints, flat.
+    fn model_path(&self, frame: &PlanarFrame, trajectory: &Trajectory, speeds: &[f64]) -> Vec<f32> {
+        let config = &self.checkpoint.info.model;
+        let planar = frame.trajectory_to_model(trajectory);
+        let motion: Option<Vec<[f64; 2]>> = config.motion().then(|| {
+            trajectory.waypoints().iter().zip(speeds).map(|(p, s)| [frame.length_to_model(p[2]), *s]).collect()
+        });
+        super::samples::model_channels(&planar, motion.as_deref(), config.waypoints)
+    }
+
+    /// Runs the model on `scene` (its objects in `frame`) and `path` (from [`Self::model_path`]);
+    /// returns the generated waypoints, flat, in the model's channels.
     fn run_on_scene(
         &self,
         scene: &Scene,
         frame: &PlanarFrame,
-        model_original: &[Point2],
+        path: Vec<f32>,
         text: Vec<f32>,
     ) -> Result<Vec<f32>, ReshapeError> {
         let config = &self.checkpoint.info.model;
-        let resampled = super::samples::resample_points(model_original, config.waypoints);
-        let mut objects = vec![0f32; 3 * config.max_objects];
+        let features = config.object_features();
+        let mut objects = vec![0f32; features * config.max_objects];
         let mut mask = vec![0f32; config.max_objects];
         for (slot, object) in scene.objects.iter().enumerate() {
             let centre = frame.to_model(&[object.position[0], object.position[1], 0.0]);
-            objects[3 * slot..3 * slot + 3].copy_from_slice(&[
+            let values = [
                 centre[0] as f32,
                 centre[1] as f32,
                 frame.length_to_model(object.radius) as f32,
-            ]);
+                frame.length_to_model(object.height) as f32,
+            ];
+            objects[features * slot..features * (slot + 1)].copy_from_slice(&values[..features]);
             mask[slot] = 1.0;
         }
-        let path: Vec<f32> = resampled.iter().flat_map(|p| [p[0] as f32, p[1] as f32]).collect();
-        Ok(run_model(&self.checkpoint.model, config.waypoints, config.max_objects, path, objects, mask, text)?)
+        Ok(run_model(&self.checkpoint.model, config, path, objects, mask, text)?)
     }
 
     /// The follow step on the model's `points` (model frame), which it replaces when CHOMP's
@@ -632,22 +648,23 @@ fn resampled_for(points: &[Point2], original_waypoints: usize, original_length: 
     planar.waypoints().iter().map(|p| [p[0], p[1]]).collect()
 }
 
-/// Runs `model` on one sample given as flat arrays; returns the path, (waypoints × 2).
+/// Runs `model` (of `config`) on one sample given as flat arrays; returns the path, (waypoints ×
+/// channels).
 fn run_model(
     model: &ReshapeModel,
-    waypoints: usize,
-    max_objects: usize,
+    config: &ModelConfig,
     path: Vec<f32>,
     objects: Vec<f32>,
     mask: Vec<f32>,
     text: Vec<f32>,
 ) -> Result<Vec<f32>, ModelError> {
     let device = Device::Cpu;
+    let (waypoints, max_objects) = (config.waypoints, config.max_objects);
     let run = || -> candle_core::Result<Vec<f32>> {
         let text_dim = text.len();
         let input = ModelInput {
-            original: Tensor::from_vec(path, (1, waypoints, 2), &device)?,
-            objects: Tensor::from_vec(objects, (1, max_objects, 3), &device)?,
+            original: Tensor::from_vec(path, (1, waypoints, config.channels()), &device)?,
+            objects: Tensor::from_vec(objects, (1, max_objects, config.object_features()), &device)?,
             object_mask: Tensor::from_vec(mask, (1, max_objects), &device)?,
             text: Tensor::from_vec(text, (1, text_dim), &device)?,
         };

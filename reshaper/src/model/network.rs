@@ -8,12 +8,14 @@ use super::ModelError;
 use super::config::{Architecture, FcnConfig, ModelConfig, TransformerConfig};
 use super::layers::{BlockShape, DecoderBlock, EncoderBlock, KeyValues, MaybeNorm, lecun, linear};
 
-/// A batch of model inputs in the model's planar frame.
+/// A batch of model inputs in the model's frame.
 #[derive(Debug, Clone)]
 pub struct ModelInput {
-    /// Original paths, (batch, waypoints, 2).
+    /// Original paths, (batch, waypoints, channels): x, y and, for a motion model, the height and
+    /// the speed channel ([`crate::frame::speed_to_channel`]).
     pub original: Tensor,
-    /// Objects as x, y, radius, (batch, max_objects, 3); padded slots are zeros.
+    /// Objects as x, y, radius and, for a motion model, height, (batch, max_objects, features);
+    /// padded slots are zeros.
     pub objects: Tensor,
     /// 1 for a real object, 0 for a padded slot, (batch, max_objects) f32.
     pub object_mask: Tensor,
@@ -39,8 +41,8 @@ impl ModelInput {
                 })
             }
         };
-        expect("original paths", dims(&self.original), vec![batch, config.waypoints, 2])?;
-        expect("objects", dims(&self.objects), vec![batch, config.max_objects, 3])?;
+        expect("original paths", dims(&self.original), vec![batch, config.waypoints, config.channels()])?;
+        expect("objects", dims(&self.objects), vec![batch, config.max_objects, config.object_features()])?;
         expect("object mask", dims(&self.object_mask), vec![batch, config.max_objects])?;
         expect("text features", dims(&self.text), vec![batch, config.text_dim()])?;
         Ok(batch)
@@ -72,7 +74,7 @@ impl ReshapeModel {
     }
 
     /// Prediction with the true previous waypoints fed to the decoder (the training objective).
-    /// (batch, waypoints, 2) target -> (batch, waypoints, 2)
+    /// (batch, waypoints, channels) target -> (batch, waypoints, channels)
     pub fn teacher_forced(&self, input: &ModelInput, target: &Tensor) -> Result<Tensor> {
         match self {
             ReshapeModel::Transformer(model) => model.teacher_forced(input, target),
@@ -81,7 +83,7 @@ impl ReshapeModel {
     }
 
     /// Free-running prediction (KV-cached autoregressive decoding for the transformer).
-    /// -> (batch, waypoints, 2)
+    /// -> (batch, waypoints, channels)
     pub fn generate(&self, input: &ModelInput) -> Result<Tensor> {
         match self {
             ReshapeModel::Transformer(model) => model.generate(input),
@@ -109,7 +111,9 @@ enum TokenType {
 /// offset from the original waypoint at that index; each decoder token carries the previous
 /// point and (through a second linear map) that original waypoint. Optionally a linear text
 /// context is added to every encoder and decoder token, so that the command conditions every
-/// token directly and not only through attention to the text memory token.
+/// token directly and not only through attention to the text memory token. A motion
+/// transformer adds its [`MotionMaps`] to the same tokens and predicts height and speed offsets
+/// beside the planar ones.
 #[derive(Debug, Clone)]
 pub struct ReshapeTransformer {
     waypoints: usize,
@@ -132,6 +136,33 @@ pub struct ReshapeTransformer {
     decoder_norm: MaybeNorm,
     head_hidden: Linear,
     head_output: Linear,
+    motion: Option<MotionMaps>,
+}
+
+/// A motion transformer's maps of the height and speed channels, each added to the token its
+/// planar counterpart makes; they start at zero, so that a planar checkpoint fine-tuned with
+/// them starts from exactly its planar predictions and a zero height and speed change.
+#[derive(Debug, Clone)]
+struct MotionMaps {
+    /// A point's height and speed channel, wherever its plane position is embedded.
+    point: Linear,
+    /// The height and speed of the original waypoint a decoder token predicts an offset from.
+    next_original: Linear,
+    /// An object's height.
+    object_height: Linear,
+    /// The head's height and speed offsets.
+    head: Linear,
+}
+
+impl MotionMaps {
+    fn new(d: usize, vb: VarBuilder) -> Result<MotionMaps> {
+        Ok(MotionMaps {
+            point: linear(2, d, 0.0, vb.pp("point"))?,
+            next_original: linear(2, d, 0.0, vb.pp("next_original"))?,
+            object_height: linear(1, d, 0.0, vb.pp("object_height"))?,
+            head: linear(d, 2, 0.0, vb.pp("head"))?,
+        })
+    }
 }
 
 /// The encoder's output and the text tokens, with the mask of padded object slots.
@@ -195,7 +226,18 @@ impl ReshapeTransformer {
             decoder_norm: MaybeNorm::new(t.layer_norm, d, vb.pp("decoder_norm"))?,
             head_hidden: linear(d, d, (2.0f64).sqrt() * lecun(d), vb.pp("head_hidden"))?,
             head_output: linear(d, 2, 0.01 * lecun(d), vb.pp("head_output"))?,
+            motion: if t.motion { Some(MotionMaps::new(d, vb.pp("motion"))?) } else { None },
         })
+    }
+
+    /// Points' tokens: the shared plane map, plus the height and speed map of a motion model.
+    /// (batch, len, channels) -> (batch, len, d_model)
+    fn embed_points(&self, points: &Tensor, plane: &Linear, motion: impl Fn(&MotionMaps) -> &Linear) -> Result<Tensor> {
+        let planar = plane.forward(&points.narrow(2, 0, 2)?.contiguous()?)?;
+        match &self.motion {
+            Some(maps) => planar + motion(maps).forward(&points.narrow(2, 2, 2)?.contiguous()?)?,
+            None => Ok(planar),
+        }
     }
 
     /// The embedding of token type `kind`, (1, 1, d_model).
@@ -214,12 +256,14 @@ impl ReshapeTransformer {
         let radius = input.objects.narrow(2, 2, 1)?;
         let object_features = Tensor::cat(&[radius, similarity.unsqueeze(2)?, target_weight.unsqueeze(2)?], 2)?;
         let object_positions = input.objects.narrow(2, 0, 2)?.contiguous()?;
-        let objects = (self.point_embedding.forward(&object_positions)?
-            + self.object_embedding.forward(&object_features)?)?
-        .broadcast_add(&self.token_type(TokenType::Object)?)?;
+        let mut objects =
+            (self.point_embedding.forward(&object_positions)? + self.object_embedding.forward(&object_features)?)?;
+        if let Some(maps) = &self.motion {
+            objects = (objects + maps.object_height.forward(&input.objects.narrow(2, 3, 1)?.contiguous()?)?)?;
+        }
+        let objects = objects.broadcast_add(&self.token_type(TokenType::Object)?)?;
         let waypoints = self
-            .point_embedding
-            .forward(&input.original)?
+            .embed_points(&input.original, &self.point_embedding, |m| &m.point)?
             .broadcast_add(&self.token_type(TokenType::Waypoint)?)?
             .broadcast_add(&self.encoder_positions.unsqueeze(0)?)?;
         let keep = Tensor::cat(
@@ -254,21 +298,27 @@ impl ReshapeTransformer {
     /// Decoder input tokens at decoder positions `offset..offset + len`: the previous points
     /// (shared point embedding) plus the original waypoints they are to predict offsets from
     /// (their own embedding, so that the two points stay distinguishable) plus the text context.
-    /// (batch, len, 2), original (batch, waypoints, 2) -> (batch, len, d_model)
+    /// (batch, len, channels), original (batch, waypoints, channels) -> (batch, len, d_model)
     fn decoder_tokens(&self, previous: &Tensor, original: &Tensor, offset: usize, memory: &Memory) -> Result<Tensor> {
         let len = previous.dim(1)?;
         let next_original = original.narrow(1, offset + 1, len)?;
-        (self.point_embedding.forward(previous)? + self.next_original_embedding.forward(&next_original)?)?
-            .broadcast_add(&self.token_type(TokenType::Decoded)?)?
-            .broadcast_add(&memory.context)?
-            .broadcast_add(&self.decoder_positions.narrow(0, offset, len)?.unsqueeze(0)?)
+        (self.embed_points(previous, &self.point_embedding, |m| &m.point)?
+            + self.embed_points(&next_original, &self.next_original_embedding, |m| &m.next_original)?)?
+        .broadcast_add(&self.token_type(TokenType::Decoded)?)?
+        .broadcast_add(&memory.context)?
+        .broadcast_add(&self.decoder_positions.narrow(0, offset, len)?.unsqueeze(0)?)
     }
 
     /// Offsets of the next waypoints from the decoder's output states.
-    /// (batch, len, d_model) -> (batch, len, 2)
+    /// (batch, len, d_model) -> (batch, len, channels)
     fn head(&self, states: &Tensor) -> Result<Tensor> {
         let states = self.decoder_norm.forward(states)?;
-        self.head_output.forward(&self.head_hidden.forward(&states)?.relu()?)
+        let hidden = self.head_hidden.forward(&states)?.relu()?;
+        let planar = self.head_output.forward(&hidden)?;
+        match &self.motion {
+            Some(maps) => Tensor::cat(&[planar, maps.head.forward(&hidden)?], 2),
+            None => Ok(planar),
+        }
     }
 
     /// Runs the decoder over `tokens` at positions `offset..`, with per-block caches.
@@ -291,7 +341,7 @@ impl ReshapeTransformer {
 
     /// Teacher forcing: the decoder reads the original's first waypoint then the target's
     /// waypoints 1..N-2 and predicts waypoints 1..N-1.
-    /// (batch, waypoints, 2) -> (batch, waypoints, 2)
+    /// (batch, waypoints, channels) -> (batch, waypoints, channels)
     pub fn teacher_forced(&self, input: &ModelInput, target: &Tensor) -> Result<Tensor> {
         let steps = self.waypoints - 1;
         let memory = self.encode(input)?;
@@ -310,7 +360,7 @@ impl ReshapeTransformer {
     }
 
     /// Greedy autoregressive decoding with a KV cache: each step feeds one new token and
-    /// reuses the keys and values of the earlier ones. -> (batch, waypoints, 2)
+    /// reuses the keys and values of the earlier ones. -> (batch, waypoints, channels)
     pub fn generate(&self, input: &ModelInput) -> Result<Tensor> {
         let memory = self.encode(input)?;
         let mut caches = vec![None; self.decoder.len()];
@@ -330,7 +380,7 @@ impl ReshapeTransformer {
     }
 
     /// Greedy autoregressive decoding that re-runs the decoder over the whole prefix at every
-    /// step (no cache): the reference the cached decoding must match. -> (batch, waypoints, 2)
+    /// step (no cache): the reference the cached decoding must match. -> (batch, waypoints, channels)
     pub fn generate_uncached(&self, input: &ModelInput) -> Result<Tensor> {
         let memory = self.encode(input)?;
         let mut path = vec![input.original.narrow(1, 0, 1)?];

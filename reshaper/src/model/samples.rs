@@ -10,7 +10,8 @@ use candle_core::{Device, Tensor};
 use super::intent::EmbeddedCommand;
 use super::{ModelConfig, ModelError, ModelInput};
 use crate::data::{CommandClass, Dataset, Intensity, LabelledCommand, Split, SplitData};
-use crate::frame::Point2;
+use crate::frame::{Point2, channel_to_speed, speed_to_channel};
+use crate::motion::values_at_lengths;
 use crate::text::{EmbeddingCache, TextEncoder, TextFeatureConfig, TextFeaturizer};
 use crate::trajectory::Trajectory;
 
@@ -26,11 +27,15 @@ pub struct ModelSamples {
     pub max_objects: usize,
     /// Width of each text feature.
     pub text_dim: usize,
-    /// Original paths, (n, waypoints, 2).
+    /// Values per waypoint ([`ModelConfig::channels`]).
+    pub channels: usize,
+    /// Values per object slot ([`ModelConfig::object_features`]).
+    pub object_features: usize,
+    /// Original paths, (n, waypoints, channels).
     pub original: Vec<f32>,
-    /// Reshaped paths, (n, waypoints, 2).
+    /// Reshaped paths, (n, waypoints, channels).
     pub reshaped: Vec<f32>,
-    /// Objects (x, y, radius), (n, max_objects, 3).
+    /// Objects (x, y, radius[, height]), (n, max_objects, object_features).
     pub objects: Vec<f32>,
     /// 1 for a real object, (n, max_objects).
     pub object_mask: Vec<f32>,
@@ -134,6 +139,27 @@ pub fn cached_text_features(
     Ok(features)
 }
 
+/// A path as the model's flat channels at `n` points evenly spaced along its planar arc length:
+/// x, y and, with `motion` (the height and speed factor of each of `points`), the height and
+/// the speed channel there.
+pub(crate) fn model_channels(points: &[Point2], motion: Option<&[[f64; 2]]>, n: usize) -> Vec<f32> {
+    let resampled = resample_points(points, n);
+    let Some(motion) = motion else {
+        return resampled.iter().flat_map(|p| [p[0] as f32, p[1] as f32]).collect();
+    };
+    let lengths = Trajectory::new(points.iter().map(|p| [p[0], p[1], 0.0]).collect()).cumulative_lengths();
+    let total = lengths.last().copied().unwrap_or(0.0);
+    let at: Vec<f64> = (0..n).map(|i| total * i as f64 / (n.max(2) - 1) as f64).collect();
+    let channel = |k: usize| values_at_lengths(&lengths, &motion.iter().map(|m| m[k]).collect::<Vec<_>>(), &at);
+    let (heights, speeds) = (channel(0), channel(1));
+    (0..n)
+        .flat_map(|i| {
+            let [x, y] = resampled[i];
+            [x as f32, y as f32, heights[i] as f32, speed_to_channel(speeds[i]) as f32]
+        })
+        .collect()
+}
+
 /// Resamples a planar path to `n` points by arc length (ends kept exactly).
 pub(crate) fn resample_points(points: &[Point2], n: usize) -> Vec<Point2> {
     if points.len() == n {
@@ -164,19 +190,33 @@ impl ModelSamples {
                 unit: "columns",
             });
         }
-        let flatten = |paths: Vec<Vec<Point2>>| -> Vec<f32> {
-            paths.into_iter().flatten().flat_map(|p| [p[0] as f32, p[1] as f32]).collect()
+        let motion = config.motion();
+        let paths = |path: &dyn Fn(usize) -> Vec<Point2>, channels: &dyn Fn(usize) -> Vec<[f64; 2]>| -> Vec<f32> {
+            (0..n)
+                .flat_map(|i| model_channels(&path(i), motion.then(|| channels(i)).as_deref(), config.waypoints))
+                .collect()
         };
-        let resampled = |get: &dyn Fn(usize) -> Vec<Point2>| -> Vec<Vec<Point2>> {
-            (0..n).map(|i| resample_points(&get(i), config.waypoints)).collect()
+        let objects = if motion {
+            let heights = split.object_heights.chunks_exact(config.max_objects);
+            let discs = split.objects.chunks_exact(3 * config.max_objects);
+            discs
+                .zip(heights)
+                .flat_map(|(discs, heights)| {
+                    discs.chunks_exact(3).zip(heights).flat_map(|(d, h)| [d[0], d[1], d[2], *h]).collect::<Vec<_>>()
+                })
+                .collect()
+        } else {
+            split.objects.clone()
         };
         Ok(ModelSamples {
             waypoints: config.waypoints,
             max_objects: config.max_objects,
             text_dim: config.text_dim(),
-            original: flatten(resampled(&|i| split.original_path(i))),
-            reshaped: flatten(resampled(&|i| split.reshaped_path(i))),
-            objects: split.objects.clone(),
+            channels: config.channels(),
+            object_features: config.object_features(),
+            original: paths(&|i| split.original_path(i), &|i| split.original_motion(i)),
+            reshaped: paths(&|i| split.reshaped_path(i), &|i| split.reshaped_motion(i)),
+            objects,
             object_mask: split.object_mask(),
             text,
             class: split.records.iter().map(|r| r.class).collect(),
@@ -206,14 +246,16 @@ impl ModelSamples {
         let rows = |data: &[f32], width: usize| -> Vec<f32> {
             indices.iter().flat_map(|&i| data[i * width..(i + 1) * width].iter().copied()).collect()
         };
-        let path = 2 * self.waypoints;
+        let path = self.channels * self.waypoints;
         ModelSamples {
             waypoints: self.waypoints,
             max_objects: self.max_objects,
             text_dim: self.text_dim,
+            channels: self.channels,
+            object_features: self.object_features,
             original: rows(&self.original, path),
             reshaped: rows(&self.reshaped, path),
-            objects: rows(&self.objects, 3 * self.max_objects),
+            objects: rows(&self.objects, self.object_features * self.max_objects),
             object_mask: rows(&self.object_mask, self.max_objects),
             text: rows(&self.text, self.text_dim),
             class: indices.iter().map(|&i| self.class[i]).collect(),
@@ -223,17 +265,29 @@ impl ModelSamples {
         }
     }
 
-    /// Sample `index`'s path in `data` (original or reshaped) as points.
+    /// Sample `index`'s path in `data` (original or reshaped) as planar points.
     pub fn path(&self, data: &[f32], index: usize) -> Vec<Point2> {
-        let row = 2 * self.waypoints;
-        data[index * row..(index + 1) * row].chunks_exact(2).map(|p| [p[0] as f64, p[1] as f64]).collect()
+        self.waypoint_values(data, index).map(|p| [p[0] as f64, p[1] as f64]).collect()
+    }
+
+    /// Sample `index`'s heights and speed factors in `data` (original or reshaped) per waypoint;
+    /// `None` for planar samples.
+    pub fn motion(&self, data: &[f32], index: usize) -> Option<Vec<[f64; 2]>> {
+        (self.channels == 4)
+            .then(|| self.waypoint_values(data, index).map(|p| [p[2] as f64, channel_to_speed(p[3] as f64)]).collect())
+    }
+
+    /// Sample `index`'s waypoints in `data`, each its channels.
+    fn waypoint_values<'a>(&self, data: &'a [f32], index: usize) -> std::slice::ChunksExact<'a, f32> {
+        let row = self.channels * self.waypoints;
+        data[index * row..(index + 1) * row].chunks_exact(self.channels)
     }
 
     /// Sample `index`'s real objects as (x, y, radius).
     pub fn sample_objects(&self, index: usize) -> Vec<[f64; 3]> {
-        let width = 3 * self.max_objects;
+        let width = self.object_features * self.max_objects;
         self.objects[index * width..(index + 1) * width]
-            .chunks_exact(3)
+            .chunks_exact(self.object_features)
             .zip(&self.object_mask[index * self.max_objects..(index + 1) * self.max_objects])
             .filter(|(_, keep)| **keep > 0.5)
             .map(|(o, _)| [o[0] as f64, o[1] as f64, o[2] as f64])
@@ -246,12 +300,12 @@ impl ModelSamples {
         let build = || -> candle_core::Result<(ModelInput, Tensor)> {
             Ok((
                 ModelInput {
-                    original: Tensor::from_slice(&self.original, (n, self.waypoints, 2), device)?,
-                    objects: Tensor::from_slice(&self.objects, (n, self.max_objects, 3), device)?,
+                    original: Tensor::from_slice(&self.original, (n, self.waypoints, self.channels), device)?,
+                    objects: Tensor::from_slice(&self.objects, (n, self.max_objects, self.object_features), device)?,
                     object_mask: Tensor::from_slice(&self.object_mask, (n, self.max_objects), device)?,
                     text: Tensor::from_slice(&self.text, (n, self.text_dim), device)?,
                 },
-                Tensor::from_slice(&self.reshaped, (n, self.waypoints, 2), device)?,
+                Tensor::from_slice(&self.reshaped, (n, self.waypoints, self.channels), device)?,
             ))
         };
         build().map_err(ModelError::tensor("building a batch"))

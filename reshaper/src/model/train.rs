@@ -409,7 +409,9 @@ fn write_pretty_json<T: Serialize>(path: &Path, value: &T) -> Result<(), ModelEr
 }
 
 /// Sets every variable of `varmap` to the weights of the checkpoint in `dir` (any float dtype),
-/// refusing a checkpoint whose model configuration or variables differ.
+/// refusing a checkpoint whose model configuration or variables differ. A planar checkpoint
+/// starts a motion model: its height and speed maps (`motion.*`, which a planar checkpoint does
+/// not have) keep their zero initialisation.
 fn load_initial_weights(varmap: &VarMap, dir: &Path) -> Result<(), ModelError> {
     let path = dir.join(WEIGHTS_FILE);
     let tensors = candle_core::safetensors::load(&path, &Device::Cpu).map_err(ModelError::checkpoint(&path))?;
@@ -419,7 +421,12 @@ fn load_initial_weights(varmap: &VarMap, dir: &Path) -> Result<(), ModelError> {
     })?;
     for (name, var) in data.iter() {
         let mismatch = |reason: String| ModelError::Checkpoint { path: path.clone(), reason };
-        let tensor = tensors.get(name).ok_or_else(|| mismatch(format!("it has no variable '{name}'")))?;
+        let Some(tensor) = tensors.get(name) else {
+            if name.starts_with("motion.") {
+                continue;
+            }
+            return Err(mismatch(format!("it has no variable '{name}'")));
+        };
         let converted = tensor.to_dtype(DType::F32).map_err(ModelError::checkpoint(&path))?;
         var.set(&converted).map_err(|e| mismatch(format!("variable '{name}': {e}")))?;
     }
