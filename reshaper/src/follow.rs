@@ -9,6 +9,8 @@
 //! distance commands and 2.7 / 4.7 / 9.7 cm for directions (the dataset manifest's `effects`);
 //! an edit is kept as the model made it when it reaches half of that.
 
+pub mod motion;
+
 use serde::{Deserialize, Serialize};
 
 use crate::data::{

@@ -73,29 +73,27 @@ pub fn speed_factor(class: CommandClass, intensity: Intensity) -> f64 {
     }
 }
 
-/// How much of a height or speed command's least effect ([`HEIGHT_EFFECT_M`], [`SPEED_EFFECT`])
-/// the change from the original's heights (m) and speeds to the edited ones makes, at its best
-/// waypoint in the asked sense (1.0 or more: the command is done); `None` for a planar class.
-pub fn motion_effect(
-    class: CommandClass,
-    heights: &[f64],
-    speeds: &[f64],
-    edited_heights: &[f64],
-    edited_speeds: &[f64],
-) -> Option<f64> {
+/// Heights (m) and speed factors, one each per waypoint of a path.
+pub type Profile<'a> = (&'a [f64], &'a [f64]);
+
+/// The change a height or speed command of `class` makes from `before` to `after` at each
+/// waypoint, in the asked sense and in units of its least effect ([`HEIGHT_EFFECT_M`],
+/// [`SPEED_EFFECT`] of the speed there): 1.0 or more does the command there, a negative value
+/// goes the other way. `None` for a planar class.
+pub fn effect_changes(class: CommandClass, before: Profile<'_>, after: Profile<'_>) -> Option<Vec<f64>> {
     let sign = if matches!(class, CommandClass::Lower | CommandClass::Slower) { -1.0 } else { 1.0 };
-    let best = |changes: &mut dyn Iterator<Item = f64>| changes.map(|c| sign * c).fold(f64::NEG_INFINITY, f64::max);
-    match class.channel() {
-        Channel::Height => {
-            let mut changes = heights.iter().zip(edited_heights).map(|(a, b)| b - a);
-            Some(best(&mut changes) / HEIGHT_EFFECT_M)
-        }
-        Channel::Speed => {
-            let mut changes = speeds.iter().zip(edited_speeds).map(|(a, b)| b / a - 1.0);
-            Some(best(&mut changes) / SPEED_EFFECT)
-        }
-        Channel::Plane => None,
-    }
+    let changes: Vec<f64> = match class.channel() {
+        Channel::Height => before.0.iter().zip(after.0).map(|(a, b)| (b - a) / HEIGHT_EFFECT_M).collect(),
+        Channel::Speed => before.1.iter().zip(after.1).map(|(a, b)| (b / a - 1.0) / SPEED_EFFECT).collect(),
+        Channel::Plane => return None,
+    };
+    Some(changes.into_iter().map(|c| sign * c).collect())
+}
+
+/// A command's effect from `before` to `after` at its best waypoint ([`effect_changes`]): 1.0
+/// or more does the command; `None` for a planar class.
+pub fn motion_effect(class: CommandClass, before: Profile<'_>, after: Profile<'_>) -> Option<f64> {
+    effect_changes(class, before, after).map(|changes| changes.into_iter().fold(f64::NEG_INFINITY, f64::max))
 }
 
 /// `heights` (m, one per waypoint of `path`, such as a model's) held inside the bounds a height
@@ -145,8 +143,9 @@ pub struct MotionEdit {
 /// How a motion transformer's own height or speed edit measured against the command.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ModelMotion {
-    /// The share of the least effect ([`motion_effect`]) its edit made: 1.0 or more does the
-    /// command, a negative share went the other way.
+    /// The share of the least effect ([`effect_changes`]) its edit made, at its best waypoint
+    /// near an object or on average along the whole path: 1.0 or more does the command, a
+    /// negative share went the other way.
     pub effect: f64,
     /// Whether the optimiser's edit replaced it: it went the other way, fell short of the least
     /// effect, or made less than half of what the optimiser's makes.

@@ -9,8 +9,8 @@ use clap::Args;
 use reshaper::FrameScale;
 use reshaper::data::{Dataset, Split};
 use reshaper::model::{
-    Architecture, Checkpoint, DEFAULT_MARGIN, EvalModel, IntentProbe, MotionProbe, SplitReport, evaluate_split,
-    load_split,
+    Architecture, Checkpoint, DEFAULT_MARGIN, EvalModel, IntentProbe, MotionProbe, SplitReport, TargetGate,
+    evaluate_split, load_split,
 };
 
 use super::train::text_encoder;
@@ -81,6 +81,8 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
             };
             let samples = load_split(&dataset, data, split, encoder.clone(), &checkpoint.info.model)
                 .with_context(|| format!("preparing the {split} split"))?;
+            let gate = TargetGate::load(&checkpoint.dir)
+                .with_context(|| format!("loading the target gate of {}", checkpoint.dir.display()))?;
             let (intent, motion) = match checkpoint.info.frame {
                 FrameScale::Metric => (
                     IntentProbe::load(&checkpoint.dir)
@@ -96,6 +98,7 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
                 parameters: checkpoint.info.parameters,
                 intent: intent.as_ref(),
                 motion: motion.as_ref(),
+                gate: gate.as_ref(),
             };
             let single = evaluate_split(split.name(), &samples, &[entry], args.margin)?;
             report = Some(match report {

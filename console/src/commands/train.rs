@@ -132,9 +132,14 @@ pub struct TrainArgs {
     /// Continue the run in `--out` from its last snapshot.
     #[arg(long)]
     pub resume: bool,
-    /// Also write the best checkpoint with f16 weights to this directory.
+    /// Also write the best checkpoint with f16 weights to this directory, and fit its target
+    /// gate and probes there.
     #[arg(long)]
     pub release: Option<PathBuf>,
+    /// With `--release`: write only the weights and keep the gate and probe files already in the
+    /// release directory (they read sentence embeddings alone; `sayshape gate` fits them).
+    #[arg(long, requires = "release")]
+    pub keep_probes: bool,
     /// A BERT-family sentence encoder directory instead of all-MiniLM-L6-v2 from the store.
     #[arg(long)]
     pub text_model: Option<PathBuf>,
@@ -294,6 +299,10 @@ pub fn run(args: TrainArgs) -> anyhow::Result<()> {
         Checkpoint::export_f16(&summary.dir, release)
             .with_context(|| format!("writing the release checkpoint to {}", release.display()))?;
         println!("release checkpoint (f16): {}", release.display());
+        if args.keep_probes {
+            println!("kept the gate and probe files in {}", release.display());
+            return Ok(());
+        }
         let short =
             super::gate::short_form_similarities(&dataset, encoder.clone(), dataset.manifest.config.scene.max_objects)?;
         let extra = super::gate::probe_grammar_commands(encoder.as_ref())?;

@@ -25,7 +25,8 @@
 //! - `latency/reshape/encode_ms`, `latency/reshape/decode_ms`, `latency/reshape/total_ms`,
 //!   `latency/execution_s` — scalars;
 //! - `speed/proposal` — the proposed path's speed factor at each waypoint (1.0 = the robot's
-//!   default speed), a bar chart over the waypoints' indices.
+//!   default speed), a bar chart over the waypoints' indices;
+//! - `speed/original` — the same for the path the proposal was applied to.
 
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -54,6 +55,8 @@ pub const PROPOSAL_ENTITY: &str = "world/paths/proposal";
 pub const PROPOSAL_SPEED_POINTS_ENTITY: &str = "world/paths/proposal/speed";
 /// Entity path of the proposed paths' speed factors, one bar per waypoint.
 pub const PROPOSAL_SPEED_ENTITY: &str = "speed/proposal";
+/// Entity path of the original paths' speed factors, one bar per waypoint.
+pub const ORIGINAL_SPEED_ENTITY: &str = "speed/original";
 /// Entity path of the executed paths.
 pub const EXECUTED_ENTITY: &str = "world/paths/executed";
 /// Entity path of the commands' text log.
@@ -256,6 +259,7 @@ impl Recorder {
             original,
             reshaped,
             speed,
+            original_speed,
             target,
             similarity,
             timing,
@@ -275,6 +279,10 @@ impl Recorder {
         };
         self.log(PROPOSAL_ENTITY, &path_strip(reshaped, &label, PROPOSAL_COLOR))?;
         self.record_speed(reshaped, speed)?;
+        self.log(
+            ORIGINAL_SPEED_ENTITY,
+            &BarChart::new(factors_of(original, original_speed)).with_color(rgb(ORIGINAL_COLOR)),
+        )?;
         self.log(ENCODE_LATENCY_ENTITY, &Scalars::single(timing.encode))?;
         self.log(DECODE_LATENCY_ENTITY, &Scalars::single(timing.decode))?;
         self.log(TOTAL_LATENCY_ENTITY, &Scalars::single(timing.total))?;
@@ -288,7 +296,7 @@ impl Recorder {
     /// waypoints coloured by them, and one bar per waypoint. Logged for every proposal, so a
     /// proposal at the default speed replaces an earlier slowed one.
     fn record_speed(&self, reshaped: &[Waypoint], speed: &[f64]) -> Result<(), RecordingError> {
-        let factors: Vec<f64> = (0..reshaped.len()).map(|index| speed.get(index).copied().unwrap_or(1.0)).collect();
+        let factors = factors_of(reshaped, speed);
         let points = Points3D::new(reshaped.iter().map(|p| [p[0] as f32, p[1] as f32, p[2] as f32]))
             .with_colors(factors.iter().map(|&factor| rgb(speed_color(factor))))
             .with_radii([SPEED_POINT_RADIUS]);
@@ -405,6 +413,11 @@ fn live_sink(live: &LiveViewer) -> Result<Option<GrpcSink>, RecordingError> {
     Ok(Some(GrpcSink::new(uri)))
 }
 
+/// One speed factor per waypoint of `path`: `speed`'s (logged empty when all are the default).
+fn factors_of(path: &[Waypoint], speed: &[f64]) -> Vec<f64> {
+    (0..path.len()).map(|index| speed.get(index).copied().unwrap_or(1.0)).collect()
+}
+
 /// The colour of a waypoint at speed `factor`: the proposal's at the default speed, blending
 /// into [`SLOW_COLOR`] down to half of it and into [`FAST_COLOR`] up to one and a half times it.
 fn speed_color(factor: f64) -> [u8; 3] {
@@ -500,6 +513,7 @@ mod tests {
                     original,
                     reshaped: reshaped.clone(),
                     speed: vec![1.0, 1.0, 0.8, 0.55, 0.55, 0.55, 0.8, 1.0, 1.0],
+                    original_speed: vec![0.8; 9],
                     target: Some("crystal glasses".into()),
                     similarity: Some(0.93),
                     timing: StageTimings {

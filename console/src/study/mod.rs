@@ -440,6 +440,7 @@ pub(crate) mod tests {
             original: vec![[0.3, -0.2, 0.2], [0.5, 0.2, 0.2]],
             reshaped: vec![[0.3, -0.2, 0.2], [0.4, 0.1, 0.2], [0.5, 0.2, 0.2]],
             speed: Vec::new(),
+            original_speed: Vec::new(),
             target: Some("crystal glasses".into()),
             similarity: Some(0.9),
             timing: total_only(0.0),

@@ -74,6 +74,7 @@ fn session(
                 original,
                 reshaped,
                 speed: Vec::new(),
+                original_speed: Vec::new(),
                 target: Some("crystal glasses".into()),
                 similarity: Some(0.9),
                 timing: total_only(40.0),

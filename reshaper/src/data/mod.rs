@@ -79,6 +79,7 @@ pub use language::{
     training_template_count,
 };
 pub use motion_phrasing::{HELD_OUT_MOTION_WORDS, motion_commands, motion_grammar_size};
+pub use motion_samples::world_scene;
 pub use plot::{draw_contact_sheet, draw_sample};
 pub use probe_phrasing::{LabelledCommand, probe_commands, probe_grammar_size};
 pub use split::{Split, SplitFractions};

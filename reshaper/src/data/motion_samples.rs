@@ -11,7 +11,7 @@ use rand::seq::IndexedRandom;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::geometry::{PlanarScene, min_dense_clearance_to};
+use super::geometry::{Bounds, PlanarObject, PlanarScene, min_dense_clearance_to};
 use super::language::{CommandClass, Intensity, Phrase, Phrasing};
 use super::motion_phrasing::motion_phrase;
 use super::split::Split;
@@ -84,25 +84,24 @@ pub(super) fn draw_profile(seed: u64, index: usize, scene: &PlanarScene, origina
     MotionProfile { object_heights, heights, speeds }
 }
 
-/// The scene in metres (model axes as world axes, the table centred on the origin) with the
-/// profile's heights, as the height and speed edits take it.
-fn world_scene(scene: &PlanarScene, profile: &MotionProfile, original: &[Point2]) -> Scene {
+/// A scene in metres from its model-frame parts (one model unit [`METRES_PER_MODEL_UNIT`],
+/// model axes as world axes, the table centred on the origin): the objects with their heights,
+/// the table and the path (x, y, height), as the height and speed edits take it.
+pub fn world_scene(objects: &[PlanarObject], object_heights: &[f64], bounds: Bounds, path: &[[f64; 3]]) -> Scene {
     let m = METRES_PER_MODEL_UNIT;
     let metres = |p: &Point2| [p[0] * m, p[1] * m];
-    let path: Vec<[f64; 3]> = original.iter().zip(&profile.heights).map(|(p, z)| [p[0] * m, p[1] * m, z * m]).collect();
     Scene {
         name: "generated".into(),
         description: String::new(),
         table: Table {
-            min: metres(&scene.bounds.min),
-            max: metres(&scene.bounds.max),
+            min: metres(&bounds.min),
+            max: metres(&bounds.max),
             min_height: BAND_M[0],
             max_height: BAND_M[1],
         },
-        objects: scene
-            .objects
+        objects: objects
             .iter()
-            .zip(&profile.object_heights)
+            .zip(object_heights)
             .map(|(o, h)| Object {
                 label: o.label.clone(),
                 position: metres(&o.centre),
@@ -110,7 +109,7 @@ fn world_scene(scene: &PlanarScene, profile: &MotionProfile, original: &[Point2]
                 height: h * m,
             })
             .collect(),
-        route: Route::Waypoints(Trajectory::new(path)),
+        route: Route::Waypoints(Trajectory::new(path.iter().map(|p| p.map(|v| v * m)).collect())),
         view: View { front: Axis::PlusY, left: Axis::MinusX },
     }
 }
@@ -139,7 +138,8 @@ pub(super) fn motion_label(
     let phrasing = if split == Split::Phrasing { Phrasing::HeldOut } else { Phrasing::Training };
     let (phrase, names_object) = motion_phrase(rng, phrasing, class, intensity, &scene.objects[candidate].label);
     let target = names_object.then_some(candidate);
-    let world = world_scene(scene, profile, original);
+    let path: Vec<[f64; 3]> = original.iter().zip(&profile.heights).map(|(p, z)| [p[0], p[1], *z]).collect();
+    let world = world_scene(&scene.objects, &profile.object_heights, scene.bounds, &path);
     let path = world.trajectory().expect("a generated scene has waypoints").clone();
     let count = original.len();
     let (heights, speeds) = if matches!(class, CommandClass::Higher | CommandClass::Lower) {
@@ -153,7 +153,7 @@ pub(super) fn motion_label(
         (profile.heights.clone(), at_waypoints(&edited, &at, count))
     };
     let metres = |values: &[f64]| values.iter().map(|v| v * METRES_PER_MODEL_UNIT).collect::<Vec<_>>();
-    let effect = motion_effect(class, &metres(&profile.heights), &profile.speeds, &metres(&heights), &speeds);
+    let effect = motion_effect(class, (&metres(&profile.heights), &profile.speeds), (&metres(&heights), &speeds));
     let done = effect.is_some_and(|change| change >= 1.0);
     let finite = heights.iter().chain(&speeds).all(|v| v.is_finite());
     (done && finite).then_some(MotionLabel { class, target, phrase, heights, speeds })
@@ -162,8 +162,7 @@ pub(super) fn motion_label(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::data::geometry::PlanarObject;
-    use crate::data::{Bounds, resample_polyline};
+    use crate::data::resample_polyline;
 
     fn scene() -> (PlanarScene, Vec<Point2>) {
         let scene = PlanarScene {

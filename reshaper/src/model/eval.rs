@@ -9,14 +9,18 @@ use serde::{Deserialize, Serialize};
 use super::intent::IntentProbe;
 use super::motion_probe::MotionProbe;
 use super::samples::ModelSamples;
+use super::target_gate::TargetGate;
 use super::train::{generate_all, mean_squared, teacher_forced_losses};
 use super::{ModelError, ReshapeModel};
+use crate::data::world_scene;
 use crate::data::{
     Bounds, Channel, CommandClass, PlanarObject, PlanarScene, centroid, min_clearance_to, resample_polyline,
 };
 use crate::follow::FollowScene;
+use crate::follow::motion::{ModelChannels, MotionCommand, follow_motion, planar_fractions};
 use crate::frame::{FrameScale, METRES_PER_MODEL_UNIT, Point2, speed_to_channel};
 use crate::motion::motion_effect;
+use crate::motion::values_at_lengths;
 #[cfg(doc)]
 use crate::motion::{HEIGHT_EFFECT_M, SPEED_EFFECT};
 
@@ -124,9 +128,13 @@ pub struct EvalModel<'a> {
     /// also has a row "<name> + follow" for its paths after [`crate::follow`], as the
     /// `Reshaper` gives them.
     pub intent: Option<&'a IntentProbe>,
-    /// Its motion probe: a command it reads as a height or speed one keeps the model's path in
-    /// the "+ follow" row (the `Reshaper`'s height and speed branch keeps the plane).
+    /// Its motion probe: a command it reads as a height or speed one keeps the plane in the
+    /// "+ follow" row and has its heights or speeds from [`crate::follow::motion`], as the
+    /// `Reshaper`'s height and speed branch gives them.
     pub motion: Option<&'a MotionProbe>,
+    /// Its target gate: whether a height or speed command is about an object (the `Reshaper`
+    /// also reads the words, which the samples here do not keep).
+    pub gate: Option<&'a TargetGate>,
 }
 
 /// Evaluates `models` on `samples` (one split) next to the naive copy and the reference paths.
@@ -149,7 +157,7 @@ pub fn evaluate_split(
         let generated = generate_all(entry.model, samples)?;
         rows.push(row(entry.name, Some(entry.parameters), teacher_forced_mse, &generated, samples, naive_mse, margin));
         if let Some(probe) = entry.intent {
-            let followed = followed_paths(&generated, samples, probe, entry.motion);
+            let followed = followed_paths(&generated, samples, probe, (entry.motion, entry.gate));
             let name = format!("{} + follow", entry.name);
             rows.push(row(&name, Some(entry.parameters), teacher_forced_mse, &followed, samples, naive_mse, margin));
         }
@@ -164,7 +172,7 @@ fn followed_paths(
     generated: &[f32],
     samples: &ModelSamples,
     probe: &IntentProbe,
-    motion_probe: Option<&MotionProbe>,
+    (motion_probe, gate): (Option<&MotionProbe>, Option<&TargetGate>),
 ) -> Vec<f32> {
     let embedding_dim = samples.text_dim - samples.max_objects;
     let mut paths = Vec::with_capacity(generated.len());
@@ -184,7 +192,18 @@ fn followed_paths(
         };
         let follow = FollowScene::in_model_frame(planar, FrameScale::Metric, METRES_PER_MODEL_UNIT);
         let embedding = &text[..embedding_dim];
-        let path = if motion_probe.and_then(|p| p.read(embedding)).is_some() {
+        let motion_intent = motion_probe.and_then(|p| p.read(embedding));
+        if let Some(intent) = motion_intent.filter(|_| samples.channels == 4) {
+            let names_object = gate.is_none_or(|g| g.names_object(embedding) >= 0.5);
+            let command = MotionCommand {
+                class: intent.class,
+                intensity: intent.intensity,
+                target: target.filter(|_| names_object),
+            };
+            paths.extend(followed_motion(samples, generated, i, command));
+            continue;
+        }
+        let path = if motion_intent.is_some() {
             model
         } else {
             follow
@@ -199,6 +218,39 @@ fn followed_paths(
         }));
     }
     paths
+}
+
+/// Sample `index` of a motion model's `samples` after [`follow_motion`] of `command`, the model
+/// having written `generated`: its plane kept, its heights and speeds at the model's waypoints,
+/// flat.
+fn followed_motion(samples: &ModelSamples, generated: &[f32], index: usize, command: MotionCommand) -> Vec<f32> {
+    let m = METRES_PER_MODEL_UNIT;
+    let row = samples.channels * samples.waypoints;
+    let original = samples.path(&samples.original, index);
+    let motion = samples.motion(&samples.original, index).unwrap_or_default();
+    let path: Vec<[f64; 3]> = original.iter().zip(&motion).map(|(p, [z, _])| [p[0], p[1], *z]).collect();
+    let b = &samples.bounds[4 * index..4 * index + 4];
+    let bounds = Bounds { min: [b[0] as f64, b[1] as f64], max: [b[2] as f64, b[3] as f64] };
+    let scene =
+        world_scene(&sample_planar_objects(samples, index), &samples.sample_object_heights(index), bounds, &path);
+    let trajectory = scene.trajectory().expect("a sample's scene has its path").clone();
+    let speeds: Vec<f64> = motion.iter().map(|[_, s]| *s).collect();
+    let model = ModelChannels {
+        input: samples.original[index * row..(index + 1) * row].to_vec(),
+        output: generated[index * row..(index + 1) * row].to_vec(),
+        model_per_metre: 1.0 / m,
+    };
+    let (dense, dense_speeds, _) = follow_motion(&scene, &trajectory, &speeds, command, Some(&model));
+    let along = planar_fractions(&dense);
+    let heights: Vec<f64> = dense.waypoints().iter().map(|p| p[2] / m).collect();
+    let last = (samples.waypoints.max(2) - 1) as f64;
+    let at: Vec<f64> = (0..samples.waypoints).map(|k| k as f64 / last).collect();
+    let (heights, speeds) = (values_at_lengths(&along, &heights, &at), values_at_lengths(&along, &dense_speeds, &at));
+    original
+        .iter()
+        .zip(heights.iter().zip(&speeds))
+        .flat_map(|(p, (z, s))| [p[0] as f32, p[1] as f32, *z as f32, speed_to_channel(*s) as f32])
+        .collect()
 }
 
 /// Sample `index`'s real objects as planar discs.
@@ -276,7 +328,7 @@ fn obeys_motion(class: CommandClass, original: Option<Vec<[f64; 2]>>, path: Opti
     let scale = [METRES_PER_MODEL_UNIT, 1.0];
     let column = |values: &[[f64; 2]], k: usize| values.iter().map(|v| v[k] * scale[k]).collect::<Vec<_>>();
     let effect =
-        motion_effect(class, &column(&original, 0), &column(&original, 1), &column(&path, 0), &column(&path, 1));
+        motion_effect(class, (&column(&original, 0), &column(&original, 1)), (&column(&path, 0), &column(&path, 1)));
     effect.is_some_and(|e| e >= 1.0)
 }
 

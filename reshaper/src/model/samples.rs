@@ -283,6 +283,17 @@ impl ModelSamples {
         data[index * row..(index + 1) * row].chunks_exact(self.channels)
     }
 
+    /// Sample `index`'s real objects' heights (zeros for a planar model's samples, which have none).
+    pub fn sample_object_heights(&self, index: usize) -> Vec<f64> {
+        let width = self.object_features * self.max_objects;
+        self.objects[index * width..(index + 1) * width]
+            .chunks_exact(self.object_features)
+            .zip(&self.object_mask[index * self.max_objects..(index + 1) * self.max_objects])
+            .filter(|(_, keep)| **keep > 0.5)
+            .map(|(o, _)| o.get(3).map_or(0.0, |&h| h as f64))
+            .collect()
+    }
+
     /// Sample `index`'s real objects as (x, y, radius).
     pub fn sample_objects(&self, index: usize) -> Vec<[f64; 3]> {
         let width = self.object_features * self.max_objects;

@@ -28,11 +28,8 @@ impl App {
                 command: command.clone(),
                 original: proposal.original.waypoints().to_vec(),
                 reshaped: proposal.reshaped.waypoints().to_vec(),
-                speed: if proposal.reshaped_speed.iter().all(|&s| s == 1.0) {
-                    Vec::new()
-                } else {
-                    proposal.reshaped_speed.clone()
-                },
+                speed: logged_speed(&proposal.reshaped_speed),
+                original_speed: logged_speed(&proposal.original_speed),
                 target: proposal.target.as_ref().map(|target| target.label.clone()),
                 similarity: proposal.target.as_ref().and_then(|target| target.similarity),
                 timing: proposal.timing,
@@ -104,4 +101,9 @@ impl App {
         let original = self.state.history.current().trajectory.clone();
         Update::effect(Some(Effect::Plan(PlanRequest { id, original, input })))
     }
+}
+
+/// A speed profile as the session log keeps it: empty when every factor is the default.
+fn logged_speed(speeds: &[f64]) -> Vec<f64> {
+    if speeds.iter().all(|&s| s == 1.0) { Vec::new() } else { speeds.to_vec() }
 }

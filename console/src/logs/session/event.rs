@@ -136,6 +136,10 @@ pub enum Event {
         /// absent when every factor is 1.0.
         #[serde(default, skip_serializing_if = "Vec::is_empty")]
         speed: Vec<f64>,
+        /// The original path's speed factor at each waypoint (an earlier command's); absent when
+        /// every factor is 1.0.
+        #[serde(default, skip_serializing_if = "Vec::is_empty")]
+        original_speed: Vec<f64>,
         /// The scene object the proposal is about; absent for drawn and guided paths.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         target: Option<String>,
@@ -404,6 +408,7 @@ mod tests {
                 original: vec![[0.3, -0.2, 0.2], [0.5, 0.2, 0.25]],
                 reshaped: vec![[0.3, -0.2, 0.2], [0.45, 0.0, 0.22], [0.5, 0.2, 0.25]],
                 speed: Vec::new(),
+                original_speed: Vec::new(),
                 target: Some("crystal glasses".into()),
                 similarity: Some(0.875),
                 timing: StageTimings {
@@ -423,6 +428,7 @@ mod tests {
                 original: vec![[0.3, -0.2, 0.2], [0.5, 0.2, 0.25]],
                 reshaped: vec![[0.3, -0.2, 0.2], [0.5, 0.2, 0.25]],
                 speed: Vec::new(),
+                original_speed: Vec::new(),
                 target: None,
                 similarity: None,
                 timing: StageTimings { encode: 0.0, decode: 0.0, refine: 0.0, follow: 0.0, resample: 0.0, total: 3.5 },

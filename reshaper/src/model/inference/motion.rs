@@ -1,21 +1,15 @@
 //! The height and speed branch of [`Reshaper`]: a command the intent probe reads as higher,
 //! lower, slower or faster keeps the planar path and changes the heights or the speed profile.
-//! A motion checkpoint's transformer proposes the change; it is kept, within the edit's bounds,
-//! when it does what the command asks by at least the least effect that counts and half of what
-//! the optimiser's edit ([`crate::motion`]) makes, and the optimiser's edit replaces it
-//! otherwise. A planar checkpoint's transformer does not run: the optimiser's edit is the
-//! proposal.
+//! A motion checkpoint's transformer proposes the change and [`crate::follow::motion`] keeps it
+//! or replaces it by the optimiser's edit; a planar checkpoint's transformer does not run.
 
 use std::time::Instant;
 
 use super::{ARTICLES, ReshapeError, ReshapeOutput, Reshaper, StageTimings};
-use crate::data::{Channel, CommandClass};
-use crate::frame::{PlanarFrame, channel_to_speed};
+use crate::follow::motion::{ModelChannels, MotionCommand, follow_motion};
+use crate::frame::PlanarFrame;
 use crate::model::CommandIntent;
-use crate::motion::{
-    MOTION_SPACING_M, ModelMotion, MotionEdit, bounded_heights, bounded_speeds, edit_height, edit_speed, motion_effect,
-    resample_profile, subdivide, values_at, values_at_lengths,
-};
+use crate::motion::resample_profile;
 use crate::refine::refine;
 use crate::scene::Scene;
 use crate::text::TextFeatures;
@@ -147,23 +141,10 @@ impl Reshaper {
         let names_object = command.chosen_target.is_some() || self.motion_names_object(command);
         let object_missing = self.object_missing(names_object, command.chosen_target, features.target_similarity);
         let target = names_object.then_some(features.target_index);
-        let (class, intensity) = (command.intent.class, command.intent.intensity);
-        let (dense, at) = subdivide(trajectory, MOTION_SPACING_M);
-        let carried = values_at(&original_speed, &at);
-        let optimised = if class.channel() == Channel::Height {
-            let (path, _, edit) = edit_height(scene, trajectory, class, intensity, target);
-            (path, carried.clone(), edit)
-        } else {
-            let (profile, edit) = edit_speed(scene, &dense, &carried, class, intensity, target);
-            (dense.clone(), profile, edit)
-        };
-        let modelled =
-            self.model_motion(scene, trajectory, &original_speed, features.model_input(), (&dense, &carried))?;
+        let motion = MotionCommand { class: command.intent.class, intensity: command.intent.intensity, target };
+        let modelled = self.model_motion(scene, trajectory, &original_speed, features.model_input())?;
         let decoded = Instant::now();
-        let (path, speeds, edit) = match modelled {
-            Some(model) => prefer_model(class, (&dense, &carried), model, optimised),
-            None => optimised,
-        };
+        let (path, speeds, edit) = follow_motion(scene, trajectory, &original_speed, motion, modelled.as_ref());
         let edited = Instant::now();
         let (reshaped, refinement) = refine(scene, &path, &self.refine);
         let reshaped_speed =
@@ -199,91 +180,24 @@ impl Reshaper {
     }
 }
 
-/// A motion model's heights (m) and speed factors along the subdivided original.
-type ModelledMotion = (Vec<f64>, Vec<f64>);
-
 impl Reshaper {
-    /// A motion checkpoint's heights (m) and speed factors on `dense` (the subdivided original,
-    /// with `dense_speeds`): the model's change at its waypoints carried onto `dense` by planar
-    /// arc-length fraction, then held inside the edit's bounds. `None` for a planar checkpoint.
+    /// A motion checkpoint's channels for `trajectory` (with `speeds`): what it read and what it
+    /// wrote, at its waypoints. `None` for a planar checkpoint.
     fn model_motion(
         &self,
         scene: &Scene,
         trajectory: &Trajectory,
         speeds: &[f64],
         text: Vec<f32>,
-        (dense, dense_speeds): (&Trajectory, &[f64]),
-    ) -> Result<Option<ModelledMotion>, ReshapeError> {
+    ) -> Result<Option<ModelChannels>, ReshapeError> {
         if !self.checkpoint.info.model.motion() {
             return Ok(None);
         }
         let frame = PlanarFrame::for_scene_scaled(scene, self.checkpoint.info.frame);
         let input = self.model_path(&frame, trajectory, speeds);
-        let generated = self.run_on_scene(scene, &frame, input.clone(), text)?;
-        let rows = input.chunks_exact(4).zip(generated.chunks_exact(4));
-        let (height_changes, speed_ratios): (Vec<f64>, Vec<f64>) = rows
-            .map(|(was, now)| {
-                let height = f64::from(now[2] - was[2]) / frame.scale();
-                (height, channel_to_speed(f64::from(now[3])) / channel_to_speed(f64::from(was[3])))
-            })
-            .unzip();
-        let count = height_changes.len();
-        let fractions: Vec<f64> = (0..count).map(|i| i as f64 / (count.max(2) - 1) as f64).collect();
-        let along = planar_fractions(dense);
-        let heights_changed = values_at_lengths(&fractions, &height_changes, &along);
-        let ratios = values_at_lengths(&fractions, &speed_ratios, &along);
-        let points = dense.waypoints();
-        let heights: Vec<f64> = points.iter().zip(&heights_changed).map(|(p, dz)| p[2] + dz).collect();
-        let speeds: Vec<f64> = dense_speeds.iter().zip(&ratios).map(|(s, r)| s * r).collect();
-        Ok(Some((bounded_heights(scene, points, &heights), bounded_speeds(&speeds))))
+        let output = self.run_on_scene(scene, &frame, input.clone(), text)?;
+        Ok(Some(ModelChannels { input, output, model_per_metre: frame.scale() }))
     }
-}
-
-/// The planar arc-length fraction (0 at the start, 1 at the goal) of each waypoint of `path`.
-fn planar_fractions(path: &Trajectory) -> Vec<f64> {
-    let points = path.waypoints();
-    let mut lengths = Vec::with_capacity(points.len());
-    let mut total = 0.0;
-    for (i, point) in points.iter().enumerate() {
-        if i > 0 {
-            total += (point[0] - points[i - 1][0]).hypot(point[1] - points[i - 1][1]);
-        }
-        lengths.push(total);
-    }
-    lengths.iter().map(|l| if total > 0.0 { l / total } else { 0.0 }).collect()
-}
-
-/// The model's edit of the command's channel (`heights` or `speeds` on the subdivided original
-/// `dense` with `dense_speeds`) when it does what `class` asks by the least effect and half of
-/// the optimiser's, else the `optimised` edit; the edit says which was kept.
-fn prefer_model(
-    class: CommandClass,
-    (dense, dense_speeds): (&Trajectory, &[f64]),
-    (heights, speeds): ModelledMotion,
-    optimised: (Trajectory, Vec<f64>, MotionEdit),
-) -> (Trajectory, Vec<f64>, MotionEdit) {
-    let points = dense.waypoints();
-    let original_heights: Vec<f64> = points.iter().map(|p| p[2]).collect();
-    let (model_heights, model_speeds) = match class.channel() {
-        Channel::Height => (heights, dense_speeds.to_vec()),
-        _ => (original_heights.clone(), speeds),
-    };
-    let effect = |h: &[f64], s: &[f64]| motion_effect(class, &original_heights, dense_speeds, h, s).unwrap_or(0.0);
-    let (path, optimised_speeds, edit) = optimised;
-    let optimised_heights: Vec<f64> = path.waypoints().iter().map(|p| p[2]).collect();
-    let model_effect = effect(&model_heights, &model_speeds);
-    let kept = model_effect >= 1.0 && model_effect >= 0.5 * effect(&optimised_heights, &optimised_speeds);
-    if !kept {
-        let model = Some(ModelMotion { effect: model_effect, replaced: true });
-        return (path, optimised_speeds, MotionEdit { model, ..edit });
-    }
-    let amount = match class {
-        CommandClass::Higher | CommandClass::Lower => model_effect * crate::motion::HEIGHT_EFFECT_M,
-        _ => 1.0 + (model_effect * crate::motion::SPEED_EFFECT).copysign(edit.asked - 1.0),
-    };
-    let model = Some(ModelMotion { effect: model_effect, replaced: false });
-    let path = Trajectory::new(points.iter().zip(&model_heights).map(|(p, z)| [p[0], p[1], *z]).collect());
-    (path, model_speeds, MotionEdit { amount, limited: None, model, ..edit })
 }
 
 #[cfg(test)]
