@@ -150,3 +150,45 @@ fn prefer_model(
     let path = Trajectory::new(points.iter().zip(&model_heights).map(|(p, z)| [p[0], p[1], *z]).collect());
     (path, model_speeds, MotionEdit { amount, limited: None, model, ..edit })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn glasses_edit() -> (Scene, Trajectory, (Trajectory, Vec<f64>, MotionEdit)) {
+        let scene = Scene::demo();
+        let trajectory = scene.trajectory().expect("the demo has waypoints").clone();
+        let glasses = scene.objects.iter().position(|o| o.label == "crystal glasses");
+        let (path, _, edit) = edit_height(&scene, &trajectory, CommandClass::Higher, Intensity::Normal, glasses);
+        let speeds = vec![1.0; path.len()];
+        (scene, trajectory, (path, speeds, edit))
+    }
+
+    #[test]
+    fn a_model_edit_that_does_what_the_optimiser_s_does_is_kept_and_one_that_does_nothing_is_replaced() {
+        let (_, trajectory, optimised) = glasses_edit();
+        let (dense, _) = subdivide(&trajectory, MOTION_SPACING_M);
+        let ones = vec![1.0; dense.len()];
+        let heights = |path: &Trajectory| path.waypoints().iter().map(|p| p[2]).collect::<Vec<_>>();
+        let copy = (heights(&optimised.0), ones.clone());
+        let (_, _, kept) = prefer_model(CommandClass::Higher, (&dense, &ones), copy, optimised.clone());
+        assert_eq!(kept.model.map(|m| m.replaced), Some(false), "{kept:?}");
+        assert!((kept.amount - optimised.2.amount).abs() < 1e-9);
+        let nothing = (heights(&dense), ones.clone());
+        let (path, _, replaced) = prefer_model(CommandClass::Higher, (&dense, &ones), nothing, optimised.clone());
+        assert_eq!(replaced.model, Some(ModelMotion { effect: 0.0, replaced: true }));
+        assert_eq!(path, optimised.0);
+        assert!(replaced.model_note().is_some_and(|note| note.contains("too small")));
+    }
+
+    #[test]
+    fn a_model_edit_about_an_object_that_moves_the_whole_path_is_replaced() {
+        let (scene, trajectory, optimised) = glasses_edit();
+        let (dense, _) = subdivide(&trajectory, MOTION_SPACING_M);
+        let ones = vec![1.0; dense.len()];
+        let raised: Vec<f64> = dense.waypoints().iter().map(|p| p[2] + 0.06).collect();
+        let everywhere = (bounded_heights(&scene, dense.waypoints(), &raised), ones.clone());
+        let (_, _, edit) = prefer_model(CommandClass::Higher, (&dense, &ones), everywhere, optimised);
+        assert!(edit.model.is_some_and(|m| m.replaced && m.effect >= 1.0), "{edit:?}");
+    }
+}
