@@ -22,7 +22,7 @@ use super::geometry::{
     resample_polyline,
 };
 use super::language::{CommandClass, Intensity, LabelGenerator, Phrase, Phrasing};
-use super::motion_samples::{MotionProfile, draw_profile, motion_label};
+use super::motion_samples::{MotionProfile, draw_profile, motion_sample};
 use super::split::{Split, SplitFractions};
 use super::vocabulary::Vocabulary;
 use crate::frame::{FrameScale, METRES_PER_MODEL_UNIT, Point2};
@@ -484,7 +484,7 @@ impl Generator {
             let mut intensity = *Intensity::ALL.choose(&mut rng).expect("intensities exist");
             while samples.len() < wanted && rejected_commands < COMMAND_ATTEMPTS * wanted {
                 let drawn = if motion {
-                    motion_command(&mut rng, &drawn_scene, intensity)
+                    motion_sample(&mut rng, &scene, &original, &profile, intensity, split).ok_or(Rejection::TooSmall)
                 } else {
                     self.command(&mut rng, &drawn_scene, intensity, &mut times)
                 };
@@ -603,8 +603,7 @@ impl Generator {
         };
         times.chomp += clock.elapsed();
         verdict?;
-        let original_motion: Vec<[f64; 2]> =
-            profile.heights.iter().zip(&profile.speeds).map(|(z, s)| [*z, *s]).collect();
+        let original_motion = profile.original_motion();
         Ok(Sample {
             scene: 0,
             original: original.to_vec(),
@@ -635,27 +634,6 @@ struct DrawnScene<'a> {
     split: Split,
     /// Its heights and the original's height and speed profile.
     profile: &'a MotionProfile,
-}
-
-/// One height or speed command in the drawn scene, labelled by the edit.
-fn motion_command(rng: &mut ChaCha8Rng, drawn: &DrawnScene<'_>, intensity: Intensity) -> Result<Sample, Rejection> {
-    let DrawnScene { scene, original, split, profile, .. } = *drawn;
-    let label = motion_label(rng, scene, original, profile, intensity, split).ok_or(Rejection::TooSmall)?;
-    let pairs = |heights: &[f64], speeds: &[f64]| heights.iter().zip(speeds).map(|(z, s)| [*z, *s]).collect();
-    Ok(Sample {
-        scene: 0,
-        original: original.to_vec(),
-        reshaped: original.to_vec(),
-        original_motion: pairs(&profile.heights, &profile.speeds),
-        reshaped_motion: pairs(&label.heights, &label.speeds),
-        object_heights: profile.object_heights.clone(),
-        objects: scene.objects.clone(),
-        bounds: scene.bounds,
-        class: label.class,
-        intensity,
-        target: label.target,
-        phrase: label.phrase,
-    })
 }
 
 /// The intensities whose reshapes must bracket `intensity`'s: itself and its neighbours.

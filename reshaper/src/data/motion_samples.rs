@@ -11,6 +11,7 @@ use rand::seq::IndexedRandom;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+use super::generate::Sample;
 use super::geometry::{Bounds, PlanarObject, PlanarScene, min_dense_clearance_to};
 use super::language::{CommandClass, Intensity, Phrase, Phrasing};
 use super::motion_phrasing::motion_phrase;
@@ -42,6 +43,18 @@ pub(super) struct MotionProfile {
     pub(super) heights: Vec<f64>,
     /// The original's speed factor at each stored waypoint.
     pub(super) speeds: Vec<f64>,
+}
+
+impl MotionProfile {
+    /// The original's height and speed factor per stored waypoint.
+    pub(super) fn original_motion(&self) -> Vec<[f64; 2]> {
+        pairs(&self.heights, &self.speeds)
+    }
+}
+
+/// Heights and speeds side by side, one pair per waypoint.
+fn pairs(heights: &[f64], speeds: &[f64]) -> Vec<[f64; 2]> {
+    heights.iter().zip(speeds).map(|(z, s)| [*z, *s]).collect()
 }
 
 /// A height or speed command labelled in a scene.
@@ -120,9 +133,36 @@ fn at_waypoints(dense: &[f64], at: &[f64], count: usize) -> Vec<f64> {
     (0..count).map(|i| at.iter().position(|&a| (a - i as f64).abs() < 1e-9).map_or(f64::NAN, |j| dense[j])).collect()
 }
 
+/// One height or speed sample in `scene` (its original `original`, model frame, with `profile`),
+/// labelled by the edit; `None` when no command of the drawn class has an effect that counts.
+pub(super) fn motion_sample(
+    rng: &mut ChaCha8Rng,
+    scene: &PlanarScene,
+    original: &[Point2],
+    profile: &MotionProfile,
+    intensity: Intensity,
+    split: Split,
+) -> Option<Sample> {
+    let label = motion_label(rng, scene, original, profile, intensity, split)?;
+    Some(Sample {
+        scene: 0,
+        original: original.to_vec(),
+        reshaped: original.to_vec(),
+        original_motion: profile.original_motion(),
+        reshaped_motion: pairs(&label.heights, &label.speeds),
+        object_heights: profile.object_heights.clone(),
+        objects: scene.objects.clone(),
+        bounds: scene.bounds,
+        class: label.class,
+        intensity,
+        target: label.target,
+        phrase: label.phrase,
+    })
+}
+
 /// A height or speed command at `intensity` in the scene, labelled by the edit, or `None` when
 /// its effect would be too small to tell (the band or an object's top holds it back).
-pub(super) fn motion_label(
+fn motion_label(
     rng: &mut ChaCha8Rng,
     scene: &PlanarScene,
     original: &[Point2],
