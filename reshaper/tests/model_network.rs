@@ -246,6 +246,7 @@ fn a_tiny_model_trains_on_generated_data_and_its_loss_falls() {
         weight_decay: 0.0,
         huber_delta: 0.05,
         distance_weight: 4.0,
+        motion_weight: 1.0,
         decoder_input_noise: 0.002,
         self_feed: 0.25,
         gradient_clip: 1.0,

@@ -99,6 +99,9 @@ pub struct TrainArgs {
     /// Loss weight of closer / further samples relative to direction samples.
     #[arg(long, default_value_t = 5.0)]
     pub distance_weight: f64,
+    /// Loss weight of height and speed samples relative to direction samples.
+    #[arg(long, default_value_t = 1.0)]
+    pub motion_weight: f64,
     /// Noise (model units) added to the decoder's teacher-forced input waypoints.
     #[arg(long, default_value_t = 0.0)]
     pub decoder_input_noise: f64,
@@ -191,6 +194,7 @@ impl TrainArgs {
             weight_decay: self.weight_decay,
             huber_delta: self.huber_delta,
             distance_weight: self.distance_weight,
+            motion_weight: self.motion_weight,
             decoder_input_noise: self.decoder_input_noise,
             self_feed: self.self_feed,
             gradient_clip: self.gradient_clip,

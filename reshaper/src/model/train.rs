@@ -327,8 +327,7 @@ impl Trainer {
             self.config.augmentation.apply(&mut batch, &mut rng);
         }
         let (input, target) = batch.to_tensors(&Device::Cpu)?;
-        let weights: Vec<f32> =
-            batch.class.iter().map(|c| if c.has_target() { self.config.distance_weight as f32 } else { 1.0 }).collect();
+        let weights: Vec<f32> = batch.class.iter().map(|&class| self.config.loss_weight(class) as f32).collect();
         let noise: Vec<f32> = (0..batch.reshaped.len())
             .map(|_| (self.config.decoder_input_noise * standard_normal(&mut rng)) as f32)
             .collect();

@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use super::ModelError;
 use super::augment::Augmentation;
+use crate::data::{Channel, CommandClass};
 
 /// The training schedule and its settings; stored in every checkpoint.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -31,6 +32,11 @@ pub struct TrainConfig {
     /// command's reshape moves the path far less than a direction command's, so unweighted
     /// its signal drowns); weights are normalised to mean 1 per batch.
     pub distance_weight: f64,
+    /// Loss weight of height and speed samples relative to direction samples (their edits are a
+    /// few centimetres or tens of percent, small beside a planar reshape); 1 in runs made
+    /// before it.
+    #[serde(default = "unit_weight")]
+    pub motion_weight: f64,
     /// Standard deviation (model units) of Gaussian noise added to the previous waypoints the
     /// decoder reads under teacher forcing (not to the targets), so that it learns to recover
     /// from its own errors when generating.
@@ -58,6 +64,16 @@ pub struct TrainConfig {
 }
 
 impl TrainConfig {
+    /// The loss weight of a sample of `class`: the distance weight for closer and further, the
+    /// motion weight for height and speed, 1 for directions.
+    pub fn loss_weight(&self, class: CommandClass) -> f64 {
+        match class.channel() {
+            Channel::Height | Channel::Speed => self.motion_weight,
+            Channel::Plane if class.has_target() => self.distance_weight,
+            Channel::Plane => 1.0,
+        }
+    }
+
     /// Checks the settings, naming the first bad one.
     pub fn validate(&self) -> Result<(), ModelError> {
         let bad = |field: &'static str, value: String, rule: &'static str| {
@@ -80,6 +96,9 @@ impl TrainConfig {
         }
         if !(self.distance_weight > 0.0 && self.distance_weight.is_finite()) {
             return bad("distance_weight", self.distance_weight.to_string(), "positive");
+        }
+        if !(self.motion_weight > 0.0 && self.motion_weight.is_finite()) {
+            return bad("motion_weight", self.motion_weight.to_string(), "positive");
         }
         if !(0.0..=1.0).contains(&self.self_feed) {
             return bad("self_feed", self.self_feed.to_string(), "between 0 and 1");
@@ -118,4 +137,37 @@ pub enum Stage {
     Augmented,
     /// No augmentation, lower learning rate.
     FineTune,
+}
+
+/// The loss weight of runs made before a weight existed.
+fn unit_weight() -> f64 {
+    1.0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::TrainConfig;
+    use crate::data::CommandClass;
+
+    /// A run's settings as a checkpoint made before the motion weight recorded them.
+    const BEFORE_MOTION_WEIGHT: &str = r#"{"seed": 0, "batch_size": 64, "learning_rate": 0.0002,
+        "warmup_steps": 50, "steps": 1000, "finetune_steps": 400, "finetune_learning_rate": 0.0001,
+        "weight_decay": 0.01, "huber_delta": 0.08, "distance_weight": 5.0, "gradient_clip": 1.0,
+        "eval_every": 250, "patience": 0, "validation_generation_samples": 256,
+        "augmentation": {"rotate": true, "mirror": true, "min_scale": 1.0, "max_scale": 1.0}}"#;
+
+    #[test]
+    fn runs_made_before_the_motion_weight_weigh_height_and_speed_samples_as_directions() {
+        let config: TrainConfig = serde_json::from_str(BEFORE_MOTION_WEIGHT).unwrap();
+        assert_eq!(config.motion_weight, 1.0);
+        assert_eq!(config.loss_weight(CommandClass::Higher), config.loss_weight(CommandClass::Left));
+        let weighted = TrainConfig { motion_weight: 3.0, ..config.clone() };
+        weighted.validate().unwrap();
+        for class in CommandClass::MOTION {
+            assert_eq!(weighted.loss_weight(class), 3.0, "{class}");
+        }
+        assert_eq!(weighted.loss_weight(CommandClass::Closer), 5.0);
+        assert_eq!(weighted.loss_weight(CommandClass::Back), 1.0);
+        assert!(TrainConfig { motion_weight: 0.0, ..config }.validate().is_err());
+    }
 }
