@@ -147,9 +147,21 @@ pub struct ModelMotion {
     /// near an object or on average along the whole path: 1.0 or more does the command, a
     /// negative share went the other way.
     pub effect: f64,
+    /// The optimiser's edit measured the same way.
+    #[serde(default)]
+    pub optimiser_effect: f64,
+    /// Whether, about an object, it left the path alone where the optimiser's edit changes
+    /// nothing (always true for the whole path).
+    #[serde(default = "yes")]
+    pub local: bool,
     /// Whether the optimiser's edit replaced it: it went the other way, fell short of the least
-    /// effect, or made less than half of what the optimiser's makes.
+    /// effect, made less than half of what the optimiser's makes, or was not local.
     pub replaced: bool,
+}
+
+/// True, for records made before a field existed.
+fn yes() -> bool {
+    true
 }
 
 impl MotionEdit {
@@ -170,12 +182,21 @@ impl MotionEdit {
     pub fn model_note(&self) -> Option<String> {
         let model = self.model.filter(|m| m.replaced)?;
         let channel = if self.class.channel() == Channel::Height { "height" } else { "speed" };
-        let how = if model.effect < 0.0 { "went the other way" } else { "was too small" };
-        Some(format!(
-            "the model's {channel} edit {how} ({:.0} % of the least change that counts); the optimiser's edit, which \
-             the model imitates, is used",
-            model.effect * 100.0
-        ))
+        let percent = |share: f64| format!("{:.0} %", share * 100.0);
+        let how = if model.effect < 0.0 {
+            format!("went the other way ({} of the least change that counts)", percent(model.effect))
+        } else if model.effect < 1.0 {
+            format!("was too small ({} of the least change that counts)", percent(model.effect))
+        } else if !model.local {
+            "also changed the path away from the object, where the optimiser's edit changes nothing".to_string()
+        } else {
+            format!(
+                "made less than half of the optimiser's change ({} against {} of the least change that counts)",
+                percent(model.effect),
+                percent(model.optimiser_effect)
+            )
+        };
+        Some(format!("the model's {channel} edit {how}; the optimiser's edit, which the model imitates, is used"))
     }
 
     /// One line for the operator: "up to 6.0 cm higher over the wine bottle", "45 % slower

@@ -135,9 +135,11 @@ fn prefer_model(
     let model_effect = measure(&model);
     let untouched = teacher.iter().map(|c| c.abs()).fold(0.0, f64::max) * 0.05;
     let local = whole_path || model.iter().zip(&teacher).all(|(m, t)| t.abs() > untouched || m.abs() <= 1.0);
-    let kept = local && model_effect >= 1.0 && model_effect >= 0.5 * measure(&teacher);
+    let optimiser_effect = measure(&teacher);
+    let kept = local && model_effect >= 1.0 && model_effect >= 0.5 * optimiser_effect;
+    let measured = |replaced| Some(ModelMotion { effect: model_effect, optimiser_effect, local, replaced });
     if !kept {
-        let model = Some(ModelMotion { effect: model_effect, replaced: true });
+        let model = measured(true);
         return (path, optimised_speeds, MotionEdit { model, ..edit });
     }
     // What the summary reports: the largest change near an object, the mean along the whole path.
@@ -146,7 +148,7 @@ fn prefer_model(
         Channel::Height => reported * HEIGHT_EFFECT_M,
         _ => 1.0 + (reported * SPEED_EFFECT).copysign(edit.asked - 1.0),
     };
-    let model = Some(ModelMotion { effect: model_effect, replaced: false });
+    let model = measured(false);
     let path = Trajectory::new(points.iter().zip(&model_heights).map(|(p, z)| [p[0], p[1], *z]).collect());
     (path, model_speeds, MotionEdit { amount, limited: None, model, ..edit })
 }
@@ -176,7 +178,7 @@ mod tests {
         assert!((kept.amount - optimised.2.amount).abs() < 1e-9);
         let nothing = (heights(&dense), ones.clone());
         let (path, _, replaced) = prefer_model(CommandClass::Higher, (&dense, &ones), nothing, optimised.clone());
-        assert_eq!(replaced.model, Some(ModelMotion { effect: 0.0, replaced: true }));
+        assert!(replaced.model.is_some_and(|m| m.replaced && m.effect == 0.0 && m.local), "{replaced:?}");
         assert_eq!(path, optimised.0);
         assert!(replaced.model_note().is_some_and(|note| note.contains("too small")));
     }
@@ -189,6 +191,7 @@ mod tests {
         let raised: Vec<f64> = dense.waypoints().iter().map(|p| p[2] + 0.06).collect();
         let everywhere = (bounded_heights(&scene, dense.waypoints(), &raised), ones.clone());
         let (_, _, edit) = prefer_model(CommandClass::Higher, (&dense, &ones), everywhere, optimised);
-        assert!(edit.model.is_some_and(|m| m.replaced && m.effect >= 1.0), "{edit:?}");
+        assert!(edit.model.is_some_and(|m| m.replaced && m.effect >= 1.0 && !m.local), "{edit:?}");
+        assert!(edit.model_note().is_some_and(|note| note.contains("away from the object")), "{edit:?}");
     }
 }
