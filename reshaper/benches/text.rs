@@ -1,7 +1,9 @@
 //! Text encoder speed: one command, a batch of object labels, a command in a scene whose labels
 //! are cached, and model load time. The model comes from `SAYSHAPE_MINILM_DIR` when set, else
 //! from the model store. `minilm/one_command` runs on the encoder's default single thread,
-//! `minilm/one_command_two_threads` on two. The median of each is in
+//! `minilm/one_command_two_threads` on two; `minilm/one_command_candle_bert_model` is the
+//! baseline, the same command through candle-transformers' `BertModel` (what the encoder ran
+//! before its own forward pass), tokenized and pooled the same way. The median of each is in
 //! `target/criterion/<name>/new/estimates.json`.
 
 use std::hint::black_box;
@@ -9,6 +11,10 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use criterion::{Criterion, criterion_group};
+
+#[path = "../tests/text_support/candle_bert.rs"]
+mod candle_bert;
+use candle_bert::CandleBert;
 use reshaper::text::{BertEncoder, TextEncoder, TextFeatureConfig, TextFeaturizer};
 
 const COMMAND: &str = "stay a bit further away from the crystal glasses";
@@ -33,6 +39,10 @@ fn text_benches(criterion: &mut Criterion) {
     let two_threads = BertEncoder::from_dir(&dir).and_then(|encoder| encoder.with_threads(2)).expect("MiniLM loads");
     criterion.bench_function("minilm/one_command_two_threads", |bench| {
         bench.iter(|| two_threads.embed(black_box(&[COMMAND])).unwrap())
+    });
+    let baseline = CandleBert::load(&dir);
+    criterion.bench_function("minilm/one_command_candle_bert_model", |bench| {
+        bench.iter(|| baseline.embed(black_box(COMMAND)))
     });
     criterion.bench_function("minilm/eight_labels", |bench| bench.iter(|| encoder.embed(black_box(&LABELS)).unwrap()));
 

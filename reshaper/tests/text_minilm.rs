@@ -146,3 +146,18 @@ fn missing_model_directory_names_the_missing_file() {
     assert!(matches!(&error, TextError::MissingFile { file, .. } if file == "config.json"));
     assert!(error.to_string().contains("config.json"));
 }
+
+/// The encoder's own forward pass gives candle-transformers' `BertModel` embeddings on the real
+/// weights (the model the checkpoints' text features were first computed with).
+#[test]
+fn embeddings_match_candle_bert_model_within_1e_5() {
+    let baseline = text_support::candle_bert::CandleBert::load(&minilm_dir());
+    let mut sentences: Vec<String> = reference().sentences;
+    sentences.extend(["move much more to the left", "don't get anywhere near the kettle"].map(String::from));
+    for sentence in &sentences {
+        let expected = baseline.embed(sentence);
+        let embedding = minilm().embed(&[sentence.as_str()]).unwrap();
+        let largest = embedding.row(0).iter().zip(&expected).map(|(a, b)| (a - b).abs()).fold(0.0, f32::max);
+        assert!(largest < 1e-5, "{sentence:?}: largest difference {largest}");
+    }
+}

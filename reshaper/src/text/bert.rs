@@ -8,6 +8,7 @@ use candle_transformers::models::{bert, distilbert};
 use model_store::ModelStore;
 use serde::Deserialize;
 
+use super::bert_weights::load_bert;
 use super::tokenizer::{BatchTokenizer, TokenBatch};
 use super::weights::load_weights;
 use super::{Embeddings, TextEncoder, TextError};
@@ -28,7 +29,9 @@ pub enum Pooling {
 }
 
 enum Backbone {
-    Bert(bert::BertModel),
+    /// BERT runs on the `bert-cpu` forward pass: for one short command it takes a fraction of
+    /// candle's `BertModel` time, with the same arithmetic.
+    Bert(bert_cpu::Bert),
     DistilBert(distilbert::DistilBertModel),
 }
 
@@ -117,7 +120,7 @@ impl BertEncoder {
         let (backbone, dim) = match family {
             Family::Bert => {
                 let config: bert::Config = parse_json(&config_path, &config_text)?;
-                let model = bert::BertModel::load(vb, &config).map_err(TextError::model(load_context))?;
+                let model = load_bert(vb, &config).map_err(TextError::model(load_context))?;
                 (Backbone::Bert(model), config.hidden_size)
             }
             Family::DistilBert => {
@@ -162,20 +165,19 @@ impl BertEncoder {
         self.pooling
     }
 
-    /// (rows, width) ids and mask -> (rows, width, dim) last hidden state.
-    fn hidden_states(&self, batch: &TokenBatch) -> candle_core::Result<Tensor> {
-        let shape = (batch.rows, batch.width);
-        let ids = Tensor::from_slice(&batch.ids, shape, &self.device)?;
-        let mask = Tensor::from_slice(&batch.mask, shape, &self.device)?;
+    /// (rows, width) ids and mask -> (rows, width, dim) last hidden state, row-major.
+    fn hidden_states(&self, batch: &TokenBatch) -> candle_core::Result<Vec<f32>> {
         match &self.backbone {
             Backbone::Bert(model) => {
-                let token_types = ids.zeros_like()?;
-                model.forward(&ids, &token_types, Some(&mask))
+                model.forward(&batch.ids, &batch.mask, batch.width).map_err(candle_core::Error::wrap)
             }
             Backbone::DistilBert(model) => {
+                let shape = (batch.rows, batch.width);
+                let ids = Tensor::from_slice(&batch.ids, shape, &self.device)?;
+                let mask = Tensor::from_slice(&batch.mask, shape, &self.device)?;
                 // DistilBERT masks the positions where its mask is non-zero.
                 let padding = mask.eq(0u32)?.reshape((batch.rows, 1, 1, batch.width))?;
-                model.forward(&ids, &padding)
+                model.forward(&ids, &padding)?.flatten_all()?.to_vec1::<f32>()
             }
         }
     }
@@ -190,7 +192,6 @@ impl TextEncoder for BertEncoder {
         let hidden = self
             .pool
             .install(|| self.hidden_states(&batch))
-            .and_then(|hidden| hidden.flatten_all()?.to_vec1::<f32>())
             .map_err(TextError::model(format!("running {}", self.identity)))?;
         let values = pool_and_normalise(&hidden, &batch, self.dim, self.pooling);
         Embeddings::new(self.dim, values, batch.truncated, batch.unknown_tokens)

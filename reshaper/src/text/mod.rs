@@ -12,6 +12,7 @@
 //! rejected by [`command_from_bytes`].
 
 mod bert;
+mod bert_weights;
 mod cache;
 mod clip;
 mod encoder;

@@ -23,7 +23,9 @@ pub(crate) struct Weights {
 /// that transpose is strided, and gemm re-packs the whole matrix on every call, which costs more
 /// than the product itself when only a few tokens go through (about 60% of one command's time).
 /// Stored column-major, the transpose is contiguous and the weights are used in place. The
-/// values and shapes are unchanged. Embedding tables (looked up by row) stay row-major.
+/// values and shapes are unchanged. Embedding tables (looked up by row) stay row-major. This
+/// matters for the models that run on candle (DistilBERT, CLIP); BERT reads the values in
+/// logical order and packs them for its own forward pass (`bert_weights`).
 pub(crate) fn load_weights(path: &Path, device: &Device) -> Result<Weights, TextError> {
     let bytes = std::fs::read(path).map_err(|source| TextError::Read { path: path.to_path_buf(), source })?;
     let context = format!("loading {}", path.display());

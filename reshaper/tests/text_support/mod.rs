@@ -1,5 +1,7 @@
 //! Shared helpers for the text tests: the MiniLM model directory and the reference fixture.
 
+pub mod candle_bert;
+
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
