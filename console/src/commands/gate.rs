@@ -8,11 +8,12 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 use clap::Args;
 use reshaper::data::{
-    CommandClass, Dataset, Phrasing, Split, motion_commands, motion_grammar_size, probe_commands, probe_grammar_size,
+    CommandClass, Dataset, Phrasing, Split, Vocabulary, motion_commands, motion_grammar_size, probe_commands,
+    probe_grammar_size,
 };
 use reshaper::model::{
     Checkpoint, EmbeddedCommand, GATE_FILE, INTENT_FILE, IntentProbe, MOTION_PROBE_FILE, ModelSamples, MotionProbe,
-    TargetGate, embed_labelled_commands, load_split,
+    TargetGate, embed_labelled_commands, load_split, names_label,
 };
 use reshaper::text::{TextEncoder, TextFeatureConfig, TextFeaturizer};
 
@@ -44,10 +45,10 @@ pub fn run(args: GateArgs) -> anyhow::Result<()> {
         load_split(&dataset, &args.data, Split::Train, encoder.clone(), config).context("preparing the train split")?;
     let validation = load_split(&dataset, &args.data, Split::Validation, encoder.clone(), config)
         .context("preparing the validation split")?;
-    let short = short_form_similarities(&dataset, encoder.clone(), config.max_objects)?;
+    let present = present_target_similarities(&dataset, encoder.clone(), config.max_objects)?;
     let extra = probe_grammar_commands(encoder.as_ref())?;
     let held_out = held_out_motion_commands(encoder.as_ref())?;
-    let intent = fit_and_save(&train, &extra, &validation, &short, &held_out, &[&args.checkpoint])?;
+    let intent = fit_and_save(&train, &extra, &validation, &present, &held_out, &[&args.checkpoint])?;
     for split in [Split::Novel, Split::Phrasing] {
         if dataset.split(split).is_empty() {
             continue;
@@ -80,27 +81,51 @@ fn print_confusion(names: &[&str], confusion: &[Vec<usize>]) {
 
 /// Most validation commands rewritten to a short form of their target's label.
 const SHORT_FORM_SAMPLES: usize = 800;
+/// Most validation commands whose target is labelled by another of its class's names.
+const OTHER_NAME_SAMPLES: usize = 800;
 
-/// The target similarity of validation distance commands whose multi-word target label is
-/// named by its last word only ("cocktail shaker" → "shaker"), the way operators shorten names.
-pub fn short_form_similarities(
+/// Target similarities of validation distance commands that name a present object another way
+/// than the dataset's label: the threshold's present side.
+pub struct PresentTargets {
+    /// Commands whose multi-word target label is named by its last word only ("cocktail
+    /// shaker" → "shaker"), the way operators shorten names.
+    pub short_forms: Vec<f32>,
+    /// Commands scored against a scene that labels their target by another ImageNet name of its
+    /// class ("cellphone" for "mobile phone") that none of their words names
+    /// (`reshaper::model::names_label`): present, but only the similarity can tell.
+    pub other_names: Vec<f32>,
+}
+
+/// The short forms and other names of the validation split's present targets.
+pub fn present_target_similarities(
     dataset: &Dataset,
     encoder: std::sync::Arc<dyn TextEncoder>,
     max_objects: usize,
-) -> anyhow::Result<Vec<f32>> {
+) -> anyhow::Result<PresentTargets> {
     let featurizer = TextFeaturizer::new(encoder, TextFeatureConfig { max_objects, ..TextFeatureConfig::default() });
-    let mut similarities = Vec::new();
+    let vocabulary = Vocabulary::imagenet();
+    let classes: Vec<&Vec<String>> = vocabulary.train_classes.iter().chain(&vocabulary.novel_classes).collect();
+    let mut present = PresentTargets { short_forms: Vec::new(), other_names: Vec::new() };
     for record in dataset.split(Split::Validation).records.iter() {
         let (Some(target), Some(label)) = (record.target, record.target_label.as_deref()) else { continue };
-        let Some((_, head)) = label.rsplit_once(' ') else { continue };
-        if !record.text.contains(label) || similarities.len() >= SHORT_FORM_SAMPLES {
+        if !record.text.contains(label) {
             continue;
         }
-        let labels: Vec<&str> = record.labels.iter().map(String::as_str).collect();
-        let features = featurizer.features(&record.text.replace(label, head), &labels)?;
-        similarities.push(features.similarity[target]);
+        let mut labels: Vec<&str> = record.labels.iter().map(String::as_str).collect();
+        if let Some((_, head)) = label.rsplit_once(' ')
+            && present.short_forms.len() < SHORT_FORM_SAMPLES
+        {
+            let features = featurizer.features(&record.text.replace(label, head), &labels)?;
+            present.short_forms.push(features.similarity[target]);
+        }
+        let class = classes.iter().find(|names| names.iter().any(|name| name == label));
+        let other = class.and_then(|names| names.iter().find(|name| !names_label(&record.text, name)));
+        if let Some(other) = other.filter(|_| present.other_names.len() < OTHER_NAME_SAMPLES) {
+            labels[target] = other;
+            present.other_names.push(featurizer.features(&record.text, &labels)?.similarity[target]);
+        }
     }
-    Ok(similarities)
+    Ok(present)
 }
 
 /// Sentences of the probe grammar the probes are fitted on beside the train split.
@@ -177,7 +202,7 @@ fn fit_motion_probe(
     Ok(probe)
 }
 
-/// Fits the gate on `train` and `extra` (probe), `validation` and the `short_forms`
+/// Fits the gate on `train` and `extra` (probe), `validation` and the `present` targets'
 /// similarities (threshold), the intent probes and the motion probe on `train` and `extra`,
 /// prints how well they read the validation split (and the motion probe `held_out`), writes
 /// them into every directory of `dirs` and returns the intent probes.
@@ -185,21 +210,24 @@ pub fn fit_and_save(
     train: &ModelSamples,
     extra: &[EmbeddedCommand],
     validation: &ModelSamples,
-    short_forms: &[f32],
+    present: &PresentTargets,
     held_out: &[EmbeddedCommand],
     dirs: &[&Path],
 ) -> anyhow::Result<IntentProbe> {
-    let gate = TargetGate::fit(train, extra, validation, short_forms);
+    let gate = TargetGate::fit(train, extra, validation, &present.short_forms, &present.other_names);
     let c = &gate.calibration;
     println!(
         "target gate: threshold {:.3}; on validation: names-an-object {:.1} % right, present targets flagged {:.1} % \
-         ({}), short names flagged {:.1} % ({}), absent targets flagged {:.1} % ({})",
+         ({}), by the threshold alone: short names {:.1} % ({}), other names {:.1} % ({}); absent targets flagged \
+         {:.1} % ({})",
         gate.similarity_threshold,
         c.probe_accuracy * 100.0,
         c.present_flagged * 100.0,
         c.present,
         c.short_forms_flagged * 100.0,
         c.short_forms,
+        c.other_names_flagged * 100.0,
+        c.other_names,
         c.absent_flagged * 100.0,
         c.absent
     );

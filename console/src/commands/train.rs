@@ -307,11 +307,14 @@ pub fn run(args: TrainArgs) -> anyhow::Result<()> {
             println!("kept the gate and probe files in {}", release.display());
             return Ok(());
         }
-        let short =
-            super::gate::short_form_similarities(&dataset, encoder.clone(), dataset.manifest.config.scene.max_objects)?;
+        let present = super::gate::present_target_similarities(
+            &dataset,
+            encoder.clone(),
+            dataset.manifest.config.scene.max_objects,
+        )?;
         let extra = super::gate::probe_grammar_commands(encoder.as_ref())?;
         let held_out = super::gate::held_out_motion_commands(encoder.as_ref())?;
-        super::gate::fit_and_save(&train, &extra, &validation, &short, &held_out, &[&summary.dir, release])?;
+        super::gate::fit_and_save(&train, &extra, &validation, &present, &held_out, &[&summary.dir, release])?;
     }
     Ok(())
 }

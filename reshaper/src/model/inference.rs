@@ -11,6 +11,7 @@ use serde::{Deserialize, Serialize};
 use self::motion::EncodedCommand;
 use super::intent::{CommandIntent, IntentProbe};
 use super::motion_probe::MotionProbe;
+use super::naming::{mentions_an_object, named_object_phrase, names_label};
 use super::target_gate::TargetGate;
 use super::{Checkpoint, ModelConfig, ModelError, ModelInput, ReshapeModel};
 use crate::follow::{FollowScene, Following, MIN_CLASS_PROBABILITY};
@@ -395,7 +396,8 @@ impl Reshaper {
         let goal = model_original[model_original.len() - 1];
         let goal_miss = spread_goal_correction(&mut points, model_original[0], goal);
         let names_object = chosen_target.is_some() || self.names_object(intent, &features.command_embedding);
-        let object_missing = self.object_missing(names_object, chosen_target, features.target_similarity);
+        let object_missing =
+            self.object_missing(command, &labels, names_object, chosen_target, features.target_similarity);
         let following = intent
             .filter(|intent| !object_missing && (chosen_target.is_none() || intent.class.has_target()))
             .and_then(|intent| self.follow(scene, &model_original, &mut points, intent, features.target_index));
@@ -467,9 +469,22 @@ impl Reshaper {
         (target, unknown_target, similarities)
     }
 
-    /// Whether the command names an object (`names_object`) that no label of the scene matches.
-    fn object_missing(&self, names_object: bool, chosen_target: Option<usize>, similarity: f32) -> bool {
-        chosen_target.is_none() && names_object && self.gate.as_ref().is_some_and(|g| g.no_label_matches(similarity))
+    /// Whether `command` names an object (`names_object`, in an object phrase that is not a
+    /// place or an intensity) that the scene lacks: it names none of `labels` by a head word,
+    /// and the best label `similarity` is below the gate's threshold.
+    fn object_missing(
+        &self,
+        command: &str,
+        labels: &[&str],
+        names_object: bool,
+        chosen_target: Option<usize>,
+        similarity: f32,
+    ) -> bool {
+        chosen_target.is_none()
+            && names_object
+            && mentions_an_object(command)
+            && !labels.iter().any(|label| names_label(command, label))
+            && self.gate.as_ref().is_some_and(|g| g.no_label_matches(similarity))
     }
 
     /// Why `trajectory` in `scene` cannot be reshaped by this model, if it cannot.
@@ -616,24 +631,6 @@ fn point_features_at(features: &mut crate::text::TextFeatures, chosen: usize) {
     features.similarity[chosen] = (best.max(features.similarity[chosen]) + lead).min(1.0);
     features.target_index = chosen;
     features.target_similarity = features.similarity[chosen];
-}
-
-/// The words that start an object phrase ("the kettle", "my cup").
-const ARTICLES: [&str; 6] = ["the", "a", "an", "that", "this", "my"];
-
-/// The words after the command's last article ("the kettle" → "kettle"), up to a word that
-/// ends an object phrase; `None` when the command has none.
-fn named_object_phrase(command: &str) -> Option<String> {
-    const ENDS: [&str; 12] =
-        ["please", "a", "by", "much", "more", "thanks", "now", "slightly", "it", "so", "and", "then"];
-    let words: Vec<String> = command
-        .split(|c: char| c.is_whitespace() || matches!(c, ',' | '.' | '!' | '?' | ';' | ':'))
-        .filter(|w| !w.is_empty())
-        .map(|w| w.to_lowercase())
-        .collect();
-    let start = words.iter().rposition(|w| ARTICLES.contains(&w.as_str()))? + 1;
-    let phrase: Vec<&str> = words[start..].iter().map(String::as_str).take_while(|w| !ENDS.contains(w)).collect();
-    (!phrase.is_empty()).then(|| phrase.join(" "))
 }
 
 /// `points` (model frame) resampled smoothly to as many waypoints as the original's spacing

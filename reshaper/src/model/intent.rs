@@ -242,8 +242,9 @@ impl IntentProbe {
         calibration: &ModelSamples,
     ) -> Result<IntentProbe, ModelError> {
         let dim = train.text_dim - train.max_objects;
-        let mut rows = distinct_commands(train, dim);
         // Height and speed commands are the motion probe's (`super::motion_probe`).
+        let mut rows: Vec<_> =
+            distinct_commands(train, dim).into_iter().filter(|row| row.1.channel() == Channel::Plane).collect();
         let planar = extra.iter().filter(|c| c.class.channel() == Channel::Plane);
         rows.extend(planar.map(|c| (c.embedding.as_slice(), c.class, c.intensity)));
         check_widths(rows.iter().map(|row| row.0), dim)?;
@@ -256,10 +257,11 @@ impl IntentProbe {
         Ok(probe)
     }
 
-    /// How well the probes read `samples`.
+    /// How well the probes read the planar commands of `samples`.
     pub fn measure(&self, samples: &ModelSamples) -> IntentCalibration {
         let dim = samples.text_dim - samples.max_objects;
-        self.measure_slots((0..samples.len()).map(|i| {
+        let planar = (0..samples.len()).filter(|&i| samples.class[i].channel() == Channel::Plane);
+        self.measure_slots(planar.map(|i| {
             let embedding = &samples.text[i * samples.text_dim..i * samples.text_dim + dim];
             (embedding, class_slot(samples.class[i]), intensity_slot(samples.intensity[i]))
         }))

@@ -13,6 +13,7 @@ mod init;
 mod intent;
 mod layers;
 mod motion_probe;
+mod naming;
 mod network;
 mod optim;
 mod plot;
@@ -39,6 +40,7 @@ pub use intent::{
     CommandIntent, DenseLayer, EmbeddedCommand, INTENT_CALIBRATION_FILE, INTENT_FILE, IntentCalibration, IntentProbe,
 };
 pub use motion_probe::{MOTION_CALIBRATION_FILE, MOTION_PROBE_FILE, MotionProbe};
+pub use naming::names_label;
 pub use network::{FcnBaseline, ModelInput, ReshapeModel, ReshapeTransformer};
 pub use plot::draw_loss_curve;
 pub use samples::{ModelSamples, cached_text_features, embed_labelled_commands, load_split, precompute_text_features};

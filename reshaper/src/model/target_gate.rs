@@ -5,9 +5,10 @@
 //! Both are fitted after training: the probe on the train split's commands, the threshold on the
 //! validation split (held out from the probe), where each distance command is also scored
 //! against its scene with the target's label removed — an object that is not there. Operators
-//! often name an object by a shorter form of its label ("the shaker" for "cocktail shaker"), so
-//! the caller may add the similarities of such short forms to the present targets the threshold
-//! must not flag.
+//! often name an object by a shorter form of its label ("the shaker" for "cocktail shaker"),
+//! which the command's words tell (`names_label`, applied by the caller before the threshold),
+//! so the threshold is set on present targets named in full; the caller may also score short
+//! forms and other names of the present targets, which are measured.
 
 use std::path::Path;
 
@@ -45,9 +46,16 @@ pub struct GateCalibration {
     /// Calibration commands naming their target by a short form of its label.
     #[serde(default)]
     pub short_forms: usize,
-    /// Of those, the share flagged as absent (false alarms).
+    /// Of those, the share flagged as absent (false alarms) by the threshold alone.
     #[serde(default)]
     pub short_forms_flagged: f64,
+    /// Calibration commands scored against their target labelled by another name that none of
+    /// their words names.
+    #[serde(default)]
+    pub other_names: usize,
+    /// Of those, the share flagged as absent (false alarms).
+    #[serde(default)]
+    pub other_names_flagged: f64,
 }
 
 /// A fitted gate, stored beside a checkpoint.
@@ -100,14 +108,19 @@ impl TargetGate {
     }
 
     /// Fits the probe on `train` and the threshold on `calibration` (both model samples of a
-    /// dataset split, with text features) together with `short_forms`: the target similarities
-    /// of calibration commands that name their target by a shorter form of its label.
-    /// The `extra` commands (text alone) join the train split's in fitting the probe.
+    /// dataset split, with text features): it flags at most [`FALSE_ALARM_BUDGET`] of the
+    /// present targets there. The `extra` commands (text alone) join the train split's in
+    /// fitting the probe. Two harder kinds of present target are measured: `short_forms`, the
+    /// target similarities of commands naming it by a shorter form of its label (which the
+    /// command's words vouch for, so the threshold need not let them through), and
+    /// `other_names`, those of commands scored against their target labelled by another name
+    /// no word of theirs names.
     pub fn fit(
         train: &ModelSamples,
         extra: &[EmbeddedCommand],
         calibration: &ModelSamples,
         short_forms: &[f32],
+        other_names: &[f32],
     ) -> TargetGate {
         let embedding_dim = train.text_dim - train.max_objects;
         let mut rows: Vec<(&[f32], bool)> = (0..train.class.len())
@@ -132,18 +145,23 @@ impl TargetGate {
                 probe_accuracy: 0.0,
                 short_forms: 0,
                 short_forms_flagged: 0.0,
+                other_names: 0,
+                other_names_flagged: 0.0,
             },
         };
         let scored = score_split(calibration, embedding_dim);
-        let mut present: Vec<f32> =
-            scored.iter().filter_map(|s| s.present).chain(short_forms.iter().copied()).collect();
+        let mut present: Vec<f32> = scored.iter().filter_map(|s| s.present).collect();
         present.sort_by(f32::total_cmp);
         let index = ((present.len() as f64 * FALSE_ALARM_BUDGET).floor() as usize).min(present.len().saturating_sub(1));
         gate.similarity_threshold = present.get(index).copied().unwrap_or(0.0);
         gate.calibration = gate.measure(&scored, calibration, embedding_dim);
+        let threshold = gate.similarity_threshold;
+        let flagged =
+            |similarities: &[f32]| share(similarities.iter().filter(|&&s| s < threshold).count(), similarities.len());
         gate.calibration.short_forms = short_forms.len();
-        gate.calibration.short_forms_flagged =
-            share(short_forms.iter().filter(|&&s| s < gate.similarity_threshold).count(), short_forms.len());
+        gate.calibration.short_forms_flagged = flagged(short_forms);
+        gate.calibration.other_names = other_names.len();
+        gate.calibration.other_names_flagged = flagged(other_names);
         gate
     }
 
@@ -170,6 +188,8 @@ impl TargetGate {
             probe_accuracy: share(counts[4], scored.len()),
             short_forms: 0,
             short_forms_flagged: 0.0,
+            other_names: 0,
+            other_names_flagged: 0.0,
         }
     }
 }

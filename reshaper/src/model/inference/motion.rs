@@ -5,10 +5,11 @@
 
 use std::time::Instant;
 
-use super::{ARTICLES, ReshapeError, ReshapeOutput, Reshaper, StageTimings};
+use super::{ReshapeError, ReshapeOutput, Reshaper, StageTimings};
 use crate::follow::motion::{ModelChannels, MotionCommand, follow_motion};
 use crate::frame::PlanarFrame;
 use crate::model::CommandIntent;
+use crate::model::naming::mentions_an_object;
 use crate::motion::resample_profile;
 use crate::refine::refine;
 use crate::scene::Scene;
@@ -25,95 +26,6 @@ pub(super) struct EncodedCommand<'a> {
     pub(super) intent: CommandIntent,
     /// The object the operator picked, when the named one was not in the scene.
     pub(super) chosen_target: Option<usize>,
-}
-
-/// Words after an article that are not scene objects: intensities ("a bit"), the robot's own
-/// motion ("the arm", "the whole path") and the table and the path's parts ("the surface", "the
-/// rest of the way").
-const NOT_OBJECTS: &[&str] = &[
-    "bit",
-    "little",
-    "lot",
-    "touch",
-    "tad",
-    "smidge",
-    "hair",
-    "notch",
-    "fraction",
-    "good",
-    "few",
-    "tiny",
-    "slight",
-    "path",
-    "arm",
-    "tool",
-    "gripper",
-    "robot",
-    "speed",
-    "pace",
-    "route",
-    "motion",
-    "movement",
-    "trajectory",
-    "whole",
-    "height",
-    "way",
-    "time",
-    "moment",
-    "move",
-    "table",
-    "tabletop",
-    "bench",
-    "benchtop",
-    "counter",
-    "countertop",
-    "worktop",
-    "surface",
-    "ground",
-    "floor",
-    "workspace",
-    "start",
-    "end",
-    "goal",
-    "beginning",
-    "rest",
-    "middle",
-    "inch",
-    "centimetre",
-    "centimetres",
-    "centimeter",
-    "centimeters",
-    "cm",
-    "couple",
-    "wee",
-    "smidgen",
-    "level",
-    "step",
-    "entire",
-    "full",
-    "second",
-    "last",
-    "first",
-    "next",
-    "same",
-    "pass",
-    "trip",
-    "run",
-    "journey",
-    "lift",
-    "bunch",
-    "margin",
-    "clearance",
-];
-
-/// Whether `command` has an article followed by a word that can name a scene object.
-fn mentions_an_object(command: &str) -> bool {
-    let words: Vec<String> = command
-        .split(|c: char| !c.is_alphanumeric() && c != '\'')
-        .filter(|w| !w.is_empty())
-        .map(str::to_lowercase)
-        .collect();
-    words.windows(2).any(|pair| ARTICLES.contains(&pair[0].as_str()) && !NOT_OBJECTS.contains(&pair[1].as_str()))
 }
 
 impl Reshaper {
@@ -144,7 +56,9 @@ impl Reshaper {
     ) -> Result<ReshapeOutput, ReshapeError> {
         let features = command.features;
         let names_object = command.chosen_target.is_some() || self.motion_names_object(command);
-        let object_missing = self.object_missing(names_object, command.chosen_target, features.target_similarity);
+        let labels: Vec<&str> = scene.objects.iter().map(|object| object.label.as_str()).collect();
+        let object_missing =
+            self.object_missing(command.text, &labels, names_object, command.chosen_target, features.target_similarity);
         let target = names_object.then_some(features.target_index);
         let motion = MotionCommand { class: command.intent.class, intensity: command.intent.intensity, target };
         let modelled = self.model_motion(scene, trajectory, &original_speed, features.model_input())?;
@@ -202,20 +116,5 @@ impl Reshaper {
         let input = self.model_path(&frame, trajectory, speeds);
         let output = self.run_on_scene(scene, &frame, input.clone(), text)?;
         Ok(Some(ModelChannels { input, output, model_per_metre: frame.scale() }))
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::mentions_an_object;
-
-    #[test]
-    fn intensities_and_the_robot_s_own_motion_are_not_objects() {
-        for whole_path in ["slow down a bit", "lift the arm a little", "raise the whole path", "speed up, thanks"] {
-            assert!(!mentions_an_object(whole_path), "{whole_path}");
-        }
-        for naming in ["slow down near the cup a bit", "go higher over my kettle", "give the vase more headroom"] {
-            assert!(mentions_an_object(naming), "{naming}");
-        }
     }
 }

@@ -1,0 +1,337 @@
+//! How a command's words name scene objects: its object phrases ("the kettle", "my cup"),
+//! whether one of them is a place or an intensity rather than an object ("the right edge",
+//! "a bit"), and whether one names a given label by one of its words ("the shaker" for
+//! "cocktail shaker", "the scope" for "oscilloscope", "the glass" for "crystal glasses").
+//!
+//! The words decide only one way: a command that names a label this way names an object that
+//! is there, and one with no object phrase names none. Whether an object named otherwise is
+//! there is left to the label similarity and the target gate's threshold.
+
+/// The words that start an object phrase.
+const ARTICLES: [&str; 8] = ["the", "a", "an", "that", "this", "my", "your", "those"];
+
+/// Words that end an object phrase (besides punctuation and the next article): prepositions,
+/// conjunctions, adverbs and comparatives ("the cup a bit", "the arm closer", "the path
+/// higher").
+const ENDS: &[&str] = &[
+    "please",
+    "by",
+    "much",
+    "more",
+    "less",
+    "thanks",
+    "now",
+    "slightly",
+    "it",
+    "so",
+    "and",
+    "or",
+    "then",
+    "of",
+    "to",
+    "from",
+    "with",
+    "on",
+    "in",
+    "at",
+    "near",
+    "nearer",
+    "for",
+    "is",
+    "as",
+    "when",
+    "while",
+    "up",
+    "down",
+    "higher",
+    "lower",
+    "further",
+    "closer",
+    "faster",
+    "slower",
+    "everywhere",
+    "over",
+    "above",
+    "below",
+    "under",
+    "around",
+    "past",
+    "through",
+    "along",
+    "away",
+    "off",
+    "out",
+    "again",
+    "too",
+    "very",
+    "all",
+    "considerably",
+    "instead",
+];
+
+/// Nouns in an object phrase that are not scene objects, and end the phrase: intensities ("a
+/// bit"), the robot's own motion ("the arm", "the whole path"), the table and its parts and
+/// sides ("the surface", "the right edge") and the path's parts ("the rest of the way").
+const NOT_OBJECT_NOUNS: &[&str] = &[
+    "bit",
+    "lot",
+    "touch",
+    "tad",
+    "smidge",
+    "hair",
+    "notch",
+    "fraction",
+    "path",
+    "arm",
+    "tool",
+    "gripper",
+    "robot",
+    "speed",
+    "pace",
+    "route",
+    "motion",
+    "movement",
+    "trajectory",
+    "height",
+    "way",
+    "time",
+    "moment",
+    "move",
+    "table",
+    "tabletop",
+    "bench",
+    "benchtop",
+    "counter",
+    "countertop",
+    "worktop",
+    "surface",
+    "ground",
+    "floor",
+    "workspace",
+    "start",
+    "end",
+    "goal",
+    "beginning",
+    "rest",
+    "middle",
+    "inch",
+    "centimetre",
+    "centimetres",
+    "centimeter",
+    "centimeters",
+    "cm",
+    "couple",
+    "smidgen",
+    "level",
+    "step",
+    "pass",
+    "trip",
+    "run",
+    "journey",
+    "lift",
+    "bunch",
+    "margin",
+    "clearance",
+    "edge",
+    "edges",
+    "side",
+    "sides",
+    "corner",
+    "corners",
+    "centre",
+    "center",
+    "berth",
+    "room",
+    "space",
+    "distance",
+    "gap",
+    "thing",
+    "things",
+];
+
+/// Words that describe a place or an amount rather than an object, inside a phrase ("the right
+/// edge", "a little", "the whole way").
+const NOT_OBJECT_WORDS: &[&str] = &[
+    "little", "good", "few", "tiny", "slight", "whole", "entire", "full", "second", "last", "first", "next", "same",
+    "wee", "left", "right", "front", "back", "far", "top", "bottom", "wide", "wider",
+];
+
+/// Whether `word` is in neither list of words that name no object.
+fn can_name_a_thing(word: &str) -> bool {
+    !NOT_OBJECT_NOUNS.contains(&word) && !NOT_OBJECT_WORDS.contains(&word)
+}
+
+/// A command's words, lower case, with punctuation as phrase breaks (`None`).
+fn tokens(command: &str) -> Vec<Option<String>> {
+    let mut tokens = Vec::new();
+    let mut word = String::new();
+    for c in command.chars().chain([' ']) {
+        if c.is_alphanumeric() || c == '\'' {
+            word.extend(c.to_lowercase());
+            continue;
+        }
+        if !word.is_empty() {
+            tokens.push(Some(std::mem::take(&mut word)));
+        }
+        if !c.is_whitespace() {
+            tokens.push(None);
+        }
+    }
+    tokens
+}
+
+/// The command's object phrases: the words after each article, up to the next article, an
+/// ending word or punctuation, or through a noun that names no object ("approach the conical
+/// flask a touch more" → "conical flask", "touch"; "the path sit higher" → "path").
+fn object_phrases(command: &str) -> Vec<Vec<String>> {
+    let tokens = tokens(command);
+    let mut phrases = Vec::new();
+    for (index, token) in tokens.iter().enumerate() {
+        if !token.as_deref().is_some_and(|word| ARTICLES.contains(&word)) {
+            continue;
+        }
+        let mut phrase: Vec<String> = Vec::new();
+        for word in tokens[index + 1..].iter().map_while(|token| token.as_deref()) {
+            if ARTICLES.contains(&word) || ENDS.contains(&word) {
+                break;
+            }
+            phrase.push(word.to_string());
+            if NOT_OBJECT_NOUNS.contains(&word) {
+                break;
+            }
+        }
+        if !phrase.is_empty() {
+            phrases.push(phrase);
+        }
+    }
+    phrases
+}
+
+/// Whether a phrase has a word that can name an object (not only places and intensities).
+fn names_a_thing(phrase: &[String]) -> bool {
+    phrase.iter().any(|word| can_name_a_thing(word))
+}
+
+/// Whether `command` has an object phrase that is not only a place, a part of the table or the
+/// path, or an intensity ("near the cup" does; "a bit", "the right edge of the counter" do not).
+pub(crate) fn mentions_an_object(command: &str) -> bool {
+    object_phrases(command).iter().any(|phrase| names_a_thing(phrase))
+}
+
+/// The last object phrase of `command` that can name an object ("give the sanitiser a wide
+/// berth" → "sanitiser"), for saying which object the scene lacks; `None` when it has none.
+pub(crate) fn named_object_phrase(command: &str) -> Option<String> {
+    object_phrases(command).into_iter().rev().find(|phrase| names_a_thing(phrase)).map(|phrase| phrase.join(" "))
+}
+
+/// A word without its plural or possessive ending ("glasses" → "glass", "berries" → "berry").
+fn singular(word: &str) -> String {
+    let word = word.trim_end_matches("'s").trim_end_matches('\'');
+    if let Some(stem) = word.strip_suffix("ies").filter(|stem| stem.len() >= 2) {
+        return format!("{stem}y");
+    }
+    for ending in ["sses", "xes", "ches", "shes"] {
+        if word.ends_with(ending) {
+            return word[..word.len() - 2].to_string();
+        }
+    }
+    match word.strip_suffix('s') {
+        Some(stem) if stem.len() >= 3 && !stem.ends_with('s') && !stem.ends_with('u') => stem.to_string(),
+        _ => word.to_string(),
+    }
+}
+
+/// Whether a command's word and a label's word are the same name: equal in the singular,
+/// one the other's ending ("scope" and "oscilloscope", "phone" and "cellphone"; four letters at
+/// least) or sharing their first six letters ("magnifier" and "magnifying").
+fn same_name(word: &str, label_word: &str) -> bool {
+    let (word, other) = (singular(word), singular(label_word));
+    let shorter = word.len().min(other.len());
+    let common_start = word.chars().zip(other.chars()).take_while(|(a, b)| a == b).count();
+    word == other || (shorter >= 4 && (word.ends_with(&other) || other.ends_with(&word))) || common_start >= 6
+}
+
+/// Whether `command` names `label`: a word of one of its object phrases is one of the label's
+/// words under another form ("the shaker", "the scope", "the magnifier" for "magnifying
+/// lamp", "the compost" for "bag of compost"). A shared modifier alone does not count: "the
+/// coffee grinder" does not name "coffee mug" (neither word ends its phrase).
+pub fn names_label(command: &str, label: &str) -> bool {
+    let label_words: Vec<String> = tokens(label).into_iter().flatten().collect();
+    object_phrases(command).iter().any(|phrase| {
+        let words: Vec<&String> = phrase.iter().filter(|word| can_name_a_thing(word)).collect();
+        words.iter().enumerate().any(|(index, word)| {
+            label_words.iter().enumerate().any(|(position, label_word)| {
+                let ends_either = index + 1 == words.len() || position + 1 == label_words.len();
+                ends_either && same_name(word, label_word)
+            })
+        })
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn intensities_places_and_the_robot_s_own_motion_are_not_objects() {
+        for whole_path in [
+            "slow down a bit",
+            "lift the arm a little",
+            "raise the whole path",
+            "speed up, thanks",
+            "hug the right edge of the counter",
+            "keep to the far side of the table",
+            "step on it",
+            "a touch higher everywhere please",
+            "could the path sit higher above the bench",
+            "bring the arm closer to the table",
+            "way too low, take the whole thing up",
+        ] {
+            assert!(!mentions_an_object(whole_path), "{whole_path}");
+        }
+        for naming in ["slow down near the cup a bit", "go higher over my kettle", "give the vase more headroom"] {
+            assert!(mentions_an_object(naming), "{naming}");
+        }
+    }
+
+    #[test]
+    fn the_named_object_is_the_last_phrase_that_can_name_one() {
+        assert_eq!(named_object_phrase("keep away from the kettle, please").as_deref(), Some("kettle"));
+        assert_eq!(named_object_phrase("give the sanitiser a wide berth").as_deref(), Some("sanitiser"));
+        assert_eq!(named_object_phrase("approach the conical flask a touch more").as_deref(), Some("conical flask"));
+        assert_eq!(named_object_phrase("move a bit to the left"), None);
+    }
+
+    #[test]
+    fn short_names_of_a_label_name_it() {
+        for (command, label) in [
+            ("give the shaker loads of space", "cocktail shaker"),
+            ("keep your distance from the scope", "oscilloscope"),
+            ("not so near the magnifier", "magnifying lamp"),
+            ("stay away from the glass", "crystal glasses"),
+            ("give the solder spool a bit more room", "spool of solder"),
+            ("could you please pass nearer the compost", "bag of compost"),
+            ("bring it in tight by the mortar", "mortar and pestle"),
+            ("move closer to the phone", "cellphone"),
+            ("avoid the berries", "bowl of berries"),
+        ] {
+            assert!(names_label(command, label), "{command:?} should name {label:?}");
+        }
+    }
+
+    #[test]
+    fn other_objects_and_modifiers_alone_do_not_name_a_label() {
+        for (command, label) in [
+            ("stay away from the stethoscope", "otoscope stand"),
+            ("keep away from the stethoscope", "otoscope"),
+            ("stay away from the teacups", "tea caddy"),
+            ("move closer to the sugar dispenser", "sugar bowl"),
+            ("head closer to the test tube rack", "conical flask"),
+            ("keep clear of the coffee grinder", "coffee mug"),
+            ("move to the right edge", "right angle ruler"),
+            ("go a bit to the left", "bit holder"),
+        ] {
+            assert!(!names_label(command, label), "{command:?} should not name {label:?}");
+        }
+    }
+}
