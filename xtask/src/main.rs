@@ -12,7 +12,7 @@
 //! and go on.
 
 use std::ffi::OsString;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::{Command, ExitCode};
 
 /// Debian packages the workspace needs to build (whisper.cpp, ALSA for the microphone, fonts).
@@ -75,8 +75,14 @@ fn main() -> ExitCode {
 }
 
 /// The workspace root (the parent of this crate's directory).
+/// The workspace root: the parent of the xtask package `cargo run` started this from (cargo sets
+/// `CARGO_MANIFEST_DIR` when it runs a binary), else of the one it was compiled in. Reading it at
+/// run time matters when checkouts share a target directory: a binary built in another clone would
+/// otherwise build and test that clone.
 fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("xtask lives in the workspace").to_owned()
+    let manifest_dir =
+        std::env::var_os("CARGO_MANIFEST_DIR").map_or_else(|| env!("CARGO_MANIFEST_DIR").into(), PathBuf::from);
+    manifest_dir.parent().expect("xtask lives in the workspace").to_owned()
 }
 
 fn cargo() -> Command {

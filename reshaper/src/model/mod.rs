@@ -13,6 +13,7 @@ mod init;
 mod intent;
 mod layers;
 mod motion_probe;
+mod motion_words;
 mod naming;
 mod network;
 mod optim;
@@ -40,6 +41,7 @@ pub use intent::{
     CommandIntent, DenseLayer, EmbeddedCommand, INTENT_CALIBRATION_FILE, INTENT_FILE, IntentCalibration, IntentProbe,
 };
 pub use motion_probe::{MOTION_CALIBRATION_FILE, MOTION_PROBE_FILE, MotionProbe};
+pub use motion_words::motion_class_from_words;
 pub use naming::names_label;
 pub use network::{FcnBaseline, ModelInput, ReshapeModel, ReshapeTransformer};
 pub use plot::draw_loss_curve;

@@ -15,6 +15,7 @@ use super::intent::{
     CommandIntent, EmbeddedCommand, IntentCalibration, IntentProbe, check_widths, distinct_commands, fit_network,
     intensity_slot, most_probable,
 };
+use super::motion_words::motion_class_from_words;
 use super::samples::ModelSamples;
 use crate::data::{CommandClass, Intensity};
 use crate::follow::MIN_CLASS_PROBABILITY;
@@ -75,6 +76,30 @@ impl MotionProbe {
         let (intensity, intensity_probability) = most_probable(&intensities);
         Some(CommandIntent {
             class: CommandClass::MOTION[best - 1],
+            class_probability,
+            intensity: Intensity::ALL[intensity],
+            intensity_probability,
+            runner_up: CommandClass::MOTION[runner_up - 1],
+            runner_up_probability,
+        })
+    }
+
+    /// The height or speed intent of `command`: what its words ask for
+    /// ([`motion_class_from_words`]) when they ask for one, with the probe's own probability for
+    /// that class and its intensity reading, else [`Self::read`]. The words win where the probe
+    /// reads another class, or none: the probe was fitted on two grammars' sentences, the words
+    /// cover an operator's everyday ones and negations ("don't rush").
+    pub fn read_command(&self, embedding: &[f32], command: &str) -> Option<CommandIntent> {
+        let Some(class) = motion_class_from_words(command) else { return self.read(embedding) };
+        let slot = CommandClass::MOTION.iter().position(|&motion| motion == class)? + 1;
+        let (mut classes, intensities) = self.network.probabilities(embedding);
+        let class_probability = classes[slot];
+        classes[slot] = f32::MIN;
+        classes[PLANAR_SLOT] = f32::MIN;
+        let (runner_up, runner_up_probability) = most_probable(&classes);
+        let (intensity, intensity_probability) = most_probable(&intensities);
+        Some(CommandIntent {
+            class,
             class_probability,
             intensity: Intensity::ALL[intensity],
             intensity_probability,

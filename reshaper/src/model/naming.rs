@@ -183,7 +183,7 @@ fn tokens(command: &str) -> Vec<Option<String>> {
 /// The command's object phrases: the words after each article, up to the next article, an
 /// ending word or punctuation, or through a noun that names no object ("approach the conical
 /// flask a touch more" → "conical flask", "touch"; "the path sit higher" → "path").
-fn object_phrases(command: &str) -> Vec<Vec<String>> {
+pub(crate) fn object_phrases(command: &str) -> Vec<Vec<String>> {
     let tokens = tokens(command);
     let mut phrases = Vec::new();
     for (index, token) in tokens.iter().enumerate() {

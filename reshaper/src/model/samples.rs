@@ -41,6 +41,8 @@ pub struct ModelSamples {
     pub object_mask: Vec<f32>,
     /// Sentence embedding ⊕ similarity, (n, text_dim).
     pub text: Vec<f32>,
+    /// Each sample's command, as its words.
+    pub commands: Vec<String>,
     /// The command class of each sample.
     pub class: Vec<CommandClass>,
     /// The target object of each distance command.
@@ -219,6 +221,7 @@ impl ModelSamples {
             objects,
             object_mask: split.object_mask(),
             text,
+            commands: split.records.iter().map(|r| r.text.clone()).collect(),
             class: split.records.iter().map(|r| r.class).collect(),
             target: split.records.iter().map(|r| r.target).collect(),
             intensity: split.records.iter().map(|r| r.intensity).collect(),
@@ -258,6 +261,7 @@ impl ModelSamples {
             objects: rows(&self.objects, self.object_features * self.max_objects),
             object_mask: rows(&self.object_mask, self.max_objects),
             text: rows(&self.text, self.text_dim),
+            commands: indices.iter().map(|&i| self.commands[i].clone()).collect(),
             class: indices.iter().map(|&i| self.class[i]).collect(),
             target: indices.iter().map(|&i| self.target[i]).collect(),
             intensity: indices.iter().map(|&i| self.intensity[i]).collect(),
