@@ -65,23 +65,12 @@ impl MotionProbe {
     /// The height or speed intent of a command, when the probe reads one with a probability of
     /// at least [`MIN_CLASS_PROBABILITY`]; `None` leaves the command to the planar probe.
     pub fn read(&self, embedding: &[f32]) -> Option<CommandIntent> {
-        let (mut classes, intensities) = self.network.probabilities(embedding);
+        let (classes, intensities) = self.network.probabilities(embedding);
         let (best, class_probability) = most_probable(&classes);
         if best == PLANAR_SLOT || class_probability < MIN_CLASS_PROBABILITY {
             return None;
         }
-        classes[best] = f32::MIN;
-        classes[PLANAR_SLOT] = f32::MIN;
-        let (runner_up, runner_up_probability) = most_probable(&classes);
-        let (intensity, intensity_probability) = most_probable(&intensities);
-        Some(CommandIntent {
-            class: CommandClass::MOTION[best - 1],
-            class_probability,
-            intensity: Intensity::ALL[intensity],
-            intensity_probability,
-            runner_up: CommandClass::MOTION[runner_up - 1],
-            runner_up_probability,
-        })
+        Some(intent_at(classes, &intensities, best))
     }
 
     /// The height or speed intent of `command`: what its words ask for
@@ -92,20 +81,8 @@ impl MotionProbe {
     pub fn read_command(&self, embedding: &[f32], command: &str) -> Option<CommandIntent> {
         let Some(class) = motion_class_from_words(command) else { return self.read(embedding) };
         let slot = CommandClass::MOTION.iter().position(|&motion| motion == class)? + 1;
-        let (mut classes, intensities) = self.network.probabilities(embedding);
-        let class_probability = classes[slot];
-        classes[slot] = f32::MIN;
-        classes[PLANAR_SLOT] = f32::MIN;
-        let (runner_up, runner_up_probability) = most_probable(&classes);
-        let (intensity, intensity_probability) = most_probable(&intensities);
-        Some(CommandIntent {
-            class,
-            class_probability,
-            intensity: Intensity::ALL[intensity],
-            intensity_probability,
-            runner_up: CommandClass::MOTION[runner_up - 1],
-            runner_up_probability,
-        })
+        let (classes, intensities) = self.network.probabilities(embedding);
+        Some(intent_at(classes, &intensities, slot))
     }
 
     /// Fits the probe on `train` (each distinct command once, all planar) and `extra` (text
@@ -136,5 +113,24 @@ impl MotionProbe {
             held_out.iter().map(|c| (c.embedding.as_slice(), slot(c.class), intensity_slot(c.intensity))),
         );
         Ok((MotionProbe { network }, held_out_reading))
+    }
+}
+
+/// The intent of the height or speed class in probe slot `slot` (of `classes`, the probe's class
+/// probabilities): its probability, the most probable other height or speed class and the most
+/// probable of `intensities`.
+fn intent_at(mut classes: Vec<f32>, intensities: &[f32], slot: usize) -> CommandIntent {
+    let class_probability = classes[slot];
+    classes[slot] = f32::MIN;
+    classes[PLANAR_SLOT] = f32::MIN;
+    let (runner_up, runner_up_probability) = most_probable(&classes);
+    let (intensity, intensity_probability) = most_probable(intensities);
+    CommandIntent {
+        class: CommandClass::MOTION[slot - 1],
+        class_probability,
+        intensity: Intensity::ALL[intensity],
+        intensity_probability,
+        runner_up: CommandClass::MOTION[runner_up - 1],
+        runner_up_probability,
     }
 }
