@@ -207,7 +207,7 @@ fn followed_paths(
             model
         } else {
             follow
-                .follow(&original, &model, probe.read(embedding), target)
+                .follow(&original, &model, probe.read_command(embedding, &samples.commands[i]), target)
                 .and_then(|(_, replacement)| replacement)
                 .map_or(model, |path| resample_polyline(&path, samples.waypoints))
         };

@@ -385,7 +385,7 @@ impl Reshaper {
             let command = EncodedCommand { text: command, features: &features, intent, chosen_target };
             return self.reshape_motion(scene, trajectory, original_speed, &command, [started, encoded]);
         }
-        let intent = self.intent.as_ref().map(|probe| probe.read(&features.command_embedding));
+        let intent = self.intent.as_ref().map(|probe| probe.read_command(&features.command_embedding, command));
 
         let path = self.model_path(&frame, trajectory, &original_speed);
         let generated = self.run_on_scene(scene, &frame, path, features.model_input())?;

@@ -18,6 +18,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use super::ModelError;
+use super::distance_words::distance_class_from_words;
 use super::init::{seeded_var_builder, standard_normal};
 use super::layers::{lecun, linear};
 use super::samples::ModelSamples;
@@ -231,6 +232,32 @@ impl IntentProbe {
             intensity_probability,
             runner_up: CommandClass::ALL[runner_up],
             runner_up_probability,
+        }
+    }
+
+    /// [`Self::read`], corrected by `command`'s words where they say a closeness the other way
+    /// round ([`distance_class_from_words`]: "not so close" is further) and the probe read the
+    /// other distance class: the class becomes the words', with the probe's probability of the
+    /// two distance classes together (its reading of a distance command, the way the words say).
+    pub fn read_command(&self, embedding: &[f32], command: &str) -> CommandIntent {
+        let intent = self.read(embedding);
+        let Some(class) = distance_class_from_words(command) else { return intent };
+        if !intent.class.has_target() || intent.class == class {
+            return intent;
+        }
+        let (mut classes, _) = self.probabilities(embedding);
+        let slot = |wanted: CommandClass| CommandClass::ALL.iter().position(|&c| c == wanted).unwrap_or(0);
+        let (closer, further) = (slot(CommandClass::Closer), slot(CommandClass::Further));
+        let class_probability = classes[closer] + classes[further];
+        classes[closer] = f32::MIN;
+        classes[further] = f32::MIN;
+        let (runner_up, runner_up_probability) = most_probable(&classes);
+        CommandIntent {
+            class,
+            class_probability,
+            runner_up: CommandClass::ALL[runner_up],
+            runner_up_probability,
+            ..intent
         }
     }
 

@@ -5,6 +5,7 @@
 mod augment;
 mod checkpoint;
 mod config;
+mod distance_words;
 mod error;
 mod eval;
 mod history;
@@ -30,6 +31,7 @@ pub use checkpoint::{
 pub use config::{
     Architecture, FcnConfig, MAX_CONFIG_COUNT, MAX_CONFIG_LAYERS, MAX_CONFIG_WIDTH, ModelConfig, TransformerConfig,
 };
+pub use distance_words::distance_class_from_words;
 pub use error::ModelError;
 pub use eval::{DEFAULT_MARGIN, EvalModel, ModelRow, PathMetrics, SplitReport, collides, evaluate_split, obeys};
 pub use history::HistoryPoint;
