@@ -179,8 +179,9 @@ fn fit_motion_probe(
     let (probe, reading) = MotionProbe::fit(train, extra, validation, held_out)?;
     let c = probe.calibration();
     println!(
-        "motion probe: validation ({} planar commands) read as planar {:.1} %; held-out height and speed phrasings \
-         ({} commands, not used for fitting): class {:.1} % right, intensity {:.1} % right",
+        "motion probe: validation ({} commands) read as their class (planar, or height and speed) {:.1} %; \
+         held-out height and speed phrasings ({} commands, not used for fitting): class {:.1} % right, intensity \
+         {:.1} % right",
         c.commands,
         c.class_accuracy * 100.0,
         reading.commands,

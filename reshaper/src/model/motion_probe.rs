@@ -80,15 +80,14 @@ impl MotionProbe {
     /// cover an operator's everyday ones and negations ("don't rush").
     pub fn read_command(&self, embedding: &[f32], command: &str) -> Option<CommandIntent> {
         let Some(class) = motion_class_from_words(command) else { return self.read(embedding) };
-        let slot = CommandClass::MOTION.iter().position(|&motion| motion == class)? + 1;
         let (classes, intensities) = self.network.probabilities(embedding);
-        Some(intent_at(classes, &intensities, slot))
+        Some(intent_at(classes, &intensities, slot(class)))
     }
 
-    /// Fits the probe on `train` (each distinct command once, all planar) and `extra` (text
-    /// alone: planar and height and speed sentences), and measures it on `calibration` (the
-    /// validation split: every command should read as planar) and `held_out` (height and speed
-    /// sentences never fitted on).
+    /// Fits the probe on `train` (each distinct command once, with its class: planar, or height
+    /// and speed in a dataset that has them) and `extra` (text alone: planar and height and
+    /// speed sentences), and measures it on `calibration` (the validation split, each command
+    /// against its class) and `held_out` (height and speed sentences never fitted on).
     pub fn fit(
         train: &ModelSamples,
         extra: &[EmbeddedCommand],
@@ -98,7 +97,7 @@ impl MotionProbe {
         let dim = train.text_dim - train.max_objects;
         let mut rows: Vec<(&[f32], usize, usize)> = distinct_commands(train, dim)
             .into_iter()
-            .map(|(embedding, _, intensity)| (embedding, PLANAR_SLOT, intensity_slot(intensity)))
+            .map(|(embedding, class, intensity)| (embedding, slot(class), intensity_slot(intensity)))
             .collect();
         rows.extend(extra.iter().map(|c| (c.embedding.as_slice(), slot(c.class), intensity_slot(c.intensity))));
         check_widths(rows.iter().map(|row| row.0), dim)?;
@@ -107,7 +106,11 @@ impl MotionProbe {
         let mut network = IntentProbe { hidden, classes, intensities, calibration: IntentCalibration::default() };
         network.calibration = network.measure_slots((0..calibration.len()).map(|i| {
             let start = i * calibration.text_dim;
-            (&calibration.text[start..start + dim], PLANAR_SLOT, intensity_slot(calibration.intensity[i]))
+            (
+                &calibration.text[start..start + dim],
+                slot(calibration.class[i]),
+                intensity_slot(calibration.intensity[i]),
+            )
         }));
         let held_out_reading = network.measure_slots(
             held_out.iter().map(|c| (c.embedding.as_slice(), slot(c.class), intensity_slot(c.intensity))),
