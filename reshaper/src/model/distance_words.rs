@@ -6,6 +6,7 @@
 //! Only a closeness word right after "so", "too", "that" or "as" counts, with a negation before
 //! it in its clause or "too" itself: a politeness form such as "if you don't mind" says nothing.
 
+use super::naming::clauses;
 use crate::data::CommandClass;
 
 /// Words of being near, and of being far.
@@ -21,9 +22,8 @@ const NEGATIONS: &[&str] = &["not", "no", "never", "don't", "dont", "stop"];
 /// The distance class `command`'s words ask for when they say a closeness the other way round
 /// ("not so close" → further); `None` when they do not.
 pub fn distance_class_from_words(command: &str) -> Option<CommandClass> {
-    for clause in command.to_lowercase().split([',', '.', ';', ':', '!', '?', '—']) {
-        let words: Vec<&str> =
-            clause.split(|c: char| !c.is_alphanumeric() && c != '\'').filter(|w| !w.is_empty()).collect();
+    for clause in clauses(command) {
+        let words: Vec<&str> = clause.iter().map(String::as_str).collect();
         for (index, pair) in words.windows(2).enumerate() {
             let (degree, closeness) = (pair[0], pair[1]);
             if !DEGREES.contains(&degree) {

@@ -8,7 +8,7 @@
 //! direction or distance ("left", "closer", "away from") is left to the probes, and so is one
 //! whose cues disagree.
 
-use super::naming::object_phrases;
+use super::naming::{clauses, object_phrases};
 use crate::data::CommandClass;
 
 /// Words asking for a higher path.
@@ -272,9 +272,8 @@ pub fn motion_class_from_words(command: &str) -> Option<CommandClass> {
     let phrases = object_phrases(command);
     let phrase_words: Vec<&str> =
         phrases.iter().flatten().map(String::as_str).filter(|word| !word.ends_with("ly")).collect();
-    for clause in command.to_lowercase().split([',', '.', ';', ':', '!', '?', '—']) {
-        let words: Vec<&str> =
-            clause.split(|c: char| !c.is_alphanumeric() && c != '\'').filter(|w| !w.is_empty()).collect();
+    for clause in clauses(command) {
+        let words: Vec<&str> = clause.iter().map(String::as_str).collect();
         let table_parts = words.iter().any(|w| TABLE_PARTS.contains(w));
         let has_height_cue = words
             .iter()

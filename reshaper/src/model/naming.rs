@@ -180,6 +180,21 @@ fn tokens(command: &str) -> Vec<Option<String>> {
     tokens
 }
 
+/// `command`'s clauses (split at punctuation), each its words in lower case.
+pub(crate) fn clauses(command: &str) -> Vec<Vec<String>> {
+    command
+        .to_lowercase()
+        .split([',', '.', ';', ':', '!', '?', '—'])
+        .map(|clause| {
+            clause
+                .split(|c: char| !c.is_alphanumeric() && c != '\'')
+                .filter(|w| !w.is_empty())
+                .map(String::from)
+                .collect()
+        })
+        .collect()
+}
+
 /// The command's object phrases: the words after each article, up to the next article, an
 /// ending word or punctuation, or through a noun that names no object ("approach the conical
 /// flask a touch more" → "conical flask", "touch"; "the path sit higher" → "path").
