@@ -192,7 +192,8 @@ fn followed_paths(
         };
         let follow = FollowScene::in_model_frame(planar, FrameScale::Metric, METRES_PER_MODEL_UNIT);
         let embedding = &text[..embedding_dim];
-        let motion_intent = motion_probe.and_then(|p| p.read_command(embedding, &samples.commands[i]));
+        let labels: Vec<&str> = samples.labels[i].iter().map(String::as_str).collect();
+        let motion_intent = motion_probe.and_then(|p| p.read_command(embedding, &samples.commands[i], &labels));
         if let Some(intent) = motion_intent.filter(|_| samples.channels == 4) {
             let names_object = gate.is_none_or(|g| g.names_object(embedding) >= 0.5);
             let command = MotionCommand {

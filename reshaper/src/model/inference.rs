@@ -379,8 +379,10 @@ impl Reshaper {
         }
         let encoded = Instant::now();
         let original_speed = speeds.map_or_else(|| vec![1.0; trajectory.len()], <[f64]>::to_vec);
-        if let Some(intent) =
-            self.motion_probe.as_ref().and_then(|probe| probe.read_command(&features.command_embedding, command))
+        if let Some(intent) = self
+            .motion_probe
+            .as_ref()
+            .and_then(|probe| probe.read_command(&features.command_embedding, command, &labels))
         {
             let command = EncodedCommand { text: command, features: &features, intent, chosen_target };
             return self.reshape_motion(scene, trajectory, original_speed, &command, [started, encoded]);

@@ -73,13 +73,13 @@ impl MotionProbe {
         Some(intent_at(classes, &intensities, best))
     }
 
-    /// The height or speed intent of `command`: what its words ask for
+    /// The height or speed intent of `command` in a scene with objects `labels`: what its words ask for
     /// ([`motion_class_from_words`]) when they ask for one, with the probe's own probability for
     /// that class and its intensity reading, else [`Self::read`]. The words win where the probe
     /// reads another class, or none: the probe was fitted on two grammars' sentences, the words
     /// cover an operator's everyday ones and negations ("don't rush").
-    pub fn read_command(&self, embedding: &[f32], command: &str) -> Option<CommandIntent> {
-        let Some(class) = motion_class_from_words(command) else { return self.read(embedding) };
+    pub fn read_command(&self, embedding: &[f32], command: &str, labels: &[&str]) -> Option<CommandIntent> {
+        let Some(class) = motion_class_from_words(command, labels) else { return self.read(embedding) };
         let (classes, intensities) = self.network.probabilities(embedding);
         Some(intent_at(classes, &intensities, slot(class)))
     }

@@ -4,203 +4,27 @@
 //! "too" before a cue in its clause turning it around ("don't rush" → slower, "way too low" →
 //! higher).
 //!
+//! A height or speed noun takes its sense from the word that grows or shrinks it ("reduce the
+//! clearance above the jar", "turn the speed down"), idioms say their class whole ("take your
+//! time", "get a move on"), and a cue in a description of the present motion asks for the other
+//! way ("you're rushing", "this is painfully slow", "you're way up in the air").
+//!
 //! It only ever adds a reading the motion probe missed: a command whose words also say a planar
 //! direction or distance ("left", "closer", "away from") is left to the probes, and so is one
 //! whose cues disagree.
 
-use super::naming::{clauses, object_phrases};
+mod cues;
+
+use self::cues::*;
+use super::naming::{can_name_a_thing, clauses, names_a_thing, object_phrases};
 use crate::data::CommandClass;
-
-/// Words asking for a higher path.
-const HIGHER: &[&str] = &[
-    "higher",
-    "high",
-    "raise",
-    "raised",
-    "lift",
-    "lifted",
-    "elevate",
-    "elevated",
-    "elevation",
-    "climb",
-    "rise",
-    "ascend",
-    "heighten",
-    "taller",
-    "altitude",
-    "headroom",
-    "hover",
-    "upward",
-    "upwards",
-    "loft",
-    "soar",
-    "hoist",
-    "up",
-];
-
-/// Words asking for a lower path.
-const LOWER: &[&str] =
-    &["lower", "low", "drop", "descend", "sink", "dip", "duck", "down", "downward", "downwards", "beneath"];
-
-/// Words asking for a slower motion.
-const SLOWER: &[&str] = &[
-    "slow",
-    "slower",
-    "slowly",
-    "crawl",
-    "creep",
-    "decelerate",
-    "leisurely",
-    "unhurried",
-    "gently",
-    "gentle",
-    "carefully",
-    "careful",
-    "cautious",
-    "cautiously",
-    "calmly",
-    "dawdle",
-    "sluggish",
-    "brake",
-    "easy",
-    "softly",
-    "delicately",
-    "steady",
-    "steadily",
-    "dawdling",
-    "crawling",
-    "creeping",
-    "slowing",
-    "gingerly",
-];
-
-/// Words asking for a faster motion.
-const FASTER: &[&str] = &[
-    "fast",
-    "faster",
-    "quick",
-    "quicker",
-    "quickly",
-    "quicken",
-    "hurry",
-    "rush",
-    "accelerate",
-    "rapid",
-    "rapidly",
-    "swift",
-    "swiftly",
-    "brisk",
-    "briskly",
-    "zip",
-    "zoom",
-    "race",
-    "hasten",
-    "haste",
-    "speedy",
-    "snappy",
-    "snappier",
-    "nippy",
-    "pronto",
-    "whip",
-    "rushing",
-    "hurrying",
-    "racing",
-    "zipping",
-    "zooming",
-    "speeding",
-];
-
-/// Pairs that say one class together, whatever their words say alone.
-const PAIRS: &[(&str, &str, CommandClass)] = &[
-    ("slow", "down", CommandClass::Slower),
-    ("slow", "it", CommandClass::Slower),
-    ("speed", "up", CommandClass::Faster),
-    ("speed", "it", CommandClass::Faster),
-    ("pick", "up", CommandClass::Faster),
-    ("step", "on", CommandClass::Faster),
-    ("hurry", "up", CommandClass::Faster),
-    ("calm", "down", CommandClass::Slower),
-    ("cut", "speed", CommandClass::Slower),
-    ("reduce", "speed", CommandClass::Slower),
-    ("decrease", "speed", CommandClass::Slower),
-    ("lower", "speed", CommandClass::Slower),
-    ("increase", "speed", CommandClass::Faster),
-    ("raise", "speed", CommandClass::Faster),
-    ("less", "speed", CommandClass::Slower),
-    ("more", "speed", CommandClass::Faster),
-    ("full", "speed", CommandClass::Faster),
-    ("half", "speed", CommandClass::Slower),
-    ("throttle", "back", CommandClass::Slower),
-    ("throttle", "down", CommandClass::Slower),
-    ("throttle", "up", CommandClass::Faster),
-    ("dial", "speed", CommandClass::Slower),
-];
-
-/// Words that turn the next cue of their clause around.
-const NEGATIONS: &[&str] = &["not", "no", "never", "don't", "dont", "stop", "without", "too", "less"];
-
-/// Words of a planar direction or distance command.
-const PLANAR: &[&str] = &[
-    "leftward",
-    "leftwards",
-    "rightward",
-    "rightwards",
-    "forward",
-    "forwards",
-    "backward",
-    "backwards",
-    "rearward",
-    "rearwards",
-    "rear",
-    "ahead",
-    "onward",
-    "onwards",
-    "left",
-    "right",
-    "front",
-    "back",
-    "closer",
-    "nearer",
-    "further",
-    "farther",
-    "away",
-    "toward",
-    "towards",
-    "distance",
-    "clear",
-    "avoid",
-    "berth",
-    "wider",
-    "tighter",
-    "approach",
-    "aside",
-];
-
-/// Words after "up" or "down" that make it a move towards an object ("snuggle up to", "pull up
-/// next to").
-const TOWARD_AN_OBJECT: &[&str] =
-    &["to", "close", "closer", "next", "against", "beside", "alongside", "near", "by", "with", "nearer"];
-
-/// Particles that complete a pair ("slow it down").
-const PARTICLES: &[&str] = &["up", "down", "off", "back"];
-
-/// The table and its like: distance to them is height ("closer to the table" is lower).
-const TABLE: &[&str] =
-    &["table", "tabletop", "bench", "benchtop", "counter", "countertop", "worktop", "surface", "floor", "ground"];
-
-/// Parts of the table that make a distance planar again ("further from the table's edge").
-const TABLE_PARTS: &[&str] =
-    &["edge", "edges", "side", "sides", "corner", "corners", "end", "centre", "center", "middle"];
-
-/// Distance words, read as height near the table.
-const TOWARD_THE_TABLE: &[&str] = &["closer", "nearer", "hug", "hugging"];
-const FROM_THE_TABLE: &[&str] = &["further", "farther", "away", "off"];
 
 /// Whether the table is what the words before `rest` are about: the first of `rest` that is
 /// not an article, a preposition or a particle is a [`TABLE`] word ending its noun phrase
 /// ("closer to the table", "further up off the counter"; not "closer to the cup on the table"
-/// or "hug the ground beetle").
-fn table_follows(rest: &[&str]) -> bool {
+/// or "hug the ground beetle"), and no word of the scene's `label_words` ("the desk" is an
+/// object in a scene with a desk on the table).
+fn table_follows(rest: &[&str], label_words: &[String]) -> bool {
     const SKIPPED: &[&str] = &["to", "from", "the", "a", "up", "down", "off", "of", "my", "your", "so", "much"];
     const AFTER_A_NOUN: &[&str] = &[
         "so",
@@ -231,9 +55,16 @@ fn table_follows(rest: &[&str]) -> bool {
         "top",
         "surface",
         "there",
+        "around",
+        "near",
+        "past",
+        "over",
+        "above",
+        "beside",
     ];
     let Some(at) = rest.iter().position(|w| !SKIPPED.contains(w)) else { return false };
-    TABLE.contains(&rest[at]) && rest.get(at + 1).is_none_or(|next| AFTER_A_NOUN.contains(next))
+    let table = TABLE.contains(&rest[at]) && !label_words.iter().any(|word| word == rest[at]);
+    table && rest.get(at + 1).is_none_or(|next| AFTER_A_NOUN.contains(next))
 }
 
 /// Distance words that say no planar direction of their own when a height cue shares their
@@ -263,69 +94,233 @@ fn opposite(class: CommandClass) -> CommandClass {
     }
 }
 
-/// The height or speed class `command`'s words ask for; `None` when they ask for none, for
-/// more than one, or also say a planar direction or distance (outside a pair: "throttle back").
-pub fn motion_class_from_words(command: &str) -> Option<CommandClass> {
-    let mut found: Option<CommandClass> = None;
-    // Words of an object phrase name the object ("the race car", "the disc brake", "the
-    // drop"), except an adverb after the name ("past the iron quickly").
-    let phrases = object_phrases(command);
-    let phrase_words: Vec<&str> =
-        phrases.iter().flatten().map(String::as_str).filter(|word| !word.ends_with("ly")).collect();
-    for clause in clauses(command) {
-        let words: Vec<&str> = clause.iter().map(String::as_str).collect();
+/// The class a height or speed noun at `at` asks for when `grows` it or not, if `words[at]` is
+/// one ("gap" only with "above" or "over" after it).
+fn quantity_class(words: &[&str], at: usize, grows: bool) -> Option<CommandClass> {
+    let word = words.get(at)?;
+    let gap_above = GAP_NOUNS.contains(word) && words.get(at + 1).is_some_and(|w| ["above", "over"].contains(w));
+    let (more, less) = if HEIGHT_NOUNS.contains(word) || gap_above {
+        (CommandClass::Higher, CommandClass::Lower)
+    } else if SPEED_NOUNS.contains(word) {
+        (CommandClass::Faster, CommandClass::Slower)
+    } else {
+        return None;
+    };
+    Some(if grows { more } else { less })
+}
+
+/// A height or speed noun grown or shrunk at `index`: by the word there ("reduce the height",
+/// "ease up on the pace") or by a particle after the noun there ("the speed down", "speed it
+/// up"); the class and the index of the last word it used.
+fn quantity_at(words: &[&str], index: usize) -> Option<(CommandClass, usize)> {
+    let word = words[index];
+    if LESS.contains(&word) || MORE.contains(&word) {
+        let noun = (index + 1..words.len()).find(|&at| !BETWEEN.contains(&words[at]))?;
+        if let Some(class) = quantity_class(words, noun, MORE.contains(&word)) {
+            return Some((class, noun));
+        }
+    }
+    let particle = if words.get(index + 1) == Some(&"it") { index + 2 } else { index + 1 };
+    let grows = match words.get(particle) {
+        Some(&"up") => true,
+        Some(&("down" | "back" | "off")) => false,
+        _ => return None,
+    };
+    quantity_class(words, index, grows).map(|class| (class, particle))
+}
+
+/// The idiom starting at `index` of `words`, with its length.
+fn idiom_at(words: &[&str], index: usize) -> Option<(CommandClass, usize)> {
+    IDIOMS.iter().find(|(idiom, _)| words[index..].starts_with(idiom)).map(|&(idiom, class)| (class, idiom.len()))
+}
+
+/// What a clause's words say as they are read: a class, nothing, or a planar command (the
+/// whole command is then left to the probes).
+enum Reading {
+    Class(CommandClass),
+    Nothing,
+    Planar,
+}
+
+/// One clause being read word by word.
+struct ClauseReader<'a> {
+    words: Vec<&'a str>,
+    /// Words of the command's object phrases that can name an object.
+    phrase_words: &'a [&'a str],
+    /// The words of the scene's object labels, lower case.
+    label_words: &'a [String],
+    /// The clause names a part of the table, so distance to it is planar.
+    table_parts: bool,
+    /// The clause has a height cue, so "closer" there says no planar direction.
+    has_height_cue: bool,
+    /// The clause is about speed, so its height cues are speed ("keep the speed low").
+    about_speed: bool,
+    /// A negation since the last cue.
+    negated: bool,
+    /// Where the last [`STATE`] word was.
+    state_at: Option<usize>,
+}
+
+impl<'a> ClauseReader<'a> {
+    fn new(words: Vec<&'a str>, phrase_words: &'a [&'a str], label_words: &'a [String]) -> Self {
         let table_parts = words.iter().any(|w| TABLE_PARTS.contains(w));
         let has_height_cue = words
             .iter()
             .any(|w| !PARTICLES.contains(w) && matches!(cue(w), Some(CommandClass::Higher | CommandClass::Lower)));
-        let mut negated = false;
+        let about_speed = words.iter().any(|w| SPEED_NOUNS.contains(w));
+        Self {
+            words,
+            phrase_words,
+            label_words,
+            table_parts,
+            has_height_cue,
+            about_speed,
+            negated: false,
+            state_at: None,
+        }
+    }
+
+    /// The classes the clause's words ask for, in order; `None` when it is a planar command.
+    fn read(mut self) -> Option<Vec<CommandClass>> {
+        let mut classes = Vec::new();
         let mut index = 0;
-        while index < words.len() {
-            let word = words[index];
-            if NEGATIONS.contains(&word) || word.ends_with("n't") {
-                negated = true;
-                index += 1;
-                continue;
+        while index < self.words.len() {
+            let (reading, next) = self.read_at(index);
+            match reading {
+                Reading::Class(class) => classes.push(class),
+                Reading::Nothing => {}
+                Reading::Planar => return None,
             }
-            let table_cue = if table_parts || !table_follows(&words[index + 1..]) {
-                None
-            } else if TOWARD_THE_TABLE.contains(&word) {
-                Some(CommandClass::Lower)
-            } else if FROM_THE_TABLE.contains(&word) {
-                Some(CommandClass::Higher)
-            } else {
-                None
-            };
-            let ignored = table_cue.is_some() || (has_height_cue && DISTANCE.contains(&word));
-            if PLANAR.contains(&word) && !ignored {
+            index = next;
+        }
+        Some(classes)
+    }
+
+    /// `class` turned around after a negation, and the negation used up.
+    fn negate(&mut self, class: CommandClass) -> Reading {
+        let class = if std::mem::take(&mut self.negated) { opposite(class) } else { class };
+        Reading::Class(class)
+    }
+
+    /// What the words from `index` say, and the index of the next word to read.
+    fn read_at(&mut self, index: usize) -> (Reading, usize) {
+        let words = &self.words;
+        let word = words[index];
+        if let Some((class, length)) = idiom_at(words, index) {
+            return (self.negate(class), index + length);
+        }
+        if let Some((class, last)) = quantity_at(words, index) {
+            return (self.negate(class), last + 1);
+        }
+        let next_word = words.get(index + 1).copied();
+        if (word == "rather" && next_word == Some("than")) || (word == "instead" && next_word == Some("of")) {
+            self.negated = true;
+            return (Reading::Nothing, index + 2);
+        }
+        if NEGATIONS.contains(&word) || word.ends_with("n't") {
+            self.negated = true;
+            return (Reading::Nothing, index + 1);
+        }
+        if STATE.contains(&word) {
+            self.state_at = Some(index);
+            return (Reading::Nothing, index + 1);
+        }
+        if let Some(&(_, described)) = COMPLAINTS.iter().find(|(complaint, _)| *complaint == word) {
+            self.negated = false;
+            return (Reading::Class(opposite(described)), index + 1);
+        }
+        let table_cue = self.table_cue(index);
+        // "your approach" is a noun, not a planar verb.
+        let a_noun = word == "approach" && index > 0 && ["your", "the", "my"].contains(&words[index - 1]);
+        let ignored = table_cue.is_some() || (self.has_height_cue && DISTANCE.contains(&word)) || a_noun;
+        if PLANAR.contains(&word) && !ignored {
+            return (Reading::Planar, index + 1);
+        }
+        let next = words[index + 1..].iter().position(|w| !FILLERS.contains(w)).map(|at| index + 1 + at);
+        let pair = next.and_then(|at| PAIRS.iter().find(|(first, second, _)| *first == word && *second == words[at]));
+        if let (Some(&(_, _, class)), Some(at)) = (pair, next) {
+            // "slow it down", "throttle it back": the particle belongs to the pair.
+            let last = if words.get(at + 1).is_some_and(|w| PARTICLES.contains(w)) { at + 1 } else { at };
+            return (self.negate(class), last + 1);
+        }
+        let toward_an_object = PARTICLES.contains(&word) && next_word.is_some_and(|w| TOWARD_AN_OBJECT.contains(&w));
+        if self.phrase_words.contains(&word) || toward_an_object {
+            return (Reading::Nothing, index + 1);
+        }
+        let Some(class) = table_cue.or_else(|| cue(word)) else { return (Reading::Nothing, index + 1) };
+        (self.cue_reading(index, class), index + 1)
+    }
+
+    /// Height from distance to the table at `index` ("closer to the table" is lower), if any.
+    fn table_cue(&self, index: usize) -> Option<CommandClass> {
+        let word = self.words[index];
+        if self.table_parts || !table_follows(&self.words[index + 1..], self.label_words) {
+            None
+        } else if TOWARD_THE_TABLE.contains(&word) {
+            Some(CommandClass::Lower)
+        } else if FROM_THE_TABLE.contains(&word) {
+            Some(CommandClass::Higher)
+        } else {
+            None
+        }
+    }
+
+    /// What the cue of `class` at `index` asks for: as a speed in a clause about speed, turned
+    /// around after a negation or in a description of the present motion ("you're rushing");
+    /// with "enough" after it, only after a negation ("not high enough").
+    fn cue_reading(&mut self, index: usize, class: CommandClass) -> Reading {
+        let class = match class {
+            CommandClass::Higher if self.about_speed => CommandClass::Faster,
+            CommandClass::Lower if self.about_speed => CommandClass::Slower,
+            other => other,
+        };
+        if self.words.get(index + 1) == Some(&"enough") {
+            return if std::mem::take(&mut self.negated) { Reading::Class(class) } else { Reading::Nothing };
+        }
+        let comparative = self.words[index].ends_with("er");
+        let described = self
+            .state_at
+            .is_some_and(|at| index - at <= STATE_REACH && !comparative && !self.words[at..index].contains(&"to"));
+        if described {
+            self.negated = true;
+        }
+        self.negate(class)
+    }
+}
+
+/// The height or speed class `command`'s words ask for in a scene with objects `labels`; `None`
+/// when they ask for none, for more than one, or also say a planar direction or distance
+/// (outside a pair: "throttle back").
+pub fn motion_class_from_words(command: &str, labels: &[&str]) -> Option<CommandClass> {
+    let label_words: Vec<String> =
+        labels.iter().flat_map(|label| label.split_whitespace()).map(str::to_lowercase).collect();
+    // Words of an object phrase name the object ("the race car", "the disc brake", "the
+    // drop"), words of a gap's phrase describe the gap ("a careful margin"), and a manner word
+    // describes its noun unless that is a speed ("a cautious route", but "a gentler pace"); not
+    // an adverb after the name ("past the iron quickly") nor words that name no object ("at a
+    // crawl", "a slow pass").
+    let phrases = object_phrases(command);
+    let head = |phrase: &[String]| phrase.last().map_or("", String::as_str).to_string();
+    let phrase_words: Vec<&str> = phrases
+        .iter()
+        .flat_map(|phrase| {
+            let head = head(phrase);
+            let whole = names_a_thing(phrase) || GAPS.contains(&head.as_str());
+            let manner_described = !SPEED_NOUNS.contains(&head.as_str());
+            phrase.iter().map(String::as_str).filter(move |word| {
+                let named = whole && !word.ends_with("ly") && can_name_a_thing(word);
+                named || (manner_described && MANNER.contains(word))
+            })
+        })
+        .collect();
+    let mut found: Option<CommandClass> = None;
+    for clause in clauses(command) {
+        let words: Vec<&str> = clause.iter().map(String::as_str).collect();
+        for class in ClauseReader::new(words, &phrase_words, &label_words).read()? {
+            if found.is_some_and(|seen| seen != class) {
                 return None;
             }
-            let next = words[index + 1..].iter().position(|w| !FILLERS.contains(w)).map(|at| index + 1 + at);
-            let pair =
-                next.and_then(|at| PAIRS.iter().find(|(first, second, _)| *first == word && *second == words[at]));
-            let class = match (pair, next) {
-                (Some(&(_, _, class)), Some(at)) => {
-                    // "speed it up", "dial the speed back": the particle belongs to the pair.
-                    index = if words.get(at + 1).is_some_and(|w| PARTICLES.contains(w)) { at + 1 } else { at };
-                    Some(class)
-                }
-                _ if phrase_words.contains(&word) => None,
-                _ if PARTICLES.contains(&word)
-                    && words.get(index + 1).is_some_and(|w| TOWARD_AN_OBJECT.contains(w)) =>
-                {
-                    None
-                }
-                _ => table_cue.or_else(|| cue(word)),
-            };
-            if let Some(class) = class {
-                let class = if negated { opposite(class) } else { class };
-                negated = false;
-                if found.is_some_and(|seen| seen != class) {
-                    return None;
-                }
-                found = Some(class);
-            }
-            index += 1;
+            found = Some(class);
         }
     }
     found
@@ -360,8 +355,64 @@ mod tests {
             ("dip closer to the multimeter please", CommandClass::Lower),
             ("get past the soldering iron quickly please", CommandClass::Faster),
         ] {
-            assert_eq!(motion_class_from_words(command), Some(class), "{command}");
+            assert_eq!(motion_class_from_words(command, &[]), Some(class), "{command}");
         }
+    }
+
+    #[test]
+    fn a_height_or_speed_noun_takes_its_sense_from_what_grows_or_shrinks_it() {
+        for (command, class) in [
+            ("reduce the clearance above the jar a little", CommandClass::Lower),
+            ("shave a few centimetres off the height over the holder", CommandClass::Lower),
+            ("less altitude please", CommandClass::Lower),
+            ("bring the height down by the can", CommandClass::Lower),
+            ("a bit more headroom over the lamp", CommandClass::Higher),
+            ("turn the speed down a notch", CommandClass::Slower),
+            ("ease up on the pace near the pot", CommandClass::Slower),
+            ("dial the speed back a touch", CommandClass::Slower),
+            ("up the tempo", CommandClass::Faster),
+            ("speed it up", CommandClass::Faster),
+            ("don't cut the speed", CommandClass::Faster),
+            ("the speed is way too high", CommandClass::Slower),
+        ] {
+            assert_eq!(motion_class_from_words(command, &[]), Some(class), "{command}");
+        }
+    }
+
+    #[test]
+    fn idioms_complaints_and_descriptions_of_the_present_motion_ask_the_other_way() {
+        for (command, class) in [
+            ("take your time around the tulips", CommandClass::Slower),
+            ("hold your horses", CommandClass::Slower),
+            ("hit the brakes near the lamp", CommandClass::Slower),
+            ("ease off the gas a little", CommandClass::Slower),
+            ("let's do this one at a crawl", CommandClass::Slower),
+            ("we haven't got all day", CommandClass::Faster),
+            ("get a move on", CommandClass::Faster),
+            ("don't take your time", CommandClass::Faster),
+            ("you're rushing, take it slow", CommandClass::Slower),
+            ("this is painfully slow", CommandClass::Faster),
+            ("it's a bit frantic, bring the speed down", CommandClass::Slower),
+            ("way too sluggish, speed the arm up", CommandClass::Faster),
+            ("you're way up in the air, come down", CommandClass::Lower),
+            ("the path's sitting high, shave a bit off", CommandClass::Lower),
+            ("skim just above the pot instead of sailing way up there", CommandClass::Lower),
+            ("graze the top of the vase rather than towering over it", CommandClass::Lower),
+            ("you're not going high enough", CommandClass::Higher),
+            ("skim the table, don't float", CommandClass::Lower),
+            ("keep it nearer the tabletop around the samovar", CommandClass::Lower),
+            ("a bit closer to the desk", CommandClass::Lower),
+            ("i'd prefer a gentler pace overall", CommandClass::Slower),
+            ("make a slow pass over the jar", CommandClass::Slower),
+        ] {
+            assert_eq!(motion_class_from_words(command, &[]), Some(class), "{command}");
+        }
+    }
+
+    #[test]
+    fn a_table_word_that_names_an_object_of_the_scene_is_that_object() {
+        assert_eq!(motion_class_from_words("a bit closer to the desk", &["desk", "lamp"]), None);
+        assert_eq!(motion_class_from_words("a bit closer to the desk", &["desk lamp"]), None);
     }
 
     #[test]
@@ -381,8 +432,14 @@ mod tests {
             "hug the ground beetle please",
             "not that close to the disc brake, please",
             "keep slightly nearer to the drop",
+            "it's better to go slow here and higher over the cup",
+            "that's high enough",
+            "give the mixer more clearance",
+            "leave a cautious gap around the vase",
+            "take a careful route round the kettle",
+            "ease off the kettle a bit",
         ] {
-            assert_eq!(motion_class_from_words(command), None, "{command}");
+            assert_eq!(motion_class_from_words(command, &[]), None, "{command}");
         }
     }
 }

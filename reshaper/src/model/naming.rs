@@ -67,6 +67,8 @@ const ENDS: &[&str] = &[
     "all",
     "considerably",
     "instead",
+    "rather",
+    "than",
 ];
 
 /// Nouns in an object phrase that are not scene objects, and end the phrase: intensities ("a
@@ -147,6 +149,42 @@ const NOT_OBJECT_NOUNS: &[&str] = &[
     "gap",
     "thing",
     "things",
+    "crawl",
+    "hurry",
+    "rush",
+    "horses",
+    "altitude",
+    "elevation",
+    "headroom",
+    "tempo",
+    "velocity",
+    "ceiling",
+    "sky",
+    "air",
+    "roof",
+    "clouds",
+    "brakes",
+    "gas",
+    "accelerator",
+    "throttle",
+    "gear",
+    "gears",
+    "ride",
+    "flight",
+    "leg",
+    "section",
+    "segment",
+    "stretch",
+    "descent",
+    "climb",
+    "ascent",
+    "sweep",
+    "transit",
+    "traverse",
+    "limit",
+    "job",
+    "task",
+    "one",
 ];
 
 /// Words that describe a place or an amount rather than an object, inside a phrase ("the right
@@ -156,8 +194,10 @@ const NOT_OBJECT_WORDS: &[&str] = &[
     "wee", "left", "right", "front", "back", "far", "top", "bottom", "wide", "wider",
 ];
 
-/// Whether `word` is in neither list of words that name no object.
-fn can_name_a_thing(word: &str) -> bool {
+/// Whether `word` (a possessive as its noun: "the path's") is in neither list of words that
+/// name no object.
+pub(crate) fn can_name_a_thing(word: &str) -> bool {
+    let word = word.trim_end_matches("'s");
     !NOT_OBJECT_NOUNS.contains(&word) && !NOT_OBJECT_WORDS.contains(&word)
 }
 
@@ -211,7 +251,7 @@ pub(crate) fn object_phrases(command: &str) -> Vec<Vec<String>> {
                 break;
             }
             phrase.push(word.to_string());
-            if NOT_OBJECT_NOUNS.contains(&word) {
+            if NOT_OBJECT_NOUNS.contains(&word.trim_end_matches("'s")) {
                 break;
             }
         }
@@ -222,9 +262,14 @@ pub(crate) fn object_phrases(command: &str) -> Vec<Vec<String>> {
     phrases
 }
 
-/// Whether a phrase has a word that can name an object (not only places and intensities).
-fn names_a_thing(phrase: &[String]) -> bool {
-    phrase.iter().any(|word| can_name_a_thing(word))
+/// Whether a phrase has a word that can name an object (not only places and intensities) and
+/// is not headed by a noun that names none ("a gentler pace", "a safe distance"; but "the
+/// kettle's side").
+pub(crate) fn names_a_thing(phrase: &[String]) -> bool {
+    let Some((head, modifiers)) = phrase.split_last() else { return false };
+    let possessive = modifiers.iter().any(|word| word.ends_with("'s"));
+    let headed_by_no_object = NOT_OBJECT_NOUNS.contains(&head.as_str());
+    (possessive || !headed_by_no_object) && phrase.iter().any(|word| can_name_a_thing(word))
 }
 
 /// Whether `command` has an object phrase that is not only a place, a part of the table or the
@@ -301,6 +346,9 @@ mod tests {
             "could the path sit higher above the bench",
             "bring the arm closer to the table",
             "way too low, take the whole thing up",
+            "do this one at a crawl",
+            "you're way up in the air",
+            "hit the brakes a bit",
         ] {
             assert!(!mentions_an_object(whole_path), "{whole_path}");
         }

@@ -43,6 +43,8 @@ pub struct ModelSamples {
     pub text: Vec<f32>,
     /// Each sample's command, as its words.
     pub commands: Vec<String>,
+    /// Each sample's scene object labels.
+    pub labels: Vec<Vec<String>>,
     /// The command class of each sample.
     pub class: Vec<CommandClass>,
     /// The target object of each distance command.
@@ -222,6 +224,7 @@ impl ModelSamples {
             object_mask: split.object_mask(),
             text,
             commands: split.records.iter().map(|r| r.text.clone()).collect(),
+            labels: split.records.iter().map(|r| r.labels.clone()).collect(),
             class: split.records.iter().map(|r| r.class).collect(),
             target: split.records.iter().map(|r| r.target).collect(),
             intensity: split.records.iter().map(|r| r.intensity).collect(),
@@ -262,6 +265,7 @@ impl ModelSamples {
             object_mask: rows(&self.object_mask, self.max_objects),
             text: rows(&self.text, self.text_dim),
             commands: indices.iter().map(|&i| self.commands[i].clone()).collect(),
+            labels: indices.iter().map(|&i| self.labels[i].clone()).collect(),
             class: indices.iter().map(|&i| self.class[i]).collect(),
             target: indices.iter().map(|&i| self.target[i]).collect(),
             intensity: indices.iter().map(|&i| self.intensity[i]).collect(),

@@ -9,7 +9,7 @@ use super::{ReshapeError, ReshapeOutput, Reshaper, StageTimings};
 use crate::follow::motion::{ModelChannels, MotionCommand, follow_motion};
 use crate::frame::PlanarFrame;
 use crate::model::CommandIntent;
-use crate::model::naming::mentions_an_object;
+use crate::model::naming::{mentions_an_object, names_label};
 use crate::motion::resample_profile;
 use crate::refine::refine;
 use crate::scene::Scene;
@@ -29,11 +29,15 @@ pub(super) struct EncodedCommand<'a> {
 }
 
 impl Reshaper {
-    /// Whether a height or speed command is about an object rather than the whole path: the
+    /// Whether a height or speed command is about an object rather than the whole path: its
+    /// words name one of the scene's `labels` ("by the gnome" for "garden gnome"), or the
     /// gate's probe says it names one, and a label matches or its words have a noun phrase that
     /// is not an intensity or the robot's own motion ("a bit", "the whole path").
-    fn motion_names_object(&self, command: &EncodedCommand<'_>) -> bool {
+    fn motion_names_object(&self, command: &EncodedCommand<'_>, labels: &[&str]) -> bool {
         let features = command.features;
+        if labels.iter().any(|label| names_label(command.text, label)) {
+            return true;
+        }
         match &self.gate {
             Some(gate) => {
                 gate.names_object(&features.command_embedding) >= 0.5
@@ -55,8 +59,8 @@ impl Reshaper {
         [started, encoded]: [Instant; 2],
     ) -> Result<ReshapeOutput, ReshapeError> {
         let features = command.features;
-        let names_object = command.chosen_target.is_some() || self.motion_names_object(command);
         let labels: Vec<&str> = scene.objects.iter().map(|object| object.label.as_str()).collect();
+        let names_object = command.chosen_target.is_some() || self.motion_names_object(command, &labels);
         let object_missing =
             self.object_missing(command.text, &labels, names_object, command.chosen_target, features.target_similarity);
         let target = names_object.then_some(features.target_index);
@@ -69,7 +73,6 @@ impl Reshaper {
         let reshaped_speed =
             if reshaped.len() == speeds.len() { speeds } else { resample_profile(&speeds, reshaped.len()) };
         let refined = Instant::now();
-        let labels: Vec<&str> = scene.objects.iter().map(|o| o.label.as_str()).collect();
         let (target, unknown_target, similarities) = self.reading(command.text, features, &labels, object_missing);
         let ms = |from: Instant, to: Instant| to.duration_since(from).as_secs_f64() * 1e3;
         Ok(ReshapeOutput {

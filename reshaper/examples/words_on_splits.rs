@@ -1,0 +1,46 @@
+//! How often `reshaper::model::motion_class_from_words` speaks on a dataset's splits, and how
+//! often it disagrees with a sample's label, per class:
+//! `cargo run -p reshaper --example words_on_splits -- DATA/test.jsonl DATA/novel.jsonl`.
+//! With `SHOW_DISAGREEMENTS` set it prints each disagreeing command (never for a held-out split
+//! you mean to keep held out).
+
+use std::collections::BTreeMap;
+use std::io::BufRead;
+
+/// Commands, readings and disagreements of one class.
+#[derive(Default)]
+struct Counts {
+    commands: usize,
+    spoke: usize,
+    disagreed: usize,
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let show = std::env::var_os("SHOW_DISAGREEMENTS").is_some();
+    for path in std::env::args().skip(1) {
+        let mut per_class: BTreeMap<String, Counts> = BTreeMap::new();
+        for line in std::io::BufReader::new(std::fs::File::open(&path)?).lines() {
+            let sample: serde_json::Value = serde_json::from_str(&line?)?;
+            let (text, class) = (sample["text"].as_str().unwrap_or(""), sample["class"].as_str().unwrap_or(""));
+            let counts = per_class.entry(class.to_string()).or_default();
+            counts.commands += 1;
+            let labels: Vec<&str> =
+                sample["labels"].as_array().into_iter().flatten().filter_map(|l| l.as_str()).collect();
+            let Some(read) = reshaper::model::motion_class_from_words(text, &labels) else { continue };
+            counts.spoke += 1;
+            let read = format!("{read:?}").to_lowercase();
+            if read != class {
+                counts.disagreed += 1;
+                if show {
+                    println!("  {class} read as {read}: {text}");
+                }
+            }
+        }
+        println!("{path}");
+        for (class, counts) in &per_class {
+            let Counts { commands, spoke, disagreed } = counts;
+            println!("  {class:8} {commands:5} commands, the words speak for {spoke:5}, disagree on {disagreed}");
+        }
+    }
+    Ok(())
+}
