@@ -95,13 +95,15 @@ fn opposite(class: CommandClass) -> CommandClass {
 }
 
 /// The class a height or speed noun at `at` asks for when `grows` it or not, if `words[at]` is
-/// one ("gap" only with "above" or "over" after it).
-fn quantity_class(words: &[&str], at: usize, grows: bool) -> Option<CommandClass> {
+/// one ("gap" only with "above" or "over" after it; the nouns of going higher or faster only
+/// when a word before them, not a particle after them, grows or shrinks them).
+fn quantity_class(words: &[&str], at: usize, grows: bool, by_particle: bool) -> Option<CommandClass> {
     let word = words.get(at)?;
     let gap_above = GAP_NOUNS.contains(word) && words.get(at + 1).is_some_and(|w| ["above", "over"].contains(w));
-    let (more, less) = if HEIGHT_NOUNS.contains(word) || gap_above {
+    let (rise, rush) = (!by_particle && RISE_NOUNS.contains(word), !by_particle && RUSH_NOUNS.contains(word));
+    let (more, less) = if HEIGHT_NOUNS.contains(word) || gap_above || rise {
         (CommandClass::Higher, CommandClass::Lower)
-    } else if SPEED_NOUNS.contains(word) {
+    } else if SPEED_NOUNS.contains(word) || rush {
         (CommandClass::Faster, CommandClass::Slower)
     } else {
         return None;
@@ -116,7 +118,7 @@ fn quantity_at(words: &[&str], index: usize) -> Option<(CommandClass, usize)> {
     let word = words[index];
     if LESS.contains(&word) || MORE.contains(&word) {
         let noun = (index + 1..words.len()).find(|&at| !BETWEEN.contains(&words[at]))?;
-        if let Some(class) = quantity_class(words, noun, MORE.contains(&word)) {
+        if let Some(class) = quantity_class(words, noun, MORE.contains(&word), false) {
             return Some((class, noun));
         }
     }
@@ -126,7 +128,7 @@ fn quantity_at(words: &[&str], index: usize) -> Option<(CommandClass, usize)> {
         Some(&("down" | "back" | "off")) => false,
         _ => return None,
     };
-    quantity_class(words, index, grows).map(|class| (class, particle))
+    quantity_class(words, index, grows, true).map(|class| (class, particle))
 }
 
 /// The idiom starting at `index` of `words`, with its length.
@@ -155,7 +157,7 @@ struct ClauseReader<'a> {
     has_height_cue: bool,
     /// The clause is about speed, so its height cues are speed ("keep the speed low").
     about_speed: bool,
-    /// A negation since the last cue.
+    /// A negation earlier in the clause, since its last conjunction.
     negated: bool,
     /// Where the last [`STATE`] word was.
     state_at: Option<usize>,
@@ -196,10 +198,10 @@ impl<'a> ClauseReader<'a> {
         Some(classes)
     }
 
-    /// `class` turned around after a negation, and the negation used up.
-    fn negate(&mut self, class: CommandClass) -> Reading {
-        let class = if std::mem::take(&mut self.negated) { opposite(class) } else { class };
-        Reading::Class(class)
+    /// `class` turned around after a negation (which holds to the clause's end or the next
+    /// conjunction: "don't lift it so high" is lower twice over).
+    fn negate(&self, class: CommandClass) -> Reading {
+        Reading::Class(if self.negated { opposite(class) } else { class })
     }
 
     /// What the words from `index` say, and the index of the next word to read.
@@ -221,12 +223,15 @@ impl<'a> ClauseReader<'a> {
             self.negated = true;
             return (Reading::Nothing, index + 1);
         }
+        if CONJUNCTIONS.contains(&word) {
+            self.negated = false;
+            return (Reading::Nothing, index + 1);
+        }
         if STATE.contains(&word) {
             self.state_at = Some(index);
             return (Reading::Nothing, index + 1);
         }
         if let Some(&(_, described)) = COMPLAINTS.iter().find(|(complaint, _)| *complaint == word) {
-            self.negated = false;
             return (Reading::Class(opposite(described)), index + 1);
         }
         let table_cue = self.table_cue(index);
@@ -268,23 +273,20 @@ impl<'a> ClauseReader<'a> {
     /// What the cue of `class` at `index` asks for: as a speed in a clause about speed, turned
     /// around after a negation or in a description of the present motion ("you're rushing");
     /// with "enough" after it, only after a negation ("not high enough").
-    fn cue_reading(&mut self, index: usize, class: CommandClass) -> Reading {
+    fn cue_reading(&self, index: usize, class: CommandClass) -> Reading {
         let class = match class {
             CommandClass::Higher if self.about_speed => CommandClass::Faster,
             CommandClass::Lower if self.about_speed => CommandClass::Slower,
             other => other,
         };
         if self.words.get(index + 1) == Some(&"enough") {
-            return if std::mem::take(&mut self.negated) { Reading::Class(class) } else { Reading::Nothing };
+            return if self.negated { Reading::Class(class) } else { Reading::Nothing };
         }
         let comparative = self.words[index].ends_with("er");
         let described = self
             .state_at
             .is_some_and(|at| index - at <= STATE_REACH && !comparative && !self.words[at..index].contains(&"to"));
-        if described {
-            self.negated = true;
-        }
-        self.negate(class)
+        Reading::Class(if self.negated || described { opposite(class) } else { class })
     }
 }
 
@@ -399,6 +401,11 @@ mod tests {
             ("skim just above the pot instead of sailing way up there", CommandClass::Lower),
             ("graze the top of the vase rather than towering over it", CommandClass::Lower),
             ("you're not going high enough", CommandClass::Higher),
+            ("don't lift it so high over the cup", CommandClass::Lower),
+            ("don't dip so low near the lamp", CommandClass::Higher),
+            ("reduce the lift over the kettle", CommandClass::Lower),
+            ("cut the haste near the vase", CommandClass::Slower),
+            ("don't rush and slow down near the cup", CommandClass::Slower),
             ("skim the table, don't float", CommandClass::Lower),
             ("keep it nearer the tabletop around the samovar", CommandClass::Lower),
             ("a bit closer to the desk", CommandClass::Lower),

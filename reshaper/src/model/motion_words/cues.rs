@@ -277,6 +277,9 @@ pub(super) const COMPLAINTS: &[(&str, CommandClass)] = &[
     ("lethargic", CommandClass::Slower),
 ];
 
+/// Words that end a negation's reach ("don't rush and go higher").
+pub(super) const CONJUNCTIONS: &[&str] = &["and", "but", "or", "then", "yet", "plus"];
+
 /// Words that make what follows (within [`STATE_REACH`] words) a description of how the robot
 /// moves now rather than a request ("you're rushing", "this is painfully slow", "the path's
 /// sitting high"): a plain cue there asks for the other way.
@@ -288,8 +291,13 @@ pub(super) const STATE: &[&str] = &[
 /// How many words after a [`STATE`] word a cue still describes the present motion.
 pub(super) const STATE_REACH: usize = 3;
 
-/// Nouns of a height ("reduce the height", "less altitude").
+/// Nouns of a height ("reduce the height", "less altitude", "the height down").
 pub(super) const HEIGHT_NOUNS: &[&str] = &["height", "altitude", "elevation", "headroom"];
+
+/// Nouns of going higher or faster, which a word before them grows or shrinks ("cut the lift",
+/// "reduce the haste") but a particle after them does not ("lift off" is not lower).
+pub(super) const RISE_NOUNS: &[&str] = &["lift", "rise", "climb", "loft"];
+pub(super) const RUSH_NOUNS: &[&str] = &["haste", "rush", "hurry"];
 
 /// Nouns of a gap that are a height when "above" or "over" follows ("trim the gap above the jar").
 pub(super) const GAP_NOUNS: &[&str] = &["clearance", "gap", "space", "margin"];
