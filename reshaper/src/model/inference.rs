@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 use self::motion::EncodedCommand;
 use super::intent::{CommandIntent, IntentProbe};
 use super::motion_probe::MotionProbe;
-use super::naming::{mentions_an_object, named_object_phrase, names_label};
+use super::naming::{mentions_an_object, named_object_phrase, names_a_label};
 use super::target_gate::TargetGate;
 use super::{Checkpoint, ModelConfig, ModelError, ModelInput, ReshapeModel};
 use crate::follow::{FollowScene, Following, MIN_CLASS_PROBABILITY};
@@ -400,8 +400,13 @@ impl Reshaper {
         let goal = model_original[model_original.len() - 1];
         let goal_miss = spread_goal_correction(&mut points, model_original[0], goal);
         let names_object = chosen_target.is_some() || self.names_object(intent, &features.command_embedding);
-        let object_missing =
-            self.object_missing(command, &labels, names_object, chosen_target, features.target_similarity);
+        let object_missing = self.object_missing(
+            command,
+            names_a_label(command, &labels),
+            names_object,
+            chosen_target,
+            features.target_similarity,
+        );
         let following = intent
             .filter(|intent| !object_missing && (chosen_target.is_none() || intent.class.has_target()))
             .and_then(|intent| self.follow(scene, &model_original, &mut points, intent, features.target_index));
@@ -474,12 +479,13 @@ impl Reshaper {
     }
 
     /// Whether `command` names an object (`names_object`, in an object phrase that is not a
-    /// place or an intensity) that the scene lacks: it names none of `labels` by a head word,
-    /// and the best label `similarity` is below the gate's threshold.
+    /// place or an intensity) that the scene lacks: it names none of the scene's labels by a
+    /// head word (`names_a_label` is false), and the best label `similarity` is below the
+    /// gate's threshold.
     fn object_missing(
         &self,
         command: &str,
-        labels: &[&str],
+        names_a_label: bool,
         names_object: bool,
         chosen_target: Option<usize>,
         similarity: f32,
@@ -487,7 +493,7 @@ impl Reshaper {
         chosen_target.is_none()
             && names_object
             && mentions_an_object(command)
-            && !labels.iter().any(|label| names_label(command, label))
+            && !names_a_label
             && self.gate.as_ref().is_some_and(|g| g.no_label_matches(similarity))
     }
 

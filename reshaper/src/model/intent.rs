@@ -246,8 +246,7 @@ impl IntentProbe {
             return intent;
         }
         let (mut classes, _) = self.probabilities(embedding);
-        let slot = |wanted: CommandClass| CommandClass::ALL.iter().position(|&c| c == wanted).unwrap_or(0);
-        let (closer, further) = (slot(CommandClass::Closer), slot(CommandClass::Further));
+        let (closer, further) = (class_slot(CommandClass::Closer), class_slot(CommandClass::Further));
         let class_probability = classes[closer] + classes[further];
         classes[closer] = f32::MIN;
         classes[further] = f32::MIN;

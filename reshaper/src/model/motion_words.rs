@@ -16,11 +16,12 @@
 mod cues;
 
 use self::cues::*;
-use super::naming::{can_name_a_thing, clauses, names_a_thing, object_phrases};
+use super::naming::{TABLE_SURFACES, can_name_a_thing, clauses, names_a_thing, object_phrases, words};
 use crate::data::CommandClass;
 
 /// Whether the table is what the words before `rest` are about: the first of `rest` that is
-/// not an article, a preposition or a particle is a [`TABLE`] word ending its noun phrase
+/// not an article, a preposition or a particle is a table word ([`TABLE_SURFACES`], [`DESKS`])
+/// ending its noun phrase
 /// ("closer to the table", "further up off the counter"; not "closer to the cup on the table"
 /// or "hug the ground beetle"), and no word of the scene's `label_words` ("the desk" is an
 /// object in a scene with a desk on the table).
@@ -63,7 +64,8 @@ fn table_follows(rest: &[&str], label_words: &[String]) -> bool {
         "beside",
     ];
     let Some(at) = rest.iter().position(|w| !SKIPPED.contains(w)) else { return false };
-    let table = TABLE.contains(&rest[at]) && !label_words.iter().any(|word| word == rest[at]);
+    let word = rest[at];
+    let table = (TABLE_SURFACES.contains(&word) || DESKS.contains(&word)) && !label_words.iter().any(|w| w == word);
     table && rest.get(at + 1).is_none_or(|next| AFTER_A_NOUN.contains(next))
 }
 
@@ -294,21 +296,19 @@ impl<'a> ClauseReader<'a> {
 /// when they ask for none, for more than one, or also say a planar direction or distance
 /// (outside a pair: "throttle back").
 pub fn motion_class_from_words(command: &str, labels: &[&str]) -> Option<CommandClass> {
-    let label_words: Vec<String> =
-        labels.iter().flat_map(|label| label.split_whitespace()).map(str::to_lowercase).collect();
+    let label_words: Vec<String> = labels.iter().flat_map(|label| words(label)).collect();
     // Words of an object phrase name the object ("the race car", "the disc brake", "the
     // drop"), words of a gap's phrase describe the gap ("a careful margin"), and a manner word
     // describes its noun unless that is a speed ("a cautious route", but "a gentler pace"); not
     // an adverb after the name ("past the iron quickly") nor words that name no object ("at a
     // crawl", "a slow pass").
     let phrases = object_phrases(command);
-    let head = |phrase: &[String]| phrase.last().map_or("", String::as_str).to_string();
     let phrase_words: Vec<&str> = phrases
         .iter()
         .flat_map(|phrase| {
-            let head = head(phrase);
-            let whole = names_a_thing(phrase) || GAPS.contains(&head.as_str());
-            let manner_described = !SPEED_NOUNS.contains(&head.as_str());
+            let head = phrase.last().map_or("", String::as_str);
+            let whole = names_a_thing(phrase) || GAPS.contains(&head);
+            let manner_described = !SPEED_NOUNS.contains(&head);
             phrase.iter().map(String::as_str).filter(move |word| {
                 let named = whole && !word.ends_with("ly") && can_name_a_thing(word);
                 named || (manner_described && MANNER.contains(word))
@@ -332,9 +332,16 @@ pub fn motion_class_from_words(command: &str, labels: &[&str]) -> Option<Command
 mod tests {
     use super::*;
 
+    /// Asserts that each command's words, in a scene without labels, ask for its class.
+    fn assert_read_as<const N: usize>(cases: [(&str, CommandClass); N]) {
+        for (command, class) in cases {
+            assert_eq!(motion_class_from_words(command, &[]), Some(class), "{command}");
+        }
+    }
+
     #[test]
     fn everyday_words_say_their_height_or_speed() {
-        for (command, class) in [
+        assert_read_as([
             ("hoist it a bit over the kettle", CommandClass::Higher),
             ("way too low, please", CommandClass::Higher),
             ("don't go so low over the bowl", CommandClass::Higher),
@@ -356,14 +363,12 @@ mod tests {
             ("bring the arm closer to the table", CommandClass::Lower),
             ("dip closer to the multimeter please", CommandClass::Lower),
             ("get past the soldering iron quickly please", CommandClass::Faster),
-        ] {
-            assert_eq!(motion_class_from_words(command, &[]), Some(class), "{command}");
-        }
+        ]);
     }
 
     #[test]
     fn a_height_or_speed_noun_takes_its_sense_from_what_grows_or_shrinks_it() {
-        for (command, class) in [
+        assert_read_as([
             ("reduce the clearance above the jar a little", CommandClass::Lower),
             ("shave a few centimetres off the height over the holder", CommandClass::Lower),
             ("less altitude please", CommandClass::Lower),
@@ -376,14 +381,12 @@ mod tests {
             ("speed it up", CommandClass::Faster),
             ("don't cut the speed", CommandClass::Faster),
             ("the speed is way too high", CommandClass::Slower),
-        ] {
-            assert_eq!(motion_class_from_words(command, &[]), Some(class), "{command}");
-        }
+        ]);
     }
 
     #[test]
     fn idioms_complaints_and_descriptions_of_the_present_motion_ask_the_other_way() {
-        for (command, class) in [
+        assert_read_as([
             ("take your time around the tulips", CommandClass::Slower),
             ("hold your horses", CommandClass::Slower),
             ("hit the brakes near the lamp", CommandClass::Slower),
@@ -411,9 +414,7 @@ mod tests {
             ("a bit closer to the desk", CommandClass::Lower),
             ("i'd prefer a gentler pace overall", CommandClass::Slower),
             ("make a slow pass over the jar", CommandClass::Slower),
-        ] {
-            assert_eq!(motion_class_from_words(command, &[]), Some(class), "{command}");
-        }
+        ]);
     }
 
     #[test]

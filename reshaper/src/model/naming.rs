@@ -99,16 +99,6 @@ const NOT_OBJECT_NOUNS: &[&str] = &[
     "time",
     "moment",
     "move",
-    "table",
-    "tabletop",
-    "bench",
-    "benchtop",
-    "counter",
-    "countertop",
-    "worktop",
-    "surface",
-    "ground",
-    "floor",
     "workspace",
     "start",
     "end",
@@ -187,6 +177,15 @@ const NOT_OBJECT_NOUNS: &[&str] = &[
     "one",
 ];
 
+/// The table and its like, which are not scene objects.
+pub(crate) const TABLE_SURFACES: &[&str] =
+    &["table", "tabletop", "bench", "benchtop", "counter", "countertop", "worktop", "surface", "ground", "floor"];
+
+/// Whether `word` is a noun that names no object ([`NOT_OBJECT_NOUNS`], [`TABLE_SURFACES`]).
+fn names_no_object(word: &str) -> bool {
+    NOT_OBJECT_NOUNS.contains(&word) || TABLE_SURFACES.contains(&word)
+}
+
 /// Words that describe a place or an amount rather than an object, inside a phrase ("the right
 /// edge", "a little", "the whole way").
 const NOT_OBJECT_WORDS: &[&str] = &[
@@ -198,7 +197,7 @@ const NOT_OBJECT_WORDS: &[&str] = &[
 /// name no object.
 pub(crate) fn can_name_a_thing(word: &str) -> bool {
     let word = word.trim_end_matches("'s");
-    !NOT_OBJECT_NOUNS.contains(&word) && !NOT_OBJECT_WORDS.contains(&word)
+    !names_no_object(word) && !NOT_OBJECT_WORDS.contains(&word)
 }
 
 /// A command's words, lower case, with punctuation as phrase breaks (`None`).
@@ -218,6 +217,16 @@ fn tokens(command: &str) -> Vec<Option<String>> {
         }
     }
     tokens
+}
+
+/// `text`'s words, lower case, without punctuation.
+pub(crate) fn words(text: &str) -> Vec<String> {
+    tokens(text).into_iter().flatten().collect()
+}
+
+/// Whether `command` names one of `labels` ([`names_label`]).
+pub(crate) fn names_a_label(command: &str, labels: &[&str]) -> bool {
+    labels.iter().any(|label| names_label(command, label))
 }
 
 /// `command`'s clauses (split at punctuation), each its words in lower case.
@@ -251,7 +260,7 @@ pub(crate) fn object_phrases(command: &str) -> Vec<Vec<String>> {
                 break;
             }
             phrase.push(word.to_string());
-            if NOT_OBJECT_NOUNS.contains(&word.trim_end_matches("'s")) {
+            if names_no_object(word.trim_end_matches("'s")) {
                 break;
             }
         }
@@ -268,7 +277,7 @@ pub(crate) fn object_phrases(command: &str) -> Vec<Vec<String>> {
 pub(crate) fn names_a_thing(phrase: &[String]) -> bool {
     let Some((head, modifiers)) = phrase.split_last() else { return false };
     let possessive = modifiers.iter().any(|word| word.ends_with("'s"));
-    let headed_by_no_object = NOT_OBJECT_NOUNS.contains(&head.as_str());
+    let headed_by_no_object = names_no_object(head);
     (possessive || !headed_by_no_object) && phrase.iter().any(|word| can_name_a_thing(word))
 }
 
@@ -316,7 +325,7 @@ fn same_name(word: &str, label_word: &str) -> bool {
 /// lamp", "the compost" for "bag of compost"). A shared modifier alone does not count: "the
 /// coffee grinder" does not name "coffee mug" (neither word ends its phrase).
 pub fn names_label(command: &str, label: &str) -> bool {
-    let label_words: Vec<String> = tokens(label).into_iter().flatten().collect();
+    let label_words = words(label);
     object_phrases(command).iter().any(|phrase| {
         let words: Vec<&String> = phrase.iter().filter(|word| can_name_a_thing(word)).collect();
         words.iter().enumerate().any(|(index, word)| {

@@ -9,7 +9,7 @@ use super::{ReshapeError, ReshapeOutput, Reshaper, StageTimings};
 use crate::follow::motion::{ModelChannels, MotionCommand, follow_motion};
 use crate::frame::PlanarFrame;
 use crate::model::CommandIntent;
-use crate::model::naming::{mentions_an_object, names_label};
+use crate::model::naming::{mentions_an_object, names_a_label};
 use crate::motion::resample_profile;
 use crate::refine::refine;
 use crate::scene::Scene;
@@ -30,12 +30,12 @@ pub(super) struct EncodedCommand<'a> {
 
 impl Reshaper {
     /// Whether a height or speed command is about an object rather than the whole path: its
-    /// words name one of the scene's `labels` ("by the gnome" for "garden gnome"), or the
-    /// gate's probe says it names one, and a label matches or its words have a noun phrase that
-    /// is not an intensity or the robot's own motion ("a bit", "the whole path").
-    fn motion_names_object(&self, command: &EncodedCommand<'_>, labels: &[&str]) -> bool {
+    /// words name one of the scene's labels (`names_a_label`: "by the gnome" for "garden
+    /// gnome"), or the gate's probe says it names one, and a label matches or its words have a
+    /// noun phrase that is not an intensity or the robot's own motion ("a bit", "the whole path").
+    fn motion_names_object(&self, command: &EncodedCommand<'_>, names_a_label: bool) -> bool {
         let features = command.features;
-        if labels.iter().any(|label| names_label(command.text, label)) {
+        if names_a_label {
             return true;
         }
         match &self.gate {
@@ -60,9 +60,10 @@ impl Reshaper {
     ) -> Result<ReshapeOutput, ReshapeError> {
         let features = command.features;
         let labels: Vec<&str> = scene.objects.iter().map(|object| object.label.as_str()).collect();
-        let names_object = command.chosen_target.is_some() || self.motion_names_object(command, &labels);
+        let named = names_a_label(command.text, &labels);
+        let names_object = command.chosen_target.is_some() || self.motion_names_object(command, named);
         let object_missing =
-            self.object_missing(command.text, &labels, names_object, command.chosen_target, features.target_similarity);
+            self.object_missing(command.text, named, names_object, command.chosen_target, features.target_similarity);
         let target = names_object.then_some(features.target_index);
         let motion = MotionCommand { class: command.intent.class, intensity: command.intent.intensity, target };
         let modelled = self.model_motion(scene, trajectory, &original_speed, features.model_input())?;

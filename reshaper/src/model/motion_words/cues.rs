@@ -212,22 +212,9 @@ pub(super) const TOWARD_AN_OBJECT: &[&str] =
 /// Particles that complete a pair ("slow it down").
 pub(super) const PARTICLES: &[&str] = &["up", "down", "off", "back"];
 
-/// The table and its like: distance to them is height ("closer to the table" is lower).
-pub(super) const TABLE: &[&str] = &[
-    "table",
-    "desk",
-    "desktop",
-    "workbench",
-    "tabletop",
-    "bench",
-    "benchtop",
-    "counter",
-    "countertop",
-    "worktop",
-    "surface",
-    "floor",
-    "ground",
-];
+/// Tables that are not among the table surfaces naming knows (which are not objects there):
+/// desks are objects in ImageNet's scenes; distance to them is height where the scene has none.
+pub(super) const DESKS: &[&str] = &["desk", "desktop", "workbench"];
 
 /// Parts of the table that make a distance planar again ("further from the table's edge").
 pub(super) const TABLE_PARTS: &[&str] =
