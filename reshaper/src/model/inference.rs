@@ -401,7 +401,7 @@ impl Reshaper {
         let goal_miss = spread_goal_correction(&mut points, model_original[0], goal);
         let names_object = chosen_target.is_some() || self.names_object(intent, &features.command_embedding);
         let object_missing = self.object_missing(
-            command,
+            mentions_an_object(command),
             names_a_label(command, &labels),
             names_object,
             chosen_target,
@@ -478,13 +478,13 @@ impl Reshaper {
         (target, unknown_target, similarities)
     }
 
-    /// Whether `command` names an object (`names_object`, in an object phrase that is not a
-    /// place or an intensity) that the scene lacks: it names none of the scene's labels by a
-    /// head word (`names_a_label` is false), and the best label `similarity` is below the
-    /// gate's threshold.
+    /// Whether a command names an object (`names_object`, and `mentions_an_object`: it has an
+    /// object phrase that is not a place or an intensity) that the scene lacks: it names none of
+    /// the scene's labels by a head word (`names_a_label` is false), and the best label
+    /// `similarity` is below the gate's threshold.
     fn object_missing(
         &self,
-        command: &str,
+        mentions_an_object: bool,
         names_a_label: bool,
         names_object: bool,
         chosen_target: Option<usize>,
@@ -492,7 +492,7 @@ impl Reshaper {
     ) -> bool {
         chosen_target.is_none()
             && names_object
-            && mentions_an_object(command)
+            && mentions_an_object
             && !names_a_label
             && self.gate.as_ref().is_some_and(|g| g.no_label_matches(similarity))
     }

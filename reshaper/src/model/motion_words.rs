@@ -16,7 +16,7 @@
 mod cues;
 
 use self::cues::*;
-use super::naming::{TABLE_SURFACES, can_name_a_thing, clauses, names_a_thing, object_phrases, words};
+use super::naming::{TABLE_SURFACES, can_name_a_thing, clauses, is_bystander, names_a_thing, object_phrases, words};
 use crate::data::CommandClass;
 
 /// Whether the table is what the words before `rest` are about: the first of `rest` that is
@@ -85,6 +85,11 @@ fn cue(word: &str) -> Option<CommandClass> {
         .map(|(_, class)| class)
 }
 
+/// Whether `word` negates what follows it ("not", "don't", "never").
+fn is_negation(word: &str) -> bool {
+    NEGATIONS.contains(&word) || word.ends_with("n't")
+}
+
 /// The class that undoes `class`.
 fn opposite(class: CommandClass) -> CommandClass {
     match class {
@@ -97,40 +102,43 @@ fn opposite(class: CommandClass) -> CommandClass {
 }
 
 /// The class a height or speed noun at `at` asks for when `grows` it or not, if `words[at]` is
-/// one ("gap" only with "above" or "over" after it; the nouns of going higher or faster only
-/// when a word before them, not a particle after them, grows or shrinks them).
-fn quantity_class(words: &[&str], at: usize, grows: bool, by_particle: bool) -> Option<CommandClass> {
+/// one ("gap" only with a preposition of height after it, which it then uses; the nouns of
+/// going higher or faster only when a word before them, not a particle after them, grows or
+/// shrinks them); with the index of the last word it used.
+fn quantity_class(words: &[&str], at: usize, grows: bool, by_particle: bool) -> Option<(CommandClass, usize)> {
     let word = words.get(at)?;
-    let gap_above = GAP_NOUNS.contains(word) && words.get(at + 1).is_some_and(|w| ["above", "over"].contains(w));
+    let gap_height = GAP_NOUNS.contains(word) && words.get(at + 1).is_some_and(|w| GAP_PREPOSITIONS.contains(w));
     let (rise, rush) = (!by_particle && RISE_NOUNS.contains(word), !by_particle && RUSH_NOUNS.contains(word));
-    let (more, less) = if HEIGHT_NOUNS.contains(word) || gap_above || rise {
+    let (more, less) = if HEIGHT_NOUNS.contains(word) || gap_height || rise {
         (CommandClass::Higher, CommandClass::Lower)
     } else if SPEED_NOUNS.contains(word) || rush {
         (CommandClass::Faster, CommandClass::Slower)
+    } else if TIME_NOUNS.contains(word) && !by_particle {
+        (CommandClass::Slower, CommandClass::Faster)
     } else {
         return None;
     };
-    Some(if grows { more } else { less })
+    Some((if grows { more } else { less }, if gap_height { at + 1 } else { at }))
 }
 
 /// A height or speed noun grown or shrunk at `index`: by the word there ("reduce the height",
-/// "ease up on the pace") or by a particle after the noun there ("the speed down", "speed it
-/// up"); the class and the index of the last word it used.
+/// "ease up on the pace") or by a particle or an adjective of amount after the noun there ("the
+/// speed down", "speed it up", "the speed minimal"); the class and the index of the last word it used.
 fn quantity_at(words: &[&str], index: usize) -> Option<(CommandClass, usize)> {
     let word = words[index];
     if LESS.contains(&word) || MORE.contains(&word) {
         let noun = (index + 1..words.len()).find(|&at| !BETWEEN.contains(&words[at]))?;
-        if let Some(class) = quantity_class(words, noun, MORE.contains(&word), false) {
-            return Some((class, noun));
+        if let Some(found) = quantity_class(words, noun, MORE.contains(&word), false) {
+            return Some(found);
         }
     }
     let particle = if words.get(index + 1) == Some(&"it") { index + 2 } else { index + 1 };
     let grows = match words.get(particle) {
-        Some(&"up") => true,
-        Some(&("down" | "back" | "off")) => false,
+        Some(&("up" | "maximal" | "maximum")) => true,
+        Some(&("down" | "back" | "off" | "minimal" | "minimum")) => false,
         _ => return None,
     };
-    quantity_class(words, index, grows, true).map(|class| (class, particle))
+    quantity_class(words, index, grows, true).map(|(class, _)| (class, particle))
 }
 
 /// The idiom starting at `index` of `words`, with its length.
@@ -159,7 +167,8 @@ struct ClauseReader<'a> {
     has_height_cue: bool,
     /// The clause is about speed, so its height cues are speed ("keep the speed low").
     about_speed: bool,
-    /// A negation earlier in the clause, since its last conjunction.
+    /// A negation earlier in the clause, since its last conjunction (or a word that negates
+    /// the whole clause, [`POINTLESS`]).
     negated: bool,
     /// Where the last [`STATE`] word was.
     state_at: Option<usize>,
@@ -172,16 +181,8 @@ impl<'a> ClauseReader<'a> {
             .iter()
             .any(|w| !PARTICLES.contains(w) && matches!(cue(w), Some(CommandClass::Higher | CommandClass::Lower)));
         let about_speed = words.iter().any(|w| SPEED_NOUNS.contains(w));
-        Self {
-            words,
-            phrase_words,
-            label_words,
-            table_parts,
-            has_height_cue,
-            about_speed,
-            negated: false,
-            state_at: None,
-        }
+        let negated = words.iter().any(|w| POINTLESS.contains(w));
+        Self { words, phrase_words, label_words, table_parts, has_height_cue, about_speed, negated, state_at: None }
     }
 
     /// The classes the clause's words ask for, in order; `None` when it is a planar command.
@@ -208,54 +209,129 @@ impl<'a> ClauseReader<'a> {
 
     /// What the words from `index` say, and the index of the next word to read.
     fn read_at(&mut self, index: usize) -> (Reading, usize) {
+        if let Some(read) = self.read_phrase_at(index) {
+            return read;
+        }
+        if let Some(next) = self.read_grammar_at(index) {
+            return (Reading::Nothing, next);
+        }
+        self.read_word_at(index)
+    }
+
+    /// An idiom, a height or speed noun grown or shrunk, or a pair starting at `index`, and the
+    /// index of the next word to read.
+    fn read_phrase_at(&self, index: usize) -> Option<(Reading, usize)> {
         let words = &self.words;
-        let word = words[index];
         if let Some((class, length)) = idiom_at(words, index) {
-            return (self.negate(class), index + length);
+            return Some((self.negate(class), index + length));
         }
         if let Some((class, last)) = quantity_at(words, index) {
-            return (self.negate(class), last + 1);
+            return Some((self.negate(class), last + 1));
         }
-        let next_word = words.get(index + 1).copied();
+        let word = words[index];
+        let next = words[index + 1..].iter().position(|w| !FILLERS.contains(w)).map(|at| index + 1 + at)?;
+        let &(_, _, class) = PAIRS.iter().find(|(first, second, _)| *first == word && *second == words[next])?;
+        // "slow it down", "throttle it back": the particle belongs to the pair.
+        let last = if words.get(next + 1).is_some_and(|w| PARTICLES.contains(w)) { next + 1 } else { next };
+        Some((self.negate(class), last + 1))
+    }
+
+    /// A word at `index` that changes how the clause's later cues read (a negation, a
+    /// conjunction, a description of the present motion); the index of the next word to read.
+    fn read_grammar_at(&mut self, index: usize) -> Option<usize> {
+        let words = &self.words;
+        let word = words[index];
+        let (previous, next_word) = (index.checked_sub(1).map(|at| words[at]), words.get(index + 1).copied());
         if (word == "rather" && next_word == Some("than")) || (word == "instead" && next_word == Some("of")) {
             self.negated = true;
-            return (Reading::Nothing, index + 2);
+            return Some(index + 2);
         }
-        if NEGATIONS.contains(&word) || word.ends_with("n't") {
+        if let Some(phrase) = NOT_NEGATING.iter().find(|phrase| words[index..].starts_with(phrase)) {
+            return Some(index + phrase.len());
+        }
+        let complaining_why = word == "why" && next_word.is_some_and(|w| COMPLAINING_WHY.contains(&w));
+        if NEGATING_DEGREES.contains(&word) || complaining_why {
             self.negated = true;
-            return (Reading::Nothing, index + 1);
+            return Some(index + 1);
+        }
+        let avoid_doing = word == "avoid" && next_word.is_some_and(|w| w.ends_with("ing") || cue(w).is_some());
+        if is_negation(word) || avoid_doing {
+            // Two negations cancel ("I don't see why you couldn't go higher"), but not next to
+            // each other ("no not so high").
+            self.negated = previous.is_some_and(is_negation) || !self.negated;
+            return Some(index + 1);
         }
         if CONJUNCTIONS.contains(&word) {
-            self.negated = false;
-            return (Reading::Nothing, index + 1);
+            // Cues of one class joined by a conjunction share their negation ("no need to go so
+            // slowly and gingerly"; not "don't rush and slow down").
+            let joins_cues = previous.and_then(cue).is_some_and(|class| next_word.and_then(cue) == Some(class));
+            self.negated &= joins_cues;
+            return Some(index + 1);
         }
-        if STATE.contains(&word) {
+        // "the vise is low" describes the vise, not the motion.
+        let after_an_object = previous.is_some_and(|w| self.phrase_words.contains(&w) && !is_bystander(w));
+        if STATE.contains(&word) && !after_an_object {
             self.state_at = Some(index);
-            return (Reading::Nothing, index + 1);
+            return Some(index + 1);
         }
+        None
+    }
+
+    /// A complaint, a planar word or a cue at `index`, and the index of the next word to read.
+    fn read_word_at(&self, index: usize) -> (Reading, usize) {
+        let words = &self.words;
+        let word = words[index];
+        let (previous, next_word) = (index.checked_sub(1).map(|at| words[at]), words.get(index + 1).copied());
         if let Some(&(_, described)) = COMPLAINTS.iter().find(|(complaint, _)| *complaint == word) {
             return (Reading::Class(opposite(described)), index + 1);
         }
+        // "stay well clear above the burner".
+        if word == "clear" && next_word.is_some_and(|w| ["above", "over"].contains(&w)) {
+            return (self.cue_reading(index, CommandClass::Higher), index + 2);
+        }
         let table_cue = self.table_cue(index);
         // "your approach" is a noun, not a planar verb.
-        let a_noun = word == "approach" && index > 0 && ["your", "the", "my"].contains(&words[index - 1]);
+        let a_noun = word == "approach" && previous.is_some_and(|w| ["your", "the", "my"].contains(&w));
         let ignored = table_cue.is_some() || (self.has_height_cue && DISTANCE.contains(&word)) || a_noun;
-        if PLANAR.contains(&word) && !ignored {
+        let near_by_degree =
+            ["near", "close"].contains(&word) && previous.is_some_and(|w| DISTANCE_DEGREES.contains(&w));
+        if (PLANAR.contains(&word) || near_by_degree) && !ignored {
             return (Reading::Planar, index + 1);
         }
-        let next = words[index + 1..].iter().position(|w| !FILLERS.contains(w)).map(|at| index + 1 + at);
-        let pair = next.and_then(|at| PAIRS.iter().find(|(first, second, _)| *first == word && *second == words[at]));
-        if let (Some(&(_, _, class)), Some(at)) = (pair, next) {
-            // "slow it down", "throttle it back": the particle belongs to the pair.
-            let last = if words.get(at + 1).is_some_and(|w| PARTICLES.contains(w)) { at + 1 } else { at };
-            return (self.negate(class), last + 1);
-        }
         let toward_an_object = PARTICLES.contains(&word) && next_word.is_some_and(|w| TOWARD_AN_OBJECT.contains(&w));
-        if self.phrase_words.contains(&word) || toward_an_object {
+        // "tighten up around the cup", "so the camera can keep up", "bolted down".
+        let up_of_a_verb =
+            word == "up" && previous.is_some_and(|w| UP_VERBS.contains(&w) || (w == "keep" && next_word.is_none()));
+        let down_of_a_verb = word == "down" && previous.is_some_and(|w| DOWN_VERBS.contains(&w));
+        if self.phrase_words.contains(&word) || toward_an_object || up_of_a_verb || down_of_a_verb {
             return (Reading::Nothing, index + 1);
         }
-        let Some(class) = table_cue.or_else(|| cue(word)) else { return (Reading::Nothing, index + 1) };
+        let Some(class) = table_cue.or_else(|| self.cue_at(index)) else { return (Reading::Nothing, index + 1) };
         (self.cue_reading(index, class), index + 1)
+    }
+
+    /// The class the word at `index` asks for, alone or with its neighbours: touching an
+    /// object's top is lower ("skim the top of the jar"), "above" after a verb of going is
+    /// higher ("stay above them"), "speed" before a preposition is faster ("speed past the
+    /// cup"; not "the speed over the cup") and "ease" slower ("ease past the cup").
+    fn cue_at(&self, index: usize) -> Option<CommandClass> {
+        let words = &self.words;
+        let word = words[index];
+        let (previous, next_word) = (index.checked_sub(1).map(|at| words[at]), words.get(index + 1).copied());
+        let touches_a_top = || words[index + 1..].iter().take(4).any(|w| TOPS.contains(&w.trim_end_matches("'s")));
+        if CONTACT.contains(&word) && touches_a_top() {
+            return Some(CommandClass::Lower);
+        }
+        if word == "above" && previous.is_some_and(|w| ABOVE_VERBS.contains(&w)) {
+            return Some(CommandClass::Higher);
+        }
+        let verb_of_speed = next_word.is_some_and(|w| SPEED_VERB_PREPOSITIONS.contains(&w))
+            && previous.is_none_or(|w| !FILLERS.contains(&w));
+        match word {
+            "speed" if verb_of_speed => Some(CommandClass::Faster),
+            "ease" if verb_of_speed => Some(CommandClass::Slower),
+            _ => cue(word),
+        }
     }
 
     /// Height from distance to the table at `index` ("closer to the table" is lower), if any.
@@ -298,11 +374,14 @@ impl<'a> ClauseReader<'a> {
 pub fn motion_class_from_words(command: &str, labels: &[&str]) -> Option<CommandClass> {
     let label_words: Vec<String> = labels.iter().flat_map(|label| words(label)).collect();
     // Words of an object phrase name the object ("the race car", "the disc brake", "the
-    // drop"), words of a gap's phrase describe the gap ("a careful margin"), and a manner word
+    // drop"; a cue word heading its phrase only where a label has it: not "the load anywhere
+    // low"), words of a gap's phrase describe the gap
+    // ("a careful margin"), and a manner word
     // describes its noun unless that is a speed ("a cautious route", but "a gentler pace"); not
     // an adverb after the name ("past the iron quickly") nor words that name no object ("at a
     // crawl", "a slow pass").
     let phrases = object_phrases(command);
+    let known = label_words.as_slice();
     let phrase_words: Vec<&str> = phrases
         .iter()
         .flat_map(|phrase| {
@@ -310,7 +389,8 @@ pub fn motion_class_from_words(command: &str, labels: &[&str]) -> Option<Command
             let whole = names_a_thing(phrase) || GAPS.contains(&head);
             let manner_described = !SPEED_NOUNS.contains(&head);
             phrase.iter().map(String::as_str).filter(move |word| {
-                let named = whole && !word.ends_with("ly") && can_name_a_thing(word);
+                let a_label_word = cue(word).is_none() || *word != head || known.iter().any(|w| w == word);
+                let named = whole && !word.ends_with("ly") && can_name_a_thing(word) && a_label_word;
                 named || (manner_described && MANNER.contains(word))
             })
         })
@@ -418,9 +498,46 @@ mod tests {
     }
 
     #[test]
+    fn negations_questions_tops_and_amounts_read_as_an_operator_means_them() {
+        assert_read_as([
+            ("avoid climbing so high over the lamp", CommandClass::Lower),
+            ("refrain from rushing near the cup", CommandClass::Slower),
+            ("speed past the kettle", CommandClass::Faster),
+            ("don't speed past the kettle", CommandClass::Slower),
+            ("amble along by the vase", CommandClass::Slower),
+            ("stay below the rim of the jug", CommandClass::Lower),
+            ("it wouldn't hurt to not rush past the iron", CommandClass::Slower),
+            ("the trophy is bolted down, don't bother slowing for it", CommandClass::Faster),
+            ("don't bother slowing down for the sack", CommandClass::Faster),
+            ("last run was too lofty - lower the entire path", CommandClass::Lower),
+            ("i don't see why you couldn't be a bit higher over the orchid", CommandClass::Higher),
+            ("why so low over the scope? it's expensive", CommandClass::Higher),
+            ("the vise is low, no need to hover so high above it", CommandClass::Lower),
+            ("the tulips are tall, don't brush their heads", CommandClass::Higher),
+            ("hovering that high is pointless", CommandClass::Lower),
+            ("no need to go so slowly and gingerly", CommandClass::Faster),
+            ("put some more air under the gripper", CommandClass::Higher),
+            ("go at about two thirds of the current speed", CommandClass::Slower),
+            ("take a bit more time by the jar", CommandClass::Slower),
+            ("do it in half the time", CommandClass::Faster),
+            ("ease past the kettle", CommandClass::Slower),
+            ("lose some altitude over the bowl", CommandClass::Lower),
+            ("keep the speed minimal near the vase", CommandClass::Slower),
+            ("go at one and a half times the current speed", CommandClass::Faster),
+            ("stay well clear above the burner", CommandClass::Higher),
+            ("the fronds keep getting brushed - stay above them", CommandClass::Higher),
+            ("i'd prefer if you didn't drag your feet over the fern", CommandClass::Faster),
+            ("please avoid low passes over the sanitizer", CommandClass::Higher),
+            ("the gripper keeps nearly grazing the counter, give it more clearance", CommandClass::Higher),
+        ]);
+    }
+
+    #[test]
     fn a_table_word_that_names_an_object_of_the_scene_is_that_object() {
         assert_eq!(motion_class_from_words("a bit closer to the desk", &["desk", "lamp"]), None);
         assert_eq!(motion_class_from_words("a bit closer to the desk", &["desk lamp"]), None);
+        assert_eq!(motion_class_from_words("keep slightly nearer to the drop", &["drop"]), None);
+        assert_eq!(motion_class_from_words("i don't want the load anywhere low", &[]), Some(CommandClass::Higher));
     }
 
     #[test]
@@ -439,13 +556,16 @@ mod tests {
             "go near the fly swatter",
             "hug the ground beetle please",
             "not that close to the disc brake, please",
-            "keep slightly nearer to the drop",
             "it's better to go slow here and higher over the cup",
             "that's high enough",
             "give the mixer more clearance",
             "leave a cautious gap around the vase",
             "take a careful route round the kettle",
             "ease off the kettle a bit",
+            "tighten up around the kettle",
+            "careful, you're too near the kettle",
+            "gently now, not so close to the lamp",
+            "swing wide of the vase, slowly",
         ] {
             assert_eq!(motion_class_from_words(command, &[]), None, "{command}");
         }

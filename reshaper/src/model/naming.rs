@@ -69,6 +69,30 @@ const ENDS: &[&str] = &[
     "instead",
     "rather",
     "than",
+    "like",
+    "are",
+    "was",
+    "were",
+    "be",
+    "been",
+    "will",
+    "would",
+    "could",
+    "should",
+    "might",
+    "must",
+    "you",
+    "you're",
+    "we",
+    "we're",
+    "i",
+    "they",
+    "them",
+    "it's",
+    "it'll",
+    "what",
+    "which",
+    "who",
 ];
 
 /// Nouns in an object phrase that are not scene objects, and end the phrase: intensities ("a
@@ -175,7 +199,73 @@ const NOT_OBJECT_NOUNS: &[&str] = &[
     "job",
     "task",
     "one",
+    "width",
+    "breadth",
+    "length",
+    "hump",
+    "arc",
+    "curve",
+    "profile",
 ];
+
+/// Nouns of what a height or speed command is not about, though they can head an object
+/// phrase: the robot and its hand, what it carries, the people around it and the cell's camera
+/// ("carry the load higher", "the people watching can't follow it, go slower").
+const BYSTANDERS: &[&str] = &[
+    "load",
+    "payload",
+    "cargo",
+    "part",
+    "parts",
+    "piece",
+    "workpiece",
+    "tray",
+    "item",
+    "items",
+    "object",
+    "objects",
+    "stuff",
+    "everything",
+    "fingers",
+    "jaws",
+    "claw",
+    "wrist",
+    "effector",
+    "camera",
+    "cameras",
+    "people",
+    "person",
+    "colleague",
+    "colleagues",
+    "coworker",
+    "operator",
+    "operators",
+    "everyone",
+    "everybody",
+    "someone",
+    "boss",
+    "supervisor",
+    "customer",
+    "customers",
+    "audience",
+    "visitors",
+    "folks",
+    "team",
+    "cell",
+    "queue",
+    "hand",
+];
+
+/// Whether `word` (or its possessive) is one of the [`BYSTANDERS`]: the robot, its load,
+/// people or the camera.
+pub(crate) fn is_bystander(word: &str) -> bool {
+    BYSTANDERS.contains(&word.trim_end_matches("'s"))
+}
+
+/// Adjectives and adverbs of degree: after "that" or "this" they say how much ("that high the
+/// whole way"), not which object.
+const DEGREES: &[&str] =
+    &["high", "low", "fast", "slow", "slowly", "quickly", "quick", "close", "near", "far", "much", "tall", "wide"];
 
 /// The table and its like, which are not scene objects.
 pub(crate) const TABLE_SURFACES: &[&str] =
@@ -231,8 +321,10 @@ pub(crate) fn names_a_label(command: &str, labels: &[&str]) -> bool {
 
 /// `command`'s clauses (split at punctuation), each its words in lower case.
 pub(crate) fn clauses(command: &str) -> Vec<Vec<String>> {
+    // A hyphen between spaces is a dash ("too lofty - lower the path").
     command
         .to_lowercase()
+        .replace(" - ", " — ")
         .split([',', '.', ';', ':', '!', '?', '—'])
         .map(|clause| {
             clause
@@ -254,9 +346,13 @@ pub(crate) fn object_phrases(command: &str) -> Vec<Vec<String>> {
         if !token.as_deref().is_some_and(|word| ARTICLES.contains(&word)) {
             continue;
         }
+        let degree = tokens.get(index + 1).and_then(|t| t.as_deref()).is_some_and(|word| DEGREES.contains(&word));
+        if degree && matches!(token.as_deref(), Some("that" | "this")) {
+            continue;
+        }
         let mut phrase: Vec<String> = Vec::new();
         for word in tokens[index + 1..].iter().map_while(|token| token.as_deref()) {
-            if ARTICLES.contains(&word) || ENDS.contains(&word) {
+            if ARTICLES.contains(&word) || ENDS.contains(&word) || word.ends_with("n't") {
                 break;
             }
             phrase.push(word.to_string());
@@ -276,7 +372,7 @@ pub(crate) fn object_phrases(command: &str) -> Vec<Vec<String>> {
 /// kettle's side").
 pub(crate) fn names_a_thing(phrase: &[String]) -> bool {
     let Some((head, modifiers)) = phrase.split_last() else { return false };
-    let possessive = modifiers.iter().any(|word| word.ends_with("'s"));
+    let possessive = modifiers.iter().any(|word| word.ends_with("'s") && !is_bystander(word));
     let headed_by_no_object = names_no_object(head);
     (possessive || !headed_by_no_object) && phrase.iter().any(|word| can_name_a_thing(word))
 }
@@ -285,6 +381,16 @@ pub(crate) fn names_a_thing(phrase: &[String]) -> bool {
 /// path, or an intensity ("near the cup" does; "a bit", "the right edge of the counter" do not).
 pub(crate) fn mentions_an_object(command: &str) -> bool {
     object_phrases(command).iter().any(|phrase| names_a_thing(phrase))
+}
+
+/// Whether `command` has an object phrase a height or speed change could be about: one
+/// [`mentions_an_object`] counts that does not start or end with the robot, its load, people
+/// or the camera ("carry the load higher" names none; "slow down near the cup" does).
+pub(crate) fn mentions_a_passed_object(command: &str) -> bool {
+    object_phrases(command).iter().any(|phrase| {
+        let bystander = |word: Option<&String>| word.is_some_and(|w| is_bystander(w));
+        names_a_thing(phrase) && !bystander(phrase.first()) && !bystander(phrase.last())
+    })
 }
 
 /// The last object phrase of `command` that can name an object ("give the sanitiser a wide
@@ -358,9 +464,23 @@ mod tests {
             "do this one at a crawl",
             "you're way up in the air",
             "hit the brakes a bit",
+            "does it need to be that high the whole way",
+            "go up a hand's width",
         ] {
             assert!(!mentions_an_object(whole_path), "{whole_path}");
         }
+        for about_the_robot in [
+            "carry the load a bit higher",
+            "the people watching can't follow it, go slower",
+            "my colleague says it's too sluggish",
+            "keep the part up so the camera can see it",
+        ] {
+            assert!(
+                mentions_an_object(about_the_robot) && !mentions_a_passed_object(about_the_robot),
+                "{about_the_robot}"
+            );
+        }
+        assert!(mentions_a_passed_object("slow down near the cup, the load is fragile"));
         for naming in ["slow down near the cup a bit", "go higher over my kettle", "give the vase more headroom"] {
             assert!(mentions_an_object(naming), "{naming}");
         }

@@ -9,7 +9,7 @@ use super::{ReshapeError, ReshapeOutput, Reshaper, StageTimings};
 use crate::follow::motion::{ModelChannels, MotionCommand, follow_motion};
 use crate::frame::PlanarFrame;
 use crate::model::CommandIntent;
-use crate::model::naming::{mentions_an_object, names_a_label};
+use crate::model::naming::{mentions_a_passed_object, names_a_label};
 use crate::motion::resample_profile;
 use crate::refine::refine;
 use crate::scene::Scene;
@@ -41,9 +41,9 @@ impl Reshaper {
         match &self.gate {
             Some(gate) => {
                 gate.names_object(&features.command_embedding) >= 0.5
-                    && (!gate.no_label_matches(features.target_similarity) || mentions_an_object(command.text))
+                    && (!gate.no_label_matches(features.target_similarity) || mentions_a_passed_object(command.text))
             }
-            None => mentions_an_object(command.text),
+            None => mentions_a_passed_object(command.text),
         }
     }
 
@@ -62,8 +62,13 @@ impl Reshaper {
         let labels: Vec<&str> = scene.objects.iter().map(|object| object.label.as_str()).collect();
         let named = names_a_label(command.text, &labels);
         let names_object = command.chosen_target.is_some() || self.motion_names_object(command, named);
-        let object_missing =
-            self.object_missing(command.text, named, names_object, command.chosen_target, features.target_similarity);
+        let object_missing = self.object_missing(
+            mentions_a_passed_object(command.text),
+            named,
+            names_object,
+            command.chosen_target,
+            features.target_similarity,
+        );
         let target = names_object.then_some(features.target_index);
         let motion = MotionCommand { class: command.intent.class, intensity: command.intent.intensity, target };
         let modelled = self.model_motion(scene, trajectory, &original_speed, features.model_input())?;

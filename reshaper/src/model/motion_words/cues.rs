@@ -32,6 +32,19 @@ pub(super) const HIGHER: &[&str] = &[
     "float",
     "floating",
     "aloft",
+    "raising",
+    "lifting",
+    "climbing",
+    "rising",
+    "hovering",
+    "soaring",
+    "hoisting",
+    "ascending",
+    "ascent",
+    "overhead",
+    "skyward",
+    "skywards",
+    "lofty",
 ];
 
 /// Words asking for a lower path.
@@ -50,6 +63,16 @@ pub(super) const LOWER: &[&str] = &[
     "lowered",
     "descending",
     "dropping",
+    "lowering",
+    "sinking",
+    "dipping",
+    "ducking",
+    "descent",
+    "stoop",
+    "crouch",
+    "below",
+    "underneath",
+    "shallower",
 ];
 
 /// Words asking for a slower motion.
@@ -89,6 +112,35 @@ pub(super) const SLOWER: &[&str] = &[
     "calmer",
     "unrushed",
     "brakes",
+    "slowest",
+    "slowish",
+    "unhurriedly",
+    "lazily",
+    "lazy",
+    "patiently",
+    "warily",
+    "gradually",
+    "amble",
+    "ambling",
+    "stroll",
+    "strolling",
+    "mosey",
+    "tiptoe",
+    "tiptoeing",
+    "plod",
+    "trundle",
+    "decelerating",
+    "linger",
+    "lingering",
+    "dwell",
+    "loiter",
+    "moderately",
+    "deliberate",
+    "deliberately",
+    "measured",
+    "easier",
+    "slowed",
+    "slowdown",
 ];
 
 /// Words asking for a faster motion.
@@ -131,11 +183,45 @@ pub(super) const FASTER: &[&str] = &[
     "brisker",
     "pacier",
     "rushed",
+    "fastest",
+    "quickest",
+    "hurried",
+    "hurriedly",
+    "speedily",
+    "promptly",
+    "sprint",
+    "sprinting",
+    "dash",
+    "dashing",
+    "scoot",
+    "scurry",
+    "hastily",
+    "hasty",
+    "zippier",
+    "urgently",
+    "asap",
+    "accelerating",
+    "quickening",
+    "whizz",
+    "whiz",
+    "whizzing",
+    "whizzes",
+    "expedite",
+    "hastened",
+    "quickened",
+    "accelerated",
+    "sped",
+    "speedup",
+    "lively",
+    "livelier",
+    "energetically",
+    "vigorously",
 ];
 
 /// Pairs that say one class together, whatever their words say alone.
 pub(super) const PAIRS: &[(&str, &str, CommandClass)] = &[
     ("slow", "down", CommandClass::Slower),
+    ("slowing", "down", CommandClass::Slower),
     ("slow", "it", CommandClass::Slower),
     ("pick", "up", CommandClass::Faster),
     ("step", "on", CommandClass::Faster),
@@ -149,23 +235,40 @@ pub(super) const PAIRS: &[(&str, &str, CommandClass)] = &[
     ("throttle", "it", CommandClass::Slower),
 ];
 
-/// Words that turn the next cue of their clause around.
-pub(super) const NEGATIONS: &[&str] = &[
-    "not",
-    "no",
-    "never",
-    "don't",
-    "dont",
-    "stop",
-    "without",
-    "too",
-    "less",
-    "painfully",
-    "ridiculously",
-    "annoyingly",
-    "absurdly",
-    "awfully",
+/// Words of degree that turn the cues after them in their clause around, however many there
+/// are ("not too slow" is faster).
+pub(super) const NEGATING_DEGREES: &[&str] =
+    &["too", "less", "painfully", "ridiculously", "annoyingly", "absurdly", "awfully"];
+
+/// Words that make their whole clause a negation, wherever they stand ("hovering that high is
+/// pointless").
+pub(super) const POINTLESS: &[&str] = &["pointless", "unnecessary", "needless", "overkill", "excessive", "useless"];
+
+/// Words after "why" that make a question a complaint ("why so low?").
+pub(super) const COMPLAINING_WHY: &[&str] = &["so", "that", "such"];
+
+/// Verbs of touching: touching an object's top ([`TOPS`]) is a matter of height ("don't
+/// scrape the top of the sack", "you keep brushing their heads").
+pub(super) const CONTACT: &[&str] = &[
+    "skim", "skimming", "graze", "grazing", "scrape", "scraping", "brush", "brushing", "clip", "clipping", "touch",
+    "touching", "kiss", "kissing", "nick", "nicking", "knock", "knocking", "hit", "hitting",
 ];
+
+/// Tops of objects ([`CONTACT`]).
+pub(super) const TOPS: &[&str] =
+    &["top", "tops", "rim", "rims", "lid", "lids", "cap", "caps", "head", "heads", "tip", "tips"];
+
+/// Verbs of going or staying after which "above" asks for height ("stay above them").
+pub(super) const ABOVE_VERBS: &[&str] =
+    &["stay", "keep", "go", "pass", "travel", "remain", "move", "fly", "sail", "ride", "glide", "cruise"];
+
+/// Prepositions after a gap noun ([`GAP_NOUNS`]) that make the gap a height ("more air under the
+/// gripper", "less clearance above the jar").
+pub(super) const GAP_PREPOSITIONS: &[&str] = &["above", "over", "under", "beneath", "below", "underneath"];
+
+/// Words that turn the next cue of their clause around.
+pub(super) const NEGATIONS: &[&str] =
+    &["not", "no", "never", "don't", "dont", "stop", "without", "quit", "refrain", "cease"];
 
 /// Words of a planar direction or distance command.
 pub(super) const PLANAR: &[&str] = &[
@@ -202,12 +305,46 @@ pub(super) const PLANAR: &[&str] = &[
     "tighter",
     "approach",
     "aside",
+    "wide",
 ];
 
 /// Words after "up" or "down" that make it a move towards an object ("snuggle up to", "pull up
 /// next to").
 pub(super) const TOWARD_AN_OBJECT: &[&str] =
     &["to", "close", "closer", "next", "against", "beside", "alongside", "near", "by", "with", "nearer"];
+
+/// Verbs whose "up" completes them rather than asking for height ("tighten up around the cup",
+/// "cosy up to the lamp").
+pub(super) const UP_VERBS: &[&str] = &[
+    "tighten", "cosy", "cozy", "snuggle", "sidle", "cuddle", "close", "line", "open", "free", "clean", "tidy", "wrap",
+    "finish", "match", "liven", "buck", "sum", "shape", "catch",
+];
+
+/// Verbs whose "down" fastens rather than asks for height ("the trophy is bolted down").
+pub(super) const DOWN_VERBS: &[&str] = &[
+    "bolted", "bolt", "screwed", "screw", "nailed", "nail", "tied", "tie", "strapped", "strap", "pinned", "pin",
+    "taped", "tape", "glued", "glue", "clamped", "clamp", "fastened", "fasten", "weighed", "weighted",
+];
+
+/// Phrases whose negation does not negate the request after them ("it wouldn't hurt to go
+/// slower", "I don't mind if you speed up").
+pub(super) const NOT_NEGATING: &[&[&str]] = &[
+    &["wouldn't", "hurt"],
+    &["won't", "hurt"],
+    &["doesn't", "hurt"],
+    &["can't", "hurt"],
+    &["don't", "mind"],
+    &["wouldn't", "mind"],
+    &["don't", "forget"],
+];
+
+/// Words before "near" or "close" that make them a distance ("too near the cup", "so close to
+/// the lamp") rather than where a height or speed applies ("slow down near the cup").
+pub(super) const DISTANCE_DEGREES: &[&str] = &["too", "so", "that", "as", "very"];
+
+/// Prepositions after "speed" that make it a verb of going faster ("speed past the cup"), and
+/// after "ease" one of going slower ("ease past the cup").
+pub(super) const SPEED_VERB_PREPOSITIONS: &[&str] = &["past", "through", "along", "across", "by", "over", "around"];
 
 /// Particles that complete a pair ("slow it down").
 pub(super) const PARTICLES: &[&str] = &["up", "down", "off", "back"];
@@ -231,6 +368,11 @@ pub(super) const FROM_THE_TABLE: &[&str] = &["further", "farther", "away", "off"
 pub(super) const IDIOMS: &[(&[&str], CommandClass)] = &[
     (&["take", "your", "time"], CommandClass::Slower),
     (&["take", "our", "time"], CommandClass::Slower),
+    (&["take", "its", "time"], CommandClass::Slower),
+    (&["take", "their", "time"], CommandClass::Slower),
+    (&["drag", "your", "feet"], CommandClass::Slower),
+    (&["dragging", "your", "feet"], CommandClass::Slower),
+    (&["drag", "its", "feet"], CommandClass::Slower),
     (&["take", "it", "easy"], CommandClass::Slower),
     (&["hold", "your", "horses"], CommandClass::Slower),
     (&["easy", "does", "it"], CommandClass::Slower),
@@ -272,7 +414,7 @@ pub(super) const CONJUNCTIONS: &[&str] = &["and", "but", "or", "then", "yet", "p
 /// sitting high"): a plain cue there asks for the other way.
 pub(super) const STATE: &[&str] = &[
     "you're", "youre", "it's", "that's", "we're", "path's", "arm's", "tool's", "robot's", "is", "are", "was", "looks",
-    "seems", "feels", "sitting",
+    "seems", "feels", "sitting", "keeps",
 ];
 
 /// How many words after a [`STATE`] word a cue still describes the present motion.
@@ -287,7 +429,7 @@ pub(super) const RISE_NOUNS: &[&str] = &["lift", "rise", "climb", "loft"];
 pub(super) const RUSH_NOUNS: &[&str] = &["haste", "rush", "hurry"];
 
 /// Nouns of a gap that are a height when "above" or "over" follows ("trim the gap above the jar").
-pub(super) const GAP_NOUNS: &[&str] = &["clearance", "gap", "space", "margin"];
+pub(super) const GAP_NOUNS: &[&str] = &["clearance", "gap", "space", "margin", "air", "daylight"];
 
 /// Nouns of the room kept around an object: a cue word in their phrase describes the room ("a
 /// careful margin", "a gentle berth"), not the motion.
@@ -301,19 +443,63 @@ pub(super) const MANNER: &[&str] = &[
     "soft",
 ];
 
+/// Nouns of the time a motion takes: more of it is slower ("take more time by the jar", "in
+/// half the time").
+pub(super) const TIME_NOUNS: &[&str] = &["time", "duration"];
+
 /// Nouns of a speed ("cut the speed", "the pace down").
 pub(super) const SPEED_NOUNS: &[&str] = &["speed", "pace", "tempo", "velocity"];
 
 /// Words that make a height or speed noun smaller ("reduce", "less", "shave … off", "the speed down").
 pub(super) const LESS: &[&str] = &[
-    "reduce", "reduced", "decrease", "cut", "lower", "lowered", "less", "lessen", "trim", "shave", "shrink",
-    "minimise", "minimize", "slacken", "ease", "drop", "half", "smaller", "shorten", "tone", "down", "back", "off",
+    "reduce",
+    "reduced",
+    "decrease",
+    "cut",
+    "lower",
+    "lowered",
+    "less",
+    "lessen",
+    "trim",
+    "shave",
+    "shrink",
+    "minimise",
+    "minimize",
+    "slacken",
+    "ease",
+    "drop",
+    "half",
+    "smaller",
+    "shorten",
+    "tone",
+    "down",
+    "back",
+    "off",
+    "third",
+    "thirds",
+    "quarter",
+    "quarters",
+    "lose",
+    "losing",
+    "shed",
+    "sacrifice",
+    "minimal",
+    "minimum",
+    "diminish",
+    "limit",
+    "restrict",
+    "cap",
+    "curb",
+    "moderate",
+    "temper",
+    "dampen",
 ];
 
 /// Words that make a height or speed noun larger ("increase", "more", "up the speed").
 pub(super) const MORE: &[&str] = &[
     "increase", "more", "raise", "boost", "bump", "add", "extra", "full", "greater", "bigger", "up", "crank", "much",
-    "top",
+    "top", "twice", "double", "times", "triple", "gain", "gaining", "maximise", "maximize", "maximum", "max",
+    "amplify",
 ];
 
 /// Words allowed between a [`LESS`] or [`MORE`] word and its noun ("shave a few centimetres off
@@ -356,4 +542,10 @@ pub(super) const BETWEEN: &[&str] = &[
     "path's",
     "tool's",
     "robot's",
+    "current",
+    "present",
+    "usual",
+    "normal",
+    "default",
+    "original",
 ];
