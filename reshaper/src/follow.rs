@@ -14,11 +14,12 @@ pub mod motion;
 use serde::{Deserialize, Serialize};
 
 use crate::data::{
-    Chomp, ChompParams, CommandClass, Intensity, PlanarScene, SemanticGoal, effect, min_dense_clearance_to,
-    planar_scene_scaled, resample_polyline,
+    Chomp, ChompParams, CommandClass, Intensity, PlanarObject, PlanarScene, SemanticGoal, effect,
+    min_dense_clearance_to, planar_scene_scaled, resample_polyline,
 };
 use crate::frame::{FrameScale, Point2};
 use crate::model::CommandIntent;
+use crate::refine::RefineParams;
 use crate::scene::Scene;
 
 /// Points both paths are resampled to before their effect is compared.
@@ -34,6 +35,13 @@ const WEIGHT_DOUBLINGS: u32 = 4;
 
 /// How far (m) beyond the path's clearance to the target the closer / further term reaches.
 const REACH_BEYOND_M: f64 = 0.15;
+
+/// How far (m) a closer command's pull towards its target reaches along the path either side of
+/// the closest point (the width of its bell).
+const APPROACH_WIDTH_M: f64 = 0.06;
+
+/// What a closer command's pull leaves (m) beyond the keep-out distance, for rounding.
+const APPROACH_SPARE_M: f64 = 0.0002;
 
 /// Below this probability of its class the probe does not overrule a model edit that does what
 /// its second reading asks.
@@ -115,6 +123,8 @@ pub struct FollowScene {
     planar: PlanarScene,
     params: ChompParams,
     metres_per_unit: f64,
+    /// How near (m) the safety refinement lets a path come to an object's edge.
+    keep_out_m: f64,
 }
 
 impl FollowScene {
@@ -131,7 +141,13 @@ impl FollowScene {
             FrameScale::Metric => ChompParams::metric(),
             FrameScale::Table => ChompParams::default(),
         };
-        FollowScene { planar, params, metres_per_unit }
+        let refine = RefineParams::default();
+        FollowScene { planar, params, metres_per_unit, keep_out_m: refine.clearance_margin + refine.slack }
+    }
+
+    /// The same problem for a refinement that keeps `refine`'s clearance and slack from objects.
+    pub fn keeping(self, refine: &RefineParams) -> FollowScene {
+        FollowScene { keep_out_m: refine.clearance_margin + refine.slack, ..self }
     }
 
     /// The generator's CHOMP, its closer / further term reaching at least `reach` (model units)
@@ -181,6 +197,13 @@ impl FollowScene {
                 break;
             }
         }
+        let short = best.as_ref().is_none_or(|(_, effect_m)| *effect_m < required_m);
+        if let (CommandClass::Closer, Some(target), true) = (class, target, short) {
+            let approach = self.approach(&original, target, typical_effect_m(class, intent.intensity));
+            if let Some(approach) = approach.filter(|(_, e)| best.as_ref().is_none_or(|(_, b)| e > b)) {
+                best = Some(approach);
+            }
+        }
         match best {
             Some((path, effect_m)) if effect_m > model_effect_m => {
                 following.replaced = true;
@@ -189,6 +212,58 @@ impl FollowScene {
             }
             _ => Some((following, None)),
         }
+    }
+
+    /// A closer command's path where CHOMP's stays short of the required effect (its own
+    /// obstacle cost keeps it further out than the safety margin): `original` pulled towards
+    /// `target` in a bell around its closest point, by `typical_m` or as far as the keep-out
+    /// distance allows, start and goal fixed, halved while it would come nearer another object
+    /// than the keep-out distance and the original; with its effect (m). `None` without room.
+    fn approach(&self, original: &[Point2], target: usize, typical_m: f64) -> Option<(Vec<Point2>, f64)> {
+        let object = &self.planar.objects[target];
+        let clearance = |p: &Point2| object.signed_distance(p);
+        let closest =
+            (0..original.len()).min_by(|&a, &b| clearance(&original[a]).total_cmp(&clearance(&original[b])))?;
+        let keep_out = (self.keep_out_m + APPROACH_SPARE_M) / self.metres_per_unit;
+        let room = clearance(&original[closest]) - keep_out;
+        let mut depth = room.min(typical_m / self.metres_per_unit);
+        let others: Vec<(&PlanarObject, f64)> = (self.planar.objects.iter().enumerate())
+            .filter(|(index, _)| *index != target)
+            .map(|(_, other)| (other, min_dense_clearance_to(original, other).min(keep_out)))
+            .collect();
+        for _ in 0..WEIGHT_DOUBLINGS {
+            if depth <= 0.0 {
+                return None;
+            }
+            let path = self.pulled(original, object, closest, depth);
+            if others.iter().all(|(other, kept)| min_dense_clearance_to(&path, other) >= *kept) {
+                let effect_m = self.effect_m(original, &path, CommandClass::Closer, Some(target))?;
+                return Some((path, effect_m));
+            }
+            depth *= 0.5;
+        }
+        None
+    }
+
+    /// `original` pulled `depth` towards `object` at its waypoint `closest`, in a bell of
+    /// [`APPROACH_WIDTH_M`] that is flat at the start and goal.
+    fn pulled(&self, original: &[Point2], object: &PlanarObject, closest: usize, depth: f64) -> Vec<Point2> {
+        let mut along = vec![0.0];
+        for pair in original.windows(2) {
+            along.push(along[along.len() - 1] + (pair[1][0] - pair[0][0]).hypot(pair[1][1] - pair[0][1]));
+        }
+        let (at, length, width) = (along[closest], along[along.len() - 1], APPROACH_WIDTH_M / self.metres_per_unit);
+        original
+            .iter()
+            .zip(&along)
+            .map(|(p, &s)| {
+                let to_ends = (s.min(length - s) / width).clamp(0.0, 1.0);
+                let weight = (-((s - at) / width).powi(2)).exp() * to_ends * to_ends * (3.0 - 2.0 * to_ends);
+                let towards = [object.centre[0] - p[0], object.centre[1] - p[1]];
+                let norm = towards[0].hypot(towards[1]).max(f64::EPSILON);
+                [p[0] + towards[0] / norm * depth * weight, p[1] + towards[1] / norm * depth * weight]
+            })
+            .collect()
     }
 
     /// How far (m) `path` does what `class` asks of `original` (already resampled to
@@ -291,6 +366,28 @@ mod tests {
         assert_eq!(path.first(), original.first());
         assert_eq!(path.last(), original.last());
         assert!(following.note().is_some_and(|n| n.contains("went the other way")), "{following:?}");
+    }
+
+    #[test]
+    fn a_closer_command_near_the_margin_is_pulled_to_the_keep_out_distance() {
+        // A straight path 3.5 cm from a 3 cm cup's edge, in metres (one model unit a metre):
+        // the generator's CHOMP keeps further out than the 2.4 cm the refinement allows.
+        let cup = PlanarObject { label: "cup".to_string(), centre: [0.25, 0.065], radius: 0.03 };
+        let planar = PlanarScene {
+            objects: vec![cup.clone()],
+            bounds: crate::data::Bounds { min: [-0.1, -0.3], max: [0.6, 0.3] },
+            start: [0.0, 0.0],
+            goal: [0.5, 0.0],
+        };
+        let follow = FollowScene::in_model_frame(planar, FrameScale::Metric, 1.0);
+        let original: Vec<Point2> = (0..=20).map(|i| [0.025 * i as f64, 0.0]).collect();
+        let (following, path) =
+            follow.follow(&original, &original, intent(CommandClass::Closer, Intensity::ABit), Some(0)).expect("acts");
+        let path = path.expect("the pulled path replaces the model's");
+        let kept = min_dense_clearance_to(&path, &cup);
+        assert!((kept - 0.0242).abs() < 1e-3, "{kept}");
+        assert!(following.effect_m > 0.01, "{following:?}");
+        assert_eq!((path.first(), path.last()), (original.first(), original.last()));
     }
 
     #[test]

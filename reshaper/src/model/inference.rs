@@ -560,7 +560,7 @@ impl Reshaper {
         intent: CommandIntent,
         target: usize,
     ) -> Option<Following> {
-        let follow = FollowScene::new(scene, self.checkpoint.info.frame);
+        let follow = FollowScene::new(scene, self.checkpoint.info.frame).keeping(&self.refine);
         let (following, replacement) = follow.follow(model_original, points, intent, Some(target))?;
         if let Some(path) = replacement {
             *points = path;

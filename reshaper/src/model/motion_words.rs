@@ -127,15 +127,16 @@ fn quantity_class(words: &[&str], at: usize, grows: bool, by_particle: bool) -> 
 fn quantity_at(words: &[&str], index: usize) -> Option<(CommandClass, usize)> {
     let word = words[index];
     if LESS.contains(&word) || MORE.contains(&word) {
-        let noun = (index + 1..words.len()).find(|&at| !BETWEEN.contains(&words[at]))?;
+        let between = |word: &str| BETWEEN.contains(&word) || word.chars().all(|c| c.is_ascii_digit());
+        let noun = (index + 1..words.len()).find(|&at| !between(words[at]))?;
         if let Some(found) = quantity_class(words, noun, MORE.contains(&word), false) {
             return Some(found);
         }
     }
     let particle = if words.get(index + 1) == Some(&"it") { index + 2 } else { index + 1 };
     let grows = match words.get(particle) {
-        Some(&("up" | "maximal" | "maximum")) => true,
-        Some(&("down" | "back" | "off" | "minimal" | "minimum")) => false,
+        Some(&("up" | "maximal" | "maximum" | "plus")) => true,
+        Some(&("down" | "back" | "off" | "minimal" | "minimum" | "minus")) => false,
         _ => return None,
     };
     quantity_class(words, index, grows, true).map(|(class, _)| (class, particle))
@@ -168,7 +169,7 @@ struct ClauseReader<'a> {
     /// The clause is about speed, so its height cues are speed ("keep the speed low").
     about_speed: bool,
     /// A negation earlier in the clause, since its last conjunction (or a word that negates
-    /// the whole clause, [`POINTLESS`]).
+    /// the whole clause, [`POINTLESS`], or a complaining question: "does it have to ...").
     negated: bool,
     /// Where the last [`STATE`] word was.
     state_at: Option<usize>,
@@ -181,7 +182,9 @@ impl<'a> ClauseReader<'a> {
             .iter()
             .any(|w| !PARTICLES.contains(w) && matches!(cue(w), Some(CommandClass::Higher | CommandClass::Lower)));
         let about_speed = words.iter().any(|w| SPEED_NOUNS.contains(w));
-        let negated = words.iter().any(|w| POINTLESS.contains(w));
+        let complaining_question = words.first().is_some_and(|w| COMPLAINING_QUESTIONS.contains(w))
+            && words.windows(2).any(|pair| ["have", "has", "need", "needs"].contains(&pair[0]) && pair[1] == "to");
+        let negated = complaining_question || words.iter().any(|w| POINTLESS.contains(w));
         Self { words, phrase_words, label_words, table_parts, has_height_cue, about_speed, negated, state_at: None }
     }
 
@@ -519,6 +522,12 @@ mod tests {
             ("put some more air under the gripper", CommandClass::Higher),
             ("go at about two thirds of the current speed", CommandClass::Slower),
             ("take a bit more time by the jar", CommandClass::Slower),
+            ("does it have to hover so high? maybe a bit lower", CommandClass::Lower),
+            ("reduce max velocity to 0.08 m/s throughout", CommandClass::Slower),
+            ("increase z by 6 cm for every waypoint", CommandClass::Higher),
+            ("add 60 mm of z to every waypoint", CommandClass::Higher),
+            ("z minus 40 mm on all waypoints", CommandClass::Lower),
+            ("double time, please", CommandClass::Faster),
             ("do it in half the time", CommandClass::Faster),
             ("ease past the kettle", CommandClass::Slower),
             ("lose some altitude over the bowl", CommandClass::Lower),

@@ -254,6 +254,7 @@ const BYSTANDERS: &[&str] = &[
     "cell",
     "queue",
     "hand",
+    "face",
 ];
 
 /// Whether `word` (or its possessive) is one of the [`BYSTANDERS`]: the robot, its load,
@@ -340,6 +341,11 @@ pub(crate) fn clauses(command: &str) -> Vec<Vec<String>> {
 /// ending word or punctuation, or through a noun that names no object ("approach the conical
 /// flask a touch more" → "conical flask", "touch"; "the path sit higher" → "path").
 pub(crate) fn object_phrases(command: &str) -> Vec<Vec<String>> {
+    led_object_phrases(command).into_iter().map(|(_, phrase)| phrase).collect()
+}
+
+/// [`object_phrases`], each with the words before its article (up to two, nearest last).
+fn led_object_phrases(command: &str) -> Vec<(Vec<String>, Vec<String>)> {
     let tokens = tokens(command);
     let mut phrases = Vec::new();
     for (index, token) in tokens.iter().enumerate() {
@@ -360,8 +366,9 @@ pub(crate) fn object_phrases(command: &str) -> Vec<Vec<String>> {
                 break;
             }
         }
+        let lead: Vec<String> = tokens[index.saturating_sub(2)..index].iter().flatten().cloned().collect();
         if !phrase.is_empty() {
-            phrases.push(phrase);
+            phrases.push((lead, phrase));
         }
     }
     phrases
@@ -384,14 +391,66 @@ pub(crate) fn mentions_an_object(command: &str) -> bool {
 }
 
 /// Whether `command` has an object phrase a height or speed change could be about: one
-/// [`mentions_an_object`] counts that does not start or end with the robot, its load, people
-/// or the camera ("carry the load higher" names none; "slow down near the cup" does).
+/// [`mentions_an_object`] counts, after a word of place or touch ([`PLACES`]: "slow down near
+/// the cup", "don't brush the fern", "the top of the jar"), that does not start or end with
+/// the robot, its load, people or the camera. "Carry the glass higher, the punters are
+/// leaning on the bar" names none: the glass is carried, not passed.
 pub(crate) fn mentions_a_passed_object(command: &str) -> bool {
-    object_phrases(command).iter().any(|phrase| {
+    led_object_phrases(command).iter().any(|(lead, phrase)| {
         let bystander = |word: Option<&String>| word.is_some_and(|w| is_bystander(w));
-        names_a_thing(phrase) && !bystander(phrase.first()) && !bystander(phrase.last())
+        let placed = match lead.as_slice() {
+            [.., before, last] if last == "to" => NEAR_TO.contains(&before.as_str()),
+            [.., before, last] if last == "of" => TOPS.contains(&before.as_str()),
+            [.., last] => PLACES.contains(&last.as_str()),
+            [] => false,
+        };
+        placed && names_a_thing(phrase) && !bystander(phrase.first()) && !bystander(phrase.last())
     })
 }
+
+/// Words before an object phrase that make it where a height or speed change applies:
+/// prepositions of place and verbs of touching.
+const PLACES: &[&str] = &[
+    "over",
+    "above",
+    "near",
+    "nearer",
+    "by",
+    "past",
+    "around",
+    "round",
+    "beside",
+    "alongside",
+    "under",
+    "underneath",
+    "below",
+    "beneath",
+    "across",
+    "passing",
+    "approaching",
+    "skim",
+    "skimming",
+    "graze",
+    "grazing",
+    "brush",
+    "brushing",
+    "clip",
+    "clipping",
+    "scrape",
+    "scraping",
+    "hit",
+    "hitting",
+    "knock",
+    "knocking",
+    "touch",
+    "touching",
+];
+
+/// Words before "to" that make it a place ("next to the kettle").
+const NEAR_TO: &[&str] = &["next", "close", "closer", "up", "near", "nearer"];
+
+/// Tops of objects: "the top of the jar" is where the jar is.
+const TOPS: &[&str] = &["top", "tops", "rim", "lid", "head", "heads", "tip", "tips"];
 
 /// The last object phrase of `command` that can name an object ("give the sanitiser a wide
 /// berth" → "sanitiser"), for saying which object the scene lacks; `None` when it has none.
@@ -469,18 +528,24 @@ mod tests {
         ] {
             assert!(!mentions_an_object(whole_path), "{whole_path}");
         }
-        for about_the_robot in [
+        for whole_path in [
             "carry the load a bit higher",
             "the people watching can't follow it, go slower",
             "my colleague says it's too sluggish",
             "keep the part up so the camera can see it",
+            "keep the glass higher, the punters lean on this counter",
+            "slow down, the sample sloshes",
         ] {
-            assert!(
-                mentions_an_object(about_the_robot) && !mentions_a_passed_object(about_the_robot),
-                "{about_the_robot}"
-            );
+            assert!(mentions_an_object(whole_path) && !mentions_a_passed_object(whole_path), "{whole_path}");
         }
-        assert!(mentions_a_passed_object("slow down near the cup, the load is fragile"));
+        for passing in [
+            "slow down near the cup, the load is fragile",
+            "don't brush the fern",
+            "skim the top of the jar",
+            "go lower when you're next to the kettle",
+        ] {
+            assert!(mentions_a_passed_object(passing), "{passing}");
+        }
         for naming in ["slow down near the cup a bit", "go higher over my kettle", "give the vase more headroom"] {
             assert!(mentions_an_object(naming), "{naming}");
         }

@@ -326,6 +326,10 @@ pub(super) const DOWN_VERBS: &[&str] = &[
     "taped", "tape", "glued", "glue", "clamped", "clamp", "fastened", "fasten", "weighed", "weighted",
 ];
 
+/// Words that open a question complaining about the motion when "have to" or "need to"
+/// follows ("does it have to hover so high?").
+pub(super) const COMPLAINING_QUESTIONS: &[&str] = &["does", "do", "did", "must"];
+
 /// Phrases whose negation does not negate the request after them ("it wouldn't hurt to go
 /// slower", "I don't mind if you speed up").
 pub(super) const NOT_NEGATING: &[&[&str]] = &[
@@ -381,6 +385,7 @@ pub(super) const IDIOMS: &[(&[&str], CommandClass)] = &[
     (&["snail's", "pace"], CommandClass::Slower),
     (&["off", "the", "gas"], CommandClass::Slower),
     (&["get", "a", "move", "on"], CommandClass::Faster),
+    (&["double", "time"], CommandClass::Faster),
     (&["chop", "chop"], CommandClass::Faster),
     (&["haven't", "got", "all", "day"], CommandClass::Faster),
     (&["not", "got", "all", "day"], CommandClass::Faster),
@@ -421,7 +426,7 @@ pub(super) const STATE: &[&str] = &[
 pub(super) const STATE_REACH: usize = 3;
 
 /// Nouns of a height ("reduce the height", "less altitude", "the height down").
-pub(super) const HEIGHT_NOUNS: &[&str] = &["height", "altitude", "elevation", "headroom"];
+pub(super) const HEIGHT_NOUNS: &[&str] = &["height", "altitude", "elevation", "headroom", "z"];
 
 /// Nouns of going higher or faster, which a word before them grows or shrinks ("cut the lift",
 /// "reduce the haste") but a particle after them does not ("lift off" is not lower).
@@ -548,4 +553,11 @@ pub(super) const BETWEEN: &[&str] = &[
     "normal",
     "default",
     "original",
+    "max",
+    "maximum",
+    "by",
+    "millimetres",
+    "millimeters",
+    "metres",
+    "meters",
 ];
