@@ -316,7 +316,7 @@ impl<'a> ClauseReader<'a> {
     /// The class the word at `index` asks for, alone or with its neighbours: touching an
     /// object's top is lower ("skim the top of the jar"), "above" after a verb of going is
     /// higher ("stay above them"), "speed" before a preposition is faster ("speed past the
-    /// cup"; not "the speed over the cup") and "ease" slower ("ease past the cup").
+    /// cup"; not "the speed over the cup") and "ease" or "inch" slower ("ease past the cup").
     fn cue_at(&self, index: usize) -> Option<CommandClass> {
         let words = &self.words;
         let word = words[index];
@@ -333,6 +333,10 @@ impl<'a> ClauseReader<'a> {
         match word {
             "speed" if verb_of_speed => Some(CommandClass::Faster),
             "ease" if verb_of_speed => Some(CommandClass::Slower),
+            // Not "an inch over the cup".
+            "inch" if verb_of_speed && next_word != Some("over") && previous.is_none_or(|w| w != "an") => {
+                Some(CommandClass::Slower)
+            }
             _ => cue(word),
         }
     }
@@ -530,6 +534,8 @@ mod tests {
             ("double time, please", CommandClass::Faster),
             ("do it in half the time", CommandClass::Faster),
             ("ease past the kettle", CommandClass::Slower),
+            ("inch along past the kettle", CommandClass::Slower),
+            ("take care around the vase", CommandClass::Slower),
             ("lose some altitude over the bowl", CommandClass::Lower),
             ("keep the speed minimal near the vase", CommandClass::Slower),
             ("go at one and a half times the current speed", CommandClass::Faster),

@@ -141,6 +141,8 @@ pub(super) const SLOWER: &[&str] = &[
     "easier",
     "slowed",
     "slowdown",
+    "caution",
+    "relax",
 ];
 
 /// Words asking for a faster motion.
@@ -347,7 +349,7 @@ pub(super) const NOT_NEGATING: &[&[&str]] = &[
 pub(super) const DISTANCE_DEGREES: &[&str] = &["too", "so", "that", "as", "very"];
 
 /// Prepositions after "speed" that make it a verb of going faster ("speed past the cup"), and
-/// after "ease" one of going slower ("ease past the cup").
+/// after "ease" or "inch" one of going slower ("ease past the cup").
 pub(super) const SPEED_VERB_PREPOSITIONS: &[&str] = &["past", "through", "along", "across", "by", "over", "around"];
 
 /// Particles that complete a pair ("slow it down").
@@ -373,6 +375,9 @@ pub(super) const IDIOMS: &[(&[&str], CommandClass)] = &[
     (&["take", "your", "time"], CommandClass::Slower),
     (&["take", "our", "time"], CommandClass::Slower),
     (&["take", "its", "time"], CommandClass::Slower),
+    (&["take", "care"], CommandClass::Slower),
+    (&["with", "care"], CommandClass::Slower),
+    (&["tread", "lightly"], CommandClass::Slower),
     (&["take", "their", "time"], CommandClass::Slower),
     (&["drag", "your", "feet"], CommandClass::Slower),
     (&["dragging", "your", "feet"], CommandClass::Slower),
@@ -498,6 +503,8 @@ pub(super) const LESS: &[&str] = &[
     "moderate",
     "temper",
     "dampen",
+    "relax",
+    "soften",
 ];
 
 /// Words that make a height or speed noun larger ("increase", "more", "up the speed").
