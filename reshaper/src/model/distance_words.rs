@@ -1,77 +1,312 @@
-//! Closeness said the other way round: "not so close to the flask", "don't get too near the
-//! lamp", "too close to the cup" ask for further; "not so far from the bowl", "too far from the
-//! vase" ask for closer. The sentence embedding barely separates these from the plain forms, so
-//! the intent probe often reads the plain class; the words correct it.
+//! Closer or further, read from an operator's words: cue words of being near ("hug", "brush
+//! past", "nearer") and far ("avoid", "room", "miles"), idioms ("at arm's length", "cosy up
+//! to", "a close shave"), room grown or shrunk ("more room", "reduce the gap"), and the grammar
+//! that turns a cue around: a negation ("don't crowd the cup", "no reason to avoid the gin"), a
+//! degree ("too close"), a complaining question ("why are you keeping so far from the mixer?")
+//! and a description of the present motion ("you're miles from the kettle"). The sentence
+//! embedding barely separates these from the plain forms, so the intent probe often reads the
+//! plain class; the words decide where they speak.
 //!
-//! Only a closeness word right after "so", "too", "that" or "as" counts, with a negation before
-//! it in its clause or "too" itself: a politeness form such as "if you don't mind" says nothing.
+//! A politeness form ("if you don't mind") negates nothing, and a touch in an "if" clause is a
+//! warning, not a request ("if you clip the bowl it spills, so keep your distance").
 
+use super::motion_words::cues::{
+    BETWEEN, CONJUNCTIONS, LESS, MORE, NEGATING_DEGREES, NOT_NEGATING, STATE, STATE_REACH,
+};
+use super::motion_words::{is_negation, negated_by};
 use super::naming::clauses;
 use crate::data::CommandClass;
 
-/// Words of being near, and of being far.
-const NEAR: &[&str] = &["close", "closer", "near", "nearer", "tight"];
-const FAR: &[&str] = &["far", "farther", "further", "distant"];
+/// Words of being near or going nearer; the first [`LOCATIVE_NEAR`] of them also say where a
+/// height or speed change applies ("slow down near the cup").
+const NEAR: &[&str] = &[
+    "near", "close", "within", "closer", "nearer", "hug", "hugging", "crowd", "crowding", "brush", "brushing",
+    "brushed", "graze", "grazing", "skim", "skimming", "shave", "shaving", "shaved", "clip", "clipping", "touch",
+    "touching", "tight", "tighter", "snug", "snugly",
+];
+const LOCATIVE_NEAR: usize = 3;
 
-/// Words that make the closeness word a degree ("so close", "too near").
-const DEGREES: &[&str] = &["so", "too", "that", "as"];
+/// Words of being far or going further.
+const FAR: &[&str] = &[
+    "far", "farther", "further", "away", "avoid", "avoiding", "avoided", "clear", "berth", "distance", "room", "space",
+    "wider", "wide", "widen", "miles", "mile", "distant", "apart",
+];
 
-/// Words that negate a closeness in their clause.
-const NEGATIONS: &[&str] = &["not", "no", "never", "don't", "dont", "stop"];
+/// Verbs of touching: in an "if" clause they warn, they do not ask.
+const TOUCHING: &[&str] = &[
+    "brush", "brushing", "graze", "grazing", "skim", "skimming", "clip", "clipping", "touch", "touching", "knock",
+    "hit", "bump",
+];
 
-/// The distance class `command`'s words ask for when they say a closeness the other way round
-/// ("not so close" → further); `None` when they do not.
-pub fn distance_class_from_words(command: &str) -> Option<CommandClass> {
+/// Nouns of the room kept around an object: more of it is further ("more room", "reduce the gap").
+const ROOM_NOUNS: &[&str] = &["room", "space", "gap", "distance", "margin", "clearance", "berth", "buffer", "leeway"];
+
+/// Words after a noun of room that make the room a height ("more room above it", "the
+/// clearance height").
+const HEIGHT_WORDS: &[&str] = &["above", "over", "under", "beneath", "below", "underneath", "height"];
+
+/// Phrases that say one class whole.
+const IDIOMS: &[(&[&str], CommandClass)] = &[
+    (&["arm's", "length"], CommandClass::Further),
+    (&["keep", "your", "distance"], CommandClass::Further),
+    (&["steer", "clear"], CommandClass::Further),
+    (&["back", "from"], CommandClass::Further),
+    (&["back", "off"], CommandClass::Further),
+    (&["back", "away"], CommandClass::Further),
+    (&["shy", "away"], CommandClass::Further),
+    (&["cosy", "up"], CommandClass::Closer),
+    (&["cozy", "up"], CommandClass::Closer),
+    (&["snuggle", "up"], CommandClass::Closer),
+    (&["sidle", "up"], CommandClass::Closer),
+    (&["tuck", "in"], CommandClass::Closer),
+    (&["close", "the", "gap"], CommandClass::Closer),
+    (&["narrow", "the", "gap"], CommandClass::Closer),
+    (&["within", "reach"], CommandClass::Closer),
+    (&["within", "easy", "reach"], CommandClass::Closer),
+];
+
+/// Phrases that describe the path as too near, so ask for further ("that was a close shave").
+const TOO_NEAR: &[&[&str]] = &[&["close", "shave"], &["close", "call"], &["near", "miss"]];
+
+/// Words after "why" that make the question a suggestion, not a complaint ("why not go closer").
+const SUGGESTING_WHY: &[&str] = &["not", "don't", "dont"];
+
+/// What `command`'s words say of its distance class.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct DistanceWords {
+    /// Closer or further.
+    pub class: CommandClass,
+    /// Whether a word other than a bare "near", "close" or "within" said it: such a command is
+    /// a distance command, not a height or speed change near an object.
+    pub beyond_place_words: bool,
+}
+
+/// One clause being read word by word.
+struct DistanceReader<'a> {
+    words: Vec<&'a str>,
+    /// A negation since the clause's start or its last conjunction.
+    negated: bool,
+    /// A degree that says the closeness is too much ("too close"), or a complaining "why".
+    degree: bool,
+    /// Where the last [`STATE`] word was.
+    state_at: Option<usize>,
+    /// The clause is an "if" clause.
+    conditional: bool,
+    /// A cue other than a place word was read.
+    beyond_place_words: bool,
+}
+
+impl<'a> DistanceReader<'a> {
+    fn new(words: Vec<&'a str>) -> Self {
+        let conditional = words.first() == Some(&"if");
+        Self { words, negated: false, degree: false, state_at: None, conditional, beyond_place_words: false }
+    }
+
+    /// The classes the clause's words ask for, in order.
+    fn read(mut self) -> (Vec<CommandClass>, bool) {
+        let mut classes = Vec::new();
+        let mut index = 0;
+        while index < self.words.len() {
+            let (class, next) = self.read_at(index);
+            classes.extend(class);
+            index = next;
+        }
+        (classes, self.beyond_place_words)
+    }
+
+    /// What the words from `index` say, and the index of the next word to read.
+    fn read_at(&mut self, index: usize) -> (Option<CommandClass>, usize) {
+        let words = &self.words;
+        let (word, next_word) = (words[index], words.get(index + 1).copied());
+        if let Some(phrase) = NOT_NEGATING.iter().find(|phrase| words[index..].starts_with(phrase)) {
+            return (None, index + phrase.len());
+        }
+        if let Some(phrase) = TOO_NEAR.iter().find(|phrase| words[index..].starts_with(phrase)) {
+            self.beyond_place_words = true;
+            return (Some(CommandClass::Further), index + phrase.len());
+        }
+        if let Some((idiom, class)) = IDIOMS.iter().find(|(idiom, _)| words[index..].starts_with(idiom)) {
+            self.beyond_place_words = true;
+            return (Some(self.turned(index, *class)), index + idiom.len());
+        }
+        if let Some((class, last)) = self.room_at(index) {
+            self.beyond_place_words = true;
+            return (Some(self.turned(index, class)), last + 1);
+        }
+        if (word == "rather" && next_word == Some("than")) || (word == "instead" && next_word == Some("of")) {
+            self.negated = true;
+            return (None, index + 2);
+        }
+        if word == "why" {
+            // A complaint whatever follows ("why are you so close to it?"), unless a suggestion.
+            let suggestion = next_word.is_some_and(|w| SUGGESTING_WHY.contains(&w));
+            self.degree = !suggestion;
+            return (None, index + 1 + usize::from(suggestion));
+        }
+        if NEGATING_DEGREES.contains(&word) {
+            self.degree = true;
+            return (None, index + 1);
+        }
+        if is_negation(word) || word == "nowhere" {
+            self.negated = negated_by(self.negated, index.checked_sub(1).map(|at| words[at]), word);
+            return (None, index + 1);
+        }
+        if CONJUNCTIONS.contains(&word) {
+            (self.negated, self.degree) = (false, false);
+            return (None, index + 1);
+        }
+        if STATE.contains(&word) {
+            self.state_at = Some(index);
+            return (None, index + 1);
+        }
+        (self.cue_at(index), index + 1)
+    }
+
+    /// Room grown or shrunk at `index` ("more room", "reduce the gap"): the class and the index
+    /// of the noun.
+    fn room_at(&self, index: usize) -> Option<(CommandClass, usize)> {
+        let word = self.words[index];
+        let grows = MORE.contains(&word);
+        if !grows && !LESS.contains(&word) {
+            return None;
+        }
+        let noun = (index + 1..self.words.len()).find(|&at| !BETWEEN.contains(&self.words[at]))?;
+        let a_height = self.words.get(noun + 1).is_some_and(|w| HEIGHT_WORDS.contains(w));
+        (ROOM_NOUNS.contains(&self.words[noun]) && !a_height)
+            .then(|| (if grows { CommandClass::Further } else { CommandClass::Closer }, noun))
+    }
+
+    /// The class the cue word at `index` asks for, if it is one.
+    fn cue_at(&mut self, index: usize) -> Option<CommandClass> {
+        let word = self.words[index];
+        let next_word = self.words.get(index + 1);
+        let a_touch = word == "touch" && index > 0 && ["a", "the"].contains(&self.words[index - 1]);
+        // "keep clear of the cup", not "clear the cup" or "lift it clear"; "room above the cup"
+        // is a height.
+        let not_clear_of = word == "clear" && next_word != Some(&"of");
+        let a_height = ROOM_NOUNS.contains(&word) && next_word.is_some_and(|w| HEIGHT_WORDS.contains(w));
+        if (self.conditional && TOUCHING.contains(&word)) || a_touch || not_clear_of || a_height {
+            return None;
+        }
+        let class = if let Some(at) = NEAR.iter().position(|w| *w == word) {
+            self.beyond_place_words |= at >= LOCATIVE_NEAR;
+            CommandClass::Closer
+        } else if FAR.contains(&word) {
+            self.beyond_place_words = true;
+            CommandClass::Further
+        } else {
+            return None;
+        };
+        Some(self.turned(index, class))
+    }
+
+    /// `class` as the clause asks for it at `index`: the other way after a degree ("too
+    /// close"), or after either a negation or a description of the present motion ("don't crowd
+    /// the cup", "you're miles from it"), but not both ("you're nowhere near it").
+    fn turned(&self, index: usize, class: CommandClass) -> CommandClass {
+        let described =
+            self.state_at.is_some_and(|at| index - at <= STATE_REACH && !self.words[at..index].contains(&"to"));
+        if self.degree || (self.negated != described) { opposite(class) } else { class }
+    }
+}
+
+/// Closer for further and further for closer.
+fn opposite(class: CommandClass) -> CommandClass {
+    match class {
+        CommandClass::Closer => CommandClass::Further,
+        CommandClass::Further => CommandClass::Closer,
+        other => other,
+    }
+}
+
+/// What `command`'s words say of closer or further ([`DistanceWords`]); `None` when they say
+/// neither, or both.
+pub fn read_distance_words(command: &str) -> Option<DistanceWords> {
+    let mut found: Option<DistanceWords> = None;
     for clause in clauses(command) {
-        let words: Vec<&str> = clause.iter().map(String::as_str).collect();
-        for (index, pair) in words.windows(2).enumerate() {
-            let (degree, closeness) = (pair[0], pair[1]);
-            if !DEGREES.contains(&degree) {
-                continue;
+        let (classes, beyond_place_words) = DistanceReader::new(clause.iter().map(String::as_str).collect()).read();
+        for class in classes {
+            if found.is_some_and(|seen| seen.class != class) {
+                return None;
             }
-            let negated = words[..index].iter().any(|w| NEGATIONS.contains(w) || w.ends_with("n't"));
-            if !(negated || degree == "too") {
-                continue;
-            }
-            if NEAR.contains(&closeness) {
-                return Some(CommandClass::Further);
-            }
-            if FAR.contains(&closeness) {
-                return Some(CommandClass::Closer);
-            }
+            let beyond = beyond_place_words || found.is_some_and(|seen| seen.beyond_place_words);
+            found = Some(DistanceWords { class, beyond_place_words: beyond });
         }
     }
-    None
+    found
+}
+
+/// The distance class `command`'s words ask for ([`read_distance_words`]).
+pub fn distance_class_from_words(command: &str) -> Option<CommandClass> {
+    read_distance_words(command).map(|words| words.class)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    fn assert_read_as<const N: usize>(cases: [(&str, CommandClass); N]) {
+        for (command, class) in cases {
+            assert_eq!(distance_class_from_words(command), Some(class), "{command}");
+        }
+    }
+
     #[test]
     fn closeness_the_other_way_round_reads_the_other_class() {
-        for (command, class) in [
+        assert_read_as([
             ("don't pass so close to the flask", CommandClass::Further),
             ("don't get so close to the multimeter", CommandClass::Further),
             ("not that close to the disc brake, please", CommandClass::Further),
             ("you're too near the lamp", CommandClass::Further),
             ("do not stay so far from the bowl", CommandClass::Closer),
             ("too far from the vase, come back", CommandClass::Closer),
-        ] {
-            assert_eq!(distance_class_from_words(command), Some(class), "{command}");
+        ]);
+    }
+
+    #[test]
+    fn complaints_questions_and_descriptions_of_the_present_motion_ask_the_other_way() {
+        assert_read_as([
+            ("you're miles from the mixer, and i need the tray near it", CommandClass::Closer),
+            ("why are you keeping so far from the mixer?", CommandClass::Closer),
+            ("why are you giving the shaker such a wide berth?", CommandClass::Closer),
+            ("you're nowhere near the tap, cosy up to it", CommandClass::Closer),
+            ("that was a close shave with the flour, keep it at arm's length", CommandClass::Further),
+            ("there's no reason to avoid the gin, tuck in next to it", CommandClass::Closer),
+            ("i'd rather you brushed past the flour instead of giving it all that room", CommandClass::Closer),
+            ("could you not crowd the ear scope?", CommandClass::Further),
+            ("if you clip the sugar bowl it spills, so keep your distance", CommandClass::Further),
+            ("you're practically grazing the orchid pot", CommandClass::Further),
+            ("why not go a bit closer to the lamp", CommandClass::Closer),
+            ("give it plenty of room", CommandClass::Further),
+            ("reduce the gap to the kettle", CommandClass::Closer),
+            ("you're going to knock the bottle, why are you so close to it?", CommandClass::Further),
+            ("don't fail to keep clear of it", CommandClass::Further),
+            ("there's no harm in grazing past the honey jar", CommandClass::Closer),
+            ("stay back from the hand sanitiser a touch", CommandClass::Further),
+        ]);
+    }
+
+    #[test]
+    fn plain_and_polite_forms_read_as_they_say() {
+        assert_read_as([
+            ("get a bit closer to the kettle", CommandClass::Closer),
+            ("stay so close to the cup, if you don't mind", CommandClass::Closer),
+            ("if you don't mind, move closer to the cup", CommandClass::Closer),
+            ("keep as far as you can from the vase", CommandClass::Further),
+            ("move further away from the glass", CommandClass::Further),
+        ]);
+        assert_eq!(distance_class_from_words("go closer to the cup and further from the vase"), None);
+        assert_eq!(distance_class_from_words("move to the left"), None);
+        for height in ["more room above it", "reduce clearance height by 30 mm", "lift a pallet clear", "clear the jar"]
+        {
+            assert_eq!(distance_class_from_words(height), None, "{height}");
         }
     }
 
     #[test]
-    fn plain_and_polite_forms_say_nothing() {
-        for command in [
-            "get a bit closer to the kettle",
-            "stay so close to the cup, if you don't mind",
-            "if you don't mind, move closer to the cup",
-            "keep as far as you can from the vase",
-            "move further away from the glass",
-        ] {
-            assert_eq!(distance_class_from_words(command), None, "{command}");
-        }
+    fn only_place_words_leave_a_height_or_speed_reading_open() {
+        let near = read_distance_words("slow down near the cup").expect("near is a closeness");
+        assert!(!near.beyond_place_words);
+        assert!(read_distance_words("hug the cup").expect("hug").beyond_place_words);
     }
 }

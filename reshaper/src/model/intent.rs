@@ -235,14 +235,15 @@ impl IntentProbe {
         }
     }
 
-    /// [`Self::read`], corrected by `command`'s words where they say a closeness the other way
-    /// round ([`distance_class_from_words`]: "not so close" is further) and the probe read the
-    /// other distance class: the class becomes the words', with the probe's probability of the
-    /// two distance classes together (its reading of a distance command, the way the words say).
+    /// [`Self::read`], decided by `command`'s words where the probe read a distance class and
+    /// the words say closer or further ([`distance_class_from_words`]: "not so close" is
+    /// further, "you're miles from the cup" closer): the class becomes the words', with the
+    /// probe's probability of the two distance classes together (its reading of a distance
+    /// command, the way the words say) and a runner-up of another kind.
     pub fn read_command(&self, embedding: &[f32], command: &str) -> CommandIntent {
         let intent = self.read(embedding);
         let Some(class) = distance_class_from_words(command) else { return intent };
-        if !intent.class.has_target() || intent.class == class {
+        if !intent.class.has_target() {
             return intent;
         }
         let (mut classes, _) = self.probabilities(embedding);

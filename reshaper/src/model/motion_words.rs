@@ -13,7 +13,7 @@
 //! direction or distance ("left", "closer", "away from") is left to the probes, and so is one
 //! whose cues disagree.
 
-mod cues;
+pub(super) mod cues;
 
 use self::cues::*;
 use super::naming::{TABLE_SURFACES, can_name_a_thing, clauses, is_bystander, names_a_thing, object_phrases, words};
@@ -86,8 +86,17 @@ fn cue(word: &str) -> Option<CommandClass> {
 }
 
 /// Whether `word` negates what follows it ("not", "don't", "never").
-fn is_negation(word: &str) -> bool {
+pub(super) fn is_negation(word: &str) -> bool {
     NEGATIONS.contains(&word) || word.ends_with("n't")
+}
+
+/// Whether a clause is negated after its negation `word` (with `previous` before it), when it
+/// was `negated` before: two negations cancel ("I don't see why you couldn't go higher", "don't
+/// fail to keep clear"), but a "no", "not" or "never" right after another only repeats it ("no
+/// not so high").
+pub(super) fn negated_by(negated: bool, previous: Option<&str>, word: &str) -> bool {
+    let repeated = previous.is_some_and(is_negation) && ["no", "not", "never"].contains(&word);
+    repeated || !negated
 }
 
 /// The class that undoes `class`.
@@ -259,9 +268,7 @@ impl<'a> ClauseReader<'a> {
         }
         let avoid_doing = word == "avoid" && next_word.is_some_and(|w| w.ends_with("ing") || cue(w).is_some());
         if is_negation(word) || avoid_doing {
-            // Two negations cancel ("I don't see why you couldn't go higher"), but not next to
-            // each other ("no not so high").
-            self.negated = previous.is_some_and(is_negation) || !self.negated;
+            self.negated = negated_by(self.negated, previous, word);
             return Some(index + 1);
         }
         if CONJUNCTIONS.contains(&word) {
@@ -331,6 +338,8 @@ impl<'a> ClauseReader<'a> {
         let verb_of_speed = next_word.is_some_and(|w| SPEED_VERB_PREPOSITIONS.contains(&w))
             && previous.is_none_or(|w| !FILLERS.contains(&w));
         match word {
+            // "within easy reach" is a distance.
+            "easy" if next_word == Some("reach") => None,
             "speed" if verb_of_speed => Some(CommandClass::Faster),
             "ease" if verb_of_speed => Some(CommandClass::Slower),
             // Not "an inch over the cup".

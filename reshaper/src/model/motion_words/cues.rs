@@ -239,7 +239,7 @@ pub(super) const PAIRS: &[(&str, &str, CommandClass)] = &[
 
 /// Words of degree that turn the cues after them in their clause around, however many there
 /// are ("not too slow" is faster).
-pub(super) const NEGATING_DEGREES: &[&str] =
+pub(in crate::model) const NEGATING_DEGREES: &[&str] =
     &["too", "less", "painfully", "ridiculously", "annoyingly", "absurdly", "awfully"];
 
 /// Words that make their whole clause a negation, wherever they stand ("hovering that high is
@@ -269,8 +269,8 @@ pub(super) const ABOVE_VERBS: &[&str] =
 pub(super) const GAP_PREPOSITIONS: &[&str] = &["above", "over", "under", "beneath", "below", "underneath"];
 
 /// Words that turn the next cue of their clause around.
-pub(super) const NEGATIONS: &[&str] =
-    &["not", "no", "never", "don't", "dont", "stop", "without", "quit", "refrain", "cease"];
+pub(in crate::model) const NEGATIONS: &[&str] =
+    &["not", "no", "never", "don't", "dont", "stop", "without", "quit", "refrain", "cease", "fail"];
 
 /// Words of a planar direction or distance command.
 pub(super) const PLANAR: &[&str] = &[
@@ -334,7 +334,7 @@ pub(super) const COMPLAINING_QUESTIONS: &[&str] = &["does", "do", "did", "must"]
 
 /// Phrases whose negation does not negate the request after them ("it wouldn't hurt to go
 /// slower", "I don't mind if you speed up").
-pub(super) const NOT_NEGATING: &[&[&str]] = &[
+pub(in crate::model) const NOT_NEGATING: &[&[&str]] = &[
     &["wouldn't", "hurt"],
     &["won't", "hurt"],
     &["doesn't", "hurt"],
@@ -342,6 +342,7 @@ pub(super) const NOT_NEGATING: &[&[&str]] = &[
     &["don't", "mind"],
     &["wouldn't", "mind"],
     &["don't", "forget"],
+    &["no", "harm"],
 ];
 
 /// Words before "near" or "close" that make them a distance ("too near the cup", "so close to
@@ -417,18 +418,18 @@ pub(super) const COMPLAINTS: &[(&str, CommandClass)] = &[
 ];
 
 /// Words that end a negation's reach ("don't rush and go higher").
-pub(super) const CONJUNCTIONS: &[&str] = &["and", "but", "or", "then", "yet", "plus"];
+pub(in crate::model) const CONJUNCTIONS: &[&str] = &["and", "but", "or", "then", "yet", "plus"];
 
 /// Words that make what follows (within [`STATE_REACH`] words) a description of how the robot
 /// moves now rather than a request ("you're rushing", "this is painfully slow", "the path's
 /// sitting high"): a plain cue there asks for the other way.
-pub(super) const STATE: &[&str] = &[
+pub(in crate::model) const STATE: &[&str] = &[
     "you're", "youre", "it's", "that's", "we're", "path's", "arm's", "tool's", "robot's", "is", "are", "was", "looks",
     "seems", "feels", "sitting", "keeps",
 ];
 
 /// How many words after a [`STATE`] word a cue still describes the present motion.
-pub(super) const STATE_REACH: usize = 3;
+pub(in crate::model) const STATE_REACH: usize = 3;
 
 /// Nouns of a height ("reduce the height", "less altitude", "the height down").
 pub(super) const HEIGHT_NOUNS: &[&str] = &["height", "altitude", "elevation", "headroom", "z"];
@@ -461,7 +462,7 @@ pub(super) const TIME_NOUNS: &[&str] = &["time", "duration"];
 pub(super) const SPEED_NOUNS: &[&str] = &["speed", "pace", "tempo", "velocity"];
 
 /// Words that make a height or speed noun smaller ("reduce", "less", "shave … off", "the speed down").
-pub(super) const LESS: &[&str] = &[
+pub(in crate::model) const LESS: &[&str] = &[
     "reduce",
     "reduced",
     "decrease",
@@ -508,7 +509,7 @@ pub(super) const LESS: &[&str] = &[
 ];
 
 /// Words that make a height or speed noun larger ("increase", "more", "up the speed").
-pub(super) const MORE: &[&str] = &[
+pub(in crate::model) const MORE: &[&str] = &[
     "increase", "more", "raise", "boost", "bump", "add", "extra", "full", "greater", "bigger", "up", "crank", "much",
     "top", "twice", "double", "times", "triple", "gain", "gaining", "maximise", "maximize", "maximum", "max",
     "amplify",
@@ -516,7 +517,7 @@ pub(super) const MORE: &[&str] = &[
 
 /// Words allowed between a [`LESS`] or [`MORE`] word and its noun ("shave a few centimetres off
 /// the height", "ease up on the pace").
-pub(super) const BETWEEN: &[&str] = &[
+pub(in crate::model) const BETWEEN: &[&str] = &[
     "the",
     "a",
     "an",
