@@ -173,7 +173,7 @@ impl<'a> DistanceReader<'a> {
         let noun = (index + 1..self.words.len()).find(|&at| !BETWEEN.contains(&self.words[at]))?;
         let a_height = self.words.get(noun + 1).is_some_and(|w| HEIGHT_WORDS.contains(w));
         (ROOM_NOUNS.contains(&self.words[noun]) && !a_height)
-            .then(|| (if grows { CommandClass::Further } else { CommandClass::Closer }, noun))
+            .then_some((if grows { CommandClass::Further } else { CommandClass::Closer }, noun))
     }
 
     /// The class the cue word at `index` asks for, if it is one.
