@@ -1,8 +1,10 @@
-//! How often `reshaper::model::motion_class_from_words` speaks on a dataset's splits, and how
-//! often it disagrees with a sample's label, per class:
+//! How often the command words (`reshaper::model::motion_class_from_words`, then
+//! `direction_class_from_words`, then `distance_class_from_words`, the order the reshaper asks
+//! them in) speak on a dataset's splits, and how often they disagree with a sample's label, per
+//! class:
 //! `cargo run -p reshaper --example words_on_splits -- DATA/test.jsonl DATA/novel.jsonl`.
-//! With `SHOW_DISAGREEMENTS` set it prints each disagreeing command (never for a held-out split
-//! you mean to keep held out).
+//! With `SHOW_DISAGREEMENTS` set it prints each disagreeing command, with `SHOW_SILENT` each
+//! command the words say nothing for (never for a held-out split you mean to keep held out).
 
 use std::collections::BTreeMap;
 use std::io::BufRead;
@@ -17,6 +19,7 @@ struct Counts {
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let show = std::env::var_os("SHOW_DISAGREEMENTS").is_some();
+    let show_silent = std::env::var_os("SHOW_SILENT").is_some();
     for path in std::env::args().skip(1) {
         let mut per_class: BTreeMap<String, Counts> = BTreeMap::new();
         for line in std::io::BufReader::new(std::fs::File::open(&path)?).lines() {
@@ -26,7 +29,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             counts.commands += 1;
             let labels: Vec<&str> =
                 sample["labels"].as_array().into_iter().flatten().filter_map(|l| l.as_str()).collect();
-            let Some(read) = reshaper::model::motion_class_from_words(text, &labels) else { continue };
+            let read = reshaper::model::motion_class_from_words(text, &labels)
+                .or_else(|| reshaper::model::direction_class_from_words(text))
+                .or_else(|| reshaper::model::distance_class_from_words(text));
+            let Some(read) = read else {
+                if show_silent {
+                    println!("  {class} unread: {text}");
+                }
+                continue;
+            };
             counts.spoke += 1;
             let read = format!("{read:?}").to_lowercase();
             if read != class {

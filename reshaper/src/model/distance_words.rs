@@ -14,15 +14,44 @@ use super::motion_words::cues::{
     BETWEEN, CONJUNCTIONS, LESS, MORE, NEGATING_DEGREES, NOT_NEGATING, STATE, STATE_REACH,
 };
 use super::motion_words::{is_negation, negated_by};
-use super::naming::clauses;
+use super::naming::{can_name_a_thing, clauses, ends_a_phrase, naming_words};
 use crate::data::CommandClass;
 
 /// Words of being near or going nearer; the first [`LOCATIVE_NEAR`] of them also say where a
 /// height or speed change applies ("slow down near the cup").
 const NEAR: &[&str] = &[
-    "near", "close", "within", "closer", "nearer", "hug", "hugging", "crowd", "crowding", "brush", "brushing",
-    "brushed", "graze", "grazing", "skim", "skimming", "shave", "shaving", "shaved", "clip", "clipping", "touch",
-    "touching", "tight", "tighter", "snug", "snugly",
+    "near",
+    "close",
+    "within",
+    "closer",
+    "nearer",
+    "hug",
+    "hugging",
+    "crowd",
+    "crowding",
+    "brush",
+    "brushing",
+    "brushed",
+    "graze",
+    "grazing",
+    "skim",
+    "skimming",
+    "shave",
+    "shaving",
+    "shaved",
+    "clip",
+    "clipping",
+    "touch",
+    "touching",
+    "tight",
+    "tighter",
+    "snug",
+    "snugly",
+    "toward",
+    "towards",
+    "approach",
+    "approaching",
+    "closely",
 ];
 const LOCATIVE_NEAR: usize = 3;
 
@@ -84,6 +113,8 @@ pub struct DistanceWords {
 /// One clause being read word by word.
 struct DistanceReader<'a> {
     words: Vec<&'a str>,
+    /// Words of the command's object phrases ([`naming_words`]).
+    naming: &'a [String],
     /// A negation since the clause's start or its last conjunction.
     negated: bool,
     /// A degree that says the closeness is too much ("too close"), or a complaining "why".
@@ -97,9 +128,9 @@ struct DistanceReader<'a> {
 }
 
 impl<'a> DistanceReader<'a> {
-    fn new(words: Vec<&'a str>) -> Self {
+    fn new(words: Vec<&'a str>, naming: &'a [String]) -> Self {
         let conditional = words.first() == Some(&"if");
-        Self { words, negated: false, degree: false, state_at: None, conditional, beyond_place_words: false }
+        Self { words, naming, negated: false, degree: false, state_at: None, conditional, beyond_place_words: false }
     }
 
     /// The classes the clause's words ask for, in order.
@@ -118,6 +149,14 @@ impl<'a> DistanceReader<'a> {
     fn read_at(&mut self, index: usize) -> (Option<CommandClass>, usize) {
         let words = &self.words;
         let (word, next_word) = (words[index], words.get(index + 1).copied());
+        // Inside an object phrase: after its article or another of its words ("the stop watch").
+        let named = |w: &str| self.naming.iter().any(|n| n == w);
+        let after = index.checked_sub(1).map(|at| words[at]);
+        if named(word)
+            && after.is_some_and(|w| ["the", "a", "an", "my", "your", "that", "this"].contains(&w) || named(w))
+        {
+            return (None, index + 1);
+        }
         if let Some(phrase) = NOT_NEGATING.iter().find(|phrase| words[index..].starts_with(phrase)) {
             return (None, index + phrase.len());
         }
@@ -184,8 +223,19 @@ impl<'a> DistanceReader<'a> {
         // "keep clear of the cup", not "clear the cup" or "lift it clear"; "room above the cup"
         // is a height.
         let not_clear_of = word == "clear" && next_word != Some(&"of");
+        // "by a wide margin" is an intensity.
+        // Intensities: "by a wide margin", "far more towards", "by miles" (not "miles from").
+        let an_intensity = (word == "wide" && index >= 2 && self.words[index - 2..index] == ["by", "a"])
+            || (word == "far"
+                && next_word.is_some_and(|w| ["more", "less", "too", "so"].contains(w) || w.ends_with("er")))
+            || (matches!(word, "miles" | "mile")
+                && !next_word.is_some_and(|w| ["from", "away", "off", "out"].contains(w)));
+        // "room above the cup" is a height; "the space bar" is a name.
         let a_height = ROOM_NOUNS.contains(&word) && next_word.is_some_and(|w| HEIGHT_WORDS.contains(w));
-        if (self.conditional && TOUCHING.contains(&word)) || a_touch || not_clear_of || a_height {
+        let in_a_name =
+            ROOM_NOUNS.contains(&word) && next_word.is_some_and(|w| !ends_a_phrase(w) && can_name_a_thing(w));
+        let ignored = (self.conditional && TOUCHING.contains(&word)) || a_touch || not_clear_of;
+        if ignored || a_height || an_intensity || in_a_name {
             return None;
         }
         let class = if let Some(at) = NEAR.iter().position(|w| *w == word) {
@@ -222,9 +272,11 @@ fn opposite(class: CommandClass) -> CommandClass {
 /// What `command`'s words say of closer or further ([`DistanceWords`]); `None` when they say
 /// neither, or both.
 pub fn read_distance_words(command: &str) -> Option<DistanceWords> {
+    let naming = naming_words(command);
     let mut found: Option<DistanceWords> = None;
     for clause in clauses(command) {
-        let (classes, beyond_place_words) = DistanceReader::new(clause.iter().map(String::as_str).collect()).read();
+        let reader = DistanceReader::new(clause.iter().map(String::as_str).collect(), &naming);
+        let (classes, beyond_place_words) = reader.read();
         for class in classes {
             if found.is_some_and(|seen| seen.class != class) {
                 return None;
@@ -279,6 +331,11 @@ mod tests {
             ("why not go a bit closer to the lamp", CommandClass::Closer),
             ("give it plenty of room", CommandClass::Further),
             ("reduce the gap to the kettle", CommandClass::Closer),
+            ("approach the space bar", CommandClass::Closer),
+            ("you're a mile from the honey, and the guest wants some", CommandClass::Closer),
+            ("lean far more towards the kettle", CommandClass::Closer),
+            ("keep a far shorter distance from the kettle", CommandClass::Closer),
+            ("stop brushing past the stop watch", CommandClass::Further),
             ("you're going to knock the bottle, why are you so close to it?", CommandClass::Further),
             ("don't fail to keep clear of it", CommandClass::Further),
             ("there's no harm in grazing past the honey jar", CommandClass::Closer),
@@ -297,8 +354,15 @@ mod tests {
         ]);
         assert_eq!(distance_class_from_words("go closer to the cup and further from the vase"), None);
         assert_eq!(distance_class_from_words("move to the left"), None);
-        for height in ["more room above it", "reduce clearance height by 30 mm", "lift a pallet clear", "clear the jar"]
-        {
+        for height in [
+            "shadow the sled by miles",
+            "leave the stop watch alone",
+            "slow it down by a wide margin",
+            "more room above it",
+            "reduce clearance height by 30 mm",
+            "lift a pallet clear",
+            "clear the jar",
+        ] {
             assert_eq!(distance_class_from_words(height), None, "{height}");
         }
     }

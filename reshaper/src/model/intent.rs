@@ -18,6 +18,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use super::ModelError;
+use super::direction_words::direction_class_from_words;
 use super::distance_words::distance_class_from_words;
 use super::init::{seeded_var_builder, standard_normal};
 use super::layers::{lecun, linear};
@@ -45,6 +46,10 @@ const WEIGHT_DECAY: f64 = 1e-3;
 const EMBEDDING_NOISE: f32 = 0.02;
 /// Seed of the initialisation and of the batches.
 const FIT_SEED: u64 = 7;
+
+/// The class probability of a direction the command's words decide: above the follow step's
+/// "trust the model below" (0.8), so the step acts on it.
+const WORDS_CLASS_PROBABILITY: f32 = 0.9;
 
 /// A dense layer: one weight row per output.
 #[derive(Debug, Clone, PartialEq)]
@@ -242,6 +247,9 @@ impl IntentProbe {
     /// command, the way the words say) and a runner-up of another kind.
     pub fn read_command(&self, embedding: &[f32], command: &str) -> CommandIntent {
         let intent = self.read(embedding);
+        if let Some(class) = direction_class_from_words(command) {
+            return self.decided_by_words(embedding, class, intent);
+        }
         let Some(class) = distance_class_from_words(command) else { return intent };
         if !intent.class.has_target() {
             return intent;
@@ -255,6 +263,23 @@ impl IntentProbe {
         CommandIntent {
             class,
             class_probability,
+            runner_up: CommandClass::ALL[runner_up],
+            runner_up_probability,
+            ..intent
+        }
+    }
+
+    /// `intent` with the direction `class` its command's words say in the operator's frame
+    /// ("towards me", "don't drift so far right"), at [`WORDS_CLASS_PROBABILITY`]: no training
+    /// grammar says these, so the probe's probabilities are no reading of them. The runner-up is
+    /// the probe's most probable other class.
+    fn decided_by_words(&self, embedding: &[f32], class: CommandClass, intent: CommandIntent) -> CommandIntent {
+        let (mut classes, _) = self.probabilities(embedding);
+        classes[class_slot(class)] = f32::MIN;
+        let (runner_up, runner_up_probability) = most_probable(&classes);
+        CommandIntent {
+            class,
+            class_probability: WORDS_CLASS_PROBABILITY,
             runner_up: CommandClass::ALL[runner_up],
             runner_up_probability,
             ..intent

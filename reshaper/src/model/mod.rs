@@ -5,6 +5,7 @@
 mod augment;
 mod checkpoint;
 mod config;
+mod direction_words;
 mod distance_words;
 mod error;
 mod eval;
@@ -31,6 +32,7 @@ pub use checkpoint::{
 pub use config::{
     Architecture, FcnConfig, MAX_CONFIG_COUNT, MAX_CONFIG_LAYERS, MAX_CONFIG_WIDTH, ModelConfig, TransformerConfig,
 };
+pub use direction_words::direction_class_from_words;
 pub use distance_words::distance_class_from_words;
 pub use error::ModelError;
 pub use eval::{DEFAULT_MARGIN, EvalModel, ModelRow, PathMetrics, SplitReport, collides, evaluate_split, obeys};

@@ -11,6 +11,7 @@
 use std::path::Path;
 
 use super::ModelError;
+use super::direction_words::direction_class_from_words;
 use super::distance_words::read_distance_words;
 use super::intent::{
     CommandIntent, EmbeddedCommand, IntentCalibration, IntentProbe, check_widths, distinct_commands, fit_network,
@@ -77,15 +78,16 @@ impl MotionProbe {
     /// The height or speed intent of `command` in a scene with objects `labels`: what its words ask for
     /// ([`motion_class_from_words`]) when they ask for one, with the probe's own probability for
     /// that class and its intensity reading, else [`Self::read`] (or nothing where its words say
-    /// closer or further in more than a place word). The words win where the probe
+    /// a direction, or closer or further in more than a place word). The words win where the probe
     /// reads another class, or none: the probe was fitted on two grammars' sentences, the words
     /// cover an operator's everyday ones and negations ("don't rush").
     pub fn read_command(&self, embedding: &[f32], command: &str, labels: &[&str]) -> Option<CommandIntent> {
         let Some(class) = motion_class_from_words(command, labels) else {
             // Closer or further said in more than a place word ("shave past the can", not "near
-            // the cup") is a distance command, not a height or speed change.
+            // the cup"), or a direction, is a planar command, not a height or speed change.
             let distance = read_distance_words(command).is_some_and(|words| words.beyond_place_words);
-            return if distance { None } else { self.read(embedding) };
+            let planar = distance || direction_class_from_words(command).is_some();
+            return if planar { None } else { self.read(embedding) };
         };
         let (classes, intensities) = self.network.probabilities(embedding);
         Some(intent_at(classes, &intensities, slot(class)))

@@ -589,7 +589,6 @@ mod tests {
             "tighten up around the kettle",
             "careful, you're too near the kettle",
             "gently now, not so close to the lamp",
-            "swing wide of the vase, slowly",
         ] {
             assert_eq!(motion_class_from_words(command, &[]), None, "{command}");
         }

@@ -199,6 +199,12 @@ const NOT_OBJECT_NOUNS: &[&str] = &[
     "job",
     "task",
     "one",
+    "mile",
+    "miles",
+    "metre",
+    "metres",
+    "feet",
+    "yards",
     "width",
     "breadth",
     "length",
@@ -358,7 +364,7 @@ fn led_object_phrases(command: &str) -> Vec<(Vec<String>, Vec<String>)> {
         }
         let mut phrase: Vec<String> = Vec::new();
         for word in tokens[index + 1..].iter().map_while(|token| token.as_deref()) {
-            if ARTICLES.contains(&word) || ENDS.contains(&word) || word.ends_with("n't") {
+            if ends_a_phrase(word) {
                 break;
             }
             phrase.push(word.to_string());
@@ -372,6 +378,20 @@ fn led_object_phrases(command: &str) -> Vec<(Vec<String>, Vec<String>)> {
         }
     }
     phrases
+}
+
+/// Whether `word` ends an object phrase before it: an article, a preposition, a conjunction,
+/// an adverb, a comparative or a negated verb ("the space around", "the gap from").
+pub(crate) fn ends_a_phrase(word: &str) -> bool {
+    ARTICLES.contains(&word) || ENDS.contains(&word) || word.ends_with("n't")
+}
+
+/// The words of `command`'s object phrases that name an object ("the stop watch" → "stop",
+/// "watch"), which say nothing of how to move.
+pub(crate) fn naming_words(command: &str) -> Vec<String> {
+    let phrases = object_phrases(command);
+    let naming = phrases.into_iter().filter(|phrase| names_a_thing(phrase));
+    naming.flatten().filter(|word| can_name_a_thing(word)).collect()
 }
 
 /// Whether a phrase has a word that can name an object (not only places and intensities) and

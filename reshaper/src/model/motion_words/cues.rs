@@ -307,7 +307,6 @@ pub(super) const PLANAR: &[&str] = &[
     "tighter",
     "approach",
     "aside",
-    "wide",
 ];
 
 /// Words after "up" or "down" that make it a move towards an object ("snuggle up to", "pull up
@@ -506,13 +505,53 @@ pub(in crate::model) const LESS: &[&str] = &[
     "dampen",
     "relax",
     "soften",
+    "reducing",
+    "decreasing",
+    "lowering",
+    "cutting",
+    "trimming",
+    "dropping",
+    "easing",
+    "limiting",
+    "shorter",
+    "narrower",
+    "tighter",
+    "lesser",
 ];
 
 /// Words that make a height or speed noun larger ("increase", "more", "up the speed").
 pub(in crate::model) const MORE: &[&str] = &[
-    "increase", "more", "raise", "boost", "bump", "add", "extra", "full", "greater", "bigger", "up", "crank", "much",
-    "top", "twice", "double", "times", "triple", "gain", "gaining", "maximise", "maximize", "maximum", "max",
+    "increase",
+    "more",
+    "raise",
+    "boost",
+    "bump",
+    "add",
+    "extra",
+    "full",
+    "greater",
+    "bigger",
+    "up",
+    "crank",
+    "much",
+    "top",
+    "twice",
+    "double",
+    "times",
+    "triple",
+    "gain",
+    "gaining",
+    "maximise",
+    "maximize",
+    "maximum",
+    "max",
     "amplify",
+    "increasing",
+    "raising",
+    "boosting",
+    "adding",
+    "longer",
+    "wider",
 ];
 
 /// Words allowed between a [`LESS`] or [`MORE`] word and its noun ("shave a few centimetres off
