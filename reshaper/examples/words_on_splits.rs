@@ -1,7 +1,7 @@
 //! How often the command words (`reshaper::model::motion_class_from_words`, then
 //! `direction_class_from_words`, then `distance_class_from_words`, the order the reshaper asks
 //! them in) speak on a dataset's splits, and how often they disagree with a sample's label, per
-//! class:
+//! class, and the same for the intensity words (`intensity_from_words`):
 //! `cargo run -p reshaper --example words_on_splits -- DATA/test.jsonl DATA/novel.jsonl`.
 //! With `SHOW_DISAGREEMENTS` set it prints each disagreeing command, with `SHOW_SILENT` each
 //! command the words say nothing for (never for a held-out split you mean to keep held out).
@@ -15,6 +15,10 @@ struct Counts {
     commands: usize,
     spoke: usize,
     disagreed: usize,
+    /// Commands whose words say an intensity (`reshaper::model::intensity_from_words`), and
+    /// those where it is not the sample's.
+    intensity_spoke: usize,
+    intensity_disagreed: usize,
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -29,6 +33,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             counts.commands += 1;
             let labels: Vec<&str> =
                 sample["labels"].as_array().into_iter().flatten().filter_map(|l| l.as_str()).collect();
+            if let Some(intensity) = reshaper::model::intensity_from_words(text) {
+                counts.intensity_spoke += 1;
+                let said = sample["intensity"].as_str().unwrap_or("");
+                if intensity.name() != said {
+                    counts.intensity_disagreed += 1;
+                    if show {
+                        println!("  {class} at {said} read as {}: {text}", intensity.name());
+                    }
+                }
+            }
             let read = reshaper::model::motion_class_from_words(text, &labels)
                 .or_else(|| reshaper::model::direction_class_from_words(text))
                 .or_else(|| reshaper::model::distance_class_from_words(text));
@@ -49,8 +63,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         println!("{path}");
         for (class, counts) in &per_class {
-            let Counts { commands, spoke, disagreed } = counts;
-            println!("  {class:8} {commands:5} commands, the words speak for {spoke:5}, disagree on {disagreed}");
+            let Counts { commands, spoke, disagreed, intensity_spoke, intensity_disagreed } = counts;
+            println!(
+                "  {class:8} {commands:5} commands, the words speak for {spoke:5}, disagree on {disagreed}; \
+                 intensity for {intensity_spoke:5}, disagree on {intensity_disagreed}"
+            );
         }
     }
     Ok(())

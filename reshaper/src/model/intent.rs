@@ -21,6 +21,7 @@ use super::ModelError;
 use super::direction_words::direction_class_from_words;
 use super::distance_words::distance_class_from_words;
 use super::init::{seeded_var_builder, standard_normal};
+use super::intensity_words::intensity_from_words;
 use super::layers::{lecun, linear};
 use super::samples::ModelSamples;
 use crate::data::{Channel, CommandClass, Intensity};
@@ -46,6 +47,15 @@ const WEIGHT_DECAY: f64 = 1e-3;
 const EMBEDDING_NOISE: f32 = 0.02;
 /// Seed of the initialisation and of the batches.
 const FIT_SEED: u64 = 7;
+
+/// `intent` with the intensity `command`'s words say ([`intensity_from_words`]: "a bit",
+/// "much", "by a wide margin"), at [`WORDS_CLASS_PROBABILITY`], where they say one.
+pub(super) fn with_intensity_words(intent: CommandIntent, command: &str) -> CommandIntent {
+    match intensity_from_words(command) {
+        Some(intensity) => CommandIntent { intensity, intensity_probability: WORDS_CLASS_PROBABILITY, ..intent },
+        None => intent,
+    }
+}
 
 /// The class probability of a direction the command's words decide: above the follow step's
 /// "trust the model below" (0.8), so the step acts on it.
@@ -240,12 +250,19 @@ impl IntentProbe {
         }
     }
 
-    /// [`Self::read`], decided by `command`'s words where the probe read a distance class and
-    /// the words say closer or further ([`distance_class_from_words`]: "not so close" is
-    /// further, "you're miles from the cup" closer): the class becomes the words', with the
-    /// probe's probability of the two distance classes together (its reading of a distance
-    /// command, the way the words say) and a runner-up of another kind.
+    /// [`Self::read`], decided by `command`'s words where they say a direction
+    /// ([`direction_class_from_words`]), or where the probe read a distance class and the words
+    /// say closer or further ([`distance_class_from_words`]: "not so close" is further, "you're
+    /// miles from the cup" closer): the class becomes the words', with the probe's probability
+    /// of the two distance classes together (its reading of a distance command, the way the
+    /// words say) and a runner-up of another kind. An intensity the words say is theirs
+    /// ([`with_intensity_words`]).
     pub fn read_command(&self, embedding: &[f32], command: &str) -> CommandIntent {
+        with_intensity_words(self.read_class(embedding, command), command)
+    }
+
+    /// [`Self::read_command`] before the intensity words.
+    fn read_class(&self, embedding: &[f32], command: &str) -> CommandIntent {
         let intent = self.read(embedding);
         if let Some(class) = direction_class_from_words(command) {
             return self.decided_by_words(embedding, class, intent);

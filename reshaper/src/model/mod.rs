@@ -12,6 +12,7 @@ mod eval;
 mod history;
 mod inference;
 mod init;
+mod intensity_words;
 mod intent;
 mod layers;
 mod motion_probe;
@@ -41,6 +42,7 @@ pub use inference::{
     ObjectSimilarity, ReshapeError, ReshapeOutput, Reshaper, StageTimings, TargetObject, UnknownTarget,
 };
 pub use init::seeded_var_builder;
+pub use intensity_words::intensity_from_words;
 pub use intent::{
     CommandIntent, DenseLayer, EmbeddedCommand, INTENT_CALIBRATION_FILE, INTENT_FILE, IntentCalibration, IntentProbe,
 };

@@ -15,7 +15,7 @@ use super::direction_words::direction_class_from_words;
 use super::distance_words::read_distance_words;
 use super::intent::{
     CommandIntent, EmbeddedCommand, IntentCalibration, IntentProbe, check_widths, distinct_commands, fit_network,
-    intensity_slot, most_probable,
+    intensity_slot, most_probable, with_intensity_words,
 };
 use super::motion_words::motion_class_from_words;
 use super::samples::ModelSamples;
@@ -80,17 +80,22 @@ impl MotionProbe {
     /// that class and its intensity reading, else [`Self::read`] (or nothing where its words say
     /// a direction, or closer or further in more than a place word). The words win where the probe
     /// reads another class, or none: the probe was fitted on two grammars' sentences, the words
-    /// cover an operator's everyday ones and negations ("don't rush").
+    /// cover an operator's everyday ones and negations ("don't rush"). An intensity the words say
+    /// is theirs.
     pub fn read_command(&self, embedding: &[f32], command: &str, labels: &[&str]) -> Option<CommandIntent> {
         let Some(class) = motion_class_from_words(command, labels) else {
             // Closer or further said in more than a place word ("shave past the can", not "near
             // the cup"), or a direction, is a planar command, not a height or speed change.
             let distance = read_distance_words(command).is_some_and(|words| words.beyond_place_words);
             let planar = distance || direction_class_from_words(command).is_some();
-            return if planar { None } else { self.read(embedding) };
+            return if planar {
+                None
+            } else {
+                self.read(embedding).map(|intent| with_intensity_words(intent, command))
+            };
         };
         let (classes, intensities) = self.network.probabilities(embedding);
-        Some(intent_at(classes, &intensities, slot(class)))
+        Some(with_intensity_words(intent_at(classes, &intensities, slot(class)), command))
     }
 
     /// Fits the probe on `train` (each distinct command once, with its class: planar, or height

@@ -1,0 +1,140 @@
+//! How much, read from a command's words: "a bit", "slightly", "a touch", "gently" ask for a
+//! little; "much", "a lot", "loads", "way more", "by a wide margin", "hard" for much. The
+//! intensity probe reads these from the sentence embedding and misses often on words it was not
+//! fitted on ("a bit more than last time" read as much moved a path 17 cm and out of the robot's
+//! reach); where the words say an intensity they decide it.
+//!
+//! "Far" and "way" count only before a comparative or a direction ("far more", "way higher", "far
+//! to the left"), not in a degree of what is wrong ("too far right", "way too low").
+
+use super::naming::{clauses, naming_words};
+use crate::data::Intensity;
+
+/// Phrases of a little, matched word for word.
+const A_LITTLE: &[&[&str]] = &[
+    &["a", "bit"],
+    &["a", "little"],
+    &["slightly"],
+    &["a", "tad"],
+    &["a", "touch"],
+    &["a", "smidge"],
+    &["a", "smidgen"],
+    &["a", "hair"],
+    &["marginally"],
+    &["fractionally"],
+    &["mildly"],
+    &["a", "wee"],
+    &["gently"],
+    &["somewhat"],
+    &["a", "notch"],
+];
+
+/// Phrases of much, matched word for word.
+const MUCH: &[&[&str]] = &[
+    &["much"],
+    &["a", "lot"],
+    &["lots"],
+    &["loads"],
+    &["a", "good", "deal"],
+    &["a", "great", "deal"],
+    &["plenty"],
+    &["massively"],
+    &["considerably"],
+    &["significantly"],
+    &["substantially"],
+    &["heaps"],
+    &["tons"],
+    &["by", "a", "wide", "margin"],
+    &["by", "miles"],
+    &["by", "a", "mile"],
+    &["hard"],
+    &["sharply"],
+];
+
+/// Words of much only before a comparative or a direction ("far more", "way higher", "well to the
+/// left").
+const MUCH_BEFORE: &[&str] = &["far", "way", "well"];
+
+/// Articles that start an object's name.
+const ARTICLES: &[&str] = &["the", "a", "an", "my", "your", "that", "this"];
+
+/// Words that keep "far", "way" or "much" a degree of what is wrong ("too far right", "so much
+/// distance").
+const DEGREES: &[&str] = &["too", "so", "as", "how", "that"];
+
+/// Words after [`MUCH_BEFORE`] that make it an intensity (not "way out on the left", which says
+/// where the path is).
+const MEASURED: &[&str] = &["more", "less", "to", "over", "clear", "away", "past", "left", "right"];
+
+/// Whether `word` is a comparative ("closer", "higher"; not "never" or "over").
+fn comparative(word: &str) -> bool {
+    word.len() > 4 && word.ends_with("er") && !["never", "over", "under", "rather", "whether", "either"].contains(&word)
+}
+
+/// The intensity `command`'s words ask for; `None` when they say none, or both.
+pub fn intensity_from_words(command: &str) -> Option<Intensity> {
+    let naming = naming_words(command);
+    let mut found = None;
+    for clause in clauses(command) {
+        let words: Vec<&str> = clause.iter().map(String::as_str).collect();
+        for index in 0..words.len() {
+            let rest = &words[index..];
+            let previous = index.checked_sub(1).map(|at| words[at]);
+            // A degree ("so much distance", "too far right") or a word of an object's name ("the
+            // hard disc") is no intensity.
+            let a_degree = previous.is_some_and(|w| DEGREES.contains(&w));
+            let in_a_name = naming.iter().any(|w| w == words[index])
+                && previous.is_some_and(|w| ARTICLES.contains(&w) || naming.iter().any(|n| n == w));
+            if a_degree || in_a_name {
+                continue;
+            }
+            let much_before = MUCH_BEFORE.contains(&words[index])
+                && rest.get(1).is_some_and(|w| MEASURED.contains(w) || comparative(w));
+            // "a little more", "a bit less": the amount is the little.
+            let intensity = if A_LITTLE.iter().any(|phrase| rest.starts_with(phrase)) {
+                Intensity::ABit
+            } else if much_before || MUCH.iter().any(|phrase| rest.starts_with(phrase)) {
+                Intensity::Much
+            } else {
+                continue;
+            };
+            if found.is_some_and(|seen| seen != intensity) {
+                return None;
+            }
+            found = Some(intensity);
+        }
+    }
+    found
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn words_of_a_little_and_of_much_say_their_intensity() {
+        for (command, intensity) in [
+            ("veer left a bit more than last time", Intensity::ABit),
+            ("get just a touch closer to the cup", Intensity::ABit),
+            ("bear gently left", Intensity::ABit),
+            ("stay a lot further from the vase", Intensity::Much),
+            ("way higher over the bottle", Intensity::Much),
+            ("far more to the left", Intensity::Much),
+            ("give the vase room by a wide margin", Intensity::Much),
+            ("veer hard right", Intensity::Much),
+        ] {
+            assert_eq!(intensity_from_words(command), Some(intensity), "{command}");
+        }
+    }
+
+    #[test]
+    fn degrees_of_what_is_wrong_and_plain_commands_say_none() {
+        for command in
+            ["it's too far over to the right", "way too low", "don't drift so far right", "don't keep so much room"]
+        {
+            assert_eq!(intensity_from_words(command), None, "{command}");
+        }
+        assert_eq!(intensity_from_words("pass wider around the hard disc"), None);
+        assert_eq!(intensity_from_words("move closer to the cup"), None);
+    }
+}
