@@ -9,7 +9,7 @@
 
 use super::motion_words::cues::{CONJUNCTIONS, NEGATING_DEGREES, NOT_NEGATING, STATE};
 use super::motion_words::{is_negation, negated_by};
-use super::naming::clauses;
+use super::naming::{agreed, clauses};
 use crate::data::CommandClass;
 
 /// Direction words per class (those of the training grammar, and the operator's "left-hand").
@@ -283,28 +283,19 @@ fn opposite(class: CommandClass) -> CommandClass {
 /// The direction `command`'s words ask for in the operator's frame; `None` when they ask for
 /// none, or for more than one.
 pub fn direction_class_from_words(command: &str) -> Option<CommandClass> {
-    let mut found = None;
-    for clause in clauses(command) {
+    agreed(clauses(command).iter().flat_map(|clause| {
         let words = clause.iter().map(String::as_str).collect();
-        let reader = DirectionReader { words, negated: false, degree: false, state_at: None };
-        for class in reader.read() {
-            if found.is_some_and(|seen| seen != class) {
-                return None;
-            }
-            found = Some(class);
-        }
-    }
-    found
+        DirectionReader { words, negated: false, degree: false, state_at: None }.read()
+    }))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::naming::assert_reads;
 
     fn assert_read_as<const N: usize>(cases: [(&str, CommandClass); N]) {
-        for (command, class) in cases {
-            assert_eq!(direction_class_from_words(command), Some(class), "{command}");
-        }
+        assert_reads(direction_class_from_words, cases);
     }
 
     #[test]

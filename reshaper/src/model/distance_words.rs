@@ -14,7 +14,7 @@ use super::motion_words::cues::{
     BETWEEN, CONJUNCTIONS, LESS, MORE, NEGATING_DEGREES, NOT_NEGATING, STATE, STATE_REACH,
 };
 use super::motion_words::{is_negation, negated_by};
-use super::naming::{can_name_a_thing, clauses, ends_a_phrase, naming_words};
+use super::naming::{agreed, can_name_a_thing, clauses, ends_a_phrase, inside_a_name, naming_words};
 use crate::data::CommandClass;
 
 /// Words of being near or going nearer; the first [`LOCATIVE_NEAR`] of them also say where a
@@ -149,12 +149,7 @@ impl<'a> DistanceReader<'a> {
     fn read_at(&mut self, index: usize) -> (Option<CommandClass>, usize) {
         let words = &self.words;
         let (word, next_word) = (words[index], words.get(index + 1).copied());
-        // Inside an object phrase: after its article or another of its words ("the stop watch").
-        let named = |w: &str| self.naming.iter().any(|n| n == w);
-        let after = index.checked_sub(1).map(|at| words[at]);
-        if named(word)
-            && after.is_some_and(|w| ["the", "a", "an", "my", "your", "that", "this"].contains(&w) || named(w))
-        {
+        if inside_a_name(self.naming, index.checked_sub(1).map(|at| words[at]), word) {
             return (None, index + 1);
         }
         if let Some(phrase) = NOT_NEGATING.iter().find(|phrase| words[index..].starts_with(phrase)) {
@@ -273,19 +268,13 @@ fn opposite(class: CommandClass) -> CommandClass {
 /// neither, or both.
 pub fn read_distance_words(command: &str) -> Option<DistanceWords> {
     let naming = naming_words(command);
-    let mut found: Option<DistanceWords> = None;
+    let (mut classes, mut beyond_place_words) = (Vec::new(), false);
     for clause in clauses(command) {
-        let reader = DistanceReader::new(clause.iter().map(String::as_str).collect(), &naming);
-        let (classes, beyond_place_words) = reader.read();
-        for class in classes {
-            if found.is_some_and(|seen| seen.class != class) {
-                return None;
-            }
-            let beyond = beyond_place_words || found.is_some_and(|seen| seen.beyond_place_words);
-            found = Some(DistanceWords { class, beyond_place_words: beyond });
-        }
+        let (read, beyond) = DistanceReader::new(clause.iter().map(String::as_str).collect(), &naming).read();
+        classes.extend(read);
+        beyond_place_words |= beyond;
     }
-    found
+    agreed(classes).map(|class| DistanceWords { class, beyond_place_words })
 }
 
 /// The distance class `command`'s words ask for ([`read_distance_words`]).
@@ -296,11 +285,10 @@ pub fn distance_class_from_words(command: &str) -> Option<CommandClass> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::naming::assert_reads;
 
     fn assert_read_as<const N: usize>(cases: [(&str, CommandClass); N]) {
-        for (command, class) in cases {
-            assert_eq!(distance_class_from_words(command), Some(class), "{command}");
-        }
+        assert_reads(distance_class_from_words, cases);
     }
 
     #[test]

@@ -7,7 +7,7 @@
 //! "Far" and "way" count only before a comparative or a direction ("far more", "way higher", "far
 //! to the left"), not in a degree of what is wrong ("too far right", "way too low").
 
-use super::naming::{clauses, naming_words};
+use super::naming::{agreed, clauses, inside_a_name, naming_words};
 use crate::data::Intensity;
 
 /// Phrases of a little, matched word for word.
@@ -55,9 +55,6 @@ const MUCH: &[&[&str]] = &[
 /// left").
 const MUCH_BEFORE: &[&str] = &["far", "way", "well"];
 
-/// Articles that start an object's name.
-const ARTICLES: &[&str] = &["the", "a", "an", "my", "your", "that", "this"];
-
 /// Words that keep "far", "way" or "much" a degree of what is wrong ("too far right", "so much
 /// distance").
 const DEGREES: &[&str] = &["too", "so", "as", "how", "that"];
@@ -74,37 +71,33 @@ fn comparative(word: &str) -> bool {
 /// The intensity `command`'s words ask for; `None` when they say none, or both.
 pub fn intensity_from_words(command: &str) -> Option<Intensity> {
     let naming = naming_words(command);
-    let mut found = None;
+    let mut found = Vec::new();
     for clause in clauses(command) {
         let words: Vec<&str> = clause.iter().map(String::as_str).collect();
-        for index in 0..words.len() {
-            let rest = &words[index..];
-            let previous = index.checked_sub(1).map(|at| words[at]);
-            // A degree ("so much distance", "too far right") or a word of an object's name ("the
-            // hard disc") is no intensity.
-            let a_degree = previous.is_some_and(|w| DEGREES.contains(&w));
-            let in_a_name = naming.iter().any(|w| w == words[index])
-                && previous.is_some_and(|w| ARTICLES.contains(&w) || naming.iter().any(|n| n == w));
-            if a_degree || in_a_name {
-                continue;
-            }
-            let much_before = MUCH_BEFORE.contains(&words[index])
-                && rest.get(1).is_some_and(|w| MEASURED.contains(w) || comparative(w));
-            // "a little more", "a bit less": the amount is the little.
-            let intensity = if A_LITTLE.iter().any(|phrase| rest.starts_with(phrase)) {
-                Intensity::ABit
-            } else if much_before || MUCH.iter().any(|phrase| rest.starts_with(phrase)) {
-                Intensity::Much
-            } else {
-                continue;
-            };
-            if found.is_some_and(|seen| seen != intensity) {
-                return None;
-            }
-            found = Some(intensity);
-        }
+        found.extend((0..words.len()).filter_map(|index| intensity_at(&words, index, &naming)));
     }
-    found
+    agreed(found)
+}
+
+/// The intensity the words of a clause say from `index`, if they say one there.
+fn intensity_at(words: &[&str], index: usize, naming: &[String]) -> Option<Intensity> {
+    let rest = &words[index..];
+    let previous = index.checked_sub(1).map(|at| words[at]);
+    // A degree ("so much distance", "too far right") or a word of an object's name ("the hard
+    // disc") is no intensity.
+    if previous.is_some_and(|w| DEGREES.contains(&w)) || inside_a_name(naming, previous, words[index]) {
+        return None;
+    }
+    let much_before =
+        MUCH_BEFORE.contains(&words[index]) && rest.get(1).is_some_and(|w| MEASURED.contains(w) || comparative(w));
+    // "a little more", "a bit less": the amount is the little.
+    if A_LITTLE.iter().any(|phrase| rest.starts_with(phrase)) {
+        Some(Intensity::ABit)
+    } else if much_before || MUCH.iter().any(|phrase| rest.starts_with(phrase)) {
+        Some(Intensity::Much)
+    } else {
+        None
+    }
 }
 
 #[cfg(test)]

@@ -16,7 +16,9 @@
 pub(super) mod cues;
 
 use self::cues::*;
-use super::naming::{TABLE_SURFACES, can_name_a_thing, clauses, is_bystander, names_a_thing, object_phrases, words};
+use super::naming::{
+    TABLE_SURFACES, agreed, can_name_a_thing, clauses, is_bystander, names_a_thing, object_phrases, words,
+};
 use crate::data::CommandClass;
 
 /// Whether the table is what the words before `rest` are about: the first of `rest` that is
@@ -411,28 +413,22 @@ pub fn motion_class_from_words(command: &str, labels: &[&str]) -> Option<Command
             })
         })
         .collect();
-    let mut found: Option<CommandClass> = None;
+    let mut classes = Vec::new();
     for clause in clauses(command) {
         let words: Vec<&str> = clause.iter().map(String::as_str).collect();
-        for class in ClauseReader::new(words, &phrase_words, &label_words).read()? {
-            if found.is_some_and(|seen| seen != class) {
-                return None;
-            }
-            found = Some(class);
-        }
+        classes.extend(ClauseReader::new(words, &phrase_words, &label_words).read()?);
     }
-    found
+    agreed(classes)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::naming::assert_reads;
 
     /// Asserts that each command's words, in a scene without labels, ask for its class.
     fn assert_read_as<const N: usize>(cases: [(&str, CommandClass); N]) {
-        for (command, class) in cases {
-            assert_eq!(motion_class_from_words(command, &[]), Some(class), "{command}");
-        }
+        assert_reads(|command| motion_class_from_words(command, &[]), cases);
     }
 
     #[test]

@@ -386,6 +386,37 @@ pub(crate) fn ends_a_phrase(word: &str) -> bool {
     ARTICLES.contains(&word) || ENDS.contains(&word) || word.ends_with("n't")
 }
 
+/// The one reading all of `readings` agree on (a command's clauses, read one by one); `None`
+/// when there is none or two disagree.
+pub(crate) fn agreed<T: PartialEq>(readings: impl IntoIterator<Item = T>) -> Option<T> {
+    let mut found = None;
+    for reading in readings {
+        if found.as_ref().is_some_and(|seen| *seen != reading) {
+            return None;
+        }
+        found = Some(reading);
+    }
+    found
+}
+
+/// Whether `word`, after `previous`, stands inside an object phrase whose words are `naming`
+/// ([`naming_words`]): after its article or another of its words ("the stop watch").
+pub(crate) fn inside_a_name(naming: &[String], previous: Option<&str>, word: &str) -> bool {
+    let named = |w: &str| naming.iter().any(|n| n == w);
+    named(word) && previous.is_some_and(|w| ARTICLES.contains(&w) || named(w))
+}
+
+/// Asserts that `read` reads each command of `cases` as its value (the word readers' tests).
+#[cfg(test)]
+pub(crate) fn assert_reads<T: PartialEq + std::fmt::Debug, const N: usize>(
+    read: impl Fn(&str) -> Option<T>,
+    cases: [(&str, T); N],
+) {
+    for (command, expected) in cases {
+        assert_eq!(read(command), Some(expected), "{command}");
+    }
+}
+
 /// The words of `command`'s object phrases that name an object ("the stop watch" → "stop",
 /// "watch"), which say nothing of how to move.
 pub(crate) fn naming_words(command: &str) -> Vec<String> {
