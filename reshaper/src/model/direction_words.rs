@@ -53,6 +53,10 @@ const NOT_A_DIRECTION_AFTER: &[&str] = &[
     "far",
     "from",
     "down",
+    "closer",
+    "nearer",
+    "further",
+    "farther",
 ];
 
 /// Articles before a direction word that may start an object's name.
@@ -121,6 +125,9 @@ const AFTER_A_DIRECTION: &[&str] = &[
     "here",
     "whenever",
 ];
+
+/// Words before "left" that make it what remains ("not much room left", "time left").
+const REMAINING: &[&str] = &["room", "space", "gap", "time", "nothing", "anything", "much", "little", "some", "any"];
 
 /// Words of going away: before the operator's place they ask for front ("away from me").
 const AWAY: &[&str] = &["away", "further", "farther", "off", "from", "out"];
@@ -215,10 +222,10 @@ impl<'a> DirectionReader<'a> {
         // "the back pack", "the left glove": a direction word that starts an object's name.
         let in_a_name = previous.is_some_and(|w| ARTICLES.contains(&w))
             && next_word.is_some_and(|w| !AFTER_A_DIRECTION.contains(&w) && !w.chars().all(|c| c.is_ascii_digit()));
+        let remaining = word == "left" && previous.is_some_and(|w| REMAINING.contains(&w));
+        let not_a_direction = an_intensifier || in_a_name || backing_away || remaining || previous == Some("all");
         match direction {
-            Some(class) if !an_intensifier && !in_a_name && !backing_away && previous != Some("all") => {
-                (Some(self.turned(index, class)), index + 1)
-            }
+            Some(class) if !not_a_direction => (Some(self.turned(index, class)), index + 1),
             _ => (None, index + 1),
         }
     }
@@ -345,6 +352,8 @@ mod tests {
             "please back off from the plunger, thanks",
             "could you back a little bit away from the puff please",
             "by the orchid pot, slow right down",
+            "come back closer to the cup",
+            "there's not much room left near the kettle",
         ] {
             assert_eq!(direction_class_from_words(command), None, "{command}");
         }
