@@ -21,6 +21,7 @@ use crate::frame::{FrameScale, Point2};
 use crate::model::CommandIntent;
 use crate::refine::RefineParams;
 use crate::scene::Scene;
+use crate::trajectory::Trajectory;
 
 /// Points both paths are resampled to before their effect is compared.
 const MEASURE_POINTS: usize = 40;
@@ -141,13 +142,12 @@ impl FollowScene {
             FrameScale::Metric => ChompParams::metric(),
             FrameScale::Table => ChompParams::default(),
         };
-        let refine = RefineParams::default();
-        FollowScene { planar, params, metres_per_unit, keep_out_m: refine.clearance_margin + refine.slack }
+        FollowScene { planar, params, metres_per_unit, keep_out_m: RefineParams::default().keep_out_m() }
     }
 
     /// The same problem for a refinement that keeps `refine`'s clearance and slack from objects.
     pub fn keeping(self, refine: &RefineParams) -> FollowScene {
-        FollowScene { keep_out_m: refine.clearance_margin + refine.slack, ..self }
+        FollowScene { keep_out_m: refine.keep_out_m(), ..self }
     }
 
     /// The generator's CHOMP, its closer / further term reaching at least `reach` (model units)
@@ -231,11 +231,12 @@ impl FollowScene {
             .filter(|(index, _)| *index != target)
             .map(|(_, other)| (other, min_dense_clearance_to(original, other).min(keep_out)))
             .collect();
+        let along = Trajectory::new(original.iter().map(|p| [p[0], p[1], 0.0]).collect()).cumulative_lengths();
         for _ in 0..WEIGHT_DOUBLINGS {
             if depth <= 0.0 {
                 return None;
             }
-            let path = self.pulled(original, object, closest, depth);
+            let path = self.pulled(original, &along, object, closest, depth);
             if others.iter().all(|(other, kept)| min_dense_clearance_to(&path, other) >= *kept) {
                 let effect_m = self.effect_m(original, &path, CommandClass::Closer, Some(target))?;
                 return Some((path, effect_m));
@@ -245,17 +246,20 @@ impl FollowScene {
         None
     }
 
-    /// `original` pulled `depth` towards `object` at its waypoint `closest`, in a bell of
-    /// [`APPROACH_WIDTH_M`] that is flat at the start and goal.
-    fn pulled(&self, original: &[Point2], object: &PlanarObject, closest: usize, depth: f64) -> Vec<Point2> {
-        let mut along = vec![0.0];
-        for pair in original.windows(2) {
-            along.push(along[along.len() - 1] + (pair[1][0] - pair[0][0]).hypot(pair[1][1] - pair[0][1]));
-        }
+    /// `original` (its arc length `along` at each point) pulled `depth` towards `object` at its
+    /// waypoint `closest`, in a bell of [`APPROACH_WIDTH_M`] that is flat at the start and goal.
+    fn pulled(
+        &self,
+        original: &[Point2],
+        along: &[f64],
+        object: &PlanarObject,
+        closest: usize,
+        depth: f64,
+    ) -> Vec<Point2> {
         let (at, length, width) = (along[closest], along[along.len() - 1], APPROACH_WIDTH_M / self.metres_per_unit);
         original
             .iter()
-            .zip(&along)
+            .zip(along)
             .map(|(p, &s)| {
                 let to_ends = (s.min(length - s) / width).clamp(0.0, 1.0);
                 let weight = (-((s - at) / width).powi(2)).exp() * to_ends * to_ends * (3.0 - 2.0 * to_ends);

@@ -43,6 +43,14 @@ impl Default for RefineParams {
     }
 }
 
+impl RefineParams {
+    /// How near (m) to an object's edge the refinement lets a path come: the margin plus the
+    /// slack.
+    pub fn keep_out_m(&self) -> f64 {
+        self.clearance_margin + self.slack
+    }
+}
+
 /// Most points the refinement follows, however long the path.
 const MAX_DENSE_POINTS: usize = 4_000;
 /// Smoothing sweeps of the displacement per iteration.
@@ -165,7 +173,7 @@ fn keepout(object: &Object, params: &RefineParams) -> Keepout {
     Keepout {
         label: object.label.clone(),
         centre: object.position,
-        required: object.radius + params.clearance_margin + params.slack,
+        required: object.radius + params.keep_out_m(),
         ceiling: object.height + params.clearance_margin,
     }
 }

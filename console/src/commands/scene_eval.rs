@@ -182,8 +182,7 @@ pub fn effect_possible(goal: Goal<'_>, original: &Trajectory) -> bool {
             ends.fold(f64::INFINITY, f64::min) - min_clearance(original, object) > EFFECT_MARGIN_M
         }
         Goal::Closer(object) => {
-            let refine = reshaper::refine::RefineParams::default();
-            min_clearance(original, object) - (refine.clearance_margin + refine.slack) > EFFECT_MARGIN_M
+            min_clearance(original, object) - reshaper::refine::RefineParams::default().keep_out_m() > EFFECT_MARGIN_M
         }
         Goal::Direction(_) => true,
     }
