@@ -31,9 +31,9 @@ pub(super) struct EncodedCommand<'a> {
 impl Reshaper {
     /// Whether a height or speed command is about an object rather than the whole path: its
     /// words name one of the scene's labels (`names_a_label`: "by the gnome" for "garden
-    /// gnome"), or the gate's probe says it names one, and a label matches or its words have a
-    /// noun phrase that is not an intensity or the robot's own motion ("a bit", "the whole path").
-    fn motion_names_object(&self, command: &EncodedCommand<'_>, names_a_label: bool) -> bool {
+    /// gnome"), or the gate's probe says it names one, and a label matches or its words place an
+    /// object the path passes (`passes_an_object`, from [`mentions_a_passed_object`]).
+    fn motion_names_object(&self, command: &EncodedCommand<'_>, names_a_label: bool, passes_an_object: bool) -> bool {
         let features = command.features;
         if names_a_label {
             return true;
@@ -41,9 +41,9 @@ impl Reshaper {
         match &self.gate {
             Some(gate) => {
                 gate.names_object(&features.command_embedding) >= 0.5
-                    && (!gate.no_label_matches(features.target_similarity) || mentions_a_passed_object(command.text))
+                    && (!gate.no_label_matches(features.target_similarity) || passes_an_object)
             }
-            None => mentions_a_passed_object(command.text),
+            None => passes_an_object,
         }
     }
 
@@ -60,15 +60,10 @@ impl Reshaper {
     ) -> Result<ReshapeOutput, ReshapeError> {
         let features = command.features;
         let labels: Vec<&str> = scene.objects.iter().map(|object| object.label.as_str()).collect();
-        let named = names_a_label(command.text, &labels);
-        let names_object = command.chosen_target.is_some() || self.motion_names_object(command, named);
-        let object_missing = self.object_missing(
-            mentions_a_passed_object(command.text),
-            named,
-            names_object,
-            command.chosen_target,
-            features.target_similarity,
-        );
+        let (named, passes) = (names_a_label(command.text, &labels), mentions_a_passed_object(command.text));
+        let names_object = command.chosen_target.is_some() || self.motion_names_object(command, named, passes);
+        let object_missing =
+            self.object_missing(passes, named, names_object, command.chosen_target, features.target_similarity);
         let target = names_object.then_some(features.target_index);
         let motion = MotionCommand { class: command.intent.class, intensity: command.intent.intensity, target };
         let modelled = self.model_motion(scene, trajectory, &original_speed, features.model_input())?;
