@@ -9,7 +9,7 @@
 
 use super::motion_words::cues::{CONJUNCTIONS, NEGATING_DEGREES, NOT_NEGATING, STATE};
 use super::motion_words::{is_negation, negated_by};
-use super::naming::{agreed, clauses};
+use super::naming::{ARTICLES, agreed, clauses};
 use crate::data::CommandClass;
 
 /// Direction words per class (those of the training grammar, and the operator's "left-hand").
@@ -58,9 +58,6 @@ const NOT_A_DIRECTION_AFTER: &[&str] = &[
     "further",
     "farther",
 ];
-
-/// Articles before a direction word that may start an object's name.
-const ARTICLES: &[&str] = &["the", "a", "my", "your", "that", "this"];
 
 /// Words after "the left", "the right", … that keep it a direction ("the right side", "the left
 /// of the cup", "the right by a lot"); any other word makes it part of a name ("the back pack").

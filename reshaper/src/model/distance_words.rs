@@ -14,7 +14,7 @@ use super::motion_words::cues::{
     BETWEEN, CONJUNCTIONS, LESS, MORE, NEGATING_DEGREES, NOT_NEGATING, STATE, STATE_REACH,
 };
 use super::motion_words::{is_negation, negated_by};
-use super::naming::{agreed, can_name_a_thing, clauses, ends_a_phrase, inside_a_name, naming_words};
+use super::naming::{TOUCHING, agreed, can_name_a_thing, clauses, ends_a_phrase, inside_a_name, naming_words};
 use crate::data::CommandClass;
 
 /// Words of being near or going nearer; the first [`LOCATIVE_NEAR`] of them also say where a
@@ -59,12 +59,6 @@ const LOCATIVE_NEAR: usize = 3;
 const FAR: &[&str] = &[
     "far", "farther", "further", "away", "avoid", "avoiding", "avoided", "clear", "berth", "distance", "room", "space",
     "wider", "wide", "widen", "miles", "mile", "distant", "apart",
-];
-
-/// Verbs of touching: in an "if" clause they warn, they do not ask.
-const TOUCHING: &[&str] = &[
-    "brush", "brushing", "graze", "grazing", "skim", "skimming", "clip", "clipping", "touch", "touching", "knock",
-    "hit", "bump",
 ];
 
 /// Nouns of the room kept around an object: more of it is further ("more room", "reduce the gap").

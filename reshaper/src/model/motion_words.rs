@@ -17,7 +17,8 @@ pub(super) mod cues;
 
 use self::cues::*;
 use super::naming::{
-    TABLE_SURFACES, agreed, can_name_a_thing, clauses, is_bystander, names_a_thing, object_phrases, words,
+    TABLE_SURFACES, TOPS, TOUCHING, agreed, can_name_a_thing, clauses, is_bystander, names_a_thing, object_phrases,
+    words,
 };
 use crate::data::CommandClass;
 
@@ -331,7 +332,7 @@ impl<'a> ClauseReader<'a> {
         let word = words[index];
         let (previous, next_word) = (index.checked_sub(1).map(|at| words[at]), words.get(index + 1).copied());
         let touches_a_top = || words[index + 1..].iter().take(4).any(|w| TOPS.contains(&w.trim_end_matches("'s")));
-        if CONTACT.contains(&word) && touches_a_top() {
+        if TOUCHING.contains(&word) && touches_a_top() {
             return Some(CommandClass::Lower);
         }
         if word == "above" && previous.is_some_and(|w| ABOVE_VERBS.contains(&w)) {

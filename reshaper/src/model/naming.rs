@@ -8,7 +8,7 @@
 //! there is left to the label similarity and the target gate's threshold.
 
 /// The words that start an object phrase.
-const ARTICLES: [&str; 8] = ["the", "a", "an", "that", "this", "my", "your", "those"];
+pub(crate) const ARTICLES: [&str; 8] = ["the", "a", "an", "that", "this", "my", "your", "those"];
 
 /// Words that end an object phrase (besides punctuation and the next article): prepositions,
 /// conjunctions, adverbs and comparatives ("the cup a bit", "the arm closer", "the path
@@ -452,15 +452,15 @@ pub(crate) fn mentions_a_passed_object(command: &str) -> bool {
         let placed = match lead.as_slice() {
             [.., before, last] if last == "to" => NEAR_TO.contains(&before.as_str()),
             [.., before, last] if last == "of" => TOPS.contains(&before.as_str()),
-            [.., last] => PLACES.contains(&last.as_str()),
+            [.., last] => PLACES.contains(&last.as_str()) || TOUCHING.contains(&last.as_str()),
             [] => false,
         };
         placed && names_a_thing(phrase) && !bystander(phrase.first()) && !bystander(phrase.last())
     })
 }
 
-/// Words before an object phrase that make it where a height or speed change applies:
-/// prepositions of place and verbs of touching.
+/// Prepositions before an object phrase that make it where a height or speed change applies
+/// (as do the verbs of [`TOUCHING`]).
 const PLACES: &[&str] = &[
     "over",
     "above",
@@ -479,29 +479,22 @@ const PLACES: &[&str] = &[
     "across",
     "passing",
     "approaching",
-    "skim",
-    "skimming",
-    "graze",
-    "grazing",
-    "brush",
-    "brushing",
-    "clip",
-    "clipping",
-    "scrape",
-    "scraping",
-    "hit",
-    "hitting",
-    "knock",
-    "knocking",
-    "touch",
-    "touching",
 ];
 
 /// Words before "to" that make it a place ("next to the kettle").
 const NEAR_TO: &[&str] = &["next", "close", "closer", "up", "near", "nearer"];
 
-/// Tops of objects: "the top of the jar" is where the jar is.
-const TOPS: &[&str] = &["top", "tops", "rim", "lid", "head", "heads", "tip", "tips"];
+/// Verbs of touching: the object after one is where the path passes ("don't brush the fern"),
+/// touching an object's top ([`TOPS`]) is a matter of height, and in an "if" clause a touch is a
+/// warning, not a request.
+pub(crate) const TOUCHING: &[&str] = &[
+    "skim", "skimming", "graze", "grazing", "scrape", "scraping", "brush", "brushing", "clip", "clipping", "touch",
+    "touching", "kiss", "kissing", "nick", "nicking", "knock", "knocking", "hit", "hitting", "bump", "bumping",
+];
+
+/// Tops of objects: "the top of the jar" is where the jar is, and touching one is a height.
+pub(crate) const TOPS: &[&str] =
+    &["top", "tops", "rim", "rims", "lid", "lids", "cap", "caps", "head", "heads", "tip", "tips"];
 
 /// The last object phrase of `command` that can name an object ("give the sanitiser a wide
 /// berth" → "sanitiser"), for saying which object the scene lacks; `None` when it has none.

@@ -249,17 +249,6 @@ pub(super) const POINTLESS: &[&str] = &["pointless", "unnecessary", "needless", 
 /// Words after "why" that make a question a complaint ("why so low?").
 pub(super) const COMPLAINING_WHY: &[&str] = &["so", "that", "such"];
 
-/// Verbs of touching: touching an object's top ([`TOPS`]) is a matter of height ("don't
-/// scrape the top of the sack", "you keep brushing their heads").
-pub(super) const CONTACT: &[&str] = &[
-    "skim", "skimming", "graze", "grazing", "scrape", "scraping", "brush", "brushing", "clip", "clipping", "touch",
-    "touching", "kiss", "kissing", "nick", "nicking", "knock", "knocking", "hit", "hitting",
-];
-
-/// Tops of objects ([`CONTACT`]).
-pub(super) const TOPS: &[&str] =
-    &["top", "tops", "rim", "rims", "lid", "lids", "cap", "caps", "head", "heads", "tip", "tips"];
-
 /// Verbs of going or staying after which "above" asks for height ("stay above them").
 pub(super) const ABOVE_VERBS: &[&str] =
     &["stay", "keep", "go", "pass", "travel", "remain", "move", "fly", "sail", "ride", "glide", "cruise"];
