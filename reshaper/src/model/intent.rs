@@ -265,38 +265,41 @@ impl IntentProbe {
     fn read_class(&self, embedding: &[f32], command: &str) -> CommandIntent {
         let intent = self.read(embedding);
         if let Some(class) = direction_class_from_words(command) {
-            return self.decided_by_words(embedding, class, intent);
+            return self.decided_by_words(embedding, intent, class, &[class], |_| WORDS_CLASS_PROBABILITY);
         }
         let Some(class) = distance_class_from_words(command) else { return intent };
         if !intent.class.has_target() {
             return intent;
         }
+        let distance = [CommandClass::Closer, CommandClass::Further];
+        self.decided_by_words(embedding, intent, class, &distance, |classes| {
+            distance.iter().map(|&c| classes[class_slot(c)]).sum()
+        })
+    }
+
+    /// `intent` with the `class` its command's words say, among the classes of `kind` (the two
+    /// distance classes, or the direction itself), at `class_probability` of the probe's class
+    /// probabilities; the runner-up is the probe's most probable class outside `kind`. A
+    /// direction is said in words no training grammar has ("towards me", "don't drift so far
+    /// right"), so it takes [`WORDS_CLASS_PROBABILITY`]; closer or further the probe's
+    /// probability of the two together (its reading of a distance command, the way the words say).
+    fn decided_by_words(
+        &self,
+        embedding: &[f32],
+        intent: CommandIntent,
+        class: CommandClass,
+        kind: &[CommandClass],
+        class_probability: impl FnOnce(&[f32]) -> f32,
+    ) -> CommandIntent {
         let (mut classes, _) = self.probabilities(embedding);
-        let (closer, further) = (class_slot(CommandClass::Closer), class_slot(CommandClass::Further));
-        let class_probability = classes[closer] + classes[further];
-        classes[closer] = f32::MIN;
-        classes[further] = f32::MIN;
+        let class_probability = class_probability(&classes);
+        for &other in kind {
+            classes[class_slot(other)] = f32::MIN;
+        }
         let (runner_up, runner_up_probability) = most_probable(&classes);
         CommandIntent {
             class,
             class_probability,
-            runner_up: CommandClass::ALL[runner_up],
-            runner_up_probability,
-            ..intent
-        }
-    }
-
-    /// `intent` with the direction `class` its command's words say in the operator's frame
-    /// ("towards me", "don't drift so far right"), at [`WORDS_CLASS_PROBABILITY`]: no training
-    /// grammar says these, so the probe's probabilities are no reading of them. The runner-up is
-    /// the probe's most probable other class.
-    fn decided_by_words(&self, embedding: &[f32], class: CommandClass, intent: CommandIntent) -> CommandIntent {
-        let (mut classes, _) = self.probabilities(embedding);
-        classes[class_slot(class)] = f32::MIN;
-        let (runner_up, runner_up_probability) = most_probable(&classes);
-        CommandIntent {
-            class,
-            class_probability: WORDS_CLASS_PROBABILITY,
             runner_up: CommandClass::ALL[runner_up],
             runner_up_probability,
             ..intent
