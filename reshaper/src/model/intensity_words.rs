@@ -8,6 +8,7 @@
 //! to the left"), not in a degree of what is wrong ("too far right", "way too low").
 
 use super::naming::{agreed, clauses, inside_a_name, naming_words};
+use super::numbers::{continues_a_number, percent_at};
 use crate::data::Intensity;
 
 /// Phrases of a little, matched word for word.
@@ -63,6 +64,30 @@ const DEGREES: &[&str] = &["too", "so", "as", "how", "that"];
 /// where the path is).
 const MEASURED: &[&str] = &["more", "less", "to", "over", "clear", "away", "past", "left", "right"];
 
+/// Percentage points of change under which a percentage is a little ("20 percent quicker", "at
+/// 70 percent"), and from which it is much ("60 percent slower", "to 30 percent", "at 200
+/// percent"); the intensities' speed factors are 0.75, 0.55 and 0.35 slower, 1.25, 1.5 and 2
+/// faster.
+const PERCENT_A_LITTLE_BELOW: f64 = 35.0;
+const PERCENT_MUCH_FROM: f64 = 55.0;
+
+/// The intensity of a percentage at `index`: a change by it ("20 percent quicker") or, after
+/// "to" or "at", a setting of the speed ("drop to 30 percent" is a change by 70).
+fn percent_intensity(words: &[&str], index: usize, previous: Option<&str>) -> Option<Intensity> {
+    if continues_a_number(words, index) {
+        return None;
+    }
+    let (percent, _) = percent_at(words, index)?;
+    let change = if previous.is_some_and(|w| ["to", "at"].contains(&w)) { (percent - 100.0).abs() } else { percent };
+    Some(if change < PERCENT_A_LITTLE_BELOW {
+        Intensity::ABit
+    } else if change < PERCENT_MUCH_FROM {
+        Intensity::Normal
+    } else {
+        Intensity::Much
+    })
+}
+
 /// Whether `word` is a comparative ("closer", "higher"; not "never" or "over").
 fn comparative(word: &str) -> bool {
     word.len() > 4 && word.ends_with("er") && !["never", "over", "under", "rather", "whether", "either"].contains(&word)
@@ -91,7 +116,9 @@ fn intensity_at(words: &[&str], index: usize, naming: &[String]) -> Option<Inten
     let much_before =
         MUCH_BEFORE.contains(&words[index]) && rest.get(1).is_some_and(|w| MEASURED.contains(w) || comparative(w));
     // "a little more", "a bit less": the amount is the little.
-    if A_LITTLE.iter().any(|phrase| rest.starts_with(phrase)) {
+    if let Some(intensity) = percent_intensity(words, index, previous) {
+        Some(intensity)
+    } else if A_LITTLE.iter().any(|phrase| rest.starts_with(phrase)) {
         Some(Intensity::ABit)
     } else if much_before || MUCH.iter().any(|phrase| rest.starts_with(phrase)) {
         Some(Intensity::Much)
@@ -115,6 +142,12 @@ mod tests {
             ("far more to the left", Intensity::Much),
             ("give the vase room by a wide margin", Intensity::Much),
             ("veer hard right", Intensity::Much),
+            ("20 percent quicker past the cup", Intensity::ABit),
+            ("take it at 70 percent", Intensity::ABit),
+            ("40 percent slower near the vase", Intensity::Normal),
+            ("drop to sixty percent", Intensity::Normal),
+            ("cut to twenty five percent near the syrup", Intensity::Much),
+            ("run at 200%", Intensity::Much),
         ] {
             assert_eq!(intensity_from_words(command), Some(intensity), "{command}");
         }

@@ -19,6 +19,7 @@ mod motion_probe;
 mod motion_words;
 mod naming;
 mod network;
+mod numbers;
 mod optim;
 mod plot;
 mod samples;

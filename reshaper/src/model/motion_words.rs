@@ -20,6 +20,7 @@ use super::naming::{
     TABLE_SURFACES, TOPS, TOUCHING, agreed, can_name_a_thing, clauses, is_bystander, names_a_thing, object_phrases,
     words,
 };
+use super::numbers::percent_at;
 use crate::data::CommandClass;
 
 /// Whether the table is what the words before `rest` are about: the first of `rest` that is
@@ -141,6 +142,10 @@ fn quantity_at(words: &[&str], index: usize) -> Option<(CommandClass, usize)> {
     if LESS.contains(&word) || MORE.contains(&word) {
         let between = |word: &str| BETWEEN.contains(&word) || word.chars().all(|c| c.is_ascii_digit());
         let noun = (index + 1..words.len()).find(|&at| !between(words[at]))?;
+        // A particle after the noun says which way ("crank the pace down").
+        if let Some(found) = quantity_at(words, noun) {
+            return Some(found);
+        }
         if let Some(found) = quantity_class(words, noun, MORE.contains(&word), false) {
             return Some(found);
         }
@@ -157,6 +162,44 @@ fn quantity_at(words: &[&str], index: usize) -> Option<(CommandClass, usize)> {
 /// The idiom starting at `index` of `words`, with its length.
 fn idiom_at(words: &[&str], index: usize) -> Option<(CommandClass, usize)> {
     IDIOMS.iter().find(|(idiom, _)| words[index..].starts_with(idiom)).map(|&(idiom, class)| (class, idiom.len()))
+}
+
+/// The speed a setting at `index` asks for ("drop to 30 percent", "run at 200 percent"): slower
+/// under a hundred (or the percentage it goes from: "from 50% to 80%" is faster), faster over;
+/// with the index of the word after it.
+fn speed_setting_at(words: &[&str], index: usize) -> Option<(Option<CommandClass>, usize)> {
+    if !["to", "at"].contains(&words[index]) || words.iter().any(|w| HEIGHT_NOUNS.contains(w)) {
+        return None;
+    }
+    let (percent, next) = percent_at(words, index + 1)?;
+    let from = (0..index).rev().find(|&at| words[at] == "from").and_then(|at| percent_at(words, at + 1));
+    let reference = from.map_or(100.0, |(percent, _)| percent);
+    let class = if percent < reference {
+        Some(CommandClass::Slower)
+    } else {
+        (percent > reference).then_some(CommandClass::Faster)
+    };
+    Some((class, next))
+}
+
+/// A dial turned at `index` ("crank it up", "dial it back", "tone that down") or an easing
+/// before a place on the path ("ease up near the syrup"): the class and the index after it.
+fn dial_at(words: &[&str], index: usize) -> Option<(CommandClass, usize)> {
+    let (word, next) = (words[index], words.get(index + 1).copied());
+    if word == "ease" && matches!(next, Some("off" | "up")) {
+        return words
+            .get(index + 2)
+            .is_some_and(|w| AFTER_EASING.contains(w))
+            .then_some((CommandClass::Slower, index + 2));
+    }
+    if !DIALS.contains(&word) || !next.is_some_and(|w| DIALED.contains(&w)) {
+        return None;
+    }
+    match words.get(index + 2) {
+        Some(&"up") => Some((CommandClass::Faster, index + 3)),
+        Some(&("down" | "back")) => Some((CommandClass::Slower, index + 3)),
+        _ => None,
+    }
 }
 
 /// What a clause's words say as they are read: a class, nothing, or a planar command (the
@@ -193,10 +236,17 @@ impl<'a> ClauseReader<'a> {
         let has_height_cue = words
             .iter()
             .any(|w| !PARTICLES.contains(w) && matches!(cue(w), Some(CommandClass::Higher | CommandClass::Lower)));
-        let about_speed = words.iter().any(|w| SPEED_NOUNS.contains(w));
+        let about_speed = words.iter().any(|w| SPEED_NOUNS.contains(w))
+            || (0..words.len()).any(|at| speed_setting_at(&words, at).is_some());
         let complaining_question = words.first().is_some_and(|w| COMPLAINING_QUESTIONS.contains(w))
             && words.windows(2).any(|pair| ["have", "has", "need", "needs"].contains(&pair[0]) && pair[1] == "to");
-        let negated = complaining_question || words.iter().any(|w| POINTLESS.contains(w));
+        // "why does it race past the caddy?", "why's it charging past the tap?"
+        let complaining_why = match words.as_slice() {
+            [first, ..] if ["why's", "whys"].contains(first) => true,
+            [first, second, ..] => *first == "why" && WHY_ABOUT_THE_MOTION.contains(second),
+            _ => false,
+        };
+        let negated = complaining_question || complaining_why || words.iter().any(|w| POINTLESS.contains(w));
         Self { words, phrase_words, label_words, table_parts, has_height_cue, about_speed, negated, state_at: None }
     }
 
@@ -243,6 +293,12 @@ impl<'a> ClauseReader<'a> {
         if let Some((class, last)) = quantity_at(words, index) {
             return Some((self.negate(class), last + 1));
         }
+        if let Some((class, next)) = speed_setting_at(words, index) {
+            return Some((class.map_or(Reading::Nothing, |class| self.negate(class)), next));
+        }
+        if let Some((class, next)) = dial_at(words, index) {
+            return Some((self.negate(class), next));
+        }
         let word = words[index];
         let next = words[index + 1..].iter().position(|w| !FILLERS.contains(w)).map(|at| index + 1 + at)?;
         let &(_, _, class) = PAIRS.iter().find(|(first, second, _)| *first == word && *second == words[next])?;
@@ -283,7 +339,11 @@ impl<'a> ClauseReader<'a> {
         }
         // "the vise is low" describes the vise, not the motion.
         let after_an_object = previous.is_some_and(|w| self.phrase_words.contains(&w) && !is_bystander(w));
-        if STATE.contains(&word) && !after_an_object {
+        // "the arm's motion" is the arm's, not "the arm is".
+        let possessive = word.ends_with("'s")
+            && next_word
+                .is_some_and(|w| MOTION_NOUNS.contains(&w) || SPEED_NOUNS.contains(&w) || HEIGHT_NOUNS.contains(&w));
+        if STATE.contains(&word) && !after_an_object && !possessive {
             self.state_at = Some(index);
             return Some(index + 1);
         }
@@ -344,6 +404,10 @@ impl<'a> ClauseReader<'a> {
             // "within easy reach" is a distance.
             "easy" if next_word == Some("reach") => None,
             "speed" if verb_of_speed => Some(CommandClass::Faster),
+            // "rip past the drill", "barrel on past it", "tearing along".
+            fast if FAST_BEFORE_A_PASS.contains(&fast) && (verb_of_speed || next_word == Some("on")) => {
+                Some(CommandClass::Faster)
+            }
             "ease" if verb_of_speed => Some(CommandClass::Slower),
             // Not "an inch over the cup".
             "inch" if verb_of_speed && next_word != Some("over") && previous.is_none_or(|w| w != "an") => {
@@ -379,10 +443,20 @@ impl<'a> ClauseReader<'a> {
         if self.words.get(index + 1) == Some(&"enough") {
             return if self.negated { Reading::Class(class) } else { Reading::Nothing };
         }
-        let comparative = self.words[index].ends_with("er");
-        let described = self
+        let word = self.words[index];
+        let comparative = word.ends_with("er");
+        let reach = |at: usize| index - at - self.words[at..index].iter().filter(|w| REACH_SKIPPED.contains(w)).count();
+        let described_state = self
             .state_at
-            .is_some_and(|at| index - at <= STATE_REACH && !comparative && !self.words[at..index].contains(&"to"));
+            .is_some_and(|at| reach(at) <= STATE_REACH && !comparative && !self.words[at..index].contains(&"to"));
+        // "you rushed past the cup", "it plods past the stand": a subject opening the clause (or
+        // after a conjunction) and a verb in the past or the third person.
+        let conjugated = word.ends_with("ed") || word.ends_with('s') || IRREGULAR_PAST.contains(&word);
+        let subject_opens = index.checked_sub(1).is_some_and(|at| {
+            SUBJECTS.contains(&self.words[at])
+                && at.checked_sub(1).is_none_or(|before| CONJUNCTIONS.contains(&self.words[before]))
+        });
+        let described = described_state || (conjugated && subject_opens);
         Reading::Class(if self.negated || described { opposite(class) } else { class })
     }
 }
@@ -554,6 +628,63 @@ mod tests {
     }
 
     #[test]
+    fn verbs_of_going_fast_or_slow_settings_and_dials_say_a_speed() {
+        assert_read_as([
+            ("just rip past the drill", CommandClass::Faster),
+            ("can we breeze by the mouthwash?", CommandClass::Faster),
+            ("the compost bag's tough, barrel on past it", CommandClass::Faster),
+            ("zoom past the burner so the sample doesn't heat up", CommandClass::Faster),
+            ("no dithering by the swabs", CommandClass::Faster),
+            ("stop faffing and finish the move", CommandClass::Faster),
+            ("don't hang about near the syrup bottle", CommandClass::Faster),
+            ("the paint can's sealed, don't baby it", CommandClass::Faster),
+            ("floor it near the oil can", CommandClass::Faster),
+            ("the glass is full to the brim, baby steps the whole way", CommandClass::Slower),
+            ("drop to 30 percent alongside the coffee grinder", CommandClass::Slower),
+            ("cut to twenty-five percent near the syrup", CommandClass::Slower),
+            ("take it at 70% near the seedling", CommandClass::Slower),
+            ("run at 200 percent", CommandClass::Faster),
+            ("speed override from 50% to 80% please", CommandClass::Faster),
+            ("this is crawling, crank it up", CommandClass::Faster),
+            ("crank the pace down, people are working here", CommandClass::Slower),
+            ("dial it back a touch", CommandClass::Slower),
+            ("it's racing the bag across; tone that down", CommandClass::Slower),
+            ("mellow out the tempo, it's a quiet night", CommandClass::Slower),
+            ("you're flinging that tray along, rein it in", CommandClass::Slower),
+            ("would it kill you to ease up near the syrup?", CommandClass::Slower),
+            ("ease off past the sanitizer", CommandClass::Slower),
+        ]);
+        assert_eq!(motion_class_from_words("set it to 100 percent", &[]), None);
+        assert_eq!(motion_class_from_words("raise it to 120 percent of the height", &[]), Some(CommandClass::Higher));
+    }
+
+    #[test]
+    fn questions_and_past_or_present_tenses_describe_the_motion_so_ask_the_other_way() {
+        assert_read_as([
+            ("you rushed past the mouthwash", CommandClass::Slower),
+            ("you tore past the oiler", CommandClass::Slower),
+            ("it whooshed by the tulips and nearly shook the petals off", CommandClass::Slower),
+            ("it plods past the cake stand, liven it up", CommandClass::Faster),
+            ("why does it race past the caddy?", CommandClass::Slower),
+            ("why's it charging past the tap like that? ease off", CommandClass::Slower),
+            ("why does it slow to a crawl by the water bottle?", CommandClass::Faster),
+            ("why don't you slow down near the cup", CommandClass::Slower),
+            ("why not go faster", CommandClass::Faster),
+            ("it's moving at a glacial crawl", CommandClass::Faster),
+            ("is there a reason the arm is moving like treacle?", CommandClass::Faster),
+            ("the arm is tearing along, that's not lab protocol", CommandClass::Slower),
+            ("it's hesitating by the flask, just get on with it", CommandClass::Faster),
+            ("mate, that was a reckless pace by the gin", CommandClass::Slower),
+            ("that crawl beside the whisky is killing me", CommandClass::Faster),
+            ("customers are browsing, keep the arm's motion unhurried", CommandClass::Slower),
+            ("a gardener's pace, please, not a sprinter's", CommandClass::Slower),
+            ("could you slow down near the cup", CommandClass::Slower),
+            ("make sure it dawdles past the vase", CommandClass::Slower),
+            ("the tray is full and it rushed past the vase", CommandClass::Slower),
+        ]);
+    }
+
+    #[test]
     fn a_table_word_that_names_an_object_of_the_scene_is_that_object() {
         assert_eq!(motion_class_from_words("a bit closer to the desk", &["desk", "lamp"]), None);
         assert_eq!(motion_class_from_words("a bit closer to the desk", &["desk lamp"]), None);
@@ -586,6 +717,9 @@ mod tests {
             "tighten up around the kettle",
             "careful, you're too near the kettle",
             "gently now, not so close to the lamp",
+            "ease off the kettle a bit",
+            "don't rip the bag",
+            "tear the label off",
         ] {
             assert_eq!(motion_class_from_words(command, &[]), None, "{command}");
         }

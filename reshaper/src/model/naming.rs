@@ -326,12 +326,13 @@ pub(crate) fn names_a_label(command: &str, labels: &[&str]) -> bool {
     labels.iter().any(|label| names_label(command, label))
 }
 
-/// `command`'s clauses (split at punctuation), each its words in lower case.
+/// `command`'s clauses (split at punctuation), each its words in lower case ("30%" is "30 percent").
 pub(crate) fn clauses(command: &str) -> Vec<Vec<String>> {
     // A hyphen between spaces is a dash ("too lofty - lower the path").
     command
         .to_lowercase()
         .replace(" - ", " — ")
+        .replace('%', " percent")
         .split([',', '.', ';', ':', '!', '?', '—'])
         .map(|clause| {
             clause

@@ -143,6 +143,27 @@ pub(super) const SLOWER: &[&str] = &[
     "slowdown",
     "caution",
     "relax",
+    "dither",
+    "dithering",
+    "faff",
+    "faffing",
+    "lollygag",
+    "lollygagging",
+    "dawdles",
+    "dawdled",
+    "crawls",
+    "crawled",
+    "plods",
+    "plodding",
+    "plodded",
+    "moseying",
+    "moseys",
+    "hesitate",
+    "hesitating",
+    "idling",
+    "treacle",
+    "molasses",
+    "tortoise",
 ];
 
 /// Words asking for a faster motion.
@@ -218,7 +239,46 @@ pub(super) const FASTER: &[&str] = &[
     "livelier",
     "energetically",
     "vigorously",
+    "whoosh",
+    "whooshed",
+    "whooshing",
+    "barrel",
+    "barrelled",
+    "barreled",
+    "barrelling",
+    "barreling",
+    "hurtle",
+    "hurtled",
+    "hurtling",
+    "careering",
+    "careening",
+    "flinging",
+    "sharpish",
+    "smartish",
+    "liven",
+    "sprinter",
+    "sprinter's",
 ];
+
+/// Verbs of going fast only before a preposition of passing ("rip past the drill", "breeze by
+/// the vase", "tearing along"; not "don't rip the bag").
+pub(super) const FAST_BEFORE_A_PASS: &[&str] = &[
+    "rip", "ripping", "tear", "tearing", "tore", "charge", "charging", "charged", "breeze", "breezing", "breezed",
+    "nip", "nipping", "nipped", "bomb", "bombing", "pelt", "pelting", "belt", "belting", "storm", "storming", "hare",
+    "haring",
+];
+
+/// Verbs that turn a motion up or down like a dial ("crank it up", "dial it back", "tone that
+/// down"): with a pronoun and a particle after them, a speed.
+pub(super) const DIALS: &[&str] = &["crank", "turn", "dial", "ramp", "kick", "wind", "tone", "notch", "bump", "liven"];
+
+/// Pronouns between a [`DIALS`] verb and its particle.
+pub(super) const DIALED: &[&str] = &["it", "that", "this", "things", "everything"];
+
+/// Words after "ease off" or "ease up" that make it slower ("ease up near the syrup", "ease off
+/// past the sink"); before an object it moves away ("ease off the kettle").
+pub(super) const AFTER_EASING: &[&str] =
+    &["past", "through", "along", "across", "by", "near", "beside", "next", "alongside", "when", "while", "as"];
 
 /// Pairs that say one class together, whatever their words say alone.
 pub(super) const PAIRS: &[(&str, &str, CommandClass)] = &[
@@ -244,7 +304,8 @@ pub(in crate::model) const NEGATING_DEGREES: &[&str] =
 
 /// Words that make their whole clause a negation, wherever they stand ("hovering that high is
 /// pointless").
-pub(super) const POINTLESS: &[&str] = &["pointless", "unnecessary", "needless", "overkill", "excessive", "useless"];
+pub(super) const POINTLESS: &[&str] =
+    &["pointless", "unnecessary", "needless", "overkill", "excessive", "useless", "killing"];
 
 /// Words after "why" that make a question a complaint ("why so low?").
 pub(super) const COMPLAINING_WHY: &[&str] = &["so", "that", "such"];
@@ -307,7 +368,7 @@ pub(super) const TOWARD_AN_OBJECT: &[&str] =
 /// "cosy up to the lamp").
 pub(super) const UP_VERBS: &[&str] = &[
     "tighten", "cosy", "cozy", "snuggle", "sidle", "cuddle", "close", "line", "open", "free", "clean", "tidy", "wrap",
-    "finish", "match", "liven", "buck", "sum", "shape", "catch",
+    "finish", "match", "liven", "buck", "sum", "shape", "catch", "heat", "warm",
 ];
 
 /// Verbs whose "down" fastens rather than asks for height ("the trophy is bolted down").
@@ -331,6 +392,8 @@ pub(in crate::model) const NOT_NEGATING: &[&[&str]] = &[
     &["wouldn't", "mind"],
     &["don't", "forget"],
     &["no", "harm"],
+    &["why", "don't"],
+    &["why", "not"],
 ];
 
 /// Words before "near" or "close" that make them a distance ("too near the cup", "so close to
@@ -389,6 +452,16 @@ pub(super) const IDIOMS: &[(&[&str], CommandClass)] = &[
     (&["shake", "a", "leg"], CommandClass::Faster),
     (&["make", "it", "snappy"], CommandClass::Faster),
     (&["pedal", "to", "the", "metal"], CommandClass::Faster),
+    (&["baby", "steps"], CommandClass::Slower),
+    (&["baby", "it"], CommandClass::Slower),
+    (&["rein", "it", "in"], CommandClass::Slower),
+    (&["rein", "in"], CommandClass::Slower),
+    (&["mellow", "out"], CommandClass::Slower),
+    (&["hang", "about"], CommandClass::Slower),
+    (&["floor", "it"], CommandClass::Faster),
+    (&["get", "a", "wiggle", "on"], CommandClass::Faster),
+    (&["get", "on", "with", "it"], CommandClass::Faster),
+    (&["give", "it", "some", "welly"], CommandClass::Faster),
 ];
 
 /// Words that say how the robot moves now, so that the request is the other way ("it's
@@ -400,6 +473,7 @@ pub(super) const COMPLAINTS: &[(&str, CommandClass)] = &[
     ("jerky", CommandClass::Faster),
     ("zippy", CommandClass::Faster),
     ("breakneck", CommandClass::Faster),
+    ("reckless", CommandClass::Faster),
     ("sluggish", CommandClass::Slower),
     ("glacial", CommandClass::Slower),
     ("lethargic", CommandClass::Slower),
@@ -416,8 +490,30 @@ pub(in crate::model) const STATE: &[&str] = &[
     "seems", "feels", "sitting", "keeps",
 ];
 
-/// How many words after a [`STATE`] word a cue still describes the present motion.
+/// How many words after a [`STATE`] word a cue still describes the present motion, not counting
+/// the words of [`REACH_SKIPPED`] ("it's moving at a glacial crawl").
 pub(in crate::model) const STATE_REACH: usize = 3;
+
+/// Words of going and articles that do not count towards [`STATE_REACH`].
+pub(super) const REACH_SKIPPED: &[&str] =
+    &["moving", "going", "travelling", "traveling", "running", "doing", "at", "a", "an", "like", "such", "just"];
+
+/// Subjects after which a cue in the past tense or the third person describes the motion
+/// ("you rushed past the cup", "it plods past the stand"), unless a modal comes first ("could
+/// you slow down").
+pub(super) const SUBJECTS: &[&str] = &["it", "you"];
+
+/// Verbs of going in the past tense that end in neither "ed" nor "s".
+pub(super) const IRREGULAR_PAST: &[&str] = &["tore", "sped", "flew", "ran", "shot", "went", "drove", "swept", "crept"];
+
+/// Nouns after a possessive like "arm's" that make it one ("the arm's motion unhurried"), not
+/// "arm is" ("the arm's slow").
+pub(super) const MOTION_NOUNS: &[&str] =
+    &["motion", "motions", "movement", "movements", "route", "path", "progress", "travel", "trajectory", "way"];
+
+/// Second words of a "why" question about the motion, which complains about it ("why does it
+/// race past the caddy?", "why is it so slow?"); not "why not" or "why don't you".
+pub(super) const WHY_ABOUT_THE_MOTION: &[&str] = &["does", "did", "do", "is", "are", "was", "were", "has", "it", "you"];
 
 /// Nouns of a height ("reduce the height", "less altitude", "the height down").
 pub(super) const HEIGHT_NOUNS: &[&str] = &["height", "altitude", "elevation", "headroom", "z"];
@@ -487,6 +583,7 @@ pub(in crate::model) const LESS: &[&str] = &[
     "diminish",
     "limit",
     "restrict",
+    "mellow",
     "cap",
     "curb",
     "moderate",
