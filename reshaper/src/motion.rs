@@ -443,7 +443,8 @@ pub fn edit_speed(
         // The ends of a whole-path change are not held: the robot starts and stops at rest.
         desired.iter().zip(lower.iter().zip(&upper)).map(|(m, (lo, hi))| m.clamp(*lo, *hi)).collect()
     };
-    let profile: Vec<f64> = current.iter().zip(&multipliers).map(|(s, m)| s * m).collect();
+    // A multiplier at its bound times the speed can round past the bound (0.19999999999999998).
+    let profile: Vec<f64> = bounded_speeds(&current.iter().zip(&multipliers).map(|(s, m)| s * m).collect::<Vec<_>>());
     let ratios = multipliers.iter().zip(&weights).filter(|(_, w)| **w >= 1.0).map(|(m, _)| *m);
     let amount =
         if class == CommandClass::Slower { ratios.fold(f64::INFINITY, f64::min) } else { ratios.fold(0.0, f64::max) };
@@ -557,5 +558,26 @@ mod tests {
         assert!(faster.iter().zip(&profile).all(|(f, p)| (f / p - 2.0).abs() < 1e-9 || *f == MAX_SPEED_FACTOR));
         assert_eq!(edit.summary(), "100 % faster along the whole path");
         assert_eq!(resample_profile(&[1.0, 0.5, 1.0], 5), vec![1.0, 0.75, 0.5, 0.75, 1.0]);
+    }
+
+    #[test]
+    fn speeds_held_at_a_bound_stay_inside_it_after_more_edits() {
+        let scene = scene();
+        let path = scene.trajectory().cloned().expect("a path");
+        let (dense, _) = subdivide(&path, MOTION_SPACING_M);
+        let mut profile = vec![1.0; dense.len()];
+        let target = Some(glasses(&scene));
+        for (class, target) in [
+            (CommandClass::Slower, target),
+            (CommandClass::Slower, target),
+            (CommandClass::Slower, None),
+            (CommandClass::Faster, None),
+            (CommandClass::Slower, target),
+            (CommandClass::Slower, None),
+        ] {
+            profile = edit_speed(&scene, &dense, &profile, class, Intensity::Much, target).0;
+            let bad = profile.iter().find(|s| !(MIN_SPEED_FACTOR..=MAX_SPEED_FACTOR).contains(*s));
+            assert!(bad.is_none(), "{class:?} {bad:?}");
+        }
     }
 }
