@@ -11,7 +11,7 @@
 //! warning, not a request ("if you clip the bowl it spills, so keep your distance").
 
 use super::motion_words::cues::{
-    BETWEEN, CONJUNCTIONS, LESS, MORE, NEGATING_DEGREES, NOT_NEGATING, STATE, STATE_REACH,
+    BETWEEN, CONJUNCTIONS, LESS, MORE, NEGATING_DEGREES, NOT_NEGATING, POINTLESS, STATE, STATE_REACH,
 };
 use super::motion_words::{is_negation, negated_by};
 use super::naming::{TOUCHING, agreed, can_name_a_thing, clauses, ends_a_phrase, inside_a_name, naming_words};
@@ -31,14 +31,12 @@ const NEAR: &[&str] = &[
     "crowding",
     "brush",
     "brushing",
-    "brushed",
     "graze",
     "grazing",
     "skim",
     "skimming",
     "shave",
     "shaving",
-    "shaved",
     "clip",
     "clipping",
     "touch",
@@ -52,17 +50,85 @@ const NEAR: &[&str] = &[
     "approach",
     "approaching",
     "closely",
+    "cozy",
+    "cosy",
 ];
 const LOCATIVE_NEAR: usize = 3;
 
 /// Words of being far or going further.
 const FAR: &[&str] = &[
-    "far", "farther", "further", "away", "avoid", "avoiding", "avoided", "clear", "berth", "distance", "room", "space",
-    "wider", "wide", "widen", "miles", "mile", "distant", "apart",
+    "far",
+    "farther",
+    "further",
+    "away",
+    "avoid",
+    "avoiding",
+    "avoided",
+    "clear",
+    "berth",
+    "distance",
+    "room",
+    "space",
+    "wider",
+    "wide",
+    "widen",
+    "miles",
+    "mile",
+    "distant",
+    "apart",
+    "skirt",
+    "skirting",
+    "swerve",
+    "swerving",
+    "detour",
+    "sidestep",
+    "dodge",
+    "dodging",
+    "wary",
+    "beware",
+    "clearance",
+    "margin",
+    "buffer",
+    "leeway",
+    "standoff",
 ];
 
+/// Verbs of touching in the past or the third person: they describe the path, so ask for
+/// further ("the route practically touches the soap pump", "you brushed the cup"), unless a
+/// wish puts them ("i'd rather you brushed past the flour").
+const TOUCHED: &[&str] = &[
+    "touches", "touched", "brushes", "brushed", "grazes", "grazed", "clips", "clipped", "skims", "skimmed", "scrapes",
+    "scraped", "nicks", "nicked", "knocks", "knocked", "bumps", "bumped", "hits", "kisses", "kissed", "clinks",
+    "clinked", "shaves", "shaved",
+];
+
+/// Verbs of going in the past or the third person: the clause describes the path ("you came
+/// within a hair of the shaker", "the tray passes within a whisker of it").
+const WENT: &[&str] = &["came", "went", "passed", "got", "ran", "passes", "goes", "comes", "gets", "runs"];
+
+/// Verbs of going after which "round" or "around" is a way round an object ("steer round it",
+/// "swing out around the sack").
+const GOING_ROUND: &[&str] = &[
+    "steer", "swing", "go", "loop", "curve", "arc", "work", "route", "detour", "swerve", "head", "pass", "move",
+    "travel", "circle", "sweep", "bend", "weave", "skirt",
+];
+
+/// Words between a verb of going and "round" ("swing out around it", "go well round it").
+const BEFORE_ROUND: &[&str] = &["out", "wide", "well", "right", "way", "further", "wider"];
+
+/// Words after "right" that make it a nearness ("right by the bottle", "right next to it").
+const RIGHT_BY: &[&str] = &["by", "next", "past", "beside", "alongside", "against", "up"];
+
+/// Words after a noun of room that grow or shrink it ("make the gap bigger").
+const ROOM_GROWN: &[&str] = &["bigger", "larger", "wider", "greater", "more"];
+const ROOM_SHRUNK: &[&str] = &["smaller", "tighter", "narrower", "less"];
+
+/// Verbs that grow a room noun after them beyond [`MORE`]'s ("open the gap").
+const ROOM_GROWING: &[&str] = &["open", "widen", "enlarge", "stretch"];
+
 /// Nouns of the room kept around an object: more of it is further ("more room", "reduce the gap").
-const ROOM_NOUNS: &[&str] = &["room", "space", "gap", "distance", "margin", "clearance", "berth", "buffer", "leeway"];
+const ROOM_NOUNS: &[&str] =
+    &["room", "space", "gap", "distance", "margin", "clearance", "berth", "buffer", "leeway", "standoff"];
 
 /// Words after a noun of room that make the room a height ("more room above it", "the
 /// clearance height").
@@ -86,7 +152,31 @@ const IDIOMS: &[(&[&str], CommandClass)] = &[
     (&["narrow", "the", "gap"], CommandClass::Closer),
     (&["within", "reach"], CommandClass::Closer),
     (&["within", "easy", "reach"], CommandClass::Closer),
+    (&["ease", "off", "it"], CommandClass::Further),
+    (&["ease", "away"], CommandClass::Further),
 ];
+
+/// Phrases of caution about an object: further, but no more than a place word against a height
+/// or speed change ("mind the mouthwash, slower there").
+const CAUTIONS: &[&[&str]] = &[
+    &["mind", "the"],
+    &["mind", "that"],
+    &["mind", "those"],
+    &["watch", "out", "for"],
+    &["look", "out", "for"],
+    &["careful", "of"],
+];
+
+/// Words that make a later past tense a wish, not a description ("i'd rather you brushed past
+/// the flour", "it would help if you passed nearer to it").
+const WISHING: &[&str] = &["rather", "prefer", "wish"];
+
+/// Words before "if" that make it a wish ("it would help if", "i'd like it if").
+const WISHING_BEFORE_IF: &[&str] =
+    &["help", "helpful", "better", "nice", "good", "great", "best", "ideal", "prefer", "appreciate", "like", "love"];
+
+/// Subjects after "so" that make it a purpose ("so it passes nearer"), which asks, not describes.
+const PURPOSE_SUBJECTS: &[&str] = &["it", "you", "that", "the", "we"];
 
 /// Phrases that describe the path as too near, so ask for further ("that was a close shave").
 const TOO_NEAR: &[&[&str]] = &[&["close", "shave"], &["close", "call"], &["near", "miss"]];
@@ -119,12 +209,17 @@ struct DistanceReader<'a> {
     conditional: bool,
     /// A cue other than a place word was read.
     beyond_place_words: bool,
+    /// A wish was read ([`WISHING`]): a past tense after it asks, not describes.
+    wished: bool,
 }
 
 impl<'a> DistanceReader<'a> {
     fn new(words: Vec<&'a str>, naming: &'a [String]) -> Self {
         let conditional = words.first() == Some(&"if");
-        Self { words, naming, negated: false, degree: false, state_at: None, conditional, beyond_place_words: false }
+        // "the detour is pointless" asks for closer.
+        let negated = words.iter().any(|w| POINTLESS.contains(w));
+        let (degree, state_at, beyond_place_words, wished) = (false, None, false, false);
+        Self { words, naming, negated, degree, state_at, conditional, beyond_place_words, wished }
     }
 
     /// The classes the clause's words ask for, in order.
@@ -148,6 +243,20 @@ impl<'a> DistanceReader<'a> {
         }
         if let Some(phrase) = NOT_NEGATING.iter().find(|phrase| words[index..].starts_with(phrase)) {
             return (None, index + phrase.len());
+        }
+        // An intensity, not room: "slow it down by a wide margin".
+        if words[index..].starts_with(&["by", "a", "wide", "margin"]) {
+            return (None, index + 4);
+        }
+        if let Some(phrase) = CAUTIONS.iter().find(|phrase| words[index..].starts_with(phrase)) {
+            return (Some(self.turned(index, CommandClass::Further)), index + phrase.len());
+        }
+        let previous = index.checked_sub(1).map(|at| words[at]);
+        let purpose = word == "so" && next_word.is_some_and(|w| PURPOSE_SUBJECTS.contains(&w));
+        let wishing_if = word == "if" && previous.is_some_and(|w| WISHING_BEFORE_IF.contains(&w));
+        if WISHING.contains(&word) || wishing_if || purpose {
+            self.wished = true;
+            return (None, index + 1);
         }
         if let Some(phrase) = TOO_NEAR.iter().find(|phrase| words[index..].starts_with(phrase)) {
             self.beyond_place_words = true;
@@ -183,7 +292,7 @@ impl<'a> DistanceReader<'a> {
             (self.negated, self.degree) = (false, false);
             return (None, index + 1);
         }
-        if STATE.contains(&word) {
+        if STATE.contains(&word) || (WENT.contains(&word) && !self.wished) {
             self.state_at = Some(index);
             return (None, index + 1);
         }
@@ -194,7 +303,13 @@ impl<'a> DistanceReader<'a> {
     /// of the noun.
     fn room_at(&self, index: usize) -> Option<(CommandClass, usize)> {
         let word = self.words[index];
-        let grows = MORE.contains(&word);
+        let next_word = self.words.get(index + 1);
+        // "make the gap bigger".
+        if ROOM_NOUNS.contains(&word) && next_word.is_some_and(|w| ROOM_GROWN.contains(w) || ROOM_SHRUNK.contains(w)) {
+            let grown = next_word.is_some_and(|w| ROOM_GROWN.contains(w));
+            return Some((if grown { CommandClass::Further } else { CommandClass::Closer }, index + 1));
+        }
+        let grows = MORE.contains(&word) || ROOM_GROWING.contains(&word);
         if !grows && !LESS.contains(&word) {
             return None;
         }
@@ -223,9 +338,26 @@ impl<'a> DistanceReader<'a> {
         let a_height = ROOM_NOUNS.contains(&word) && next_word.is_some_and(|w| HEIGHT_WORDS.contains(w));
         let in_a_name =
             ROOM_NOUNS.contains(&word) && next_word.is_some_and(|w| !ends_a_phrase(w) && can_name_a_thing(w));
-        let ignored = (self.conditional && TOUCHING.contains(&word)) || a_touch || not_clear_of;
+        let ignored = a_touch || not_clear_of;
         if ignored || a_height || an_intensity || in_a_name {
             return None;
+        }
+        // A touch in an "if" clause is a warning ("if you clip the bowl it spills"); one in the
+        // past or the third person describes the path, unless wished for ("i'd rather you
+        // brushed past it"). Neither outweighs a height or speed change ("you nearly clipped the
+        // can, ease off the throttle").
+        if self.conditional && TOUCHING.contains(&word) || TOUCHED.contains(&word) {
+            let wished = self.wished && !self.conditional;
+            self.beyond_place_words |= wished;
+            return Some(self.turned(index, if wished { CommandClass::Closer } else { CommandClass::Further }));
+        }
+        if ["round", "around"].contains(&word) && self.goes_round(index) {
+            self.beyond_place_words = true;
+            return Some(self.turned(index, CommandClass::Further));
+        }
+        if word == "right" && next_word.is_some_and(|w| RIGHT_BY.contains(w)) {
+            self.beyond_place_words = true;
+            return Some(self.turned(index, CommandClass::Closer));
         }
         let class = if let Some(at) = NEAR.iter().position(|w| *w == word) {
             self.beyond_place_words |= at >= LOCATIVE_NEAR;
@@ -239,12 +371,25 @@ impl<'a> DistanceReader<'a> {
         Some(self.turned(index, class))
     }
 
+    /// Whether "round" at `index` follows a verb of going ("steer round it", "swing out around
+    /// the sack"; not the noun in "the curve around the scope").
+    fn goes_round(&self, index: usize) -> bool {
+        let Some(at) = (0..index).rev().find(|&at| !BEFORE_ROUND.contains(&self.words[at])) else { return false };
+        // Not a noun ("tighten the curve around the scope").
+        let a_noun = at
+            .checked_sub(1)
+            .is_some_and(|before| ["the", "a", "an", "your", "that", "this"].contains(&self.words[before]));
+        GOING_ROUND.contains(&self.words[at]) && !a_noun
+    }
+
     /// `class` as the clause asks for it at `index`: the other way after a degree ("too
     /// close"), or after either a negation or a description of the present motion ("don't crowd
-    /// the cup", "you're miles from it"), but not both ("you're nowhere near it").
+    /// the cup", "you're miles from it", "you brush the sack on every pass"), but not both
+    /// ("you're nowhere near it").
     fn turned(&self, index: usize, class: CommandClass) -> CommandClass {
-        let described =
-            self.state_at.is_some_and(|at| index - at <= STATE_REACH && !self.words[at..index].contains(&"to"));
+        let subject_opens = index == 1 && self.words[0] == "you" && TOUCHING.contains(&self.words[index]);
+        let described = subject_opens
+            || self.state_at.is_some_and(|at| index - at <= STATE_REACH && !self.words[at..index].contains(&"to"));
         if self.degree || (self.negated != described) { opposite(class) } else { class }
     }
 }
@@ -323,6 +468,30 @@ mod tests {
             ("there's no harm in grazing past the honey jar", CommandClass::Closer),
             ("stay back from the hand sanitiser a touch", CommandClass::Further),
         ]);
+    }
+
+    #[test]
+    fn touches_described_warned_or_wished_ways_round_and_room_grown_after_its_noun() {
+        assert_read_as([
+            ("you brush the flour sack on every pass, swing out around it", CommandClass::Further),
+            ("the route practically touches the soap pump, ease off it", CommandClass::Further),
+            ("if you knock the bottle we're in trouble", CommandClass::Further),
+            ("it would help if you shaved past the mortar", CommandClass::Closer),
+            ("it would help if you passed nearer to it", CommandClass::Closer),
+            ("tighten the curve around the scope so it passes nearer", CommandClass::Closer),
+            ("you came within a hair of the shaker last time, make the gap bigger this time", CommandClass::Further),
+            ("the tray passes within a whisker of the syrup bottle, open the gap", CommandClass::Further),
+            ("paint can lid's loose. steer round it", CommandClass::Further),
+            ("the tap sticks out into your lane, skirt it", CommandClass::Further),
+            ("pass right by the syrup bottle, the detour is pointless", CommandClass::Closer),
+            ("no harm in going right next to it", CommandClass::Closer),
+            ("give the flask a good 10 cm clearance", CommandClass::Further),
+            ("increase the standoff from the multimeter by 40 mm", CommandClass::Further),
+            ("please mind the specimen jar, it's a patient sample", CommandClass::Further),
+            ("please don't get so cozy with the watering can", CommandClass::Further),
+        ]);
+        let caution = read_distance_words("mind the mouthwash, slower there").expect("a caution");
+        assert!(!caution.beyond_place_words);
     }
 
     #[test]

@@ -83,10 +83,15 @@ impl MotionProbe {
     /// cover an operator's everyday ones and negations ("don't rush"). An intensity the words say
     /// is theirs.
     pub fn read_command(&self, embedding: &[f32], command: &str, labels: &[&str]) -> Option<CommandIntent> {
-        let Some(class) = motion_class_from_words(command, labels) else {
+        let distance = read_distance_words(command);
+        // "easy round the gin, give it some room": further in more than a place word outweighs a
+        // speed.
+        let further = distance.is_some_and(|words| words.beyond_place_words && words.class == CommandClass::Further);
+        let speed = |class: &CommandClass| matches!(class, CommandClass::Slower | CommandClass::Faster);
+        let Some(class) = motion_class_from_words(command, labels).filter(|class| !(further && speed(class))) else {
             // Closer or further said in more than a place word ("shave past the can", not "near
             // the cup"), or a direction, is a planar command, not a height or speed change.
-            let distance = read_distance_words(command).is_some_and(|words| words.beyond_place_words);
+            let distance = distance.is_some_and(|words| words.beyond_place_words);
             let planar = distance || direction_class_from_words(command).is_some();
             return if planar {
                 None

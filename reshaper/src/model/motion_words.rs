@@ -142,6 +142,11 @@ fn quantity_at(words: &[&str], index: usize) -> Option<(CommandClass, usize)> {
     if LESS.contains(&word) || MORE.contains(&word) {
         let between = |word: &str| BETWEEN.contains(&word) || word.chars().all(|c| c.is_ascii_digit());
         let noun = (index + 1..words.len()).find(|&at| !between(words[at]))?;
+        // "make the gap bigger this time", "one more time".
+        let occasion = |at: usize| at.checked_sub(1).is_some_and(|before| OCCASIONS.contains(&words[before]));
+        if TIME_NOUNS.contains(&words[noun]) && (occasion(noun) || occasion(index)) {
+            return None;
+        }
         // A particle after the noun says which way ("crank the pace down").
         if let Some(found) = quantity_at(words, noun) {
             return Some(found);

@@ -304,8 +304,19 @@ pub(in crate::model) const NEGATING_DEGREES: &[&str] =
 
 /// Words that make their whole clause a negation, wherever they stand ("hovering that high is
 /// pointless").
-pub(super) const POINTLESS: &[&str] =
-    &["pointless", "unnecessary", "needless", "overkill", "excessive", "useless", "killing"];
+pub(in crate::model) const POINTLESS: &[&str] = &[
+    "pointless",
+    "unnecessary",
+    "needless",
+    "overkill",
+    "excessive",
+    "useless",
+    "killing",
+    "waste",
+    "wastes",
+    "wasted",
+    "wasteful",
+];
 
 /// Words after "why" that make a question a complaint ("why so low?").
 pub(super) const COMPLAINING_WHY: &[&str] = &["so", "that", "such"];
@@ -541,6 +552,10 @@ pub(super) const MANNER: &[&str] = &[
 /// Nouns of the time a motion takes: more of it is slower ("take more time by the jar", "in
 /// half the time").
 pub(super) const TIME_NOUNS: &[&str] = &["time", "duration"];
+
+/// Words before a time noun that make it an occasion, not a duration ("bigger this time", "one
+/// more time").
+pub(super) const OCCASIONS: &[&str] = &["this", "that", "last", "next", "every", "each", "one", "first", "any", "once"];
 
 /// Nouns of a speed ("cut the speed", "the pace down").
 pub(super) const SPEED_NOUNS: &[&str] = &["speed", "pace", "tempo", "velocity"];
