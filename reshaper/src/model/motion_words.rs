@@ -187,6 +187,16 @@ fn speed_setting_at(words: &[&str], index: usize) -> Option<(Option<CommandClass
     Some((class, next))
 }
 
+/// A motion held back at `index` ("temper that", "throttle the arm", "moderate the motion"): the
+/// index after what it holds back.
+fn restrained_at(words: &[&str], index: usize) -> Option<usize> {
+    if !RESTRAINING.contains(&words[index]) {
+        return None;
+    }
+    let object = if words.get(index + 1) == Some(&"the") { index + 2 } else { index + 1 };
+    words.get(object).is_some_and(|w| RESTRAINED.contains(w)).then_some(object + 1)
+}
+
 /// A dial turned at `index` ("crank it up", "dial it back", "tone that down") or an easing
 /// before a place on the path ("ease up near the syrup"): the class and the index after it.
 fn dial_at(words: &[&str], index: usize) -> Option<(CommandClass, usize)> {
@@ -251,7 +261,9 @@ impl<'a> ClauseReader<'a> {
             [first, second, ..] => *first == "why" && WHY_ABOUT_THE_MOTION.contains(second),
             _ => false,
         };
-        let negated = complaining_question || complaining_why || words.iter().any(|w| POINTLESS.contains(w));
+        let unwanted = (0..words.len()).any(|at| UNWANTED.iter().any(|phrase| words[at..].starts_with(phrase)));
+        let negated =
+            complaining_question || complaining_why || unwanted || words.iter().any(|w| POINTLESS.contains(w));
         Self { words, phrase_words, label_words, table_parts, has_height_cue, about_speed, negated, state_at: None }
     }
 
@@ -282,6 +294,10 @@ impl<'a> ClauseReader<'a> {
         if let Some(read) = self.read_phrase_at(index) {
             return read;
         }
+        // After the pairs: "throttle it back" is one.
+        if let Some(next) = restrained_at(&self.words, index) {
+            return (self.negate(CommandClass::Slower), next);
+        }
         if let Some(next) = self.read_grammar_at(index) {
             return (Reading::Nothing, next);
         }
@@ -293,7 +309,8 @@ impl<'a> ClauseReader<'a> {
     fn read_phrase_at(&self, index: usize) -> Option<(Reading, usize)> {
         let words = &self.words;
         if let Some((class, length)) = idiom_at(words, index) {
-            return Some((self.negate(class), index + length));
+            // As a cue: "the arm is going like the clappers" describes it.
+            return Some((self.cue_reading(index, class), index + length));
         }
         if let Some((class, last)) = quantity_at(words, index) {
             return Some((self.negate(class), last + 1));
@@ -361,7 +378,9 @@ impl<'a> ClauseReader<'a> {
         let word = words[index];
         let (previous, next_word) = (index.checked_sub(1).map(|at| words[at]), words.get(index + 1).copied());
         if let Some(&(_, described)) = COMPLAINTS.iter().find(|(complaint, _)| *complaint == word) {
-            return (Reading::Class(opposite(described)), index + 1);
+            // "make the arm more sluggish" asks for what the word describes.
+            let asked = previous.is_some_and(|w| ASKING_FOR.contains(&w));
+            return (Reading::Class(if asked { described } else { opposite(described) }), index + 1);
         }
         // "stay well clear above the burner".
         if word == "clear" && next_word.is_some_and(|w| ["above", "over"].contains(&w)) {
@@ -658,6 +677,23 @@ mod tests {
             ("you're flinging that tray along, rein it in", CommandClass::Slower),
             ("would it kill you to ease up near the syrup?", CommandClass::Slower),
             ("ease off past the sanitizer", CommandClass::Slower),
+        ]);
+        assert_read_as([
+            ("temper that, the tray is full", CommandClass::Slower),
+            ("throttle the arm as it passes the mixer", CommandClass::Slower),
+            ("throttle it back near the lamp", CommandClass::Slower),
+            ("hold the arm in check when passing the trophy", CommandClass::Slower),
+            ("drop a gear past the shaker", CommandClass::Slower),
+            ("halve the feed around the stand", CommandClass::Slower),
+            ("please lengthen the duration of the whole move", CommandClass::Slower),
+            ("the carry should take twice as long", CommandClass::Slower),
+            ("make the arm more sluggish", CommandClass::Slower),
+            ("near the lamp the arm is going like the clappers, tame it", CommandClass::Slower),
+            ("hurtling by the specimen jar is not on", CommandClass::Slower),
+            ("hastiness with the seedling isn't wanted", CommandClass::Slower),
+            ("it charges by the gnome", CommandClass::Slower),
+            ("why all the haste near the flask?", CommandClass::Slower),
+            ("give the stand a languid pass", CommandClass::Slower),
         ]);
         assert_eq!(motion_class_from_words("set it to 100 percent", &[]), None);
         assert_eq!(motion_class_from_words("raise it to 120 percent of the height", &[]), Some(CommandClass::Higher));

@@ -164,6 +164,36 @@ pub(super) const SLOWER: &[&str] = &[
     "treacle",
     "molasses",
     "tortoise",
+    "sedately",
+    "languid",
+    "languidly",
+    "languorous",
+    "languorously",
+    "ponderous",
+    "ponderously",
+    "stately",
+    "dignified",
+    "subdued",
+    "genteel",
+    "solemn",
+    "solemnly",
+    "solemnity",
+    "funereal",
+    "lazier",
+    "loaf",
+    "potter",
+    "pottering",
+    "dally",
+    "dallying",
+    "saunter",
+    "sauntering",
+    "shuffle",
+    "trickle",
+    "glacier",
+    "snail",
+    "sleepy",
+    "downshift",
+    "throttled",
 ];
 
 /// Words asking for a faster motion.
@@ -258,14 +288,23 @@ pub(super) const FASTER: &[&str] = &[
     "liven",
     "sprinter",
     "sprinter's",
+    "gallop",
+    "galloping",
+    "gallops",
+    "frisky",
+    "vroom",
+    "rocket",
+    "hustled",
+    "hastiness",
 ];
 
 /// Verbs of going fast only before a preposition of passing ("rip past the drill", "breeze by
 /// the vase", "tearing along"; not "don't rip the bag").
 pub(super) const FAST_BEFORE_A_PASS: &[&str] = &[
-    "rip", "ripping", "tear", "tearing", "tore", "charge", "charging", "charged", "breeze", "breezing", "breezed",
-    "nip", "nipping", "nipped", "bomb", "bombing", "pelt", "pelting", "belt", "belting", "storm", "storming", "hare",
-    "haring",
+    "rip", "ripping", "rips", "tear", "tearing", "tears", "tore", "charge", "charging", "charges", "charged", "breeze",
+    "breezing", "breezes", "breezed", "nip", "nipping", "nipped", "bomb", "bombing", "pelt", "pelting", "belt",
+    "belting", "storm", "storming", "hare", "haring", "blast", "blasts", "blasting", "blasted", "whisk", "whisked",
+    "whisking",
 ];
 
 /// Verbs that turn a motion up or down like a dial ("crank it up", "dial it back", "tone that
@@ -319,7 +358,11 @@ pub(in crate::model) const POINTLESS: &[&str] = &[
 ];
 
 /// Words after "why" that make a question a complaint ("why so low?").
-pub(super) const COMPLAINING_WHY: &[&str] = &["so", "that", "such"];
+pub(super) const COMPLAINING_WHY: &[&str] = &["so", "that", "such", "all"];
+
+/// Words before a complaint word that make it a request ("make the arm more sluggish", "turn
+/// sluggish near the lamp").
+pub(super) const ASKING_FOR: &[&str] = &["more", "turn", "become", "get", "go", "be"];
 
 /// Verbs of going or staying after which "above" asks for height ("stay above them").
 pub(super) const ABOVE_VERBS: &[&str] =
@@ -405,7 +448,16 @@ pub(in crate::model) const NOT_NEGATING: &[&[&str]] = &[
     &["no", "harm"],
     &["why", "don't"],
     &["why", "not"],
+    &["is", "not", "on"],
+    &["isn't", "on"],
+    &["isn't", "wanted"],
+    &["not", "wanted"],
 ];
+
+/// Phrases after a cue that say it is not wanted, so negate their clause ("hurtling by the jar is
+/// not on", "hastiness with the seedling isn't wanted", "careering past it will end badly").
+pub(super) const UNWANTED: &[&[&str]] =
+    &[&["is", "not", "on"], &["isn't", "on"], &["isn't", "wanted"], &["not", "wanted"], &["end", "badly"]];
 
 /// Words before "near" or "close" that make them a distance ("too near the cup", "so close to
 /// the lamp") rather than where a height or speed applies ("slow down near the cup").
@@ -473,7 +525,28 @@ pub(super) const IDIOMS: &[(&[&str], CommandClass)] = &[
     (&["get", "a", "wiggle", "on"], CommandClass::Faster),
     (&["get", "on", "with", "it"], CommandClass::Faster),
     (&["give", "it", "some", "welly"], CommandClass::Faster),
+    (&["in", "check"], CommandClass::Slower),
+    (&["to", "a", "walk"], CommandClass::Slower),
+    (&["walking", "pace"], CommandClass::Slower),
+    (&["walking", "rate"], CommandClass::Slower),
+    (&["low", "gear"], CommandClass::Slower),
+    (&["first", "gear"], CommandClass::Slower),
+    (&["granny", "gear"], CommandClass::Slower),
+    (&["drop", "a", "gear"], CommandClass::Slower),
+    (&["off", "the", "accelerator"], CommandClass::Slower),
+    (&["off", "the", "throttle"], CommandClass::Slower),
+    (&["twice", "as", "long"], CommandClass::Slower),
+    (&["take", "longer"], CommandClass::Slower),
+    (&["like", "the", "clappers"], CommandClass::Faster),
 ];
+
+/// Verbs that hold a motion back when the motion, the arm or a pronoun follows ("temper that",
+/// "throttle the arm", "moderate the motion", "tame it").
+pub(super) const RESTRAINING: &[&str] = &["temper", "tame", "restrain", "moderate", "throttle", "curb"];
+
+/// What a [`RESTRAINING`] verb holds back.
+pub(super) const RESTRAINED: &[&str] =
+    &["it", "that", "this", "things", "arm", "motion", "movement", "robot", "gripper", "arm's", "robot's"];
 
 /// Words that say how the robot moves now, so that the request is the other way ("it's
 /// frantic" asks for slower, "this is sluggish" for faster): what each describes.
@@ -485,6 +558,8 @@ pub(super) const COMPLAINTS: &[(&str, CommandClass)] = &[
     ("zippy", CommandClass::Faster),
     ("breakneck", CommandClass::Faster),
     ("reckless", CommandClass::Faster),
+    ("frenetic", CommandClass::Faster),
+    ("whirlwind", CommandClass::Faster),
     ("sluggish", CommandClass::Slower),
     ("glacial", CommandClass::Slower),
     ("lethargic", CommandClass::Slower),
@@ -558,7 +633,8 @@ pub(super) const TIME_NOUNS: &[&str] = &["time", "duration"];
 pub(super) const OCCASIONS: &[&str] = &["this", "that", "last", "next", "every", "each", "one", "first", "any", "once"];
 
 /// Nouns of a speed ("cut the speed", "the pace down").
-pub(super) const SPEED_NOUNS: &[&str] = &["speed", "pace", "tempo", "velocity"];
+pub(super) const SPEED_NOUNS: &[&str] =
+    &["speed", "pace", "tempo", "velocity", "feed", "feedrate", "override", "rate", "gait"];
 
 /// Words that make a height or speed noun smaller ("reduce", "less", "shave … off", "the speed down").
 pub(in crate::model) const LESS: &[&str] = &[
@@ -618,6 +694,8 @@ pub(in crate::model) const LESS: &[&str] = &[
     "narrower",
     "tighter",
     "lesser",
+    "halve",
+    "halving",
 ];
 
 /// Words that make a height or speed noun larger ("increase", "more", "up the speed").
@@ -653,6 +731,9 @@ pub(in crate::model) const MORE: &[&str] = &[
     "adding",
     "longer",
     "wider",
+    "lengthen",
+    "extend",
+    "prolong",
 ];
 
 /// Words allowed between a [`LESS`] or [`MORE`] word and its noun ("shave a few centimetres off
@@ -708,4 +789,5 @@ pub(in crate::model) const BETWEEN: &[&str] = &[
     "millimeters",
     "metres",
     "meters",
+    "traverse",
 ];
