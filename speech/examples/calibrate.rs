@@ -2,7 +2,7 @@
 //! `cargo run -p speech --example calibrate -- MODEL.ggml [RECORDINGS_DIR]`.
 //!
 //! The options are the console's: the defaults with the reshaper's command words
-//! (`reshaper::data::command_words`). Run it on `recordings/` (the tuning set) only:
+//! (`reshaper::model::command_vocabulary`). Run it on `recordings/` (the tuning set) only:
 //! [`speech::CONFIDENCE_THRESHOLD`] is the value it prints there. On `recordings/heldout/` it shows
 //! how the pinned threshold does. It also prints the set without the reshaper's words and without
 //! the command reading, for comparison.
@@ -36,7 +36,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../recordings"));
     let set = RecordingSet::load(&recordings)?;
     let console =
-        TranscriberOptions { command_words: reshaper::data::command_words(), ..TranscriberOptions::default() };
+        TranscriberOptions { command_words: reshaper::model::command_vocabulary(), ..TranscriberOptions::default() };
     let mut transcriber = Transcriber::load(&model, console.clone())?;
     let evaluation = evaluate(&mut transcriber, &set, console.clone())?;
     for clip in &evaluation.clips {

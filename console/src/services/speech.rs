@@ -19,10 +19,10 @@ use crate::core::queue::ActionSender;
 pub const MICROPHONE_SOURCE: &str = "microphone";
 
 /// The console's transcriber options: the defaults, with every word of the reshaper's command
-/// grammar in the command vocabulary (`reshaper::data::command_words`), so that a command the
-/// reshaper understands reads as one.
+/// grammars and word readers in the command vocabulary (`reshaper::model::command_vocabulary`),
+/// so that a command the reshaper understands reads as one.
 pub fn transcriber_options() -> speech::TranscriberOptions {
-    speech::TranscriberOptions { command_words: reshaper::data::command_words(), ..Default::default() }
+    speech::TranscriberOptions { command_words: reshaper::model::command_vocabulary(), ..Default::default() }
 }
 
 /// The whisper model and the scene's labels, loaded once on first use.

@@ -284,6 +284,12 @@ fn opposite(class: CommandClass) -> CommandClass {
     }
 }
 
+/// The words this reader knows: the directions, and the words of going towards or away.
+pub(super) fn vocabulary() -> impl Iterator<Item = &'static str> {
+    let directions = DIRECTIONS.iter().flat_map(|(words, _)| words.iter().copied());
+    directions.chain([AWAY, TOWARD, SIDES].into_iter().flatten().copied())
+}
+
 /// The direction `command`'s words ask for in the operator's frame; `None` when they ask for
 /// none, or for more than one.
 pub fn direction_class_from_words(command: &str) -> Option<CommandClass> {

@@ -416,6 +416,13 @@ pub fn read_distance_words(command: &str) -> Option<DistanceWords> {
     agreed(classes).map(|class| DistanceWords { class, beyond_place_words })
 }
 
+/// The words this reader knows as cues, idioms and nouns of room.
+pub(super) fn vocabulary() -> impl Iterator<Item = &'static str> {
+    let idioms = IDIOMS.iter().flat_map(|(idiom, _)| idiom.iter().copied());
+    let phrases = CAUTIONS.iter().chain(TOO_NEAR).flat_map(|phrase| phrase.iter().copied());
+    [NEAR, FAR, TOUCHED, ROOM_NOUNS, GOING_ROUND].into_iter().flatten().copied().chain(idioms).chain(phrases)
+}
+
 /// The distance class `command`'s words ask for ([`read_distance_words`]).
 pub fn distance_class_from_words(command: &str) -> Option<CommandClass> {
     read_distance_words(command).map(|words| words.class)

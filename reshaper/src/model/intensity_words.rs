@@ -93,6 +93,11 @@ fn comparative(word: &str) -> bool {
     word.len() > 4 && word.ends_with("er") && !["never", "over", "under", "rather", "whether", "either"].contains(&word)
 }
 
+/// The words this reader knows.
+pub(super) fn vocabulary() -> impl Iterator<Item = &'static str> {
+    A_LITTLE.iter().chain(MUCH).flat_map(|phrase| phrase.iter().copied()).chain(MUCH_BEFORE.iter().copied())
+}
+
 /// The intensity `command`'s words ask for; `None` when they say none, or both.
 pub fn intensity_from_words(command: &str) -> Option<Intensity> {
     let naming = naming_words(command);

@@ -58,3 +58,32 @@ pub use train::{
     DataSource, LOSS_PLOT_FILE, StepReport, TrainObserver, TrainSummary, Trainer, generate_all, parameter_count,
 };
 pub use train_config::{Stage, TrainConfig};
+
+/// Every word a command can be made of that the reshaper understands: the training and probe
+/// grammars' words ([`crate::data::command_words`]) and the word readers' cues, idioms and nouns
+/// (height and speed, direction, distance, intensity), lower case, sorted, each once. The speech
+/// transcriber takes them as its command vocabulary.
+pub fn command_vocabulary() -> Vec<String> {
+    let readers = motion_words::vocabulary()
+        .chain(direction_words::vocabulary())
+        .chain(distance_words::vocabulary())
+        .chain(intensity_words::vocabulary())
+        .map(str::to_string);
+    let words: std::collections::BTreeSet<String> = crate::data::command_words().into_iter().chain(readers).collect();
+    words.into_iter().collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_command_vocabulary_holds_the_grammars_and_the_readers_words() {
+        let vocabulary = command_vocabulary();
+        for word in ["further", "avoid", "higher", "rushed", "skirt", "sedately", "towards", "slightly", "crank"] {
+            assert!(vocabulary.iter().any(|w| w == word), "{word}");
+        }
+        assert!(vocabulary.windows(2).all(|pair| pair[0] < pair[1]), "sorted, each once");
+        assert!(crate::data::command_words().iter().all(|word| vocabulary.contains(word)));
+    }
+}

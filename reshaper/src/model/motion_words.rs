@@ -485,6 +485,15 @@ impl<'a> ClauseReader<'a> {
     }
 }
 
+/// The words these readers know as cues, idioms and the nouns they grow or shrink.
+pub(super) fn vocabulary() -> impl Iterator<Item = &'static str> {
+    let lists = [HIGHER, LOWER, SLOWER, FASTER, FAST_BEFORE_A_PASS, DIALS, RESTRAINING, SPEED_NOUNS, HEIGHT_NOUNS];
+    let phrases = IDIOMS.iter().flat_map(|(idiom, _)| idiom.iter().copied());
+    let pairs = PAIRS.iter().flat_map(|(first, second, _)| [*first, *second]);
+    let complaints = COMPLAINTS.iter().map(|(word, _)| *word);
+    lists.into_iter().chain([GAP_NOUNS, LESS, MORE]).flatten().copied().chain(phrases).chain(pairs).chain(complaints)
+}
+
 /// The height or speed class `command`'s words ask for in a scene with objects `labels`; `None`
 /// when they ask for none, for more than one, or also say a planar direction or distance
 /// (outside a pair: "throttle back").
