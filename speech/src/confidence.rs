@@ -68,7 +68,7 @@ impl CommandReading {
 /// transcript that names an object of the scene, and only when it is no function word,
 /// determiner, object-slot word or courtesy word: the grammar's verbs ("avoid", "hug",
 /// "approach") act on objects, while directions have words of their own ([`DIRECTION_WORDS`]).
-/// Hyphenated words count as their parts ("left-hand").
+/// Hyphenated words count as their parts ("left-hand"); numbers in digits are known words.
 pub(crate) fn command_reading(text: &str, labels: &[String], extra: &[String]) -> CommandReading {
     let label_words: Vec<String> = labels.iter().flat_map(|label| words(&label.replace('-', " "))).collect();
     let is_label = |word: &str| label_words.iter().any(|label| label == word);
@@ -87,7 +87,10 @@ pub(crate) fn command_reading(text: &str, labels: &[String], extra: &[String]) -
                 && !is_surrounding(word)
                 && !COURTESY_WORDS.contains(&word))
     };
-    let is_known = |word: &str| is_command(word) || is_surrounding(word) || is_extra(word) || is_label(word);
+    // Amounts in digits ("30%", "6 cm") are known words, though no motion.
+    let is_number = |word: &str| word.chars().all(|c| c.is_ascii_digit());
+    let is_known =
+        |word: &str| is_command(word) || is_surrounding(word) || is_extra(word) || is_label(word) || is_number(word);
     CommandReading {
         command_words: heard.iter().filter(|word| is_command(word)).count(),
         unknown_words: heard.into_iter().filter(|word| !is_known(word)).collect(),
@@ -211,9 +214,13 @@ mod tests {
     #[test]
     fn a_command_in_the_vocabulary_keeps_its_confidence() {
         let scene = labels(&["coffee mug", "fruit bowl", "kettle"]);
-        for text in
-            ["Keep it away from the kettle.", "Go to the right of the coffee mug.", "Move a bit faster.", "Stop."]
-        {
+        for text in [
+            "Keep it away from the kettle.",
+            "Go to the right of the coffee mug.",
+            "Move a bit faster.",
+            "Stop.",
+            "Slow down to 30%.",
+        ] {
             let reading = command_reading(text, &scene, &[]);
             assert!(reading.unknown_words.is_empty(), "{text}: {:?}", reading.unknown_words);
             assert_eq!(reading.factor(), 1.0, "{text}");

@@ -60,14 +60,16 @@ pub use train::{
 pub use train_config::{Stage, TrainConfig};
 
 /// Every word a command can be made of that the reshaper understands: the training and probe
-/// grammars' words ([`crate::data::command_words`]) and the word readers' cues, idioms and nouns
-/// (height and speed, direction, distance, intensity), lower case, sorted, each once. The speech
+/// grammars' words ([`crate::data::command_words`]), the word readers' cues, idioms and nouns
+/// (height and speed, direction, distance, intensity) and the words of numbers and amounts, lower
+/// case, sorted, each once. The speech
 /// transcriber takes them as its command vocabulary.
 pub fn command_vocabulary() -> Vec<String> {
     let readers = motion_words::vocabulary()
         .chain(direction_words::vocabulary())
         .chain(distance_words::vocabulary())
         .chain(intensity_words::vocabulary())
+        .chain(numbers::vocabulary())
         .map(str::to_string);
     let words: std::collections::BTreeSet<String> = crate::data::command_words().into_iter().chain(readers).collect();
     words.into_iter().collect()

@@ -28,6 +28,30 @@ const UNITS: &[&str] = &[
 /// Number words of the tens from twenty, by value.
 const TENS: &[&str] = &["twenty", "thirty", "forty", "fifty", "sixty", "seventy", "eighty", "ninety"];
 
+/// Words of amounts: units and percentages ("6 cm", "30 percent").
+const AMOUNT_WORDS: &[&str] = &[
+    "percent",
+    "per",
+    "cent",
+    "cm",
+    "mm",
+    "centimetres",
+    "centimeters",
+    "millimetres",
+    "millimeters",
+    "metres",
+    "meters",
+    "inch",
+    "inches",
+    "hundred",
+    "times",
+];
+
+/// The number words and the words of amounts, for the command vocabulary.
+pub(super) fn vocabulary() -> impl Iterator<Item = &'static str> {
+    [UNITS, TENS, AMOUNT_WORDS].into_iter().flatten().copied()
+}
+
 /// A number under a hundred at `index` in words ("seven", "sixty", "twenty five"), with the index
 /// after it.
 fn below_a_hundred(words: &[&str], index: usize) -> Option<(f64, usize)> {
