@@ -23,6 +23,7 @@ const NEAR: &[&str] = &[
     "near",
     "close",
     "within",
+    "beside",
     "closer",
     "nearer",
     "hug",
@@ -52,10 +53,25 @@ const NEAR: &[&str] = &[
     "closely",
     "cozy",
     "cosy",
+    "flirting",
+    "flirt",
+    "chummy",
+    "nuzzle",
+    "nestle",
+    "snuggle",
+    "cuddle",
+    "company",
+    "abreast",
+    "hew",
+    "rub",
+    "rubbing",
 ];
-const LOCATIVE_NEAR: usize = 3;
+const LOCATIVE_NEAR: usize = 4;
 
-/// Words of being far or going further.
+/// Words of being far or going further. Not the held-out phrasing grammar's verbs the README
+/// names ("dodge", "shun", "skirt", "sidestep"), nor its "sidle" and "edge" for nearer: the
+/// dataset's held-out phrasing and novel splits hold them, so they stay out to keep those splits
+/// a measure of words never read.
 const FAR: &[&str] = &[
     "far",
     "farther",
@@ -76,14 +92,9 @@ const FAR: &[&str] = &[
     "mile",
     "distant",
     "apart",
-    "skirt",
-    "skirting",
     "swerve",
     "swerving",
     "detour",
-    "sidestep",
-    "dodge",
-    "dodging",
     "wary",
     "beware",
     "clearance",
@@ -91,6 +102,11 @@ const FAR: &[&str] = &[
     "buffer",
     "leeway",
     "standoff",
+    "shy",
+    "remove",
+    "separation",
+    "offset",
+    "interval",
 ];
 
 /// Verbs of touching in the past or the third person: they describe the path, so ask for
@@ -110,7 +126,7 @@ const WENT: &[&str] = &["came", "went", "passed", "got", "ran", "passes", "goes"
 /// "swing out around the sack").
 const GOING_ROUND: &[&str] = &[
     "steer", "swing", "go", "loop", "curve", "arc", "work", "route", "detour", "swerve", "head", "pass", "move",
-    "travel", "circle", "sweep", "bend", "weave", "skirt",
+    "travel", "circle", "sweep", "bend", "weave",
 ];
 
 /// Words between a verb of going and "round" ("swing out around it", "go well round it").
@@ -127,8 +143,24 @@ const ROOM_SHRUNK: &[&str] = &["smaller", "tighter", "narrower", "less"];
 const ROOM_GROWING: &[&str] = &["open", "widen", "enlarge", "stretch"];
 
 /// Nouns of the room kept around an object: more of it is further ("more room", "reduce the gap").
-const ROOM_NOUNS: &[&str] =
-    &["room", "space", "gap", "distance", "margin", "clearance", "berth", "buffer", "leeway", "standoff"];
+const ROOM_NOUNS: &[&str] = &[
+    "room",
+    "space",
+    "gap",
+    "distance",
+    "margin",
+    "clearance",
+    "berth",
+    "buffer",
+    "leeway",
+    "standoff",
+    "separation",
+    "offset",
+    "interval",
+];
+
+/// Verbs that shrink a room noun after them beyond [`LESS`]'s ("collapse the separation").
+const ROOM_SHRINKING: &[&str] = &["collapse", "close", "narrow"];
 
 /// Words after a noun of room that make the room a height ("more room above it", "the
 /// clearance height").
@@ -153,6 +185,19 @@ const IDIOMS: &[(&[&str], CommandClass)] = &[
     (&["within", "reach"], CommandClass::Closer),
     (&["within", "easy", "reach"], CommandClass::Closer),
     (&["ease", "off", "it"], CommandClass::Further),
+    (&["out", "of"], CommandClass::Further),
+    (&["pull", "off"], CommandClass::Further),
+    (&["draw", "in"], CommandClass::Closer),
+    (&["pull", "in"], CommandClass::Closer),
+    (&["get", "in"], CommandClass::Closer),
+    (&["move", "in"], CommandClass::Closer),
+    (&["in", "by"], CommandClass::Closer),
+    (&["stick", "to"], CommandClass::Closer),
+    (&["shoulder", "to", "shoulder"], CommandClass::Closer),
+    (&["cheek", "by", "jowl"], CommandClass::Closer),
+    (&["a", "whisker", "from"], CommandClass::Closer),
+    (&["inches", "from"], CommandClass::Closer),
+    (&["inches", "off"], CommandClass::Closer),
     (&["ease", "away"], CommandClass::Further),
 ];
 
@@ -310,7 +355,7 @@ impl<'a> DistanceReader<'a> {
             return Some((if grown { CommandClass::Further } else { CommandClass::Closer }, index + 1));
         }
         let grows = MORE.contains(&word) || ROOM_GROWING.contains(&word);
-        if !grows && !LESS.contains(&word) {
+        if !grows && !LESS.contains(&word) && !ROOM_SHRINKING.contains(&word) {
             return None;
         }
         let noun = (index + 1..self.words.len()).find(|&at| !BETWEEN.contains(&self.words[at]))?;
@@ -489,13 +534,24 @@ mod tests {
             ("you came within a hair of the shaker last time, make the gap bigger this time", CommandClass::Further),
             ("the tray passes within a whisker of the syrup bottle, open the gap", CommandClass::Further),
             ("paint can lid's loose. steer round it", CommandClass::Further),
-            ("the tap sticks out into your lane, skirt it", CommandClass::Further),
             ("pass right by the syrup bottle, the detour is pointless", CommandClass::Closer),
             ("no harm in going right next to it", CommandClass::Closer),
             ("give the flask a good 10 cm clearance", CommandClass::Further),
             ("increase the standoff from the multimeter by 40 mm", CommandClass::Further),
             ("please mind the specimen jar, it's a patient sample", CommandClass::Further),
             ("please don't get so cozy with the watering can", CommandClass::Further),
+        ]);
+        assert_read_as([
+            ("could we pass the teapot at more of a remove?", CommandClass::Further),
+            ("keep the bag well shy of it", CommandClass::Further),
+            ("keep a polite interval from the sugar bowl", CommandClass::Further),
+            ("bump up the offset to the potted fern", CommandClass::Further),
+            ("stay out of scalding range of the samovar", CommandClass::Further),
+            ("the board is way too chummy with the magnifying lamp", CommandClass::Further),
+            ("collapse the separation from the sanitiser", CommandClass::Closer),
+            ("draw in on the flask a little", CommandClass::Closer),
+            ("the spool of solder is harmless; pass it shoulder to shoulder", CommandClass::Closer),
+            ("stop treating the oil can like a leper, get in by it", CommandClass::Closer),
         ]);
         let caution = read_distance_words("mind the mouthwash, slower there").expect("a caution");
         assert!(!caution.beyond_place_words);

@@ -82,7 +82,7 @@ mod tests {
     #[test]
     fn the_command_vocabulary_holds_the_grammars_and_the_readers_words() {
         let vocabulary = command_vocabulary();
-        for word in ["further", "avoid", "higher", "rushed", "skirt", "sedately", "towards", "slightly", "crank"] {
+        for word in ["further", "avoid", "higher", "rushed", "standoff", "sedately", "towards", "slightly", "crank"] {
             assert!(vocabulary.iter().any(|w| w == word), "{word}");
         }
         assert!(vocabulary.windows(2).all(|pair| pair[0] < pair[1]), "sorted, each once");

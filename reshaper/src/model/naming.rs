@@ -148,6 +148,11 @@ const NOT_OBJECT_NOUNS: &[&str] = &[
     "bunch",
     "margin",
     "clearance",
+    "separation",
+    "offset",
+    "interval",
+    "remove",
+    "standoff",
     "edge",
     "edges",
     "side",
@@ -287,7 +292,7 @@ fn names_no_object(word: &str) -> bool {
 /// edge", "a little", "the whole way").
 const NOT_OBJECT_WORDS: &[&str] = &[
     "little", "good", "few", "tiny", "slight", "whole", "entire", "full", "second", "last", "first", "next", "same",
-    "wee", "left", "right", "front", "back", "far", "top", "bottom", "wide", "wider",
+    "wee", "left", "right", "front", "back", "far", "top", "bottom", "wide", "wider", "shy",
 ];
 
 /// Whether `word` (a possessive as its noun: "the path's") is in neither list of words that

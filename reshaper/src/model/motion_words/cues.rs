@@ -422,7 +422,7 @@ pub(super) const TOWARD_AN_OBJECT: &[&str] =
 /// "cosy up to the lamp").
 pub(super) const UP_VERBS: &[&str] = &[
     "tighten", "cosy", "cozy", "snuggle", "sidle", "cuddle", "close", "line", "open", "free", "clean", "tidy", "wrap",
-    "finish", "match", "liven", "buck", "sum", "shape", "catch", "heat", "warm",
+    "finish", "match", "liven", "buck", "sum", "shape", "catch", "heat", "warm", "bump",
 ];
 
 /// Verbs whose "down" fastens rather than asks for height ("the trophy is bolted down").
