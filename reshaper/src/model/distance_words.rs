@@ -226,8 +226,9 @@ const PURPOSE_SUBJECTS: &[&str] = &["it", "you", "that", "the", "we"];
 /// Phrases that describe the path as too near, so ask for further ("that was a close shave").
 const TOO_NEAR: &[&[&str]] = &[&["close", "shave"], &["close", "call"], &["near", "miss"]];
 
-/// Words after "why" that make the question a suggestion, not a complaint ("why not go closer").
-const SUGGESTING_WHY: &[&str] = &["not", "don't", "dont"];
+/// Words after "why" that make the question a suggestion, not a complaint ("why dont you go
+/// closer"); "why not" and "why don't" are already skipped as [`NOT_NEGATING`] phrases.
+const SUGGESTING_WHY: &[&str] = &["dont"];
 
 /// What `command`'s words say of its distance class.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

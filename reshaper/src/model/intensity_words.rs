@@ -8,7 +8,7 @@
 //! to the left"), not in a degree of what is wrong ("too far right", "way too low").
 
 use super::naming::{agreed, clauses, inside_a_name, naming_words};
-use super::numbers::{continues_a_number, percent_at};
+use super::numbers::{SETTING_WORDS, continues_a_number, percent_at};
 use crate::data::Intensity;
 
 /// Phrases of a little, matched word for word.
@@ -78,7 +78,7 @@ fn percent_intensity(words: &[&str], index: usize, previous: Option<&str>) -> Op
         return None;
     }
     let (percent, _) = percent_at(words, index)?;
-    let change = if previous.is_some_and(|w| ["to", "at"].contains(&w)) { (percent - 100.0).abs() } else { percent };
+    let change = if previous.is_some_and(|w| SETTING_WORDS.contains(&w)) { (percent - 100.0).abs() } else { percent };
     Some(if change < PERCENT_A_LITTLE_BELOW {
         Intensity::ABit
     } else if change < PERCENT_MUCH_FROM {

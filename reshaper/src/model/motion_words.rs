@@ -20,7 +20,7 @@ use super::naming::{
     TABLE_SURFACES, TOPS, TOUCHING, agreed, can_name_a_thing, clauses, is_bystander, names_a_thing, object_phrases,
     words,
 };
-use super::numbers::percent_at;
+use super::numbers::{SETTING_WORDS, percent_at};
 use crate::data::CommandClass;
 
 /// Whether the table is what the words before `rest` are about: the first of `rest` that is
@@ -173,7 +173,7 @@ fn idiom_at(words: &[&str], index: usize) -> Option<(CommandClass, usize)> {
 /// under a hundred (or the percentage it goes from: "from 50% to 80%" is faster), faster over;
 /// with the index of the word after it.
 fn speed_setting_at(words: &[&str], index: usize) -> Option<(Option<CommandClass>, usize)> {
-    if !["to", "at"].contains(&words[index]) || words.iter().any(|w| HEIGHT_NOUNS.contains(w)) {
+    if !SETTING_WORDS.contains(&words[index]) || words.iter().any(|w| HEIGHT_NOUNS.contains(w)) {
         return None;
     }
     let (percent, next) = percent_at(words, index + 1)?;

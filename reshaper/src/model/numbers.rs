@@ -28,6 +28,10 @@ const UNITS: &[&str] = &[
 /// Number words of the tens from twenty, by value.
 const TENS: &[&str] = &["twenty", "thirty", "forty", "fifty", "sixty", "seventy", "eighty", "ninety"];
 
+/// Words before a percentage that make it a setting of the speed ("drop to 30 percent", "run at
+/// 200 percent") rather than a change by it ("20 percent quicker").
+pub(crate) const SETTING_WORDS: &[&str] = &["to", "at"];
+
 /// Words of amounts: units and percentages ("6 cm", "30 percent").
 const AMOUNT_WORDS: &[&str] = &[
     "percent",
