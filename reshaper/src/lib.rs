@@ -8,6 +8,7 @@ pub mod frame;
 pub mod limits;
 pub mod model;
 pub mod motion;
+pub mod reach;
 pub mod refine;
 pub mod scene;
 pub mod text;

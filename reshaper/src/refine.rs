@@ -1,17 +1,19 @@
 //! The refinement after the model: keeps the model's edit but makes the path keep the safety
 //! clearance from every object, densely between waypoints, with the start and goal fixed and the
-//! path inside the table.
+//! path inside the table and, where the caller knows the arm, inside its reach ([`Reach`]).
 //!
 //! The model's path is followed at a few millimetres' spacing. Each iteration smooths the
 //! displacement from the model's path (so a push spreads along the path instead of making a
 //! kink) and then projects every point that lies too close to an object radially out to the
-//! required distance and every point off the table back onto it. A path that already keeps the
+//! required distance, every point off the table back onto it and every point out of reach
+//! radially into it. A path that already keeps the
 //! clearance is returned unchanged. Objects are vertical cylinders as in the safety envelope: a
 //! point above an object's top plus the margin passes over it.
 
 use serde::{Deserialize, Serialize};
 
 use crate::data::{closest_on_segment, hypot_at_least};
+use crate::reach::{REACH_INSET_M, Reach};
 use crate::scene::{CLEARANCE_MARGIN_M, Object, Scene, Table};
 use crate::trajectory::{Point3, Trajectory};
 
@@ -69,6 +71,9 @@ pub struct Refinement {
     pub iterations: usize,
     /// The objects whose clearance made the refinement move the path, in scene order.
     pub pushed_from: Vec<String>,
+    /// Whether the arm's reach made the refinement move the path.
+    #[serde(default)]
+    pub pulled_into_reach: bool,
     /// Why no safe path could be made, when none could.
     pub unresolved: Option<String>,
 }
@@ -84,13 +89,20 @@ impl Refinement {
         match (&self.unresolved, self.moved()) {
             (Some(reason), _) => format!("no safe path: {reason}"),
             (None, false) => "the model's path already keeps the safety clearance".to_string(),
-            (None, true) => format!(
-                "refined: moved up to {:.1} cm (mean {:.1} cm) to keep {} from {}",
-                self.moved_max_m * 100.0,
-                self.moved_mean_m * 100.0,
-                format_cm(CLEARANCE_MARGIN_M),
-                quoted_list(&self.pushed_from)
-            ),
+            (None, true) => {
+                let moved = format!(
+                    "refined: moved up to {:.1} cm (mean {:.1} cm)",
+                    self.moved_max_m * 100.0,
+                    self.moved_mean_m * 100.0
+                );
+                let clearance =
+                    format!("keep {} from {}", format_cm(CLEARANCE_MARGIN_M), quoted_list(&self.pushed_from));
+                match (self.pulled_into_reach, self.pushed_from.is_empty()) {
+                    (true, true) => format!("{moved} to stay within the arm's reach"),
+                    (true, false) => format!("{moved} to {clearance} and stay within the arm's reach"),
+                    (false, _) => format!("{moved} to {clearance}"),
+                }
+            }
         }
     }
 }
@@ -106,29 +118,57 @@ struct Keepout {
     ceiling: f64,
 }
 
-/// Makes `path` keep `params`' clearance from every object of `scene` and stay on its table,
-/// as close to `path` as the constraints allow. The returned trajectory has `path`'s waypoint
-/// count when that suffices to keep the clearance between waypoints, more otherwise.
-pub fn refine(scene: &Scene, path: &Trajectory, params: &RefineParams) -> (Trajectory, Refinement) {
+/// Where the refined points must stay: on the table and, when known, within the arm's reach.
+#[derive(Clone, Copy)]
+struct Bounds<'a> {
+    table: &'a Table,
+    reach: Option<&'a Reach>,
+}
+
+impl Bounds<'_> {
+    fn contain(&self, points: &[Point3]) -> bool {
+        let in_reach = |p: &Point3| self.reach.is_none_or(|reach| reach.excess(p, 0.5 * REACH_INSET_M) <= TOLERANCE_M);
+        points.iter().all(|p| self.table.contains(p[0], p[1]) && in_reach(p))
+    }
+}
+
+/// Makes `path` keep `params`' clearance from every object of `scene` and stay on its table
+/// (and within `reach`, when given), as close to `path` as the constraints allow. The returned
+/// trajectory has `path`'s waypoint count when that suffices to keep the clearance between
+/// waypoints, more otherwise.
+pub fn refine(
+    scene: &Scene,
+    path: &Trajectory,
+    params: &RefineParams,
+    reach: Option<&Reach>,
+) -> (Trajectory, Refinement) {
     let keepouts: Vec<Keepout> = scene.objects.iter().map(|object| keepout(object, params)).collect();
-    let mut refinement =
-        Refinement { moved_max_m: 0.0, moved_mean_m: 0.0, iterations: 0, pushed_from: Vec::new(), unresolved: None };
+    let bounds = Bounds { table: &scene.table, reach };
+    let mut refinement = Refinement {
+        moved_max_m: 0.0,
+        moved_mean_m: 0.0,
+        iterations: 0,
+        pushed_from: Vec::new(),
+        pulled_into_reach: false,
+        unresolved: None,
+    };
     let (Some(start), Some(goal)) = (path.start(), path.goal()) else { return (path.clone(), refinement) };
-    if let Some(reason) = blocked_endpoint(&start, &goal, &keepouts, params) {
+    if let Some(reason) = blocked_endpoint(&start, &goal, &keepouts, params, reach) {
         refinement.unresolved = Some(reason);
         return (path.clone(), refinement);
     }
-    if path_is_clear(path.waypoints(), &keepouts, 0.0) && on_table(path.waypoints(), &scene.table) {
+    if path_is_clear(path.waypoints(), &keepouts, 0.0) && bounds.contain(path.waypoints()) {
         return (path.clone(), refinement);
     }
     let count = dense_count(path, params);
     let reference = path.resample(count);
     let mut points = reference.waypoints().to_vec();
-    let mut pushed = vec![false; keepouts.len()];
+    // One flag per object, and the last for the reach.
+    let mut pushed = vec![false; keepouts.len() + 1];
     let mut displacement = Vec::with_capacity(points.len());
     for iteration in 1..=params.max_iterations {
         smooth_displacement(&mut points, reference.waypoints(), &mut displacement);
-        let worst = project(&mut points, &keepouts, &scene.table, params, &mut pushed);
+        let worst = project(&mut points, &keepouts, bounds, params, &mut pushed);
         refinement.iterations = iteration;
         if worst <= TOLERANCE_M {
             break;
@@ -136,6 +176,7 @@ pub fn refine(scene: &Scene, path: &Trajectory, params: &RefineParams) -> (Traje
     }
     let dense = Trajectory::new(points);
     let refined = sparse_enough(&dense, path.len(), &keepouts, params.slack * 0.5);
+    refinement.pulled_into_reach = pushed[keepouts.len()];
     let moved: Vec<f64> = dense.waypoints().iter().zip(reference.waypoints()).map(|(a, b)| planar(a, b)).collect();
     refinement.moved_max_m = moved.iter().copied().fold(0.0, f64::max);
     refinement.moved_mean_m = moved.iter().sum::<f64>() / moved.len().max(1) as f64;
@@ -147,6 +188,11 @@ pub fn refine(scene: &Scene, path: &Trajectory, params: &RefineParams) -> (Traje
             format_cm(params.clearance_margin),
             quoted_list(&refinement.pushed_from)
         ));
+    } else if let Some(outside) = reach.and_then(|reach| {
+        refined.waypoints().iter().find(|p| reach.excess(p, 0.0) > TOLERANCE_M).map(|p| reach.describe(p))
+    }) {
+        refinement.unresolved =
+            Some(format!("no path between the start and goal stays within the arm's reach: {outside}"));
     }
     (refined, refinement)
 }
@@ -178,9 +224,19 @@ fn keepout(object: &Object, params: &RefineParams) -> Keepout {
     }
 }
 
-/// Why the start or the goal already breaks the clearance (they are never moved).
-fn blocked_endpoint(start: &Point3, goal: &Point3, keepouts: &[Keepout], params: &RefineParams) -> Option<String> {
+/// Why the start or the goal already breaks the clearance or lies out of reach (they are never
+/// moved).
+fn blocked_endpoint(
+    start: &Point3,
+    goal: &Point3,
+    keepouts: &[Keepout],
+    params: &RefineParams,
+    reach: Option<&Reach>,
+) -> Option<String> {
     for (name, point) in [("start", start), ("goal", goal)] {
+        if let Some(reach) = reach.filter(|reach| reach.excess(point, 0.0) > TOLERANCE_M) {
+            return Some(format!("the path's {name} is out of the arm's reach: {}", reach.describe(point)));
+        }
         for keepout in keepouts.iter().filter(|k| point[2] <= k.ceiling) {
             let distance = (point[0] - keepout.centre[0]).hypot(point[1] - keepout.centre[1]);
             let needed = keepout.required - params.slack;
@@ -206,10 +262,6 @@ fn path_is_clear(points: &[Point3], keepouts: &[Keepout], slack_allowance: f64) 
     })
 }
 
-fn on_table(points: &[Point3], table: &Table) -> bool {
-    points.iter().all(|p| table.contains(p[0], p[1]))
-}
-
 fn dense_count(path: &Trajectory, params: &RefineParams) -> usize {
     let wanted = (path.arc_length() / params.spacing).ceil() as usize + 1;
     wanted.clamp(path.len().max(3), MAX_DENSE_POINTS)
@@ -231,12 +283,13 @@ fn smooth_displacement(points: &mut [Point3], reference: &[Point3], displacement
     }
 }
 
-/// Moves every interior point out of every keep-out disc below its ceiling and onto the table;
-/// returns the deepest violation found (m) and marks the objects that pushed.
+/// Moves every interior point out of every keep-out disc below its ceiling, onto the table and
+/// into reach; returns the deepest violation found (m) and marks the objects (and, last, the
+/// reach) that pushed.
 fn project(
     points: &mut [Point3],
     keepouts: &[Keepout],
-    table: &Table,
+    bounds: Bounds<'_>,
     params: &RefineParams,
     pushed: &mut [bool],
 ) -> f64 {
@@ -264,10 +317,18 @@ fn project(
         }
         let inset = params.table_inset;
         // x and y only: the table's corners have two coordinates.
-        for ((value, min), max) in points[i].iter_mut().zip(table.min).zip(table.max) {
+        for ((value, min), max) in points[i].iter_mut().zip(bounds.table.min).zip(bounds.table.max) {
             let clamped = value.clamp(min + inset, max - inset);
             worst = worst.max((clamped - *value).abs());
             *value = clamped;
+        }
+        if let Some(reach) = bounds.reach {
+            let moved = reach.pull_in(&mut points[i], REACH_INSET_M);
+            if moved > 0.0 {
+                // Pulled to the inset line: only a point beyond the measured reach violates.
+                worst = worst.max(moved - REACH_INSET_M);
+                pushed[keepouts.len()] = true;
+            }
         }
     }
     worst
@@ -344,7 +405,7 @@ mod tests {
     fn a_path_through_an_object_keeps_the_margin_between_waypoints_with_its_ends_fixed() {
         let scene = scene_with(vec![cup([0.5, 0.01], 0.04, 0.3)]);
         let path = straight(0.2);
-        let (refined, report) = refine(&scene, &path, &RefineParams::default());
+        let (refined, report) = refine(&scene, &path, &RefineParams::default(), None);
         assert!(report.moved() && report.unresolved.is_none(), "{report:?}");
         let clearance = edge_clearance(refined.waypoints(), &scene.objects[0], CLEARANCE_MARGIN_M);
         assert!(clearance >= CLEARANCE_MARGIN_M, "clearance {clearance}");
@@ -357,11 +418,11 @@ mod tests {
     #[test]
     fn a_path_that_keeps_the_margin_or_passes_over_the_top_is_left_alone() {
         let far = scene_with(vec![cup([0.5, 0.2], 0.04, 0.3)]);
-        let (same, report) = refine(&far, &straight(0.2), &RefineParams::default());
+        let (same, report) = refine(&far, &straight(0.2), &RefineParams::default(), None);
         assert_eq!(same, straight(0.2));
         assert!(!report.moved());
         let low = scene_with(vec![cup([0.5, 0.0], 0.04, 0.1)]);
-        let (over, report) = refine(&low, &straight(0.2), &RefineParams::default());
+        let (over, report) = refine(&low, &straight(0.2), &RefineParams::default(), None);
         assert_eq!(over, straight(0.2));
         assert!(!report.moved());
     }
@@ -369,10 +430,36 @@ mod tests {
     #[test]
     fn a_start_inside_the_margin_is_reported_not_moved() {
         let scene = scene_with(vec![cup([0.36, 0.0], 0.03, 0.3)]);
-        let (same, report) = refine(&scene, &straight(0.2), &RefineParams::default());
+        let (same, report) = refine(&scene, &straight(0.2), &RefineParams::default(), None);
         assert_eq!(same, straight(0.2));
         let reason = report.unresolved.expect("a blocked start is reported");
         assert!(reason.contains("start") && reason.contains("'cup'"), "{reason}");
+    }
+
+    fn reach_to(max_radius: f64) -> Reach {
+        Reach::new(vec![crate::reach::ReachRing { height: 0.2, min_radius: 0.3, max_radius }]).unwrap()
+    }
+
+    #[test]
+    fn a_path_out_of_reach_is_pulled_in_and_an_endpoint_out_of_reach_is_reported() {
+        let scene = scene_with(Vec::new());
+        let bulge = Trajectory::new(
+            (0..9).map(|i| [0.5 + 0.3 * (f64::from(i) * 0.3927).sin(), -0.2 + 0.05 * f64::from(i), 0.2]).collect(),
+        );
+        let reach = reach_to(0.75);
+        let (refined, report) = refine(&scene, &bulge, &RefineParams::default(), Some(&reach));
+        assert!(report.moved() && report.pulled_into_reach && report.unresolved.is_none(), "{report:?}");
+        assert!(refined.waypoints().iter().all(|p| reach.excess(p, 0.0) == 0.0));
+        assert_eq!((refined.start(), refined.goal()), (bulge.start(), bulge.goal()));
+        assert!(report.summary().ends_with("to stay within the arm's reach"), "{}", report.summary());
+        let (same, unchanged) = refine(&scene, &bulge, &RefineParams::default(), None);
+        assert!(same == bulge && !unchanged.moved());
+        let (_, blocked) = refine(&scene, &straight(0.2), &RefineParams::default(), Some(&reach_to(0.6)));
+        let reason = blocked.unresolved.expect("a goal out of reach is reported");
+        assert!(
+            reason.contains("goal is out of the arm's reach") && reason.contains("0.65 m from the robot's base"),
+            "{reason}"
+        );
     }
 
     #[test]

@@ -10,6 +10,7 @@ pub mod kinematics;
 mod link;
 pub mod messages;
 mod profile;
+pub mod reach;
 mod ros;
 pub mod safety;
 mod sim_panda;
@@ -24,6 +25,7 @@ pub use link::{
 };
 pub use messages::TrajectoryErrorCode;
 pub use profile::{RobotProfile, Tolerances, UnknownProfile};
+pub use reach::{PlanarReach, panda_reach};
 pub use safety::{
     Obstacle, PlanError, ProposalToCheck, SafetyEnvelope, Violation, Workspace, plan_cartesian_path,
     plan_cartesian_path_with_speeds,

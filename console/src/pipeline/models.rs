@@ -57,14 +57,16 @@ impl ModelChoice {
     pub fn load_prepared(&self) -> anyhow::Result<Reshaper> {
         let checkpoint = self.checkpoint_dir();
         let context = || format!("loading the reshaper checkpoint {}", checkpoint.display());
-        match &self.bert_dir {
+        let mut reshaper = match &self.bert_dir {
             Some(dir) => {
                 let encoder = BertEncoder::from_dir(dir)
                     .with_context(|| format!("loading the BERT directory {}", dir.display()))?;
-                Reshaper::new(&checkpoint, Arc::new(encoder)).with_context(context)
+                Reshaper::new(&checkpoint, Arc::new(encoder)).with_context(context)?
             }
-            None => Reshaper::with_default_encoder(&checkpoint).with_context(context),
-        }
+            None => Reshaper::with_default_encoder(&checkpoint).with_context(context)?,
+        };
+        reshaper.set_reach(super::safety::panda_reach());
+        Ok(reshaper)
     }
 }
 

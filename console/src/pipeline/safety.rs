@@ -169,6 +169,17 @@ impl CheckedPath {
     }
 }
 
+/// The Panda's reach (robot-link's inverse kinematics, gripper down), as the reshaper's
+/// refinement keeps every proposal inside it.
+pub fn panda_reach() -> Option<reshaper::reach::Reach> {
+    let rings = robot_link::panda_reach().iter().map(|ring| reshaper::reach::ReachRing {
+        height: ring.height,
+        min_radius: ring.min_radius,
+        max_radius: ring.max_radius,
+    });
+    reshaper::reach::Reach::new(rings.collect())
+}
+
 /// Checks proposals in one scene against the safety envelope; built once per scene.
 #[derive(Debug, Clone)]
 pub struct SafetyChecker {

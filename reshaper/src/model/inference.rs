@@ -17,6 +17,7 @@ use super::{Checkpoint, ModelConfig, ModelError, ModelInput, ReshapeModel};
 use crate::follow::{FollowScene, Following, MIN_CLASS_PROBABILITY};
 use crate::frame::{PlanarFrame, Point2};
 use crate::motion::{MAX_SPEED_FACTOR, MIN_SPEED_FACTOR, MotionEdit, resample_profile};
+use crate::reach::Reach;
 use crate::refine::{RefineParams, Refinement, edge_clearance, refine};
 use crate::scene::Scene;
 use crate::text::{BertEncoder, TextEncoder, TextError, TextFeatureConfig, TextFeaturizer};
@@ -226,6 +227,7 @@ pub struct Reshaper {
     motion_probe: Option<MotionProbe>,
     featurizer: TextFeaturizer,
     refine: RefineParams,
+    reach: Option<Reach>,
     pool: rayon::ThreadPool,
 }
 
@@ -266,8 +268,15 @@ impl Reshaper {
             intent,
             motion_probe,
             refine: RefineParams::default(),
+            reach: None,
             pool,
         })
+    }
+
+    /// Keeps every later proposal within `reach` (the arm's, from whoever knows the robot), or
+    /// lifts that bound with `None`; without one a proposal is kept on the table only.
+    pub fn set_reach(&mut self, reach: Option<Reach>) {
+        self.reach = reach;
     }
 
     /// Loads the checkpoint in `dir` with all-MiniLM-L6-v2 from the default model store
@@ -415,7 +424,7 @@ impl Reshaper {
         let smooth = resampled_for(&points, trajectory.len(), original_length, replaced);
         let modelled = frame.trajectory_to_world(&smooth, trajectory);
         let resampled = Instant::now();
-        let (reshaped, refinement) = refine(scene, &modelled, &self.refine);
+        let (reshaped, refinement) = refine(scene, &modelled, &self.refine, self.reach.as_ref());
         let refined = Instant::now();
 
         let (target, unknown_target, similarities) = self.reading(command, &features, &labels, object_missing);

@@ -70,7 +70,7 @@ impl Reshaper {
         let decoded = Instant::now();
         let (path, speeds, edit) = follow_motion(scene, trajectory, &original_speed, motion, modelled.as_ref());
         let edited = Instant::now();
-        let (reshaped, refinement) = refine(scene, &path, &self.refine);
+        let (reshaped, refinement) = refine(scene, &path, &self.refine, self.reach.as_ref());
         let reshaped_speed =
             if reshaped.len() == speeds.len() { speeds } else { resample_profile(&speeds, reshaped.len()) };
         let refined = Instant::now();
