@@ -1,5 +1,6 @@
-//! `sayshape eval [--json]`: the paper's table and the per-class measures on the test and
-//! novel splits; with `--scenes DIR --commands FILE`, the scene-level evaluation instead
+//! `sayshape eval [--json]`: the paper's table and the per-class measures on the test, novel and
+//! phrasing splits (and, with `--splits fresh`, on the phrasing split re-worded by a grammar no
+//! word reader has seen); with `--scenes DIR --commands FILE`, the scene-level evaluation instead
 //! ([`super::scene_eval`]).
 
 use std::path::PathBuf;
@@ -7,7 +8,7 @@ use std::path::PathBuf;
 use anyhow::Context;
 use clap::Args;
 use reshaper::FrameScale;
-use reshaper::data::{Dataset, Split};
+use reshaper::data::{Dataset, SplitSource};
 use reshaper::model::{
     Architecture, Checkpoint, DEFAULT_MARGIN, EvalModel, IntentProbe, MotionProbe, SplitReport, TargetGate,
     evaluate_split, load_split,
@@ -37,8 +38,10 @@ pub struct EvalArgs {
     /// The FCN baseline checkpoint directory, if any.
     #[arg(long)]
     pub fcn: Option<PathBuf>,
-    /// Splits to evaluate, comma separated.
-    #[arg(long, value_delimiter = ',', default_value = "test,novel,phrasing")]
+    /// Splits to evaluate, comma separated: train, validation, test, novel, phrasing, or fresh (the
+    /// phrasing split's samples with every command re-drawn from the fresh held-out grammar, whose
+    /// words no grammar the models are fitted on and no word reader has).
+    #[arg(long, value_delimiter = ',', default_value = "test,novel,phrasing,fresh")]
     pub splits: Vec<String>,
     /// Semantic success margin, model units (0.01 = 1 cm on a 1 m table).
     #[arg(long, default_value_t = DEFAULT_MARGIN)]
@@ -70,7 +73,8 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
     let encoder = text_encoder(args.text_model.as_deref())?;
     let mut reports = Vec::new();
     for name in &args.splits {
-        let split: Split = name.parse()?;
+        let split: SplitSource =
+            name.parse().context("eval takes train, validation, test, novel, phrasing or fresh")?;
         let mut models: Vec<&Checkpoint> = fcn.iter().collect();
         models.push(&transformer);
         let mut report: Option<SplitReport> = None;
@@ -100,7 +104,7 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
                 motion: motion.as_ref(),
                 gate: gate.as_ref(),
             };
-            let single = evaluate_split(split.name(), &samples, &[entry], args.margin)?;
+            let single = evaluate_split(split.label(), &samples, &[entry], args.margin)?;
             report = Some(match report {
                 None => single,
                 Some(mut merged) => {

@@ -37,11 +37,14 @@
 //! object names that never occur in the other splits and, about half the time, the held-out
 //! phrasing grammar; the phrasing split uses training object names and only the held-out
 //! grammar, whose verbs, intensity words and patterns never occur in the training grammar. The
-//! same configuration gives byte-identical files, whatever the thread count.
+//! same configuration gives byte-identical files, whatever the thread count. A sixth split exists
+//! only in evaluation: [`SplitSource::Fresh`], the phrasing split re-worded by a second held-out
+//! grammar whose words the word readers do not know either ([`rephrase`]).
 
 mod astar;
 mod chomp;
 mod dataset;
+mod fresh_phrasing;
 mod generate;
 mod geometry;
 mod heldout_phrasing;
@@ -63,6 +66,9 @@ pub use chomp::{Chomp, ChompError, ChompOutcome, ChompParams, SemanticGoal, Sema
 pub use dataset::{
     Dataset, EffectSize, FORMAT, GENERATOR_VERSION, Manifest, SampleRecord, SplitData, SplitSummary, SplitTensors,
     effect_sizes,
+};
+pub use fresh_phrasing::{
+    FRESH_INTENSITY_WORDS, FRESH_MOTION_WORDS, FRESH_OTHER_WORDS, FRESH_SEED, FRESH_VERBS, SplitSource, rephrase,
 };
 pub use generate::{
     Generator, GeneratorConfig, Rejections, Sample, SceneParams, SceneSamples, StageTimes, draw_scene, effect, safe,

@@ -9,7 +9,7 @@ use candle_core::{Device, Tensor};
 
 use super::intent::EmbeddedCommand;
 use super::{ModelConfig, ModelError, ModelInput};
-use crate::data::{CommandClass, Dataset, Intensity, LabelledCommand, Split, SplitData};
+use crate::data::{CommandClass, Dataset, Intensity, LabelledCommand, SplitData, SplitSource};
 use crate::frame::{Point2, channel_to_speed, speed_to_channel};
 use crate::motion::values_at_lengths;
 use crate::text::{EmbeddingCache, TextEncoder, TextFeatureConfig, TextFeaturizer};
@@ -331,18 +331,21 @@ impl ModelSamples {
     }
 }
 
-/// Split `split` of the dataset in `dataset_dir` in the model's layout, its text features read
-/// from (or computed once into) `dataset_dir/text-features/<split>.safetensors`.
+/// Split `split` of the dataset in `dataset_dir` (a stored split, or the fresh-phrasing split
+/// derived from one: [`SplitSource`]) in the model's layout, its text features read from (or
+/// computed once into) `dataset_dir/text-features/<stem>.safetensors` ([`SplitSource::cache_stem`]).
 pub fn load_split(
     dataset: &Dataset,
     dataset_dir: &Path,
-    split: Split,
+    split: impl Into<SplitSource>,
     encoder: Arc<dyn TextEncoder>,
     config: &ModelConfig,
 ) -> Result<ModelSamples, ModelError> {
-    let data = dataset.split(split);
+    let split = split.into();
+    let data = split.data(dataset);
     let dir = dataset_dir.join("text-features");
     std::fs::create_dir_all(&dir).map_err(ModelError::checkpoint(&dir))?;
-    let text = cached_text_features(&dir.join(format!("{split}.safetensors")), encoder, data, config.max_objects)?;
-    ModelSamples::from_split(data, text, config)
+    let path = dir.join(format!("{}.safetensors", split.cache_stem(&data)));
+    let text = cached_text_features(&path, encoder, &data, config.max_objects)?;
+    ModelSamples::from_split(&data, text, config)
 }
