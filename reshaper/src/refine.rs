@@ -444,7 +444,11 @@ mod tests {
     fn a_path_out_of_reach_is_pulled_in_and_an_endpoint_out_of_reach_is_reported() {
         let scene = scene_with(Vec::new());
         let bulge = Trajectory::new(
-            (0..9).map(|i| [0.5 + 0.3 * (f64::from(i) * 0.3927).sin(), -0.2 + 0.05 * f64::from(i), 0.2]).collect(),
+            (0..9)
+                .map(|i| {
+                    [0.5 + 0.3 * (f64::from(i) * std::f64::consts::FRAC_PI_8).sin(), -0.2 + 0.05 * f64::from(i), 0.2]
+                })
+                .collect(),
         );
         let reach = reach_to(0.75);
         let (refined, report) = refine(&scene, &bulge, &RefineParams::default(), Some(&reach));

@@ -527,12 +527,36 @@ fn singular(word: &str) -> String {
 
 /// Whether a command's word and a label's word are the same name: equal in the singular,
 /// one the other's ending ("scope" and "oscilloscope", "phone" and "cellphone"; four letters at
-/// least) or sharing their first six letters ("magnifier" and "magnifying").
+/// least), sharing their first six letters ("magnifier" and "magnifying") or one typing slip
+/// apart ([`one_slip_apart`]: "kettel" and "kettle").
 fn same_name(word: &str, label_word: &str) -> bool {
     let (word, other) = (singular(word), singular(label_word));
     let shorter = word.len().min(other.len());
     let common_start = word.chars().zip(other.chars()).take_while(|(a, b)| a == b).count();
-    word == other || (shorter >= 4 && (word.ends_with(&other) || other.ends_with(&word))) || common_start >= 6
+    word == other
+        || (shorter >= 4 && (word.ends_with(&other) || other.ends_with(&word)))
+        || common_start >= 6
+        || one_slip_apart(&word, &other)
+}
+
+/// Whether two words of five letters or more with the same first letter differ by one typing
+/// slip: a letter left out, doubled or added, changed, or two neighbours swapped ("micrscope",
+/// "kettel", "chesse", "trail" for "trial"). Typed commands have them; the first letter is
+/// rarely wrong, and keeping it apart keeps "candle" from "handle".
+fn one_slip_apart(a: &str, b: &str) -> bool {
+    let (a, b): (Vec<char>, Vec<char>) = (a.chars().collect(), b.chars().collect());
+    if a.len().min(b.len()) < 5 || a.len().abs_diff(b.len()) > 1 || a[0] != b[0] || a == b {
+        return false;
+    }
+    let prefix = a.iter().zip(&b).take_while(|(x, y)| x == y).count();
+    let suffix = a.iter().rev().zip(b.iter().rev()).take_while(|(x, y)| x == y).count();
+    let longer = a.len().max(b.len());
+    let swapped = a.len() == b.len()
+        && prefix + 2 <= a.len()
+        && a[prefix] == b[prefix + 1]
+        && a[prefix + 1] == b[prefix]
+        && a[prefix + 2..] == b[prefix + 2..];
+    prefix + suffix + 1 >= longer || swapped
 }
 
 /// Whether `command` names `label`: a word of one of its object phrases is one of the label's
@@ -624,6 +648,29 @@ mod tests {
         ] {
             assert!(names_label(command, label), "{command:?} should name {label:?}");
         }
+    }
+
+    #[test]
+    fn a_typing_slip_still_names_the_label_but_another_first_letter_does_not() {
+        for (command, label) in [
+            ("keep away from the kettel", "kettle"),
+            ("move closer to the micrscope", "microscope"),
+            ("go nearer the trail lens case", "trial lens case"),
+            ("stay clear of the chesse", "cheese wheel"),
+            ("avoid the crackr box", "cracker box"),
+        ] {
+            assert!(names_label(command, label), "{command:?} should name {label:?}");
+        }
+        for (command, label) in
+            [("avoid the handle", "candle"), ("avoid the clock", "knife block"), ("avoid the mug", "jug")]
+        {
+            assert!(!names_label(command, label), "{command:?} should not name {label:?}");
+        }
+        assert!(
+            one_slip_apart("cutter", "cuter")
+                && one_slip_apart("sauce", "suace")
+                && !one_slip_apart("sauce", "sauces!")
+        );
     }
 
     #[test]
