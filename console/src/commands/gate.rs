@@ -8,12 +8,12 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 use clap::Args;
 use reshaper::data::{
-    CommandClass, Dataset, Phrasing, Split, Vocabulary, motion_commands, motion_grammar_size, probe_commands,
-    probe_grammar_size,
+    CommandClass, Dataset, Intensity, LabelledCommand, Phrasing, Split, Vocabulary, motion_commands,
+    motion_grammar_size, probe_commands, probe_grammar_size,
 };
 use reshaper::model::{
     Checkpoint, EmbeddedCommand, GATE_FILE, INTENT_FILE, IntentProbe, MOTION_PROBE_FILE, ModelSamples, MotionProbe,
-    TargetGate, embed_labelled_commands, load_split, names_label,
+    TargetGate, embed_labelled_commands, intensity_from_words, load_split, names_label,
 };
 use reshaper::text::{TextEncoder, TextFeatureConfig, TextFeaturizer};
 
@@ -31,6 +31,11 @@ pub struct GateArgs {
     /// A BERT-family sentence encoder directory instead of all-MiniLM-L6-v2 from the store.
     #[arg(long)]
     pub text_model: Option<PathBuf>,
+    /// Scene-level command files (as `eval --commands` reads, each beside its scenes) whose
+    /// commands join the probes' fitting: class and object from the file, intensity from their
+    /// words. Comma separated or repeated.
+    #[arg(long, value_delimiter = ',')]
+    pub commands: Vec<PathBuf>,
 }
 
 /// Runs `sayshape gate`.
@@ -46,7 +51,8 @@ pub fn run(args: GateArgs) -> anyhow::Result<()> {
     let validation = load_split(&dataset, &args.data, Split::Validation, encoder.clone(), config)
         .context("preparing the validation split")?;
     let present = present_target_similarities(&dataset, encoder.clone(), config.max_objects)?;
-    let extra = probe_grammar_commands(encoder.as_ref())?;
+    let mut extra = probe_grammar_commands(encoder.as_ref())?;
+    extra.extend(scene_commands(&args.commands, encoder.as_ref())?);
     let held_out = held_out_motion_commands(encoder.as_ref())?;
     let intent = fit_and_save(&train, &extra, &validation, &present, &held_out, &[&args.checkpoint])?;
     for split in [Split::Novel, Split::Phrasing] {
@@ -158,6 +164,37 @@ pub fn probe_grammar_commands(encoder: &dyn TextEncoder) -> anyhow::Result<Vec<E
         started.elapsed().as_secs_f64()
     );
     Ok(embedded)
+}
+
+/// How many times each scene-level command joins the fitting: a few hundred operators'
+/// sentences beside tens of thousands of grammar ones.
+const SCENE_COMMAND_REPEATS: usize = 4;
+
+/// The commands of scene-level command `files` with their embeddings, each
+/// [`SCENE_COMMAND_REPEATS`] times: what an operator wrote, for the probes to fit beside the
+/// grammars' sentences.
+fn scene_commands(files: &[PathBuf], encoder: &dyn TextEncoder) -> anyhow::Result<Vec<EmbeddedCommand>> {
+    let mut commands = Vec::new();
+    for file in files {
+        let scenes = file.parent().unwrap_or(Path::new("."));
+        let (_, entries) = super::scene_eval::prepare(scenes, file)?;
+        commands.extend(entries.into_iter().map(|entry| LabelledCommand {
+            intensity: intensity_from_words(&entry.text).unwrap_or(Intensity::Normal),
+            names_object: entry.class.has_target() || entry.target.is_some() || entry.absent,
+            class: entry.class,
+            text: entry.text,
+        }));
+    }
+    if commands.is_empty() {
+        return Ok(Vec::new());
+    }
+    let embedded = embed_labelled_commands(encoder, &commands).context("embedding the scene-level commands")?;
+    println!(
+        "scene-level commands: {} from {} files, each fitted {SCENE_COMMAND_REPEATS} times",
+        embedded.len(),
+        files.len()
+    );
+    Ok(embedded.iter().flat_map(|command| std::iter::repeat_n(command.clone(), SCENE_COMMAND_REPEATS)).collect())
 }
 
 /// The held-out height and speed grammar's sentences with their embeddings: what the motion
