@@ -15,6 +15,7 @@ mod init;
 mod intensity_words;
 mod intent;
 mod layers;
+mod lexicon;
 mod motion_probe;
 mod motion_words;
 mod naming;
@@ -47,6 +48,7 @@ pub use intensity_words::intensity_from_words;
 pub use intent::{
     CommandIntent, DenseLayer, EmbeddedCommand, INTENT_CALIBRATION_FILE, INTENT_FILE, IntentCalibration, IntentProbe,
 };
+pub use lexicon::lexicon_class;
 pub use motion_probe::{MOTION_CALIBRATION_FILE, MOTION_PROBE_FILE, MotionProbe};
 pub use motion_words::motion_class_from_words;
 pub use naming::names_label;

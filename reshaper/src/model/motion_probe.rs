@@ -17,6 +17,7 @@ use super::intent::{
     CommandIntent, EmbeddedCommand, IntentCalibration, IntentProbe, check_widths, distinct_commands, fit_network,
     intensity_slot, most_probable, with_intensity_words,
 };
+use super::lexicon::lexicon_class;
 use super::motion_words::motion_class_from_words;
 use super::samples::ModelSamples;
 use crate::data::{CommandClass, Intensity};
@@ -93,11 +94,16 @@ impl MotionProbe {
             // the cup"), or a direction, is a planar command, not a height or speed change.
             let distance = distance.is_some_and(|words| words.beyond_place_words);
             let planar = distance || direction_class_from_words(command).is_some();
-            return if planar {
-                None
-            } else {
-                self.read(embedding).map(|intent| with_intensity_words(intent, command))
-            };
+            if planar {
+                return None;
+            }
+            // A word of moving slowly or fast, up or down that only the lexicon knows ("mosey
+            // past the jar"): the embedding does not say it, so the probe cannot read it.
+            if let Some(class) = lexicon_class(command, labels) {
+                let (classes, intensities) = self.network.probabilities(embedding);
+                return Some(with_intensity_words(intent_at(classes, &intensities, slot(class)), command));
+            }
+            return self.read(embedding).map(|intent| with_intensity_words(intent, command));
         };
         let (classes, intensities) = self.network.probabilities(embedding);
         Some(with_intensity_words(intent_at(classes, &intensities, slot(class)), command))
