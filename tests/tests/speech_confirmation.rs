@@ -49,3 +49,27 @@ fn confirming_a_proposal_while_did_you_say_is_open_fails_the_script() {
     let stderr = run_err(sayshape().arg("run").arg(&script).arg("--out").arg(dir.path()));
     assert!(stderr.contains("step 2 (confirm)"), "{stderr}");
 }
+
+#[test]
+fn an_if_asked_answer_answers_a_question_and_passes_a_proposal_that_came_at_once() {
+    let Some(_network) = isolation::private_network() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let script = dir.path().join("if_asked.toml");
+    let root = workspace_root();
+    let answer = "[[step]]\ndo = \"did_you_say\"\nanswer = \"confirm\"\nif_asked = true\n\n";
+    let text = format!(
+        "participant = \"P06\"\ninterface = \"nl\"\nscene = {:?}\n\n\
+         [[step]]\ndo = \"type\"\ntext = \"stay a bit further away from the glasses\"\n\n{answer}\
+         [[step]]\ndo = \"expect_target\"\nobject = \"crystal glasses\"\n\n[[step]]\ndo = \"reject\"\n\n\
+         [[step]]\ndo = \"speak\"\nfile = {:?}\n\n{answer}\
+         [[step]]\ndo = \"expect_target\"\nobject = \"wine bottle\"\n",
+        root.join("scenes/bartender.toml"),
+        root.join("recordings/cmd02.wav"),
+    );
+    std::fs::write(&script, text).unwrap();
+    replay_script(script.to_str().unwrap(), dir.path());
+    let logs = files_with_extension(dir.path(), "jsonl");
+    let log = std::fs::read_to_string(&logs[0]).unwrap();
+    let kinds = event_kinds(&log, &["transcript", "command", "proposal"]);
+    assert_eq!(kinds, ["command", "proposal", "command", "transcript", "proposal"], "{log}");
+}

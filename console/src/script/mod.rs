@@ -270,6 +270,11 @@ pub enum Step {
         /// `repeat`: the WAV file heard this time, relative to the script.
         #[serde(default)]
         file: Option<PathBuf>,
+        /// Answer only if the console asks: when the transcript was sure enough to be submitted
+        /// (whisper.cpp's kernels differ by CPU, and so does a borderline word's confidence), the
+        /// step passes and its proposal stands.
+        #[serde(default)]
+        if_asked: bool,
     },
     /// Mark the trial.
     Mark {

@@ -229,7 +229,11 @@ impl Player<'_> {
             }
             Step::WaitOutcome { expect } => self.wait_outcome(playing, *expect).await,
             Step::Mark { result } => self.mark(playing, *result),
-            Step::DidYouSay { answer, text, file } => {
+            Step::DidYouSay { answer, text, file, if_asked } => {
+                let asking = matches!(self.app.state().speech, SpeechState::Asking(_));
+                if *if_asked && !asking && self.app.state().pending().is_some() {
+                    return Ok(());
+                }
                 self.did_you_say(playing, *answer, text.as_deref(), file.as_deref()).await
             }
             Step::Rate { answers } => self.rate(playing, answers),
