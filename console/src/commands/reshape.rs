@@ -75,6 +75,7 @@ struct UnknownJson<'a> {
     named: Option<&'a str>,
     closest: TargetJson<'a>,
     threshold: f32,
+    shared_word: Option<&'a str>,
     message: String,
 }
 
@@ -162,6 +163,7 @@ fn to_json<'a>(
             named: unknown.named.as_deref(),
             closest: TargetJson { label: &unknown.closest.label, similarity: unknown.closest.similarity },
             threshold: unknown.threshold,
+            shared_word: unknown.shared_word.as_deref(),
             message: unknown.message(),
         }),
         sendable: proposal.sendable(),

@@ -12,6 +12,7 @@ use self::motion::EncodedCommand;
 use super::intent::{CommandIntent, IntentProbe};
 use super::motion_probe::MotionProbe;
 use super::naming::{mentions_an_object, named_object_phrase, names_a_label};
+use super::nouns::{borrowed_name, label_of_kind};
 use super::target_gate::TargetGate;
 use super::{Checkpoint, ModelConfig, ModelError, ModelInput, ReshapeModel};
 use crate::follow::{FollowScene, Following, MIN_CLASS_PROBABILITY};
@@ -129,6 +130,12 @@ pub struct ObjectSimilarity {
     pub similarity: f32,
 }
 
+/// Below this similarity of its head to the label's, an object phrase that shares only a
+/// modifier with the most similar label, and whose head WordNet does not know as the label's
+/// kind, names another thing ("tamper" and "grinder" 0.37, "tin" and "stand" 0.15; "cup" and
+/// "mug" 0.71, which WordNet keeps apart). Set on `scenes/eval/object_commands.toml`.
+pub const BORROWED_HEAD_SIMILARITY: f32 = 0.45;
+
 /// A command that names an object the scene does not have.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct UnknownTarget {
@@ -138,16 +145,26 @@ pub struct UnknownTarget {
     pub closest: TargetObject,
     /// The similarity a label needs to be taken as the named object.
     pub threshold: f32,
+    /// The only word the named object shares with the closest label, when that is why it is
+    /// not taken to be it ("coffee" of "coffee tamper" beside a coffee grinder).
+    #[serde(default)]
+    pub shared_word: Option<String>,
 }
 
 impl UnknownTarget {
     /// The operator's sentence: "no 'kettle' in this scene; closest: wine bottle (0.19)".
     pub fn message(&self) -> String {
         let named = self.named.as_deref().map_or_else(|| "object the command names".to_string(), |n| format!("'{n}'"));
-        format!(
-            "no {named} in this scene; closest: {} ({:.2}, needs {:.2}); pick the object to mean",
-            self.closest.label, self.closest.similarity, self.threshold
-        )
+        let closest = &self.closest.label;
+        match &self.shared_word {
+            Some(word) => format!(
+                "no {named} in this scene; closest: {closest}, which shares only '{word}'; pick the object to mean"
+            ),
+            None => format!(
+                "no {named} in this scene; closest: {closest} ({:.2}, needs {:.2}); pick the object to mean",
+                self.closest.similarity, self.threshold
+            ),
+        }
     }
 }
 
@@ -250,6 +267,7 @@ impl Reshaper {
             .build()
             .map_err(|e| ReshapeError::ThreadPool(e.to_string()))?;
         let gate = TargetGate::load(dir)?;
+        super::nouns::parse_once();
         let intent = IntentProbe::load(dir)?;
         let motion_probe = MotionProbe::load(dir)?;
         let widths = [("intent probe inputs", intent.as_ref().map(IntentProbe::input_dim))]
@@ -397,6 +415,12 @@ impl Reshaper {
             return self.reshape_motion(scene, trajectory, original_speed, &command, [started, encoded]);
         }
         let intent = self.intent.as_ref().map(|probe| probe.read_command(&features.command_embedding, command));
+        let named_by_words = names_a_label(command, &labels);
+        let named_by_kind =
+            (!named_by_words && chosen_target.is_none()).then(|| label_of_kind(command, &labels)).flatten();
+        if let Some(index) = named_by_kind.filter(|&index| index != features.target_index) {
+            point_features_at(&mut features, index);
+        }
 
         let path = self.model_path(&frame, trajectory, &original_speed);
         let generated = self.run_on_scene(scene, &frame, path, features.model_input())?;
@@ -409,13 +433,17 @@ impl Reshaper {
         let goal = model_original[model_original.len() - 1];
         let goal_miss = spread_goal_correction(&mut points, model_original[0], goal);
         let names_object = chosen_target.is_some() || self.names_object(intent, &features.command_embedding);
+        let names_a_label = named_by_words || named_by_kind.is_some();
         let object_missing = self.object_missing(
             mentions_an_object(command),
-            names_a_label(command, &labels),
+            names_a_label,
             names_object,
             chosen_target,
             features.target_similarity,
         );
+        let asks = names_object && chosen_target.is_none() && !names_a_label;
+        let borrowed = self.borrowed_name(command, &labels, &features, asks)?;
+        let object_missing = object_missing || borrowed.is_some();
         let following = intent
             .filter(|intent| !object_missing && (chosen_target.is_none() || intent.class.has_target()))
             .and_then(|intent| self.follow(scene, &model_original, &mut points, intent, features.target_index));
@@ -427,7 +455,10 @@ impl Reshaper {
         let (reshaped, refinement) = refine(scene, &modelled, &self.refine, self.reach.as_ref());
         let refined = Instant::now();
 
-        let (target, unknown_target, similarities) = self.reading(command, &features, &labels, object_missing);
+        let (target, mut unknown_target, similarities) = self.reading(command, &features, &labels, object_missing);
+        if let Some(unknown) = unknown_target.as_mut() {
+            unknown.shared_word = borrowed;
+        }
         let effect_limited = (names_object && refinement.pushed_from.contains(&target.label))
             .then(|| self.limited_effect(scene, trajectory, &modelled, &reshaped, target.index))
             .flatten();
@@ -478,6 +509,7 @@ impl Reshaper {
             named: named_object_phrase(command),
             closest: target.clone(),
             threshold: self.gate.as_ref().map_or(0.0, |g| g.similarity_threshold),
+            shared_word: None,
         });
         let similarities = labels
             .iter()
@@ -504,6 +536,28 @@ impl Reshaper {
             && mentions_an_object
             && !names_a_label
             && self.gate.as_ref().is_some_and(|g| g.no_label_matches(similarity))
+    }
+
+    /// The word a command's object phrase shares with the most similar label when that is all
+    /// they share: its head and the label's are not similar enough to be one thing
+    /// ([`BORROWED_HEAD_SIMILARITY`]) nor, in WordNet, one kind ("the coffee tamper" beside a
+    /// coffee grinder). Asked only of a command that names an object the operator has not
+    /// chosen and no label names (`asks`), and that the similarity threshold let through.
+    fn borrowed_name(
+        &self,
+        command: &str,
+        labels: &[&str],
+        features: &crate::text::TextFeatures,
+        asks: bool,
+    ) -> Result<Option<String>, ReshapeError> {
+        let label = labels[features.target_index];
+        let unresolved = asks && mentions_an_object(command);
+        let passed = self.gate.as_ref().is_some_and(|g| !g.no_label_matches(features.target_similarity));
+        let Some(borrowed) = borrowed_name(command, label).filter(|_| unresolved && passed) else {
+            return Ok(None);
+        };
+        let similarity = self.featurizer.similarities(&borrowed.head, &[borrowed.label_head.as_str()])?[0];
+        Ok((similarity < BORROWED_HEAD_SIMILARITY).then_some(borrowed.shared))
     }
 
     /// Why `trajectory` in `scene` cannot be reshaped by this model, if it cannot.

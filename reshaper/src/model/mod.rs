@@ -20,6 +20,7 @@ mod motion_probe;
 mod motion_words;
 mod naming;
 mod network;
+mod nouns;
 mod numbers;
 mod optim;
 mod plot;

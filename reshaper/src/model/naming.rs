@@ -49,6 +49,26 @@ const ENDS: &[&str] = &[
     "closer",
     "faster",
     "slower",
+    "pls",
+    "plz",
+    "thx",
+    "cheers",
+    "needs",
+    "need",
+    "has",
+    "have",
+    "gets",
+    "sits",
+    "looks",
+    "seems",
+    "deserves",
+    "wants",
+    "requires",
+    "tighter",
+    "tightly",
+    "closely",
+    "carefully",
+    "gently",
     "everywhere",
     "over",
     "above",
@@ -509,7 +529,7 @@ pub(crate) fn named_object_phrase(command: &str) -> Option<String> {
 }
 
 /// A word without its plural or possessive ending ("glasses" → "glass", "berries" → "berry").
-fn singular(word: &str) -> String {
+pub(crate) fn singular(word: &str) -> String {
     let word = word.trim_end_matches("'s").trim_end_matches('\'');
     if let Some(stem) = word.strip_suffix("ies").filter(|stem| stem.len() >= 2) {
         return format!("{stem}y");
@@ -529,7 +549,7 @@ fn singular(word: &str) -> String {
 /// one the other's ending ("scope" and "oscilloscope", "phone" and "cellphone"; four letters at
 /// least), sharing their first six letters ("magnifier" and "magnifying") or one typing slip
 /// apart ([`one_slip_apart`]: "kettel" and "kettle").
-fn same_name(word: &str, label_word: &str) -> bool {
+pub(crate) fn same_name(word: &str, label_word: &str) -> bool {
     let (word, other) = (singular(word), singular(label_word));
     let shorter = word.len().min(other.len());
     let common_start = word.chars().zip(other.chars()).take_while(|(a, b)| a == b).count();
@@ -539,13 +559,14 @@ fn same_name(word: &str, label_word: &str) -> bool {
         || one_slip_apart(&word, &other)
 }
 
-/// Whether two words of five letters or more with the same first letter differ by one typing
-/// slip: a letter left out, doubled or added, changed, or two neighbours swapped ("micrscope",
-/// "kettel", "chesse", "trail" for "trial"). Typed commands have them; the first letter is
-/// rarely wrong, and keeping it apart keeps "candle" from "handle".
+/// Whether two words with the same first letter differ by one typing slip: in words of five
+/// letters or more a letter left out, doubled or added, or changed, and from four letters two
+/// neighbours swapped ("micrscope", "kettel", "chesse", "trail" for "trial", "sakc"). Typed
+/// commands have them; the first letter is rarely wrong, and keeping it apart keeps "candle"
+/// from "handle".
 fn one_slip_apart(a: &str, b: &str) -> bool {
     let (a, b): (Vec<char>, Vec<char>) = (a.chars().collect(), b.chars().collect());
-    if a.len().min(b.len()) < 5 || a.len().abs_diff(b.len()) > 1 || a[0] != b[0] || a == b {
+    if a.len().min(b.len()) < 4 || a.len().abs_diff(b.len()) > 1 || a[0] != b[0] || a == b {
         return false;
     }
     let prefix = a.iter().zip(&b).take_while(|(x, y)| x == y).count();
@@ -556,7 +577,7 @@ fn one_slip_apart(a: &str, b: &str) -> bool {
         && a[prefix] == b[prefix + 1]
         && a[prefix + 1] == b[prefix]
         && a[prefix + 2..] == b[prefix + 2..];
-    prefix + suffix + 1 >= longer || swapped
+    (longer > 4 && prefix + suffix + 1 >= longer) || swapped
 }
 
 /// Whether `command` names `label`: a word of one of its object phrases is one of the label's
@@ -645,6 +666,9 @@ mod tests {
             ("bring it in tight by the mortar", "mortar and pestle"),
             ("move closer to the phone", "cellphone"),
             ("avoid the berries", "bowl of berries"),
+            ("hug the drill press tighter", "drill press"),
+            ("careful, that shiny cocktail shaker needs more clearance", "cocktail shaker"),
+            ("closer to the cough syurp pls", "cough syrup"),
         ] {
             assert!(names_label(command, label), "{command:?} should name {label:?}");
         }
@@ -658,6 +682,7 @@ mod tests {
             ("go nearer the trail lens case", "trial lens case"),
             ("stay clear of the chesse", "cheese wheel"),
             ("avoid the crackr box", "cracker box"),
+            ("go nearer the flour sakc", "flour sack"),
         ] {
             assert!(names_label(command, label), "{command:?} should name {label:?}");
         }
