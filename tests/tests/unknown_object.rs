@@ -53,3 +53,18 @@ fn confirming_a_proposal_about_a_missing_object_fails_the_script() {
     let stderr = run_err(sayshape().arg("run").arg(&script).arg("--out").arg(dir.path()));
     assert!(stderr.contains("step 2 (confirm)") && stderr.contains("pick one"), "{stderr}");
 }
+
+#[test]
+fn a_name_of_a_label_s_kind_names_it_and_a_shared_modifier_alone_does_not() {
+    let tea_table = sayshape_e2e::workspace_root().join("scenes/eval/tea_table.toml");
+    let cafe = sayshape_e2e::workspace_root().join("scenes/eval/cafe.toml");
+    for command in ["keep well clear of the tea tin", "slow down near the tea tin"] {
+        let by_kind = reshape_json(&["--scene", tea_table.to_str().unwrap(), "--command", command]);
+        assert!(by_kind["unknown_target"].is_null(), "{command}: {by_kind}");
+        assert_eq!(by_kind["target"]["label"], "tea caddy", "{command}: {by_kind}");
+    }
+    let tamper = reshape_json(&["--scene", cafe.to_str().unwrap(), "--command", "skim closer to the coffee tamper"]);
+    assert_eq!(tamper["unknown_target"]["named"], "coffee tamper", "{tamper}");
+    assert_eq!(tamper["unknown_target"]["shared_word"], "coffee", "{tamper}");
+    assert_eq!(tamper["sendable"], false, "{tamper}");
+}

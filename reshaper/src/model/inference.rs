@@ -404,6 +404,13 @@ impl Reshaper {
         if let Some(chosen) = chosen_target {
             point_features_at(&mut features, chosen);
         }
+        let named_by_words = names_a_label(command, &labels);
+        let named_by_kind =
+            (!named_by_words && chosen_target.is_none()).then(|| label_of_kind(command, &labels)).flatten();
+        if let Some(index) = named_by_kind.filter(|&index| index != features.target_index) {
+            point_features_at(&mut features, index);
+        }
+        let names_a_label = named_by_words || named_by_kind.is_some();
         let encoded = Instant::now();
         let original_speed = speeds.map_or_else(|| vec![1.0; trajectory.len()], <[f64]>::to_vec);
         if let Some(intent) = self
@@ -411,16 +418,10 @@ impl Reshaper {
             .as_ref()
             .and_then(|probe| probe.read_command(&features.command_embedding, command, &labels))
         {
-            let command = EncodedCommand { text: command, features: &features, intent, chosen_target };
+            let command = EncodedCommand { text: command, features: &features, intent, chosen_target, names_a_label };
             return self.reshape_motion(scene, trajectory, original_speed, &command, [started, encoded]);
         }
         let intent = self.intent.as_ref().map(|probe| probe.read_command(&features.command_embedding, command));
-        let named_by_words = names_a_label(command, &labels);
-        let named_by_kind =
-            (!named_by_words && chosen_target.is_none()).then(|| label_of_kind(command, &labels)).flatten();
-        if let Some(index) = named_by_kind.filter(|&index| index != features.target_index) {
-            point_features_at(&mut features, index);
-        }
 
         let path = self.model_path(&frame, trajectory, &original_speed);
         let generated = self.run_on_scene(scene, &frame, path, features.model_input())?;
@@ -433,7 +434,6 @@ impl Reshaper {
         let goal = model_original[model_original.len() - 1];
         let goal_miss = spread_goal_correction(&mut points, model_original[0], goal);
         let names_object = chosen_target.is_some() || self.names_object(intent, &features.command_embedding);
-        let names_a_label = named_by_words || named_by_kind.is_some();
         let object_missing = self.object_missing(
             mentions_an_object(command),
             names_a_label,

@@ -9,7 +9,7 @@ use super::{ReshapeError, ReshapeOutput, Reshaper, StageTimings};
 use crate::follow::motion::{ModelChannels, MotionCommand, follow_motion};
 use crate::frame::PlanarFrame;
 use crate::model::CommandIntent;
-use crate::model::naming::{mentions_a_passed_object, names_a_label};
+use crate::model::naming::mentions_a_passed_object;
 use crate::motion::resample_profile;
 use crate::refine::refine;
 use crate::scene::Scene;
@@ -26,16 +26,19 @@ pub(super) struct EncodedCommand<'a> {
     pub(super) intent: CommandIntent,
     /// The object the operator picked, when the named one was not in the scene.
     pub(super) chosen_target: Option<usize>,
+    /// Whether its words or a name of its kind name one of the scene's labels
+    /// (`names_a_label`, `nouns::label_of_kind`).
+    pub(super) names_a_label: bool,
 }
 
 impl Reshaper {
     /// Whether a height or speed command is about an object rather than the whole path: its
-    /// words name one of the scene's labels (`names_a_label`: "by the gnome" for "garden
-    /// gnome"), or the gate's probe says it names one, and a label matches or its words place an
+    /// words or a name of its kind name one of the scene's labels (`names_a_label`: "by the
+    /// gnome" for "garden gnome"), or the gate's probe says it names one, and a label matches or its words place an
     /// object the path passes (`passes_an_object`, from [`mentions_a_passed_object`]).
-    fn motion_names_object(&self, command: &EncodedCommand<'_>, names_a_label: bool, passes_an_object: bool) -> bool {
+    fn motion_names_object(&self, command: &EncodedCommand<'_>, passes_an_object: bool) -> bool {
         let features = command.features;
-        if names_a_label {
+        if command.names_a_label {
             return true;
         }
         match &self.gate {
@@ -60,8 +63,8 @@ impl Reshaper {
     ) -> Result<ReshapeOutput, ReshapeError> {
         let features = command.features;
         let labels: Vec<&str> = scene.objects.iter().map(|object| object.label.as_str()).collect();
-        let (named, passes) = (names_a_label(command.text, &labels), mentions_a_passed_object(command.text));
-        let names_object = command.chosen_target.is_some() || self.motion_names_object(command, named, passes);
+        let (named, passes) = (command.names_a_label, mentions_a_passed_object(command.text));
+        let names_object = command.chosen_target.is_some() || self.motion_names_object(command, passes);
         let object_missing =
             self.object_missing(passes, named, names_object, command.chosen_target, features.target_similarity);
         let target = names_object.then_some(features.target_index);
