@@ -230,11 +230,7 @@ impl Player<'_> {
             Step::WaitOutcome { expect } => self.wait_outcome(playing, *expect).await,
             Step::Mark { result } => self.mark(playing, *result),
             Step::DidYouSay { answer, text, file, if_asked } => {
-                let asking = matches!(self.app.state().speech, SpeechState::Asking(_));
-                if *if_asked && !asking && self.app.state().pending().is_some() {
-                    return Ok(());
-                }
-                self.did_you_say(playing, *answer, text.as_deref(), file.as_deref()).await
+                self.did_you_say(playing, *answer, text.as_deref(), file.as_deref(), *if_asked).await
             }
             Step::Rate { answers } => self.rate(playing, answers),
         }
@@ -287,14 +283,21 @@ impl Player<'_> {
         self.wait_for_proposal(playing).await
     }
 
+    /// Answers the open "did you say …?" with `answer`; without one it fails, unless `if_asked`
+    /// and a proposal came at once.
     async fn did_you_say(
         &mut self,
         playing: Playing,
         answer: DidYouSayAnswer,
         text: Option<&str>,
         file: Option<&Path>,
+        if_asked: bool,
     ) -> anyhow::Result<()> {
         if !matches!(self.app.state().speech, SpeechState::Asking(_)) {
+            // Not asked: the transcript was submitted and its proposal stands.
+            if if_asked && self.app.state().pending().is_some() {
+                return Ok(());
+            }
             let speech = format!("speech is {:?}", self.app.state().speech);
             return Err(playing.failed("\"did you say …?\" about a transcript", speech));
         }

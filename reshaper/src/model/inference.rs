@@ -434,14 +434,15 @@ impl Reshaper {
         let goal = model_original[model_original.len() - 1];
         let goal_miss = spread_goal_correction(&mut points, model_original[0], goal);
         let names_object = chosen_target.is_some() || self.names_object(intent, &features.command_embedding);
+        let mentions_an_object = mentions_an_object(command);
         let object_missing = self.object_missing(
-            mentions_an_object(command),
+            mentions_an_object,
             names_a_label,
             names_object,
             chosen_target,
             features.target_similarity,
         );
-        let asks = names_object && chosen_target.is_none() && !names_a_label;
+        let asks = names_object && chosen_target.is_none() && !names_a_label && mentions_an_object;
         let borrowed = self.borrowed_name(command, &labels, &features, asks)?;
         let object_missing = object_missing || borrowed.is_some();
         let following = intent
@@ -455,10 +456,8 @@ impl Reshaper {
         let (reshaped, refinement) = refine(scene, &modelled, &self.refine, self.reach.as_ref());
         let refined = Instant::now();
 
-        let (target, mut unknown_target, similarities) = self.reading(command, &features, &labels, object_missing);
-        if let Some(unknown) = unknown_target.as_mut() {
-            unknown.shared_word = borrowed;
-        }
+        let (target, unknown_target, similarities) =
+            self.reading(command, &features, &labels, object_missing.then_some(borrowed));
         let effect_limited = (names_object && refinement.pushed_from.contains(&target.label))
             .then(|| self.limited_effect(scene, trajectory, &modelled, &reshaped, target.index))
             .flatten();
@@ -492,24 +491,25 @@ impl Reshaper {
 
 impl Reshaper {
     /// The object the command is about, the unknown-target report when it names one the scene
-    /// does not have, and every label's similarity.
+    /// does not have (`missing`, with the only word it shares with the closest label when that
+    /// is why), and every label's similarity.
     fn reading(
         &self,
         command: &str,
         features: &crate::text::TextFeatures,
         labels: &[&str],
-        object_missing: bool,
+        missing: Option<Option<String>>,
     ) -> (TargetObject, Option<UnknownTarget>, Vec<ObjectSimilarity>) {
         let target = TargetObject {
             label: labels[features.target_index].to_string(),
             index: features.target_index,
             similarity: features.target_similarity,
         };
-        let unknown_target = object_missing.then(|| UnknownTarget {
+        let unknown_target = missing.map(|shared_word| UnknownTarget {
             named: named_object_phrase(command),
             closest: target.clone(),
             threshold: self.gate.as_ref().map_or(0.0, |g| g.similarity_threshold),
-            shared_word: None,
+            shared_word,
         });
         let similarities = labels
             .iter()
@@ -541,8 +541,9 @@ impl Reshaper {
     /// The word a command's object phrase shares with the most similar label when that is all
     /// they share: its head and the label's are not similar enough to be one thing
     /// ([`BORROWED_HEAD_SIMILARITY`]) nor, in WordNet, one kind ("the coffee tamper" beside a
-    /// coffee grinder). Asked only of a command that names an object the operator has not
-    /// chosen and no label names (`asks`), and that the similarity threshold let through.
+    /// coffee grinder). Asked only of a command with an object phrase that names an object the
+    /// operator has not chosen and no label names (`asks`), and that the similarity threshold
+    /// let through.
     fn borrowed_name(
         &self,
         command: &str,
@@ -551,9 +552,8 @@ impl Reshaper {
         asks: bool,
     ) -> Result<Option<String>, ReshapeError> {
         let label = labels[features.target_index];
-        let unresolved = asks && mentions_an_object(command);
         let passed = self.gate.as_ref().is_some_and(|g| !g.no_label_matches(features.target_similarity));
-        let Some(borrowed) = borrowed_name(command, label).filter(|_| unresolved && passed) else {
+        let Some(borrowed) = borrowed_name(command, label).filter(|_| asks && passed) else {
             return Ok(None);
         };
         let similarity = self.featurizer.similarities(&borrowed.head, &[borrowed.label_head.as_str()])?[0];

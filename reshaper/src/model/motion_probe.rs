@@ -89,21 +89,23 @@ impl MotionProbe {
         // speed.
         let further = distance.is_some_and(|words| words.beyond_place_words && words.class == CommandClass::Further);
         let speed = |class: &CommandClass| matches!(class, CommandClass::Slower | CommandClass::Faster);
-        let Some(class) = motion_class_from_words(command, labels).filter(|class| !(further && speed(class))) else {
-            // Closer or further said in more than a place word ("shave past the can", not "near
-            // the cup"), or a direction, is a planar command, not a height or speed change.
-            let distance = distance.is_some_and(|words| words.beyond_place_words);
-            let planar = distance || direction_class_from_words(command).is_some();
-            if planar {
-                return None;
+        let class = match motion_class_from_words(command, labels).filter(|class| !(further && speed(class))) {
+            Some(class) => class,
+            None => {
+                // Closer or further said in more than a place word ("shave past the can", not
+                // "near the cup"), or a direction, is a planar command, not a height or speed
+                // change.
+                let distance = distance.is_some_and(|words| words.beyond_place_words);
+                if distance || direction_class_from_words(command).is_some() {
+                    return None;
+                }
+                // A word of moving slowly or fast, up or down that only the lexicon knows ("mosey
+                // past the jar"): the embedding does not say it, so the probe cannot read it.
+                let Some(class) = lexicon_class(command, labels) else {
+                    return self.read(embedding).map(|intent| with_intensity_words(intent, command));
+                };
+                class
             }
-            // A word of moving slowly or fast, up or down that only the lexicon knows ("mosey
-            // past the jar"): the embedding does not say it, so the probe cannot read it.
-            if let Some(class) = lexicon_class(command, labels) {
-                let (classes, intensities) = self.network.probabilities(embedding);
-                return Some(with_intensity_words(intent_at(classes, &intensities, slot(class)), command));
-            }
-            return self.read(embedding).map(|intent| with_intensity_words(intent, command));
         };
         let (classes, intensities) = self.network.probabilities(embedding);
         Some(with_intensity_words(intent_at(classes, &intensities, slot(class)), command))

@@ -522,10 +522,15 @@ pub(crate) const TOUCHING: &[&str] = &[
 pub(crate) const TOPS: &[&str] =
     &["top", "tops", "rim", "rims", "lid", "lids", "cap", "caps", "head", "heads", "tip", "tips"];
 
-/// The last object phrase of `command` that can name an object ("give the sanitiser a wide
-/// berth" → "sanitiser"), for saying which object the scene lacks; `None` when it has none.
+/// The words of the last object phrase of `command` that can name an object ("give the
+/// sanitiser a wide berth" → "sanitiser"); `None` when it has none.
+pub(crate) fn named_object(command: &str) -> Option<Vec<String>> {
+    object_phrases(command).into_iter().rev().find(|phrase| names_a_thing(phrase))
+}
+
+/// [`named_object`] as one string, for saying which object the scene lacks.
 pub(crate) fn named_object_phrase(command: &str) -> Option<String> {
-    object_phrases(command).into_iter().rev().find(|phrase| names_a_thing(phrase)).map(|phrase| phrase.join(" "))
+    named_object(command).map(|phrase| phrase.join(" "))
 }
 
 /// A word without its plural or possessive ending ("glasses" → "glass", "berries" → "berry").

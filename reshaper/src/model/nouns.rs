@@ -7,7 +7,7 @@
 use std::collections::HashMap;
 use std::sync::OnceLock;
 
-use super::naming::{can_name_a_thing, names_a_thing, names_label, object_phrases, same_name, singular, words};
+use super::naming::{can_name_a_thing, named_object, names_label, same_name, singular, words};
 
 /// The hierarchy file: per synset its one-word lemmas with their sense ranks (`pot:4`), a tab,
 /// and its hypernyms' line numbers.
@@ -99,7 +99,7 @@ pub(crate) fn borrowed_name(command: &str, label: &str) -> Option<BorrowedName> 
         return None;
     }
     let label_words = words(label);
-    let phrase = object_phrases(command).into_iter().rev().find(|phrase| names_a_thing(phrase))?;
+    let phrase = named_object(command)?;
     let naming: Vec<&String> = phrase.iter().filter(|word| can_name_a_thing(word)).collect();
     let (head, modifiers) = naming.split_last()?;
     let shared = label_words.iter().find(|label_word| modifiers.iter().any(|word| same_name(word, label_word)))?;
@@ -121,8 +121,7 @@ fn label_heads(label: &str) -> Vec<String> {
 
 /// The head of `command`'s named object phrase: its last word that can name a thing.
 fn named_head(command: &str) -> Option<String> {
-    let phrase = object_phrases(command).into_iter().rev().find(|phrase| names_a_thing(phrase))?;
-    phrase.into_iter().rev().find(|word| can_name_a_thing(word))
+    named_object(command)?.into_iter().rev().find(|word| can_name_a_thing(word))
 }
 
 /// The one label `command` names by kind, not by its words: the head of its named object

@@ -77,7 +77,8 @@ impl Reshaper {
         let reshaped_speed =
             if reshaped.len() == speeds.len() { speeds } else { resample_profile(&speeds, reshaped.len()) };
         let refined = Instant::now();
-        let (target, unknown_target, similarities) = self.reading(command.text, features, &labels, object_missing);
+        let (target, unknown_target, similarities) =
+            self.reading(command.text, features, &labels, object_missing.then_some(None));
         let ms = |from: Instant, to: Instant| to.duration_since(from).as_secs_f64() * 1e3;
         Ok(ReshapeOutput {
             original: trajectory.clone(),
